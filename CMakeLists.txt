@@ -1,0 +1,44 @@
+cmake_minimum_required(VERSION 3.25)
+project(Plexus VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(PLEXUS_BUILD_TESTS "Build the test suite" ON)
+option(PLEXUS_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+include(GNUInstallDirs)
+find_package(fastcdr REQUIRED)
+find_package(fastrtps REQUIRED)
+find_package(tinyxml2 REQUIRED)
+find_package(Threads REQUIRED)
+
+# The SDK's options structs are meant for designated initializers that name only what differs
+# from the defaults; g++ 12's -Wextra flags every omitted member of those, so that one is off.
+add_compile_options(-Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+
+set(PLEXUS_IDL_DIR "${CMAKE_CURRENT_SOURCE_DIR}/idl")
+set(PLEXUS_SDK_INCLUDE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/core/include")
+set(PLEXUS_PLUGIN_OUTPUT_DIR "${CMAKE_BINARY_DIR}/lib/plexus/plugins")
+set(PLEXUS_INSTALL_PLUGIN_DIR "${CMAKE_INSTALL_LIBDIR}/plexus/plugins")
+include(cmake/PlexusFunctions.cmake)
+
+if(PLEXUS_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+add_subdirectory(core)
+add_subdirectory(plugins)
+if(PLEXUS_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+if(PLEXUS_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

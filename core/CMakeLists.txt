@@ -1,0 +1,69 @@
+# libplexus is assembled from object libraries, one per layer, so that a layer's tests can link
+# just the layers below it:
+#   plexus_base     component API, parameters, logging, IDL registry (the SDK's implementation)
+#   plexus_reflect  IDL text -> type layouts, generic CDR decoding (for recording, echo, tests)
+#   plexus_graph    graph XML loading and validation
+#   plexus_runtime  plugin loader, topics, executor and clocks, Fast DDS bridge, host
+set(PLEXUS_PRIVATE_INCLUDE "${CMAKE_CURRENT_SOURCE_DIR}/src")
+
+function(plexus_layer name)
+  add_library(${name} OBJECT ${ARGN})
+  set_target_properties(${name} PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_include_directories(${name} PUBLIC
+    "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>"
+    "$<BUILD_INTERFACE:${PLEXUS_PRIVATE_INCLUDE}>"
+    "$<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/plexus_msgs_generated>")
+  target_link_libraries(${name} PUBLIC fastcdr fastrtps tinyxml2::tinyxml2 Threads::Threads)
+  add_dependencies(${name} plexus_msgs)
+endfunction()
+
+# The core message vocabulary (plexus::msg), built into libplexus.
+file(GLOB PLEXUS_IDL_FILES CONFIGURE_DEPENDS "${PLEXUS_IDL_DIR}/*.idl")
+plexus_add_idl(plexus_msgs FILES ${PLEXUS_IDL_FILES} PREFIX plexus/msg)
+
+plexus_layer(plexus_base
+  src/component.cpp
+  src/parameters.cpp
+  src/log.cpp
+  src/idl_registry.cpp
+  src/topic_buffer.cpp)
+
+plexus_layer(plexus_reflect
+  src/reflect/idl_parser.cpp
+  src/reflect/cdr_decoder.cpp)
+
+plexus_layer(plexus_graph
+  src/graph/graph_xml.cpp
+  src/graph/validator.cpp
+  src/graph/text_distance.cpp)
+
+plexus_layer(plexus_runtime
+  src/runtime/plugin_loader.cpp
+  src/runtime/executor.cpp
+  src/runtime/dds_bridge.cpp
+  src/runtime/host.cpp)
+
+add_library(plexus SHARED
+  $<TARGET_OBJECTS:plexus_msgs>
+  $<TARGET_OBJECTS:plexus_base>
+  $<TARGET_OBJECTS:plexus_reflect>
+  $<TARGET_OBJECTS:plexus_graph>
+  $<TARGET_OBJECTS:plexus_runtime>)
+target_include_directories(plexus PUBLIC
+  "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>"
+  "$<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/plexus_msgs_generated>"
+  "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
+target_link_libraries(plexus PUBLIC fastcdr fastrtps PRIVATE tinyxml2::tinyxml2 Threads::Threads ${CMAKE_DL_LIBS})
+target_compile_definitions(plexus PRIVATE
+  PLEXUS_BUILD_PLUGIN_DIR="${PLEXUS_PLUGIN_OUTPUT_DIR}"
+  PLEXUS_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${PLEXUS_INSTALL_PLUGIN_DIR}")
+set_target_properties(plexus PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
+target_compile_definitions(plexus_runtime PRIVATE
+  PLEXUS_BUILD_PLUGIN_DIR="${PLEXUS_PLUGIN_OUTPUT_DIR}"
+  PLEXUS_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${PLEXUS_INSTALL_PLUGIN_DIR}")
+target_link_libraries(plexus_runtime PUBLIC ${CMAKE_DL_LIBS})
+
+add_executable(plexus_cli src/cli/main.cpp src/cli/commands.cpp)
+target_link_libraries(plexus_cli PRIVATE plexus)
+target_include_directories(plexus_cli PRIVATE "${PLEXUS_PRIVATE_INCLUDE}")
+set_target_properties(plexus_cli PROPERTIES OUTPUT_NAME plexus RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")

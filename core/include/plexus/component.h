@@ -1,0 +1,169 @@
+// File: plexus/component.h
+//
+// The base class of every Plexus component, and the behaviour spec of its lifecycle. A component
+// declares, in its constructor and as data, its parameters, its typed ports and when it runs; the
+// host reads these declarations to validate a graph before anything runs, to print
+// `plexus plugins TYPE`, and to connect ports to topics.
+//
+// Lifecycle (states in capitals, calls in between; every call below is made by the host, on the
+// executor thread, never concurrently with another call on the same graph):
+//
+//   UNCONFIGURED --Configure()--> INACTIVE --Activate()--> ACTIVE (Step() ...)
+//   ACTIVE --Deactivate()--> INACTIVE --Cleanup()--> UNCONFIGURED
+//   any call that fails, or Step() returning kError --> FAULT
+//
+// In FAULT the host no longer steps the component and writes the safe value of each output that
+// declares one; a fault during start-up stops the run with the component's message. Deactivate()
+// and Cleanup() still run for a faulted component so that it can release its resources. At
+// shutdown (end of --duration, SIGINT, SIGTERM) components are deactivated and cleaned up in the
+// reverse of the order they were configured.
+//
+// Example:
+//   class Gain final : public plexus::Component {
+//    public:
+//     Gain() { SetInputTrigger("in"); }
+//     plexus::StepResult Step(const plexus::StepContext&) override {
+//       plexus::msg::Scalar y;
+//       y.value(k_ * in_.Latest().value());
+//       out_.Write(y);
+//       return plexus::StepResult::kOk;
+//     }
+//    private:
+//     const double& k_ = DeclareReal("k", {.default_value = 1.0, .doc = "gain"});
+//     plexus::Input<plexus::msg::Scalar>& in_ = DeclareInput<plexus::msg::Scalar>("in", {});
+//     plexus::Output<plexus::msg::Scalar>& out_ = DeclareOutput<plexus::msg::Scalar>("out", {});
+//   };
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "plexus/log.h"
+#include "plexus/parameters.h"
+#include "plexus/ports.h"
+#include "plexus/status.h"
+#include "plexus/time.h"
+
+namespace plexus {
+
+namespace internal {
+class ComponentAccess;
+}
+
+// When a component's Step() runs.
+struct Trigger {
+  enum class Kind { kPeriodic, kInput };
+  Kind kind = Kind::kPeriodic;
+  // kPeriodic: default rate in Hz; the graph's rate attribute overrides it.
+  double rate_hz = 0.0;
+  // kInput: the input whose new samples trigger a step (once per tick with new data).
+  std::string input;
+};
+
+// What Configure() may look at besides the component's own parameters.
+struct ConfigureContext {
+  // The run is lockstep simulated time (--sim): deterministic, faster than real time.
+  bool simulated = false;
+  // Seed for any randomness; the same graph and seed must give the same outputs.
+  std::uint64_t seed = 0;
+  // Directory where components write files (the run's output directory).
+  std::string output_directory;
+  // Directory of the graph file, for resolving relative paths in parameters.
+  std::string graph_directory;
+};
+
+class Component {
+ public:
+  virtual ~Component();
+  Component(const Component&) = delete;
+  Component& operator=(const Component&) = delete;
+
+  // ---- Lifecycle, overridden by components. All run on the executor thread. ----
+
+  // UNCONFIGURED -> INACTIVE. Check parameters beyond their declared ranges, open resources
+  // (files, devices), allocate everything Step() will need. May allocate and block.
+  virtual Status Configure(const ConfigureContext& context);
+  // INACTIVE -> ACTIVE. Reset state to start a run (integrators, filters). May allocate.
+  virtual Status Activate();
+  // One step, at the component's rate or on its trigger input. Reads inputs and parameters,
+  // writes outputs. Must not allocate, lock, block, sleep or call any DDS or system I/O that can
+  // block; a step that cannot go on logs why and returns kError.
+  virtual StepResult Step(const StepContext& context) = 0;
+  // ACTIVE -> INACTIVE. Bring outputs to a safe state and flush buffers (the host then writes the
+  // declared safe values). May block briefly. Must not fail.
+  virtual void Deactivate();
+  // INACTIVE -> UNCONFIGURED. Release what Configure() acquired. Must not fail.
+  virtual void Cleanup();
+
+  // ---- Identity, set by the host. ----
+  const std::string& name() const { return name_; }
+  const std::string& type_name() const { return type_name_; }
+  const Trigger& trigger() const { return trigger_; }
+  const std::vector<ParameterSchema>& parameter_schemas() const { return parameter_schemas_; }
+  const std::vector<std::unique_ptr<PortBase>>& ports() const { return ports_; }
+  // The port named `name`, or nullptr.
+  PortBase* FindPort(const std::string& name) const;
+
+ protected:
+  Component();
+
+  // ---- Declarations, for constructors only. Each returns a reference valid for the
+  // component's lifetime; parameter values are final from Configure() on. ----
+  const bool& DeclareBool(std::string name, BoolParameter options);
+  const std::int64_t& DeclareInteger(std::string name, IntegerParameter options);
+  const double& DeclareReal(std::string name, RealParameter options);
+  const std::string& DeclareString(std::string name, StringParameter options);
+  const std::string& DeclareEnum(std::string name, EnumParameter options);
+  const std::vector<std::int64_t>& DeclareIntegerArray(std::string name,
+                                                       IntegerArrayParameter options);
+  const std::vector<double>& DeclareRealArray(std::string name, RealArrayParameter options);
+
+  template <typename T>
+  Input<T>& DeclareInput(std::string name, InputOptions options) {
+    auto port = std::make_unique<Input<T>>(
+        PortSchema{.name = std::move(name), .direction = PortDirection::kInput,
+                   .type = &TypeSupportFor<T>(), .doc = std::move(options.doc),
+                   .required = options.required, .direct_feedthrough = options.direct_feedthrough,
+                   .deadline_ns = options.deadline_ns});
+    return static_cast<Input<T>&>(AddPort(std::move(port)));
+  }
+
+  template <typename T>
+  Output<T>& DeclareOutput(std::string name, OutputOptions<T> options) {
+    const bool has_safe_value = options.safe_value.has_value();
+    auto port = std::make_unique<Output<T>>(
+        PortSchema{.name = std::move(name), .direction = PortDirection::kOutput,
+                   .type = &TypeSupportFor<T>(), .doc = std::move(options.doc),
+                   .has_safe_value = has_safe_value},
+        std::move(options.safe_value));
+    return static_cast<Output<T>&>(AddPort(std::move(port)));
+  }
+
+  // Runs at `default_rate_hz` unless the graph sets another rate.
+  void SetPeriodicTrigger(double default_rate_hz);
+  // Runs once in each tick in which `input` (a declared input) received a sample.
+  void SetInputTrigger(std::string input);
+
+  // This component's logger; every line carries the component's name.
+  const Logger& log() const { return logger_; }
+
+ private:
+  friend class internal::ComponentAccess;
+
+  PortBase& AddPort(std::unique_ptr<PortBase> port);
+  // Storage for declared parameter values; a deque keeps references stable as it grows.
+  ParameterValue& AddParameter(ParameterSchema schema);
+
+  std::string name_;
+  std::string type_name_;
+  Trigger trigger_;
+  Logger logger_;
+  std::vector<ParameterSchema> parameter_schemas_;
+  std::deque<ParameterValue> parameter_values_;
+  std::vector<std::unique_ptr<PortBase>> ports_;
+};
+
+}  // namespace plexus

@@ -1,0 +1,112 @@
+// File: plexus/parameters.h
+//
+// Parameters are declared by a component in its constructor, as data: name, type, default, range,
+// unit and a one-line doc. The declaration is the single source for graph validation, for
+// `plexus plugins TYPE` and for the docs. The host sets every value from the graph (or its default)
+// before Configure(); a component reads its values through the reference that Declare...() returned.
+//
+// Example (in a component's constructor):
+//   const double& kp_ = DeclareReal("kp", {.default_value = 1.0, .min = 0.0, .unit = "1",
+//                                          .doc = "proportional gain"});
+#pragma once
+
+#include <cstdint>
+#include <limits>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace plexus {
+
+enum class ParameterType { kBool, kInteger, kReal, kString, kEnum, kIntegerArray, kRealArray };
+
+// "bool", "integer", "real", "string", "enum", "integer[]", "real[]".
+const char* ParameterTypeName(ParameterType type);
+
+using ParameterValue = std::variant<bool, std::int64_t, double, std::string,
+                                    std::vector<std::int64_t>, std::vector<double>>;
+
+// Options of each Declare...() call. A parameter without a default value is required: the graph
+// must set it.
+struct BoolParameter {
+  std::optional<bool> default_value;
+  std::string doc;
+};
+
+struct IntegerParameter {
+  std::optional<std::int64_t> default_value;
+  std::int64_t min = std::numeric_limits<std::int64_t>::min();
+  std::int64_t max = std::numeric_limits<std::int64_t>::max();
+  std::string unit;
+  std::string doc;
+};
+
+struct RealParameter {
+  std::optional<double> default_value;
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  std::string unit;
+  std::string doc;
+};
+
+struct StringParameter {
+  std::optional<std::string> default_value;
+  std::string doc;
+};
+
+struct EnumParameter {
+  std::vector<std::string> choices;
+  std::optional<std::string> default_value;
+  std::string doc;
+};
+
+// Element range applies to each element; size range to the element count.
+struct IntegerArrayParameter {
+  std::optional<std::vector<std::int64_t>> default_value;
+  std::int64_t min = std::numeric_limits<std::int64_t>::min();
+  std::int64_t max = std::numeric_limits<std::int64_t>::max();
+  std::size_t min_size = 0;
+  std::size_t max_size = std::numeric_limits<std::size_t>::max();
+  std::string unit;
+  std::string doc;
+};
+
+struct RealArrayParameter {
+  std::optional<std::vector<double>> default_value;
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  std::size_t min_size = 0;
+  std::size_t max_size = std::numeric_limits<std::size_t>::max();
+  std::string unit;
+  std::string doc;
+};
+
+// The type-independent description of one declared parameter, as validation and tools see it.
+struct ParameterSchema {
+  std::string name;
+  ParameterType type = ParameterType::kReal;
+  std::optional<ParameterValue> default_value;  // empty: required
+  // Numeric range (of each element for arrays); infinite or integer limits when unbounded.
+  double min = -std::numeric_limits<double>::infinity();
+  double max = std::numeric_limits<double>::infinity();
+  std::size_t min_size = 0;
+  std::size_t max_size = std::numeric_limits<std::size_t>::max();
+  std::vector<std::string> choices;  // kEnum only
+  std::string unit;
+  std::string doc;
+};
+
+// Parses `text` (from XML or --set) as a value of `schema`, checks it against the schema's type,
+// range, size and choices, and returns the value or one sentence saying what is wrong, naming the
+// valid range or choices. Arrays are written as comma- or whitespace-separated lists.
+struct ParsedParameter {
+  std::optional<ParameterValue> value;
+  std::string error;
+};
+ParsedParameter ParseParameterValue(const ParameterSchema& schema, const std::string& text);
+
+// Writes a value the way ParseParameterValue reads it.
+std::string FormatParameterValue(const ParameterValue& value);
+
+}  // namespace plexus

@@ -1,0 +1,120 @@
+#include "plexus/component.h"
+
+#include <stdexcept>
+
+namespace plexus {
+
+Component::Component() : logger_("") {}
+Component::~Component() = default;
+
+Status Component::Configure(const ConfigureContext&) { return Status::Ok(); }
+Status Component::Activate() { return Status::Ok(); }
+void Component::Deactivate() {}
+void Component::Cleanup() {}
+
+PortBase* Component::FindPort(const std::string& name) const {
+  for (const auto& port : ports_) {
+    if (port->name() == name) return port.get();
+  }
+  return nullptr;
+}
+
+PortBase& Component::AddPort(std::unique_ptr<PortBase> port) {
+  // A duplicate name is a bug in the component's code, found the first time it is constructed.
+  if (FindPort(port->name()) != nullptr) {
+    throw std::logic_error("component declares port '" + port->name() + "' twice");
+  }
+  ports_.push_back(std::move(port));
+  return *ports_.back();
+}
+
+ParameterValue& Component::AddParameter(ParameterSchema schema) {
+  for (const auto& existing : parameter_schemas_) {
+    if (existing.name == schema.name) {
+      throw std::logic_error("component declares parameter '" + schema.name + "' twice");
+    }
+  }
+  ParameterValue initial;
+  switch (schema.type) {
+    case ParameterType::kBool: initial = false; break;
+    case ParameterType::kInteger: initial = std::int64_t{0}; break;
+    case ParameterType::kReal: initial = 0.0; break;
+    case ParameterType::kString:
+    case ParameterType::kEnum: initial = std::string(); break;
+    case ParameterType::kIntegerArray: initial = std::vector<std::int64_t>(); break;
+    case ParameterType::kRealArray: initial = std::vector<double>(); break;
+  }
+  if (schema.default_value) initial = *schema.default_value;
+  parameter_schemas_.push_back(std::move(schema));
+  parameter_values_.push_back(std::move(initial));
+  return parameter_values_.back();
+}
+
+const bool& Component::DeclareBool(std::string name, BoolParameter options) {
+  ParameterSchema schema{.name = std::move(name), .type = ParameterType::kBool,
+                         .doc = std::move(options.doc)};
+  if (options.default_value) schema.default_value = *options.default_value;
+  return std::get<bool>(AddParameter(std::move(schema)));
+}
+
+const std::int64_t& Component::DeclareInteger(std::string name, IntegerParameter options) {
+  ParameterSchema schema{.name = std::move(name), .type = ParameterType::kInteger,
+                         .min = static_cast<double>(options.min),
+                         .max = static_cast<double>(options.max),
+                         .unit = std::move(options.unit), .doc = std::move(options.doc)};
+  if (options.default_value) schema.default_value = *options.default_value;
+  return std::get<std::int64_t>(AddParameter(std::move(schema)));
+}
+
+const double& Component::DeclareReal(std::string name, RealParameter options) {
+  ParameterSchema schema{.name = std::move(name), .type = ParameterType::kReal,
+                         .min = options.min, .max = options.max,
+                         .unit = std::move(options.unit), .doc = std::move(options.doc)};
+  if (options.default_value) schema.default_value = *options.default_value;
+  return std::get<double>(AddParameter(std::move(schema)));
+}
+
+const std::string& Component::DeclareString(std::string name, StringParameter options) {
+  ParameterSchema schema{.name = std::move(name), .type = ParameterType::kString,
+                         .doc = std::move(options.doc)};
+  if (options.default_value) schema.default_value = *options.default_value;
+  return std::get<std::string>(AddParameter(std::move(schema)));
+}
+
+const std::string& Component::DeclareEnum(std::string name, EnumParameter options) {
+  ParameterSchema schema{.name = std::move(name), .type = ParameterType::kEnum,
+                         .choices = std::move(options.choices), .doc = std::move(options.doc)};
+  if (options.default_value) schema.default_value = *options.default_value;
+  return std::get<std::string>(AddParameter(std::move(schema)));
+}
+
+const std::vector<std::int64_t>& Component::DeclareIntegerArray(std::string name,
+                                                                IntegerArrayParameter options) {
+  ParameterSchema schema{.name = std::move(name), .type = ParameterType::kIntegerArray,
+                         .min = static_cast<double>(options.min),
+                         .max = static_cast<double>(options.max), .min_size = options.min_size,
+                         .max_size = options.max_size, .unit = std::move(options.unit),
+                         .doc = std::move(options.doc)};
+  if (options.default_value) schema.default_value = *options.default_value;
+  return std::get<std::vector<std::int64_t>>(AddParameter(std::move(schema)));
+}
+
+const std::vector<double>& Component::DeclareRealArray(std::string name,
+                                                       RealArrayParameter options) {
+  ParameterSchema schema{.name = std::move(name), .type = ParameterType::kRealArray,
+                         .min = options.min, .max = options.max, .min_size = options.min_size,
+                         .max_size = options.max_size, .unit = std::move(options.unit),
+                         .doc = std::move(options.doc)};
+  if (options.default_value) schema.default_value = *options.default_value;
+  return std::get<std::vector<double>>(AddParameter(std::move(schema)));
+}
+
+void Component::SetPeriodicTrigger(double default_rate_hz) {
+  trigger_ = Trigger{.kind = Trigger::Kind::kPeriodic, .rate_hz = default_rate_hz};
+}
+
+void Component::SetInputTrigger(std::string input) {
+  trigger_ = Trigger{.kind = Trigger::Kind::kInput, .input = std::move(input)};
+}
+
+}  // namespace plexus

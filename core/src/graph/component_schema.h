@@ -1,0 +1,35 @@
+// What the graph check knows of a component type: its declarations, read from one instance made
+// by the plugin that provides it.
+#pragma once
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "plexus/component.h"
+
+namespace plexus::graph {
+
+struct ComponentSchema {
+  std::string type_name;
+  std::string description;
+  std::string plugin_file;
+  Trigger trigger;
+  std::vector<ParameterSchema> parameters;
+  std::vector<PortSchema> ports;
+
+  // Reads the declarations of a constructed (unconfigured) component.
+  static ComponentSchema Of(const Component& component, std::string description,
+                            std::string plugin_file);
+  const PortSchema* FindPort(std::string_view name) const;
+  const ParameterSchema* FindParameter(std::string_view name) const;
+};
+
+class ComponentCatalog {
+ public:
+  virtual ~ComponentCatalog() = default;
+  virtual const ComponentSchema* Find(std::string_view type_name) const = 0;
+  virtual std::vector<std::string> TypeNames() const = 0;
+};
+
+}  // namespace plexus::graph

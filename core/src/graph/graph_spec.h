@@ -1,0 +1,83 @@
+// The graph as written: what the XML (and --set overrides) say, with the source location of every
+// element, before any check against component schemas. graph_xml.h reads it; validator.h checks
+// and resolves it.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "plexus/ports.h"
+#include "plexus/time.h"
+
+namespace plexus::graph {
+
+struct SourceLocation {
+  std::string file;  // path as given (or "command line")
+  int line = 0;      // 1-based; 0 when not from a file
+  // "file:line", or "file" when there is no line.
+  std::string ToString() const;
+};
+
+// One problem found while loading or validating; a run never starts while any exists.
+struct Diagnostic {
+  SourceLocation where;
+  std::string message;
+  // "file:line: error: message"
+  std::string ToString() const;
+};
+
+struct ParameterSetting {
+  std::string name;
+  std::string value;  // as written; parsed against the schema by the validator
+  SourceLocation where;
+};
+
+struct PortBinding {
+  std::string port;
+  std::string topic;
+  PortDirection direction = PortDirection::kInput;
+  SourceLocation where;
+};
+
+struct ComponentSpec {
+  std::string name;
+  std::string type;
+  std::optional<double> rate_hz;  // overrides the component's default rate
+  std::vector<ParameterSetting> parameters;  // later settings of one name override earlier ones
+  std::vector<PortBinding> bindings;
+  SourceLocation where;
+};
+
+enum class Reliability { kReliable, kBestEffort };
+
+struct QosSpec {
+  Reliability reliability = Reliability::kReliable;
+  int depth = 1;            // KEEP_LAST history depth, also the in-process ring size
+  TimeNs deadline_ns = 0;   // 0: none
+};
+
+struct TopicSpec {
+  std::string name;
+  QosSpec qos;
+  bool exported = true;  // carried over Fast DDS as well as in process
+  SourceLocation where;
+};
+
+struct ExecutorSpec {
+  int priority = 0;       // SCHED_FIFO priority when > 0
+  std::vector<int> cpus;  // CPU affinity; empty: any
+  SourceLocation where;
+};
+
+struct GraphSpec {
+  std::string name;
+  std::string file;  // the top-level file
+  std::optional<int> domain_id;
+  std::optional<std::uint64_t> seed;
+  ExecutorSpec executor;
+  std::vector<ComponentSpec> components;
+  std::vector<TopicSpec> topics;  // declared with <topic>; others get default QoS
+};
+
+}  // namespace plexus::graph

@@ -1,0 +1,17 @@
+# plexus_test(<name> SOURCES ... [LIBRARIES ...]): one GoogleTest executable, its tests registered
+# with ctest one by one. Tests run with their own temporary directory as working directory.
+function(plexus_test name)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} PRIVATE ${ARG_LIBRARIES} GTest::gtest GTest::gmock GTest::gtest_main)
+  target_include_directories(${name} PRIVATE "${PLEXUS_PRIVATE_INCLUDE}" "${CMAKE_SOURCE_DIR}/tests")
+  target_compile_definitions(${name} PRIVATE
+    PLEXUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    PLEXUS_BINARY_DIR="${CMAKE_BINARY_DIR}"
+    PLEXUS_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+endfunction()
+
+set(PLEXUS_PRIVATE_INCLUDE "${CMAKE_SOURCE_DIR}/core/src")
+
+add_subdirectory(core)
