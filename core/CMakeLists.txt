@@ -26,7 +26,9 @@ plexus_layer(plexus_base
   src/parameters.cpp
   src/log.cpp
   src/idl_registry.cpp
-  src/topic_buffer.cpp)
+  src/topic_buffer.cpp
+  src/component_instance.cpp
+  src/testing/component_harness.cpp)
 
 plexus_layer(plexus_reflect
   src/reflect/idl_parser.cpp

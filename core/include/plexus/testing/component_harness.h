@@ -1,0 +1,82 @@
+// File: plexus/testing/component_harness.h
+//
+// Unit-testing one component without a graph, an executor or DDS (Drake's FixValue, F Prime's
+// generated testers): the harness gives every port a topic of its own, sets parameters from text
+// exactly as the graph would (same parsing and range checks), drives the lifecycle through the
+// same state machine as the host, and lets the test feed inputs and read outputs.
+//
+// Example:
+//   plexus::testing::ComponentHarness harness(std::make_unique<Gain>());
+//   ASSERT_TRUE(harness.Set("k", "2.5").ok());
+//   ASSERT_TRUE(harness.Start().ok());            // Configure + Activate
+//   plexus::msg::Scalar u; u.value(2.0);
+//   harness.Feed("in", u);
+//   harness.Step(plexus::SecondsToNs(0.01));
+//   EXPECT_DOUBLE_EQ(harness.Latest<plexus::msg::Scalar>("out").value(), 5.0);
+#pragma once
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include "plexus/component.h"
+#include "plexus/internal/topic_buffer.h"
+
+namespace plexus::internal {
+class ComponentInstance;
+}
+
+namespace plexus::testing {
+
+class ComponentHarness {
+ public:
+  // `history_depth` is the ring size of every port's topic (how many samples Feed() may queue
+  // before a step, and how many outputs HistoryOf() can see).
+  explicit ComponentHarness(std::unique_ptr<Component> component,
+                            std::string name = "under_test", std::size_t history_depth = 64);
+  ~ComponentHarness();
+
+  Component& component();
+
+  // Sets a parameter from text, with the graph's parsing and checks. Before Configure().
+  Status Set(const std::string& parameter, const std::string& value);
+
+  Status Configure(ConfigureContext context = {});
+  Status Activate();
+  // Configure() then Activate().
+  Status Start(ConfigureContext context = {});
+  void Deactivate();
+  void Cleanup();
+
+  // Runs one step at graph time `now_ns`; dt is the time since the previous step (the nominal
+  // period, or `now_ns` itself when input-triggered, for the first one).
+  StepResult Step(TimeNs now_ns);
+  // Current graph time as ports see it (stamps of written samples).
+  TimeNs now_ns() const { return now_ns_; }
+
+  // Writes a sample to the topic of input `input`, stamped at the current graph time.
+  template <typename T>
+  void Feed(const std::string& input, const T& sample) {
+    TopicOf(input, TypeSupportFor<T>()).Write(&sample);
+  }
+  // The newest sample written on output `output`; throws when there is none.
+  template <typename T>
+  const T& Latest(const std::string& output) {
+    internal::TopicBuffer& topic = TopicOf(output, TypeSupportFor<T>());
+    if (topic.written() == 0) throw std::logic_error("output \"" + output + "\" has no sample");
+    return *static_cast<const T*>(topic.Sample(topic.written()));
+  }
+  // Number of samples written on output `output` (or fed to input `output`).
+  std::uint64_t Written(const std::string& port);
+  // Lifecycle state name: "unconfigured", "inactive", "active", "fault".
+  std::string State() const;
+
+ private:
+  internal::TopicBuffer& TopicOf(const std::string& port, const TypeSupport& expected);
+
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  TimeNs now_ns_ = 0;
+};
+
+}  // namespace plexus::testing

@@ -1,0 +1,39 @@
+// The process' log queue and the thread that empties it (plexus/log.h explains the contract).
+#pragma once
+
+#include <cstdint>
+#include <functional>
+
+#include "plexus/log.h"
+
+namespace plexus::internal {
+
+struct LogLine {
+  LogLevel level = LogLevel::kInfo;
+  std::int64_t wall_time_ns = 0;  // CLOCK_REALTIME, for people reading logs of a robot
+  char source[64] = {};
+  char text[512] = {};
+};
+
+class LogService {
+ public:
+  // Lines below this level are discarded at the call site; default kInfo, or PLEXUS_LOG_LEVEL.
+  static void SetMinimumLevel(LogLevel level);
+  static LogLevel MinimumLevel();
+  // Starts the thread that writes queued lines to stderr and to the sink. Until then (and after
+  // Stop()) lines wait in the queue until Flush().
+  static void Start();
+  // Writes out everything queued, then stops the thread.
+  static void Stop();
+  // Writes out everything queued now, on the calling thread.
+  static void Flush();
+  // Also hands every line to `sink` (the host publishes them on the log topic); empty: none.
+  static void SetSink(std::function<void(const LogLine&)> sink);
+  // Lines dropped because the queue was full, since the process started.
+  static std::uint64_t Dropped();
+
+  // Queues one line; real-time safe (no allocation, no lock, no system call but the clock).
+  static void Enqueue(LogLevel level, const char* source, const char* format, va_list args);
+};
+
+}  // namespace plexus::internal
