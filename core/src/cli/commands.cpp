@@ -1,1 +1,367 @@
+#include "cli/commands.h"
 
+#include <signal.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+#include "cli/arguments.h"
+#include "graph/graph_xml.h"
+#include "graph/validator.h"
+#include "log_service.h"
+#include "runtime/host.h"
+#include "runtime/plugin_loader.h"
+
+namespace plexus::cli {
+
+namespace {
+
+using internal::PluginCatalog;
+
+const OptionSpec kPluginOption{"plugin", "NAME|PATH",
+                               "load this plugin besides those on the search path", true};
+const OptionSpec kSetOption{"set", "COMPONENT.PARAM=VALUE", "override a parameter", true};
+
+int Fail(int code, const std::string& reason) {
+  internal::LogService::Flush();
+  std::cerr << "plexus: " << reason << "\n";
+  return code;
+}
+
+// Loads the search path and any --plugin; false (with the reason printed) on a --plugin refusal.
+bool LoadPlugins(const ParsedArguments& arguments, PluginCatalog& catalog) {
+  catalog.LoadAll();
+  for (const std::string& plugin : arguments.All("plugin")) {
+    Status status = catalog.Load(plugin);
+    if (!status.ok()) {
+      std::cerr << "plexus: " << status.message() << "\n";
+      return false;
+    }
+  }
+  return true;
+}
+
+struct CheckedGraph {
+  graph::LoadedGraph loaded;
+  graph::ValidationResult validation;
+};
+
+// Loads, overrides and validates a graph; prints every problem; false if there was any.
+bool LoadAndCheck(const std::string& path, const ParsedArguments& arguments,
+                  const PluginCatalog& catalog, CheckedGraph& checked) {
+  checked.loaded = graph::LoadGraphFile(path);
+  graph::ApplyOverrides(arguments.All("set"), checked.loaded);
+  if (checked.loaded.errors.empty()) {
+    checked.validation = graph::ValidateGraph(checked.loaded.graph, catalog);
+  }
+  std::vector<graph::Diagnostic> problems = checked.loaded.errors;
+  problems.insert(problems.end(), checked.validation.errors.begin(),
+                  checked.validation.errors.end());
+  for (const graph::Diagnostic& problem : problems) std::cerr << problem.ToString() << "\n";
+  if (problems.empty()) return true;
+  for (const std::string& refusal : catalog.problems()) {
+    std::cerr << "note: plugin refused: " << refusal << "\n";
+  }
+  std::cerr << "plexus: " << path << ": " << problems.size() << " error"
+            << (problems.size() == 1 ? "" : "s") << ", nothing was run\n";
+  return false;
+}
+
+std::atomic<internal::Host*> signalled_host{nullptr};
+
+void OnStopSignal(int) {
+  if (internal::Host* host = signalled_host.load()) host->Stop();
+}
+
+std::string FormatDuration(std::uint64_t ns) {
+  char text[32];
+  if (ns < 10'000) std::snprintf(text, sizeof text, "%llu ns", static_cast<unsigned long long>(ns));
+  else if (ns < 10'000'000) std::snprintf(text, sizeof text, "%.1f us", ns / 1e3);
+  else std::snprintf(text, sizeof text, "%.1f ms", ns / 1e6);
+  return text;
+}
+
+}  // namespace
+
+int RunCommand(const std::vector<std::string>& argv) {
+  const std::vector<OptionSpec> options = {
+      {"sim", "", "lockstep simulated time: one thread, as fast as possible, deterministic"},
+      {"duration", "SECONDS", "stop after this much graph time (default: until SIGINT/SIGTERM)"},
+      {"domain", "N", "DDS domain id (default: the graph's, else $PLEXUS_DOMAIN, else 0)"},
+      kSetOption,
+      {"seed", "N", "seed for components' randomness (default: the graph's, else 0)"},
+      {"output-dir", "DIR", "where components write files (default: current directory)"},
+      {"no-dds", "", "in-process only: no DDS participant, nothing visible to other processes"},
+      {"statistics", "", "publish Fast DDS statistics topics (for Fast DDS Monitor)"},
+      kPluginOption};
+  std::string error;
+  auto arguments = ParseArguments(argv, options, error);
+  if (!arguments) return Fail(kExitBadArguments, error);
+  if (arguments->help) {
+    std::cout << FormatHelp("plexus run GRAPH [options]",
+                            "Loads, checks and runs a graph until --duration elapses or the "
+                            "process gets SIGINT or SIGTERM,\nthen deactivates and cleans up "
+                            "every component in reverse order and prints what ran.",
+                            options);
+    return kExitOk;
+  }
+  if (arguments->positionals.size() != 1) {
+    return Fail(kExitBadArguments, "run needs exactly one GRAPH file (see plexus run --help)");
+  }
+  internal::RunOptions run_options;
+  run_options.mode = arguments->Has("sim") ? internal::ClockMode::kSimulated
+                                           : internal::ClockMode::kWall;
+  if (auto duration = arguments->Value("duration")) {
+    auto seconds = ParseDouble(*duration);
+    if (!seconds || *seconds <= 0) {
+      return Fail(kExitBadArguments, "--duration needs a positive number of seconds, not \"" +
+                                         *duration + "\"");
+    }
+    run_options.duration_ns = SecondsToNs(*seconds);
+  }
+  run_options.dds = !arguments->Has("no-dds");
+  run_options.statistics = arguments->Has("statistics");
+  run_options.output_directory = arguments->Value("output-dir").value_or(".");
+
+  PluginCatalog catalog;
+  if (!LoadPlugins(*arguments, catalog)) return kExitFailed;
+  CheckedGraph checked;
+  if (!LoadAndCheck(arguments->positionals[0], *arguments, catalog, checked)) return kExitFailed;
+  const graph::GraphSpec& graph = checked.loaded.graph;
+
+  std::optional<long long> domain;
+  if (auto text = arguments->Value("domain")) {
+    domain = ParseInteger(*text);
+    if (!domain) return Fail(kExitBadArguments, "--domain needs an integer, not \"" + *text + "\"");
+  } else if (graph.domain_id) {
+    domain = *graph.domain_id;
+  } else if (const char* environment = std::getenv("PLEXUS_DOMAIN")) {
+    domain = ParseInteger(environment);
+    if (!domain) {
+      return Fail(kExitBadArguments,
+                  std::string("PLEXUS_DOMAIN must be an integer, not \"") + environment + "\"");
+    }
+  }
+  run_options.domain_id = static_cast<int>(domain.value_or(0));
+  if (run_options.domain_id < 0 || run_options.domain_id > 232) {
+    return Fail(kExitBadArguments, "DDS domain id " + std::to_string(run_options.domain_id) +
+                                       " is out of range [0, 232]");
+  }
+  if (auto seed = arguments->Value("seed")) {
+    auto value = ParseInteger(*seed);
+    if (!value || *value < 0) {
+      return Fail(kExitBadArguments, "--seed needs a non-negative integer, not \"" + *seed + "\"");
+    }
+    run_options.seed = static_cast<std::uint64_t>(*value);
+  } else {
+    run_options.seed = graph.seed.value_or(0);
+  }
+
+  internal::LogService::Start();
+  Status status = Status::Ok();
+  auto host = internal::Host::Create(graph, *checked.validation.graph, catalog, run_options,
+                                     status);
+  if (!host) {
+    internal::LogService::Stop();
+    return Fail(run_options.dds ? kExitDdsError : kExitFailed, status.message());
+  }
+  status = host->Start();
+  if (!status.ok()) {
+    internal::LogService::Stop();
+    return Fail(kExitFailed, status.message());
+  }
+  signalled_host = host.get();
+  struct sigaction action {};
+  action.sa_handler = OnStopSignal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+
+  const internal::ExecutorReport report = host->Run();
+  host->Shutdown();
+  signalled_host = nullptr;
+  internal::LogService::Stop();
+
+  for (const std::string& warning : report.warnings) std::cerr << "plexus: warning: " << warning << "\n";
+  const double graph_seconds = NsToSeconds(report.end_ns - report.start_ns);
+  std::printf("ran graph \"%s\" for %.3f s of %s time: %llu ticks, %llu steps, %llu overruns\n",
+              graph.name.c_str(), graph_seconds,
+              run_options.mode == internal::ClockMode::kSimulated ? "simulated" : "wall-clock",
+              static_cast<unsigned long long>(report.ticks),
+              static_cast<unsigned long long>(report.steps),
+              static_cast<unsigned long long>(report.overruns));
+  std::printf("  %-24s %-24s %10s %10s %10s %9s  %s\n", "component", "type", "steps", "last",
+              "max", "overruns", "state");
+  bool faulted = false;
+  for (const auto& instance : host->instances()) {
+    const auto& statistics = instance->statistics();
+    faulted |= instance->state() == internal::LifecycleState::kFault;
+    std::printf("  %-24s %-24s %10llu %10s %10s %9llu  %s\n", instance->name().c_str(),
+                instance->type_name().c_str(),
+                static_cast<unsigned long long>(statistics.step_count.load()),
+                FormatDuration(statistics.last_step_ns.load()).c_str(),
+                FormatDuration(statistics.max_step_ns.load()).c_str(),
+                static_cast<unsigned long long>(statistics.overruns.load()),
+                internal::LifecycleStateName(instance->state()));
+  }
+  if (faulted) return Fail(kExitFailed, "a component faulted (see its log above)");
+  return kExitOk;
+}
+
+int CheckCommand(const std::vector<std::string>& argv) {
+  const std::vector<OptionSpec> options = {kSetOption, kPluginOption};
+  std::string error;
+  auto arguments = ParseArguments(argv, options, error);
+  if (!arguments) return Fail(kExitBadArguments, error);
+  if (arguments->help) {
+    std::cout << FormatHelp("plexus check GRAPH [options]",
+                            "Loads and validates a graph without running anything; prints every "
+                            "problem with file:line,\nor the resolved graph when there is none.",
+                            options);
+    return kExitOk;
+  }
+  if (arguments->positionals.size() != 1) {
+    return Fail(kExitBadArguments, "check needs exactly one GRAPH file (see plexus check --help)");
+  }
+  PluginCatalog catalog;
+  if (!LoadPlugins(*arguments, catalog)) return kExitFailed;
+  CheckedGraph checked;
+  if (!LoadAndCheck(arguments->positionals[0], *arguments, catalog, checked)) return kExitFailed;
+  std::cout << graph::DescribeResolvedGraph(checked.loaded.graph, *checked.validation.graph);
+  return kExitOk;
+}
+
+namespace {
+
+std::string DescribeRange(const ParameterSchema& schema) {
+  const bool low = std::isfinite(schema.min) && schema.min > -9.2e18;
+  const bool high = std::isfinite(schema.max) && schema.max < 9.2e18;
+  std::ostringstream text;
+  if (schema.type == ParameterType::kEnum) {
+    for (std::size_t i = 0; i < schema.choices.size(); ++i) {
+      text << (i ? " | " : "") << schema.choices[i];
+    }
+    return text.str();
+  }
+  if (low && high) text << "[" << schema.min << ", " << schema.max << "]";
+  else if (low) text << ">= " << schema.min;
+  else if (high) text << "<= " << schema.max;
+  else text << "any";
+  return text.str();
+}
+
+void PrintType(const graph::ComponentSchema& schema, const internal::LoadedPlugin& plugin) {
+  std::cout << "Component Details:\n"
+            << "  Type                 " << schema.type_name << "\n"
+            << "  Description          " << schema.description << "\n\n"
+            << "Plugin Details:\n"
+            << "  Name                 " << plugin.name << "\n"
+            << "  Version              " << plugin.version << "\n"
+            << "  Filename             " << plugin.file << "\n"
+            << "  SDK ABI              " << plugin.abi_major << "." << plugin.abi_minor << "\n"
+            << "  Compiler             " << plugin.compiler << "\n\n"
+            << "Trigger:\n  ";
+  if (schema.trigger.kind == Trigger::Kind::kPeriodic) {
+    std::cout << "periodic, default rate " << schema.trigger.rate_hz
+              << " Hz (the graph's rate attribute overrides it)\n\n";
+  } else {
+    std::cout << "on input \"" << schema.trigger.input << "\" (once per tick with new data)\n\n";
+  }
+  for (PortDirection direction : {PortDirection::kInput, PortDirection::kOutput}) {
+    std::cout << (direction == PortDirection::kInput ? "Inputs:\n" : "Outputs:\n");
+    bool any = false;
+    for (const PortSchema& port : schema.ports) {
+      if (port.direction != direction) continue;
+      any = true;
+      std::cout << "  " << port.name << "\n    type                " << port.type->name << "\n";
+      if (direction == PortDirection::kInput) {
+        std::cout << "    required            " << (port.required ? "yes" : "no") << "\n"
+                  << "    direct feedthrough  " << (port.direct_feedthrough ? "yes" : "no") << "\n";
+        if (port.deadline_ns > 0) {
+          std::cout << "    deadline            " << NsToSeconds(port.deadline_ns) << " s\n";
+        }
+      } else {
+        std::cout << "    safe value          " << (port.has_safe_value ? "declared" : "none")
+                  << "\n";
+      }
+      if (!port.doc.empty()) std::cout << "    doc                 " << port.doc << "\n";
+    }
+    if (!any) std::cout << "  none\n";
+    std::cout << "\n";
+  }
+  std::cout << "Parameters:\n";
+  if (schema.parameters.empty()) std::cout << "  none\n";
+  for (const ParameterSchema& parameter : schema.parameters) {
+    std::cout << "  " << parameter.name << "\n"
+              << "    type                " << ParameterTypeName(parameter.type) << "\n"
+              << "    default             "
+              << (parameter.default_value ? FormatParameterValue(*parameter.default_value)
+                                          : "(required)")
+              << "\n"
+              << "    range               " << DescribeRange(parameter) << "\n";
+    if (parameter.type == ParameterType::kIntegerArray ||
+        parameter.type == ParameterType::kRealArray) {
+      std::cout << "    size                " << parameter.min_size << " to "
+                << (parameter.max_size == std::numeric_limits<std::size_t>::max()
+                        ? std::string("any")
+                        : std::to_string(parameter.max_size))
+                << "\n";
+    }
+    if (!parameter.unit.empty()) std::cout << "    unit                " << parameter.unit << "\n";
+    if (!parameter.doc.empty()) std::cout << "    doc                 " << parameter.doc << "\n";
+  }
+}
+
+}  // namespace
+
+int PluginsCommand(const std::vector<std::string>& argv) {
+  const std::vector<OptionSpec> options = {kPluginOption};
+  std::string error;
+  auto arguments = ParseArguments(argv, options, error);
+  if (!arguments) return Fail(kExitBadArguments, error);
+  if (arguments->help) {
+    std::cout << FormatHelp("plexus plugins [TYPE] [options]",
+                            "Without TYPE: every component type on the plugin search path, one "
+                            "line each, and every refused file.\nWith TYPE: its ports, parameters, "
+                            "trigger and plugin file.\nSearch path: $PLEXUS_PLUGIN_PATH, the build "
+                            "tree's plugin directory, the install prefix's.",
+                            options);
+    return kExitOk;
+  }
+  if (arguments->positionals.size() > 1) {
+    return Fail(kExitBadArguments, "plugins takes at most one TYPE (see plexus plugins --help)");
+  }
+  PluginCatalog catalog;
+  if (!LoadPlugins(*arguments, catalog)) return kExitFailed;
+  if (arguments->positionals.empty()) {
+    std::size_t width = 0;
+    for (const std::string& name : catalog.TypeNames()) width = std::max(width, name.size());
+    for (const std::string& name : catalog.TypeNames()) {
+      std::cout << name << std::string(width - name.size() + 2, ' ')
+                << catalog.Find(name)->description << "\n";
+    }
+    std::cout << "\nTotal: " << catalog.TypeNames().size() << " component types in "
+              << catalog.plugins().size() << " plugins\n";
+    for (const std::string& refusal : catalog.problems()) {
+      std::cerr << "refused: " << refusal << "\n";
+    }
+    return kExitOk;
+  }
+  const std::string& type = arguments->positionals[0];
+  const graph::ComponentSchema* schema = catalog.Find(type);
+  if (schema == nullptr) {
+    std::string known;
+    for (const std::string& name : catalog.TypeNames()) known += (known.empty() ? "" : ", ") + name;
+    return Fail(kExitFailed, "no component type \"" + type + "\"; known types: " +
+                                 (known.empty() ? "none (is PLEXUS_PLUGIN_PATH set?)" : known));
+  }
+  PrintType(*schema, *catalog.PluginOf(type));
+  return kExitOk;
+}
+
+}  // namespace plexus::cli

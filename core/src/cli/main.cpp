@@ -1,1 +1,40 @@
+// plexus: the host executable. `plexus VERB ...`; each verb has --help.
+#include <iostream>
+#include <string>
+#include <vector>
 
+#include "cli/arguments.h"
+#include "cli/commands.h"
+
+namespace {
+
+constexpr const char* kUsage =
+    "Usage: plexus VERB [arguments]\n"
+    "\n"
+    "Verbs:\n"
+    "  run GRAPH      load, check and run a graph (wall clock, or --sim for lockstep time)\n"
+    "  check GRAPH    validate a graph and print it resolved; runs nothing\n"
+    "  plugins [TYPE] list component types, or describe one\n"
+    "\n"
+    "`plexus VERB --help` describes each verb. Exit codes: 0 success, 1 failed (bad graph,\n"
+    "component fault), 2 DDS error, 3 bad arguments.\n";
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 2) {
+    std::cerr << kUsage;
+    return plexus::cli::kExitBadArguments;
+  }
+  const std::string verb = argv[1];
+  const std::vector<std::string> arguments(argv + 2, argv + argc);
+  if (verb == "--help" || verb == "-h" || verb == "help") {
+    std::cout << kUsage;
+    return plexus::cli::kExitOk;
+  }
+  if (verb == "run") return plexus::cli::RunCommand(arguments);
+  if (verb == "check") return plexus::cli::CheckCommand(arguments);
+  if (verb == "plugins") return plexus::cli::PluginsCommand(arguments);
+  std::cerr << "plexus: unknown verb \"" << verb << "\"; verbs: run, check, plugins (see plexus --help)\n";
+  return plexus::cli::kExitBadArguments;
+}

@@ -1,1 +1,197 @@
+#include "runtime/executor.h"
 
+#include <pthread.h>
+#include <sched.h>
+#include <sys/epoll.h>
+#include <sys/eventfd.h>
+#include <sys/timerfd.h>
+#include <time.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <limits>
+
+namespace plexus::internal {
+
+namespace {
+constexpr TimeNs kNever = std::numeric_limits<TimeNs>::max();
+
+TimeNs ClockNs(clockid_t clock) {
+  timespec ts;
+  clock_gettime(clock, &ts);
+  return static_cast<TimeNs>(ts.tv_sec) * kNsPerSecond + ts.tv_nsec;
+}
+}  // namespace
+
+Executor::Executor(std::vector<ScheduledComponent> components, ExecutorOptions options,
+                   TopicTransport* transport, TimeNs* clock)
+    : components_(std::move(components)),
+      next_due_(components_.size(), 0),
+      previous_step_(components_.size(), -1),
+      options_(std::move(options)),
+      transport_(transport),
+      now_ns_(*clock) {
+  stop_fd_ = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
+  if (options_.mode == ClockMode::kWall) {
+    const TimeNs monotonic = ClockNs(CLOCK_MONOTONIC);
+    monotonic_to_graph_ns_ = ClockNs(CLOCK_REALTIME) - monotonic;
+    start_ns_ = monotonic + monotonic_to_graph_ns_;
+    timer_fd_ = timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC);
+    epoll_fd_ = epoll_create1(EPOLL_CLOEXEC);
+    for (int fd : {timer_fd_, stop_fd_, transport_ != nullptr ? transport_->wake_fd() : -1}) {
+      if (fd < 0) continue;
+      epoll_event event{};
+      event.events = EPOLLIN;
+      event.data.fd = fd;
+      epoll_ctl(epoll_fd_, EPOLL_CTL_ADD, fd, &event);
+    }
+  }
+  now_ns_ = start_ns_;
+}
+
+Executor::~Executor() {
+  for (int fd : {stop_fd_, timer_fd_, epoll_fd_}) {
+    if (fd >= 0) close(fd);
+  }
+}
+
+void Executor::RequestStop() {
+  stop_requested_.store(true);
+  const std::uint64_t one = 1;
+  [[maybe_unused]] const ssize_t written = write(stop_fd_, &one, sizeof one);
+}
+
+TimeNs Executor::WallNow() const { return ClockNs(CLOCK_MONOTONIC) + monotonic_to_graph_ns_; }
+
+void Executor::ApplyThreadSettings(ExecutorReport& report) {
+  if (options_.mode != ClockMode::kWall) return;
+  if (!options_.cpus.empty()) {
+    cpu_set_t set;
+    CPU_ZERO(&set);
+    for (int cpu : options_.cpus) CPU_SET(cpu, &set);
+    if (const int error = pthread_setaffinity_np(pthread_self(), sizeof set, &set)) {
+      report.warnings.push_back(std::string("CPU affinity not applied: ") + std::strerror(error));
+    }
+  }
+  if (options_.priority > 0) {
+    sched_param parameters{};
+    parameters.sched_priority = options_.priority;
+    if (const int error = pthread_setschedparam(pthread_self(), SCHED_FIFO, &parameters)) {
+      report.warnings.push_back("SCHED_FIFO priority " + std::to_string(options_.priority) +
+                                " not applied (" + std::strerror(error) +
+                                "); running with normal scheduling");
+    }
+  }
+}
+
+bool Executor::WaitUntil(TimeNs deadline_ns) {
+  itimerspec timer{};
+  const TimeNs monotonic_deadline = deadline_ns - monotonic_to_graph_ns_;
+  timer.it_value.tv_sec = monotonic_deadline / kNsPerSecond;
+  timer.it_value.tv_nsec = monotonic_deadline % kNsPerSecond;
+  timerfd_settime(timer_fd_, TFD_TIMER_ABSTIME, &timer, nullptr);
+  bool timer_expired = false;
+  epoll_event events[4];
+  for (;;) {
+    const int count = epoll_wait(epoll_fd_, events, 4, -1);
+    if (count < 0) {
+      if (errno == EINTR) return false;
+      return false;
+    }
+    bool other = false;
+    for (int i = 0; i < count; ++i) {
+      std::uint64_t value = 0;
+      if (events[i].data.fd == timer_fd_) {
+        timer_expired = read(timer_fd_, &value, sizeof value) > 0 || timer_expired;
+      } else if (events[i].data.fd == stop_fd_) {
+        other = true;
+      } else {
+        [[maybe_unused]] const ssize_t drained = read(events[i].data.fd, &value, sizeof value);
+        other = true;
+      }
+    }
+    if (timer_expired) return true;
+    if (other) return false;
+  }
+}
+
+ExecutorReport Executor::Run() {
+  report_ = ExecutorReport{};
+  ApplyThreadSettings(report_);
+  report_.start_ns = start_ns_;
+  for (std::size_t i = 0; i < components_.size(); ++i) next_due_[i] = start_ns_;
+  const TimeNs end_ns = options_.duration_ns > 0 ? start_ns_ + options_.duration_ns : kNever;
+
+  while (!stop_requested_.load(std::memory_order_relaxed)) {
+    TimeNs next_tick = kNever;
+    for (std::size_t i = 0; i < components_.size(); ++i) {
+      if (components_[i].period_ns > 0 && next_due_[i] < next_tick) next_tick = next_due_[i];
+    }
+    if (options_.mode == ClockMode::kSimulated) {
+      // Lockstep: DDS input, if any, is taken at tick boundaries only.
+      if (next_tick >= end_ns) break;
+      now_ns_ = next_tick;
+      if (transport_ != nullptr) transport_->Import();
+      RunTick();
+      continue;
+    }
+    const TimeNs deadline = std::min(next_tick, end_ns);
+    if (deadline == kNever) {
+      // Only input-triggered components: sleep until input or stop.
+      WaitUntil(kNever / 2);
+    } else if (WallNow() < deadline) {
+      WaitUntil(deadline);
+    }
+    now_ns_ = WallNow();
+    if (now_ns_ >= end_ns) break;
+    if (transport_ != nullptr) transport_->Import();
+    RunTick();
+  }
+  report_.end_ns = options_.mode == ClockMode::kSimulated ? std::min(end_ns, now_ns_) : WallNow();
+  return report_;
+}
+
+void Executor::RunTick() {
+  ++report_.ticks;
+  std::uint64_t last_ticks = cycle_clock_.Now();
+  for (std::size_t i = 0; i < components_.size(); ++i) {
+    ScheduledComponent& scheduled = components_[i];
+    const bool periodic = scheduled.period_ns > 0;
+    const bool due = periodic ? next_due_[i] <= now_ns_
+                              : scheduled.trigger != nullptr && scheduled.trigger->HasNew();
+    if (!due) continue;
+    if (scheduled.instance->state() != LifecycleState::kActive) {
+      if (periodic) next_due_[i] += scheduled.period_ns;
+      continue;
+    }
+    const TimeNs dt = previous_step_[i] < 0
+                          ? (periodic ? scheduled.period_ns : 0)
+                          : now_ns_ - previous_step_[i];
+    const StepContext context{.now_ns = now_ns_, .dt_ns = dt, .period_ns = scheduled.period_ns,
+                              .step_index = scheduled.instance->statistics().step_count.load(
+                                  std::memory_order_relaxed)};
+    const StepResult result = scheduled.instance->Step(context);
+    const std::uint64_t ticks = cycle_clock_.Now();
+    scheduled.instance->RecordStepDuration(cycle_clock_.TicksToNs(ticks - last_ticks));
+    last_ticks = ticks;
+    previous_step_[i] = now_ns_;
+    ++report_.steps;
+    if (result == StepResult::kError) report_.faulted = true;
+    for (TopicBuffer* topic : scheduled.exported_outputs) transport_->Export(*topic);
+    if (periodic) {
+      next_due_[i] += scheduled.period_ns;
+      if (next_due_[i] <= now_ns_) {
+        // More than one period late: skip the missed activations rather than run a burst.
+        const TimeNs missed = (now_ns_ - next_due_[i]) / scheduled.period_ns + 1;
+        next_due_[i] += missed * scheduled.period_ns;
+        auto& overruns = scheduled.instance->statistics().overruns;
+        overruns.store(overruns.load(std::memory_order_relaxed) + missed,
+                       std::memory_order_relaxed);
+        report_.overruns += missed;
+      }
+    }
+  }
+}
+
+}  // namespace plexus::internal

@@ -1,1 +1,162 @@
+#include "runtime/plugin_loader.h"
 
+#include <dlfcn.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+
+namespace plexus::internal {
+
+namespace fs = std::filesystem;
+
+std::vector<std::string> DefaultPluginSearchPath() {
+  std::vector<std::string> path;
+  if (const char* variable = std::getenv("PLEXUS_PLUGIN_PATH")) {
+    std::stringstream entries(variable);
+    std::string entry;
+    while (std::getline(entries, entry, ':')) {
+      if (!entry.empty()) path.push_back(entry);
+    }
+  }
+  path.push_back(PLEXUS_BUILD_PLUGIN_DIR);
+  path.push_back(PLEXUS_INSTALL_PLUGIN_DIR);
+  return path;
+}
+
+PluginCatalog::PluginCatalog(std::vector<std::string> search_path)
+    : search_path_(std::move(search_path)) {}
+
+void PluginCatalog::LoadAll() {
+  for (const std::string& directory : search_path_) {
+    std::error_code error;
+    if (!fs::is_directory(directory, error)) continue;
+    std::vector<fs::path> files;
+    for (const auto& entry : fs::directory_iterator(directory, error)) {
+      if (entry.is_regular_file() && entry.path().extension() == ".so") {
+        files.push_back(entry.path());
+      }
+    }
+    std::sort(files.begin(), files.end());  // load order, and so duplicate reports, are stable
+    for (const fs::path& file : files) {
+      const bool already_loaded = std::any_of(plugins_.begin(), plugins_.end(), [&](const auto& p) {
+        return fs::equivalent(p.file, file, error);
+      });
+      if (already_loaded) continue;
+      Status status = LoadFile(file.string());
+      if (!status.ok()) problems_.push_back(status.message());
+    }
+  }
+}
+
+Status PluginCatalog::Load(const std::string& name_or_path) {
+  if (name_or_path.find('/') != std::string::npos) {
+    if (!fs::exists(name_or_path)) {
+      return Status::Error("plugin file " + name_or_path + " not found");
+    }
+    return LoadFile(name_or_path);
+  }
+  std::vector<std::string> candidates = {"lib" + name_or_path + ".so", name_or_path + ".so",
+                                         name_or_path};
+  for (const std::string& directory : search_path_) {
+    for (const std::string& candidate : candidates) {
+      const fs::path file = fs::path(directory) / candidate;
+      std::error_code error;
+      if (fs::is_regular_file(file, error)) return LoadFile(file.string());
+    }
+  }
+  std::string searched;
+  for (const std::string& directory : search_path_) {
+    searched += (searched.empty() ? "" : ", ") + directory;
+  }
+  return Status::Error("plugin \"" + name_or_path + "\" not found: looked for lib" +
+                       name_or_path + ".so in " + searched +
+                       " (add its directory to PLEXUS_PLUGIN_PATH)");
+}
+
+Status PluginCatalog::LoadFile(const std::string& path) {
+  // RTLD_LOCAL: two plugins may define the same internal symbols without clashing.
+  void* raw = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (raw == nullptr) {
+    return Status::Error("cannot load plugin " + path + ": " + dlerror());
+  }
+  std::shared_ptr<void> library(raw, [](void* handle) { dlclose(handle); });
+  using DescriptorFunction = const PluginDescriptor* (*)();
+  auto descriptor_function =
+      reinterpret_cast<DescriptorFunction>(dlsym(raw, "plexus_plugin_descriptor"));
+  if (descriptor_function == nullptr) {
+    return Status::Error(path +
+                         " is not a Plexus plugin: it exports no plexus_plugin_descriptor "
+                         "(a plugin has one PLEXUS_PLUGIN block, see plexus/plugin.h)");
+  }
+  const PluginDescriptor* descriptor = descriptor_function();
+  if (descriptor == nullptr || descriptor->magic != kPluginMagic) {
+    return Status::Error(path + " is not a Plexus plugin: its plexus_plugin_descriptor has no "
+                                "Plexus magic number");
+  }
+  const std::string plugin_abi =
+      std::to_string(descriptor->abi_major) + "." + std::to_string(descriptor->abi_minor);
+  const std::string host_abi =
+      std::to_string(PLEXUS_ABI_MAJOR) + "." + std::to_string(PLEXUS_ABI_MINOR);
+  if (descriptor->abi_major != PLEXUS_ABI_MAJOR || descriptor->abi_minor > PLEXUS_ABI_MINOR) {
+    return Status::Error("plugin " + path + " was built for Plexus SDK ABI " + plugin_abi +
+                         " but this host has ABI " + host_abi + "; rebuild it against SDK " +
+                         std::to_string(PLEXUS_ABI_MAJOR) + ".x");
+  }
+  if (std::string(descriptor->compiler) != PLEXUS_COMPILER_ID) {
+    return Status::Error("plugin " + path + " was built with " + descriptor->compiler +
+                         " but this host with " + PLEXUS_COMPILER_ID +
+                         "; rebuild it with the host's compiler");
+  }
+  PluginRegistrar registrar;
+  descriptor->register_components(registrar);
+
+  LoadedPlugin plugin{.file = path, .name = descriptor->plugin_name,
+                      .version = descriptor->plugin_version, .compiler = descriptor->compiler,
+                      .abi_major = descriptor->abi_major, .abi_minor = descriptor->abi_minor,
+                      .library = library, .types = registrar.types()};
+  // Check every type before adding any, so a refused plugin leaves the catalog unchanged.
+  std::vector<graph::ComponentSchema> schemas;
+  for (const ComponentTypeInfo& type : plugin.types) {
+    auto existing = types_.find(type.name);
+    if (existing != types_.end()) {
+      return Status::Error("component type \"" + type.name + "\" is defined twice: in " +
+                           plugins_[existing->second.plugin].file + " and in " + path);
+    }
+    std::unique_ptr<Component> sample = type.create();
+    schemas.push_back(graph::ComponentSchema::Of(*sample, type.description, path));
+    schemas.back().type_name = type.name;
+  }
+  const std::size_t plugin_index = plugins_.size();
+  for (std::size_t i = 0; i < plugin.types.size(); ++i) {
+    types_.emplace(plugin.types[i].name, TypeEntry{plugin_index, i, std::move(schemas[i])});
+  }
+  plugins_.push_back(std::move(plugin));
+  return Status::Ok();
+}
+
+const graph::ComponentSchema* PluginCatalog::Find(std::string_view type_name) const {
+  auto it = types_.find(type_name);
+  return it == types_.end() ? nullptr : &it->second.schema;
+}
+
+std::vector<std::string> PluginCatalog::TypeNames() const {
+  std::vector<std::string> names;
+  for (const auto& [name, entry] : types_) names.push_back(name);
+  return names;
+}
+
+const LoadedPlugin* PluginCatalog::PluginOf(std::string_view type_name) const {
+  auto it = types_.find(type_name);
+  return it == types_.end() ? nullptr : &plugins_[it->second.plugin];
+}
+
+std::unique_ptr<ComponentInstance> PluginCatalog::Create(const std::string& type_name,
+                                                         const std::string& name) const {
+  const TypeEntry& entry = types_.at(type_name);
+  const LoadedPlugin& plugin = plugins_[entry.plugin];
+  return std::make_unique<ComponentInstance>(plugin.library, plugin.types[entry.type].create(),
+                                             name, type_name);
+}
+
+}  // namespace plexus::internal

@@ -41,6 +41,14 @@ class TopicBuffer {
     written_ = sequence;
   }
 
+  // Copies a sample that arrived from another process, keeping the header its writer gave it.
+  void WriteReceived(const void* sample) {
+    const std::uint64_t sequence = written_ + 1;
+    type_.copy(SlotAt(sequence), sample);
+    write_times_[sequence % depth_] = *clock_;
+    written_ = sequence;
+  }
+
   // Number of samples written so far; the newest has this sequence number.
   std::uint64_t written() const { return written_; }
   // Oldest sequence number still held (0 when nothing was written).

@@ -1,0 +1,108 @@
+#include "cli/arguments.h"
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+
+namespace plexus::cli {
+
+std::optional<std::string> ParsedArguments::Value(const std::string& option) const {
+  auto it = values.find(option);
+  if (it == values.end() || it->second.empty()) return std::nullopt;
+  return it->second.back();
+}
+
+const std::vector<std::string>& ParsedArguments::All(const std::string& option) const {
+  static const std::vector<std::string> kNone;
+  auto it = values.find(option);
+  return it == values.end() ? kNone : it->second;
+}
+
+std::optional<ParsedArguments> ParseArguments(const std::vector<std::string>& arguments,
+                                              const std::vector<OptionSpec>& options,
+                                              std::string& error) {
+  ParsedArguments parsed;
+  for (std::size_t i = 0; i < arguments.size(); ++i) {
+    const std::string& argument = arguments[i];
+    if (argument == "--help" || argument == "-h") {
+      parsed.help = true;
+      continue;
+    }
+    if (argument.rfind("--", 0) != 0 || argument.size() == 2) {
+      parsed.positionals.push_back(argument);
+      continue;
+    }
+    std::string name = argument.substr(2);
+    std::optional<std::string> inline_value;
+    if (const auto equals = name.find('='); equals != std::string::npos) {
+      inline_value = name.substr(equals + 1);
+      name.resize(equals);
+    }
+    const OptionSpec* spec = nullptr;
+    for (const OptionSpec& candidate : options) {
+      if (candidate.name == name) spec = &candidate;
+    }
+    if (spec == nullptr) {
+      std::string valid;
+      for (const OptionSpec& candidate : options) valid += " --" + candidate.name;
+      error = "unknown option --" + name + "; valid options:" + valid + " --help";
+      return std::nullopt;
+    }
+    if (!spec->repeatable && parsed.Has(name)) {
+      error = "option --" + name + " given twice";
+      return std::nullopt;
+    }
+    if (spec->value_name.empty()) {
+      if (inline_value) {
+        error = "option --" + name + " takes no value";
+        return std::nullopt;
+      }
+      parsed.values[name].push_back("");
+      continue;
+    }
+    if (!inline_value) {
+      if (i + 1 >= arguments.size()) {
+        error = "option --" + name + " needs a value (" + spec->value_name + ")";
+        return std::nullopt;
+      }
+      inline_value = arguments[++i];
+    }
+    parsed.values[name].push_back(*inline_value);
+  }
+  return parsed;
+}
+
+std::string FormatHelp(const std::string& usage, const std::string& description,
+                       const std::vector<OptionSpec>& options) {
+  std::string text = "Usage: " + usage + "\n\n" + description + "\n";
+  if (!options.empty()) text += "\nOptions:\n";
+  for (const OptionSpec& option : options) {
+    std::string left = "  --" + option.name;
+    if (!option.value_name.empty()) left += " " + option.value_name;
+    if (left.size() < 28) left.resize(28, ' ');
+    else left += "\n" + std::string(28, ' ');
+    text += left + option.help + (option.repeatable ? " (repeatable)" : "") + "\n";
+  }
+  text += "  --help                    this text\n";
+  return text;
+}
+
+std::optional<double> ParseDouble(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  char* end = nullptr;
+  errno = 0;
+  const double value = std::strtod(text.c_str(), &end);
+  if (errno != 0 || *end != '\0' || !std::isfinite(value)) return std::nullopt;
+  return value;
+}
+
+std::optional<long long> ParseInteger(const std::string& text) {
+  if (text.empty()) return std::nullopt;
+  char* end = nullptr;
+  errno = 0;
+  const long long value = std::strtoll(text.c_str(), &end, 10);
+  if (errno != 0 || *end != '\0') return std::nullopt;
+  return value;
+}
+
+}  // namespace plexus::cli

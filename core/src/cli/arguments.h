@@ -1,0 +1,49 @@
+// Command-line parsing shared by every plexus verb, so they all follow one set of conventions:
+// `--flag`, `--option VALUE` or `--option=VALUE`, repeatable options, positionals, `--help`.
+#pragma once
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace plexus::cli {
+
+// Exit codes of every verb (docs/cli.md).
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitFailed = 1;      // the run or check failed (component fault, bad graph)
+inline constexpr int kExitDdsError = 2;    // DDS could not be set up
+inline constexpr int kExitBadArguments = 3;
+
+struct OptionSpec {
+  std::string name;         // without dashes: "duration"
+  std::string value_name;   // empty: a flag without a value
+  std::string help;
+  bool repeatable = false;
+};
+
+struct ParsedArguments {
+  std::map<std::string, std::vector<std::string>> values;  // option -> values (flags: {""})
+  std::vector<std::string> positionals;
+  bool help = false;
+
+  bool Has(const std::string& option) const { return values.count(option) != 0; }
+  std::optional<std::string> Value(const std::string& option) const;  // the last one
+  const std::vector<std::string>& All(const std::string& option) const;
+};
+
+// Parses `arguments` against `options`; returns nullopt and sets `error` (one sentence naming the
+// offending argument) on an unknown option or a missing value.
+std::optional<ParsedArguments> ParseArguments(const std::vector<std::string>& arguments,
+                                              const std::vector<OptionSpec>& options,
+                                              std::string& error);
+
+// "Usage: plexus run GRAPH [options]\n\n<description>\n\nOptions:\n  --sim ..."
+std::string FormatHelp(const std::string& usage, const std::string& description,
+                       const std::vector<OptionSpec>& options);
+
+// Strict numeric conversions for option values; nullopt on anything but a whole number.
+std::optional<double> ParseDouble(const std::string& text);
+std::optional<long long> ParseInteger(const std::string& text);
+
+}  // namespace plexus::cli

@@ -1,0 +1,14 @@
+// The plexus verbs. Each takes its arguments after the verb and returns the process exit code
+// (cli/arguments.h), printing results on stdout and problems on stderr.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace plexus::cli {
+
+int RunCommand(const std::vector<std::string>& arguments);
+int CheckCommand(const std::vector<std::string>& arguments);
+int PluginsCommand(const std::vector<std::string>& arguments);
+
+}  // namespace plexus::cli

@@ -1,0 +1,58 @@
+#include "runtime/cycle_clock.h"
+
+#include <time.h>
+
+#include <fstream>
+#include <string>
+
+#if defined(__x86_64__)
+#include <x86intrin.h>
+#endif
+
+namespace plexus::internal {
+
+namespace {
+std::uint64_t MonotonicNs() {
+  timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000ull +
+         static_cast<std::uint64_t>(ts.tv_nsec);
+}
+
+bool HasInvariantTsc() {
+#if defined(__x86_64__)
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  std::string line;
+  while (std::getline(cpuinfo, line)) {
+    if (line.rfind("flags", 0) == 0) {
+      return line.find(" constant_tsc") != std::string::npos &&
+             line.find(" nonstop_tsc") != std::string::npos;
+    }
+  }
+#endif
+  return false;
+}
+}  // namespace
+
+CycleClock::CycleClock() : use_tsc_(HasInvariantTsc()) {
+#if defined(__x86_64__)
+  if (!use_tsc_) return;
+  // Calibrate against CLOCK_MONOTONIC over 5 ms; step times need percent accuracy, not better.
+  const std::uint64_t ns_start = MonotonicNs();
+  const std::uint64_t tsc_start = __rdtsc();
+  while (MonotonicNs() - ns_start < 5'000'000) {
+  }
+  const std::uint64_t ns_elapsed = MonotonicNs() - ns_start;
+  const std::uint64_t tsc_elapsed = __rdtsc() - tsc_start;
+  ns_per_tick_ = static_cast<double>(ns_elapsed) / static_cast<double>(tsc_elapsed);
+#endif
+}
+
+std::uint64_t CycleClock::Now() const {
+#if defined(__x86_64__)
+  if (use_tsc_) return __rdtsc();
+#endif
+  return MonotonicNs();
+}
+
+}  // namespace plexus::internal

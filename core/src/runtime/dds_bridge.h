@@ -1,0 +1,60 @@
+// The Fast DDS side of a host: one DomainParticipant, a DataWriter per exported topic written in
+// this process, a DataReader per topic read here but written elsewhere.
+//
+// Settings chosen from ../shared/notes/fastdds-2.9-facts.md, which this bridge must survive:
+// - data sharing off on every endpoint, and types declared not plain, so Fast DDS never turns it
+//   on by itself (hazard 1: reader segfault under a flood; it also bypasses the transport choice);
+// - UDPv4 as the only transport (hazard 2: SHM-only readers stalled under overload; on loopback UDP
+//   costs ~2 us over the default transports at the median, measured in bench/);
+// - no type objects announced (Cyclone rejects Fast DDS 2.9's TypeInformation, which breaks
+//   Cyclone -> Plexus); plain @final types interoperate both ways without them;
+// - samples are written from the executor thread right after the step that produced them, and
+//   received samples are queued by the listener and moved into topics by the executor, so no
+//   component ever runs on a Fast DDS thread (hazard 3).
+#pragma once
+
+#include <memory>
+#include <string>
+
+#include "graph/graph_spec.h"
+#include "plexus/internal/topic_buffer.h"
+#include "plexus/status.h"
+#include "log_service.h"
+#include "runtime/executor.h"
+
+namespace plexus::internal {
+
+struct DdsBridgeOptions {
+  int domain_id = 0;
+  std::string graph_name;
+  // Fast DDS statistics topics (for eProsima's Fast DDS Monitor).
+  bool statistics = false;
+};
+
+class DdsBridge final : public TopicTransport {
+ public:
+  // Creates the participant; an error names the domain and Fast DDS' reason where it gives one.
+  static std::unique_ptr<DdsBridge> Create(const DdsBridgeOptions& options, Status& status);
+  ~DdsBridge() override;
+
+  // Before the run: endpoints for one topic.
+  Status AddWriter(TopicBuffer& topic, const graph::QosSpec& qos);
+  Status AddReader(TopicBuffer& topic, const graph::QosSpec& qos);
+
+  bool Import() override;
+  void Export(TopicBuffer& topic) override;
+  int wake_fd() const override;
+
+  // Publishes a log line on "plexus/log" (from the log thread).
+  void PublishLog(const LogLine& line);
+
+  // Samples received but not delivered because the executor fell behind, per process.
+  std::uint64_t dropped_received() const;
+
+ private:
+  struct Impl;
+  explicit DdsBridge(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace plexus::internal

@@ -1,0 +1,71 @@
+// Finding, checking and loading plugins, and making components from them.
+//
+// Search path, in order: the directories in PLEXUS_PLUGIN_PATH (colon-separated), the build
+// tree's plugin directory (for a host run from its build tree), the install prefix's plugin
+// directory. Every refusal is one sentence naming the file and the reason.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "component_instance.h"
+#include "graph/component_schema.h"
+#include "plexus/plugin.h"
+
+namespace plexus::internal {
+
+std::vector<std::string> DefaultPluginSearchPath();
+
+struct LoadedPlugin {
+  std::string file;
+  std::string name;
+  std::string version;
+  std::string compiler;
+  std::uint32_t abi_major = 0;
+  std::uint32_t abi_minor = 0;
+  std::shared_ptr<void> library;  // dlclose()d when the catalog and all instances are gone
+  std::vector<ComponentTypeInfo> types;
+};
+
+class PluginCatalog final : public graph::ComponentCatalog {
+ public:
+  explicit PluginCatalog(std::vector<std::string> search_path = DefaultPluginSearchPath());
+
+  // Loads every shared object (*.so) in the search path's directories. Files that are refused
+  // are listed in problems(); a directory that does not exist is skipped.
+  void LoadAll();
+  // Loads one plugin given as a path (containing '/') or as a name looked up in the search path
+  // as lib<name>.so, <name>.so or <name>.
+  Status Load(const std::string& name_or_path);
+
+  const std::vector<std::string>& search_path() const { return search_path_; }
+  const std::vector<LoadedPlugin>& plugins() const { return plugins_; }
+  // Refusals from LoadAll(), one sentence each.
+  const std::vector<std::string>& problems() const { return problems_; }
+
+  const graph::ComponentSchema* Find(std::string_view type_name) const override;
+  std::vector<std::string> TypeNames() const override;
+  const LoadedPlugin* PluginOf(std::string_view type_name) const;
+
+  // A new, unconfigured instance of `type_name` named `name` (which must exist: Find() first).
+  std::unique_ptr<ComponentInstance> Create(const std::string& type_name,
+                                            const std::string& name) const;
+
+ private:
+  Status LoadFile(const std::string& path);
+
+  struct TypeEntry {
+    std::size_t plugin = 0;
+    std::size_t type = 0;
+    graph::ComponentSchema schema;
+  };
+
+  std::vector<std::string> search_path_;
+  std::vector<LoadedPlugin> plugins_;
+  std::map<std::string, TypeEntry, std::less<>> types_;
+  std::vector<std::string> problems_;
+};
+
+}  // namespace plexus::internal
