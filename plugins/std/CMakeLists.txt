@@ -1,1 +1,58 @@
-# standard plugin
+# The plexus_std plugin: the standard signal, control and plant blocks (README.md lists them).
+#
+# Component sources are compiled once, into plexus_std_components, which both the plugin and the
+# unit tests link. The PID law is a library of its own so that other controllers (gain-scheduled,
+# 2-DOF) reuse it: target_link_libraries(<target> PRIVATE plexus_std_pid_law) and
+# #include "std/pid/pid_law.h".
+
+# Sources include each other as "std/<component>/<file>.h", from the plugins/ directory.
+cmake_path(GET CMAKE_CURRENT_SOURCE_DIR PARENT_PATH PLEXUS_STD_INCLUDE_DIR)
+
+add_library(plexus_std_pid_law STATIC pid/pid_law.cpp)
+target_include_directories(plexus_std_pid_law PUBLIC "${PLEXUS_STD_INCLUDE_DIR}")
+
+add_library(plexus_std_components STATIC
+  delay/delay.cpp
+  first_order_plant/first_order_plant.cpp
+  gain/gain.cpp
+  pid/pid.cpp
+  signal_source/signal_source.cpp)
+# Only the SDK's headers: the symbols come from libplexus (plugin) or its object libraries (tests).
+target_include_directories(plexus_std_components PUBLIC
+  "${PLEXUS_STD_INCLUDE_DIR}"
+  "$<TARGET_PROPERTY:plexus,INTERFACE_INCLUDE_DIRECTORIES>")
+target_link_libraries(plexus_std_components PUBLIC plexus_std_pid_law fastcdr)
+add_dependencies(plexus_std_components plexus_msgs)
+
+# Both end up in a shared object that exports nothing but the plugin descriptor.
+set_target_properties(plexus_std_pid_law plexus_std_components PROPERTIES
+  POSITION_INDEPENDENT_CODE ON
+  CXX_VISIBILITY_PRESET hidden)
+
+plexus_add_plugin(plexus_std
+  SOURCES plugin.cpp
+  LIBRARIES plexus_std_components)
+
+if(PLEXUS_BUILD_TESTS)
+  # plexus_std_test(<name> SOURCES ...): a GoogleTest executable against the components and the
+  # SDK's implementation (object libraries, so no libplexus and no host), with the allocation
+  # counter for the real-time tests.
+  function(plexus_std_test name)
+    cmake_parse_arguments(ARG "" "" "SOURCES" ${ARGN})
+    add_executable(${name} ${ARG_SOURCES} "${CMAKE_SOURCE_DIR}/tests/support/allocation_counter.cpp")
+    target_include_directories(${name} PRIVATE "${CMAKE_SOURCE_DIR}/tests")
+    target_link_libraries(${name} PRIVATE
+      plexus_std_components plexus_base plexus_msgs
+      fastcdr fastrtps tinyxml2::tinyxml2
+      GTest::gtest_main GTest::gmock)
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+  endfunction()
+
+  plexus_std_test(plexus_std_common_test SOURCES common/one_step_hold_test.cpp)
+  plexus_std_test(plexus_std_signal_source_test SOURCES signal_source/signal_source_test.cpp)
+  plexus_std_test(plexus_std_gain_test SOURCES gain/gain_test.cpp)
+  plexus_std_test(plexus_std_first_order_plant_test
+    SOURCES first_order_plant/first_order_plant_test.cpp)
+  plexus_std_test(plexus_std_pid_test SOURCES pid/pid_law_test.cpp pid/pid_test.cpp)
+  plexus_std_test(plexus_std_delay_test SOURCES delay/delay_test.cpp)
+endif()

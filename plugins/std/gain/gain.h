@@ -1,0 +1,28 @@
+// File: std/gain/gain.h
+//
+// std/Gain: y = clamp(gain * u + bias, min_output, max_output), stepped on each new sample of
+// "u". README.md gives ports, parameters and failure modes.
+#pragma once
+
+#include "plexus/component.h"
+#include "plexus/msg/signals.h"
+
+namespace plexus::std_blocks {
+
+class Gain final : public Component {
+ public:
+  Gain();
+
+  Status Configure(const ConfigureContext& context) override;
+  StepResult Step(const StepContext& context) override;
+
+ private:
+  const double& gain_;
+  const double& bias_;
+  const double& min_output_;
+  const double& max_output_;
+  Input<msg::Scalar>& u_;
+  Output<msg::Scalar>& y_;
+};
+
+}  // namespace plexus::std_blocks

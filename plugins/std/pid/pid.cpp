@@ -1,0 +1,114 @@
+#include "std/pid/pid.h"
+
+#include <cmath>
+#include <limits>
+
+#include "std/common/checks.h"
+
+namespace plexus::std_blocks {
+
+Pid::Pid()
+    : kp_(DeclareReal("kp", {.default_value = 1.0,
+                             .min = 0.0,
+                             .doc = "proportional gain, command per unit of error"})),
+      ki_(DeclareReal("ki", {.default_value = 0.0,
+                             .min = 0.0,
+                             .unit = "1/s",
+                             .doc = "integral gain, command per unit of error and second"})),
+      kd_(DeclareReal("kd", {.default_value = 0.0,
+                             .min = 0.0,
+                             .unit = "s",
+                             .doc = "derivative gain, command per unit of error rate"})),
+      output_min_(
+          DeclareReal("output_min", {.default_value = -std::numeric_limits<double>::infinity(),
+                                     .doc = "lower limit of command; unbounded by default"})),
+      output_max_(
+          DeclareReal("output_max", {.default_value = std::numeric_limits<double>::infinity(),
+                                     .doc = "upper limit of command; unbounded by default"})),
+      derivative_on_(
+          DeclareEnum("derivative_on", {.choices = ChoiceNames(kDerivativeOn),
+                                        .default_value = "measurement",
+                                        .doc = "differentiate the error, or the measurement (no "
+                                               "derivative kick on reference steps)"})),
+      derivative_filter_time_constant_(
+          DeclareReal("derivative_filter_time_constant",
+                      {.default_value = 0.0,
+                       .min = 0.0,
+                       .unit = "s",
+                       .doc = "time constant of the derivative's low-pass filter; 0: unfiltered"})),
+      anti_windup_(
+          DeclareEnum("anti_windup", {.choices = ChoiceNames(kAntiWindup),
+                                      .default_value = "clamping",
+                                      .doc = "how the integrator is kept from winding up while the "
+                                             "command saturates"})),
+      back_calculation_gain_(DeclareReal(
+          "back_calculation_gain",
+          {.default_value = 1.0,
+           .min = 0.0,
+           .unit = "1/s",
+           .doc = "rate at which back_calculation pulls the integrator back to the limit"})),
+      reference_(DeclareInput<msg::Scalar>("reference", {.doc = "setpoint r"})),
+      measurement_(DeclareInput<msg::Scalar>("measurement", {.doc = "controlled variable y"})),
+      feedforward_(DeclareInput<msg::Scalar>(
+          "feedforward", {.doc = "added to the command before saturation", .required = false})),
+      command_(DeclareOutput<msg::Scalar>(
+          "command", {.doc = "actuator command u", .safe_value = msg::Scalar{}})) {
+  SetPeriodicTrigger(kDefaultRateHz);
+}
+
+Status Pid::Configure(const ConfigureContext&) {
+  PidLaw::Options options{.limits = {.min = output_min_, .max = output_max_},
+                          .derivative_filter_time_constant = derivative_filter_time_constant_,
+                          .back_calculation_gain = back_calculation_gain_};
+  if (Status s = RequireLess("output_min", output_min_, "output_max", output_max_); !s.ok()) {
+    return s;
+  }
+  if (Status s =
+          ResolveChoice("derivative_on", derivative_on_, kDerivativeOn, options.derivative_on);
+      !s.ok()) {
+    return s;
+  }
+  if (Status s = ResolveChoice("anti_windup", anti_windup_, kAntiWindup, options.anti_windup);
+      !s.ok()) {
+    return s;
+  }
+  if (options.anti_windup == PidLaw::AntiWindup::kBackCalculation &&
+      !(back_calculation_gain_ > 0.0)) {
+    return Status::Error(
+        "back_calculation_gain must be greater than 0 when anti_windup is "
+        "back_calculation (it is " +
+        FormatParameterValue(back_calculation_gain_) + ")");
+  }
+  gains_ = {.kp = kp_, .ki = ki_, .kd = kd_};
+  law_ = PidLaw(options);
+  return Status::Ok();
+}
+
+Status Pid::Activate() {
+  law_.Reset();
+  return Status::Ok();
+}
+
+StepResult Pid::Step(const StepContext& context) {
+  if (!reference_.HasValue() || !measurement_.HasValue()) {
+    // Nothing to control against yet: hold the actuator at the safe command (value 0).
+    command_.Write(msg::Scalar{});
+    return StepResult::kOk;
+  }
+  const double reference = reference_.Latest().value();
+  const double measurement = measurement_.Latest().value();
+  const double feedforward = feedforward_.HasValue() ? feedforward_.Latest().value() : 0.0;
+  // One NaN would stay in the integrator for the rest of the run.
+  if (!std::isfinite(reference) || !std::isfinite(measurement) || !std::isfinite(feedforward)) {
+    log().Error("input is not finite: reference %g, measurement %g, feedforward %g", reference,
+                measurement, feedforward);
+    return StepResult::kError;
+  }
+  if (!CheckTimeAdvanced(log(), context)) return StepResult::kError;
+  msg::Scalar command;
+  command.value(law_.Step(reference, measurement, NsToSeconds(context.dt_ns), gains_, feedforward));
+  command_.Write(command);
+  return StepResult::kOk;
+}
+
+}  // namespace plexus::std_blocks

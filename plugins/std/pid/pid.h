@@ -1,0 +1,54 @@
+// File: std/pid/pid.h
+//
+// std/Pid: a PID controller with output limits, anti-windup, a filtered derivative on error or
+// on measurement and an optional feedforward input; the law itself is PidLaw (pid_law.h), with
+// the measured sample interval as dt. README.md gives the equations, parameters and failure modes.
+#pragma once
+
+#include <array>
+#include <string>
+
+#include "plexus/component.h"
+#include "plexus/msg/signals.h"
+#include "std/common/choices.h"
+#include "std/pid/pid_law.h"
+
+namespace plexus::std_blocks {
+
+class Pid final : public Component {
+ public:
+  static constexpr double kDefaultRateHz = 100.0;
+  static constexpr std::array<Choice<PidLaw::DerivativeOn>, 2> kDerivativeOn{
+      {{"error", PidLaw::DerivativeOn::kError},
+       {"measurement", PidLaw::DerivativeOn::kMeasurement}}};
+  static constexpr std::array<Choice<PidLaw::AntiWindup>, 3> kAntiWindup{
+      {{"clamping", PidLaw::AntiWindup::kClamping},
+       {"back_calculation", PidLaw::AntiWindup::kBackCalculation},
+       {"none", PidLaw::AntiWindup::kNone}}};
+
+  Pid();
+
+  Status Configure(const ConfigureContext& context) override;
+  Status Activate() override;
+  StepResult Step(const StepContext& context) override;
+
+ private:
+  const double& kp_;
+  const double& ki_;
+  const double& kd_;
+  const double& output_min_;
+  const double& output_max_;
+  const std::string& derivative_on_;
+  const double& derivative_filter_time_constant_;
+  const std::string& anti_windup_;
+  const double& back_calculation_gain_;
+  Input<msg::Scalar>& reference_;
+  Input<msg::Scalar>& measurement_;
+  Input<msg::Scalar>& feedforward_;
+  Output<msg::Scalar>& command_;
+
+  PidLaw::Gains gains_;
+  PidLaw law_;
+};
+
+}  // namespace plexus::std_blocks

@@ -1,0 +1,20 @@
+// The plexus_std plugin: every component type of plugins/std, registered in one place.
+#include "plexus/plugin.h"
+
+#include "std/delay/delay.h"
+#include "std/first_order_plant/first_order_plant.h"
+#include "std/gain/gain.h"
+#include "std/pid/pid.h"
+#include "std/signal_source/signal_source.h"
+
+PLEXUS_PLUGIN("plexus_std", "0.1.0") {
+  using namespace plexus::std_blocks;
+  plugin.Add<SignalSource>("std/SignalSource",
+                           "Deterministic step, sine, square or linear chirp signal");
+  plugin.Add<Gain>("std/Gain", "y = clamp(gain * u + bias, min_output, max_output)");
+  plugin.Add<FirstOrderPlant>("std/FirstOrderPlant",
+                              "First-order lag tau dy/dt = gain u - y, exact discretization");
+  plugin.Add<Pid>("std/Pid", "PID with limits, anti-windup, filtered derivative and feedforward");
+  plugin.Add<Delay>("std/Delay", "One-step delay z^-1 that breaks feedback loops");
+  // std/CsvRecorder (plugins/std/csv_recorder/) registers here once it exists.
+}

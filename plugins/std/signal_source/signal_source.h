@@ -1,0 +1,57 @@
+// File: std/signal_source/signal_source.h
+//
+// std/SignalSource: a deterministic test signal (step, sine, square or linear chirp) on output "y",
+// a function of the time since the component's first step after activation. README.md gives the
+// equations, parameters and units.
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+
+#include "plexus/component.h"
+#include "plexus/msg/signals.h"
+#include "std/common/choices.h"
+
+namespace plexus::std_blocks {
+
+class SignalSource final : public Component {
+ public:
+  enum class Waveform { kStep, kSine, kSquare, kChirp };
+  static constexpr std::array<Choice<Waveform>, 4> kWaveforms{{{"step", Waveform::kStep},
+                                                               {"sine", Waveform::kSine},
+                                                               {"square", Waveform::kSquare},
+                                                               {"chirp", Waveform::kChirp}}};
+  static constexpr double kDefaultRateHz = 100.0;
+
+  SignalSource();
+
+  Status Configure(const ConfigureContext& context) override;
+  Status Activate() override;
+  StepResult Step(const StepContext& context) override;
+
+ private:
+  // The signal `elapsed_ns` after the first step.
+  double ValueAt(TimeNs elapsed_ns) const;
+  // Cycles the waveform has completed at `t`, not counting the phase parameter.
+  double CyclesAt(double t) const;
+
+  const std::string& waveform_name_;
+  const double& amplitude_;
+  const double& offset_;
+  const double& frequency_;
+  const double& phase_;
+  const double& start_time_;
+  const double& chirp_end_frequency_;
+  const double& chirp_duration_;
+  Output<msg::Scalar>& y_;
+
+  Waveform waveform_ = Waveform::kStep;
+  // start_time in ns, so that a step lands exactly on the sample at that time.
+  TimeNs step_time_ns_ = 0;
+  // Graph time of the first step since activation, the waveform's t = 0: the graph clock of a
+  // real-time run is CLOCK_MONOTONIC, whose zero means nothing to a step's start_time.
+  std::optional<TimeNs> start_ns_;
+};
+
+}  // namespace plexus::std_blocks
