@@ -35,6 +35,8 @@ plexus_layer(plexus_reflect
   src/reflect/cdr_decoder.cpp)
 
 plexus_layer(plexus_graph
+  src/graph/graph_spec.cpp
+  src/graph/component_schema.cpp
   src/graph/graph_xml.cpp
   src/graph/validator.cpp
   src/graph/text_distance.cpp)

@@ -3,6 +3,7 @@
 // and resolves it.
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -79,5 +80,17 @@ struct GraphSpec {
   std::vector<ComponentSpec> components;
   std::vector<TopicSpec> topics;  // declared with <topic>; others get default QoS
 };
+
+// Limits of the values a graph holds. The XML loader reports a value beyond them at its attribute
+// and keeps the default; the validator checks them again, for graphs built in code. Each Check
+// returns one sentence saying why the value is unusable, or an empty string.
+inline constexpr int kMaxDomainId = 232;  // the highest the RTPS default port mapping allows
+inline constexpr int kMaxPriority = 99;   // SCHED_FIFO's range is 1..99; 0 keeps SCHED_OTHER
+std::string CheckRate(double rate_hz);
+std::string CheckDomainId(std::int64_t domain_id);
+std::string CheckPriority(std::int64_t priority);
+std::string CheckCpu(std::int64_t cpu);
+std::string CheckDepth(std::int64_t depth);
+std::string CheckDeadline(TimeNs deadline_ns);
 
 }  // namespace plexus::graph

@@ -1,1 +1,610 @@
+#include "graph/graph_xml.h"
 
+#include <tinyxml2.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <initializer_list>
+#include <limits>
+#include <map>
+#include <optional>
+#include <utility>
+
+#include "graph/text_distance.h"
+#include "plexus/parameters.h"
+
+namespace plexus::graph {
+
+namespace {
+
+using tinyxml2::XMLAttribute;
+using tinyxml2::XMLElement;
+using tinyxml2::XMLNode;
+
+// For attributes whose every parsed value is usable.
+constexpr auto kNoCheck = [](const auto&) { return std::string(); };
+
+std::string Tag(std::string_view name) { return "<" + std::string(name) + ">"; }
+
+// Text as a message shows it: trimmed, and short enough to read.
+std::string Excerpt(std::string_view text) {
+  constexpr std::size_t kMaxLength = 40;
+  const std::size_t begin = text.find_first_not_of(" \t\r\n");
+  if (begin == std::string_view::npos) return "";
+  text = text.substr(begin, text.find_last_not_of(" \t\r\n") - begin + 1);
+  if (text.size() <= kMaxLength) return std::string(text);
+  return std::string(text.substr(0, kMaxLength)) + "...";
+}
+
+bool IsBlank(const char* text) {
+  return text == nullptr || std::strspn(text, " \t\r\n") == std::strlen(text);
+}
+
+// tinyxml2's ErrorStr() is "Error=XML_ERROR_... ErrorID=14 (0xe) Line number=3: detail": the
+// line goes into the diagnostic's location, the error name into a phrase a reader understands.
+std::string DescribeXmlError(const tinyxml2::XMLDocument& document) {
+  std::string description;
+  switch (document.ErrorID()) {
+    case tinyxml2::XML_ERROR_EMPTY_DOCUMENT:
+      description = "the file is empty";
+      break;
+    case tinyxml2::XML_ERROR_MISMATCHED_ELEMENT:
+      description = "an end tag does not match the open element";
+      break;
+    case tinyxml2::XML_ERROR_PARSING_ELEMENT:
+      description = "an element is not closed";
+      break;
+    case tinyxml2::XML_ERROR_PARSING_ATTRIBUTE:
+      description = "an attribute is malformed, unquoted or given twice";
+      break;
+    case tinyxml2::XML_ERROR_PARSING:
+      description = "the document is not well-formed (is an element left open?)";
+      break;
+    case tinyxml2::XML_ELEMENT_DEPTH_EXCEEDED:
+      description =
+          "elements are nested more than " + std::to_string(TINYXML2_MAX_ELEMENT_DEPTH) + " deep";
+      break;
+    case tinyxml2::XML_ERROR_PARSING_TEXT:
+      description = "text outside the root element, or a stray '<' or '&'";
+      break;
+    default:
+      description = document.ErrorName();
+      break;
+  }
+  const std::string_view full = document.ErrorStr();
+  const std::size_t line_field = full.find("Line number=");
+  const std::size_t detail = full.find(": ", line_field == std::string_view::npos ? 0 : line_field);
+  if (detail != std::string_view::npos) {
+    std::string_view where = full.substr(detail + 2);
+    constexpr std::string_view kElementPrefix = "XMLElement name=";
+    if (where.starts_with(kElementPrefix)) {
+      description += " (at " + Tag(where.substr(kElementPrefix.size())) + ")";
+    } else {
+      description += " (" + std::string(where) + ")";
+    }
+  }
+  return description;
+}
+
+// Reads a whole file; on failure returns nullopt and sets `error` to the system's reason.
+std::optional<std::string> ReadFile(const std::string& path, std::string& error) {
+  std::FILE* file = std::fopen(path.c_str(), "rb");
+  if (file == nullptr) {
+    error = std::strerror(errno);
+    return std::nullopt;
+  }
+  std::string text;
+  char buffer[8192];
+  std::size_t count;
+  while ((count = std::fread(buffer, 1, sizeof(buffer), file)) > 0) text.append(buffer, count);
+  // fopen succeeds on a directory on Linux; the read is what fails (EISDIR).
+  const bool failed = std::ferror(file) != 0;
+  const int read_errno = errno;
+  std::fclose(file);
+  if (failed) {
+    error = std::strerror(read_errno);
+    return std::nullopt;
+  }
+  return text;
+}
+
+// "plant.gain" -> {"plant", "gain"}. Component names hold no '.', parameter names may.
+std::optional<std::pair<std::string, std::string>> SplitQualifiedParameter(std::string_view text) {
+  const std::size_t dot = text.find('.');
+  if (dot == std::string_view::npos || dot == 0 || dot + 1 == text.size()) return std::nullopt;
+  return std::pair{std::string(text.substr(0, dot)), std::string(text.substr(dot + 1))};
+}
+
+class GraphLoader {
+ public:
+  explicit GraphLoader(LoadedGraph& loaded) : loaded_(loaded) {}
+
+  void LoadTopLevel(const std::string& text, const std::string& file_name) {
+    loaded_.graph.file = file_name;
+    include_chain_.push_back({file_name, CanonicalKey(file_name)});
+    LoadDocument(text, file_name, /*top_level=*/true);
+    include_chain_.pop_back();
+  }
+
+ private:
+  struct ChainEntry {
+    std::string file;  // as reported
+    std::string key;   // canonical, to recognize the same file under another spelling
+  };
+
+  static std::string CanonicalKey(const std::string& path) {
+    std::error_code error;
+    const auto canonical = std::filesystem::weakly_canonical(path, error);
+    if (error) return std::filesystem::absolute(path, error).lexically_normal().string();
+    return canonical.string();
+  }
+
+  void Error(SourceLocation where, std::string message) {
+    loaded_.errors.push_back({std::move(where), std::move(message)});
+  }
+
+  // Parses one file's text; returns whether its <graph> could be read at all (well-formed XML
+  // with a <graph> root), so that an including file knows whether checking its <set>s means
+  // anything.
+  bool LoadDocument(const std::string& text, const std::string& file, bool top_level) {
+    tinyxml2::XMLDocument document;
+    if (document.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
+      Error({file, document.ErrorLineNum()}, "malformed XML: " + DescribeXmlError(document));
+      return false;
+    }
+    const XMLElement* root = document.RootElement();
+    if (root == nullptr) {
+      Error({file, 0}, "no root element; a graph file holds one <graph> element");
+      return false;
+    }
+    if (std::strcmp(root->Name(), "graph") != 0) {
+      Error({file, root->GetLineNum()},
+            "root element is " + Tag(root->Name()) + "; a graph file holds one <graph> element");
+      return false;
+    }
+    for (const XMLElement* extra = root->NextSiblingElement(); extra != nullptr;
+         extra = extra->NextSiblingElement()) {
+      Error({file, extra->GetLineNum()},
+            Tag(extra->Name()) + " after the <graph> element; a graph file holds one <graph>");
+    }
+    ReadGraph(*root, file, top_level);
+    return true;
+  }
+
+  // ---- Generic element checks ----
+
+  // Reports each attribute of `element` that is not in `valid`.
+  void CheckAttributes(const XMLElement& element, const std::string& file,
+                       std::initializer_list<const char*> valid) {
+    const std::vector<std::string> names(valid.begin(), valid.end());
+    for (const XMLAttribute* attribute = element.FirstAttribute(); attribute != nullptr;
+         attribute = attribute->Next()) {
+      if (std::find(names.begin(), names.end(), attribute->Name()) != names.end()) continue;
+      Error({file, attribute->GetLineNum()},
+            "unknown attribute " + Quoted(attribute->Name()) + " on " + Tag(element.Name()) +
+                DidYouMean(attribute->Name(), names, "valid attributes: " + Join(names)));
+    }
+  }
+
+  // The value of a required attribute; reports it missing or empty.
+  std::optional<std::string> Required(const XMLElement& element, const std::string& file,
+                                      const char* name) {
+    const XMLAttribute* attribute = element.FindAttribute(name);
+    if (attribute == nullptr) {
+      Error({file, element.GetLineNum()},
+            Tag(element.Name()) + " is missing required attribute " + Quoted(name));
+      return std::nullopt;
+    }
+    if (IsBlank(attribute->Value())) {
+      Error({file, attribute->GetLineNum()},
+            "attribute " + std::string(name) + " of " + Tag(element.Name()) + " is empty");
+      return std::nullopt;
+    }
+    return std::string(attribute->Value());
+  }
+
+  // Parses an optional attribute with the syntax of parameter values (so that "on", "+5" or
+  // " 3 " read the same in every place), then applies `check` to the value. Reports and returns
+  // nullopt when the attribute is absent or the value unusable.
+  template <typename Value, typename Check>
+  std::optional<Value> Read(const XMLElement& element, const std::string& file, const char* name,
+                            const ParameterSchema& schema, Check check) {
+    const XMLAttribute* attribute = element.FindAttribute(name);
+    if (attribute == nullptr) return std::nullopt;
+    const ParsedParameter parsed = ParseParameterValue(schema, attribute->Value());
+    std::string problem = parsed.value ? check(std::get<Value>(*parsed.value)) : parsed.error;
+    if (problem.empty()) return std::get<Value>(*parsed.value);
+    Error({file, attribute->GetLineNum()},
+          "attribute " + std::string(name) + " of " + Tag(element.Name()) + ": " + problem);
+    return std::nullopt;
+  }
+
+  // The child elements of `element`, in order; reports text or markup where none belongs.
+  // `text` collects the element's own text when it may have some (a <param> value).
+  std::vector<const XMLElement*> Children(const XMLElement& element, const std::string& file,
+                                          std::string* text = nullptr) {
+    std::vector<const XMLElement*> children;
+    for (const XMLNode* node = element.FirstChild(); node != nullptr; node = node->NextSibling()) {
+      if (const XMLElement* child = node->ToElement()) {
+        children.push_back(child);
+      } else if (node->ToComment() != nullptr) {
+        continue;
+      } else if (node->ToText() != nullptr && text != nullptr) {
+        *text += node->Value();
+      } else if (node->ToText() == nullptr || !IsBlank(node->Value())) {
+        Error({file, node->GetLineNum()},
+              "unexpected text " + Quoted(Excerpt(node->Value())) + " in " + Tag(element.Name()));
+      }
+    }
+    return children;
+  }
+
+  void UnknownElement(const XMLElement& child, const XMLElement& parent, const std::string& file,
+                      const std::vector<std::string>& valid) {
+    std::string message = "unknown element " + Tag(child.Name()) + " in " + Tag(parent.Name());
+    if (valid.empty()) {
+      message += "; " + Tag(parent.Name()) + " has no child elements";
+    } else {
+      message += DidYouMean(child.Name(), valid, "valid elements: " + Join(valid), Tag);
+    }
+    Error({file, child.GetLineNum()}, std::move(message));
+  }
+
+  void ExpectNoChildren(const XMLElement& element, const std::string& file) {
+    for (const XMLElement* child : Children(element, file)) {
+      UnknownElement(*child, element, file, {});
+    }
+  }
+
+  // ---- The graph format ----
+
+  void ReadGraph(const XMLElement& root, const std::string& file, bool top_level) {
+    CheckAttributes(root, file, {"name", "domain", "seed"});
+    // An included file may name itself, for its readers; the graph's name is the top file's.
+    if (top_level) {
+      if (const char* name = root.Attribute("name")) loaded_.graph.name = name;
+      if (const auto domain = Read<std::int64_t>(
+              root, file, "domain", {.type = ParameterType::kInteger}, CheckDomainId)) {
+        loaded_.graph.domain_id = static_cast<int>(*domain);
+      }
+      ReadSeed(root, file);
+    } else {
+      for (const char* name : {"domain", "seed"}) {
+        if (const XMLAttribute* attribute = root.FindAttribute(name)) {
+          Error({file, attribute->GetLineNum()}, "only the top-level graph file may set " +
+                                                     std::string(name) + "; " + file +
+                                                     " is included");
+        }
+      }
+    }
+    const XMLElement* executor = nullptr;
+    for (const XMLElement* child : Children(root, file)) {
+      const std::string_view name = child->Name();
+      if (name == "component") {
+        ReadComponent(*child, file);
+      } else if (name == "topic") {
+        ReadTopic(*child, file);
+      } else if (name == "include") {
+        ReadInclude(*child, file);
+      } else if (name == "executor") {
+        if (!top_level) {
+          Error({file, child->GetLineNum()},
+                "only the top-level graph file may have an <executor>; " + file + " is included");
+        } else if (executor != nullptr) {
+          Error({file, child->GetLineNum()}, "second <executor>; the first is at " + file + ":" +
+                                                 std::to_string(executor->GetLineNum()));
+        } else {
+          executor = child;
+          ReadExecutor(*child, file);
+        }
+      } else {
+        UnknownElement(*child, root, file, {"executor", "topic", "include", "component"});
+      }
+    }
+  }
+
+  // Seeds are 64-bit unsigned, beyond the int64 range of integer parameters.
+  void ReadSeed(const XMLElement& root, const std::string& file) {
+    const XMLAttribute* attribute = root.FindAttribute("seed");
+    if (attribute == nullptr) return;
+    const std::string_view text = attribute->Value();
+    std::uint64_t seed = 0;
+    const auto result = std::from_chars(text.data(), text.data() + text.size(), seed);
+    if (result.ec != std::errc() || result.ptr != text.data() + text.size()) {
+      Error({file, attribute->GetLineNum()},
+            "attribute seed of <graph>: value " + Quoted(text) +
+                " is not an unsigned integer (0 to 18446744073709551615)");
+      return;
+    }
+    loaded_.graph.seed = seed;
+  }
+
+  void ReadExecutor(const XMLElement& element, const std::string& file) {
+    CheckAttributes(element, file, {"priority", "cpus"});
+    ExpectNoChildren(element, file);
+    ExecutorSpec& executor = loaded_.graph.executor;
+    executor.where = {file, element.GetLineNum()};
+    if (const auto priority = Read<std::int64_t>(
+            element, file, "priority", {.type = ParameterType::kInteger}, CheckPriority)) {
+      executor.priority = static_cast<int>(*priority);
+    }
+    const auto check_cpus = [](const std::vector<std::int64_t>& cpus) {
+      for (const std::int64_t cpu : cpus) {
+        if (std::string problem = CheckCpu(cpu); !problem.empty()) return problem;
+      }
+      return std::string();
+    };
+    if (const auto cpus = Read<std::vector<std::int64_t>>(
+            element, file, "cpus", {.type = ParameterType::kIntegerArray}, check_cpus)) {
+      executor.cpus.assign(cpus->begin(), cpus->end());
+    }
+  }
+
+  void ReadTopic(const XMLElement& element, const std::string& file) {
+    CheckAttributes(element, file, {"name", "reliability", "depth", "deadline_ms", "export"});
+    ExpectNoChildren(element, file);
+    TopicSpec topic{.where = {file, element.GetLineNum()}};
+    const auto name = Required(element, file, "name");
+    if (const auto reliability = Read<std::string>(
+            element, file, "reliability",
+            {.type = ParameterType::kEnum, .choices = {"reliable", "best_effort"}}, kNoCheck)) {
+      topic.qos.reliability =
+          *reliability == "reliable" ? Reliability::kReliable : Reliability::kBestEffort;
+    }
+    if (const auto depth = Read<std::int64_t>(element, file, "depth",
+                                              {.type = ParameterType::kInteger}, CheckDepth)) {
+      topic.qos.depth = static_cast<int>(*depth);
+    }
+    // Milliseconds in the file, nanoseconds in the model; the range check keeps the conversion
+    // from overflowing.
+    const auto to_ns = [](double ms) { return static_cast<TimeNs>(std::llround(ms * 1e6)); };
+    const auto check_deadline = [&](double deadline_ms) {
+      constexpr double kMaxDeadlineMs =
+          static_cast<double>(std::numeric_limits<TimeNs>::max()) / 1e6;
+      if (std::abs(deadline_ms) >= kMaxDeadlineMs) {
+        return "deadline " + FormatParameterValue(deadline_ms) + " ms is out of range";
+      }
+      return CheckDeadline(to_ns(deadline_ms));
+    };
+    if (const auto deadline_ms = Read<double>(element, file, "deadline_ms",
+                                              {.type = ParameterType::kReal}, check_deadline)) {
+      topic.qos.deadline_ns = to_ns(*deadline_ms);
+    }
+    if (const auto exported =
+            Read<bool>(element, file, "export", {.type = ParameterType::kBool}, kNoCheck)) {
+      topic.exported = *exported;
+    }
+    if (!name) return;
+    topic.name = *name;
+    if (const auto first = topic_locations_.find(topic.name); first != topic_locations_.end()) {
+      Error(topic.where, "topic " + Quoted(topic.name) + " is declared twice; first at " +
+                             first->second.ToString());
+      return;
+    }
+    topic_locations_.emplace(topic.name, topic.where);
+    loaded_.graph.topics.push_back(std::move(topic));
+  }
+
+  void ReadComponent(const XMLElement& element, const std::string& file) {
+    CheckAttributes(element, file, {"name", "type", "rate"});
+    ComponentSpec component{.where = {file, element.GetLineNum()}};
+    const auto name = Required(element, file, "name");
+    const auto type = Required(element, file, "type");
+    component.rate_hz =
+        Read<double>(element, file, "rate", {.type = ParameterType::kReal}, CheckRate);
+    for (const XMLElement* child : Children(element, file)) {
+      const std::string_view child_name = child->Name();
+      if (child_name == "param") {
+        ReadParam(*child, file, component);
+      } else if (child_name == "input" || child_name == "output") {
+        ReadBinding(*child, file, component);
+      } else {
+        UnknownElement(*child, element, file, {"param", "input", "output"});
+      }
+    }
+    // Without a name or type nothing can refer to or check the component; its children were
+    // still read above so that their own mistakes are reported in the same pass.
+    if (!name || !type) return;
+    component.name = *name;
+    component.type = *type;
+    if (const auto first = component_locations_.find(component.name);
+        first != component_locations_.end()) {
+      Error(component.where, "duplicate component " + Quoted(component.name) +
+                                 "; first defined at " + first->second.ToString());
+      return;
+    }
+    component_locations_.emplace(component.name, component.where);
+    loaded_.graph.components.push_back(std::move(component));
+  }
+
+  void ReadParam(const XMLElement& element, const std::string& file, ComponentSpec& component) {
+    CheckAttributes(element, file, {"name", "value"});
+    std::string text;
+    for (const XMLElement* child : Children(element, file, &text)) {
+      UnknownElement(*child, element, file, {});
+    }
+    const auto name = Required(element, file, "name");
+    const char* value = element.Attribute("value");
+    const bool has_text = !IsBlank(text.c_str());
+    const std::string what = "<param name=" + Quoted(name.value_or("")) + ">";
+    if (value != nullptr && has_text) {
+      Error({file, element.GetLineNum()},
+            what + " has both a value attribute and text; give the value once");
+      return;
+    }
+    if (value == nullptr && !has_text) {
+      Error({file, element.GetLineNum()},
+            what + " has no value; write value=\"...\" or put the value between the tags");
+      return;
+    }
+    if (!name) return;
+    component.parameters.push_back({.name = *name,
+                                    .value = value != nullptr ? std::string(value) : text,
+                                    .where = {file, element.GetLineNum()}});
+  }
+
+  void ReadBinding(const XMLElement& element, const std::string& file, ComponentSpec& component) {
+    CheckAttributes(element, file, {"port", "topic"});
+    ExpectNoChildren(element, file);
+    const auto port = Required(element, file, "port");
+    const auto topic = Required(element, file, "topic");
+    if (!port || !topic) return;
+    const bool input = std::strcmp(element.Name(), "input") == 0;
+    component.bindings.push_back(
+        {.port = *port,
+         .topic = *topic,
+         .direction = input ? PortDirection::kInput : PortDirection::kOutput,
+         .where = {file, element.GetLineNum()}});
+  }
+
+  void ReadInclude(const XMLElement& element, const std::string& file) {
+    CheckAttributes(element, file, {"file"});
+    const SourceLocation where{file, element.GetLineNum()};
+    std::vector<const XMLElement*> sets;
+    for (const XMLElement* child : Children(element, file)) {
+      if (std::strcmp(child->Name(), "set") == 0) {
+        sets.push_back(child);
+      } else {
+        UnknownElement(*child, element, file, {"set"});
+      }
+    }
+    const auto included = Required(element, file, "file");
+    const std::size_t first_component = loaded_.graph.components.size();
+    const bool loaded = included && LoadIncluded(*included, where);
+    for (const XMLElement* set : sets) {
+      ReadSet(*set, file, loaded ? std::optional(first_component) : std::nullopt,
+              included.value_or(""));
+    }
+  }
+
+  // Loads the file an <include> names, relative to the including file; returns whether its
+  // <graph> could be read.
+  bool LoadIncluded(const std::string& included, const SourceLocation& where) {
+    const std::string path =
+        (std::filesystem::path(where.file).parent_path() / included).lexically_normal().string();
+    const std::string key = CanonicalKey(path);
+    const auto cycle_start =
+        std::find_if(include_chain_.begin(), include_chain_.end(),
+                     [&](const ChainEntry& entry) { return entry.key == key; });
+    if (cycle_start != include_chain_.end()) {
+      std::string chain;
+      for (auto entry = cycle_start; entry != include_chain_.end(); ++entry) {
+        chain += entry->file + " -> ";
+      }
+      Error(where, "recursive include of " + Quoted(included) + ": " + chain + path);
+      return false;
+    }
+    std::string read_error;
+    const auto text = ReadFile(path, read_error);
+    if (!text) {
+      Error(where,
+            "cannot read included file " + Quoted(included) + " (" + path + "): " + read_error);
+      return false;
+    }
+    include_chain_.push_back({path, key});
+    const bool read = LoadDocument(*text, path, /*top_level=*/false);
+    include_chain_.pop_back();
+    return read;
+  }
+
+  void ReadSet(const XMLElement& element, const std::string& file,
+               std::optional<std::size_t> first_component, const std::string& included) {
+    CheckAttributes(element, file, {"param", "value"});
+    ExpectNoChildren(element, file);
+    const auto param = Required(element, file, "param");
+    const char* value = element.Attribute("value");
+    const SourceLocation where{file, element.GetLineNum()};
+    if (value == nullptr) {
+      Error(where, "<set> is missing required attribute \"value\"");
+    }
+    if (!param) return;
+    const auto qualified = SplitQualifiedParameter(*param);
+    if (!qualified) {
+      Error(where, "<set param=" + Quoted(*param) + ">: expected component.parameter");
+      return;
+    }
+    // An unreadable include was reported already; its components are unknown, not missing.
+    if (!first_component || value == nullptr) return;
+    auto& components = loaded_.graph.components;
+    std::vector<std::string> names;
+    for (std::size_t i = *first_component; i < components.size(); ++i) {
+      if (components[i].name == qualified->first) {
+        components[i].parameters.push_back(
+            {.name = qualified->second, .value = value, .where = where});
+        return;
+      }
+      names.push_back(components[i].name);
+    }
+    std::string message =
+        "<set param=" + Quoted(*param) + ">: component " + Quoted(qualified->first) +
+        " is not defined in " + included + " or the files it includes" +
+        DidYouMean(qualified->first, names,
+                   names.empty() ? "it defines no components" : "components there: " + Join(names));
+    Error(where, std::move(message));
+  }
+
+  LoadedGraph& loaded_;
+  // The files being read, outermost first, to recognize and report a recursive include.
+  std::vector<ChainEntry> include_chain_;
+  std::map<std::string, SourceLocation> component_locations_;
+  std::map<std::string, SourceLocation> topic_locations_;
+};
+
+}  // namespace
+
+LoadedGraph LoadGraphFile(const std::string& path) {
+  LoadedGraph loaded;
+  std::string read_error;
+  const auto text = ReadFile(path, read_error);
+  if (!text) {
+    loaded.graph.file = path;
+    loaded.errors.push_back({{path, 0}, "cannot read graph file: " + read_error});
+    return loaded;
+  }
+  GraphLoader(loaded).LoadTopLevel(*text, path);
+  return loaded;
+}
+
+LoadedGraph LoadGraphText(const std::string& text, const std::string& file_name) {
+  LoadedGraph loaded;
+  GraphLoader(loaded).LoadTopLevel(text, file_name);
+  return loaded;
+}
+
+void ApplyOverrides(const std::vector<std::string>& overrides, LoadedGraph& loaded) {
+  const SourceLocation where{"command line", 0};
+  auto& components = loaded.graph.components;
+  for (const std::string& override_text : overrides) {
+    const std::size_t equals = override_text.find('=');
+    const auto qualified = SplitQualifiedParameter(
+        std::string_view(override_text).substr(0, std::min(equals, override_text.size())));
+    if (equals == std::string::npos || !qualified) {
+      loaded.errors.push_back(
+          {where, "override " + Quoted(override_text) + ": expected component.parameter=value"});
+      continue;
+    }
+    const auto component =
+        std::find_if(components.begin(), components.end(),
+                     [&](const ComponentSpec& spec) { return spec.name == qualified->first; });
+    if (component == components.end()) {
+      std::vector<std::string> names;
+      for (const auto& spec : components) names.push_back(spec.name);
+      loaded.errors.push_back(
+          {where,
+           "override " + Quoted(override_text) + ": no component " + Quoted(qualified->first) +
+               " in the graph" +
+               DidYouMean(qualified->first, names,
+                          names.empty() ? "it has no components" : "components: " + Join(names))});
+      continue;
+    }
+    component->parameters.push_back(
+        {.name = qualified->second, .value = override_text.substr(equals + 1), .where = where});
+  }
+}
+
+}  // namespace plexus::graph
