@@ -31,8 +31,10 @@ plexus_layer(plexus_base
   src/testing/component_harness.cpp)
 
 plexus_layer(plexus_reflect
+  src/reflect/type.cpp
   src/reflect/idl_parser.cpp
-  src/reflect/cdr_decoder.cpp)
+  src/reflect/cdr_decoder.cpp
+  src/reflect/fields.cpp)
 
 plexus_layer(plexus_graph
   src/graph/graph_spec.cpp

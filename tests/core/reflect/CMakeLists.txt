@@ -1,1 +1,12 @@
-# tests of core/src/reflect
+# Tests of core/src/reflect.
+
+# Compiled by fastddsgen as well, so that the generic codec is checked against generated code.
+plexus_add_idl(reflect_test_msgs FILES reflect_test.idl PREFIX reflect_test)
+
+plexus_test(plexus_reflect_test
+  SOURCES
+    type_test.cpp
+    idl_parser_test.cpp
+    cdr_decoder_test.cpp
+    fields_test.cpp
+  LIBRARIES plexus_reflect plexus_base plexus_msgs reflect_test_msgs fastcdr fastrtps)
