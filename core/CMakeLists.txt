@@ -46,8 +46,11 @@ plexus_layer(plexus_graph
 plexus_layer(plexus_runtime
   src/runtime/plugin_loader.cpp
   src/runtime/executor.cpp
+  src/runtime/cycle_clock.cpp
   src/runtime/dds_bridge.cpp
-  src/runtime/host.cpp)
+  src/runtime/host.cpp
+  src/runtime/diagnostics_publisher.cpp
+  src/sample_text.cpp)
 
 add_library(plexus SHARED
   $<TARGET_OBJECTS:plexus_msgs>
@@ -69,7 +72,7 @@ target_compile_definitions(plexus_runtime PRIVATE
   PLEXUS_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${PLEXUS_INSTALL_PLUGIN_DIR}")
 target_link_libraries(plexus_runtime PUBLIC ${CMAKE_DL_LIBS})
 
-add_executable(plexus_cli src/cli/main.cpp src/cli/commands.cpp)
+add_executable(plexus_cli src/cli/main.cpp src/cli/commands.cpp src/cli/arguments.cpp)
 target_link_libraries(plexus_cli PRIVATE plexus)
 target_include_directories(plexus_cli PRIVATE "${PLEXUS_PRIVATE_INCLUDE}")
 set_target_properties(plexus_cli PROPERTIES OUTPUT_NAME plexus RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")

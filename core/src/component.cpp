@@ -118,3 +118,12 @@ void Component::SetInputTrigger(std::string input) {
 }
 
 }  // namespace plexus
+
+namespace plexus {
+
+const std::string& PortBase::topic_name() const {
+  static const std::string kUnconnected;
+  return topic_ == nullptr ? kUnconnected : topic_->name();
+}
+
+}  // namespace plexus

@@ -21,7 +21,29 @@ class ComponentAccess {
 
 class PortAccess {
  public:
-  static void Connect(PortBase& port, TopicBuffer* topic) { port.topic_ = topic; }
+  // Binds `port` to `topic`; an AnyInputs port gets one more member per call.
+  static void Connect(PortBase& port, TopicBuffer* topic) {
+    if (auto* group = dynamic_cast<AnyInputs*>(&port)) {
+      PortSchema member_schema = port.schema();
+      member_schema.name += "[" + std::to_string(group->members_.size()) + "]";
+      group->members_.push_back(std::make_unique<AnyInput>(std::move(member_schema)));
+      group->members_.back()->topic_ = topic;
+      return;
+    }
+    port.topic_ = topic;
+  }
+  // Every input whose samples a step consumes: plain inputs and the members of AnyInputs.
+  template <typename Visitor>
+  static void ForEachInput(Component& component, Visitor&& visit) {
+    for (const auto& port : component.ports()) {
+      if (port->schema().direction != PortDirection::kInput) continue;
+      if (auto* group = dynamic_cast<AnyInputs*>(port.get())) {
+        for (auto& member : group->members_) visit(static_cast<InputBase&>(*member));
+      } else {
+        visit(static_cast<InputBase&>(*port));
+      }
+    }
+  }
   static TopicBuffer* Topic(const PortBase& port) { return port.topic_; }
   // Marks every sample on the input's topic as seen (after a step, and at activation so that
   // samples written before activation do not count as new).

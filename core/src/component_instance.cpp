@@ -58,7 +58,8 @@ Status ComponentInstance::Connect(const std::string& port_name, TopicBuffer* top
   if (state() != LifecycleState::kUnconfigured) return Refuse("Connect", "unconfigured");
   PortBase* port = component_->FindPort(port_name);
   if (port == nullptr) return Status::Error(Describe() + " has no port \"" + port_name + "\"");
-  if (topic != nullptr && topic->type().name != port->schema().type->name) {
+  if (topic != nullptr && !port->schema().any_type &&
+      topic->type().name != port->schema().type->name) {
     return Status::Error(Describe() + ": port \"" + port_name + "\" is of type " +
                          std::string(port->schema().type->name) + " but topic \"" +
                          topic->name() + "\" carries " + std::string(topic->type().name));
@@ -81,11 +82,12 @@ Status ComponentInstance::Configure(const ConfigureContext& context) {
 
 Status ComponentInstance::Activate() {
   if (state() != LifecycleState::kInactive) return Refuse("Activate", "inactive");
-  for (const auto& port : component_->ports()) {
-    if (port->schema().direction == PortDirection::kInput) {
-      PortAccess::MarkConsumed(static_cast<InputBase&>(*port));
-    }
-  }
+  inputs_.clear();
+  PortAccess::ForEachInput(*component_, [this](InputBase& input) {
+    PortAccess::MarkConsumed(input);
+    inputs_.push_back(&input);
+  });
+  steps_before_activation_ = statistics_.step_count.load(std::memory_order_relaxed);
   Status status = component_->Activate();
   if (!status.ok()) {
     state_ = LifecycleState::kFault;
@@ -99,11 +101,7 @@ Status ComponentInstance::Activate() {
 StepResult ComponentInstance::Step(const StepContext& context) {
   if (state() != LifecycleState::kActive) return StepResult::kError;
   const StepResult result = component_->Step(context);
-  for (const auto& port : component_->ports()) {
-    if (port->schema().direction == PortDirection::kInput) {
-      PortAccess::MarkConsumed(static_cast<InputBase&>(*port));
-    }
-  }
+  for (InputBase* input : inputs_) PortAccess::MarkConsumed(*input);
   statistics_.step_count.store(statistics_.step_count.load(std::memory_order_relaxed) + 1,
                                std::memory_order_relaxed);
   if (result == StepResult::kError) Fault();

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "plexus/component.h"
 #include "plexus/internal/topic_buffer.h"
@@ -55,6 +56,10 @@ class ComponentInstance {
   // (the executor shares one clock read between consecutive steps) and reports it below.
   StepResult Step(const StepContext& context);
   void RecordStepDuration(std::uint64_t duration_ns);
+  // Steps since the latest activation: StepContext::step_index of the next step.
+  std::uint64_t steps_since_activation() const {
+    return statistics_.step_count.load(std::memory_order_relaxed) - steps_before_activation_;
+  }
   // Active or faulted -> inactive: Deactivate(), then the declared safe values are written.
   void Deactivate();
   // Inactive or faulted -> unconfigured.
@@ -74,6 +79,10 @@ class ComponentInstance {
   std::atomic<LifecycleState> state_{LifecycleState::kUnconfigured};
   StepStatistics statistics_;
   bool configured_once_ = false;
+  std::uint64_t steps_before_activation_ = 0;
+  // Every input, AnyInputs members included; collected at activation so that a step need not
+  // walk the port list.
+  std::vector<InputBase*> inputs_;
 };
 
 }  // namespace plexus::internal

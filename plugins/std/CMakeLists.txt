@@ -12,6 +12,7 @@ add_library(plexus_std_pid_law STATIC pid/pid_law.cpp)
 target_include_directories(plexus_std_pid_law PUBLIC "${PLEXUS_STD_INCLUDE_DIR}")
 
 add_library(plexus_std_components STATIC
+  csv_recorder/csv_recorder.cpp
   delay/delay.cpp
   first_order_plant/first_order_plant.cpp
   gain/gain.cpp
@@ -55,4 +56,8 @@ if(PLEXUS_BUILD_TESTS)
     SOURCES first_order_plant/first_order_plant_test.cpp)
   plexus_std_test(plexus_std_pid_test SOURCES pid/pid_law_test.cpp pid/pid_test.cpp)
   plexus_std_test(plexus_std_delay_test SOURCES delay/delay_test.cpp)
+  # The recorder turns samples into text through the reflection layer: link all of libplexus.
+  plexus_std_test(plexus_std_csv_recorder_test SOURCES csv_recorder/csv_recorder_test.cpp)
+  target_link_libraries(plexus_std_csv_recorder_test PRIVATE
+    plexus_reflect plexus_runtime plexus_graph)
 endif()

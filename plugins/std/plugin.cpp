@@ -1,6 +1,7 @@
 // The plexus_std plugin: every component type of plugins/std, registered in one place.
 #include "plexus/plugin.h"
 
+#include "std/csv_recorder/csv_recorder.h"
 #include "std/delay/delay.h"
 #include "std/first_order_plant/first_order_plant.h"
 #include "std/gain/gain.h"
@@ -16,5 +17,6 @@ PLEXUS_PLUGIN("plexus_std", "0.1.0") {
                               "First-order lag tau dy/dt = gain u - y, exact discretization");
   plugin.Add<Pid>("std/Pid", "PID with limits, anti-windup, filtered derivative and feedforward");
   plugin.Add<Delay>("std/Delay", "One-step delay z^-1 that breaks feedback loops");
-  // std/CsvRecorder (plugins/std/csv_recorder/) registers here once it exists.
+  plugin.Add<CsvRecorder>("std/CsvRecorder",
+                          "Records topics of any type to CSV, one file per topic, nothing lost");
 }

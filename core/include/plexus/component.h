@@ -142,6 +142,16 @@ class Component {
     return static_cast<Output<T>&>(AddPort(std::move(port)));
   }
 
+  // An input of any type that the graph may bind to several topics (see AnyInputs).
+  AnyInputs& DeclareAnyInputs(std::string name, InputOptions options) {
+    auto port = std::make_unique<AnyInputs>(
+        PortSchema{.name = std::move(name), .direction = PortDirection::kInput, .type = nullptr,
+                   .doc = std::move(options.doc), .required = options.required,
+                   .direct_feedthrough = options.direct_feedthrough,
+                   .deadline_ns = options.deadline_ns, .any_type = true});
+    return static_cast<AnyInputs&>(AddPort(std::move(port)));
+  }
+
   // Runs at `default_rate_hz` unless the graph sets another rate.
   void SetPeriodicTrigger(double default_rate_hz);
   // Runs once in each tick in which `input` (a declared input) received a sample.

@@ -18,6 +18,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "plexus/internal/topic_buffer.h"
 #include "plexus/time.h"
@@ -38,7 +39,7 @@ struct PortSchema {
   PortDirection direction = PortDirection::kInput;
   const TypeSupport* type = nullptr;
   std::string doc;
-  // Inputs: a required input must be bound to a topic that has a writer.
+  // Inputs: a required input must be bound to a topic (whose writer may be in another process).
   bool required = true;
   // Inputs: the output of this step depends on this input's value in the same tick. A one-step
   // delay declares false; the graph check refuses any cycle made only of feedthrough inputs.
@@ -47,6 +48,9 @@ struct PortSchema {
   TimeNs deadline_ns = 0;
   // Outputs: the component declared a value the host writes when it deactivates or faults.
   bool has_safe_value = false;
+  // Inputs: the port takes the type of the topic it is bound to (type is nullptr), and may be
+  // bound to any number of topics (AnyInputs: recorders, bridges).
+  bool any_type = false;
 };
 
 struct InputOptions {
@@ -102,7 +106,8 @@ class InputBase : public PortBase {
  protected:
   using PortBase::PortBase;
 
-  // Calls visit(const void*) for each sample since the previous step, oldest first.
+  // Calls visit(const void* sample, TimeNs write_time_ns) for each sample since the previous
+  // step, oldest first.
   template <typename Visitor>
   std::size_t VisitNew(Visitor&& visit) {
     if (!HasNew()) return 0;
@@ -113,7 +118,7 @@ class InputBase : public PortBase {
     }
     std::size_t visited = 0;
     for (std::uint64_t sequence = first; sequence <= topic_->written(); ++sequence, ++visited) {
-      visit(topic_->Sample(sequence));
+      visit(topic_->Sample(sequence), topic_->WriteTime(sequence));
     }
     consumed_ = topic_->written();
     return visited;
@@ -140,8 +145,37 @@ class Input final : public InputBase {
   // counted in lost().
   template <typename Visitor>
   std::size_t ForEachNew(Visitor&& visit) {
-    return VisitNew([&](const void* sample) { visit(*static_cast<const T*>(sample)); });
+    return VisitNew([&](const void* sample, TimeNs) { visit(*static_cast<const T*>(sample)); });
   }
+};
+
+// One topic bound to an AnyInputs port: a type-erased input.
+class AnyInput final : public InputBase {
+ public:
+  explicit AnyInput(PortSchema schema) : InputBase(std::move(schema)) {}
+  const TypeSupport& type() const { return topic_->type(); }
+  // The newest sample, in place; requires HasValue().
+  const void* Latest() const { return topic_->Sample(topic_->written()); }
+  // Calls visit(const void* sample, TimeNs arrival_ns) for every sample since the previous step,
+  // oldest first; arrival_ns is the graph time at which it was written (or received from DDS).
+  template <typename Visitor>
+  std::size_t ForEachNew(Visitor&& visit) {
+    return VisitNew(visit);
+  }
+};
+
+// An input port of any type that the graph may bind to several topics; each binding becomes one
+// AnyInput, in the order the graph lists them. Never a trigger.
+class AnyInputs final : public PortBase {
+ public:
+  explicit AnyInputs(PortSchema schema) : PortBase(std::move(schema)) {}
+  std::size_t size() const { return members_.size(); }
+  AnyInput& operator[](std::size_t index) { return *members_[index]; }
+  const AnyInput& operator[](std::size_t index) const { return *members_[index]; }
+
+ private:
+  friend class internal::PortAccess;
+  std::vector<std::unique_ptr<AnyInput>> members_;
 };
 
 class OutputBase : public PortBase {

@@ -183,6 +183,8 @@ int RunCommand(const std::vector<std::string>& argv) {
   sigaction(SIGTERM, &action, nullptr);
 
   const internal::ExecutorReport report = host->Run();
+  std::vector<internal::LifecycleState> final_states;  // as the run ended, before shutdown
+  for (const auto& instance : host->instances()) final_states.push_back(instance->state());
   host->Shutdown();
   signalled_host = nullptr;
   internal::LogService::Stop();
@@ -198,16 +200,17 @@ int RunCommand(const std::vector<std::string>& argv) {
   std::printf("  %-24s %-24s %10s %10s %10s %9s  %s\n", "component", "type", "steps", "last",
               "max", "overruns", "state");
   bool faulted = false;
-  for (const auto& instance : host->instances()) {
+  for (std::size_t i = 0; i < host->instances().size(); ++i) {
+    const auto& instance = host->instances()[i];
     const auto& statistics = instance->statistics();
-    faulted |= instance->state() == internal::LifecycleState::kFault;
+    faulted |= final_states[i] == internal::LifecycleState::kFault;
     std::printf("  %-24s %-24s %10llu %10s %10s %9llu  %s\n", instance->name().c_str(),
                 instance->type_name().c_str(),
                 static_cast<unsigned long long>(statistics.step_count.load()),
                 FormatDuration(statistics.last_step_ns.load()).c_str(),
                 FormatDuration(statistics.max_step_ns.load()).c_str(),
                 static_cast<unsigned long long>(statistics.overruns.load()),
-                internal::LifecycleStateName(instance->state()));
+                internal::LifecycleStateName(final_states[i]));
   }
   if (faulted) return Fail(kExitFailed, "a component faulted (see its log above)");
   return kExitOk;

@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <limits>
 
@@ -28,6 +29,7 @@ Executor::Executor(std::vector<ScheduledComponent> components, ExecutorOptions o
                    TopicTransport* transport, TimeNs* clock)
     : components_(std::move(components)),
       next_due_(components_.size(), 0),
+      activations_(components_.size(), 0),
       previous_step_(components_.size(), -1),
       options_(std::move(options)),
       transport_(transport),
@@ -120,7 +122,10 @@ ExecutorReport Executor::Run() {
   report_ = ExecutorReport{};
   ApplyThreadSettings(report_);
   report_.start_ns = start_ns_;
-  for (std::size_t i = 0; i < components_.size(); ++i) next_due_[i] = start_ns_;
+  for (std::size_t i = 0; i < components_.size(); ++i) {
+    activations_[i] = 0;
+    next_due_[i] = start_ns_;
+  }
   const TimeNs end_ns = options_.duration_ns > 0 ? start_ns_ + options_.duration_ns : kNever;
 
   while (!stop_requested_.load(std::memory_order_relaxed)) {
@@ -148,8 +153,17 @@ ExecutorReport Executor::Run() {
     if (transport_ != nullptr) transport_->Import();
     RunTick();
   }
-  report_.end_ns = options_.mode == ClockMode::kSimulated ? std::min(end_ns, now_ns_) : WallNow();
+  // A bounded lockstep run has covered its whole duration even though its last tick came earlier.
+  report_.end_ns = options_.mode == ClockMode::kWall ? WallNow()
+                   : end_ns != kNever && !stop_requested_ ? end_ns
+                                                          : now_ns_;
   return report_;
+}
+
+TimeNs Executor::DueTime(std::size_t component, std::uint64_t activation) const {
+  const double rate = components_[component].rate_hz;
+  if (rate <= 0) return start_ns_ + static_cast<TimeNs>(activation) * components_[component].period_ns;
+  return start_ns_ + static_cast<TimeNs>(std::llround(static_cast<double>(activation) * 1e9 / rate));
 }
 
 void Executor::RunTick() {
@@ -162,15 +176,14 @@ void Executor::RunTick() {
                               : scheduled.trigger != nullptr && scheduled.trigger->HasNew();
     if (!due) continue;
     if (scheduled.instance->state() != LifecycleState::kActive) {
-      if (periodic) next_due_[i] += scheduled.period_ns;
+      if (periodic) next_due_[i] = DueTime(i, ++activations_[i]);
       continue;
     }
     const TimeNs dt = previous_step_[i] < 0
                           ? (periodic ? scheduled.period_ns : 0)
                           : now_ns_ - previous_step_[i];
     const StepContext context{.now_ns = now_ns_, .dt_ns = dt, .period_ns = scheduled.period_ns,
-                              .step_index = scheduled.instance->statistics().step_count.load(
-                                  std::memory_order_relaxed)};
+                              .step_index = scheduled.instance->steps_since_activation()};
     const StepResult result = scheduled.instance->Step(context);
     const std::uint64_t ticks = cycle_clock_.Now();
     scheduled.instance->RecordStepDuration(cycle_clock_.TicksToNs(ticks - last_ticks));
@@ -180,11 +193,14 @@ void Executor::RunTick() {
     if (result == StepResult::kError) report_.faulted = true;
     for (TopicBuffer* topic : scheduled.exported_outputs) transport_->Export(*topic);
     if (periodic) {
-      next_due_[i] += scheduled.period_ns;
+      next_due_[i] = DueTime(i, ++activations_[i]);
       if (next_due_[i] <= now_ns_) {
         // More than one period late: skip the missed activations rather than run a burst.
-        const TimeNs missed = (now_ns_ - next_due_[i]) / scheduled.period_ns + 1;
-        next_due_[i] += missed * scheduled.period_ns;
+        std::uint64_t missed = 0;
+        while (next_due_[i] <= now_ns_) {
+          next_due_[i] = DueTime(i, ++activations_[i]);
+          ++missed;
+        }
         auto& overruns = scheduled.instance->statistics().overruns;
         overruns.store(overruns.load(std::memory_order_relaxed) + missed,
                        std::memory_order_relaxed);

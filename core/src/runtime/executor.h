@@ -50,7 +50,8 @@ struct ExecutorOptions {
 
 struct ScheduledComponent {
   ComponentInstance* instance = nullptr;
-  TimeNs period_ns = 0;            // 0: input-triggered
+  TimeNs period_ns = 0;            // nominal period (rounded); 0: input-triggered
+  double rate_hz = 0.0;            // exact rate of a periodic component
   InputBase* trigger = nullptr;    // input-triggered only
   std::vector<TopicBuffer*> exported_outputs;  // topics to hand to the transport after a step
 };
@@ -85,12 +86,17 @@ class Executor {
 
  private:
   void RunTick();
+  TimeNs DueTime(std::size_t component, std::uint64_t activation) const;
   bool WaitUntil(TimeNs deadline_ns);  // kWall; false when woken for another reason
   TimeNs WallNow() const;
   void ApplyThreadSettings(ExecutorReport& report);
 
   std::vector<ScheduledComponent> components_;
+  // Activation k of a periodic component is due at start + round(k * 1e9 / rate): computed from
+  // k, not accumulated, so a rate whose period is no whole number of nanoseconds (30 Hz) does not
+  // drift.
   std::vector<TimeNs> next_due_;
+  std::vector<std::uint64_t> activations_;
   std::vector<TimeNs> previous_step_;  // -1: never stepped
   ExecutorOptions options_;
   TopicTransport* transport_;

@@ -108,6 +108,7 @@ std::unique_ptr<Host> Host::Create(const graph::GraphSpec& graph,
       const double rate = i < resolved.components.size() ? resolved.components[i].rate_hz
                                                          : trigger.rate_hz;
       scheduled.period_ns = SecondsToNs(1.0 / rate);
+      scheduled.rate_hz = rate;
     }
     for (const auto& port : instance.component().ports()) {
       TopicBuffer* topic = PortAccess::Topic(*port);

@@ -11,14 +11,17 @@ struct ComponentHarness::Impl {
   std::unique_ptr<internal::ComponentInstance> instance;
   std::map<std::string, std::unique_ptr<internal::TopicBuffer>> topics;  // by port name
   std::optional<TimeNs> previous_step;
+  std::size_t depth = 0;
 };
 
 ComponentHarness::ComponentHarness(std::unique_ptr<Component> component, std::string name,
                                    std::size_t history_depth)
     : impl_(std::make_unique<Impl>()) {
+  impl_->depth = history_depth;
   impl_->instance = std::make_unique<internal::ComponentInstance>(
       nullptr, std::move(component), std::move(name), "test");
   for (const auto& port : impl_->instance->component().ports()) {
+    if (port->schema().any_type) continue;  // bound by BindAny()
     auto topic = std::make_unique<internal::TopicBuffer>(
         port->name(), *port->schema().type, history_depth, &now_ns_);
     internal::PortAccess::Connect(*port, topic.get());
@@ -66,9 +69,17 @@ StepResult ComponentHarness::Step(TimeNs now_ns) {
                       .dt_ns = impl_->previous_step ? now_ns - *impl_->previous_step
                                                     : (period > 0 ? period : now_ns),
                       .period_ns = period,
-                      .step_index = impl_->instance->statistics().step_count.load()};
+                      .step_index = impl_->instance->steps_since_activation()};
   impl_->previous_step = now_ns;
   return impl_->instance->Step(context);
+}
+
+void ComponentHarness::BindAnyTopic(const std::string& port, const std::string& topic,
+                                    const TypeSupport& type) {
+  auto buffer = std::make_unique<internal::TopicBuffer>(topic, type, impl_->depth, &now_ns_);
+  Status status = impl_->instance->Connect(port, buffer.get());
+  if (!status.ok()) throw std::logic_error(status.message());
+  impl_->topics.emplace(topic, std::move(buffer));
 }
 
 std::uint64_t ComponentHarness::Written(const std::string& port) {

@@ -1,1 +1,31 @@
-# tests of core/src/runtime
+# Tests of core/src/runtime and of the plexus executable.
+
+# Test plugins, each in a directory of its own (outside the build tree's plugin directory, which
+# hosts scan), for the loader's refusals.
+set(PLEXUS_TEST_PLUGIN_DIR "${CMAKE_CURRENT_BINARY_DIR}/test_plugins")
+set(test_plugin_targets "")
+foreach(name good duplicate not_a_plugin other_abi other_compiler unresolved)
+  set(target test_${name})
+  if(name STREQUAL "good" OR name STREQUAL "duplicate")
+    set(source plugins/${name}_plugin.cpp)
+  else()
+    set(source plugins/${name}.cpp)
+    if(NOT name STREQUAL "not_a_plugin")
+      set(source plugins/${name}_plugin.cpp)
+    endif()
+  endif()
+  add_library(${target} MODULE ${source})
+  target_link_libraries(${target} PRIVATE plexus)
+  set_target_properties(${target} PROPERTIES
+    CXX_VISIBILITY_PRESET hidden
+    LIBRARY_OUTPUT_DIRECTORY "${PLEXUS_TEST_PLUGIN_DIR}/${target}")
+  list(APPEND test_plugin_targets ${target})
+endforeach()
+
+plexus_test(executor_test
+  SOURCES executor_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/allocation_counter.cpp"
+  LIBRARIES plexus)
+plexus_test(plugin_loader_test SOURCES plugin_loader_test.cpp LIBRARIES plexus ${CMAKE_DL_LIBS})
+target_compile_definitions(plugin_loader_test PRIVATE
+  PLEXUS_TEST_PLUGIN_DIR="${PLEXUS_TEST_PLUGIN_DIR}")
+add_dependencies(plugin_loader_test ${test_plugin_targets})

@@ -54,7 +54,15 @@ class ComponentHarness {
   // Current graph time as ports see it (stamps of written samples).
   TimeNs now_ns() const { return now_ns_; }
 
-  // Writes a sample to the topic of input `input`, stamped at the current graph time.
+  // Binds the AnyInputs port `port` to a new topic named `topic` of type T (a graph may bind such
+  // a port to several topics); Feed() and Written() then take the topic's name. Before Configure().
+  template <typename T>
+  void BindAny(const std::string& port, const std::string& topic) {
+    BindAnyTopic(port, topic, TypeSupportFor<T>());
+  }
+
+  // Writes a sample to the topic of input `input` (or of a BindAny() topic), stamped at the
+  // current graph time.
   template <typename T>
   void Feed(const std::string& input, const T& sample) {
     TopicOf(input, TypeSupportFor<T>()).Write(&sample);
@@ -73,6 +81,7 @@ class ComponentHarness {
 
  private:
   internal::TopicBuffer& TopicOf(const std::string& port, const TypeSupport& expected);
+  void BindAnyTopic(const std::string& port, const std::string& topic, const TypeSupport& type);
 
   struct Impl;
   std::unique_ptr<Impl> impl_;

@@ -1,0 +1,259 @@
+// Executor scheduling, in simulated time: order within a tick, multi-rate timing, input
+// triggers, measured dt, faults, stop; and no allocation per step.
+#include "runtime/executor.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <thread>
+
+#include "component_instance.h"
+#include "plexus/msg/signals.h"
+#include "support/allocation_counter.h"
+
+namespace plexus::internal {
+namespace {
+
+using plexus::msg::Scalar;
+
+// Writes the step's graph time (seconds) and remembers the contexts it was stepped with.
+class Ticker final : public Component {
+ public:
+  explicit Ticker(double rate_hz) { SetPeriodicTrigger(rate_hz); }
+  StepResult Step(const StepContext& context) override {
+    if (record_) contexts.push_back(context);
+    Scalar sample;
+    sample.value(NsToSeconds(context.now_ns));
+    out_.Write(sample);
+    return StepResult::kOk;
+  }
+  void set_record(bool record) { record_ = record; }
+  std::vector<StepContext> contexts;
+
+ private:
+  bool record_ = true;
+  Output<Scalar>& out_ = DeclareOutput<Scalar>("out", {});
+};
+
+// Periodic reader: writes what its input held when it stepped.
+class Sampler final : public Component {
+ public:
+  explicit Sampler(double rate_hz) { SetPeriodicTrigger(rate_hz); }
+  StepResult Step(const StepContext&) override {
+    Scalar sample;
+    sample.value(in_.HasValue() ? in_.Latest().value() : -1.0);
+    out_.Write(sample);
+    return StepResult::kOk;
+  }
+
+ private:
+  Input<Scalar>& in_ = DeclareInput<Scalar>("in", {});
+  Output<Scalar>& out_ = DeclareOutput<Scalar>("out", {});
+};
+
+// Input-triggered: out = in + 1, counting its steps.
+class Follower final : public Component {
+ public:
+  Follower() { SetInputTrigger("in"); }
+  StepResult Step(const StepContext&) override {
+    Scalar sample;
+    sample.value(in_.Latest().value() + 1.0);
+    out_.Write(sample);
+    return StepResult::kOk;
+  }
+
+ private:
+  Input<Scalar>& in_ = DeclareInput<Scalar>("in", {});
+  Output<Scalar>& out_ = DeclareOutput<Scalar>("out", {});
+};
+
+class Failing final : public Component {
+ public:
+  explicit Failing(std::uint64_t fail_at) : fail_at_(fail_at) { SetPeriodicTrigger(10); }
+  StepResult Step(const StepContext& context) override {
+    Scalar sample;
+    sample.value(1.0);
+    out_.Write(sample);
+    return context.step_index == fail_at_ ? StepResult::kError : StepResult::kOk;
+  }
+
+ private:
+  std::uint64_t fail_at_;
+  Output<Scalar>& out_ = DeclareOutput<Scalar>("out", {.safe_value = Scalar()});
+};
+
+// A small graph wired by hand, as the host would from a validated graph.
+class Rig {
+ public:
+  template <typename C, typename... Args>
+  C& Add(const std::string& name, Args&&... args) {
+    auto component = std::make_unique<C>(std::forward<Args>(args)...);
+    C& reference = *component;
+    instances_.push_back(
+        std::make_unique<ComponentInstance>(nullptr, std::move(component), name, "test"));
+    return reference;
+  }
+  TopicBuffer& Topic(const std::string& name, std::size_t depth = 4) {
+    topics_.push_back(std::make_unique<TopicBuffer>(name, TypeSupportFor<Scalar>(), depth, &now_));
+    return *topics_.back();
+  }
+  void Connect(std::size_t instance, const std::string& port, TopicBuffer& topic) {
+    ASSERT_TRUE(instances_[instance]->Connect(port, &topic).ok());
+  }
+  void Build(TimeNs duration_ns, ClockMode mode = ClockMode::kSimulated) {
+    std::vector<ScheduledComponent> schedule;
+    for (auto& instance : instances_) {
+      EXPECT_TRUE(instance->Configure({}).ok());
+      EXPECT_TRUE(instance->Activate().ok());
+      const Trigger& trigger = instance->component().trigger();
+      ScheduledComponent scheduled{.instance = instance.get()};
+      if (trigger.kind == Trigger::Kind::kPeriodic) {
+        scheduled.period_ns = SecondsToNs(1.0 / trigger.rate_hz);
+        scheduled.rate_hz = trigger.rate_hz;
+      } else {
+        scheduled.trigger = static_cast<InputBase*>(instance->component().FindPort(trigger.input));
+      }
+      schedule.push_back(scheduled);
+    }
+    executor_ = std::make_unique<Executor>(
+        std::move(schedule), ExecutorOptions{.mode = mode, .duration_ns = duration_ns}, nullptr,
+        &now_);
+  }
+  ExecutorReport Run(TimeNs duration_ns, ClockMode mode = ClockMode::kSimulated) {
+    Build(duration_ns, mode);
+    return executor_->Run();
+  }
+  Executor& executor() { return *executor_; }
+  ComponentInstance& instance(std::size_t i) { return *instances_[i]; }
+
+ private:
+  TimeNs now_ = 0;
+  std::vector<std::unique_ptr<TopicBuffer>> topics_;
+  std::vector<std::unique_ptr<ComponentInstance>> instances_;
+  std::unique_ptr<Executor> executor_;
+};
+
+TEST(Executor, WriterBeforeReaderSeesThisTicksSample) {
+  Rig rig;
+  rig.Add<Ticker>("ticker", 10.0);
+  rig.Add<Sampler>("sampler", 10.0);
+  TopicBuffer& time = rig.Topic("time");
+  TopicBuffer& sampled = rig.Topic("sampled");
+  rig.Connect(0, "out", time);
+  rig.Connect(1, "in", time);
+  rig.Connect(1, "out", sampled);
+  rig.Run(SecondsToNs(1.0));
+  ASSERT_EQ(sampled.written(), 10u);
+  // In the last tick (t = 0.9 s) the sampler read the ticker's sample of the same tick.
+  EXPECT_DOUBLE_EQ(static_cast<const Scalar*>(sampled.Sample(10))->value(), 0.9);
+}
+
+TEST(Executor, ReaderBeforeWriterSeesPreviousTicksSample) {
+  Rig rig;
+  rig.Add<Sampler>("sampler", 10.0);
+  rig.Add<Ticker>("ticker", 10.0);
+  TopicBuffer& time = rig.Topic("time");
+  TopicBuffer& sampled = rig.Topic("sampled", 16);
+  rig.Connect(1, "out", time);
+  rig.Connect(0, "in", time);
+  rig.Connect(0, "out", sampled);
+  rig.Run(SecondsToNs(1.0));
+  EXPECT_DOUBLE_EQ(static_cast<const Scalar*>(sampled.Sample(1))->value(), -1.0);
+  EXPECT_DOUBLE_EQ(static_cast<const Scalar*>(sampled.Sample(10))->value(), 0.8);
+}
+
+TEST(Executor, MultiRateComponentsStepAtTheirOwnExactTimes) {
+  Rig rig;
+  Ticker& fast = rig.Add<Ticker>("fast", 100.0);
+  Ticker& slow = rig.Add<Ticker>("slow", 30.0);
+  rig.Topic("a");
+  const ExecutorReport report = rig.Run(SecondsToNs(1.0));
+  ASSERT_EQ(fast.contexts.size(), 100u);
+  ASSERT_EQ(slow.contexts.size(), 30u);
+  // 1/30 s is no whole number of nanoseconds: activation k is at round(k * 1e9 / 30), so the
+  // schedule never drifts and dt alternates between the two nearest whole periods.
+  for (std::size_t k = 0; k < slow.contexts.size(); ++k) {
+    const TimeNs expected = std::llround(static_cast<double>(k) * 1e9 / 30.0);
+    EXPECT_EQ(slow.contexts[k].now_ns, expected);
+    EXPECT_EQ(slow.contexts[k].period_ns, 33'333'333);
+    if (k > 0) {
+      EXPECT_EQ(slow.contexts[k].dt_ns, expected - slow.contexts[k - 1].now_ns);
+    }
+    EXPECT_EQ(slow.contexts[k].step_index, k);
+  }
+  for (std::size_t k = 0; k < fast.contexts.size(); ++k) {
+    EXPECT_EQ(fast.contexts[k].now_ns, static_cast<TimeNs>(k) * 10'000'000);
+  }
+  // Ticks are the union of both schedules: 100 + 30 - 10 shared instants (multiples of 0.1 s).
+  EXPECT_EQ(report.ticks, 120u);
+  EXPECT_EQ(report.steps, 130u);
+  EXPECT_EQ(report.overruns, 0u);
+}
+
+TEST(Executor, InputTriggeredComponentRunsOncePerTickWithNewData) {
+  Rig rig;
+  rig.Add<Ticker>("ticker", 50.0);
+  rig.Add<Follower>("follower");
+  TopicBuffer& time = rig.Topic("time");
+  TopicBuffer& followed = rig.Topic("followed");
+  rig.Add<Ticker>("other", 200.0);  // extra ticks in which the follower has nothing new
+  rig.Connect(0, "out", time);
+  rig.Connect(1, "in", time);
+  rig.Connect(1, "out", followed);
+  rig.Run(SecondsToNs(1.0));
+  EXPECT_EQ(rig.instance(1).statistics().step_count.load(), 50u);
+  EXPECT_EQ(followed.written(), 50u);
+  EXPECT_DOUBLE_EQ(static_cast<const Scalar*>(followed.Sample(50))->value(), 0.98 + 1.0);
+}
+
+TEST(Executor, FaultedComponentStopsSteppingAndWritesItsSafeValue) {
+  Rig rig;
+  rig.Add<Failing>("failing", 3);
+  TopicBuffer& out = rig.Topic("out", 16);
+  rig.Connect(0, "out", out);
+  const ExecutorReport report = rig.Run(SecondsToNs(1.0));
+  EXPECT_TRUE(report.faulted);
+  EXPECT_EQ(rig.instance(0).state(), LifecycleState::kFault);
+  EXPECT_EQ(rig.instance(0).statistics().step_count.load(), 4u);
+  ASSERT_EQ(out.written(), 5u);  // four steps, then the safe value
+  EXPECT_DOUBLE_EQ(static_cast<const Scalar*>(out.Sample(5))->value(), 0.0);
+}
+
+TEST(Executor, RequestStopFromAnotherThreadEndsAnUnboundedWallClockRun) {
+  Rig rig;
+  rig.Add<Ticker>("ticker", 1000.0).set_record(false);
+  TopicBuffer& out = rig.Topic("out");
+  rig.Connect(0, "out", out);
+  rig.Build(/*duration_ns=*/0, ClockMode::kWall);
+  ExecutorReport report;
+  std::thread runner([&] { report = rig.executor().Run(); });
+  // Wait for the run to be under way (a condition, not a sleep), then stop it as SIGINT would.
+  while (rig.instance(0).statistics().step_count.load() < 5) std::this_thread::yield();
+  rig.executor().RequestStop();
+  runner.join();  // a broken stop hangs here and the test times out
+  EXPECT_GE(report.steps, 5u);
+}
+
+TEST(Executor, StepsAllocateNothingAfterActivation) {
+  Rig rig;
+  rig.Add<Ticker>("fast", 1000.0).set_record(false);
+  rig.Add<Follower>("follower");
+  rig.Add<Sampler>("slow", 30.0);
+  TopicBuffer& time = rig.Topic("time");
+  TopicBuffer& followed = rig.Topic("followed");
+  TopicBuffer& sampled = rig.Topic("sampled");
+  rig.Connect(0, "out", time);
+  rig.Connect(1, "in", time);
+  rig.Connect(1, "out", followed);
+  rig.Connect(2, "in", followed);
+  rig.Connect(2, "out", sampled);
+  rig.Build(SecondsToNs(10.0));
+  plexus::testing::AllocationScope scope;
+  const ExecutorReport report = rig.executor().Run();
+  const std::uint64_t allocations = scope.allocations();  // before any EXPECT allocates
+  EXPECT_EQ(report.steps, 10000u + 10000u + 300u);
+  EXPECT_EQ(allocations, 0u);
+}
+
+}  // namespace
+}  // namespace plexus::internal

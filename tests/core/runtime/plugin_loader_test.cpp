@@ -1,0 +1,137 @@
+// Every refusal of the plugin loader, with its sentence; and library lifetime.
+#include "runtime/plugin_loader.h"
+
+#include <dlfcn.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+namespace plexus::internal {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+
+std::string PluginDir(const std::string& name) {
+  return std::string(PLEXUS_TEST_PLUGIN_DIR) + "/" + name;
+}
+std::string PluginFile(const std::string& name) {
+  return PluginDir(name) + "/lib" + name + ".so";
+}
+
+TEST(PluginLoader, LoadsAPluginAndReadsItsSchemas) {
+  PluginCatalog catalog(std::vector<std::string>{PluginDir("test_good")});
+  catalog.LoadAll();
+  EXPECT_TRUE(catalog.problems().empty());
+  ASSERT_EQ(catalog.plugins().size(), 1u);
+  EXPECT_EQ(catalog.plugins()[0].name, "test_good");
+  EXPECT_EQ(catalog.plugins()[0].version, "1.0.0");
+  EXPECT_EQ(catalog.TypeNames(), std::vector<std::string>{"test/Constant"});
+  const graph::ComponentSchema* schema = catalog.Find("test/Constant");
+  ASSERT_NE(schema, nullptr);
+  EXPECT_EQ(schema->description, "writes a constant");
+  EXPECT_EQ(schema->plugin_file, PluginFile("test_good"));
+  ASSERT_EQ(schema->parameters.size(), 1u);
+  EXPECT_EQ(schema->parameters[0].name, "value");
+  ASSERT_EQ(schema->ports.size(), 1u);
+  EXPECT_EQ(schema->ports[0].type->name, "plexus::msg::Scalar");
+  EXPECT_EQ(schema->trigger.rate_hz, 10.0);
+}
+
+TEST(PluginLoader, LoadsByNameFromTheSearchPath) {
+  PluginCatalog catalog(std::vector<std::string>{PluginDir("test_duplicate"), PluginDir("test_good")});
+  EXPECT_TRUE(catalog.Load("test_good").ok());
+  EXPECT_NE(catalog.Find("test/Constant"), nullptr);
+}
+
+TEST(PluginLoader, NotFoundNamesEveryDirectorySearched) {
+  PluginCatalog catalog(std::vector<std::string>{"/nonexistent/one", "/nonexistent/two"});
+  const Status status = catalog.Load("acme_sensors");
+  ASSERT_FALSE(status.ok());
+  EXPECT_EQ(status.message(),
+            "plugin \"acme_sensors\" not found: looked for libacme_sensors.so in "
+            "/nonexistent/one, /nonexistent/two (add its directory to PLEXUS_PLUGIN_PATH)");
+}
+
+TEST(PluginLoader, RefusesASharedObjectWithoutDescriptor) {
+  PluginCatalog catalog(std::vector<std::string>{});
+  const Status status = catalog.Load(PluginFile("test_not_a_plugin"));
+  ASSERT_FALSE(status.ok());
+  EXPECT_EQ(status.message(), PluginFile("test_not_a_plugin") +
+                                  " is not a Plexus plugin: it exports no plexus_plugin_descriptor "
+                                  "(a plugin has one PLEXUS_PLUGIN block, see plexus/plugin.h)");
+}
+
+TEST(PluginLoader, RefusesAnotherAbiMajorWithBothVersions) {
+  PluginCatalog catalog(std::vector<std::string>{});
+  const Status status = catalog.Load(PluginFile("test_other_abi"));
+  ASSERT_FALSE(status.ok());
+  const std::string plugin_abi = std::to_string(PLEXUS_ABI_MAJOR + 1) + ".3";
+  const std::string host_abi =
+      std::to_string(PLEXUS_ABI_MAJOR) + "." + std::to_string(PLEXUS_ABI_MINOR);
+  EXPECT_EQ(status.message(), "plugin " + PluginFile("test_other_abi") +
+                                  " was built for Plexus SDK ABI " + plugin_abi +
+                                  " but this host has ABI " + host_abi +
+                                  "; rebuild it against SDK " + std::to_string(PLEXUS_ABI_MAJOR) +
+                                  ".x");
+  EXPECT_EQ(catalog.Find("test/FromTheFuture"), nullptr);
+}
+
+TEST(PluginLoader, RefusesAnotherCompiler) {
+  PluginCatalog catalog(std::vector<std::string>{});
+  const Status status = catalog.Load(PluginFile("test_other_compiler"));
+  ASSERT_FALSE(status.ok());
+  EXPECT_THAT(status.message(), AllOf(HasSubstr("was built with clang 99.0 libc++"),
+                                      HasSubstr(std::string("but this host with ") +
+                                                PLEXUS_COMPILER_ID)));
+}
+
+TEST(PluginLoader, RefusesADuplicateTypeNamingBothFiles) {
+  PluginCatalog catalog(std::vector<std::string>{});
+  ASSERT_TRUE(catalog.Load(PluginFile("test_good")).ok());
+  const Status status = catalog.Load(PluginFile("test_duplicate"));
+  ASSERT_FALSE(status.ok());
+  EXPECT_EQ(status.message(), "component type \"test/Constant\" is defined twice: in " +
+                                  PluginFile("test_good") + " and in " +
+                                  PluginFile("test_duplicate"));
+  EXPECT_EQ(catalog.plugins().size(), 1u);  // the refused plugin added nothing
+}
+
+TEST(PluginLoader, PassesOnTheDynamicLoadersOwnError) {
+  PluginCatalog catalog(std::vector<std::string>{});
+  const Status status = catalog.Load(PluginFile("test_unresolved"));
+  ASSERT_FALSE(status.ok());
+  EXPECT_THAT(status.message(),
+              AllOf(HasSubstr("cannot load plugin " + PluginFile("test_unresolved") + ": "),
+                    HasSubstr("undefined symbol: plexus_test_symbol_nobody_defines")));
+}
+
+TEST(PluginLoader, LoadAllReportsEachRefusalAndKeepsTheRest) {
+  PluginCatalog catalog(std::vector<std::string>{PluginDir("test_good"), PluginDir("test_not_a_plugin"),
+                         PluginDir("test_other_abi"), "/nonexistent"});
+  catalog.LoadAll();
+  EXPECT_NE(catalog.Find("test/Constant"), nullptr);
+  ASSERT_EQ(catalog.problems().size(), 2u);
+  EXPECT_THAT(catalog.problems()[0], HasSubstr("is not a Plexus plugin"));
+  EXPECT_THAT(catalog.problems()[1], HasSubstr("was built for Plexus SDK ABI"));
+}
+
+TEST(PluginLoader, AnInstanceKeepsItsLibraryLoadedAfterTheCatalogIsGone) {
+  std::unique_ptr<ComponentInstance> instance;
+  {
+    PluginCatalog catalog(std::vector<std::string>{PluginDir("test_good")});
+    catalog.LoadAll();
+    instance = catalog.Create("test/Constant", "constant");
+  }
+  void* handle = dlopen(PluginFile("test_good").c_str(), RTLD_NOW | RTLD_NOLOAD);
+  EXPECT_NE(handle, nullptr) << "the plugin was unloaded while its instance lives";
+  if (handle != nullptr) dlclose(handle);
+  // The instance's code (in the plugin) still runs.
+  EXPECT_TRUE(instance->Configure({}).ok());
+  EXPECT_TRUE(instance->Activate().ok());
+  EXPECT_EQ(instance->Step({}), StepResult::kOk);
+  instance->Deactivate();
+  instance->Cleanup();
+}
+
+}  // namespace
+}  // namespace plexus::internal
