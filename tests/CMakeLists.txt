@@ -15,3 +15,4 @@ endfunction()
 set(PLEXUS_PRIVATE_INCLUDE "${CMAKE_SOURCE_DIR}/core/src")
 
 add_subdirectory(core)
+add_subdirectory(cli)

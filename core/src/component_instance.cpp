@@ -70,12 +70,12 @@ Status ComponentInstance::Connect(const std::string& port_name, TopicBuffer* top
 
 Status ComponentInstance::Configure(const ConfigureContext& context) {
   if (state() != LifecycleState::kUnconfigured) return Refuse("Configure", "unconfigured");
+  configure_called_ = true;
   Status status = component_->Configure(context);
   if (!status.ok()) {
     state_ = LifecycleState::kFault;
     return Status::Error(Describe() + ": configure failed: " + status.message());
   }
-  configured_once_ = true;
   state_ = LifecycleState::kInactive;
   return Status::Ok();
 }
@@ -88,6 +88,7 @@ Status ComponentInstance::Activate() {
     inputs_.push_back(&input);
   });
   steps_before_activation_ = statistics_.step_count.load(std::memory_order_relaxed);
+  activate_called_ = true;
   Status status = component_->Activate();
   if (!status.ok()) {
     state_ = LifecycleState::kFault;
@@ -121,20 +122,19 @@ void ComponentInstance::Fault() {
 }
 
 void ComponentInstance::Deactivate() {
-  const LifecycleState current = state();
-  if (current != LifecycleState::kActive && current != LifecycleState::kFault) return;
-  if (current == LifecycleState::kFault && !configured_once_) return;
+  if (!activate_called_) return;
+  activate_called_ = false;
   component_->Deactivate();
   WriteSafeValues();
-  if (current == LifecycleState::kActive) state_ = LifecycleState::kInactive;
+  if (state() == LifecycleState::kActive) state_ = LifecycleState::kInactive;
 }
 
 void ComponentInstance::Cleanup() {
-  const LifecycleState current = state();
-  if (current == LifecycleState::kUnconfigured || !configured_once_) return;
+  if (activate_called_) Deactivate();
+  if (!configure_called_) return;
+  configure_called_ = false;
   component_->Cleanup();
-  configured_once_ = false;
-  if (current == LifecycleState::kInactive) state_ = LifecycleState::kUnconfigured;
+  if (state() == LifecycleState::kInactive) state_ = LifecycleState::kUnconfigured;
 }
 
 void ComponentInstance::WriteSafeValues() {

@@ -78,7 +78,10 @@ class ComponentInstance {
   std::unique_ptr<Component> component_;
   std::atomic<LifecycleState> state_{LifecycleState::kUnconfigured};
   StepStatistics statistics_;
-  bool configured_once_ = false;
+  // Configure() / Activate() were called (even if they failed): Cleanup() / Deactivate() are
+  // owed, so that a component can release what a failed call acquired.
+  bool configure_called_ = false;
+  bool activate_called_ = false;
   std::uint64_t steps_before_activation_ = 0;
   // Every input, AnyInputs members included; collected at activation so that a step need not
   // walk the port list.

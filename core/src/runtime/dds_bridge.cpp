@@ -20,6 +20,7 @@
 #include <map>
 #include <mutex>
 #include <set>
+#include <thread>
 #include <unordered_map>
 #include <vector>
 
@@ -128,12 +129,14 @@ eprosima::fastrtps::Duration_t DurationOf(TimeNs ns) {
                          static_cast<uint32_t>(ns % kNsPerSecond));
 }
 
-// Received samples on their way from the listener thread to the executor thread. The listener
-// side takes a mutex (Fast DDS may call it from more than one thread); the executor side never
-// does: it only reads the two counters and the slots they release.
-class ReceiveQueue {
+// Samples on their way between the executor thread and a Fast DDS thread, in either direction:
+// received (listener -> executor) or to publish (executor -> publisher thread). One producer and
+// one consumer, each touching only its own counter and the slots the other released; the
+// listener takes producer_mutex() because Fast DDS may call it from more than one thread. The
+// executor's side never locks or allocates.
+class SampleQueue {
  public:
-  ReceiveQueue(const TypeSupport& type, std::size_t capacity) : type_(type), slots_(capacity) {
+  SampleQueue(const TypeSupport& type, std::size_t capacity) : type_(type), slots_(capacity) {
     for (auto& slot : slots_) {
       slot = ::operator new(type.size, std::align_val_t(type.alignment));
       type.construct(slot);
@@ -141,12 +144,12 @@ class ReceiveQueue {
     scratch_ = ::operator new(type.size, std::align_val_t(type.alignment));
     type.construct(scratch_);
   }
-  ~ReceiveQueue() {
+  ~SampleQueue() {
     for (void* slot : slots_) Free(slot);
     Free(scratch_);
   }
 
-  // Listener thread: where to take the next sample into (scratch when full, then counted).
+  // Producer: where to put the next sample (scratch when full: Commit() then counts it lost).
   void* ProducerSlot() {
     const std::uint64_t tail = tail_.load(std::memory_order_relaxed);
     if (tail - head_.load(std::memory_order_acquire) >= slots_.size()) return scratch_;
@@ -160,15 +163,15 @@ class ReceiveQueue {
     tail_.store(tail_.load(std::memory_order_relaxed) + 1, std::memory_order_release);
   }
 
-  // Executor thread.
+  // Consumer: hands the oldest queued sample to `sink`; returns whether more wait.
   template <typename Sink>
-  bool Drain(Sink&& sink) {
-    std::uint64_t head = head_.load(std::memory_order_relaxed);
+  bool PopOne(Sink&& sink) {
+    const std::uint64_t head = head_.load(std::memory_order_relaxed);
     const std::uint64_t tail = tail_.load(std::memory_order_acquire);
     if (head == tail) return false;
-    for (; head != tail; ++head) sink(slots_[head % slots_.size()]);
-    head_.store(head, std::memory_order_release);
-    return true;
+    sink(slots_[head % slots_.size()]);
+    head_.store(head + 1, std::memory_order_release);
+    return tail - head > 1;
   }
 
   std::mutex& producer_mutex() { return producer_mutex_; }
@@ -194,11 +197,13 @@ class ReceiveQueue {
 struct DdsBridge::Impl : public dds::DataReaderListener {
   struct WriterChannel {
     dds::DataWriter* writer = nullptr;
-    std::uint64_t published = 0;  // sequence number of the last sample handed to DDS
+    bool reliable = false;
+    std::uint64_t published = 0;  // sequence number of the last sample queued for DDS
+    std::unique_ptr<SampleQueue> queue;  // executor -> publisher thread
   };
   struct ReaderChannel {
     TopicBuffer* topic = nullptr;
-    std::unique_ptr<ReceiveQueue> queue;
+    std::unique_ptr<SampleQueue> queue;  // listener -> executor
     dds::DataReader* reader = nullptr;
   };
 
@@ -210,6 +215,12 @@ struct DdsBridge::Impl : public dds::DataReaderListener {
   std::set<std::string> registered_types;
   std::map<std::string, dds::Topic*> topics;
   std::unordered_map<TopicBuffer*, WriterChannel> writers;
+  // DataWriter::write() allocates (about five times per sample in Fast DDS 2.9, measured by
+  // tests/core/runtime/host_test.cpp), so it runs on this thread, never on the executor's.
+  std::thread publisher_thread;
+  int publisher_fd = -1;
+  std::atomic<bool> publisher_signalled{false};
+  std::atomic<bool> stopping{false};
   std::vector<std::unique_ptr<ReaderChannel>> readers;
   std::unordered_map<dds::DataReader*, ReaderChannel*> reader_channels;
   dds::DataWriter* log_writer = nullptr;
@@ -218,11 +229,47 @@ struct DdsBridge::Impl : public dds::DataReaderListener {
   int wake_fd = -1;
 
   ~Impl() override {
+    StopPublisher();
+    for (auto& [topic, channel] : writers) {
+      // Let reliable readers get the last samples (the safe values) before the writer goes.
+      if (channel.reliable) channel.writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
+    }
     if (participant != nullptr) {
       participant->delete_contained_entities();
       dds::DomainParticipantFactory::get_instance()->delete_participant(participant);
     }
     if (wake_fd >= 0) close(wake_fd);
+    if (publisher_fd >= 0) close(publisher_fd);
+  }
+
+  void PublishQueued() {
+    for (auto& [topic, channel] : writers) {
+      while (channel.queue->PopOne([&](void* sample) { channel.writer->write(sample); })) {
+      }
+    }
+  }
+
+  void PublisherLoop() {
+    while (!stopping.load(std::memory_order_acquire)) {
+      std::uint64_t count = 0;
+      [[maybe_unused]] const ssize_t got = read(publisher_fd, &count, sizeof count);  // blocks
+      publisher_signalled.store(false, std::memory_order_release);
+      PublishQueued();
+    }
+    PublishQueued();
+  }
+
+  void StartPublisher() {
+    publisher_fd = eventfd(0, EFD_CLOEXEC);
+    publisher_thread = std::thread([this] { PublisherLoop(); });
+  }
+
+  void StopPublisher() {
+    if (!publisher_thread.joinable()) return;
+    stopping.store(true, std::memory_order_release);
+    const std::uint64_t one = 1;
+    [[maybe_unused]] const ssize_t written = write(publisher_fd, &one, sizeof one);
+    publisher_thread.join();
   }
 
   Status RegisterType(const TypeSupport& type) {
@@ -351,7 +398,11 @@ Status DdsBridge::AddWriter(TopicBuffer& topic, const graph::QosSpec& spec) {
   if (writer == nullptr) {
     return Status::Error("Fast DDS could not create a writer for topic \"" + topic.name() + "\"");
   }
-  impl_->writers[&topic] = Impl::WriterChannel{writer, topic.written()};
+  impl_->writers[&topic] = Impl::WriterChannel{
+      writer, spec.reliability == graph::Reliability::kReliable, topic.written(),
+      std::make_unique<SampleQueue>(
+          topic.type(), std::max<std::size_t>(64, 2 * static_cast<std::size_t>(spec.depth)))};
+  if (!impl_->publisher_thread.joinable()) impl_->StartPublisher();
   return Status::Ok();
 }
 
@@ -370,7 +421,7 @@ Status DdsBridge::AddReader(TopicBuffer& topic, const graph::QosSpec& spec) {
   auto channel = std::make_unique<Impl::ReaderChannel>();
   channel->topic = &topic;
   // Room for a burst of several ticks' worth of samples between two executor wake-ups.
-  channel->queue = std::make_unique<ReceiveQueue>(
+  channel->queue = std::make_unique<SampleQueue>(
       topic.type(), std::max<std::size_t>(64, 2 * static_cast<std::size_t>(spec.depth)));
   Impl::ReaderChannel* raw_channel = channel.get();
   impl_->readers.push_back(std::move(channel));
@@ -387,23 +438,31 @@ Status DdsBridge::AddReader(TopicBuffer& topic, const graph::QosSpec& spec) {
 }
 
 bool DdsBridge::Import() {
-  bool any = false;
+  bool more = false;
   for (auto& channel : impl_->readers) {
     TopicBuffer& topic = *channel->topic;
-    any |= channel->queue->Drain([&](const void* sample) { topic.WriteReceived(sample); });
+    more |= channel->queue->PopOne([&](const void* sample) { topic.WriteReceived(sample); });
   }
-  return any;
+  return more;
 }
 
 void DdsBridge::Export(TopicBuffer& topic) {
   auto it = impl_->writers.find(&topic);
   if (it == impl_->writers.end()) return;
   Impl::WriterChannel& channel = it->second;
+  if (channel.published == topic.written()) return;
   std::uint64_t next = std::max(channel.published + 1, topic.oldest());
   for (; next <= topic.written(); ++next) {
-    channel.writer->write(const_cast<void*>(topic.Sample(next)));
+    void* slot = channel.queue->ProducerSlot();
+    topic.type().copy(slot, topic.Sample(next));
+    channel.queue->Commit(slot);
   }
   channel.published = topic.written();
+  // One wake-up per batch: a system call, but one that never blocks.
+  if (!impl_->publisher_signalled.exchange(true, std::memory_order_acq_rel)) {
+    const std::uint64_t one = 1;
+    [[maybe_unused]] const ssize_t written = write(impl_->publisher_fd, &one, sizeof one);
+  }
 }
 
 int DdsBridge::wake_fd() const { return impl_->wake_fd; }
@@ -423,6 +482,12 @@ void DdsBridge::PublishLog(const LogLine& line) {
 std::uint64_t DdsBridge::dropped_received() const {
   std::uint64_t dropped = 0;
   for (const auto& channel : impl_->readers) dropped += channel->queue->dropped();
+  return dropped;
+}
+
+std::uint64_t DdsBridge::dropped_sent() const {
+  std::uint64_t dropped = 0;
+  for (const auto& [topic, channel] : impl_->writers) dropped += channel.queue->dropped();
   return dropped;
 }
 

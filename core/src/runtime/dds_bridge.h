@@ -8,9 +8,10 @@
 //   costs ~2 us over the default transports at the median, measured in bench/);
 // - no type objects announced (Cyclone rejects Fast DDS 2.9's TypeInformation, which breaks
 //   Cyclone -> Plexus); plain @final types interoperate both ways without them;
-// - samples are written from the executor thread right after the step that produced them, and
-//   received samples are queued by the listener and moved into topics by the executor, so no
-//   component ever runs on a Fast DDS thread (hazard 3).
+// - received samples are queued by the listener and moved into topics by the executor, so no
+//   component ever runs on a Fast DDS thread (hazard 3);
+// - samples to publish are copied by the executor into a queue that a publisher thread hands to
+//   DataWriter::write(), which allocates: the executor thread never calls Fast DDS.
 #pragma once
 
 #include <memory>
@@ -48,8 +49,10 @@ class DdsBridge final : public TopicTransport {
   // Publishes a log line on "plexus/log" (from the log thread).
   void PublishLog(const LogLine& line);
 
-  // Samples received but not delivered because the executor fell behind, per process.
+  // Samples lost in the queues because the executor (received) or the publisher thread (sent)
+  // fell behind.
   std::uint64_t dropped_received() const;
+  std::uint64_t dropped_sent() const;
 
  private:
   struct Impl;

@@ -137,12 +137,17 @@ ExecutorReport Executor::Run() {
       // Lockstep: DDS input, if any, is taken at tick boundaries only.
       if (next_tick >= end_ns) break;
       now_ns_ = next_tick;
-      if (transport_ != nullptr) transport_->Import();
+      if (transport_ != nullptr) {
+        // Each queued sample gets a tick of its own, at this same instant.
+        while (transport_->Import()) RunTick();
+      }
       RunTick();
       continue;
     }
     const TimeNs deadline = std::min(next_tick, end_ns);
-    if (deadline == kNever) {
+    if (import_pending_) {
+      // Samples from DDS still queued: give the next one its tick now.
+    } else if (deadline == kNever) {
       // Only input-triggered components: sleep until input or stop.
       WaitUntil(kNever / 2);
     } else if (WallNow() < deadline) {
@@ -150,7 +155,7 @@ ExecutorReport Executor::Run() {
     }
     now_ns_ = WallNow();
     if (now_ns_ >= end_ns) break;
-    if (transport_ != nullptr) transport_->Import();
+    import_pending_ = transport_ != nullptr && transport_->Import();
     RunTick();
   }
   // A bounded lockstep run has covered its whole duration even though its last tick came earlier.

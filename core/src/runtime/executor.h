@@ -33,7 +33,9 @@ enum class ClockMode { kWall, kSimulated };
 class TopicTransport {
  public:
   virtual ~TopicTransport() = default;
-  // Moves samples received from DDS into their topics; true if there were any.
+  // Moves at most one received sample per topic into its topic, so that an input-triggered
+  // reader steps once per sample, each in a tick of its own; true if more samples wait (the
+  // executor then runs another tick at once).
   virtual bool Import() = 0;
   // Publishes the samples written to `topic` since the previous call.
   virtual void Export(TopicBuffer& topic) = 0;
@@ -102,6 +104,7 @@ class Executor {
   TopicTransport* transport_;
   CycleClock cycle_clock_;
   TimeNs& now_ns_;
+  bool import_pending_ = false;  // samples from DDS wait for another tick
   TimeNs start_ns_ = 0;
   TimeNs monotonic_to_graph_ns_ = 0;
   std::atomic<bool> stop_requested_{false};

@@ -29,3 +29,8 @@ plexus_test(plugin_loader_test SOURCES plugin_loader_test.cpp LIBRARIES plexus $
 target_compile_definitions(plugin_loader_test PRIVATE
   PLEXUS_TEST_PLUGIN_DIR="${PLEXUS_TEST_PLUGIN_DIR}")
 add_dependencies(plugin_loader_test ${test_plugin_targets})
+plexus_test(host_test
+  SOURCES host_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/allocation_counter.cpp"
+  LIBRARIES plexus)
+target_compile_definitions(host_test PRIVATE PLEXUS_BUILD_PLUGIN_DIR="${PLEXUS_PLUGIN_OUTPUT_DIR}")
+add_dependencies(host_test plexus_std)

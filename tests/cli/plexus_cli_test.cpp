@@ -1,0 +1,254 @@
+// The plexus executable as users run it: real processes, real files, real signals, real Fast
+// DDS between two processes on loopback. Each DDS test has a domain id of its own.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "support/process.h"
+
+namespace plexus {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using testing::ChildProcess;
+using testing::ProcessResult;
+using testing::RunProcess;
+
+const std::string kPlexus = std::string(PLEXUS_BINARY_DIR) + "/bin/plexus";
+const std::string kExample = std::string(PLEXUS_SOURCE_DIR) + "/configs/examples/closed_loop.xml";
+const std::string kGraphs = std::string(PLEXUS_TEST_DATA_DIR) + "/graphs/";
+const std::string kProbePlugin = std::string(PLEXUS_TEST_PLUGIN_FILE);
+
+class TemporaryDirectory {
+ public:
+  TemporaryDirectory() {
+    path_ = fs::temp_directory_path() /
+            ("plexus_cli_" + std::to_string(getpid()) + "_" + std::to_string(counter_++) + "_" +
+             ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TemporaryDirectory() { fs::remove_all(path_); }
+  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
+  std::string str() const { return path_.string(); }
+
+ private:
+  static inline int counter_ = 0;
+  fs::path path_;
+};
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::vector<std::string> LinesOf(const std::string& text) {
+  std::vector<std::string> lines;
+  std::stringstream stream(text);
+  for (std::string line; std::getline(stream, line);) lines.push_back(line);
+  return lines;
+}
+
+// The "lifecycle: <call>" lines of the probes, as "<component> <call>".
+std::vector<std::string> LifecycleCalls(const std::string& stderr_text) {
+  std::vector<std::string> calls;
+  for (const std::string& line : LinesOf(stderr_text)) {
+    const auto marker = line.find("] lifecycle: ");
+    if (marker == std::string::npos) continue;
+    const auto open = line.rfind('[', marker);
+    calls.push_back(line.substr(open + 1, marker - open - 1) + " " +
+                    line.substr(marker + std::string("] lifecycle: ").size()));
+  }
+  return calls;
+}
+
+TEST(PlexusCli, HelpAndUsageErrors) {
+  ProcessResult help = RunProcess({kPlexus, "--help"});
+  EXPECT_EQ(help.exit_code, 0);
+  EXPECT_THAT(help.out, AllOf(HasSubstr("run GRAPH"), HasSubstr("check GRAPH"),
+                              HasSubstr("plugins [TYPE]")));
+  for (const char* verb : {"run", "check", "plugins"}) {
+    ProcessResult verb_help = RunProcess({kPlexus, verb, "--help"});
+    EXPECT_EQ(verb_help.exit_code, 0) << verb;
+    EXPECT_THAT(verb_help.out, HasSubstr(std::string("Usage: plexus ") + verb)) << verb;
+  }
+  ProcessResult unknown_verb = RunProcess({kPlexus, "launch"});
+  EXPECT_EQ(unknown_verb.exit_code, 3);
+  EXPECT_EQ(unknown_verb.err,
+            "plexus: unknown verb \"launch\"; verbs: run, check, plugins (see plexus --help)\n");
+  ProcessResult no_graph = RunProcess({kPlexus, "run"});
+  EXPECT_EQ(no_graph.exit_code, 3);
+  EXPECT_EQ(no_graph.err, "plexus: run needs exactly one GRAPH file (see plexus run --help)\n");
+  ProcessResult bad_duration = RunProcess({kPlexus, "run", kExample, "--duration", "soon"});
+  EXPECT_EQ(bad_duration.exit_code, 3);
+  EXPECT_EQ(bad_duration.err,
+            "plexus: --duration needs a positive number of seconds, not \"soon\"\n");
+  ProcessResult bad_option = RunProcess({kPlexus, "run", kExample, "--fast"});
+  EXPECT_EQ(bad_option.exit_code, 3);
+  EXPECT_THAT(bad_option.err, HasSubstr("plexus: unknown option --fast; valid options: --sim"));
+}
+
+TEST(PlexusCli, PluginsListsEveryTypeAndDescribesOne) {
+  ProcessResult list = RunProcess({kPlexus, "plugins"});
+  ASSERT_EQ(list.exit_code, 0) << list.err;
+  for (const char* type : {"std/SignalSource", "std/Gain", "std/FirstOrderPlant", "std/Pid",
+                           "std/Delay", "std/CsvRecorder"}) {
+    EXPECT_THAT(list.out, HasSubstr(type));
+  }
+  ProcessResult pid = RunProcess({kPlexus, "plugins", "std/Pid"});
+  ASSERT_EQ(pid.exit_code, 0) << pid.err;
+  EXPECT_THAT(pid.out, AllOf(HasSubstr("Component Details:"), HasSubstr("Plugin Details:"),
+                             HasSubstr("libplexus_std.so"), HasSubstr("Inputs:"),
+                             HasSubstr("measurement"), HasSubstr("plexus::msg::Scalar"),
+                             HasSubstr("Parameters:"), HasSubstr("kp"),
+                             HasSubstr("periodic, default rate")));
+  ProcessResult unknown = RunProcess({kPlexus, "plugins", "std/Pd"});
+  EXPECT_EQ(unknown.exit_code, 1);
+  EXPECT_THAT(unknown.err, AllOf(HasSubstr("no component type \"std/Pd\""), HasSubstr("std/Pid")));
+}
+
+TEST(PlexusCli, PluginNotFoundIsOneSentence) {
+  ProcessResult result = RunProcess({kPlexus, "plugins", "--plugin", "acme_sensors"},
+                                    {"PLEXUS_PLUGIN_PATH=/nonexistent/plugins"});
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_THAT(result.err, AllOf(HasSubstr("plugin \"acme_sensors\" not found: looked for "
+                                          "libacme_sensors.so in /nonexistent/plugins, "),
+                                HasSubstr("(add its directory to PLEXUS_PLUGIN_PATH)")));
+}
+
+TEST(PlexusCli, CheckPrintsTheResolvedGraph) {
+  ProcessResult result = RunProcess({kPlexus, "check", kExample});
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_THAT(result.out, AllOf(HasSubstr("closed_loop"), HasSubstr("controller"),
+                                HasSubstr("std/Pid"), HasSubstr("plant_output")));
+}
+
+TEST(PlexusCli, CheckReportsEveryProblemWithFileAndLine) {
+  const std::string graph = kGraphs + "invalid.xml";
+  ProcessResult result = RunProcess({kPlexus, "check", graph});
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_THAT(result.err,
+              AllOf(HasSubstr(graph + ":2: error: component \"controller\" (std/Pd): unknown "
+                                        "component type \"std/Pd\"; did you mean \"std/Pid\"?"), HasSubstr(graph + ":6: error:"),
+                    HasSubstr("time_constant"), HasSubstr("nothing was run")));
+  ProcessResult run = RunProcess({kPlexus, "run", graph, "--sim", "--duration", "1"});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.err, HasSubstr("nothing was run"));
+}
+
+TEST(PlexusCli, SetOverridesAParameterFromTheCommandLine) {
+  ProcessResult bad = RunProcess({kPlexus, "check", kExample, "--set", "controller.kp=fast"});
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_THAT(bad.err, AllOf(HasSubstr("command line"), HasSubstr("kp"), HasSubstr("\"fast\"")));
+  ProcessResult good = RunProcess({kPlexus, "check", kExample, "--set", "controller.kp=3.5"});
+  EXPECT_EQ(good.exit_code, 0) << good.err;
+  EXPECT_THAT(good.out, HasSubstr("3.5"));
+}
+
+TEST(PlexusCli, TwoLockstepRunsWriteIdenticalFiles) {
+  TemporaryDirectory first;
+  TemporaryDirectory second;
+  for (const TemporaryDirectory* directory : {&first, &second}) {
+    ProcessResult run = RunProcess({kPlexus, "run", kExample, "--sim", "--duration", "20",
+                                    "--domain", "61", "--output-dir", directory->str()});
+    ASSERT_EQ(run.exit_code, 0) << run.err;
+    EXPECT_THAT(run.out, HasSubstr("ran graph \"closed_loop\" for 20.000 s of simulated time"));
+  }
+  for (const char* file : {"setpoint.csv", "command.csv", "plant_output.csv"}) {
+    const std::string a = ReadFile(first / file);
+    const std::string b = ReadFile(second / file);
+    EXPECT_FALSE(a.empty()) << file;
+    EXPECT_EQ(a, b) << file << " differs between two runs of the same graph";
+  }
+  // 20 s of a 1 kHz plant: 20000 rows and the header, nothing lost at shutdown.
+  EXPECT_EQ(LinesOf(ReadFile(first / "plant_output.csv")).size(), 20001u);
+}
+
+TEST(PlexusCli, LifecycleRunsInGraphOrderAndShutsDownInReverseOnSignals) {
+  for (int stop_signal : {SIGINT, SIGTERM}) {
+    ChildProcess run({kPlexus, "run", kGraphs + "lifecycle.xml", "--no-dds", "--plugin",
+                      kProbePlugin});
+    // Wait until the run is under way (a condition, not a sleep), then stop it like a user.
+    ASSERT_TRUE(run.WaitForStderr("[c] lifecycle: activate", std::chrono::seconds(20)));
+    run.Signal(stop_signal);
+    ProcessResult result = run.Wait(std::chrono::seconds(20));
+    EXPECT_EQ(result.exit_code, 0) << strsignal(stop_signal) << "\n" << result.err;
+    EXPECT_THAT(LifecycleCalls(result.err),
+                ::testing::ElementsAre("a configure", "b configure", "c configure",
+                                       "a activate", "b activate", "c activate",
+                                       "c deactivate", "b deactivate", "a deactivate",
+                                       "c cleanup", "b cleanup", "a cleanup"))
+        << strsignal(stop_signal);
+    EXPECT_THAT(result.out, HasSubstr("ran graph \"lifecycle\""));
+  }
+}
+
+TEST(PlexusCli, AFailedConfigureUndoesWhatWasDoneAndNamesTheComponent) {
+  ProcessResult result = RunProcess({kPlexus, "run", kGraphs + "lifecycle.xml", "--sim",
+                                     "--duration", "1", "--no-dds", "--plugin", kProbePlugin,
+                                     "--set", "b.fail=configure"});
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_THAT(result.err, HasSubstr("plexus: component \"b\" (test/LifecycleProbe): configure "
+                                    "failed: asked to fail configure"));
+  EXPECT_THAT(LifecycleCalls(result.err),
+              ::testing::ElementsAre("a configure", "b configure", "b cleanup", "a cleanup"));
+}
+
+TEST(PlexusCli, AStepErrorFaultsTheComponentAndFailsTheRun) {
+  ProcessResult result = RunProcess({kPlexus, "run", kGraphs + "lifecycle.xml", "--sim",
+                                     "--duration", "1", "--no-dds", "--plugin", kProbePlugin,
+                                     "--set", "b.fail=step"});
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_THAT(result.out, HasSubstr("fault"));
+  EXPECT_THAT(result.err, HasSubstr("a component faulted"));
+}
+
+TEST(PlexusCli, TwoProcessesExchangeATopicOverFastDds) {
+  TemporaryDirectory output;
+  const std::string domain = "62";
+  ChildProcess reader({kPlexus, "run", kGraphs + "dds_reader.xml", "--domain", domain,
+                       "--duration", "8", "--output-dir", output.str()});
+  ProcessResult writer = RunProcess({kPlexus, "run", kGraphs + "dds_writer.xml", "--domain",
+                                     domain, "--duration", "4"});
+  ASSERT_EQ(writer.exit_code, 0) << writer.err;
+  ProcessResult read = reader.Wait(std::chrono::seconds(30));
+  ASSERT_EQ(read.exit_code, 0) << read.err;
+
+  const auto signal_rows = LinesOf(ReadFile(output / "signal.csv"));
+  const auto scaled_rows = LinesOf(ReadFile(output / "scaled.csv"));
+  // 4 s at 200 Hz is 800 samples; discovery takes some of the first second.
+  ASSERT_GT(signal_rows.size(), 400u) << read.err;
+  ASSERT_EQ(scaled_rows.size(), signal_rows.size());
+  // Samples keep the writer's header: seq counts up by one (reliable, nothing lost once
+  // matched), and every arrival triggered the gain once, in the same tick.
+  std::uint64_t previous_seq = 0;
+  for (std::size_t row = 1; row < signal_rows.size(); ++row) {
+    std::vector<std::string> cells;
+    std::stringstream stream(signal_rows[row]);
+    for (std::string cell; std::getline(stream, cell, ',');) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), 4u) << signal_rows[row];
+    const std::uint64_t seq = std::stoull(cells[2]);
+    if (previous_seq != 0) {
+      EXPECT_EQ(seq, previous_seq + 1) << "row " << row;
+    }
+    previous_seq = seq;
+    std::vector<std::string> scaled;
+    std::stringstream scaled_stream(scaled_rows[row]);
+    for (std::string cell; std::getline(scaled_stream, cell, ',');) scaled.push_back(cell);
+    ASSERT_EQ(scaled.size(), 4u);
+    EXPECT_EQ(scaled[0], cells[0]) << "the gain ran in the tick the sample arrived";
+    EXPECT_DOUBLE_EQ(std::stod(scaled[3]), 10.0 * std::stod(cells[3]));
+  }
+}
+
+}  // namespace
+}  // namespace plexus

@@ -1,0 +1,50 @@
+// Running a program as a child process in tests: real processes, real signals, real pipes.
+#pragma once
+
+#include <sys/types.h>
+
+#include <chrono>
+#include <string>
+#include <vector>
+
+namespace plexus::testing {
+
+struct ProcessResult {
+  int exit_code = -1;     // -1 when killed by a signal
+  int signal = 0;         // the signal that ended it, or 0
+  std::string out;        // everything it wrote to stdout
+  std::string err;        // ... and to stderr
+};
+
+// Runs `argv` to completion (at most `timeout`; then SIGKILL and exit_code -1) and captures its
+// output. `environment` entries ("NAME=value") are added to the test's own environment.
+ProcessResult RunProcess(const std::vector<std::string>& argv,
+                         const std::vector<std::string>& environment = {},
+                         std::chrono::milliseconds timeout = std::chrono::seconds(60));
+
+// A child running in the background, for tests that signal it or run two at once.
+class ChildProcess {
+ public:
+  ChildProcess(const std::vector<std::string>& argv,
+               const std::vector<std::string>& environment = {});
+  ~ChildProcess();  // kills the child if it still runs
+  ChildProcess(const ChildProcess&) = delete;
+  ChildProcess& operator=(const ChildProcess&) = delete;
+
+  // Reads the child's stderr until it contains `text` or `timeout` passes; true if it does.
+  bool WaitForStderr(const std::string& text, std::chrono::milliseconds timeout);
+  void Signal(int signal);
+  // Waits for the child to end (SIGKILL after `timeout`) and collects the rest of its output.
+  ProcessResult Wait(std::chrono::milliseconds timeout = std::chrono::seconds(60));
+
+ private:
+  void Pump(int timeout_ms);
+
+  pid_t pid_ = -1;
+  int out_fd_ = -1;
+  int err_fd_ = -1;
+  ProcessResult result_;
+  bool done_ = false;
+};
+
+}  // namespace plexus::testing
