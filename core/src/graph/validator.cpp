@@ -130,7 +130,9 @@ class Validator {
   void CheckTopicDeclarations() {
     for (const TopicSpec& topic : graph_.topics) {
       const std::string what = "topic " + Quoted(topic.name);
-      if (!IsValidTopicName(topic.name)) Error(topic.where, TopicNameProblem(topic.name));
+      if (const std::string problem = TopicNameProblem(topic.name); !problem.empty()) {
+        Error(topic.where, problem);
+      }
       for (const std::string& problem :
            {CheckDepth(topic.qos.depth), CheckDeadline(topic.qos.deadline_ns)}) {
         if (!problem.empty()) Error(topic.where, what + ": " + problem);
@@ -143,9 +145,19 @@ class Validator {
     }
   }
 
+  // Empty when `name` may name a graph's topic.
   static std::string TopicNameProblem(std::string_view name) {
-    return "topic name " + Quoted(name) +
-           " is not valid: use letters, digits and _ in segments separated by single /";
+    if (!IsValidTopicName(name)) {
+      return "topic name " + Quoted(name) +
+             " is not valid: use letters, digits and _ in segments separated by single /";
+    }
+    // The host writes plexus/diagnostics and plexus/log itself; a graph writer there would be a
+    // second writer that no check could see.
+    if (name.rfind("plexus/", 0) == 0) {
+      return "topic name " + Quoted(name) +
+             " is reserved: topics under plexus/ are the host's own (diagnostics, log)";
+    }
+    return "";
   }
 
   void CheckComponent(const ComponentSpec& spec) {
@@ -315,8 +327,8 @@ class Validator {
                                  Quoted(binding.topic));
         continue;
       }
-      if (!IsValidTopicName(binding.topic)) {
-        Error(binding.where, TopicNameProblem(binding.topic));
+      if (const std::string problem = TopicNameProblem(binding.topic); !problem.empty()) {
+        Error(binding.where, problem);
         continue;
       }
       TopicUses& uses = topic_uses_[binding.topic];

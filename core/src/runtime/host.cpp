@@ -6,6 +6,7 @@
 #include <map>
 
 #include "component_access.h"
+#include "log_service.h"
 #include "runtime/diagnostics_publisher.h"
 
 namespace plexus::internal {
@@ -49,6 +50,8 @@ std::unique_ptr<Host> Host::Create(const graph::GraphSpec& graph,
                          .statistics = options.statistics},
         status);
     if (!status.ok()) return nullptr;
+    DdsBridge* bridge = host->bridge_.get();
+    LogService::SetSink([bridge](const LogLine& line) { bridge->PublishLog(line); });
   }
 
   // Topics, and the ports bound to them.
@@ -128,7 +131,13 @@ std::unique_ptr<Host> Host::Create(const graph::GraphSpec& graph,
   return host;
 }
 
-Host::~Host() { Shutdown(); }
+Host::~Host() {
+  Shutdown();
+  if (bridge_) {
+    LogService::Flush();  // lines logged during shutdown still reach the log topic
+    LogService::SetSink(nullptr);
+  }
+}
 
 TopicBuffer* Host::FindTopic(const std::string& name) const {
   for (const auto& topic : topics_) {

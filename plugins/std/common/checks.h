@@ -12,7 +12,7 @@
 
 namespace plexus::std_blocks {
 
-// Refuses unless lower < upper: "min_output (2) must be less than max_output (1)".
+// Refuses unless lower < upper: "output_min (2) must be less than output_max (1)".
 inline Status RequireLess(const std::string& lower_name, double lower,
                           const std::string& upper_name, double upper) {
   if (lower < upper) return Status::Ok();

@@ -10,11 +10,11 @@ namespace plexus::std_blocks {
 Gain::Gain()
     : gain_(DeclareReal("gain", {.default_value = 1.0, .doc = "factor applied to u"})),
       bias_(DeclareReal("bias", {.default_value = 0.0, .doc = "added after the gain"})),
-      min_output_(
-          DeclareReal("min_output", {.default_value = -std::numeric_limits<double>::infinity(),
+      output_min_(
+          DeclareReal("output_min", {.default_value = -std::numeric_limits<double>::infinity(),
                                      .doc = "lower limit of y; unbounded by default"})),
-      max_output_(
-          DeclareReal("max_output", {.default_value = std::numeric_limits<double>::infinity(),
+      output_max_(
+          DeclareReal("output_max", {.default_value = std::numeric_limits<double>::infinity(),
                                      .doc = "upper limit of y; unbounded by default"})),
       u_(DeclareInput<msg::Scalar>("u", {.doc = "input signal"})),
       y_(DeclareOutput<msg::Scalar>("y", {.doc = "gain * u + bias, limited"})) {
@@ -22,14 +22,14 @@ Gain::Gain()
 }
 
 Status Gain::Configure(const ConfigureContext&) {
-  return RequireLess("min_output", min_output_, "max_output", max_output_);
+  return RequireLess("output_min", output_min_, "output_max", output_max_);
 }
 
 StepResult Gain::Step(const StepContext&) {
   // Triggered by u, so a sample is there whenever the host steps; nothing to scale otherwise.
   if (!u_.HasValue()) return StepResult::kOk;
   msg::Scalar y;
-  y.value(std::clamp(gain_ * u_.Latest().value() + bias_, min_output_, max_output_));
+  y.value(std::clamp(gain_ * u_.Latest().value() + bias_, output_min_, output_max_));
   y_.Write(y);
   return StepResult::kOk;
 }

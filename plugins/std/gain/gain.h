@@ -1,6 +1,6 @@
 // File: std/gain/gain.h
 //
-// std/Gain: y = clamp(gain * u + bias, min_output, max_output), stepped on each new sample of
+// std/Gain: y = clamp(gain * u + bias, output_min, output_max), stepped on each new sample of
 // "u". README.md gives ports, parameters and failure modes.
 #pragma once
 
@@ -19,8 +19,8 @@ class Gain final : public Component {
  private:
   const double& gain_;
   const double& bias_;
-  const double& min_output_;
-  const double& max_output_;
+  const double& output_min_;
+  const double& output_max_;
   Input<msg::Scalar>& u_;
   Output<msg::Scalar>& y_;
 };

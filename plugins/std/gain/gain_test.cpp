@@ -46,8 +46,8 @@ TEST_F(GainTest, TopologyMatchesReadme) {
   test::ExpectPorts(gain, {{.name = "u"}, {.name = "y", .direction = PortDirection::kOutput}});
   test::ExpectParameters(gain, {{.name = "gain", .default_value = 1.0},
                                 {.name = "bias", .default_value = 0.0},
-                                {.name = "min_output", .default_value = -kInfinity},
-                                {.name = "max_output", .default_value = kInfinity}});
+                                {.name = "output_min", .default_value = -kInfinity},
+                                {.name = "output_max", .default_value = kInfinity}});
 }
 
 TEST_F(GainTest, BehaviourScalesAndAddsBias) {
@@ -58,7 +58,7 @@ TEST_F(GainTest, BehaviourScalesAndAddsBias) {
 }
 
 TEST_F(GainTest, BehaviourClampsToTheLimits) {
-  Start({{"gain", "10"}, {"min_output", "-1"}, {"max_output", "2"}});
+  Start({{"gain", "10"}, {"output_min", "-1"}, {"output_max", "2"}});
   EXPECT_EQ(Apply(0.1), 1.0);
   EXPECT_EQ(Apply(0.5), 2.0);
   EXPECT_EQ(Apply(-0.5), -1.0);
@@ -90,22 +90,22 @@ TEST_F(GainTest, LifecycleReconfiguresAfterCleanup) {
 }
 
 TEST_F(GainTest, ErrorMessagesRefuseLimitsThatLeaveNoRange) {
-  ASSERT_TRUE(harness_.Set("min_output", "2").ok());
-  ASSERT_TRUE(harness_.Set("max_output", "1").ok());
+  ASSERT_TRUE(harness_.Set("output_min", "2").ok());
+  ASSERT_TRUE(harness_.Set("output_max", "1").ok());
   const Status status = harness_.Configure();
   ASSERT_FALSE(status.ok());
-  EXPECT_THAT(status.message(), HasSubstr("min_output (2) must be less than max_output (1)"));
+  EXPECT_THAT(status.message(), HasSubstr("output_min (2) must be less than output_max (1)"));
   EXPECT_EQ(harness_.State(), "fault");
 
   ComponentHarness equal(std::make_unique<Gain>());
-  ASSERT_TRUE(equal.Set("min_output", "1.5").ok());
-  ASSERT_TRUE(equal.Set("max_output", "1.5").ok());
+  ASSERT_TRUE(equal.Set("output_min", "1.5").ok());
+  ASSERT_TRUE(equal.Set("output_max", "1.5").ok());
   EXPECT_THAT(equal.Configure().message(),
-              HasSubstr("min_output (1.5) must be less than max_output (1.5)"));
+              HasSubstr("output_min (1.5) must be less than output_max (1.5)"));
 }
 
 TEST_F(GainTest, RealTimeStepsDoNotAllocate) {
-  Start({{"gain", "2"}, {"min_output", "-1"}, {"max_output", "1"}});
+  Start({{"gain", "2"}, {"output_min", "-1"}, {"output_max", "1"}});
   const std::uint64_t allocations = test::AllocationsInSteps(
       harness_, 10'000, 0, 10'000'000, [&](int k) { harness_.Feed("u", Sample(k % 7 - 3.0)); });
   EXPECT_EQ(allocations, 0u);

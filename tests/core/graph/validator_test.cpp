@@ -547,12 +547,15 @@ TEST(ValidateGraphTest, ChecksComponentAndTopicNames) {
   graph.topics.push_back({.name = "/absolute", .where = {"f", 6}});
   graph.topics.push_back({.name = "a//b", .where = {"f", 7}});
   graph.topics.push_back({.name = "robot/neck/command_2", .where = {"f", 8}});
+  graph.topics.push_back({.name = "plexus/diagnostics", .where = {"f", 9}});
   const std::string rule =
       " is not valid: use letters, digits and _ in segments separated by "
       "single /";
   EXPECT_THAT(Errors(graph),
               ElementsAre("f:6: error: topic name \"/absolute\"" + rule,
                           "f:7: error: topic name \"a//b\"" + rule,
+                          "f:9: error: topic name \"plexus/diagnostics\" is reserved: topics "
+                          "under plexus/ are the host's own (diagnostics, log)",
                           "f:1: error: component name \"my pid\" is not valid: use letters, "
                           "digits and _, not starting with a digit",
                           HasSubstr("f:2: error: component name \"2nd\" is not valid"),
