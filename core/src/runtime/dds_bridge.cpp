@@ -129,6 +129,19 @@ eprosima::fastrtps::Duration_t DurationOf(TimeNs ns) {
                          static_cast<uint32_t>(ns % kNsPerSecond));
 }
 
+// The graph's QoS for one topic, the same on writers and readers so that they always match;
+// plus what every Plexus endpoint gets (data sharing off: hazard 1).
+template <typename EndpointQos>
+void ApplyTopicQos(const graph::QosSpec& spec, EndpointQos& qos) {
+  qos.reliability().kind = ReliabilityOf(spec);
+  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  qos.history().depth = spec.depth;
+  qos.durability().kind = dds::VOLATILE_DURABILITY_QOS;
+  if (spec.deadline_ns > 0) qos.deadline().period = DurationOf(spec.deadline_ns);
+  qos.data_sharing().off();
+  qos.endpoint().history_memory_policy = rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+}
+
 // Samples on their way between the executor thread and a Fast DDS thread, in either direction:
 // received (listener -> executor) or to publish (executor -> publisher thread). One producer and
 // one consumer, each touching only its own counter and the slots the other released; the
@@ -387,13 +400,7 @@ Status DdsBridge::AddWriter(TopicBuffer& topic, const graph::QosSpec& spec) {
   Status status = impl_->TopicFor(topic.name(), topic.type(), dds_topic);
   if (!status.ok()) return status;
   dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
-  qos.reliability().kind = ReliabilityOf(spec);
-  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = spec.depth;
-  qos.durability().kind = dds::VOLATILE_DURABILITY_QOS;
-  if (spec.deadline_ns > 0) qos.deadline().period = DurationOf(spec.deadline_ns);
-  qos.data_sharing().off();
-  qos.endpoint().history_memory_policy = rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  ApplyTopicQos(spec, qos);
   dds::DataWriter* writer = impl_->publisher->create_datawriter(dds_topic, qos);
   if (writer == nullptr) {
     return Status::Error("Fast DDS could not create a writer for topic \"" + topic.name() + "\"");
@@ -411,13 +418,7 @@ Status DdsBridge::AddReader(TopicBuffer& topic, const graph::QosSpec& spec) {
   Status status = impl_->TopicFor(topic.name(), topic.type(), dds_topic);
   if (!status.ok()) return status;
   dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
-  qos.reliability().kind = ReliabilityOf(spec);
-  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = spec.depth;
-  qos.durability().kind = dds::VOLATILE_DURABILITY_QOS;
-  if (spec.deadline_ns > 0) qos.deadline().period = DurationOf(spec.deadline_ns);
-  qos.data_sharing().off();
-  qos.endpoint().history_memory_policy = rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
+  ApplyTopicQos(spec, qos);
   auto channel = std::make_unique<Impl::ReaderChannel>();
   channel->topic = &topic;
   // Room for a burst of several ticks' worth of samples between two executor wake-ups.

@@ -14,6 +14,7 @@
 
 #include "log_service.h"
 #include "plexus/component.h"
+#include "plexus/msg/signals.h"
 #include "plexus/testing/component_harness.h"
 #include "support/allocation_counter.h"
 
@@ -21,6 +22,13 @@ namespace plexus::std_blocks::test {
 
 inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 inline constexpr const char* kScalar = "plexus::msg::Scalar";
+
+// A Scalar sample holding `value` (the port fills in the header).
+inline msg::Scalar Sample(double value) {
+  msg::Scalar sample;
+  sample.value(value);
+  return sample;
+}
 
 struct ExpectedPort {
   std::string name;

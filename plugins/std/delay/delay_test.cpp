@@ -13,14 +13,10 @@ namespace {
 
 using ::plexus::testing::ComponentHarness;
 using ::testing::HasSubstr;
+using test::Sample;
 
 constexpr TimeNs kPeriodNs = 10'000'000;
 
-msg::Scalar Sample(double value) {
-  msg::Scalar sample;
-  sample.value(value);
-  return sample;
-}
 
 class DelayTest : public ::testing::Test {
  protected:

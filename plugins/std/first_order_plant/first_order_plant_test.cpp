@@ -15,15 +15,11 @@ namespace {
 using ::plexus::testing::ComponentHarness;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
+using test::Sample;
 
 // The tolerance of an exact discretization: a few ulps per step, far below any method error.
 constexpr double kRelativeTolerance = 1e-9;
 
-msg::Scalar Sample(double value) {
-  msg::Scalar sample;
-  sample.value(value);
-  return sample;
-}
 
 class FirstOrderPlantTest : public ::testing::Test {
  protected:

@@ -13,12 +13,8 @@ namespace {
 using ::plexus::testing::ComponentHarness;
 using test::kInfinity;
 using ::testing::HasSubstr;
+using test::Sample;
 
-msg::Scalar Sample(double value) {
-  msg::Scalar sample;
-  sample.value(value);
-  return sample;
-}
 
 class GainTest : public ::testing::Test {
  protected:

@@ -17,14 +17,10 @@ using ::plexus::testing::ComponentHarness;
 using test::kInfinity;
 using ::testing::ElementsAre;
 using ::testing::HasSubstr;
+using test::Sample;
 
 constexpr TimeNs kPeriodNs = 10'000'000;
 
-msg::Scalar Sample(double value) {
-  msg::Scalar sample;
-  sample.value(value);
-  return sample;
-}
 
 class PidTest : public ::testing::Test {
  protected:
