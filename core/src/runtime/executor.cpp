@@ -121,6 +121,10 @@ bool Executor::WaitUntil(TimeNs deadline_ns) {
 ExecutorReport Executor::Run() {
   report_ = ExecutorReport{};
   ApplyThreadSettings(report_);
+  // On the wall clock the schedule starts now, not when the executor was made: configuring the
+  // components in between (opening devices, DDS discovery) must not count as overruns.
+  if (options_.mode == ClockMode::kWall) start_ns_ = WallNow();
+  now_ns_ = start_ns_;
   report_.start_ns = start_ns_;
   for (std::size_t i = 0; i < components_.size(); ++i) {
     activations_[i] = 0;

@@ -77,9 +77,6 @@ class Executor {
   Executor(const Executor&) = delete;
   Executor& operator=(const Executor&) = delete;
 
-  // Graph time at which Run() will start: 0 simulated, the current epoch-shifted monotonic time
-  // on the wall clock. Fixed at construction so that components see it in Configure().
-  TimeNs start_time() const { return start_ns_; }
 
   // Runs ticks until the duration elapsed or a stop was requested. Components must be active.
   ExecutorReport Run();
