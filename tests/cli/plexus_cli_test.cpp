@@ -212,6 +212,19 @@ TEST(PlexusCli, AStepErrorFaultsTheComponentAndFailsTheRun) {
   EXPECT_THAT(result.err, HasSubstr("a component faulted"));
 }
 
+TEST(PlexusCli, RealTimeSchedulingRefusedByTheOsIsAPlainWarning) {
+  // An unprivileged user namespace cannot have SCHED_FIFO (whoever runs the test).
+  ProcessResult refused = RunProcess({"/usr/bin/unshare", "--user", kPlexus, "run",
+                                      kGraphs + "realtime.xml", "--duration", "0.2", "--no-dds"});
+  if (refused.exit_code == 1 && refused.err.find("unshare") != std::string::npos) {
+    GTEST_SKIP() << "user namespaces are not available here: " << refused.err;
+  }
+  EXPECT_EQ(refused.exit_code, 0) << refused.err;
+  EXPECT_THAT(refused.err, HasSubstr("[WARN] [executor] SCHED_FIFO priority 50 not applied "
+                                     "(Operation not permitted); running with normal scheduling"));
+  EXPECT_THAT(refused.out, HasSubstr("ran graph \"realtime\""));
+}
+
 TEST(PlexusCli, TwoProcessesExchangeATopicOverFastDds) {
   TemporaryDirectory output;
   const std::string domain = "62";

@@ -189,7 +189,6 @@ int RunCommand(const std::vector<std::string>& argv) {
   signalled_host = nullptr;
   internal::LogService::Stop();
 
-  for (const std::string& warning : report.warnings) std::cerr << "plexus: warning: " << warning << "\n";
   const double graph_seconds = NsToSeconds(report.end_ns - report.start_ns);
   std::printf("ran graph \"%s\" for %.3f s of %s time: %llu ticks, %llu steps, %llu overruns\n",
               graph.name.c_str(), graph_seconds,

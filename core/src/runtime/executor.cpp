@@ -85,6 +85,9 @@ void Executor::ApplyThreadSettings(ExecutorReport& report) {
                                 "); running with normal scheduling");
     }
   }
+  // Said now, as the run starts, not when it ends.
+  const Logger logger("executor");
+  for (const std::string& warning : report.warnings) logger.Warn("%s", warning.c_str());
 }
 
 bool Executor::WaitUntil(TimeNs deadline_ns) {

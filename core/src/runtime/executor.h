@@ -65,7 +65,7 @@ struct ExecutorReport {
   std::uint64_t steps = 0;
   std::uint64_t overruns = 0;
   bool faulted = false;  // some component returned kError
-  std::vector<std::string> warnings;  // e.g. SCHED_FIFO refused
+  std::vector<std::string> warnings;  // e.g. SCHED_FIFO refused; also logged when they happen
 };
 
 class Executor {
