@@ -97,6 +97,28 @@ TEST(PlexusCli, HelpAndUsageErrors) {
   EXPECT_THAT(bad_option.err, HasSubstr("plexus: unknown option --fast; valid options: --sim"));
 }
 
+TEST(PlexusCli, DomainComesFromTheCommandLineThenTheGraphThenTheEnvironment) {
+  ProcessResult bad_environment =
+      RunProcess({kPlexus, "run", kExample, "--sim", "--duration", "0.1", "--no-dds"},
+                 {"PLEXUS_DOMAIN=seven"});
+  EXPECT_EQ(bad_environment.exit_code, 3);
+  EXPECT_EQ(bad_environment.err, "plexus: PLEXUS_DOMAIN must be an integer, not \"seven\"\n");
+  // The command line wins over the environment (which is then never read).
+  ProcessResult command_line = RunProcess(
+      {kPlexus, "run", kExample, "--sim", "--duration", "0.1", "--no-dds", "--domain", "66"},
+      {"PLEXUS_DOMAIN=seven"});
+  EXPECT_EQ(command_line.exit_code, 0) << command_line.err;
+  // A graph with a domain attribute wins over the environment too.
+  ProcessResult graph_domain = RunProcess(
+      {kPlexus, "run", kGraphs + "dds_writer.xml", "--sim", "--duration", "0.1"},
+      {"PLEXUS_DOMAIN=seven"});
+  EXPECT_EQ(graph_domain.exit_code, 0) << graph_domain.err;
+  ProcessResult out_of_range =
+      RunProcess({kPlexus, "run", kExample, "--sim", "--duration", "0.1", "--domain", "233"});
+  EXPECT_EQ(out_of_range.exit_code, 3);
+  EXPECT_EQ(out_of_range.err, "plexus: DDS domain id 233 is out of range [0, 232]\n");
+}
+
 TEST(PlexusCli, PluginsListsEveryTypeAndDescribesOne) {
   ProcessResult list = RunProcess({kPlexus, "plugins"});
   ASSERT_EQ(list.exit_code, 0) << list.err;

@@ -1,5 +1,5 @@
 <!-- One half of a graph split across two processes: writes a sine on "signal". -->
-<graph name="dds_writer">
+<graph name="dds_writer" domain="67">
   <topic name="signal" reliability="reliable" depth="16"/>
   <component name="source" type="std/SignalSource" rate="200">
     <param name="waveform" value="sine"/>
