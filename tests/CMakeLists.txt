@@ -16,3 +16,4 @@ set(PLEXUS_PRIVATE_INCLUDE "${CMAKE_SOURCE_DIR}/core/src")
 
 add_subdirectory(core)
 add_subdirectory(cli)
+add_subdirectory(interop)
