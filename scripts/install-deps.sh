@@ -5,6 +5,7 @@ packages=(
   build-essential cmake pkg-config
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libtinyxml2-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
+  cyclonedds-dev cyclonedds-tools  # the interoperability test peer (tests/interop)
 )
 missing=()
 for p in "${packages[@]}"; do
