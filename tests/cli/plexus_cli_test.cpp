@@ -125,6 +125,8 @@ TEST(PlexusCli, PluginsListsEveryTypeAndDescribesOne) {
   for (const char* type : {"std/SignalSource", "std/Gain", "std/FirstOrderPlant", "std/Pid",
                            "std/Delay", "std/CsvRecorder"}) {
     EXPECT_THAT(list.out, HasSubstr(type));
+    ProcessResult described = RunProcess({kPlexus, "plugins", type});
+    EXPECT_EQ(described.exit_code, 0) << type << ": " << described.err;
   }
   ProcessResult pid = RunProcess({kPlexus, "plugins", "std/Pid"});
   ASSERT_EQ(pid.exit_code, 0) << pid.err;
@@ -133,6 +135,10 @@ TEST(PlexusCli, PluginsListsEveryTypeAndDescribesOne) {
                              HasSubstr("measurement"), HasSubstr("plexus::msg::Scalar"),
                              HasSubstr("Parameters:"), HasSubstr("kp"),
                              HasSubstr("periodic, default rate")));
+  ProcessResult recorder = RunProcess({kPlexus, "plugins", "std/CsvRecorder"});
+  ASSERT_EQ(recorder.exit_code, 0) << recorder.err;
+  EXPECT_THAT(recorder.out, AllOf(HasSubstr("type                any (the type of each topic"),
+                                  HasSubstr("range               [16, 16777216]")));
   ProcessResult unknown = RunProcess({kPlexus, "plugins", "std/Pd"});
   EXPECT_EQ(unknown.exit_code, 1);
   EXPECT_THAT(unknown.err, AllOf(HasSubstr("no component type \"std/Pd\""), HasSubstr("std/Pid")));

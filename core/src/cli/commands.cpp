@@ -250,9 +250,15 @@ std::string DescribeRange(const ParameterSchema& schema) {
     }
     return text.str();
   }
-  if (low && high) text << "[" << schema.min << ", " << schema.max << "]";
-  else if (low) text << ">= " << schema.min;
-  else if (high) text << "<= " << schema.max;
+  const bool integer = schema.type == ParameterType::kInteger ||
+                       schema.type == ParameterType::kIntegerArray;
+  auto bound = [&](double value) {
+    return integer ? FormatParameterValue(static_cast<std::int64_t>(value))
+                   : FormatParameterValue(value);
+  };
+  if (low && high) text << "[" << bound(schema.min) << ", " << bound(schema.max) << "]";
+  else if (low) text << ">= " << bound(schema.min);
+  else if (high) text << "<= " << bound(schema.max);
   else text << "any";
   return text.str();
 }
@@ -280,7 +286,11 @@ void PrintType(const graph::ComponentSchema& schema, const internal::LoadedPlugi
     for (const PortSchema& port : schema.ports) {
       if (port.direction != direction) continue;
       any = true;
-      std::cout << "  " << port.name << "\n    type                " << port.type->name << "\n";
+      std::cout << "  " << port.name << "\n    type                "
+                << (port.any_type ? std::string("any (the type of each topic it is bound to; "
+                                                "may be bound to several topics)")
+                                  : std::string(port.type->name))
+                << "\n";
       if (direction == PortDirection::kInput) {
         std::cout << "    required            " << (port.required ? "yes" : "no") << "\n"
                   << "    direct feedthrough  " << (port.direct_feedthrough ? "yes" : "no") << "\n";
