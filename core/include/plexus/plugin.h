@@ -3,7 +3,8 @@
 // How a shared object becomes a Plexus plugin: one PLEXUS_PLUGIN block in one source file. It
 // exports a single C symbol, plexus_plugin_descriptor, returning a versioned descriptor. The loader
 // checks the descriptor's magic number and SDK ABI version before calling any C++ in the plugin,
-// then asks it to register its component types. Nothing runs at dlopen time.
+// then asks it to register its component types. Nothing of the plugin's own runs at dlopen time
+// (the code plexus_add_idl() generates only records the text of the plugin's IDL files).
 //
 // ABI rules (docs/sdk.md): a plugin loads when its ABI major equals the host's and its ABI minor is
 // at most the host's; the compiler identification must match exactly, because component objects
