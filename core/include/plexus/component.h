@@ -5,8 +5,10 @@
 // host reads these declarations to validate a graph before anything runs, to print
 // `plexus plugins TYPE`, and to connect ports to topics.
 //
-// Lifecycle (states in capitals, calls in between; every call below is made by the host, on the
-// executor thread, never concurrently with another call on the same graph):
+// Lifecycle (states in capitals, calls in between; every call below is made by the host, never
+// concurrently with another call on the same graph; Step() runs on the executor thread, or on the
+// thread that received the DDS sample that triggered it while the executor was idle, so a
+// component must not assume one thread, only that its calls never overlap):
 //
 //   UNCONFIGURED --Configure()--> INACTIVE --Activate()--> ACTIVE (Step() ...)
 //   ACTIVE --Deactivate()--> INACTIVE --Cleanup()--> UNCONFIGURED
@@ -81,7 +83,7 @@ class Component {
   Component(const Component&) = delete;
   Component& operator=(const Component&) = delete;
 
-  // ---- Lifecycle, overridden by components. All run on the executor thread. ----
+  // ---- Lifecycle, overridden by components. Never two at once (see the top of this file). ----
 
   // UNCONFIGURED -> INACTIVE. Check parameters beyond their declared ranges, open resources
   // (files, devices), allocate everything Step() will need. May allocate and block.

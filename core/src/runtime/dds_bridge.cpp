@@ -33,6 +33,10 @@ namespace rtps = eprosima::fastrtps::rtps;
 
 namespace {
 
+// True on a Fast DDS thread while it runs ticks for the executor: writes go out directly (this
+// thread may allocate; it is not the executor's) instead of through the publisher thread.
+thread_local bool publishing_inline = false;
+
 // A TopicDataType for any Plexus message type, driven by its TypeSupport. It mirrors what
 // fastddsgen's *PubSubType does, once for all types, so that plugins never include Fast DDS.
 class ErasedTopicDataType final : public dds::TopicDataType {
@@ -188,6 +192,10 @@ class SampleQueue {
   }
 
   std::mutex& producer_mutex() { return producer_mutex_; }
+  // Nothing queued, and nothing being consumed (a slot is released only after its sink ran).
+  bool empty() const {
+    return head_.load(std::memory_order_acquire) == tail_.load(std::memory_order_acquire);
+  }
   std::uint64_t dropped() const { return dropped_.load(std::memory_order_relaxed); }
 
  private:
@@ -240,6 +248,7 @@ struct DdsBridge::Impl : public dds::DataReaderListener {
   std::mutex log_mutex;
   plexus::msg::LogEntry log_entry;
   int wake_fd = -1;
+  std::atomic<Executor*> executor{nullptr};
 
   ~Impl() override {
     StopPublisher();
@@ -330,7 +339,14 @@ struct DdsBridge::Impl : public dds::DataReaderListener {
         any = true;
       }
     }
-    if (any) {
+    if (!any) return;
+    bool ran = false;
+    if (Executor* target = executor.load(std::memory_order_acquire)) {
+      publishing_inline = true;
+      ran = target->RunReceivedTicks();
+      publishing_inline = false;
+    }
+    if (!ran) {
       const std::uint64_t one = 1;
       [[maybe_unused]] const ssize_t written = write(wake_fd, &one, sizeof one);
     }
@@ -453,6 +469,15 @@ void DdsBridge::Export(TopicBuffer& topic) {
   Impl::WriterChannel& channel = it->second;
   if (channel.published == topic.written()) return;
   std::uint64_t next = std::max(channel.published + 1, topic.oldest());
+  // Direct only when nothing older waits in the queue (it empties after each write), so samples
+  // of one topic never overtake each other.
+  if (publishing_inline && channel.queue->empty()) {
+    for (; next <= topic.written(); ++next) {
+      channel.writer->write(const_cast<void*>(topic.Sample(next)));
+    }
+    channel.published = topic.written();
+    return;
+  }
   for (; next <= topic.written(); ++next) {
     void* slot = channel.queue->ProducerSlot();
     topic.type().copy(slot, topic.Sample(next));
@@ -467,6 +492,10 @@ void DdsBridge::Export(TopicBuffer& topic) {
 }
 
 int DdsBridge::wake_fd() const { return impl_->wake_fd; }
+
+void DdsBridge::AttachExecutor(Executor* executor) {
+  impl_->executor.store(executor, std::memory_order_release);
+}
 
 void DdsBridge::PublishLog(const LogLine& line) {
   if (impl_->log_writer == nullptr) return;

@@ -11,7 +11,10 @@
 // - received samples are queued by the listener and moved into topics by the executor, so no
 //   component ever runs on a Fast DDS thread (hazard 3);
 // - samples to publish are copied by the executor into a queue that a publisher thread hands to
-//   DataWriter::write(), which allocates: the executor thread never calls Fast DDS.
+//   DataWriter::write(), which allocates: the executor thread never calls Fast DDS;
+// - when the executor is idle, the ticks that received samples trigger run on the listener's
+//   thread (Executor::RunReceivedTicks), and what they write is written there directly: a reply
+//   then costs no thread wake-up, as with a raw listener. Ticks never run on two threads at once.
 #pragma once
 
 #include <memory>
@@ -42,6 +45,7 @@ class DdsBridge final : public TopicTransport {
   Status AddWriter(TopicBuffer& topic, const graph::QosSpec& qos);
   Status AddReader(TopicBuffer& topic, const graph::QosSpec& qos);
 
+  void AttachExecutor(Executor* executor) override;
   bool Import() override;
   void Export(TopicBuffer& topic) override;
   int wake_fd() const override;

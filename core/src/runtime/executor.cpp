@@ -134,6 +134,12 @@ ExecutorReport Executor::Run() {
     next_due_[i] = start_ns_;
   }
   const TimeNs end_ns = options_.duration_ns > 0 ? start_ns_ + options_.duration_ns : kNever;
+  end_ns_ = end_ns;
+  // A real-time executor keeps every tick on its own SCHED_FIFO thread.
+  const bool received_ticks = options_.mode == ClockMode::kWall && options_.priority <= 0 &&
+                              transport_ != nullptr;
+  if (received_ticks) transport_->AttachExecutor(this);
+  accepting_received_ticks_.store(received_ticks, std::memory_order_release);
 
   while (!stop_requested_.load(std::memory_order_relaxed)) {
     TimeNs next_tick = kNever;
@@ -160,16 +166,59 @@ ExecutorReport Executor::Run() {
     } else if (WallNow() < deadline) {
       WaitUntil(deadline);
     }
+    AcquireTicks();
     now_ns_ = WallNow();
-    if (now_ns_ >= end_ns) break;
+    if (now_ns_ >= end_ns) {
+      ReleaseTicks();
+      break;
+    }
     import_pending_ = transport_ != nullptr && transport_->Import();
     RunTick();
+    ReleaseTicks();
+  }
+  if (received_ticks) {
+    // No DDS thread may start a tick from here on.
+    AcquireTicks();
+    accepting_received_ticks_.store(false, std::memory_order_release);
+    ReleaseTicks();
+    transport_->AttachExecutor(nullptr);
   }
   // A bounded lockstep run has covered its whole duration even though its last tick came earlier.
   report_.end_ns = options_.mode == ClockMode::kWall ? WallNow()
                    : end_ns != kNever && !stop_requested_ ? end_ns
                                                           : now_ns_;
   return report_;
+}
+
+void Executor::AcquireTicks() {
+  bool expected = false;
+  while (!busy_.compare_exchange_weak(expected, true, std::memory_order_acquire)) {
+    expected = false;
+    // Held by a DDS thread for the few microseconds of a triggered tick.
+    sched_yield();
+  }
+}
+
+bool Executor::RunReceivedTicks() {
+  if (!accepting_received_ticks_.load(std::memory_order_acquire)) return false;
+  bool expected = false;
+  if (!busy_.compare_exchange_strong(expected, true, std::memory_order_acquire)) return false;
+  // Checked again under the token: the run may have ended meanwhile.
+  if (!accepting_received_ticks_.load(std::memory_order_relaxed) ||
+      stop_requested_.load(std::memory_order_relaxed)) {
+    ReleaseTicks();
+    return false;
+  }
+  bool pending = true;
+  while (pending) {
+    now_ns_ = WallNow();
+    if (now_ns_ >= end_ns_) break;
+    pending = transport_->Import();
+    RunTick();
+  }
+  import_pending_ = false;
+  ReleaseTicks();
+  return true;
 }
 
 TimeNs Executor::DueTime(std::size_t component, std::uint64_t activation) const {

@@ -30,9 +30,14 @@ enum class ClockMode { kWall, kSimulated };
 
 // The host's DDS bridge as the executor sees it: samples in before a tick, samples out after the
 // step that wrote them. Both run on the executor thread.
+class Executor;
+
 class TopicTransport {
  public:
   virtual ~TopicTransport() = default;
+  // The executor that imports from this transport; the transport may call
+  // Executor::RunReceivedTicks() from the thread that received samples. nullptr: detach.
+  virtual void AttachExecutor(Executor* executor) = 0;
   // Moves at most one received sample per topic into its topic, so that an input-triggered
   // reader steps once per sample, each in a tick of its own; true if more samples wait (the
   // executor then runs another tick at once).
@@ -83,6 +88,13 @@ class Executor {
   // Async-signal-safe: ends Run() after the current tick.
   void RequestStop();
 
+  // For the transport, on the thread on which DDS samples arrived, after queueing them: when the
+  // executor is idle in a wall-clock run, runs the ticks they trigger right here (so a reply needs
+  // no thread wake-up, as with a raw Fast DDS listener) and returns true; returns false when the
+  // executor thread is busy or the run is lockstep or real-time (SCHED_FIFO), and the transport
+  // then wakes the executor thread instead. Ticks never run on two threads at once.
+  bool RunReceivedTicks();
+
  private:
   void RunTick();
   TimeNs DueTime(std::size_t component, std::uint64_t activation) const;
@@ -102,6 +114,13 @@ class Executor {
   CycleClock cycle_clock_;
   TimeNs& now_ns_;
   bool import_pending_ = false;  // samples from DDS wait for another tick
+  TimeNs end_ns_ = 0;
+  // Held by whichever thread runs ticks (the executor's, or a DDS thread in RunReceivedTicks());
+  // acquiring it orders all of the executor's state between the two.
+  std::atomic<bool> busy_{false};
+  std::atomic<bool> accepting_received_ticks_{false};
+  void AcquireTicks();
+  void ReleaseTicks() { busy_.store(false, std::memory_order_release); }
   TimeNs start_ns_ = 0;
   TimeNs monotonic_to_graph_ns_ = 0;
   std::atomic<bool> stop_requested_{false};
