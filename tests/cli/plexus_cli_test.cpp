@@ -9,12 +9,12 @@
 #include <fstream>
 #include <sstream>
 
+#include "support/files.h"
 #include "support/process.h"
 
 namespace plexus {
 namespace {
 
-namespace fs = std::filesystem;
 using ::testing::AllOf;
 using ::testing::HasSubstr;
 using testing::ChildProcess;
@@ -26,37 +26,10 @@ const std::string kExample = std::string(PLEXUS_SOURCE_DIR) + "/configs/examples
 const std::string kGraphs = std::string(PLEXUS_TEST_DATA_DIR) + "/graphs/";
 const std::string kProbePlugin = std::string(PLEXUS_TEST_PLUGIN_FILE);
 
-class TemporaryDirectory {
- public:
-  TemporaryDirectory() {
-    path_ = fs::temp_directory_path() /
-            ("plexus_cli_" + std::to_string(getpid()) + "_" + std::to_string(counter_++) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TemporaryDirectory() { fs::remove_all(path_); }
-  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
-  std::string str() const { return path_.string(); }
-
- private:
-  static inline int counter_ = 0;
-  fs::path path_;
-};
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-std::vector<std::string> LinesOf(const std::string& text) {
-  std::vector<std::string> lines;
-  std::stringstream stream(text);
-  for (std::string line; std::getline(stream, line);) lines.push_back(line);
-  return lines;
-}
+using testing::CellsOf;
+using testing::LinesOf;
+using testing::ReadFile;
+using testing::TemporaryDirectory;
 
 // The "lifecycle: <call>" lines of the probes, as "<component> <call>".
 std::vector<std::string> LifecycleCalls(const std::string& stderr_text) {
@@ -273,18 +246,14 @@ TEST(PlexusCli, TwoProcessesExchangeATopicOverFastDds) {
   // matched), and every arrival triggered the gain once, in the same tick.
   std::uint64_t previous_seq = 0;
   for (std::size_t row = 1; row < signal_rows.size(); ++row) {
-    std::vector<std::string> cells;
-    std::stringstream stream(signal_rows[row]);
-    for (std::string cell; std::getline(stream, cell, ',');) cells.push_back(cell);
+    const std::vector<std::string> cells = CellsOf(signal_rows[row]);
     ASSERT_EQ(cells.size(), 4u) << signal_rows[row];
     const std::uint64_t seq = std::stoull(cells[2]);
     if (previous_seq != 0) {
       EXPECT_EQ(seq, previous_seq + 1) << "row " << row;
     }
     previous_seq = seq;
-    std::vector<std::string> scaled;
-    std::stringstream scaled_stream(scaled_rows[row]);
-    for (std::string cell; std::getline(scaled_stream, cell, ',');) scaled.push_back(cell);
+    const std::vector<std::string> scaled = CellsOf(scaled_rows[row]);
     ASSERT_EQ(scaled.size(), 4u);
     EXPECT_EQ(scaled[0], cells[0]) << "the gain ran in the tick the sample arrived";
     EXPECT_DOUBLE_EQ(std::stod(scaled[3]), 10.0 * std::stod(cells[3]));

@@ -13,12 +13,12 @@
 #include <regex>
 #include <sstream>
 
+#include "support/files.h"
 #include "support/process.h"
 
 namespace plexus {
 namespace {
 
-namespace fs = std::filesystem;
 using testing::ChildProcess;
 using testing::ProcessResult;
 using testing::RunProcess;
@@ -40,43 +40,10 @@ double PeerValue(std::uint64_t seq) { return static_cast<double>(seq) / 4.0 - 10
                     "and re-run cmake.";                                                       \
   }
 
-class TemporaryDirectory {
- public:
-  TemporaryDirectory() {
-    path_ = fs::temp_directory_path() /
-            ("plexus_interop_" + std::to_string(getpid()) + "_" +
-             ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(path_);
-    fs::create_directories(path_);
-  }
-  ~TemporaryDirectory() { fs::remove_all(path_); }
-  std::string operator/(const std::string& name) const { return (path_ / name).string(); }
-  std::string str() const { return path_.string(); }
-
- private:
-  fs::path path_;
-};
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-std::vector<std::string> LinesOf(const std::string& text) {
-  std::vector<std::string> lines;
-  std::stringstream stream(text);
-  for (std::string line; std::getline(stream, line);) lines.push_back(line);
-  return lines;
-}
-
-std::vector<std::string> CellsOf(const std::string& line) {
-  std::vector<std::string> cells;
-  std::stringstream stream(line);
-  for (std::string cell; std::getline(stream, cell, ',');) cells.push_back(cell);
-  return cells;
-}
+using testing::CellsOf;
+using testing::LinesOf;
+using testing::ReadFile;
+using testing::TemporaryDirectory;
 
 struct Scalar {
   std::uint64_t seq = 0;
