@@ -1,1 +1,69 @@
-# benchmarks
+# Benchmarks (docs/performance.md; run them all with bench/run.sh, the soak test with
+# bench/soak.sh; the executables land in <build>/bench/). Benchmarks are not tests: nothing here is registered with ctest, and nothing
+# asserts a speed.
+#
+#   plexus_bench       plugin with the instrument components (bench/Ping, bench/Echo, ...); its
+#                      types are prefixed "bench/" since every host of the build tree scans it
+#   plexus_micro_bench Google Benchmark over the executor API (in-process hop, step overhead)
+#   raw_pingpong       raw Fast DDS ping-pong with Plexus' QoS, the baseline of the DDS hop
+#   bare_loop          bare clock_nanosleep 1 kHz loop, the baseline of the jitter benchmark
+#   wake_latency       one eventfd/epoll thread wake-up, the floor of a thread hop
+#   raw_soak           raw Fast DDS counterpart of bench/soak.sh
+
+find_package(benchmark REQUIRED)
+
+set(PLEXUS_BENCH_IDL "${CMAKE_CURRENT_SOURCE_DIR}/idl/bench.idl")
+
+# The message, for Plexus code: plexus::bench::Sample64 as <plexus/bench/bench.h>.
+plexus_add_idl(plexus_bench_msgs FILES "${PLEXUS_BENCH_IDL}" PREFIX plexus/bench)
+
+plexus_add_plugin(plexus_bench
+  SOURCES
+    plugin/plugin.cpp
+    plugin/ping_pong.cpp
+    plugin/period_probe.cpp
+    plugin/soak.cpp
+  IDL plexus_bench_msgs)
+target_include_directories(plexus_bench PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+
+# In-process benchmarks against the executor's private API.
+add_executable(plexus_micro_bench micro/executor_bench.cpp)
+target_link_libraries(plexus_micro_bench PRIVATE plexus plexus_bench_msgs benchmark::benchmark)
+target_include_directories(plexus_micro_bench PRIVATE
+  "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_SOURCE_DIR}/core/src")
+
+# The raw baseline uses fastddsgen's own PubSubType for the same IDL, without any Plexus code:
+# its own generation, since plexus_add_idl compiles only the type classes.
+set(raw_generated "${CMAKE_CURRENT_BINARY_DIR}/raw_generated")
+file(MAKE_DIRECTORY "${raw_generated}")
+set(raw_sources "")
+foreach(stem bench common)
+  list(APPEND raw_sources "${raw_generated}/${stem}.cxx" "${raw_generated}/${stem}PubSubTypes.cxx")
+endforeach()
+add_custom_command(
+  OUTPUT ${raw_sources}
+  COMMAND "${PLEXUS_FASTDDSGEN}" -replace -d "${raw_generated}"
+          -I "${CMAKE_CURRENT_SOURCE_DIR}/idl" -I "${PLEXUS_IDL_DIR}" "${PLEXUS_BENCH_IDL}"
+          > "${raw_generated}/fastddsgen.log"
+  DEPENDS "${PLEXUS_BENCH_IDL}" "${PLEXUS_IDL_DIR}/common.idl"
+  COMMENT "fastddsgen bench.idl (with PubSubTypes, for raw_pingpong)"
+  VERBATIM)
+add_library(raw_bench_types OBJECT ${raw_sources})
+target_include_directories(raw_bench_types PUBLIC "${raw_generated}")
+target_link_libraries(raw_bench_types PUBLIC fastcdr fastrtps)
+target_compile_options(raw_bench_types PRIVATE -w)
+
+add_executable(raw_pingpong raw/raw_pingpong.cpp)
+target_link_libraries(raw_pingpong PRIVATE raw_bench_types Threads::Threads)
+target_include_directories(raw_pingpong PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_executable(bare_loop raw/bare_loop.cpp)
+target_include_directories(bare_loop PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+
+add_executable(wake_latency raw/wake_latency.cpp)
+target_include_directories(wake_latency PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(wake_latency PRIVATE Threads::Threads)
+
+add_executable(raw_soak raw/raw_soak.cpp)
+target_link_libraries(raw_soak PRIVATE raw_bench_types Threads::Threads)
+target_include_directories(raw_soak PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")

@@ -6,6 +6,7 @@ packages=(
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libtinyxml2-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
   cyclonedds-dev cyclonedds-tools  # the interoperability test peer (tests/interop)
+  python3  # bench/summarize.py
 )
 missing=()
 for p in "${packages[@]}"; do
