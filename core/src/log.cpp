@@ -158,7 +158,6 @@ void Drain(State& state) {
 
 void LogService::SetMinimumLevel(LogLevel level) { GetState().minimum = level; }
 LogLevel LogService::MinimumLevel() { return GetState().minimum; }
-std::uint64_t LogService::Dropped() { return GetState().dropped; }
 
 void LogService::SetSink(std::function<void(const LogLine&)> sink) {
   State& state = GetState();

@@ -29,8 +29,6 @@ class LogService {
   static void Flush();
   // Also hands every line to `sink` (the host publishes them on the log topic); empty: none.
   static void SetSink(std::function<void(const LogLine&)> sink);
-  // Lines dropped because the queue was full, since the process started.
-  static std::uint64_t Dropped();
 
   // Queues one line; real-time safe (no allocation, no lock, no system call but the clock).
   static void Enqueue(LogLevel level, const char* source, const char* format, va_list args);

@@ -215,17 +215,23 @@ class SampleQueue {
 
 }  // namespace
 
-struct DdsBridge::Impl : public dds::DataReaderListener {
+struct DdsBridge::Impl {
   struct WriterChannel {
     dds::DataWriter* writer = nullptr;
     bool reliable = false;
     std::uint64_t published = 0;  // sequence number of the last sample queued for DDS
     std::unique_ptr<SampleQueue> queue;  // executor -> publisher thread
   };
-  struct ReaderChannel {
+  // Its own listener, so that a callback never looks anything up in a container that a later
+  // AddReader() may be changing.
+  struct ReaderChannel final : public dds::DataReaderListener {
+    Impl* impl = nullptr;
     TopicBuffer* topic = nullptr;
     std::unique_ptr<SampleQueue> queue;  // listener -> executor
     dds::DataReader* reader = nullptr;
+    void on_data_available(dds::DataReader* data_reader) override {
+      impl->OnDataAvailable(*this, data_reader);
+    }
   };
 
   int domain_id = 0;
@@ -243,14 +249,13 @@ struct DdsBridge::Impl : public dds::DataReaderListener {
   std::atomic<bool> publisher_signalled{false};
   std::atomic<bool> stopping{false};
   std::vector<std::unique_ptr<ReaderChannel>> readers;
-  std::unordered_map<dds::DataReader*, ReaderChannel*> reader_channels;
   dds::DataWriter* log_writer = nullptr;
   std::mutex log_mutex;
   plexus::msg::LogEntry log_entry;
   int wake_fd = -1;
   std::atomic<Executor*> executor{nullptr};
 
-  ~Impl() override {
+  ~Impl() {
     StopPublisher();
     for (auto& [topic, channel] : writers) {
       // Let reliable readers get the last samples (the safe values) before the writer goes.
@@ -275,7 +280,9 @@ struct DdsBridge::Impl : public dds::DataReaderListener {
     while (!stopping.load(std::memory_order_acquire)) {
       std::uint64_t count = 0;
       [[maybe_unused]] const ssize_t got = read(publisher_fd, &count, sizeof count);  // blocks
-      publisher_signalled.store(false, std::memory_order_release);
+      // A full barrier (read-modify-write, seq_cst) between clearing the flag and reading the
+      // queues: with a plain store, a sample queued meanwhile could be missed without a wake-up.
+      publisher_signalled.exchange(false, std::memory_order_seq_cst);
       PublishQueued();
     }
     PublishQueued();
@@ -323,10 +330,7 @@ struct DdsBridge::Impl : public dds::DataReaderListener {
     return Status::Ok();
   }
 
-  void on_data_available(dds::DataReader* reader) override {
-    auto it = reader_channels.find(reader);
-    if (it == reader_channels.end()) return;
-    ReaderChannel& channel = *it->second;
+  void OnDataAvailable(ReaderChannel& channel, dds::DataReader* reader) {
     bool any = false;
     {
       std::lock_guard lock(channel.queue->producer_mutex());
@@ -436,21 +440,20 @@ Status DdsBridge::AddReader(TopicBuffer& topic, const graph::QosSpec& spec) {
   dds::DataReaderQos qos = dds::DATAREADER_QOS_DEFAULT;
   ApplyTopicQos(spec, qos);
   auto channel = std::make_unique<Impl::ReaderChannel>();
+  channel->impl = impl_.get();
   channel->topic = &topic;
   // Room for a burst of several ticks' worth of samples between two executor wake-ups.
   channel->queue = std::make_unique<SampleQueue>(
       topic.type(), std::max<std::size_t>(64, 2 * static_cast<std::size_t>(spec.depth)));
   Impl::ReaderChannel* raw_channel = channel.get();
   impl_->readers.push_back(std::move(channel));
-  // The listener may fire as soon as the reader exists: register the channel first.
+  // The channel is complete before the reader exists: its listener may fire at once.
   dds::DataReader* reader = impl_->subscriber->create_datareader(
-      dds_topic, qos, nullptr, dds::StatusMask::none());
+      dds_topic, qos, raw_channel, dds::StatusMask::data_available());
   if (reader == nullptr) {
     return Status::Error("Fast DDS could not create a reader for topic \"" + topic.name() + "\"");
   }
   raw_channel->reader = reader;
-  impl_->reader_channels[reader] = raw_channel;
-  reader->set_listener(impl_.get(), dds::StatusMask::data_available());
   return Status::Ok();
 }
 
@@ -485,7 +488,7 @@ void DdsBridge::Export(TopicBuffer& topic) {
   }
   channel.published = topic.written();
   // One wake-up per batch: a system call, but one that never blocks.
-  if (!impl_->publisher_signalled.exchange(true, std::memory_order_acq_rel)) {
+  if (!impl_->publisher_signalled.exchange(true, std::memory_order_seq_cst)) {
     const std::uint64_t one = 1;
     [[maybe_unused]] const ssize_t written = write(impl_->publisher_fd, &one, sizeof one);
   }

@@ -180,6 +180,15 @@ void Host::Shutdown() {
   // Safe values written by Deactivate() go out over DDS before the participant goes away.
   if (bridge_) {
     for (const auto& topic : topics_) bridge_->Export(*topic);
+    // Losses in the bridge's queues are never silent.
+    const std::uint64_t received = bridge_->dropped_received();
+    const std::uint64_t sent = bridge_->dropped_sent();
+    if (received + sent > 0) {
+      Logger("dds").Warn("%llu received samples dropped (the executor fell behind), %llu samples "
+                         "not published (the publisher thread fell behind)",
+                         static_cast<unsigned long long>(received),
+                         static_cast<unsigned long long>(sent));
+    }
   }
   for (std::size_t i = started_; i-- > 0;) instances_[i]->Cleanup();
 }
