@@ -4,8 +4,8 @@
 // Settings chosen from ../shared/notes/fastdds-2.9-facts.md, which this bridge must survive:
 // - data sharing off on every endpoint, and types declared not plain, so Fast DDS never turns it
 //   on by itself (hazard 1: reader segfault under a flood; it also bypasses the transport choice);
-// - UDPv4 as the only transport (hazard 2: SHM-only readers stalled under overload; on loopback UDP
-//   costs ~2 us over the default transports at the median, measured in bench/);
+// - UDPv4 as the only transport (hazard 2: SHM-only readers stalled under overload); on loopback
+//   the default transports were 6-26 % faster at the median but worse at p99 (docs/performance.md);
 // - no type objects announced (Cyclone rejects Fast DDS 2.9's TypeInformation, which breaks
 //   Cyclone -> Plexus); plain @final types interoperate both ways without them;
 // - received samples are queued by the listener and moved into topics by the executor, so no
