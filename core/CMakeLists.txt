@@ -72,7 +72,12 @@ target_compile_definitions(plexus_runtime PRIVATE
   PLEXUS_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${PLEXUS_INSTALL_PLUGIN_DIR}")
 target_link_libraries(plexus_runtime PUBLIC ${CMAKE_DL_LIBS})
 
-add_executable(plexus_cli src/cli/main.cpp src/cli/commands.cpp src/cli/arguments.cpp)
+add_executable(plexus_cli
+  src/cli/main.cpp
+  src/cli/arguments.cpp
+  src/cli/commands.cpp
+  src/cli/new_command.cpp
+  src/cli/test_command.cpp)
 target_link_libraries(plexus_cli PRIVATE plexus)
 target_include_directories(plexus_cli PRIVATE "${PLEXUS_PRIVATE_INCLUDE}")
 set_target_properties(plexus_cli PROPERTIES OUTPUT_NAME plexus RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")

@@ -10,5 +10,9 @@ namespace plexus::cli {
 int RunCommand(const std::vector<std::string>& arguments);
 int CheckCommand(const std::vector<std::string>& arguments);
 int PluginsCommand(const std::vector<std::string>& arguments);
+// cli/test_command.cpp
+int TestCommand(const std::vector<std::string>& arguments);
+// cli/new_command.cpp
+int NewCommand(const std::vector<std::string>& arguments);
 
 }  // namespace plexus::cli

@@ -15,6 +15,8 @@ constexpr const char* kUsage =
     "  run GRAPH      load, check and run a graph (wall clock, or --sim for lockstep time)\n"
     "  check GRAPH    validate a graph and print it resolved; runs nothing\n"
     "  plugins [TYPE] list component types, or describe one\n"
+    "  test FILE...   run config-driven integration tests (*.test.xml)\n"
+    "  new plugin NAME  write a new plugin folder that builds and passes its test\n"
     "\n"
     "`plexus VERB --help` describes each verb. Exit codes: 0 success, 1 failed (bad graph,\n"
     "component fault), 2 DDS error, 3 bad arguments.\n";
@@ -35,6 +37,8 @@ int main(int argc, char** argv) {
   if (verb == "run") return plexus::cli::RunCommand(arguments);
   if (verb == "check") return plexus::cli::CheckCommand(arguments);
   if (verb == "plugins") return plexus::cli::PluginsCommand(arguments);
-  std::cerr << "plexus: unknown verb \"" << verb << "\"; verbs: run, check, plugins (see plexus --help)\n";
+  if (verb == "test") return plexus::cli::TestCommand(arguments);
+  if (verb == "new") return plexus::cli::NewCommand(arguments);
+  std::cerr << "plexus: unknown verb \"" << verb << "\"; verbs: run, check, plugins, test, new (see plexus --help)\n";
   return plexus::cli::kExitBadArguments;
 }
