@@ -5,13 +5,13 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <signal.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <regex>
 #include <sstream>
+#include <thread>
 
 #include "support/files.h"
 #include "support/process.h"
@@ -130,6 +130,15 @@ TEST(CycloneInterop, CycloneReadsWhatPlexusWrites) {
   EXPECT_EQ(samples.back().value, 3.25);
 }
 
+// Waits until `csv` has `rows` rows below its header, or `timeout` passed (then the test's
+// comparisons say what is missing).
+void WaitForRows(const std::string& csv, std::size_t rows, std::chrono::milliseconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (LinesOf(ReadFile(csv)).size() < rows + 1 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
+
 TEST(CycloneInterop, PlexusReadsWhatCycloneWrites) {
   SKIP_WITHOUT_CYCLONE();
   TemporaryDirectory output;
@@ -142,8 +151,11 @@ TEST(CycloneInterop, PlexusReadsWhatCycloneWrites) {
   const ProcessResult peer =
       RunProcess({kPeer, "write", "signal", std::to_string(kCount), "100", domain},
                  kCycloneDefaults, std::chrono::seconds(40));
-  // Acknowledged is received by Fast DDS; give the graph a moment to run on the last ones.
-  if (peer.exit_code == 0) usleep(1000 * 1000);
+  // Acknowledged is received by Fast DDS, not yet stepped on: wait until the recorder (which
+  // flushes every 100 ms in wall-clock runs) has written the last scaled sample.
+  if (peer.exit_code == 0) {
+    WaitForRows(output / "received/scaled.csv", kCount, std::chrono::seconds(20));
+  }
   reader.Signal(SIGINT);
   const ProcessResult read = reader.Wait(std::chrono::seconds(20));
   ASSERT_EQ(peer.exit_code, 0) << "cyclone_peer:\n" << peer.err << "\nplexus:\n" << read.err;

@@ -1,6 +1,7 @@
 #include "std/csv_recorder/csv_recorder.h"
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 
@@ -114,16 +115,29 @@ void CsvRecorder::CaptureNewSamples() {
 }
 
 void CsvRecorder::WriterLoop() {
+  // In wall-clock runs, rows reach the files within kFlushInterval, so that a file can be
+  // followed (or read by a test) while the graph runs. Lockstep runs flush only at the end: they
+  // are as fast as the writer, and nobody watches them live.
+  constexpr auto kFlushInterval = std::chrono::milliseconds(100);
+  auto last_flush = std::chrono::steady_clock::now();
+  bool unflushed = false;
   std::vector<std::string> cells;
   for (;;) {
     const bool stopping = stop_.load(std::memory_order_acquire);
     std::uint64_t head = head_.load(std::memory_order_relaxed);
     const std::uint64_t tail = tail_.load(std::memory_order_acquire);
+    unflushed |= head != tail;
     for (; head != tail; ++head) {
       WriteRecord(queue_[head % queue_.size()], cells);
       head_.store(head + 1, std::memory_order_release);
     }
     if (stopping) return;  // stop_ was set before this pass: everything queued is written
+    const auto now = std::chrono::steady_clock::now();
+    if (unflushed && !lockstep_ && now - last_flush >= kFlushInterval) {
+      for (TopicFile& topic_file : files_) std::fflush(topic_file.file);
+      last_flush = now;
+      unflushed = false;
+    }
     std::unique_lock lock(wake_mutex_);
     // The step never notifies (that would be a system call); poll every 2 ms.
     wake_.wait_for(lock, std::chrono::milliseconds(2), [this] { return stop_.load(); });

@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "plexus/msg/signals.h"
 #include "plexus/testing/component_harness.h"
@@ -98,6 +99,23 @@ TEST_F(CsvRecorderTest, LockstepLosesNothingWhenTheQueueIsSmall) {
   const auto lines = Lines("y.csv");
   ASSERT_EQ(lines.size(), 4001u);
   EXPECT_EQ(lines.back(), "0,1,4000,3999");  // fed before the first step, at graph time 0
+}
+
+TEST_F(CsvRecorderTest, WallClockRowsReachTheFileWhileTheGraphRuns) {
+  ComponentHarness harness(std::make_unique<CsvRecorder>(), "recorder");
+  harness.BindAny<Scalar>("in", "y");
+  ASSERT_TRUE(harness.Start(Context(/*simulated=*/false)).ok());
+  harness.Feed("y", MakeScalar(0.5, 1));
+  harness.Step(0);
+  // The writer flushes within 100 ms; 10 s is only the bound for a stalled machine.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  while (Lines("y.csv").size() < 2 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  EXPECT_THAT(Lines("y.csv"), ::testing::ElementsAre("receive_time_ns,header.stamp_ns,header.seq,value",
+                                                     "0,1,1,0.5"))
+      << "the row was still in the writer's buffer before Deactivate()";
+  harness.Deactivate();
 }
 
 TEST_F(CsvRecorderTest, StepAllocatesNothing) {
