@@ -69,6 +69,7 @@ const std::int64_t& Component::DeclareInteger(std::string name, IntegerParameter
 const double& Component::DeclareReal(std::string name, RealParameter options) {
   ParameterSchema schema{.name = std::move(name), .type = ParameterType::kReal,
                          .min = options.min, .max = options.max,
+                         .allow_infinite = options.allow_infinite,
                          .unit = std::move(options.unit), .doc = std::move(options.doc)};
   if (options.default_value) schema.default_value = *options.default_value;
   return std::get<double>(AddParameter(std::move(schema)));
@@ -102,7 +103,8 @@ const std::vector<std::int64_t>& Component::DeclareIntegerArray(std::string name
 const std::vector<double>& Component::DeclareRealArray(std::string name,
                                                        RealArrayParameter options) {
   ParameterSchema schema{.name = std::move(name), .type = ParameterType::kRealArray,
-                         .min = options.min, .max = options.max, .min_size = options.min_size,
+                         .min = options.min, .max = options.max,
+                         .allow_infinite = options.allow_infinite, .min_size = options.min_size,
                          .max_size = options.max_size, .unit = std::move(options.unit),
                          .doc = std::move(options.doc)};
   if (options.default_value) schema.default_value = *options.default_value;

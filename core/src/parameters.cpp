@@ -106,7 +106,7 @@ std::optional<Number> ParseNumber(const ParameterSchema& schema, std::string_vie
   const auto result = std::from_chars(digits.data(), digits.data() + digits.size(), number);
   const bool whole = result.ec == std::errc() && result.ptr == digits.data() + digits.size();
   if constexpr (std::is_floating_point_v<Number>) {
-    if (whole && !std::isfinite(number)) {
+    if (whole && (std::isnan(number) || (std::isinf(number) && !schema.allow_infinite))) {
       error = "value " + Quoted(text) + " is not a finite real number";
       return std::nullopt;
     }

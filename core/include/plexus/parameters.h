@@ -46,6 +46,8 @@ struct RealParameter {
   std::optional<double> default_value;
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
+  // Whether "inf" / "-inf" are values (a limit that may be absent), rather than typing mistakes.
+  bool allow_infinite = false;
   std::string unit;
   std::string doc;
 };
@@ -76,6 +78,7 @@ struct RealArrayParameter {
   std::optional<std::vector<double>> default_value;
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
+  bool allow_infinite = false;  // as for RealParameter, per element
   std::size_t min_size = 0;
   std::size_t max_size = std::numeric_limits<std::size_t>::max();
   std::string unit;
@@ -90,6 +93,7 @@ struct ParameterSchema {
   // Numeric range (of each element for arrays); infinite or integer limits when unbounded.
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
+  bool allow_infinite = false;  // kReal, kRealArray: "inf" and "-inf" parse (within the range)
   std::size_t min_size = 0;
   std::size_t max_size = std::numeric_limits<std::size_t>::max();
   std::vector<std::string> choices;  // kEnum only

@@ -12,9 +12,11 @@ Gain::Gain()
       bias_(DeclareReal("bias", {.default_value = 0.0, .doc = "added after the gain"})),
       output_min_(
           DeclareReal("output_min", {.default_value = -std::numeric_limits<double>::infinity(),
+                                     .allow_infinite = true,
                                      .doc = "lower limit of y; unbounded by default"})),
       output_max_(
           DeclareReal("output_max", {.default_value = std::numeric_limits<double>::infinity(),
+                                     .allow_infinite = true,
                                      .doc = "upper limit of y; unbounded by default"})),
       u_(DeclareInput<msg::Scalar>("u", {.doc = "input signal"})),
       y_(DeclareOutput<msg::Scalar>("y", {.doc = "gain * u + bias, limited"})) {

@@ -15,7 +15,6 @@ using test::kInfinity;
 using ::testing::HasSubstr;
 using test::Sample;
 
-
 class GainTest : public ::testing::Test {
  protected:
   void Start(std::initializer_list<std::pair<const char*, const char*>> parameters) {
@@ -58,6 +57,12 @@ TEST_F(GainTest, BehaviourClampsToTheLimits) {
   EXPECT_EQ(Apply(0.1), 1.0);
   EXPECT_EQ(Apply(0.5), 2.0);
   EXPECT_EQ(Apply(-0.5), -1.0);
+}
+
+TEST_F(GainTest, BehaviourTakesInfiniteLimitsAsWrittenInAGraph) {
+  Start({{"output_min", "0"}, {"output_max", "inf"}});
+  EXPECT_EQ(Apply(-3.0), 0.0);
+  EXPECT_EQ(Apply(1e300), 1e300);
 }
 
 TEST_F(GainTest, BehaviourUsesTheNewestOfSeveralSamples) {

@@ -21,9 +21,11 @@ Pid::Pid()
                              .doc = "derivative gain, command per unit of error rate"})),
       output_min_(
           DeclareReal("output_min", {.default_value = -std::numeric_limits<double>::infinity(),
+                                     .allow_infinite = true,
                                      .doc = "lower limit of command; unbounded by default"})),
       output_max_(
           DeclareReal("output_max", {.default_value = std::numeric_limits<double>::infinity(),
+                                     .allow_infinite = true,
                                      .doc = "upper limit of command; unbounded by default"})),
       derivative_on_(
           DeclareEnum("derivative_on", {.choices = ChoiceNames(kDerivativeOn),

@@ -123,6 +123,25 @@ TEST(ParseRealTest, RejectsTextAndNonFiniteValues) {
   EXPECT_EQ(ErrorOf(schema, "1e999"), "value 1e999 does not fit in a real number");
 }
 
+TEST(ParseRealTest, AcceptsInfinityOnlyWhereDeclaredAndWithinTheRange) {
+  ParameterSchema limit = Schema(ParameterType::kReal);
+  limit.allow_infinite = true;
+  EXPECT_EQ(ValueOf<double>(limit, "inf"), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(ValueOf<double>(limit, "-inf"), -std::numeric_limits<double>::infinity());
+  EXPECT_EQ(ValueOf<double>(limit, "+inf"), std::numeric_limits<double>::infinity());
+  EXPECT_EQ(ErrorOf(limit, "nan"), "value \"nan\" is not a finite real number");
+  // What `plexus plugins` prints for an infinite default reads back.
+  EXPECT_EQ(ValueOf<double>(limit, FormatParameterValue(-std::numeric_limits<double>::infinity())),
+            -std::numeric_limits<double>::infinity());
+  ParameterSchema non_negative_limit = RealSchema(0, std::numeric_limits<double>::infinity());
+  non_negative_limit.allow_infinite = true;
+  EXPECT_EQ(ErrorOf(non_negative_limit, "-inf"), "value -inf is out of range: it must be >= 0");
+  ParameterSchema limits = Schema(ParameterType::kRealArray);
+  limits.allow_infinite = true;
+  EXPECT_EQ(ValueOf<std::vector<double>>(limits, "0, inf"),
+            (std::vector<double>{0, std::numeric_limits<double>::infinity()}));
+}
+
 TEST(ParseRealTest, ChecksTheRangeNamingTheUnit) {
   EXPECT_EQ(ErrorOf(RealSchema(0, 100, "rad/s"), "150"),
             "value 150 is out of range [0, 100] rad/s");
