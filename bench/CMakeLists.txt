@@ -30,7 +30,7 @@ target_include_directories(plexus_bench PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 add_executable(plexus_micro_bench micro/executor_bench.cpp)
 target_link_libraries(plexus_micro_bench PRIVATE plexus plexus_bench_msgs benchmark::benchmark)
 target_include_directories(plexus_micro_bench PRIVATE
-  "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_SOURCE_DIR}/core/src")
+  "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_SOURCE_DIR}/core/src" "${CMAKE_SOURCE_DIR}/tests")
 
 # The raw baseline uses fastddsgen's own PubSubType for the same IDL, without any Plexus code:
 # its own generation, since plexus_add_idl compiles only the type classes.

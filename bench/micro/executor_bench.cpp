@@ -32,15 +32,13 @@
 #include "component_instance.h"
 #include "plexus/bench/bench.h"
 #include "runtime/executor.h"
+#include "support/executor_rig.h"
 
 namespace plexus::bench {
 namespace {
 
 using internal::ClockMode;
-using internal::ComponentInstance;
 using internal::Executor;
-using internal::ExecutorOptions;
-using internal::ScheduledComponent;
 using internal::TopicBuffer;
 
 // A TSC stamp: a few ns to take, against ~20-40 ns for clock_gettime under kvm-clock.
@@ -153,57 +151,29 @@ class ChainLink final : public Component {
   Sample64 sample_;
 };
 
-class Rig {
+// The shared rig with 64-byte topics, numbered names and lockstep runs of `ticks` 1 kHz ticks;
+// a benchmark that cannot be wired is a bug, so it aborts.
+class Rig : public plexus::testing::ExecutorRig {
  public:
   template <typename C, typename... Args>
   C& Add(Args&&... args) {
-    auto component = std::make_unique<C>(std::forward<Args>(args)...);
-    C& reference = *component;
-    instances_.push_back(std::make_unique<ComponentInstance>(
-        nullptr, std::move(component), "c" + std::to_string(instances_.size()), "bench/test"));
-    return reference;
+    return ExecutorRig::Add<C>("c" + std::to_string(++components_), std::forward<Args>(args)...);
   }
-  TopicBuffer& Topic() {
-    topics_.push_back(std::make_unique<TopicBuffer>("t" + std::to_string(topics_.size()),
-                                                    TypeSupportFor<Sample64>(), 1, &now_));
-    return *topics_.back();
-  }
+  TopicBuffer& Topic() { return ExecutorRig::Topic<Sample64>("t" + std::to_string(++topics_), 1); }
   void Connect(std::size_t instance, const std::string& port, TopicBuffer& topic) {
-    if (!instances_[instance]->Connect(port, &topic).ok()) std::abort();
+    if (!ExecutorRig::Connect(instance, port, topic).ok()) std::abort();
   }
-  // Lockstep; one Run() covers `ticks` ticks of the 1 kHz components.
   Executor& Build(int ticks) {
-    std::vector<ScheduledComponent> schedule;
-    for (auto& instance : instances_) {
-      if (!instance->Configure({.simulated = true}).ok() || !instance->Activate().ok()) std::abort();
-      const Trigger& trigger = instance->component().trigger();
-      ScheduledComponent scheduled{.instance = instance.get()};
-      if (trigger.kind == Trigger::Kind::kPeriodic) {
-        scheduled.period_ns = SecondsToNs(1.0 / trigger.rate_hz);
-        scheduled.rate_hz = trigger.rate_hz;
-      } else {
-        scheduled.trigger = static_cast<InputBase*>(instance->component().FindPort(trigger.input));
-      }
-      schedule.push_back(scheduled);
+    if (!ExecutorRig::Build({.mode = ClockMode::kSimulated, .duration_ns = ticks * 1'000'000LL})
+             .ok()) {
+      std::abort();
     }
-    executor_ = std::make_unique<Executor>(
-        std::move(schedule),
-        ExecutorOptions{.mode = ClockMode::kSimulated, .duration_ns = ticks * 1'000'000LL},
-        nullptr, &now_);
-    return *executor_;
-  }
-  ~Rig() {
-    for (auto& instance : instances_) {
-      instance->Deactivate();
-      instance->Cleanup();
-    }
+    return executor();
   }
 
  private:
-  TimeNs now_ = 0;
-  std::vector<std::unique_ptr<TopicBuffer>> topics_;
-  std::vector<std::unique_ptr<ComponentInstance>> instances_;
-  std::unique_ptr<Executor> executor_;
+  int components_ = 0;
+  int topics_ = 0;
 };
 
 void BM_StampPair(benchmark::State& state) {

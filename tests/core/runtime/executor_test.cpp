@@ -10,6 +10,7 @@
 #include "component_instance.h"
 #include "plexus/msg/signals.h"
 #include "support/allocation_counter.h"
+#include "support/executor_rig.h"
 
 namespace plexus::internal {
 namespace {
@@ -82,55 +83,24 @@ class Failing final : public Component {
   Output<Scalar>& out_ = DeclareOutput<Scalar>("out", {.safe_value = Scalar()});
 };
 
-// A small graph wired by hand, as the host would from a validated graph.
-class Rig {
+// The shared rig, with Scalar topics and gtest's checks.
+class Rig : public plexus::testing::ExecutorRig {
  public:
-  template <typename C, typename... Args>
-  C& Add(const std::string& name, Args&&... args) {
-    auto component = std::make_unique<C>(std::forward<Args>(args)...);
-    C& reference = *component;
-    instances_.push_back(
-        std::make_unique<ComponentInstance>(nullptr, std::move(component), name, "test"));
-    return reference;
-  }
   TopicBuffer& Topic(const std::string& name, std::size_t depth = 4) {
-    topics_.push_back(std::make_unique<TopicBuffer>(name, TypeSupportFor<Scalar>(), depth, &now_));
-    return *topics_.back();
+    return ExecutorRig::Topic<Scalar>(name, depth);
   }
   void Connect(std::size_t instance, const std::string& port, TopicBuffer& topic) {
-    ASSERT_TRUE(instances_[instance]->Connect(port, &topic).ok());
+    ASSERT_TRUE(ExecutorRig::Connect(instance, port, topic).ok()) << port;
   }
   void Build(TimeNs duration_ns, ClockMode mode = ClockMode::kSimulated) {
-    std::vector<ScheduledComponent> schedule;
-    for (auto& instance : instances_) {
-      EXPECT_TRUE(instance->Configure({}).ok());
-      EXPECT_TRUE(instance->Activate().ok());
-      const Trigger& trigger = instance->component().trigger();
-      ScheduledComponent scheduled{.instance = instance.get()};
-      if (trigger.kind == Trigger::Kind::kPeriodic) {
-        scheduled.period_ns = SecondsToNs(1.0 / trigger.rate_hz);
-        scheduled.rate_hz = trigger.rate_hz;
-      } else {
-        scheduled.trigger = static_cast<InputBase*>(instance->component().FindPort(trigger.input));
-      }
-      schedule.push_back(scheduled);
-    }
-    executor_ = std::make_unique<Executor>(
-        std::move(schedule), ExecutorOptions{.mode = mode, .duration_ns = duration_ns}, nullptr,
-        &now_);
+    const Status status = ExecutorRig::Build({.mode = mode, .duration_ns = duration_ns});
+    ASSERT_TRUE(status.ok()) << status.message();
   }
-  ExecutorReport Run(TimeNs duration_ns, ClockMode mode = ClockMode::kSimulated) {
-    Build(duration_ns, mode);
-    return executor_->Run();
+  ExecutorReport Run(TimeNs duration_ns) {
+    Build(duration_ns);
+    if (::testing::Test::HasFatalFailure()) return {};
+    return executor().Run();
   }
-  Executor& executor() { return *executor_; }
-  ComponentInstance& instance(std::size_t i) { return *instances_[i]; }
-
- private:
-  TimeNs now_ = 0;
-  std::vector<std::unique_ptr<TopicBuffer>> topics_;
-  std::vector<std::unique_ptr<ComponentInstance>> instances_;
-  std::unique_ptr<Executor> executor_;
 };
 
 TEST(Executor, WriterBeforeReaderSeesThisTicksSample) {
