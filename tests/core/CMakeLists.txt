@@ -1,3 +1,4 @@
 add_subdirectory(graph)
 add_subdirectory(reflect)
 add_subdirectory(runtime)
+add_subdirectory(testing)

@@ -43,7 +43,12 @@ Status ComponentHarness::Set(const std::string& parameter, const std::string& va
     if (!parsed.value) return Status::Error("parameter \"" + parameter + "\": " + parsed.error);
     return impl_->instance->SetParameter(parameter, *parsed.value);
   }
-  return Status::Error("no parameter \"" + parameter + "\"");
+  std::string known;
+  for (const ParameterSchema& schema : component().parameter_schemas()) {
+    known += (known.empty() ? "" : ", ") + schema.name;
+  }
+  return Status::Error("no parameter \"" + parameter + "\"; parameters: " +
+                       (known.empty() ? "none" : known));
 }
 
 Status ComponentHarness::Configure(ConfigureContext context) {
@@ -57,6 +62,14 @@ Status ComponentHarness::Start(ConfigureContext context) {
 }
 void ComponentHarness::Deactivate() { impl_->instance->Deactivate(); }
 void ComponentHarness::Cleanup() { impl_->instance->Cleanup(); }
+
+void ComponentHarness::SetTime(TimeNs now_ns) {
+  if (now_ns < now_ns_) {
+    throw std::logic_error("SetTime(" + std::to_string(now_ns) + ") is before the graph time " +
+                           std::to_string(now_ns_));
+  }
+  now_ns_ = now_ns;
+}
 
 StepResult ComponentHarness::Step(TimeNs now_ns) {
   now_ns_ = now_ns;

@@ -53,6 +53,9 @@ class ComponentHarness {
   StepResult Step(TimeNs now_ns);
   // Current graph time as ports see it (stamps of written samples).
   TimeNs now_ns() const { return now_ns_; }
+  // Moves the graph time to `now_ns` without stepping, so that samples fed next arrive then (an
+  // input that arrives between two steps, or goes stale before one). Throws if time would go back.
+  void SetTime(TimeNs now_ns);
 
   // Binds the AnyInputs port `port` to a new topic named `topic` of type T (a graph may bind such
   // a port to several topics); Feed() and Written() then take the topic's name. Before Configure().
@@ -61,8 +64,8 @@ class ComponentHarness {
     BindAnyTopic(port, topic, TypeSupportFor<T>());
   }
 
-  // Writes a sample to the topic of input `input` (or of a BindAny() topic), stamped at the
-  // current graph time.
+  // Writes a sample to the topic of input `input` (or of a BindAny() topic), arriving at the
+  // current graph time: that of the last Step() or SetTime().
   template <typename T>
   void Feed(const std::string& input, const T& sample) {
     TopicOf(input, TypeSupportFor<T>()).Write(&sample);
