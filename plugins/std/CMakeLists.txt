@@ -1,15 +1,17 @@
 # The plexus_std plugin: the standard signal, control and plant blocks (README.md lists them).
 #
 # Component sources are compiled once, into plexus_std_components, which both the plugin and the
-# unit tests link. The PID law is a library of its own so that other controllers (gain-scheduled,
-# 2-DOF) reuse it: target_link_libraries(<target> PRIVATE plexus_std_pid_law) and
-# #include "std/pid/pid_law.h".
+# unit tests link. The PID law and its gain schedule are a library of their own so that other
+# controllers (2-DOF, ...) reuse them: target_link_libraries(<target> PRIVATE plexus_std_pid_law)
+# and #include "std/pid/pid_law.h" / "std/pid/gain_schedule.h".
 
 # Sources include each other as "std/<component>/<file>.h", from the plugins/ directory.
 cmake_path(GET CMAKE_CURRENT_SOURCE_DIR PARENT_PATH PLEXUS_STD_INCLUDE_DIR)
 
-add_library(plexus_std_pid_law STATIC pid/pid_law.cpp)
-target_include_directories(plexus_std_pid_law PUBLIC "${PLEXUS_STD_INCLUDE_DIR}")
+add_library(plexus_std_pid_law STATIC pid/pid_law.cpp pid/gain_schedule.cpp)
+target_include_directories(plexus_std_pid_law PUBLIC
+  "${PLEXUS_STD_INCLUDE_DIR}"
+  "$<TARGET_PROPERTY:plexus,INTERFACE_INCLUDE_DIRECTORIES>")
 
 add_library(plexus_std_components STATIC
   csv_recorder/csv_recorder.cpp
@@ -54,7 +56,8 @@ if(PLEXUS_BUILD_TESTS)
   plexus_std_test(plexus_std_gain_test SOURCES gain/gain_test.cpp)
   plexus_std_test(plexus_std_first_order_plant_test
     SOURCES first_order_plant/first_order_plant_test.cpp)
-  plexus_std_test(plexus_std_pid_test SOURCES pid/pid_law_test.cpp pid/pid_test.cpp)
+  plexus_std_test(plexus_std_pid_test
+    SOURCES pid/pid_law_test.cpp pid/gain_schedule_test.cpp pid/pid_test.cpp)
   plexus_std_test(plexus_std_delay_test SOURCES delay/delay_test.cpp)
   # The recorder turns samples into text through the reflection layer: link all of libplexus.
   plexus_std_test(plexus_std_csv_recorder_test SOURCES csv_recorder/csv_recorder_test.cpp)

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <utility>
 
 #include "std/common/checks.h"
 
@@ -49,6 +50,28 @@ Pid::Pid()
            .min = 0.0,
            .unit = "1/s",
            .doc = "rate at which back_calculation pulls the integrator back to the limit"})),
+      schedule_(DeclareEnum(
+          "schedule", {.choices = ChoiceNames(kSchedule),
+                       .default_value = "none",
+                       .doc = "gains scheduled on the reference: none (kp, ki, kd), piecewise "
+                              "(constant per subrange) or fuzzy (linear between subranges)"})),
+      schedule_bounds_(DeclareRealArray(
+          "schedule_bounds", {.default_value = std::vector<double>{},
+                              .doc = "increasing reference values b_0 .. b_m that cut the "
+                                     "reference range into m subranges, unit of the reference"})),
+      kp_schedule_(DeclareRealArray(
+          "kp_schedule", {.default_value = std::vector<double>{},
+                          .min = 0.0,
+                          .doc = "kp of each subrange (at its midpoint for fuzzy)"})),
+      ki_schedule_(DeclareRealArray("ki_schedule", {.default_value = std::vector<double>{},
+                                                    .min = 0.0,
+                                                    .unit = "1/s",
+                                                    .doc = "ki of each subrange"})),
+      kd_schedule_(DeclareRealArray(
+          "kd_schedule", {.default_value = std::vector<double>{},
+                          .min = 0.0,
+                          .unit = "s",
+                          .doc = "kd of each subrange; empty: 0 in every subrange"})),
       reference_(DeclareInput<msg::Scalar>("reference", {.doc = "setpoint r"})),
       measurement_(DeclareInput<msg::Scalar>("measurement", {.doc = "controlled variable y"})),
       feedforward_(DeclareInput<msg::Scalar>(
@@ -82,7 +105,52 @@ Status Pid::Configure(const ConfigureContext&) {
         FormatParameterValue(back_calculation_gain_) + ")");
   }
   gains_ = {.kp = kp_, .ki = ki_, .kd = kd_};
+  if (Status s = ConfigureSchedule(); !s.ok()) return s;
   law_ = PidLaw(options);
+  return Status::Ok();
+}
+
+Status Pid::ConfigureSchedule() {
+  gain_schedule_.reset();
+  Schedule schedule = Schedule::kNone;
+  if (Status s = ResolveChoice("schedule", schedule_, kSchedule, schedule); !s.ok()) return s;
+  if (schedule == Schedule::kNone) {
+    // Schedule values without a schedule are a half-edited graph, not something to ignore.
+    for (const auto& [name, values] :
+         {std::pair{"schedule_bounds", &schedule_bounds_}, std::pair{"kp_schedule", &kp_schedule_},
+          std::pair{"ki_schedule", &ki_schedule_}, std::pair{"kd_schedule", &kd_schedule_}}) {
+      if (!values->empty()) {
+        return Status::Error(std::string(name) +
+                             " is set but schedule is none (set schedule to piecewise or fuzzy, "
+                             "or remove it)");
+      }
+    }
+    return Status::Ok();
+  }
+  const std::size_t subranges = schedule_bounds_.empty() ? 0 : schedule_bounds_.size() - 1;
+  for (const auto& [name, values] : {std::pair{"kp_schedule", &kp_schedule_},
+                                     std::pair{"ki_schedule", &ki_schedule_},
+                                     std::pair{"kd_schedule", &kd_schedule_}}) {
+    const bool optional_and_empty = values == &kd_schedule_ && values->empty();
+    if (values->size() != subranges && !optional_and_empty) {
+      return Status::Error(std::string(name) + " has " + std::to_string(values->size()) +
+                           " values, but schedule_bounds (" +
+                           FormatParameterValue(schedule_bounds_) + ") makes " +
+                           std::to_string(subranges) + " subranges");
+    }
+  }
+  std::vector<PidLaw::Gains> gains(subranges);
+  for (std::size_t j = 0; j < subranges; ++j) {
+    gains[j] = {.kp = kp_schedule_[j],
+                .ki = ki_schedule_[j],
+                .kd = kd_schedule_.empty() ? 0.0 : kd_schedule_[j]};
+  }
+  Status status = Status::Ok();
+  gain_schedule_ = GainSchedule::Create(schedule == Schedule::kPiecewise
+                                            ? GainSchedule::Interpolation::kPiecewiseConstant
+                                            : GainSchedule::Interpolation::kPiecewiseLinear,
+                                        schedule_bounds_, std::move(gains), status);
+  if (!status.ok()) return Status::Error("schedule_bounds: " + status.message());
   return Status::Ok();
 }
 
@@ -108,7 +176,8 @@ StepResult Pid::Step(const StepContext& context) {
   }
   if (!CheckTimeAdvanced(log(), context)) return StepResult::kError;
   msg::Scalar command;
-  command.value(law_.Step(reference, measurement, NsToSeconds(context.dt_ns), gains_, feedforward));
+  const PidLaw::Gains gains = gain_schedule_ ? gain_schedule_->At(reference) : gains_;
+  command.value(law_.Step(reference, measurement, NsToSeconds(context.dt_ns), gains, feedforward));
   command_.Write(command);
   return StepResult::kOk;
 }

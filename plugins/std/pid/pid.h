@@ -1,16 +1,21 @@
 // File: std/pid/pid.h
 //
 // std/Pid: a PID controller with output limits, anti-windup, a filtered derivative on error or
-// on measurement and an optional feedforward input; the law itself is PidLaw (pid_law.h), with
-// the measured sample interval as dt. README.md gives the equations, parameters and failure modes.
+// on measurement, an optional feedforward input and optional gains scheduled on the reference
+// (piecewise constant or piecewise linear, "piecewise" and "fuzzy" PID); the law itself is PidLaw
+// (pid_law.h), with the measured sample interval as dt, and the schedule GainSchedule
+// (gain_schedule.h). README.md gives the equations, parameters and failure modes.
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "plexus/component.h"
 #include "plexus/msg/signals.h"
 #include "std/common/choices.h"
+#include "std/pid/gain_schedule.h"
 #include "std/pid/pid_law.h"
 
 namespace plexus::std_blocks {
@@ -21,6 +26,9 @@ class Pid final : public Component {
   static constexpr std::array<Choice<PidLaw::DerivativeOn>, 2> kDerivativeOn{
       {{"error", PidLaw::DerivativeOn::kError},
        {"measurement", PidLaw::DerivativeOn::kMeasurement}}};
+  enum class Schedule { kNone, kPiecewise, kFuzzy };
+  static constexpr std::array<Choice<Schedule>, 3> kSchedule{
+      {{"none", Schedule::kNone}, {"piecewise", Schedule::kPiecewise}, {"fuzzy", Schedule::kFuzzy}}};
   static constexpr std::array<Choice<PidLaw::AntiWindup>, 3> kAntiWindup{
       {{"clamping", PidLaw::AntiWindup::kClamping},
        {"back_calculation", PidLaw::AntiWindup::kBackCalculation},
@@ -33,6 +41,8 @@ class Pid final : public Component {
   StepResult Step(const StepContext& context) override;
 
  private:
+  Status ConfigureSchedule();
+
   const double& kp_;
   const double& ki_;
   const double& kd_;
@@ -42,12 +52,18 @@ class Pid final : public Component {
   const double& derivative_filter_time_constant_;
   const std::string& anti_windup_;
   const double& back_calculation_gain_;
+  const std::string& schedule_;
+  const std::vector<double>& schedule_bounds_;
+  const std::vector<double>& kp_schedule_;
+  const std::vector<double>& ki_schedule_;
+  const std::vector<double>& kd_schedule_;
   Input<msg::Scalar>& reference_;
   Input<msg::Scalar>& measurement_;
   Input<msg::Scalar>& feedforward_;
   Output<msg::Scalar>& command_;
 
-  PidLaw::Gains gains_;
+  PidLaw::Gains gains_;                      // without a schedule
+  std::optional<GainSchedule> gain_schedule_;  // with one
   PidLaw law_;
 };
 

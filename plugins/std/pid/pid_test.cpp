@@ -64,7 +64,28 @@ TEST_F(PidTest, TopologyMatchesReadme) {
         .type = ParameterType::kEnum,
         .default_value = std::string("clamping"),
         .choices = {"clamping", "back_calculation", "none"}},
-       {.name = "back_calculation_gain", .default_value = 1.0, .min = 0.0, .unit = "1/s"}});
+       {.name = "back_calculation_gain", .default_value = 1.0, .min = 0.0, .unit = "1/s"},
+       {.name = "schedule",
+        .type = ParameterType::kEnum,
+        .default_value = std::string("none"),
+        .choices = {"none", "piecewise", "fuzzy"}},
+       {.name = "schedule_bounds",
+        .type = ParameterType::kRealArray,
+        .default_value = std::vector<double>{}},
+       {.name = "kp_schedule",
+        .type = ParameterType::kRealArray,
+        .default_value = std::vector<double>{},
+        .min = 0.0},
+       {.name = "ki_schedule",
+        .type = ParameterType::kRealArray,
+        .default_value = std::vector<double>{},
+        .min = 0.0,
+        .unit = "1/s"},
+       {.name = "kd_schedule",
+        .type = ParameterType::kRealArray,
+        .default_value = std::vector<double>{},
+        .min = 0.0,
+        .unit = "s"}});
 }
 
 TEST_F(PidTest, BehaviourProportional) {
@@ -183,6 +204,68 @@ TEST_F(PidTest, BehaviourAntiWindupAvoidsTheOvershootOfAWoundUpIntegrator) {
   EXPECT_EQ(back_calculation.seconds_above_2_percent, 0.0);
 }
 
+// The PneuNet study's subranges with the manual gains of its Table II, proportional only so that
+// each step's command shows the gain of the moment.
+constexpr std::initializer_list<std::pair<const char*, const char*>> kScheduled = {
+    {"schedule_bounds", "0, 30, 60, 90"}, {"kp_schedule", "1, 2, 5"}, {"ki_schedule", "0, 0, 0"}};
+
+TEST_F(PidTest, BehaviourPiecewiseScheduleUsesTheGainsOfTheReferencesSubrange) {
+  for (const auto& [name, value] : kScheduled) ASSERT_TRUE(harness_.Set(name, value).ok());
+  Start({{"schedule", "piecewise"}});
+  // Error 1 each time: the command is the kp of the moment.
+  EXPECT_DOUBLE_EQ(StepAt(0.00, 15.0, 14.0), 1.0);
+  EXPECT_DOUBLE_EQ(StepAt(0.01, 30.0, 29.0), 2.0);  // a bound takes the upper subrange
+  EXPECT_DOUBLE_EQ(StepAt(0.02, 59.0, 58.0), 2.0);
+  EXPECT_DOUBLE_EQ(StepAt(0.03, 75.0, 74.0), 5.0);
+  EXPECT_DOUBLE_EQ(StepAt(0.04, 95.0, 94.0), 5.0);  // beyond the range: the last subrange
+}
+
+TEST_F(PidTest, BehaviourFuzzyScheduleInterpolatesBetweenSubrangeMidpoints) {
+  for (const auto& [name, value] : kScheduled) ASSERT_TRUE(harness_.Set(name, value).ok());
+  Start({{"schedule", "fuzzy"}});
+  EXPECT_DOUBLE_EQ(StepAt(0.00, 15.0, 14.0), 1.0);
+  EXPECT_DOUBLE_EQ(StepAt(0.01, 30.0, 29.0), 1.5);
+  EXPECT_DOUBLE_EQ(StepAt(0.02, 60.0, 59.0), 3.5);
+  EXPECT_DOUBLE_EQ(StepAt(0.03, 10.0, 9.0), 1.0);  // below the first midpoint: held
+}
+
+TEST_F(PidTest, BehaviourScheduleChangesKiWithoutABumpInTheIntegral) {
+  ASSERT_TRUE(harness_.Set("schedule_bounds", "0, 30, 60").ok());
+  ASSERT_TRUE(harness_.Set("kp_schedule", "0, 0").ok());
+  ASSERT_TRUE(harness_.Set("ki_schedule", "1, 10").ok());
+  Start({{"schedule", "piecewise"}});
+  const double before = StepAt(0.0, 20.0, 19.0);  // ki 1, error 1, 10 ms
+  EXPECT_DOUBLE_EQ(before, 0.01);
+  // Into the next subrange: what was integrated stays; only new error is weighted by ki 10.
+  EXPECT_DOUBLE_EQ(StepAt(0.01, 40.0, 39.0), 0.01 + 10 * 0.01);
+}
+
+TEST_F(PidTest, ErrorMessagesRefuseAScheduleThatDoesNotFitItsBounds) {
+  ASSERT_TRUE(harness_.Set("schedule", "fuzzy").ok());
+  ASSERT_TRUE(harness_.Set("schedule_bounds", "0, 30, 60, 90").ok());
+  ASSERT_TRUE(harness_.Set("kp_schedule", "1, 1").ok());
+  ASSERT_TRUE(harness_.Set("ki_schedule", "1, 2, 5").ok());
+  EXPECT_THAT(harness_.Configure().message(),
+              HasSubstr("kp_schedule has 2 values, but schedule_bounds (0, 30, 60, 90) makes 3 subranges"));
+
+  ComponentHarness unsorted(std::make_unique<Pid>());
+  for (const auto& [name, value] : {std::pair{"schedule", "piecewise"},
+                                    {"schedule_bounds", "0, 60, 30"},
+                                    {"kp_schedule", "1, 1"},
+                                    {"ki_schedule", "1, 1"}}) {
+    ASSERT_TRUE(unsorted.Set(name, value).ok()) << name;
+  }
+  EXPECT_THAT(unsorted.Configure().message(),
+              HasSubstr("schedule_bounds: bounds must increase: bound 2 (30) is not greater "
+                        "than bound 1 (60)"));
+
+  ComponentHarness unscheduled(std::make_unique<Pid>());
+  ASSERT_TRUE(unscheduled.Set("ki_schedule", "1, 2").ok());
+  EXPECT_THAT(unscheduled.Configure().message(),
+              HasSubstr("ki_schedule is set but schedule is none (set schedule to piecewise or "
+                        "fuzzy, or remove it)"));
+}
+
 TEST_F(PidTest, BehaviourWritesTheSafeCommandUntilBothInputsHaveASample) {
   Start({{"kp", "1"}});
   harness_.Feed("reference", Sample(3.0));
@@ -267,6 +350,10 @@ TEST_F(PidTest, RealTimeStepsDoNotAllocate) {
   for (const char* anti_windup : {"clamping", "back_calculation", "none"}) {
     SCOPED_TRACE(anti_windup);
     ComponentHarness harness(std::make_unique<Pid>());
+    if (anti_windup == std::string("back_calculation")) {  // and with a schedule
+      for (const auto& [name, value] : kScheduled) ASSERT_TRUE(harness.Set(name, value).ok());
+      ASSERT_TRUE(harness.Set("schedule", "fuzzy").ok());
+    }
     for (const auto& [name, value] : {std::pair{"kp", "3"},
                                       {"ki", "5"},
                                       {"kd", "0.1"},
