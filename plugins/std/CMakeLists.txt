@@ -9,6 +9,11 @@
 cmake_path(GET CMAKE_CURRENT_SOURCE_DIR PARENT_PATH PLEXUS_STD_INCLUDE_DIR)
 
 add_library(plexus_std_pid_law STATIC pid/pid_law.cpp pid/gain_schedule.cpp)
+# Algorithm 1 of the PneuNet study, for tuners of any controller.
+add_library(plexus_std_tuning STATIC tuning/coordinate_descent.cpp)
+target_include_directories(plexus_std_tuning PUBLIC
+  "${PLEXUS_STD_INCLUDE_DIR}"
+  "$<TARGET_PROPERTY:plexus,INTERFACE_INCLUDE_DIRECTORIES>")
 target_include_directories(plexus_std_pid_law PUBLIC
   "${PLEXUS_STD_INCLUDE_DIR}"
   "$<TARGET_PROPERTY:plexus,INTERFACE_INCLUDE_DIRECTORIES>")
@@ -59,6 +64,8 @@ if(PLEXUS_BUILD_TESTS)
   plexus_std_test(plexus_std_pid_test
     SOURCES pid/pid_law_test.cpp pid/gain_schedule_test.cpp pid/pid_test.cpp)
   plexus_std_test(plexus_std_delay_test SOURCES delay/delay_test.cpp)
+  plexus_std_test(plexus_std_tuning_test SOURCES tuning/coordinate_descent_test.cpp)
+  target_link_libraries(plexus_std_tuning_test PRIVATE plexus_std_tuning)
   # The recorder turns samples into text through the reflection layer: link all of libplexus.
   plexus_std_test(plexus_std_csv_recorder_test SOURCES csv_recorder/csv_recorder_test.cpp)
   target_link_libraries(plexus_std_csv_recorder_test PRIVATE
