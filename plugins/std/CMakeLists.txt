@@ -11,12 +11,11 @@ cmake_path(GET CMAKE_CURRENT_SOURCE_DIR PARENT_PATH PLEXUS_STD_INCLUDE_DIR)
 add_library(plexus_std_pid_law STATIC pid/pid_law.cpp pid/gain_schedule.cpp)
 # Algorithm 1 of the PneuNet study, for tuners of any controller.
 add_library(plexus_std_tuning STATIC tuning/coordinate_descent.cpp)
-target_include_directories(plexus_std_tuning PUBLIC
-  "${PLEXUS_STD_INCLUDE_DIR}"
-  "$<TARGET_PROPERTY:plexus,INTERFACE_INCLUDE_DIRECTORIES>")
-target_include_directories(plexus_std_pid_law PUBLIC
-  "${PLEXUS_STD_INCLUDE_DIR}"
-  "$<TARGET_PROPERTY:plexus,INTERFACE_INCLUDE_DIRECTORIES>")
+foreach(library plexus_std_pid_law plexus_std_tuning)
+  target_include_directories(${library} PUBLIC
+    "${PLEXUS_STD_INCLUDE_DIR}"
+    "$<TARGET_PROPERTY:plexus,INTERFACE_INCLUDE_DIRECTORIES>")
+endforeach()
 
 add_library(plexus_std_components STATIC
   csv_recorder/csv_recorder.cpp
@@ -33,7 +32,7 @@ target_link_libraries(plexus_std_components PUBLIC plexus_std_pid_law fastcdr)
 add_dependencies(plexus_std_components plexus_msgs)
 
 # Both end up in a shared object that exports nothing but the plugin descriptor.
-set_target_properties(plexus_std_pid_law plexus_std_components PROPERTIES
+set_target_properties(plexus_std_pid_law plexus_std_tuning plexus_std_components PROPERTIES
   POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden)
 
