@@ -22,11 +22,23 @@ find_package(Threads REQUIRED)
 # from the defaults; g++ 12's -Wextra flags every omitted member of those, so that one is off.
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
 
+# The SDK's version is its plugin ABI version, read from plexus/plugin.h so the two cannot differ:
+# it names the CMake package's version and libplexus' soname (docs/sdk.md, "ABI").
+file(STRINGS core/include/plexus/plugin.h PLEXUS_ABI_DEFINES REGEX "^#define PLEXUS_ABI_M")
+string(REGEX REPLACE ".*PLEXUS_ABI_MAJOR ([0-9]+).*" "\\1" PLEXUS_ABI_MAJOR "${PLEXUS_ABI_DEFINES}")
+string(REGEX REPLACE ".*PLEXUS_ABI_MINOR ([0-9]+).*" "\\1" PLEXUS_ABI_MINOR "${PLEXUS_ABI_DEFINES}")
+set(PLEXUS_SDK_VERSION "${PLEXUS_ABI_MAJOR}.${PLEXUS_ABI_MINOR}")
+
+# What PlexusFunctions.cmake needs to know; PlexusConfig.cmake sets the same for an installed SDK.
 set(PLEXUS_IDL_DIR "${CMAKE_CURRENT_SOURCE_DIR}/idl")
+file(GLOB PLEXUS_IDL_FILES CONFIGURE_DEPENDS "${PLEXUS_IDL_DIR}/*.idl")
 set(PLEXUS_SDK_INCLUDE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/core/include")
+set(PLEXUS_MSG_INCLUDE_DIR "${CMAKE_BINARY_DIR}/core/plexus_msgs_generated")
 set(PLEXUS_PLUGIN_OUTPUT_DIR "${CMAKE_BINARY_DIR}/lib/plexus/plugins")
 set(PLEXUS_INSTALL_PLUGIN_DIR "${CMAKE_INSTALL_LIBDIR}/plexus/plugins")
 include(cmake/PlexusFunctions.cmake)
+# What `plexus new plugin` writes (embedded by core/, built in tree by tests/sdk).
+set(PLEXUS_PLUGIN_TEMPLATE_DIR "${CMAKE_CURRENT_SOURCE_DIR}/sdk/templates/plugin")
 
 if(PLEXUS_BUILD_TESTS)
   enable_testing()
@@ -36,6 +48,7 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(plugins)
+include(cmake/PlexusInstall.cmake)
 if(PLEXUS_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

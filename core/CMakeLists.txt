@@ -18,7 +18,6 @@ function(plexus_layer name)
 endfunction()
 
 # The core message vocabulary (plexus::msg), built into libplexus.
-file(GLOB PLEXUS_IDL_FILES CONFIGURE_DEPENDS "${PLEXUS_IDL_DIR}/*.idl")
 plexus_add_idl(plexus_msgs FILES ${PLEXUS_IDL_FILES} PREFIX plexus/msg)
 
 plexus_layer(plexus_base
@@ -63,21 +62,40 @@ target_include_directories(plexus PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/plexus_msgs_generated>"
   "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
 target_link_libraries(plexus PUBLIC fastcdr fastrtps PRIVATE tinyxml2::tinyxml2 Threads::Threads ${CMAKE_DL_LIBS})
-target_compile_definitions(plexus PRIVATE
-  PLEXUS_BUILD_PLUGIN_DIR="${PLEXUS_PLUGIN_OUTPUT_DIR}"
-  PLEXUS_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${PLEXUS_INSTALL_PLUGIN_DIR}")
-set_target_properties(plexus PROPERTIES LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib")
-target_compile_definitions(plexus_runtime PRIVATE
-  PLEXUS_BUILD_PLUGIN_DIR="${PLEXUS_PLUGIN_OUTPUT_DIR}"
-  PLEXUS_INSTALL_PLUGIN_DIR="${CMAKE_INSTALL_PREFIX}/${PLEXUS_INSTALL_PLUGIN_DIR}")
+# The soname changes with the SDK's ABI major, as plugins do (docs/sdk.md). Hosts look for plugins
+# in plexus/plugins next to this library, wherever it is (plugin_loader.h).
+set_target_properties(plexus PROPERTIES
+  LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib"
+  VERSION "${PLEXUS_SDK_VERSION}"
+  SOVERSION "${PLEXUS_ABI_MAJOR}")
 target_link_libraries(plexus_runtime PUBLIC ${CMAKE_DL_LIBS})
+# Plugins name the SDK the same way in tree and out of tree (PlexusFunctions.cmake).
+add_library(Plexus::plexus ALIAS plexus)
+
+# `plexus new plugin` carries the plugin templates (sdk/templates/plugin) in the executable.
+file(GLOB PLEXUS_PLUGIN_TEMPLATES CONFIGURE_DEPENDS "${PLEXUS_PLUGIN_TEMPLATE_DIR}/*.in")
+set(PLEXUS_EMBEDDED_TEMPLATES "${CMAKE_CURRENT_BINARY_DIR}/plugin_templates.cpp")
+add_custom_command(
+  OUTPUT "${PLEXUS_EMBEDDED_TEMPLATES}"
+  COMMAND "${CMAKE_COMMAND}" "-DOUTPUT=${PLEXUS_EMBEDDED_TEMPLATES}"
+          "-DTEMPLATE_DIR=${PLEXUS_PLUGIN_TEMPLATE_DIR}"
+          -P "${CMAKE_SOURCE_DIR}/cmake/PlexusEmbedTemplates.cmake"
+  DEPENDS ${PLEXUS_PLUGIN_TEMPLATES} "${CMAKE_SOURCE_DIR}/cmake/PlexusEmbedTemplates.cmake"
+  COMMENT "embedding the plugin templates"
+  VERBATIM)
 
 add_executable(plexus_cli
   src/cli/main.cpp
   src/cli/arguments.cpp
   src/cli/commands.cpp
   src/cli/new_command.cpp
-  src/cli/test_command.cpp)
+  src/cli/test_command.cpp
+  "${PLEXUS_EMBEDDED_TEMPLATES}")
 target_link_libraries(plexus_cli PRIVATE plexus)
 target_include_directories(plexus_cli PRIVATE "${PLEXUS_PRIVATE_INCLUDE}")
-set_target_properties(plexus_cli PROPERTIES OUTPUT_NAME plexus RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+set_target_properties(plexus_cli PROPERTIES
+  OUTPUT_NAME plexus
+  EXPORT_NAME host
+  RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin"
+  INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+add_executable(Plexus::host ALIAS plexus_cli)

@@ -38,7 +38,8 @@ set_target_properties(plexus_std_pid_law plexus_std_tuning plexus_std_components
 
 plexus_add_plugin(plexus_std
   SOURCES plugin.cpp
-  LIBRARIES plexus_std_components)
+  LIBRARIES plexus_std_components
+  INSTALL)
 
 if(PLEXUS_BUILD_TESTS)
   # plexus_std_test(<name> SOURCES ...): a GoogleTest executable against the components and the

@@ -10,6 +10,19 @@ namespace plexus::internal {
 
 namespace fs = std::filesystem;
 
+std::string LibplexusDirectory() {
+  // The file this function was loaded from: libplexus.so wherever it is (build tree, installed,
+  // relocated prefix), or the executable for a test linked to the object libraries.
+  Dl_info info{};
+  if (dladdr(reinterpret_cast<void*>(&LibplexusDirectory), &info) == 0 ||
+      info.dli_fname == nullptr) {
+    return {};
+  }
+  std::error_code error;
+  const fs::path library = fs::weakly_canonical(info.dli_fname, error);
+  return error ? std::string() : library.parent_path().string();
+}
+
 std::vector<std::string> DefaultPluginSearchPath() {
   std::vector<std::string> path;
   if (const char* variable = std::getenv("PLEXUS_PLUGIN_PATH")) {
@@ -19,8 +32,9 @@ std::vector<std::string> DefaultPluginSearchPath() {
       if (!entry.empty()) path.push_back(entry);
     }
   }
-  path.push_back(PLEXUS_BUILD_PLUGIN_DIR);
-  path.push_back(PLEXUS_INSTALL_PLUGIN_DIR);
+  if (const std::string libplexus_directory = LibplexusDirectory(); !libplexus_directory.empty()) {
+    path.push_back((fs::path(libplexus_directory) / "plexus" / "plugins").string());
+  }
   return path;
 }
 

@@ -1,8 +1,10 @@
 // Finding, checking and loading plugins, and making components from them.
 //
-// Search path, in order: the directories in PLEXUS_PLUGIN_PATH (colon-separated), the build
-// tree's plugin directory (for a host run from its build tree), the install prefix's plugin
-// directory. Every refusal is one sentence naming the file and the reason.
+// Search path, in order: the directories in PLEXUS_PLUGIN_PATH (colon-separated), then
+// plexus/plugins in the directory of the libplexus this process loaded. That one rule serves a
+// build tree (build/lib/plexus/plugins) and an install under any prefix, even a moved one
+// (<prefix>/lib/plexus/plugins), and never mixes the plugins of two. Every refusal is one
+// sentence naming the file and the reason.
 #pragma once
 
 #include <map>
@@ -17,6 +19,8 @@
 namespace plexus::internal {
 
 std::vector<std::string> DefaultPluginSearchPath();
+// The directory of the libplexus this process loaded; empty if the loader cannot tell.
+std::string LibplexusDirectory();
 
 struct LoadedPlugin {
   std::string file;

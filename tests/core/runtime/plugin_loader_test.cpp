@@ -5,6 +5,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+
 namespace plexus::internal {
 namespace {
 
@@ -41,6 +43,17 @@ TEST(PluginLoader, LoadsByNameFromTheSearchPath) {
   PluginCatalog catalog(std::vector<std::string>{PluginDir("test_duplicate"), PluginDir("test_good")});
   EXPECT_TRUE(catalog.Load("test_good").ok());
   EXPECT_NE(catalog.Find("test/Constant"), nullptr);
+}
+
+TEST(PluginLoader, SearchesTheEnvironmentThenNextToTheLibplexusLoaded) {
+  // This test links libplexus from the build tree: build/lib/libplexus.so, plugins in
+  // build/lib/plexus/plugins. An installed libplexus finds <prefix>/lib/plexus/plugins the same way.
+  const std::string next_to_libplexus = std::string(PLEXUS_BINARY_DIR) + "/lib/plexus/plugins";
+  ASSERT_EQ(setenv("PLEXUS_PLUGIN_PATH", "/first:/second", 1), 0);
+  EXPECT_EQ(DefaultPluginSearchPath(),
+            (std::vector<std::string>{"/first", "/second", next_to_libplexus}));
+  ASSERT_EQ(unsetenv("PLEXUS_PLUGIN_PATH"), 0);
+  EXPECT_EQ(DefaultPluginSearchPath(), std::vector<std::string>{next_to_libplexus});
 }
 
 TEST(PluginLoader, NotFoundNamesEveryDirectorySearched) {
