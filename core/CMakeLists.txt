@@ -39,6 +39,7 @@ plexus_layer(plexus_graph
   src/graph/graph_spec.cpp
   src/graph/component_schema.cpp
   src/graph/graph_xml.cpp
+  src/graph/xml_reader.cpp
   src/graph/validator.cpp
   src/graph/text_distance.cpp)
 

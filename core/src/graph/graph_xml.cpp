@@ -3,19 +3,17 @@
 #include <tinyxml2.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <initializer_list>
 #include <limits>
 #include <map>
 #include <optional>
 #include <utility>
 
 #include "graph/text_distance.h"
+#include "graph/xml_reader.h"
 #include "plexus/parameters.h"
 
 namespace plexus::graph {
@@ -24,105 +22,10 @@ namespace {
 
 using tinyxml2::XMLAttribute;
 using tinyxml2::XMLElement;
-using tinyxml2::XMLNode;
 
-// For attributes whose every parsed value is usable.
-constexpr auto kNoCheck = [](const auto&) { return std::string(); };
-
-std::string Tag(std::string_view name) { return "<" + std::string(name) + ">"; }
-
-// Text as a message shows it: trimmed, and short enough to read.
-std::string Excerpt(std::string_view text) {
-  constexpr std::size_t kMaxLength = 40;
-  const std::size_t begin = text.find_first_not_of(" \t\r\n");
-  if (begin == std::string_view::npos) return "";
-  text = text.substr(begin, text.find_last_not_of(" \t\r\n") - begin + 1);
-  if (text.size() <= kMaxLength) return std::string(text);
-  return std::string(text.substr(0, kMaxLength)) + "...";
-}
-
-bool IsBlank(const char* text) {
-  return text == nullptr || std::strspn(text, " \t\r\n") == std::strlen(text);
-}
-
-// tinyxml2's ErrorStr() is "Error=XML_ERROR_... ErrorID=14 (0xe) Line number=3: detail": the
-// line goes into the diagnostic's location, the error name into a phrase a reader understands.
-std::string DescribeXmlError(const tinyxml2::XMLDocument& document) {
-  std::string description;
-  switch (document.ErrorID()) {
-    case tinyxml2::XML_ERROR_EMPTY_DOCUMENT:
-      description = "the file is empty";
-      break;
-    case tinyxml2::XML_ERROR_MISMATCHED_ELEMENT:
-      description = "an end tag does not match the open element";
-      break;
-    case tinyxml2::XML_ERROR_PARSING_ELEMENT:
-      description = "an element is not closed";
-      break;
-    case tinyxml2::XML_ERROR_PARSING_ATTRIBUTE:
-      description = "an attribute is malformed, unquoted or given twice";
-      break;
-    case tinyxml2::XML_ERROR_PARSING:
-      description = "the document is not well-formed (is an element left open?)";
-      break;
-    case tinyxml2::XML_ELEMENT_DEPTH_EXCEEDED:
-      description =
-          "elements are nested more than " + std::to_string(TINYXML2_MAX_ELEMENT_DEPTH) + " deep";
-      break;
-    case tinyxml2::XML_ERROR_PARSING_TEXT:
-      description = "text outside the root element, or a stray '<' or '&'";
-      break;
-    default:
-      description = document.ErrorName();
-      break;
-  }
-  const std::string_view full = document.ErrorStr();
-  const std::size_t line_field = full.find("Line number=");
-  const std::size_t detail = full.find(": ", line_field == std::string_view::npos ? 0 : line_field);
-  if (detail != std::string_view::npos) {
-    std::string_view where = full.substr(detail + 2);
-    constexpr std::string_view kElementPrefix = "XMLElement name=";
-    if (where.starts_with(kElementPrefix)) {
-      description += " (at " + Tag(where.substr(kElementPrefix.size())) + ")";
-    } else {
-      description += " (" + std::string(where) + ")";
-    }
-  }
-  return description;
-}
-
-// Reads a whole file; on failure returns nullopt and sets `error` to the system's reason.
-std::optional<std::string> ReadFile(const std::string& path, std::string& error) {
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (file == nullptr) {
-    error = std::strerror(errno);
-    return std::nullopt;
-  }
-  std::string text;
-  char buffer[8192];
-  std::size_t count;
-  while ((count = std::fread(buffer, 1, sizeof(buffer), file)) > 0) text.append(buffer, count);
-  // fopen succeeds on a directory on Linux; the read is what fails (EISDIR).
-  const bool failed = std::ferror(file) != 0;
-  const int read_errno = errno;
-  std::fclose(file);
-  if (failed) {
-    error = std::strerror(read_errno);
-    return std::nullopt;
-  }
-  return text;
-}
-
-// "plant.gain" -> {"plant", "gain"}. Component names hold no '.', parameter names may.
-std::optional<std::pair<std::string, std::string>> SplitQualifiedParameter(std::string_view text) {
-  const std::size_t dot = text.find('.');
-  if (dot == std::string_view::npos || dot == 0 || dot + 1 == text.size()) return std::nullopt;
-  return std::pair{std::string(text.substr(0, dot)), std::string(text.substr(dot + 1))};
-}
-
-class GraphLoader {
+class GraphLoader : private XmlReader {
  public:
-  explicit GraphLoader(LoadedGraph& loaded) : loaded_(loaded) {}
+  explicit GraphLoader(LoadedGraph& loaded) : XmlReader(loaded.errors), loaded_(loaded) {}
 
   void LoadTopLevel(const std::string& text, const std::string& file_name) {
     loaded_.graph.file = file_name;
@@ -144,121 +47,15 @@ class GraphLoader {
     return canonical.string();
   }
 
-  void Error(SourceLocation where, std::string message) {
-    loaded_.errors.push_back({std::move(where), std::move(message)});
-  }
-
   // Parses one file's text; returns whether its <graph> could be read at all (well-formed XML
   // with a <graph> root), so that an including file knows whether checking its <set>s means
   // anything.
   bool LoadDocument(const std::string& text, const std::string& file, bool top_level) {
     tinyxml2::XMLDocument document;
-    if (document.Parse(text.data(), text.size()) != tinyxml2::XML_SUCCESS) {
-      Error({file, document.ErrorLineNum()}, "malformed XML: " + DescribeXmlError(document));
-      return false;
-    }
-    const XMLElement* root = document.RootElement();
-    if (root == nullptr) {
-      Error({file, 0}, "no root element; a graph file holds one <graph> element");
-      return false;
-    }
-    if (std::strcmp(root->Name(), "graph") != 0) {
-      Error({file, root->GetLineNum()},
-            "root element is " + Tag(root->Name()) + "; a graph file holds one <graph> element");
-      return false;
-    }
-    for (const XMLElement* extra = root->NextSiblingElement(); extra != nullptr;
-         extra = extra->NextSiblingElement()) {
-      Error({file, extra->GetLineNum()},
-            Tag(extra->Name()) + " after the <graph> element; a graph file holds one <graph>");
-    }
+    const XMLElement* root = ParseRoot(document, text, file, "graph", "a graph file");
+    if (root == nullptr) return false;
     ReadGraph(*root, file, top_level);
     return true;
-  }
-
-  // ---- Generic element checks ----
-
-  // Reports each attribute of `element` that is not in `valid`.
-  void CheckAttributes(const XMLElement& element, const std::string& file,
-                       std::initializer_list<const char*> valid) {
-    const std::vector<std::string> names(valid.begin(), valid.end());
-    for (const XMLAttribute* attribute = element.FirstAttribute(); attribute != nullptr;
-         attribute = attribute->Next()) {
-      if (std::find(names.begin(), names.end(), attribute->Name()) != names.end()) continue;
-      Error({file, attribute->GetLineNum()},
-            "unknown attribute " + Quoted(attribute->Name()) + " on " + Tag(element.Name()) +
-                DidYouMean(attribute->Name(), names, "valid attributes: " + Join(names)));
-    }
-  }
-
-  // The value of a required attribute; reports it missing or empty.
-  std::optional<std::string> Required(const XMLElement& element, const std::string& file,
-                                      const char* name) {
-    const XMLAttribute* attribute = element.FindAttribute(name);
-    if (attribute == nullptr) {
-      Error({file, element.GetLineNum()},
-            Tag(element.Name()) + " is missing required attribute " + Quoted(name));
-      return std::nullopt;
-    }
-    if (IsBlank(attribute->Value())) {
-      Error({file, attribute->GetLineNum()},
-            "attribute " + std::string(name) + " of " + Tag(element.Name()) + " is empty");
-      return std::nullopt;
-    }
-    return std::string(attribute->Value());
-  }
-
-  // Parses an optional attribute with the syntax of parameter values (so that "on", "+5" or
-  // " 3 " read the same in every place), then applies `check` to the value. Reports and returns
-  // nullopt when the attribute is absent or the value unusable.
-  template <typename Value, typename Check>
-  std::optional<Value> Read(const XMLElement& element, const std::string& file, const char* name,
-                            const ParameterSchema& schema, Check check) {
-    const XMLAttribute* attribute = element.FindAttribute(name);
-    if (attribute == nullptr) return std::nullopt;
-    const ParsedParameter parsed = ParseParameterValue(schema, attribute->Value());
-    std::string problem = parsed.value ? check(std::get<Value>(*parsed.value)) : parsed.error;
-    if (problem.empty()) return std::get<Value>(*parsed.value);
-    Error({file, attribute->GetLineNum()},
-          "attribute " + std::string(name) + " of " + Tag(element.Name()) + ": " + problem);
-    return std::nullopt;
-  }
-
-  // The child elements of `element`, in order; reports text or markup where none belongs.
-  // `text` collects the element's own text when it may have some (a <param> value).
-  std::vector<const XMLElement*> Children(const XMLElement& element, const std::string& file,
-                                          std::string* text = nullptr) {
-    std::vector<const XMLElement*> children;
-    for (const XMLNode* node = element.FirstChild(); node != nullptr; node = node->NextSibling()) {
-      if (const XMLElement* child = node->ToElement()) {
-        children.push_back(child);
-      } else if (node->ToComment() != nullptr) {
-        continue;
-      } else if (node->ToText() != nullptr && text != nullptr) {
-        *text += node->Value();
-      } else if (node->ToText() == nullptr || !IsBlank(node->Value())) {
-        Error({file, node->GetLineNum()},
-              "unexpected text " + Quoted(Excerpt(node->Value())) + " in " + Tag(element.Name()));
-      }
-    }
-    return children;
-  }
-
-  void UnknownElement(const XMLElement& child, const XMLElement& parent, const std::string& file,
-                      const std::vector<std::string>& valid) {
-    std::string message = "unknown element " + Tag(child.Name()) + " in " + Tag(parent.Name());
-    if (valid.empty()) {
-      message += "; " + Tag(parent.Name()) + " has no child elements";
-    } else {
-      message += DidYouMean(child.Name(), valid, "valid elements: " + Join(valid), Tag);
-    }
-    Error({file, child.GetLineNum()}, std::move(message));
-  }
-
-  void ExpectNoChildren(const XMLElement& element, const std::string& file) {
-    for (const XMLElement* child : Children(element, file)) {
-      UnknownElement(*child, element, file, {});
-    }
   }
 
   // ---- The graph format ----
@@ -500,7 +297,7 @@ class GraphLoader {
       return false;
     }
     std::string read_error;
-    const auto text = ReadFile(path, read_error);
+    const auto text = ReadTextFile(path, read_error);
     if (!text) {
       Error(where,
             "cannot read included file " + Quoted(included) + " (" + path + "): " + read_error);
@@ -557,10 +354,16 @@ class GraphLoader {
 
 }  // namespace
 
+std::optional<std::pair<std::string, std::string>> SplitQualifiedParameter(std::string_view text) {
+  const std::size_t dot = text.find('.');
+  if (dot == std::string_view::npos || dot == 0 || dot + 1 == text.size()) return std::nullopt;
+  return std::pair{std::string(text.substr(0, dot)), std::string(text.substr(dot + 1))};
+}
+
 LoadedGraph LoadGraphFile(const std::string& path) {
   LoadedGraph loaded;
   std::string read_error;
-  const auto text = ReadFile(path, read_error);
+  const auto text = ReadTextFile(path, read_error);
   if (!text) {
     loaded.graph.file = path;
     loaded.errors.push_back({{path, 0}, "cannot read graph file: " + read_error});
@@ -576,9 +379,27 @@ LoadedGraph LoadGraphText(const std::string& text, const std::string& file_name)
   return loaded;
 }
 
+void ApplyOverride(const std::string& component, const std::string& parameter,
+                   const std::string& value, const SourceLocation& where, const std::string& what,
+                   LoadedGraph& loaded) {
+  auto& components = loaded.graph.components;
+  const auto found =
+      std::find_if(components.begin(), components.end(),
+                   [&](const ComponentSpec& spec) { return spec.name == component; });
+  if (found == components.end()) {
+    std::vector<std::string> names;
+    for (const auto& spec : components) names.push_back(spec.name);
+    loaded.errors.push_back({where, what + ": no component " + Quoted(component) + " in the graph" +
+                                        DidYouMean(component, names,
+                                                   names.empty() ? "it has no components"
+                                                                 : "components: " + Join(names))});
+    return;
+  }
+  found->parameters.push_back({.name = parameter, .value = value, .where = where});
+}
+
 void ApplyOverrides(const std::vector<std::string>& overrides, LoadedGraph& loaded) {
   const SourceLocation where{"command line", 0};
-  auto& components = loaded.graph.components;
   for (const std::string& override_text : overrides) {
     const std::size_t equals = override_text.find('=');
     const auto qualified = SplitQualifiedParameter(
@@ -588,22 +409,8 @@ void ApplyOverrides(const std::vector<std::string>& overrides, LoadedGraph& load
           {where, "override " + Quoted(override_text) + ": expected component.parameter=value"});
       continue;
     }
-    const auto component =
-        std::find_if(components.begin(), components.end(),
-                     [&](const ComponentSpec& spec) { return spec.name == qualified->first; });
-    if (component == components.end()) {
-      std::vector<std::string> names;
-      for (const auto& spec : components) names.push_back(spec.name);
-      loaded.errors.push_back(
-          {where,
-           "override " + Quoted(override_text) + ": no component " + Quoted(qualified->first) +
-               " in the graph" +
-               DidYouMean(qualified->first, names,
-                          names.empty() ? "it has no components" : "components: " + Join(names))});
-      continue;
-    }
-    component->parameters.push_back(
-        {.name = qualified->second, .value = override_text.substr(equals + 1), .where = where});
+    ApplyOverride(qualified->first, qualified->second, override_text.substr(equals + 1), where,
+                  "override " + Quoted(override_text), loaded);
   }
 }
 
