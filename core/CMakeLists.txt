@@ -4,6 +4,7 @@
 #   plexus_reflect  IDL text -> type layouts, generic CDR decoding (for recording, echo, tests)
 #   plexus_graph    graph XML loading and validation
 #   plexus_runtime  plugin loader, topics, executor and clocks, Fast DDS bridge, host
+#   plexus_testrun  config-driven integration tests: test files, instruments, assertions
 set(PLEXUS_PRIVATE_INCLUDE "${CMAKE_CURRENT_SOURCE_DIR}/src")
 
 function(plexus_layer name)
@@ -52,12 +53,21 @@ plexus_layer(plexus_runtime
   src/runtime/diagnostics_publisher.cpp
   src/sample_text.cpp)
 
+plexus_layer(plexus_testrun
+  src/testrun/test_spec.cpp
+  src/testrun/test_file.cpp
+  src/testrun/instruments.cpp
+  src/testrun/assertions.cpp
+  src/testrun/runner.cpp
+  src/testrun/report.cpp)
+
 add_library(plexus SHARED
   $<TARGET_OBJECTS:plexus_msgs>
   $<TARGET_OBJECTS:plexus_base>
   $<TARGET_OBJECTS:plexus_reflect>
   $<TARGET_OBJECTS:plexus_graph>
-  $<TARGET_OBJECTS:plexus_runtime>)
+  $<TARGET_OBJECTS:plexus_runtime>
+  $<TARGET_OBJECTS:plexus_testrun>)
 target_include_directories(plexus PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>"
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/plexus_msgs_generated>"
@@ -89,6 +99,7 @@ add_executable(plexus_cli
   src/cli/main.cpp
   src/cli/arguments.cpp
   src/cli/commands.cpp
+  src/cli/graph_loading.cpp
   src/cli/new_command.cpp
   src/cli/test_command.cpp
   "${PLEXUS_EMBEDDED_TEMPLATES}")

@@ -18,3 +18,14 @@ add_subdirectory(core)
 add_subdirectory(cli)
 add_subdirectory(interop)
 add_subdirectory(sdk)
+add_subdirectory(testrun)
+
+# Every *.test.xml under tests/ and configs/ is a ctest test of its own, run by `plexus test`
+# (docs/testing.md): adding a file adds a test.
+file(GLOB_RECURSE PLEXUS_TEST_FILES CONFIGURE_DEPENDS
+  "${CMAKE_SOURCE_DIR}/tests/*.test.xml" "${CMAKE_SOURCE_DIR}/configs/*.test.xml")
+foreach(test_file IN LISTS PLEXUS_TEST_FILES)
+  file(RELATIVE_PATH name "${CMAKE_SOURCE_DIR}" "${test_file}")
+  add_test(NAME "stack/${name}" COMMAND plexus_cli test "${test_file}")
+  set_tests_properties("stack/${name}" PROPERTIES TIMEOUT 120)
+endforeach()

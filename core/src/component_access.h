@@ -17,6 +17,11 @@ class ComponentAccess {
   static ParameterValue& ParameterSlot(Component& component, std::size_t index) {
     return component.parameter_values_[index];
   }
+  // A port whose type is known only at run time (the test runner's drivers and probes), which
+  // the Declare...() templates cannot make.
+  static PortBase& AddPort(Component& component, std::unique_ptr<PortBase> port) {
+    return component.AddPort(std::move(port));
+  }
 };
 
 class PortAccess {

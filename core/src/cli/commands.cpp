@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "cli/arguments.h"
+#include "cli/graph_loading.h"
 #include "graph/graph_xml.h"
 #include "graph/validator.h"
 #include "log_service.h"
@@ -22,29 +23,6 @@ namespace plexus::cli {
 namespace {
 
 using internal::PluginCatalog;
-
-const OptionSpec kPluginOption{"plugin", "NAME|PATH",
-                               "load this plugin besides those on the search path", true};
-const OptionSpec kSetOption{"set", "COMPONENT.PARAM=VALUE", "override a parameter", true};
-
-int Fail(int code, const std::string& reason) {
-  internal::LogService::Flush();
-  std::cerr << "plexus: " << reason << "\n";
-  return code;
-}
-
-// Loads the search path and any --plugin; false (with the reason printed) on a --plugin refusal.
-bool LoadPlugins(const ParsedArguments& arguments, PluginCatalog& catalog) {
-  catalog.LoadAll();
-  for (const std::string& plugin : arguments.All("plugin")) {
-    Status status = catalog.Load(plugin);
-    if (!status.ok()) {
-      std::cerr << "plexus: " << status.message() << "\n";
-      return false;
-    }
-  }
-  return true;
-}
 
 struct CheckedGraph {
   graph::LoadedGraph loaded;
@@ -62,14 +40,8 @@ bool LoadAndCheck(const std::string& path, const ParsedArguments& arguments,
   std::vector<graph::Diagnostic> problems = checked.loaded.errors;
   problems.insert(problems.end(), checked.validation.errors.begin(),
                   checked.validation.errors.end());
-  for (const graph::Diagnostic& problem : problems) std::cerr << problem.ToString() << "\n";
-  if (problems.empty()) return true;
-  for (const std::string& refusal : catalog.problems()) {
-    std::cerr << "note: plugin refused: " << refusal << "\n";
-  }
-  std::cerr << "plexus: " << path << ": " << problems.size() << " error"
-            << (problems.size() == 1 ? "" : "s") << ", nothing was run\n";
-  return false;
+  ReportProblems(path, problems, catalog);
+  return problems.empty();
 }
 
 std::atomic<internal::Host*> signalled_host{nullptr};

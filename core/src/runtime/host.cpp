@@ -23,12 +23,24 @@ std::unique_ptr<Host> Host::Create(const graph::GraphSpec& graph,
                                    const graph::ResolvedGraph& resolved,
                                    const PluginCatalog& catalog, const RunOptions& options,
                                    Status& status) {
+  return Create(
+      graph, resolved,
+      [&catalog](const std::string& type_name, const std::string& name) {
+        return catalog.Create(type_name, name);
+      },
+      options, status);
+}
+
+std::unique_ptr<Host> Host::Create(const graph::GraphSpec& graph,
+                                   const graph::ResolvedGraph& resolved,
+                                   const InstanceFactory& make_instance, const RunOptions& options,
+                                   Status& status) {
   std::unique_ptr<Host> host(new Host());
   host->options_ = options;
   host->graph_directory_ = std::filesystem::path(graph.file).parent_path().string();
 
   for (const graph::ResolvedComponent& component : resolved.components) {
-    auto instance = catalog.Create(component.schema->type_name, component.spec->name);
+    auto instance = make_instance(component.schema->type_name, component.spec->name);
     const auto& schemas = component.schema->parameters;
     for (std::size_t i = 0; i < schemas.size(); ++i) {
       status = instance->SetParameter(schemas[i].name, component.parameter_values[i]);

@@ -3,6 +3,7 @@
 // Create(), Start(), Run(), Shutdown().
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -30,11 +31,21 @@ inline constexpr const char* kDiagnosticsTopic = "plexus/diagnostics";
 
 class Host {
  public:
-  // Makes topics and instances and connects them; nothing runs yet.
+  // Makes the unconfigured instance of one component of the graph.
+  using InstanceFactory = std::function<std::unique_ptr<ComponentInstance>(
+      const std::string& type_name, const std::string& name)>;
+
+  // Makes topics and instances (from the catalog's plugins) and connects them; nothing runs yet.
   static std::unique_ptr<Host> Create(const graph::GraphSpec& graph,
                                       const graph::ResolvedGraph& resolved,
                                       const PluginCatalog& catalog, const RunOptions& options,
                                       Status& status);
+  // The same with instances from `make_instance`, for components made in process rather than
+  // by a plugin (the test runner's drivers and probes).
+  static std::unique_ptr<Host> Create(const graph::GraphSpec& graph,
+                                      const graph::ResolvedGraph& resolved,
+                                      const InstanceFactory& make_instance,
+                                      const RunOptions& options, Status& status);
   ~Host();
 
   // Configures, then activates, every component in graph order. On the first failure, undoes

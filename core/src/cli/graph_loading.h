@@ -1,0 +1,29 @@
+// What the verbs that load graphs share (run, check, plugins, test): the --plugin and --set
+// options, loading plugins, and reporting problems the same way.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "cli/arguments.h"
+#include "graph/graph_spec.h"
+#include "runtime/plugin_loader.h"
+
+namespace plexus::cli {
+
+extern const OptionSpec kPluginOption;
+extern const OptionSpec kSetOption;
+
+// Flushes the log, prints "plexus: <reason>" on stderr and returns `code`.
+int Fail(int code, const std::string& reason);
+
+// Loads the search path and any --plugin; false (with the reason printed) on a --plugin refusal.
+bool LoadPlugins(const ParsedArguments& arguments, internal::PluginCatalog& catalog);
+
+// Prints every problem with its file:line, then the plugins the catalog refused (a missing type
+// is often one of them) and "plexus: <path>: N errors, nothing was run". Nothing when `problems`
+// is empty.
+void ReportProblems(const std::string& path, const std::vector<graph::Diagnostic>& problems,
+                    const internal::PluginCatalog& catalog);
+
+}  // namespace plexus::cli

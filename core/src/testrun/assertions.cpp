@@ -1,0 +1,243 @@
+#include "testrun/assertions.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+
+namespace plexus::testrun {
+
+namespace {
+
+const Series kNoSeries;
+const std::vector<TimeNs> kNoArrivals;
+
+const Series& FindSeries(const Recording& recording, const std::string& topic,
+                         const std::string& field) {
+  const auto found = recording.fields.find({topic, field});
+  return found == recording.fields.end() ? kNoSeries : found->second;
+}
+
+// The index of the newest sample at or before `time_ns`, or -1.
+std::ptrdiff_t HeldIndex(const std::vector<TimeNs>& times, TimeNs time_ns) {
+  return std::upper_bound(times.begin(), times.end(), time_ns) - times.begin() - 1;
+}
+
+// Sample indices in [from, to] (`closed`) or [from, to).
+std::pair<std::size_t, std::size_t> WindowOf(const std::vector<TimeNs>& times, TimeNs from,
+                                             TimeNs to, bool closed) {
+  const auto begin = std::lower_bound(times.begin(), times.end(), from);
+  const auto end =
+      closed ? std::upper_bound(begin, times.end(), to) : std::lower_bound(begin, times.end(), to);
+  return {static_cast<std::size_t>(begin - times.begin()),
+          static_cast<std::size_t>(end - times.begin())};
+}
+
+std::string Window(TimeNs from, TimeNs to, bool closed) {
+  return "[" + FormatSeconds(from) + ", " + FormatSeconds(to) + (closed ? "]" : ")") + " s";
+}
+
+std::string Plural(std::size_t count, const char* noun) {
+  return std::to_string(count) + " " + noun + (count == 1 ? "" : "s");
+}
+
+}  // namespace
+
+std::string FormatNumber(double value) {
+  char text[32];
+  const auto result = std::to_chars(text, text + sizeof text, value);
+  return std::string(text, result.ptr);
+}
+
+// Divided rather than multiplied by 1e-9, so that 300000000 ns prints as 0.3.
+std::string FormatSeconds(TimeNs time_ns) {
+  return FormatNumber(static_cast<double>(time_ns) / 1e9);
+}
+
+std::string AssertionResult::Describe() const {
+  return std::string(AssertionName(spec.kind)) + " " + subject + ": " + measurement +
+         "; expected " + expected;
+}
+
+AssertionResult Evaluate(const AssertionSpec& spec, const Recording& recording) {
+  AssertionResult result{.spec = spec};
+  result.subject = spec.topic + (spec.field.empty() ? "" : "." + spec.field);
+  const TimeNs from = SecondsToNs(spec.from_s);
+  const TimeNs to = spec.to_s ? SecondsToNs(*spec.to_s) : recording.end_ns;
+  const Series& series = FindSeries(recording, spec.topic, spec.field);
+  switch (spec.kind) {
+    case AssertionKind::kValue: {
+      const TimeNs at = SecondsToNs(spec.at_s);
+      result.expected = FormatNumber(spec.equals) + " ± " + FormatNumber(spec.tolerance);
+      const std::ptrdiff_t held = HeldIndex(series.times, at);
+      if (held < 0) {
+        result.measurement = "no sample at or before " + FormatSeconds(at) + " s";
+        break;
+      }
+      const double value = series.values[static_cast<std::size_t>(held)];
+      result.measured = value;
+      result.measurement = "value at " + FormatSeconds(at) + " s is " + FormatNumber(value);
+      result.passed = std::abs(value - spec.equals) <= spec.tolerance;
+      break;
+    }
+    case AssertionKind::kSettles: {
+      const std::string band = FormatNumber(spec.target) + " ± " + FormatNumber(spec.band);
+      result.expected = "within " + FormatNumber(spec.within_s) + " s";
+      const auto [begin, end] = WindowOf(series.times, from, to, /*closed=*/true);
+      if (begin == end) {
+        result.measurement = "no samples in " + Window(from, to, true);
+        break;
+      }
+      std::size_t settled = begin;  // first sample after the last one outside the band
+      for (std::size_t i = begin; i < end; ++i) {
+        if (!(std::abs(series.values[i] - spec.target) <= spec.band)) settled = i + 1;
+      }
+      if (settled == end) {
+        result.measurement = "never settles into " + band + " in " + Window(from, to, true) +
+                             " (last sample " + FormatNumber(series.values[end - 1]) + " at " +
+                             FormatSeconds(series.times[end - 1]) + " s)";
+        break;
+      }
+      const TimeNs settling = series.times[settled] - from;
+      result.measured = static_cast<double>(settling) / 1e9;
+      result.measurement = "settling time into " + band + " after " + FormatSeconds(from) +
+                           " s is " + FormatSeconds(settling) + " s";
+      result.passed = settling <= SecondsToNs(spec.within_s);
+      break;
+    }
+    case AssertionKind::kOvershoot: {
+      result.expected = "at most " + FormatNumber(spec.max_percent) + " %";
+      const auto [begin, end] = WindowOf(series.times, from, to, /*closed=*/true);
+      if (begin == end) {
+        result.measurement = "no samples in " + Window(from, to, true);
+        break;
+      }
+      const double initial = series.values[begin];
+      const double final_value = spec.final_value.value_or(series.values[end - 1]);
+      const double step = final_value - initial;
+      if (step == 0.0) {
+        result.measurement =
+            "no step: the first sample and the final value are both " + FormatNumber(initial);
+        break;
+      }
+      std::size_t peak = begin;
+      for (std::size_t i = begin; i < end; ++i) {
+        if ((series.values[i] - series.values[peak]) * step > 0.0) peak = i;
+      }
+      const double beyond = (series.values[peak] - final_value) / step;
+      const double percent = std::max(0.0, beyond) * 100.0;
+      result.measured = percent;
+      result.measurement = "overshoot " + FormatNumber(percent) + " % of the step from " +
+                           FormatNumber(initial) + " to " + FormatNumber(final_value) + " (peak " +
+                           FormatNumber(series.values[peak]) + " at " +
+                           FormatSeconds(series.times[peak]) + " s)";
+      result.passed = percent <= spec.max_percent;
+      break;
+    }
+    case AssertionKind::kError: {
+      result.expected = "at most " + FormatNumber(spec.max_error);
+      const Series& reference = FindSeries(recording, spec.reference_topic, spec.reference_field);
+      const auto [begin, end] = WindowOf(series.times, from, to, /*closed=*/true);
+      double sum = 0.0;
+      double worst = 0.0;
+      std::size_t count = 0;
+      for (std::size_t i = begin; i < end; ++i) {
+        const std::ptrdiff_t held = HeldIndex(reference.times, series.times[i]);
+        if (held < 0) continue;  // no reference yet
+        const double error =
+            std::abs(series.values[i] - reference.values[static_cast<std::size_t>(held)]);
+        sum += spec.metric == ErrorMetric::kRms ? error * error : error;
+        worst = std::max(worst, error);
+        ++count;
+      }
+      const std::string what = std::string(ErrorMetricName(spec.metric)) + " error against " +
+                               spec.reference_topic + "." + spec.reference_field + " over " +
+                               Window(from, to, true);
+      if (count == 0) {
+        result.measurement = what + ": no sample with a reference sample at or before it";
+        break;
+      }
+      const double measured = spec.metric == ErrorMetric::kMax ? worst
+                              : spec.metric == ErrorMetric::kRms
+                                  ? std::sqrt(sum / static_cast<double>(count))
+                                  : sum / static_cast<double>(count);
+      result.measured = measured;
+      result.measurement =
+          what + " is " + FormatNumber(measured) + " (" + Plural(count, "sample") + ")";
+      result.passed = measured <= spec.max_error;
+      break;
+    }
+    case AssertionKind::kRate: {
+      result.expected = "at least " + FormatNumber(spec.min_hz) + " Hz";
+      const auto found = recording.arrivals.find(spec.topic);
+      const std::vector<TimeNs>& arrivals =
+          found == recording.arrivals.end() ? kNoArrivals : found->second;
+      const auto [begin, end] = WindowOf(arrivals, from, to, /*closed=*/false);
+      const double rate = static_cast<double>(end - begin) / (static_cast<double>(to - from) / 1e9);
+      result.measured = rate;
+      result.measurement = "rate over " + Window(from, to, false) + " is " + FormatNumber(rate) +
+                           " Hz (" + Plural(end - begin, "sample") + ")";
+      result.passed = rate >= spec.min_hz;
+      break;
+    }
+    case AssertionKind::kDeadline: {
+      if (!spec.component.empty()) {
+        result.subject = spec.component + "." + spec.port + " (topic " + spec.topic + ")";
+      }
+      const TimeNs bound = SecondsToNs(spec.max_age_s.value_or(0.0));
+      result.expected = "at most " + FormatSeconds(bound) + " s";
+      const auto found = recording.arrivals.find(spec.topic);
+      const std::vector<TimeNs>& arrivals =
+          found == recording.arrivals.end() ? kNoArrivals : found->second;
+      // The age grows from each sample to the next: the worst is the longest gap in the window,
+      // counting from the newest sample before it (or the start of the run) and to its end.
+      const std::ptrdiff_t held = HeldIndex(arrivals, from);
+      TimeNs previous = held < 0 ? 0 : arrivals[static_cast<std::size_t>(held)];
+      TimeNs worst = from - previous;
+      TimeNs worst_at = from;
+      for (std::size_t i = static_cast<std::size_t>(held + 1);
+           i < arrivals.size() && arrivals[i] <= to; ++i) {
+        if (arrivals[i] - previous > worst) {
+          worst = arrivals[i] - previous;
+          worst_at = arrivals[i];
+        }
+        previous = arrivals[i];
+      }
+      if (to - previous > worst) {
+        worst = to - previous;
+        worst_at = to;
+      }
+      result.measured = static_cast<double>(worst) / 1e9;
+      result.measurement = "worst age of the newest sample over " + Window(from, to, true) +
+                           " is " + FormatSeconds(worst) + " s (at " + FormatSeconds(worst_at) +
+                           " s)";
+      result.passed = worst <= bound;
+      break;
+    }
+    case AssertionKind::kState: {
+      result.subject = "component " + spec.component;
+      const std::string state = internal::LifecycleStateName(spec.state);
+      result.expected = spec.expect_seen ? "seen" : "never";
+      const auto found = recording.states.find(spec.component);
+      std::optional<TimeNs> seen;
+      if (found != recording.states.end()) {
+        const std::vector<StateChange>& changes = found->second;
+        for (std::size_t i = 0; i < changes.size() && !seen; ++i) {
+          const TimeNs until = i + 1 < changes.size() ? changes[i + 1].time_ns : recording.end_ns;
+          // The state holds over [changes[i].time_ns, until); does that meet the window?
+          const bool overlaps =
+              changes[i].time_ns <= to && (until > from || i + 1 == changes.size());
+          if (changes[i].state == spec.state && overlaps) seen = std::max(changes[i].time_ns, from);
+        }
+      }
+      if (seen) result.measured = static_cast<double>(*seen) / 1e9;
+      result.measurement = seen ? "state " + state + " seen at " + FormatSeconds(*seen) + " s in " +
+                                      Window(from, to, true)
+                                : "state " + state + " never seen in " + Window(from, to, true);
+      result.passed = seen.has_value() == spec.expect_seen;
+      break;
+    }
+  }
+  return result;
+}
+
+}  // namespace plexus::testrun

@@ -1,0 +1,491 @@
+#include "testrun/test_file.h"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <map>
+
+#include "graph/graph_xml.h"
+#include "graph/text_distance.h"
+#include "graph/xml_reader.h"
+
+namespace plexus::testrun {
+
+namespace {
+
+using graph::kNoCheck;
+using graph::Quoted;
+using tinyxml2::XMLElement;
+
+const ParameterSchema kTime{.type = ParameterType::kReal, .min = 0.0, .unit = "s"};
+const ParameterSchema kNonNegative{.type = ParameterType::kReal, .min = 0.0};
+const ParameterSchema kReal{.type = ParameterType::kReal};
+const ParameterSchema kBool{.type = ParameterType::kBool};
+
+std::string Format(double value) { return FormatParameterValue(value); }
+
+// Relative paths in a test file are relative to its directory, as graph includes are.
+std::string Resolve(const std::string& test_file, const std::string& path) {
+  return (std::filesystem::path(test_file).parent_path() / path).lexically_normal().string();
+}
+
+std::string Trim(std::string_view text) {
+  const std::size_t begin = text.find_first_not_of(" \t\r");
+  if (begin == std::string_view::npos) return "";
+  return std::string(text.substr(begin, text.find_last_not_of(" \t\r") - begin + 1));
+}
+
+std::vector<std::string> SplitCells(const std::string& line) {
+  std::vector<std::string> cells;
+  std::size_t start = 0;
+  for (;;) {
+    const std::size_t comma = line.find(',', start);
+    cells.push_back(Trim(std::string_view(line).substr(start, comma - start)));
+    if (comma == std::string::npos) return cells;
+    start = comma + 1;
+  }
+}
+
+std::optional<double> ParseNumber(const std::string& text) {
+  double value = 0.0;
+  const auto result = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (result.ec != std::errc() || result.ptr != text.data() + text.size() ||
+      !std::isfinite(value)) {
+    return std::nullopt;
+  }
+  return value;
+}
+
+class TestLoader : private graph::XmlReader {
+ public:
+  explicit TestLoader(LoadedTest& loaded) : XmlReader(loaded.errors), loaded_(loaded) {}
+
+  void Load(const std::string& text, const std::string& file) {
+    TestSpec& test = loaded_.test;
+    test.file = file;
+    test.name = std::filesystem::path(file).filename().string();
+    tinyxml2::XMLDocument document;
+    const XMLElement* root = ParseRoot(document, text, file, "test", "a test file");
+    if (root == nullptr) return;
+    ReadTest(*root, file);
+  }
+
+ private:
+  // A required number: reported when missing or unusable.
+  std::optional<double> Number(const XMLElement& element, const std::string& file, const char* name,
+                               const ParameterSchema& schema) {
+    if (!Required(element, file, name)) return std::nullopt;
+    return Read<double>(element, file, name, schema, kNoCheck);
+  }
+
+  // A time of the run: reported when it lies after the end of the run.
+  std::optional<double> Time(const XMLElement& element, const std::string& file, const char* name,
+                             bool required) {
+    if (required && !Required(element, file, name)) return std::nullopt;
+    const double duration = loaded_.test.duration_s;
+    const auto check = [duration](double time) {
+      if (duration <= 0.0 || time <= duration) return std::string();
+      return "time " + Format(time) + " s is after the end of the run (duration " +
+             Format(duration) + " s)";
+    };
+    return Read<double>(element, file, name, kTime, check);
+  }
+
+  void ReadTest(const XMLElement& root, const std::string& file) {
+    TestSpec& test = loaded_.test;
+    CheckAttributes(root, file, {"name", "graph", "duration", "seed"});
+    if (const char* name = root.Attribute("name")) test.name = name;
+    test.graph_where = {file, root.GetLineNum()};
+    if (const auto graph_file = Required(root, file, "graph")) {
+      test.graph_file = Resolve(file, *graph_file);
+    }
+    const auto check_duration = [](double duration) {
+      return duration > 0.0 ? std::string() : "duration " + Format(duration) + " s is not positive";
+    };
+    if (Required(root, file, "duration")) {
+      test.duration_s = Read<double>(root, file, "duration", kTime, check_duration).value_or(0.0);
+    }
+    const auto check_seed = [](std::int64_t seed) {
+      return seed >= 0 ? std::string() : "seed " + std::to_string(seed) + " is negative";
+    };
+    if (const auto seed =
+            Read<std::int64_t>(root, file, "seed", {.type = ParameterType::kInteger}, check_seed)) {
+      test.seed = static_cast<std::uint64_t>(*seed);
+    }
+    static const std::map<std::string, AssertionKind, std::less<>> kAssertions = {
+        {"expect_value", AssertionKind::kValue},
+        {"expect_settles", AssertionKind::kSettles},
+        {"expect_overshoot", AssertionKind::kOvershoot},
+        {"expect_error", AssertionKind::kError},
+        {"expect_rate", AssertionKind::kRate},
+        {"expect_deadline", AssertionKind::kDeadline},
+        {"expect_state", AssertionKind::kState}};
+    for (const XMLElement* child : Children(root, file)) {
+      const std::string_view name = child->Name();
+      if (name == "set") {
+        ReadSet(*child, file);
+      } else if (name == "remove") {
+        ReadRemove(*child, file);
+      } else if (name == "drive") {
+        ReadDrive(*child, file);
+      } else if (const auto kind = kAssertions.find(name); kind != kAssertions.end()) {
+        ReadAssertion(*child, file, kind->second);
+      } else {
+        std::vector<std::string> valid = {"set", "remove", "drive"};
+        for (const auto& [element, kind_value] : kAssertions) valid.push_back(element);
+        UnknownElement(*child, root, file, valid);
+      }
+    }
+    if (test.assertions.empty() && loaded_.errors.empty()) {
+      Error({file, root.GetLineNum()},
+            "the test has no assertion, so it would prove nothing; add one of expect_value, "
+            "expect_settles, expect_overshoot, expect_error, expect_rate, expect_deadline, "
+            "expect_state");
+    }
+  }
+
+  void ReadSet(const XMLElement& element, const std::string& file) {
+    CheckAttributes(element, file, {"param", "value"});
+    ExpectNoChildren(element, file);
+    const auto param = Required(element, file, "param");
+    const char* value = element.Attribute("value");
+    const SourceLocation where{file, element.GetLineNum()};
+    if (value == nullptr) Error(where, "<set> is missing required attribute \"value\"");
+    if (!param) return;
+    const auto qualified = graph::SplitQualifiedParameter(*param);
+    if (!qualified) {
+      Error(where, "<set param=" + Quoted(*param) + ">: expected component.parameter");
+      return;
+    }
+    if (value == nullptr) return;
+    loaded_.test.overrides.push_back({qualified->first, qualified->second, value, where});
+  }
+
+  void ReadRemove(const XMLElement& element, const std::string& file) {
+    CheckAttributes(element, file, {"component"});
+    ExpectNoChildren(element, file);
+    if (const auto component = Required(element, file, "component")) {
+      loaded_.test.removals.push_back({*component, {file, element.GetLineNum()}});
+    }
+  }
+
+  void ReadDrive(const XMLElement& element, const std::string& file) {
+    CheckAttributes(element, file, {"topic", "field", "rate"});
+    DriveSpec drive{.where = {file, element.GetLineNum()}};
+    const auto topic = Required(element, file, "topic");
+    const auto field = Required(element, file, "field");
+    drive.rate_hz = Read<double>(element, file, "rate", kReal, graph::CheckRate).value_or(1000.0);
+    std::size_t sources = 0;
+    bool values = false;
+    for (const XMLElement* child : Children(element, file)) {
+      const std::string_view name = child->Name();
+      if (name == "value") {
+        sources += values ? 0 : 1;
+        values = true;
+        ReadValue(*child, file, drive);
+      } else if (name == "signal") {
+        ++sources;
+        ReadSignal(*child, file, drive);
+      } else if (name == "csv") {
+        ++sources;
+        ReadCsv(*child, file, drive);
+      } else {
+        UnknownElement(*child, element, file, {"value", "signal", "csv"});
+      }
+    }
+    if (sources != 1) {
+      Error(drive.where,
+            "<drive> needs exactly one source: <value> elements, one <signal> or one "
+            "<csv>; it has " +
+                std::to_string(sources));
+      return;
+    }
+    for (std::size_t i = 1; i < drive.values.size(); ++i) {
+      if (drive.values[i].time_s < drive.values[i - 1].time_s) {
+        Error(drive.values[i].where,
+              "time " + Format(drive.values[i].time_s) + " s is before the previous value's (" +
+                  Format(drive.values[i - 1].time_s) + " s); values must be in time order");
+        return;
+      }
+    }
+    if (!topic || !field) return;
+    drive.topic = *topic;
+    drive.field = *field;
+    loaded_.test.drives.push_back(std::move(drive));
+  }
+
+  void ReadValue(const XMLElement& element, const std::string& file, DriveSpec& drive) {
+    CheckAttributes(element, file, {"at", "value"});
+    ExpectNoChildren(element, file);
+    const auto at = Time(element, file, "at", /*required=*/true);
+    const auto value = Number(element, file, "value", kReal);
+    if (at && value) drive.values.push_back({*at, *value, {file, element.GetLineNum()}});
+  }
+
+  void ReadSignal(const XMLElement& element, const std::string& file, DriveSpec& drive) {
+    CheckAttributes(element, file,
+                    {"waveform", "amplitude", "offset", "frequency", "phase", "start"});
+    ExpectNoChildren(element, file);
+    SignalSpec signal;
+    if (Required(element, file, "waveform")) {
+      const ParameterSchema waveforms{.type = ParameterType::kEnum,
+                                      .choices = {"step", "ramp", "sine", "square"}};
+      const auto waveform = Read<std::string>(element, file, "waveform", waveforms, kNoCheck);
+      if (!waveform) return;
+      const auto position =
+          std::find(waveforms.choices.begin(), waveforms.choices.end(), *waveform);
+      signal.waveform = static_cast<Waveform>(position - waveforms.choices.begin());
+    }
+    signal.amplitude = Read<double>(element, file, "amplitude", kReal, kNoCheck).value_or(1.0);
+    signal.offset = Read<double>(element, file, "offset", kReal, kNoCheck).value_or(0.0);
+    signal.frequency_hz =
+        Read<double>(element, file, "frequency", kNonNegative, kNoCheck).value_or(1.0);
+    signal.phase_rad = Read<double>(element, file, "phase", kReal, kNoCheck).value_or(0.0);
+    signal.start_s = Time(element, file, "start", /*required=*/false).value_or(0.0);
+    drive.signal = signal;
+  }
+
+  // <csv file time_column value_column time_unit>: one value per row, times in seconds (or ns).
+  void ReadCsv(const XMLElement& element, const std::string& file, DriveSpec& drive) {
+    CheckAttributes(element, file, {"file", "time_column", "value_column", "time_unit"});
+    ExpectNoChildren(element, file);
+    const auto csv_file = Required(element, file, "file");
+    const auto value_column = Required(element, file, "value_column");
+    const std::string time_column =
+        element.Attribute("time_column") != nullptr ? element.Attribute("time_column") : "time";
+    const ParameterSchema units{.type = ParameterType::kEnum, .choices = {"s", "ns"}};
+    const double scale =
+        Read<std::string>(element, file, "time_unit", units, kNoCheck).value_or("s") == "ns" ? 1e-9
+                                                                                             : 1.0;
+    if (!csv_file || !value_column) return;
+    const std::string path = Resolve(file, *csv_file);
+    std::string read_error;
+    const auto text = graph::ReadTextFile(path, read_error);
+    const SourceLocation where{file, element.GetLineNum()};
+    if (!text) {
+      Error(where, "cannot read CSV file " + Quoted(*csv_file) + " (" + path + "): " + read_error);
+      return;
+    }
+    std::size_t line_number = 0;
+    std::size_t time_index = 0;
+    std::size_t value_index = 0;
+    std::size_t start = 0;
+    while (start < text->size()) {
+      const std::size_t end = std::min(text->find('\n', start), text->size());
+      const std::string line = text->substr(start, end - start);
+      start = end + 1;
+      ++line_number;
+      if (Trim(line).empty()) continue;
+      const std::vector<std::string> cells = SplitCells(line);
+      const SourceLocation row{path, static_cast<int>(line_number)};
+      if (line_number == 1) {
+        const auto find = [&](const std::string& column, std::size_t& index) {
+          const auto found = std::find(cells.begin(), cells.end(), column);
+          if (found != cells.end()) {
+            index = static_cast<std::size_t>(found - cells.begin());
+            return true;
+          }
+          Error(row, "no column " + Quoted(column) +
+                         graph::DidYouMean(column, cells, "columns: " + graph::Join(cells)));
+          return false;
+        };
+        const bool found_time = find(time_column, time_index);
+        if (!find(*value_column, value_index) || !found_time) return;
+        continue;
+      }
+      const auto cell = [&](std::size_t index, const std::string& column) -> std::optional<double> {
+        if (index >= cells.size()) {
+          Error(row, "row has " + std::to_string(cells.size()) + " cells; column " +
+                         Quoted(column) + " is number " + std::to_string(index + 1));
+          return std::nullopt;
+        }
+        const auto number = ParseNumber(cells[index]);
+        if (!number) {
+          Error(row, "column " + Quoted(column) + ": " + Quoted(cells[index]) +
+                         " is not a finite number");
+        }
+        return number;
+      };
+      const auto time = cell(time_index, time_column);
+      const auto value = cell(value_index, *value_column);
+      if (!time || !value) return;
+      drive.values.push_back({*time * scale, *value, row});
+    }
+    if (drive.values.empty()) {
+      Error(where, "CSV file " + path + " has no rows; it needs a header row and a row per value");
+    }
+  }
+
+  void ReadAssertion(const XMLElement& element, const std::string& file, AssertionKind kind) {
+    AssertionSpec assertion{.kind = kind, .where = {file, element.GetLineNum()}};
+    ExpectNoChildren(element, file);
+    // The attributes of each kind, besides the window (from, to) that all but expect_value take.
+    std::vector<std::string> attributes;
+    switch (kind) {
+      case AssertionKind::kValue:
+        attributes = {"topic", "field", "at", "equals", "tolerance"};
+        break;
+      case AssertionKind::kSettles:
+        attributes = {"topic", "field", "target", "band", "within", "from", "to"};
+        break;
+      case AssertionKind::kOvershoot:
+        attributes = {"topic", "field", "max_percent", "final", "from", "to"};
+        break;
+      case AssertionKind::kError:
+        attributes = {"topic", "field", "reference_topic", "reference_field", "metric", "max",
+                      "from",  "to"};
+        break;
+      case AssertionKind::kRate:
+        attributes = {"topic", "min_hz", "from", "to"};
+        break;
+      case AssertionKind::kDeadline:
+        attributes = {"topic", "component", "port", "max", "from", "to"};
+        break;
+      case AssertionKind::kState:
+        attributes = {"component", "state", "expect", "from", "to"};
+        break;
+    }
+    CheckAttributes(element, file, attributes);
+    bool ok = true;
+    const auto required = [&](const char* name, std::string& into) {
+      const auto value = Required(element, file, name);
+      ok &= value.has_value();
+      into = value.value_or("");
+    };
+    const auto number = [&](const char* name, const ParameterSchema& schema, double& into) {
+      const auto value = Number(element, file, name, schema);
+      ok &= value.has_value();
+      into = value.value_or(0.0);
+    };
+    if (kind != AssertionKind::kValue) {
+      assertion.from_s = Time(element, file, "from", false).value_or(0.0);
+      assertion.to_s = Time(element, file, "to", false);
+      if (assertion.to_s && *assertion.to_s <= assertion.from_s) {
+        Error(assertion.where, "the window ends (to=" + Format(*assertion.to_s) +
+                                   " s) before it starts (from=" + Format(assertion.from_s) +
+                                   " s)");
+        ok = false;
+      }
+    }
+    switch (kind) {
+      case AssertionKind::kValue: {
+        required("topic", assertion.topic);
+        required("field", assertion.field);
+        const auto at = Time(element, file, "at", true);
+        ok &= at.has_value();
+        assertion.at_s = at.value_or(0.0);
+        number("equals", kReal, assertion.equals);
+        number("tolerance", kNonNegative, assertion.tolerance);
+        break;
+      }
+      case AssertionKind::kSettles: {
+        required("topic", assertion.topic);
+        required("field", assertion.field);
+        number("target", kReal, assertion.target);
+        number("band", kNonNegative, assertion.band);
+        const auto within = Time(element, file, "within", true);
+        ok &= within.has_value();
+        assertion.within_s = within.value_or(0.0);
+        break;
+      }
+      case AssertionKind::kOvershoot:
+        required("topic", assertion.topic);
+        required("field", assertion.field);
+        number("max_percent", kNonNegative, assertion.max_percent);
+        assertion.final_value = Read<double>(element, file, "final", kReal, kNoCheck);
+        break;
+      case AssertionKind::kError: {
+        required("topic", assertion.topic);
+        required("field", assertion.field);
+        required("reference_topic", assertion.reference_topic);
+        const char* reference_field = element.Attribute("reference_field");
+        assertion.reference_field = reference_field ? reference_field : assertion.field;
+        const ParameterSchema metrics{.type = ParameterType::kEnum,
+                                      .choices = {"mean_abs", "rms", "max"}};
+        if (Required(element, file, "metric")) {
+          const auto metric = Read<std::string>(element, file, "metric", metrics, kNoCheck);
+          ok &= metric.has_value();
+          assertion.metric = metric == "rms"   ? ErrorMetric::kRms
+                             : metric == "max" ? ErrorMetric::kMax
+                                               : ErrorMetric::kMeanAbsolute;
+        } else {
+          ok = false;
+        }
+        number("max", kNonNegative, assertion.max_error);
+        break;
+      }
+      case AssertionKind::kRate:
+        required("topic", assertion.topic);
+        number("min_hz", kNonNegative, assertion.min_hz);
+        break;
+      case AssertionKind::kDeadline: {
+        const char* topic = element.Attribute("topic");
+        const char* component = element.Attribute("component");
+        const char* port = element.Attribute("port");
+        if ((topic != nullptr) == (component != nullptr || port != nullptr)) {
+          Error(assertion.where,
+                "<expect_deadline> names either a topic (topic=\"...\") or a component's input "
+                "(component=\"...\" port=\"...\")");
+          ok = false;
+        } else if (topic != nullptr) {
+          required("topic", assertion.topic);
+        } else {
+          required("component", assertion.component);
+          required("port", assertion.port);
+        }
+        assertion.max_age_s = Read<double>(element, file, "max", kTime, kNoCheck);
+        break;
+      }
+      case AssertionKind::kState: {
+        required("component", assertion.component);
+        const ParameterSchema states{.type = ParameterType::kEnum,
+                                     .choices = {"unconfigured", "inactive", "active", "fault"}};
+        if (Required(element, file, "state")) {
+          const auto state = Read<std::string>(element, file, "state", states, kNoCheck);
+          ok &= state.has_value();
+          const auto position =
+              std::find(states.choices.begin(), states.choices.end(), state.value_or("fault"));
+          assertion.state =
+              static_cast<internal::LifecycleState>(position - states.choices.begin());
+        } else {
+          ok = false;
+        }
+        const ParameterSchema expectations{.type = ParameterType::kEnum,
+                                           .choices = {"seen", "never"}};
+        const auto expect = Read<std::string>(element, file, "expect", expectations, kNoCheck);
+        assertion.expect_seen = expect.value_or("seen") == "seen";
+        break;
+      }
+    }
+    // An assertion with a problem is reported and left out (the "no assertion" error is for
+    // files without other errors).
+    if (ok) loaded_.test.assertions.push_back(std::move(assertion));
+  }
+
+  LoadedTest& loaded_;
+};
+
+}  // namespace
+
+LoadedTest LoadTestFile(const std::string& path) {
+  LoadedTest loaded;
+  std::string read_error;
+  const auto text = graph::ReadTextFile(path, read_error);
+  if (!text) {
+    loaded.test.file = path;
+    loaded.errors.push_back({{path, 0}, "cannot read test file: " + read_error});
+    return loaded;
+  }
+  TestLoader(loaded).Load(*text, path);
+  return loaded;
+}
+
+LoadedTest LoadTestText(const std::string& text, const std::string& file_name) {
+  LoadedTest loaded;
+  TestLoader(loaded).Load(text, file_name);
+  return loaded;
+}
+
+}  // namespace plexus::testrun
