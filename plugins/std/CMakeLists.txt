@@ -56,7 +56,8 @@ if(PLEXUS_BUILD_TESTS)
     gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
   endfunction()
 
-  plexus_std_test(plexus_std_common_test SOURCES common/one_step_hold_test.cpp)
+  plexus_std_test(plexus_std_common_test
+    SOURCES common/one_step_hold_test.cpp common/piecewise_linear_test.cpp common/random_test.cpp)
   plexus_std_test(plexus_std_signal_source_test SOURCES signal_source/signal_source_test.cpp)
   plexus_std_test(plexus_std_gain_test SOURCES gain/gain_test.cpp)
   plexus_std_test(plexus_std_first_order_plant_test

@@ -1,9 +1,9 @@
 #include "std/tuning/coordinate_descent.h"
 
 #include <cmath>
-#include <random>
 
 #include "plexus/parameters.h"
+#include "std/common/random.h"
 
 namespace plexus::std_blocks {
 
@@ -48,15 +48,12 @@ CoordinateDescent::CoordinateDescent(Options options)
 void CoordinateDescent::Randomize(Options& options, const std::vector<double>& low,
                                   const std::vector<double>& high,
                                   const std::vector<double>& max_step, std::uint64_t seed) {
-  // mt19937_64's sequence is fixed by the standard; the conversion to [0, 1) is done here rather
-  // than by uniform_real_distribution, whose algorithm each standard library chooses.
-  std::mt19937_64 generator(seed);
-  const auto unit = [&] { return static_cast<double>(generator() >> 11) * 0x1.0p-53; };
+  SeededRandom random(seed);
   options.initial.resize(low.size());
   options.initial_step.resize(low.size());
   for (std::size_t i = 0; i < low.size(); ++i) {
-    options.initial[i] = low[i] + (high[i] - low[i]) * unit();
-    options.initial_step[i] = max_step[i] * (1.0 - unit());  // (0, max_step]
+    options.initial[i] = low[i] + (high[i] - low[i]) * random.Uniform();
+    options.initial_step[i] = max_step[i] * (1.0 - random.Uniform());  // (0, max_step]
   }
 }
 
