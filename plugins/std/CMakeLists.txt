@@ -42,18 +42,9 @@ plexus_add_plugin(plexus_std
   INSTALL)
 
 if(PLEXUS_BUILD_TESTS)
-  # plexus_std_test(<name> SOURCES ...): a GoogleTest executable against the components and the
-  # SDK's implementation (object libraries, so no libplexus and no host), with the allocation
-  # counter for the real-time tests.
+  # plexus_std_test(<name> SOURCES ...): plexus_component_test() against the std components.
   function(plexus_std_test name)
-    cmake_parse_arguments(ARG "" "" "SOURCES" ${ARGN})
-    add_executable(${name} ${ARG_SOURCES} "${CMAKE_SOURCE_DIR}/tests/support/allocation_counter.cpp")
-    target_include_directories(${name} PRIVATE "${CMAKE_SOURCE_DIR}/tests")
-    target_link_libraries(${name} PRIVATE
-      plexus_std_components plexus_base plexus_msgs
-      fastcdr fastrtps tinyxml2::tinyxml2
-      GTest::gtest_main GTest::gmock)
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
+    plexus_component_test(${name} ${ARGN} LIBRARIES plexus_std_components)
   endfunction()
 
   plexus_std_test(plexus_std_common_test
