@@ -19,7 +19,8 @@ set_target_properties(plexus_pneunet_components PROPERTIES
 
 plexus_add_plugin(plexus_pneunet
   SOURCES plugin.cpp
-  LIBRARIES plexus_pneunet_components)
+  LIBRARIES plexus_pneunet_components
+  INSTALL)
 
 if(PLEXUS_BUILD_TESTS)
   plexus_component_test(plexus_pneunet_actuator_test
