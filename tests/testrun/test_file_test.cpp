@@ -210,6 +210,20 @@ TEST(TestFile, ReadsCsvRowsWithTheirLines) {
   EXPECT_EQ(values[1].value, 2.0);
   EXPECT_EQ(values[2].where.ToString(), directory / "input.csv:5");
 
+  // A std/CsvRecorder file: times in ns.
+  std::ofstream(directory / "recorded.csv") << "receive_time_ns,header.stamp_ns,header.seq,value\n"
+                                               "0,0,1,1\n10000000,10000000,2,0.5\n";
+  std::ofstream(directory / "t.test.xml") << R"(<test graph="g.xml" duration="5">
+  <drive topic="u" field="value"><csv file="recorded.csv" time_column="receive_time_ns"
+                                      time_unit="ns" value_column="value"/></drive>
+  <expect_rate topic="y" min_hz="1"/>
+</test>)";
+  const LoadedTest recorded = LoadTestFile(directory / "t.test.xml");
+  ASSERT_THAT(Errors(recorded), ElementsAre());
+  ASSERT_EQ(recorded.test.drives.at(0).values.size(), 2u);
+  EXPECT_DOUBLE_EQ(recorded.test.drives[0].values[1].time_s, 0.01);
+  EXPECT_EQ(recorded.test.drives[0].values[1].value, 0.5);
+
   std::ofstream(directory / "t.test.xml") << R"(<test graph="g.xml" duration="5">
   <drive topic="u" field="value"><csv file="input.csv" value_column="v" time_column="tme"/></drive>
   <drive topic="u" field="value"><csv file="bad.csv" value_column="u" time_column="t"/></drive>
