@@ -128,14 +128,9 @@ void TestBuild::LoadGraph(const RunSettings& settings) {
   errors_.insert(errors_.end(), loaded_.errors.begin(), loaded_.errors.end());
   auto& components = loaded_.graph.components;
   for (const Removal& removal : test_.removals) {
-    const auto found = std::find_if(components.begin(), components.end(), [&](const auto& spec) {
-      return spec.name == removal.component;
-    });
-    if (found == components.end()) {
-      FindComponent(removal.component, removal.where);  // reports it
-      continue;
+    if (const graph::ComponentSpec* found = FindComponent(removal.component, removal.where)) {
+      components.erase(components.begin() + (found - components.data()));
     }
-    components.erase(found);
   }
   for (const auto& component : components) component_names_.insert(component.name);
 }
