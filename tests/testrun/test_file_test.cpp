@@ -106,8 +106,8 @@ TEST(TestFile, UnknownElementsAndAttributesListTheValidOnes) {
 </test>)"),
       ElementsAre(
           "dir/t.test.xml:2: error: unknown element <expect_vlaue> in <test>; did you mean "
-          "<expect_value>? valid elements: set, remove, drive, expect_deadline, expect_error, "
-          "expect_overshoot, expect_rate, expect_settles, expect_state, expect_value",
+          "<expect_value>? valid elements: set, remove, drive, expect_value, expect_settles, "
+          "expect_overshoot, expect_error, expect_rate, expect_deadline, expect_state",
           "dir/t.test.xml:3: error: unknown attribute \"tolerence\" on <expect_value>; did you "
           "mean \"tolerance\"? valid attributes: topic, field, at, equals, tolerance",
           "dir/t.test.xml:3: error: <expect_value> is missing required attribute \"tolerance\""));

@@ -5,7 +5,6 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
-#include <map>
 
 #include "graph/graph_xml.h"
 #include "graph/text_distance.h"
@@ -114,14 +113,8 @@ class TestLoader : private graph::XmlReader {
             Read<std::int64_t>(root, file, "seed", {.type = ParameterType::kInteger}, check_seed)) {
       test.seed = static_cast<std::uint64_t>(*seed);
     }
-    static const std::map<std::string, AssertionKind, std::less<>> kAssertions = {
-        {"expect_value", AssertionKind::kValue},
-        {"expect_settles", AssertionKind::kSettles},
-        {"expect_overshoot", AssertionKind::kOvershoot},
-        {"expect_error", AssertionKind::kError},
-        {"expect_rate", AssertionKind::kRate},
-        {"expect_deadline", AssertionKind::kDeadline},
-        {"expect_state", AssertionKind::kState}};
+    std::vector<std::string> assertion_names;
+    for (const AssertionKind kind : kAssertionKinds) assertion_names.push_back(AssertionName(kind));
     for (const XMLElement* child : Children(root, file)) {
       const std::string_view name = child->Name();
       if (name == "set") {
@@ -130,19 +123,20 @@ class TestLoader : private graph::XmlReader {
         ReadRemove(*child, file);
       } else if (name == "drive") {
         ReadDrive(*child, file);
-      } else if (const auto kind = kAssertions.find(name); kind != kAssertions.end()) {
-        ReadAssertion(*child, file, kind->second);
+      } else if (const auto kind = std::find(assertion_names.begin(), assertion_names.end(), name);
+                 kind != assertion_names.end()) {
+        ReadAssertion(*child, file, kAssertionKinds[kind - assertion_names.begin()]);
       } else {
         std::vector<std::string> valid = {"set", "remove", "drive"};
-        for (const auto& [element, kind_value] : kAssertions) valid.push_back(element);
+        valid.insert(valid.end(), assertion_names.begin(), assertion_names.end());
         UnknownElement(*child, root, file, valid);
       }
     }
     if (test.assertions.empty() && loaded_.errors.empty()) {
       Error({file, root.GetLineNum()},
-            "the test has no assertion, so it would prove nothing; add one of expect_value, "
-            "expect_settles, expect_overshoot, expect_error, expect_rate, expect_deadline, "
-            "expect_state");
+            "the test has no assertion, so it would prove nothing; add "
+            "one of " +
+                graph::Join(assertion_names));
     }
   }
 

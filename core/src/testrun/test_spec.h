@@ -62,6 +62,10 @@ struct DriveSpec {
 };
 
 enum class AssertionKind { kValue, kSettles, kOvershoot, kError, kRate, kDeadline, kState };
+inline constexpr AssertionKind kAssertionKinds[] = {
+    AssertionKind::kValue, AssertionKind::kSettles, AssertionKind::kOvershoot,
+    AssertionKind::kError, AssertionKind::kRate,    AssertionKind::kDeadline,
+    AssertionKind::kState};
 // The element name of a kind: "expect_value", ...
 const char* AssertionName(AssertionKind kind);
 
