@@ -330,6 +330,13 @@ TEST_F(RunnerTest, ProblemsNameTheTestFileLineAndTheValidChoices) {
                           file + ":4: error: topic \"plant_output\" is written by no component "
                                  "and driven by no <drive>, so it has nothing to assert on; no "
                                  "topic is written"));
+  EXPECT_THAT(Errors(Run("<test graph=\"" + kFixtures +
+                         "plant.xml\" duration=\"1\">\n"
+                         "<set param=\"plant.gain\" value=\"2\"/>\n<remove component=\"plant\"/>\n"
+                         "<drive topic=\"command\" field=\"value\"><value at=\"0\" value=\"1\"/>"
+                         "</drive>\n<expect_rate topic=\"command\" min_hz=\"1\"/>\n</test>\n")),
+              ::testing::Contains(file + ":2: error: <set param=\"plant.gain\">: component "
+                                         "\"plant\" is removed by the <remove> at " + file + ":3"));
   EXPECT_THAT(Errors(Run("<test graph=\"missing.xml\" duration=\"1\">\n"
                          "<expect_rate topic=\"y\" min_hz=\"1\"/>\n</test>\n")),
               ElementsAre(file + ":1: error: graph file \"" + directory_ / "missing.xml" +

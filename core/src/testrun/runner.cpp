@@ -128,6 +128,13 @@ void TestBuild::LoadGraph(const RunSettings& settings) {
   errors_.insert(errors_.end(), loaded_.errors.begin(), loaded_.errors.end());
   auto& components = loaded_.graph.components;
   for (const Removal& removal : test_.removals) {
+    // A setting for a component the test removes would silently do nothing.
+    for (const ParameterOverride& setting : test_.overrides) {
+      if (setting.component != removal.component) continue;
+      Error(setting.where, "<set param=" + Quoted(setting.component + "." + setting.parameter) +
+                               ">: component " + Quoted(removal.component) +
+                               " is removed by the <remove> at " + removal.where.ToString());
+    }
     if (const graph::ComponentSpec* found = FindComponent(removal.component, removal.where)) {
       components.erase(components.begin() + (found - components.data()));
     }
