@@ -25,7 +25,7 @@ set(PLEXUS_PLUGIN_OUTPUT_DIR "${CMAKE_CURRENT_BINARY_DIR}/plugins")
 add_subdirectory("${rendered_plugin_dir}" "${CMAKE_CURRENT_BINARY_DIR}/rendered_build"
                  EXCLUDE_FROM_ALL)
 add_custom_target(sdk_rendered_plugin_build ALL)
-add_dependencies(sdk_rendered_plugin_build ${PLUGIN_NAME} ${PLUGIN_NAME}_test plexus_cli plexus_std)
+add_dependencies(sdk_rendered_plugin_build ${PLUGIN_NAME} ${PLUGIN_NAME}_test)
 
 # 2. `plexus new plugin` itself: what it writes, and what it refuses.
 plexus_test(new_plugin_test
@@ -44,6 +44,6 @@ foreach(scenario example new_plugin)
             "-DPLEXUS_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
             "-DCTEST_COMMAND=${CMAKE_CTEST_COMMAND}"
             -P "${CMAKE_CURRENT_SOURCE_DIR}/sdk_install_test.cmake")
-  # Each configures and builds a CMake project (a minute or two on 2 cores).
-  set_tests_properties(sdk_out_of_tree_${scenario} PROPERTIES TIMEOUT 600 PROCESSORS 2)
+  # Each configures and builds a small CMake project: about 10 s here, far more on a loaded machine.
+  set_tests_properties(sdk_out_of_tree_${scenario} PROPERTIES TIMEOUT 300 PROCESSORS 2)
 endforeach()

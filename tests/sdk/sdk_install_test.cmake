@@ -94,13 +94,20 @@ if(SCENARIO STREQUAL "example")
   list(LENGTH installed header_count)
   message(STATUS "installed headers: exactly the ${header_count} public ones")
 
-  # The installed host sees the prefix's plugins and no others (none of the build tree's).
+  # The installed host loads the prefix's plugins and no others: the build tree's would add
+  # plugins (bench) or be refused as duplicates.
   run("plexus plugins" listing
       COMMAND "${CMAKE_COMMAND}" -E env --unset=PLEXUS_PLUGIN_PATH "${plexus}" plugins)
   foreach(type CsvRecorder Delay FirstOrderPlant Gain Pid SignalSource)
     expect_match("plexus plugins" "std/${type} " "${listing}")
   endforeach()
-  expect_match("plexus plugins" "Total: 6 component types in 1 plugins" "${listing}")
+  file(GLOB installed_plugins "${prefix}/lib/plexus/plugins/*.so")
+  list(LENGTH installed_plugins installed_plugin_count)
+  expect_match("plexus plugins" " component types in ${installed_plugin_count} plugins\n"
+               "${listing}")
+  if(listing MATCHES "refused")
+    fail("plexus plugins refused files:\n${listing}")
+  endif()
   run("plexus plugins std/Gain" gain COMMAND "${plexus}" plugins std/Gain)
   expect_match("plexus plugins std/Gain" "Filename +${prefix}/lib/plexus/plugins/libplexus_std.so"
                "${gain}")
