@@ -24,6 +24,9 @@
 
 #include "plexus/component.h"
 
+// The SDK's version. Major: changes that break plugins built before (layouts, virtual functions,
+// inline code, message types); minor: additions they cannot notice (docs/sdk.md, "ABI").
+// CMakeLists.txt reads both lines for the package version and libplexus' soname.
 #define PLEXUS_ABI_MAJOR 1
 #define PLEXUS_ABI_MINOR 0
 
