@@ -32,7 +32,7 @@ Actuator::Actuator()
           "natural_frequency", {.default_value = 3.0, .min = 0.01, .max = 100.0, .unit = "Hz",
                                 .doc = "undamped frequency of the bending mode at 0 degrees"})),
       damping_ratio_(DeclareReal(
-          "damping_ratio", {.default_value = 0.1, .min = 0.0, .max = 10.0,
+          "damping_ratio", {.default_value = 0.2, .min = 0.0, .max = 10.0,
                             .doc = "damping of the bending mode; silicone has little"})),
       stiffening_(DeclareReal(
           "stiffening", {.default_value = 1.0, .min = 0.0, .max = 100.0,

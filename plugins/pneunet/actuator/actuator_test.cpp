@@ -122,16 +122,16 @@ TEST_F(ActuatorTest, StopsAtNinetyDegreesUnderFullPressure) {
 }
 
 TEST_F(ActuatorTest, LittleDampingRingsAfterAPressureStep) {
-  // A fast pressure change (tau 5 ms) on the 3 Hz, damping 0.1 mode: the bend overshoots its
-  // balance of 40 degrees by about exp(-pi zeta / sqrt(1 - zeta^2)) = 73 % of the step.
+  // A fast pressure change (tau 5 ms) on the 3 Hz, damping 0.2 mode: the bend overshoots its
+  // balance of 40 degrees by about exp(-pi zeta / sqrt(1 - zeta^2)) = 53 % of the step.
   Start({{"free_angle_at_supply", "40"}, {"stiffening", "0"}, {"fill_time_constant", "0.005"}});
   double peak = 0;
   for (int k = 1; k <= 300; ++k) {
     StepAt(k * 0.005, 100.0);
     peak = std::max(peak, Out("angle"));
   }
-  EXPECT_GT(peak, 40.0 * 1.6);
-  EXPECT_LT(peak, 40.0 * 1.8);
+  EXPECT_GT(peak, 40.0 * 1.45);
+  EXPECT_LT(peak, 40.0 * 1.6);
 }
 
 TEST_F(ActuatorTest, ClampsTheCommandToTheValvesRange) {
