@@ -102,6 +102,10 @@ if(SCENARIO STREQUAL "example")
     expect_match("plexus plugins" "std/${type} " "${listing}")
   endforeach()
   file(GLOB installed_plugins "${prefix}/lib/plexus/plugins/*.so")
+  # The templates this suite builds in tree (tests/sdk/CMakeLists.txt) are not part of the SDK.
+  if(EXISTS "${prefix}/lib/plexus/plugins/libsdk_rendered_plugin.so")
+    fail("cmake --install installed the test suite's sdk_rendered_plugin")
+  endif()
   list(LENGTH installed_plugins installed_plugin_count)
   expect_match("plexus plugins" " component types in ${installed_plugin_count} plugins\n"
                "${listing}")
