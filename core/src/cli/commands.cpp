@@ -312,8 +312,10 @@ int PluginsCommand(const std::vector<std::string>& argv) {
     std::cout << FormatHelp("plexus plugins [TYPE] [options]",
                             "Without TYPE: every component type on the plugin search path, one "
                             "line each, and every refused file.\nWith TYPE: its ports, parameters, "
-                            "trigger and plugin file.\nSearch path: $PLEXUS_PLUGIN_PATH, the build "
-                            "tree's plugin directory, the install prefix's.",
+                            "trigger and plugin file.\nSearch path: the directories in "
+                            "$PLEXUS_PLUGIN_PATH, then plexus/plugins next to the libplexus this "
+                            "host loaded\n(<prefix>/lib/plexus/plugins when installed, "
+                            "build/lib/plexus/plugins in a build tree).",
                             options);
     return kExitOk;
   }

@@ -7,7 +7,7 @@
 #include <memory>
 
 #include "plexus/testing/component_harness.h"
-#include "support/allocation_counter.h"
+#include "std/common/test_util.h"
 
 namespace plexus::pneunet {
 namespace {
@@ -192,13 +192,9 @@ TEST(ActuatorRealTime, StepsAllocateNothing) {
   ComponentHarness harness(std::make_unique<Actuator>());
   ASSERT_TRUE(harness.Start({.simulated = true}).ok());
   harness.Step(0);
-  std::uint64_t allocations = 0;
-  for (int k = 1; k <= 10000; ++k) {
-    harness.Feed("duty", Duty(50.0 + 50.0 * std::sin(k * 0.01)));
-    plexus::testing::AllocationScope scope;
-    harness.Step(SecondsToNs(k * 0.01));
-    allocations += scope.allocations();
-  }
+  const std::uint64_t allocations = std_blocks::test::AllocationsInSteps(
+      harness, 10'000, SecondsToNs(0.01), SecondsToNs(0.01),
+      [&](int k) { harness.Feed("duty", Duty(50.0 + 50.0 * std::sin(k * 0.01))); });
   EXPECT_EQ(allocations, 0u);
 }
 

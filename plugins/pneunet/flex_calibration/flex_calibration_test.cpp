@@ -8,7 +8,7 @@
 
 #include "plexus/testing/component_harness.h"
 #include "pneunet/actuator/actuator.h"
-#include "support/allocation_counter.h"
+#include "std/common/test_util.h"
 
 namespace plexus::pneunet {
 namespace {
@@ -115,13 +115,9 @@ TEST(FlexCalibration, StepsAllocateNothing) {
   ASSERT_TRUE(harness.Set("resistances", "27000, 36000, 48000, 63000").ok());
   ASSERT_TRUE(harness.Set("angles", "0, 30, 60, 90").ok());
   ASSERT_TRUE(harness.Start().ok());
-  std::uint64_t allocations = 0;
-  for (int k = 0; k < 10000; ++k) {
-    harness.Feed("resistance", Reading(27000 + 3.6 * k));
-    plexus::testing::AllocationScope scope;
-    harness.Step(SecondsToNs(k * 0.01));
-    allocations += scope.allocations();
-  }
+  const std::uint64_t allocations = std_blocks::test::AllocationsInSteps(
+      harness, 10'000, 0, SecondsToNs(0.01),
+      [&](int k) { harness.Feed("resistance", Reading(27000 + 3.6 * k)); });
   EXPECT_EQ(allocations, 0u);
 }
 
