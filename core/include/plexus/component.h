@@ -17,7 +17,7 @@
 // In FAULT the host no longer steps the component and writes the safe value of each output that
 // declares one; a fault during start-up stops the run with the component's message. Deactivate()
 // and Cleanup() still run for a faulted component so that it can release its resources. At
-// shutdown (end of --duration, SIGINT, SIGTERM) components are deactivated and cleaned up in the
+// shutdown (end of --duration, SIGINT, SIGTERM, a step returning kFinished) components are deactivated and cleaned up in the
 // reverse of the order they were configured.
 //
 // Example:
@@ -92,7 +92,8 @@ class Component {
   virtual Status Activate();
   // One step, at the component's rate or on its trigger input. Reads inputs and parameters,
   // writes outputs. Must not allocate, lock, block, sleep or call any DDS or system I/O that can
-  // block; a step that cannot go on logs why and returns kError.
+  // block; a step that cannot go on logs why and returns kError. A component whose work is done
+  // (a tuner that found its gains) returns kFinished: the run ends after the current tick.
   virtual StepResult Step(const StepContext& context) = 0;
   // ACTIVE -> INACTIVE. Bring outputs to a safe state and flush buffers (the host then writes the
   // declared safe values). May block briefly. Must not fail.

@@ -35,6 +35,9 @@ class [[nodiscard]] Status {
 // What Step() reports. kError moves the component to the Fault state: the host stops stepping it,
 // writes the safe value of each output that declares one, and reports the fault on the diagnostics
 // topic. A real-time step cannot build an error string, so it logs the reason (plexus/log.h) first.
-enum class StepResult { kOk, kError };
+// kFinished says the component's work is done and the run should end (a tuner that found its
+// gains, a player at the end of its file): the host completes the current tick, then ends the run
+// as if its duration had elapsed (deactivating and cleaning up every component as usual).
+enum class StepResult { kOk, kError, kFinished };
 
 }  // namespace plexus

@@ -168,6 +168,10 @@ int RunCommand(const std::vector<std::string>& argv) {
               static_cast<unsigned long long>(report.ticks),
               static_cast<unsigned long long>(report.steps),
               static_cast<unsigned long long>(report.overruns));
+  if (report.finished_by != nullptr) {
+    std::printf("  the run ended when component \"%s\" (%s) finished its work\n",
+                report.finished_by->name().c_str(), report.finished_by->type_name().c_str());
+  }
   std::printf("  %-24s %-24s %10s %10s %10s %9s  %s\n", "component", "type", "steps", "last",
               "max", "overruns", "state");
   bool faulted = false;

@@ -252,6 +252,10 @@ void Executor::RunTick() {
     previous_step_[i] = now_ns_;
     ++report_.steps;
     if (result == StepResult::kError) report_.faulted = true;
+    if (result == StepResult::kFinished && report_.finished_by == nullptr) {
+      report_.finished_by = scheduled.instance;
+      RequestStop();  // the rest of this tick still runs
+    }
     for (TopicBuffer* topic : scheduled.exported_outputs) transport_->Export(*topic);
     if (periodic) {
       next_due_[i] = DueTime(i, ++activations_[i]);

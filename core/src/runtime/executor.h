@@ -70,6 +70,8 @@ struct ExecutorReport {
   std::uint64_t steps = 0;
   std::uint64_t overruns = 0;
   bool faulted = false;  // some component returned kError
+  // The component whose StepResult::kFinished ended the run, or nullptr.
+  const ComponentInstance* finished_by = nullptr;
   std::vector<std::string> warnings;  // e.g. SCHED_FIFO refused; also logged when they happen
 };
 

@@ -83,6 +83,18 @@ class Failing final : public Component {
   Output<Scalar>& out_ = DeclareOutput<Scalar>("out", {.safe_value = Scalar()});
 };
 
+// Finishes its work at step `finish_at`.
+class Finishing final : public Component {
+ public:
+  explicit Finishing(std::uint64_t finish_at) : finish_at_(finish_at) { SetPeriodicTrigger(10); }
+  StepResult Step(const StepContext& context) override {
+    return context.step_index == finish_at_ ? StepResult::kFinished : StepResult::kOk;
+  }
+
+ private:
+  std::uint64_t finish_at_;
+};
+
 // The shared rig, with Scalar topics and gtest's checks.
 class Rig : public plexus::testing::ExecutorRig {
  public:
@@ -187,6 +199,22 @@ TEST(Executor, FaultedComponentStopsSteppingAndWritesItsSafeValue) {
   EXPECT_EQ(rig.instance(0).statistics().step_count.load(), 4u);
   ASSERT_EQ(out.written(), 5u);  // four steps, then the safe value
   EXPECT_DOUBLE_EQ(static_cast<const Scalar*>(out.Sample(5))->value(), 0.0);
+}
+
+TEST(Executor, FinishedComponentEndsTheRunAfterTheCurrentTick) {
+  Rig rig;
+  rig.Add<Finishing>("finishing", 3);
+  Ticker& after = rig.Add<Ticker>("after", 10.0);
+  TopicBuffer& out = rig.Topic("out", 16);
+  rig.Connect(1, "out", out);
+  const ExecutorReport report = rig.Run(SecondsToNs(10.0));
+  EXPECT_EQ(report.finished_by, &rig.instance(0));
+  EXPECT_FALSE(report.faulted);
+  // Steps 0..3 at 0, 0.1, 0.2, 0.3 s; the component after it still ran in the last tick.
+  EXPECT_EQ(report.ticks, 4u);
+  EXPECT_EQ(after.contexts.size(), 4u);
+  EXPECT_EQ(report.end_ns, SecondsToNs(0.3));
+  EXPECT_EQ(rig.instance(0).state(), LifecycleState::kActive);
 }
 
 TEST(Executor, RequestStopFromAnotherThreadEndsAnUnboundedWallClockRun) {
