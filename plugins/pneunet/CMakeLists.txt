@@ -7,11 +7,14 @@ cmake_path(GET CMAKE_CURRENT_SOURCE_DIR PARENT_PATH PLEXUS_PLUGINS_INCLUDE_DIR)
 
 add_library(plexus_pneunet_components STATIC
   actuator/actuator.cpp
-  flex_calibration/flex_calibration.cpp)
+  flex_calibration/flex_calibration.cpp
+  rig_driver/rig_driver.cpp
+  rig_driver/rig_protocol.cpp
+  rig_driver/serial_port.cpp)
 target_include_directories(plexus_pneunet_components PUBLIC
   "${PLEXUS_PLUGINS_INCLUDE_DIR}"
   "$<TARGET_PROPERTY:plexus,INTERFACE_INCLUDE_DIRECTORIES>")
-target_link_libraries(plexus_pneunet_components PUBLIC fastcdr)
+target_link_libraries(plexus_pneunet_components PUBLIC fastcdr Threads::Threads)
 add_dependencies(plexus_pneunet_components plexus_msgs)
 set_target_properties(plexus_pneunet_components PROPERTIES
   POSITION_INDEPENDENT_CODE ON
@@ -29,4 +32,29 @@ if(PLEXUS_BUILD_TESTS)
     SOURCES flex_calibration/flex_calibration_test.cpp LIBRARIES plexus_pneunet_components)
   target_compile_definitions(plexus_pneunet_flex_calibration_test PRIVATE
     PNEUNET_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/flex_calibration/testdata")
+
+  # The rig's board on a pseudo-terminal, for the driver's tests and for graph-level tests.
+  add_library(plexus_pneunet_simulated_board STATIC rig_driver/simulated_board.cpp)
+  target_link_libraries(plexus_pneunet_simulated_board PUBLIC plexus_pneunet_components)
+  plexus_component_test(plexus_pneunet_rig_protocol_test
+    SOURCES rig_driver/rig_protocol_test.cpp LIBRARIES plexus_pneunet_components)
+  plexus_component_test(plexus_pneunet_serial_port_test
+    SOURCES rig_driver/serial_port_test.cpp LIBRARIES plexus_pneunet_simulated_board)
+  plexus_component_test(plexus_pneunet_rig_driver_test
+    SOURCES rig_driver/rig_driver_test.cpp LIBRARIES plexus_pneunet_simulated_board)
+  # The board with pneunet/Actuator's model behind it, as a program: for graphs run without the rig.
+  add_executable(pneunet_board_sim rig_driver/board_sim_main.cpp)
+  target_link_libraries(pneunet_board_sim PRIVATE
+    plexus_pneunet_simulated_board plexus_base plexus_msgs fastcdr fastrtps tinyxml2::tinyxml2)
+  set_target_properties(pneunet_board_sim PROPERTIES
+    RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
+  plexus_component_test(plexus_pneunet_board_sim_test
+    SOURCES rig_driver/board_sim_main_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp"
+    LIBRARIES plexus_pneunet_components)
+  target_compile_definitions(plexus_pneunet_board_sim_test PRIVATE
+    PNEUNET_BOARD_SIM="$<TARGET_FILE:pneunet_board_sim>")
+  add_dependencies(plexus_pneunet_board_sim_test pneunet_board_sim)
+  # The Arduino sketch, built for the host against a fake Arduino API.
+  plexus_component_test(plexus_pneunet_firmware_test
+    SOURCES rig_driver/firmware/pneunet_rig_test.cpp LIBRARIES plexus_pneunet_components)
 endif()

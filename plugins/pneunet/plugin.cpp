@@ -3,6 +3,7 @@
 
 #include "pneunet/actuator/actuator.h"
 #include "pneunet/flex_calibration/flex_calibration.h"
+#include "pneunet/rig_driver/rig_driver.h"
 
 PLEXUS_PLUGIN("plexus_pneunet", "0.1.0") {
   using namespace plexus::pneunet;
@@ -10,4 +11,6 @@ PLEXUS_PLUGIN("plexus_pneunet", "0.1.0") {
                        "Simulated PneuNet: PWM valve, pressure, bending 0-90 deg, flex sensor");
   plugin.Add<FlexCalibration>("pneunet/FlexCalibration",
                               "Flex sensor resistance to bending angle through a measured table");
+  plugin.Add<RigDriver>("pneunet/RigDriver",
+                        "The rig's Arduino Mega over serial: flex sensor in, valve duty out");
 }

@@ -97,10 +97,11 @@ if(SCENARIO STREQUAL "example")
   # The installed host sees the prefix's plugins and no others (none of the build tree's).
   run("plexus plugins" listing
       COMMAND "${CMAKE_COMMAND}" -E env --unset=PLEXUS_PLUGIN_PATH "${plexus}" plugins)
-  foreach(type CsvRecorder Delay FirstOrderPlant Gain Pid SignalSource)
-    expect_match("plexus plugins" "std/${type} " "${listing}")
+  foreach(type std/CsvRecorder std/Delay std/FirstOrderPlant std/Gain std/Pid std/SignalSource
+          pneunet/Actuator pneunet/FlexCalibration pneunet/RigDriver)
+    expect_match("plexus plugins" "${type} " "${listing}")
   endforeach()
-  expect_match("plexus plugins" "Total: 6 component types in 1 plugins" "${listing}")
+  expect_match("plexus plugins" "Total: 9 component types in 2 plugins" "${listing}")
   run("plexus plugins std/Gain" gain COMMAND "${plexus}" plugins std/Gain)
   expect_match("plexus plugins std/Gain" "Filename +${prefix}/lib/plexus/plugins/libplexus_std.so"
                "${gain}")

@@ -1,0 +1,436 @@
+#include "pneunet/rig_driver/rig_driver.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <functional>
+#include <memory>
+#include <thread>
+
+#include "plexus/testing/component_harness.h"
+#include "pneunet/rig_driver/simulated_board.h"
+#include "std/common/test_util.h"
+#include "support/allocation_counter.h"
+#include "support/files.h"
+
+namespace plexus::pneunet {
+namespace {
+
+using namespace std::chrono_literals;
+using plexus::msg::LinkHealth;
+using plexus::msg::Scalar;
+using plexus::testing::ComponentHarness;
+using std_blocks::test::CapturedLog;
+using ::testing::Contains;
+using ::testing::HasSubstr;
+using Clock = std::chrono::steady_clock;
+using Command = SimulatedBoard::Command;
+
+// Generous: the board and the driver share two busy cores with other builds and tests.
+constexpr auto kTimeout = 5s;
+
+std::string Reading(std::uint32_t seq, std::uint32_t adc = 500) {
+  return rig::Encode(rig::Reading{.seq = seq, .board_ms = seq * 10, .adc = adc});
+}
+
+Scalar Percent(double value) {
+  Scalar sample;
+  sample.value(value);
+  return sample;
+}
+
+auto DutyIs(std::uint32_t permille) {
+  return [permille](const Command& command) { return command.duty_permille == permille; };
+}
+
+// Lines of `log` that contain `text`.
+std::size_t CountLines(const std::vector<std::string>& log, const std::string& text) {
+  return std::count_if(log.begin(), log.end(), [&](const std::string& line) {
+    return line.find(text) != std::string::npos;
+  });
+}
+
+// The driver on the test's wall clock: each Step() is stamped with the time since the fixture
+// began, as the host's wall-clock executor would.
+class RigDriverTest : public ::testing::Test {
+ protected:
+  void Start(const std::string& device,
+             std::initializer_list<std::pair<const char*, std::string>> parameters = {}) {
+    ASSERT_TRUE(harness_.Set("device", device).ok());
+    ASSERT_TRUE(harness_.Set("stale_deadline", "0.1").ok());
+    ASSERT_TRUE(harness_.Set("reconnect_interval", "0.05").ok());
+    for (const auto& [name, value] : parameters) {
+      ASSERT_TRUE(harness_.Set(name, value).ok()) << name;
+    }
+    const Status status = harness_.Start();
+    ASSERT_TRUE(status.ok()) << status.message();
+  }
+  StepResult Step() {
+    return harness_.Step(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                             Clock::now() - started_).count() + 1);
+  }
+  // Steps every 2 ms until `done` holds (true) or `timeout` passes (false).
+  bool StepUntil(const std::function<bool()>& done, std::chrono::milliseconds timeout = kTimeout) {
+    const Clock::time_point deadline = Clock::now() + timeout;
+    while (Clock::now() < deadline) {
+      EXPECT_EQ(Step(), StepResult::kOk);
+      if (done()) return true;
+      std::this_thread::sleep_for(2ms);
+    }
+    return false;
+  }
+  LinkHealth Health() { return harness_.Latest<LinkHealth>("health"); }
+  bool Connected() { return Health().connected(); }
+
+  const Clock::time_point started_ = Clock::now();
+  ComponentHarness harness_{std::make_unique<RigDriver>()};
+};
+
+TEST(RigDriverTopology, DeclaresItsPortsAndParameters) {
+  RigDriver driver;
+  std_blocks::test::ExpectPeriodic(driver, 100.0);
+  std_blocks::test::ExpectPorts(
+      driver, {{.name = "duty", .required = false, .direct_feedthrough = false},
+               {.name = "resistance", .direction = PortDirection::kOutput},
+               {.name = "applied_duty", .direction = PortDirection::kOutput},
+               {.name = "health", .direction = PortDirection::kOutput,
+                .type = "plexus::msg::LinkHealth"}});
+  std::vector<std::string> bauds;
+  for (const auto& choice : kBaudRates) bauds.emplace_back(choice.name);
+  std_blocks::test::ExpectParameters(
+      driver,
+      {{.name = "device", .type = ParameterType::kString, .default_value = "/dev/ttyACM0"},
+       {.name = "baud", .type = ParameterType::kEnum, .default_value = "115200", .choices = bauds},
+       {.name = "divider_resistor", .default_value = 47000.0, .min = 1.0, .unit = "ohm"},
+       {.name = "divider_supply", .default_value = 5.0, .min = 0.1, .max = 50.0, .unit = "V"},
+       {.name = "adc_reference", .default_value = 5.0, .min = 0.1, .max = 50.0, .unit = "V"},
+       {.name = "stale_deadline", .default_value = 0.2, .min = 0.005, .max = 10.0, .unit = "s"},
+       {.name = "reconnect_interval", .default_value = 0.5, .min = 0.01, .max = 60.0,
+        .unit = "s"},
+       {.name = "command_rate", .default_value = 30.0, .min = 1.0, .max = 1000.0,
+        .unit = "Hz"}});
+}
+
+TEST_F(RigDriverTest, RefusesLockstepRunsAndAnEmptyDevice) {
+  EXPECT_THAT(harness_.Configure({.simulated = true}).message(),
+              HasSubstr("configure failed: talks to the real rig, which a lockstep (--sim) run "
+                        "cannot wait for; simulate the rig with pneunet/Actuator instead"));
+  ComponentHarness unnamed(std::make_unique<RigDriver>());
+  ASSERT_TRUE(unnamed.Set("device", "").ok());
+  EXPECT_THAT(unnamed.Configure().message(),
+              HasSubstr("configure failed: device is empty: name the board's serial device"));
+}
+
+TEST_F(RigDriverTest, StreamsReadingsAsResistancesWithoutFaults) {
+  SimulatedBoard board;
+  // A long deadline: the board falls silent before the checks, which must not see it stale.
+  Start(board.slave_path(),
+        {{"divider_resistor", "33000"}, {"baud", "57600"}, {"stale_deadline", "2"}});
+  board.Reset();
+  board.set_adc(612);
+  board.StartStreaming(10ms);
+  ASSERT_TRUE(StepUntil([&] { return Health().frames_ok() >= 30; }));
+  board.StopStreaming();
+  // Every reading (all frames but the hello) becomes one resistance sample.
+  ASSERT_TRUE(StepUntil([&] { return harness_.Written("resistance") == Health().frames_ok() - 1; },
+                        500ms));
+
+  const LinkHealth health = Health();
+  EXPECT_TRUE(health.connected());
+  EXPECT_FALSE(health.stale());
+  EXPECT_EQ(health.connects(), 1u);
+  for (const auto& [name, count] : std::vector<std::pair<const char*, std::uint64_t>>{
+           {"bad_checksum", health.bad_checksum()}, {"malformed", health.malformed()},
+           {"truncated", health.truncated()}, {"bytes_discarded", health.bytes_discarded()},
+           {"sequence_gaps", health.sequence_gaps()}, {"device_resets", health.device_resets()},
+           {"disconnects", health.disconnects()}, {"stale_events", health.stale_events()},
+           {"send_failures", health.send_failures()}}) {
+    EXPECT_EQ(count, 0u) << name;
+  }
+  EXPECT_DOUBLE_EQ(harness_.Latest<Scalar>("resistance").value(),
+                   rig::AdcToOhms(612, {.resistor = 33000.0}));
+  EXPECT_GT(health.frames_sent(), 0u);
+  EXPECT_EQ(board.faults_received(), 0u);  // what the host sends parses on the board
+}
+
+TEST_F(RigDriverTest, SendsTheCommandedDutyAndPublishesTheDutyTheBoardApplies) {
+  SimulatedBoard board;
+  Start(board.slave_path());
+  board.StartStreaming(10ms);
+  harness_.Feed("duty", Percent(42.5));
+  ASSERT_TRUE(StepUntil([&] { return board.applied_duty_permille() == 425; }));
+  ASSERT_TRUE(StepUntil([&] {
+    return harness_.Written("applied_duty") > 0 &&
+           harness_.Latest<Scalar>("applied_duty").value() == 42.5;
+  }));
+  // Out-of-range commands are clamped, as a PWM output clamps.
+  harness_.Feed("duty", Percent(250.0));
+  ASSERT_TRUE(StepUntil([&] { return board.applied_duty_permille() == 1000; }));
+  harness_.Feed("duty", Percent(-3.0));
+  ASSERT_TRUE(StepUntil([&] { return board.applied_duty_permille() == 0; }));
+}
+
+TEST_F(RigDriverTest, CountsEveryDamagedLineLogsItsPlaceAndKeepsEveryGoodOne) {
+  SimulatedBoard board;
+  CapturedLog log;
+  Start(board.slave_path());
+  ASSERT_TRUE(StepUntil([&] { return Connected(); }));
+
+  std::string corrupted = Reading(2);
+  corrupted[5] = '9';  // the checksum no longer matches
+  const std::string truncated = Reading(4).substr(0, 8);
+  const std::string malformed = "$S,6,1,2*4A\n";  // a valid checksum over too few fields
+  const std::string noise = "\x01\x02noise";
+  const std::string stream = Reading(0) + noise + Reading(1) + corrupted + Reading(3) +
+                             truncated + Reading(5) + malformed + Reading(7);
+  board.SendRaw(stream);
+  ASSERT_TRUE(StepUntil([&] { return Health().frames_ok() == 5; }));
+  // Nothing is pending: a last step sees everything.
+  Step();
+
+  const LinkHealth health = Health();
+  EXPECT_EQ(health.bad_checksum(), 1u);
+  EXPECT_EQ(health.truncated(), 1u);
+  EXPECT_EQ(health.malformed(), 1u);
+  EXPECT_EQ(health.bytes_discarded(),
+            noise.size() + corrupted.size() + truncated.size() + malformed.size());
+  // 2 (corrupted), 4 (truncated) and 6 (malformed) are missing from the sequence.
+  EXPECT_EQ(health.sequence_gaps(), 3u);
+  EXPECT_EQ(health.frames_missed(), 3u);
+  EXPECT_EQ(harness_.Written("resistance"), 5u);
+
+  const std::string device = board.slave_path();
+  const std::vector<std::string> lines = log.Lines();
+  const std::size_t noise_at = Reading(0).size();
+  EXPECT_THAT(lines, Contains("WARN under_test: " + device + " byte " + std::to_string(noise_at) +
+                              ": 7 bytes outside any line: \"\\x01\\x02noise\""));
+  const std::size_t corrupted_at = noise_at + noise.size() + Reading(1).size();
+  EXPECT_THAT(lines, Contains(HasSubstr(device + " byte " + std::to_string(corrupted_at) +
+                                        ": bad checksum in \"$S,2,90,")));
+  EXPECT_THAT(lines,
+              Contains(HasSubstr(": truncated line \"$S,4,40,\" (a new line starts at byte")));
+  EXPECT_THAT(lines, Contains(HasSubstr("\"$S,6,1,2*4A\" has 3 fields; a reading has 4")));
+  const std::size_t reading_3_at = corrupted_at + corrupted.size();
+  EXPECT_THAT(lines, Contains("WARN under_test: " + device + " byte " +
+                              std::to_string(reading_3_at) +
+                              ": reading 3 follows reading 1 (1 missing)"));
+}
+
+TEST_F(RigDriverTest, RateLimitsFaultLinesAndSaysHowManyItLeftOut) {
+  SimulatedBoard board;
+  CapturedLog log;
+  Start(board.slave_path());
+  ASSERT_TRUE(StepUntil([&] { return Connected(); }));
+  std::string flood;
+  for (int i = 0; i < 100; ++i) flood += "junk\n";
+  board.SendRaw(flood);
+  ASSERT_TRUE(StepUntil([&] { return Health().bytes_discarded() == 400; }));
+  ASSERT_TRUE(StepUntil(
+      [&] { return CountLines(log.Lines(), "in the last second were not logged") == 1; }, 3s));
+  EXPECT_EQ(CountLines(log.Lines(), "bytes outside any line"), 10u);
+}
+
+TEST_F(RigDriverTest, ABoardResetMidStreamIsCountedAndTheStreamGoesOn) {
+  SimulatedBoard board;
+  CapturedLog log;
+  Start(board.slave_path());
+  board.Reset(0x01);
+  board.StartStreaming(10ms);
+  ASSERT_TRUE(StepUntil([&] { return Health().frames_ok() >= 10; }));
+  board.SendRaw("$S,99,12");  // the reset cuts a line short
+  board.Reset(0x02);
+  const std::uint64_t before = Health().frames_ok();
+  ASSERT_TRUE(StepUntil([&] { return Health().frames_ok() >= before + 10; }));
+
+  const LinkHealth health = Health();
+  EXPECT_EQ(health.device_resets(), 1u);  // the first hello is the board starting, not a reset
+  EXPECT_EQ(health.truncated(), 1u);
+  EXPECT_EQ(health.sequence_gaps(), 0u);  // the hello restarts the count
+  EXPECT_FALSE(health.stale());
+  const std::vector<std::string> lines = log.Lines();
+  EXPECT_THAT(lines, Contains(HasSubstr("board on " + board.slave_path() +
+                                        " started: protocol 1, reset cause 0x01")));
+  EXPECT_THAT(lines, Contains(HasSubstr(": the board reset (reset cause 0x02)")));
+}
+
+TEST_F(RigDriverTest, ASequenceRestartWithoutAHelloIsAResetToo) {
+  SimulatedBoard board;
+  Start(board.slave_path());
+  ASSERT_TRUE(StepUntil([&] { return Connected(); }));
+  board.SendRaw(Reading(0) + Reading(1) + Reading(2) + Reading(0) + Reading(1));
+  ASSERT_TRUE(StepUntil([&] { return Health().frames_ok() == 5; }));
+  EXPECT_EQ(Health().device_resets(), 1u);
+  EXPECT_EQ(Health().sequence_gaps(), 0u);
+}
+
+TEST_F(RigDriverTest, ASilentBoardGetsDutyZeroWithinTheDeadline) {
+  SimulatedBoard board;
+  Start(board.slave_path());
+  board.StartStreaming(10ms);
+  harness_.Feed("duty", Percent(60.0));
+  ASSERT_TRUE(StepUntil([&] { return board.applied_duty_permille() == 600; }));
+
+  // From here on nothing steps the driver: its link thread alone must close the valve.
+  board.StopStreaming();
+  const Clock::time_point silent = Clock::now();
+  const std::optional<Command> closed = board.WaitForCommand(DutyIs(0), kTimeout, silent);
+  ASSERT_TRUE(closed.has_value());
+  const double latency_ms =
+      std::chrono::duration<double, std::milli>(closed->received - silent).count();
+  RecordProperty("silence_to_duty_zero_ms", std::to_string(latency_ms));
+  std::printf("board silent -> duty 0 on the wire: %.1f ms (stale_deadline 100 ms)\n", latency_ms);
+  // The last reading may have come up to one stream period (10 ms) before the silence began.
+  EXPECT_GE(latency_ms, 100.0 - 10.0 - 1.0);
+  EXPECT_LE(latency_ms, 100.0 + 150.0);
+  ASSERT_TRUE(StepUntil([&] { return Health().stale(); }));
+  EXPECT_EQ(Health().stale_events(), 1u);
+  // It stays closed while the board is silent, whatever the input says.
+  harness_.Feed("duty", Percent(80.0));
+  Step();
+  EXPECT_FALSE(board.WaitForCommand(DutyIs(800), 200ms, silent).has_value());
+
+  // Fresh readings: the valve follows the input again.
+  board.StartStreaming(10ms);
+  ASSERT_TRUE(StepUntil([&] { return board.applied_duty_permille() == 800; }));
+  EXPECT_FALSE(Health().stale());
+}
+
+TEST_F(RigDriverTest, RepeatedReadingsAreStaleData) {
+  SimulatedBoard board;
+  Start(board.slave_path());
+  harness_.Feed("duty", Percent(50.0));
+  ASSERT_TRUE(StepUntil([&] { return Connected(); }));
+  board.SendRaw(Reading(0) + Reading(1));
+  ASSERT_TRUE(StepUntil([&] { return board.applied_duty_permille() == 500; }));
+  // A board stuck sending one reading: the valve closes at the deadline all the same.
+  const Clock::time_point stuck = Clock::now();
+  std::optional<Command> closed;
+  while (!closed && Clock::now() - stuck < kTimeout) {
+    board.SendRaw(Reading(1));
+    closed = board.WaitForCommand(DutyIs(0), 10ms, stuck);
+  }
+  ASSERT_TRUE(closed.has_value());
+  EXPECT_LE(closed->received - stuck, 100ms + 150ms);
+  ASSERT_TRUE(StepUntil([&] { return Health().stale(); }));
+  EXPECT_GT(Health().sequence_gaps(), 0u);
+  EXPECT_EQ(harness_.Written("resistance"), 2u);  // old data is not published
+}
+
+TEST_F(RigDriverTest, ABoardThatNeverSpeaksKeepsTheValveClosedAndIsReported) {
+  SimulatedBoard board;
+  CapturedLog log;
+  Start(board.slave_path());
+  harness_.Feed("duty", Percent(90.0));
+  ASSERT_TRUE(StepUntil([&] { return Health().frames_sent() >= 5; }));
+  for (const Command& command : board.Commands()) EXPECT_EQ(command.duty_permille, 0u);
+  EXPECT_TRUE(Health().stale());
+  ASSERT_TRUE(StepUntil([&] {
+    return CountLines(log.Lines(), "no reading from " + board.slave_path() +
+                                       " since connecting 0.1 s ago (is pneunet_rig flashed, at "
+                                       "115200 baud?); the valve stays closed") == 1;
+  }));
+}
+
+TEST_F(RigDriverTest, StartsWithoutTheBoardAndReconnectsWhenItComesBack) {
+  // The device is a link, as /dev/serial/by-id/... is: it appears and disappears with the board.
+  testing::TemporaryDirectory directory;
+  const std::string device = directory / "board";
+  const auto plug_in = [&](const SimulatedBoard& board) {
+    std::filesystem::create_symlink(board.slave_path(), directory / "board.new");
+    std::filesystem::rename(directory / "board.new", device);  // atomic, as udev's
+  };
+  CapturedLog log;
+  Start(device);
+  ASSERT_TRUE(StepUntil([&] {
+    return CountLines(log.Lines(), "cannot open " + device +
+                                       ": No such file or directory; trying again every 0.05 s") ==
+           1;
+  }));
+  EXPECT_FALSE(Connected());
+  EXPECT_TRUE(Health().stale());
+
+  harness_.Feed("duty", Percent(30.0));
+  auto first = std::make_unique<SimulatedBoard>();
+  plug_in(*first);
+  first->StartStreaming(10ms);
+  ASSERT_TRUE(StepUntil([&] { return first->applied_duty_permille() == 300; }));
+  EXPECT_EQ(Health().connects(), 1u);
+
+  // Unplugged in the middle of a line.
+  first->StopStreaming();
+  first->SendRaw("$S,77,1");
+  // Nothing to wait for: a partial line is silent until the link goes.
+  std::this_thread::sleep_for(100ms);
+  first->Hangup();
+  std::filesystem::remove(device);
+  ASSERT_TRUE(StepUntil([&] { return !Connected(); }));
+  LinkHealth health = Health();
+  EXPECT_EQ(health.disconnects(), 1u);
+  EXPECT_EQ(health.truncated(), 1u);
+  EXPECT_TRUE(health.stale());
+  EXPECT_THAT(log.Lines(), Contains(HasSubstr("truncated line \"$S,77,1\" (the link was lost)")));
+  EXPECT_THAT(log.Lines(), Contains(HasSubstr("lost " + device + " (")));
+
+  // Plugged in again: a new PTY behind the same name.
+  SimulatedBoard second;
+  plug_in(second);
+  second.Reset();
+  second.StartStreaming(10ms);
+  ASSERT_TRUE(StepUntil([&] { return second.applied_duty_permille() == 300; }));
+  health = Health();
+  EXPECT_TRUE(health.connected());
+  EXPECT_FALSE(health.stale());
+  EXPECT_EQ(health.connects(), 2u);
+  EXPECT_EQ(health.disconnects(), 1u);
+  EXPECT_EQ(health.device_resets(), 0u);  // a new connection's hello is a start, not a reset
+}
+
+TEST_F(RigDriverTest, ANonFiniteDutyClosesTheValveAndFaults) {
+  SimulatedBoard board;
+  Start(board.slave_path());
+  board.StartStreaming(10ms);
+  harness_.Feed("duty", Percent(70.0));
+  ASSERT_TRUE(StepUntil([&] { return board.applied_duty_permille() == 700; }));
+  harness_.Feed("duty", Percent(std::nan("")));
+  const Clock::time_point faulted = Clock::now();
+  EXPECT_EQ(Step(), StepResult::kError);
+  EXPECT_TRUE(board.WaitForCommand(DutyIs(0), kTimeout, faulted).has_value());
+}
+
+TEST_F(RigDriverTest, DeactivateClosesTheValveBeforeLettingGo) {
+  SimulatedBoard board;
+  Start(board.slave_path());
+  board.StartStreaming(10ms);
+  harness_.Feed("duty", Percent(70.0));
+  ASSERT_TRUE(StepUntil([&] { return board.applied_duty_permille() == 700; }));
+  const Clock::time_point stopping = Clock::now();
+  harness_.Deactivate();
+  ASSERT_TRUE(board.WaitForCommand(DutyIs(0), 1s, stopping).has_value());
+  EXPECT_EQ(board.Commands().back().duty_permille, 0u);
+  EXPECT_EQ(board.applied_duty_permille(), 0u);
+}
+
+TEST_F(RigDriverTest, StepsAllocateNothing) {
+  SimulatedBoard board;
+  Start(board.slave_path());
+  board.StartStreaming(5ms);
+  ASSERT_TRUE(StepUntil([&] { return Health().frames_ok() > 0; }));
+  std::uint64_t allocations = 0;
+  const std::uint64_t readings_before = harness_.Written("resistance");
+  for (int k = 0; k < 500; ++k) {
+    harness_.Feed("duty", Percent(50.0 + 40.0 * std::sin(k * 0.05)));
+    plexus::testing::AllocationScope scope;
+    const StepResult result = Step();
+    allocations += scope.allocations();
+    ASSERT_EQ(result, StepResult::kOk);
+    std::this_thread::sleep_for(2ms);
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_GT(harness_.Written("resistance"), readings_before + 100);  // the steps had readings
+}
+
+}  // namespace
+}  // namespace plexus::pneunet

@@ -1,0 +1,46 @@
+#include "pneunet/rig_driver/serial_port.h"
+
+#include <fcntl.h>
+#include <sys/ioctl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+namespace plexus::pneunet {
+
+bool SerialPort::Open(const std::string& device, speed_t speed, std::string& error) {
+  Close();
+  const int fd = ::open(device.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK | O_CLOEXEC);
+  if (fd < 0) {
+    error = "cannot open " + device + ": " + std::strerror(errno);
+    return false;
+  }
+  const auto fail = [&](const char* step) {
+    error = device + ": " + step + " failed: " + std::strerror(errno);
+    ::close(fd);
+    return false;
+  };
+  termios settings{};
+  if (::tcgetattr(fd, &settings) != 0) return fail("tcgetattr (is it a serial device?)");
+  if (::ioctl(fd, TIOCEXCL) != 0) return fail("TIOCEXCL");
+  ::cfmakeraw(&settings);
+  settings.c_cflag |= CLOCAL | CREAD;  // no modem control lines; receiver on
+  settings.c_cflag &= ~(CSTOPB | CRTSCTS);
+  // Reads return what is there, never wait: the I/O thread waits in poll().
+  settings.c_cc[VMIN] = 0;
+  settings.c_cc[VTIME] = 0;
+  if (::cfsetispeed(&settings, speed) != 0 || ::cfsetospeed(&settings, speed) != 0) {
+    return fail("setting the baud rate");
+  }
+  if (::tcsetattr(fd, TCSANOW, &settings) != 0) return fail("tcsetattr");
+  fd_ = fd;
+  return true;
+}
+
+void SerialPort::Close() {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+}
+
+}  // namespace plexus::pneunet
