@@ -124,6 +124,7 @@ Status RigDriver::Configure(const ConfigureContext& context) {
 Status RigDriver::Activate() {
   counters_.Reset();
   commanded_permille_ = 0;
+  steps_ = 0;
   readings_head_ = 0;
   readings_tail_ = 0;
   readings_overflowed_ = 0;
@@ -133,7 +134,9 @@ Status RigDriver::Activate() {
   return Status::Ok();
 }
 
-StepResult RigDriver::Step(const StepContext&) {
+StepResult RigDriver::Step(const StepContext& context) {
+  step_period_ns_.store(context.period_ns, std::memory_order_relaxed);
+  steps_.store(steps_.load(std::memory_order_relaxed) + 1, std::memory_order_release);
   if (duty_.HasValue()) {
     const double percent = duty_.Latest().value();
     if (!std::isfinite(percent)) {
@@ -193,13 +196,15 @@ void RigDriver::LinkLoop() {
       if (!link.port.is_open()) continue;
     }
     CheckFreshness(link, now);
+    CheckStepping(link, now);
     if (now >= link.next_command) {
-      SendDuty(link, DutyToSend(), now);
+      SendDuty(link, DutyToSend(link), now);
       link.next_command += command_period;
       if (link.next_command <= now) link.next_command = now + command_period;  // fell behind
     }
     Clock::time_point wake = link.next_command;
     if (!counters_.stale.load(std::memory_order_relaxed)) wake = std::min(wake, link.fresh_until);
+    if (link.steps_seen > 0 && !link.step_stalled) wake = std::min(wake, link.stepping_until);
     const auto wait = std::chrono::duration_cast<std::chrono::nanoseconds>(
         std::max(wake - now, Clock::duration::zero()));
     const timespec timeout{.tv_sec = static_cast<time_t>(wait.count() / 1'000'000'000),
@@ -370,8 +375,8 @@ void RigDriver::HandleReading(Link& link, const rig::Reading& reading, std::uint
   SetStale(link, false, now);
 }
 
-std::uint32_t RigDriver::DutyToSend() const {
-  if (counters_.stale.load(std::memory_order_relaxed)) return 0;
+std::uint32_t RigDriver::DutyToSend(const Link& link) const {
+  if (counters_.stale.load(std::memory_order_relaxed) || link.step_stalled) return 0;
   return commanded_permille_.load(std::memory_order_relaxed);
 }
 
@@ -406,6 +411,26 @@ void RigDriver::CheckFreshness(Link& link, Clock::time_point now) {
   log().Warn("no valid reading from %s for %g s: valve closed (duty 0) until readings return",
              device_.c_str(), stale_deadline_);
   SetStale(link, true, now);
+}
+
+void RigDriver::CheckStepping(Link& link, Clock::time_point now) {
+  const std::uint64_t steps = steps_.load(std::memory_order_acquire);
+  if (steps != link.steps_seen) {
+    link.steps_seen = steps;
+    // The next step is due a period later; the deadline applies on top of that.
+    link.stepping_until = now + Seconds(stale_deadline_) +
+                          std::chrono::nanoseconds(step_period_ns_.load(std::memory_order_relaxed));
+    if (link.step_stalled) {
+      log().Info("stepping again: the valve follows the duty input");
+      link.step_stalled = false;
+    }
+    return;
+  }
+  if (steps == 0 || link.step_stalled || now < link.stepping_until) return;
+  log().Warn("not stepped for %g s past its period: valve closed (duty 0) until it steps again",
+             stale_deadline_);
+  link.step_stalled = true;
+  if (link.port.is_open()) SendDuty(link, 0, now);
 }
 
 void RigDriver::SetStale(Link& link, bool stale, Clock::time_point now) {

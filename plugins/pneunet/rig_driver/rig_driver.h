@@ -59,6 +59,11 @@ class RigDriver final : public Component {
     bool reading_seen = false;        // ... a reading did
     bool silence_reported = false;    // no reading came within stale_deadline of connecting
     Clock::time_point connected_at{};
+    // The component's steps, as the link thread last saw them, and until when the newest one
+    // keeps the commanded duty valid.
+    std::uint64_t steps_seen = 0;
+    Clock::time_point stepping_until{};
+    bool step_stalled = false;
     Clock::time_point fresh_until{};  // the newest valid reading's time plus stale_deadline
     Clock::time_point next_command{};
     // The earliest next attempt to open the device, so that a device that fails as soon as it
@@ -83,12 +88,16 @@ class RigDriver final : public Component {
   void Handle(Link& link, const rig::StreamEvent& event, Clock::time_point now);
   void HandleReading(Link& link, const rig::Reading& reading, std::uint64_t offset,
                      Clock::time_point now);
-  // The duty the board gets now: the commanded one, or 0 while the readings are stale.
-  std::uint32_t DutyToSend() const;
+  // The duty the board gets now: the commanded one, or 0 while the readings are stale or the
+  // component is not stepping.
+  std::uint32_t DutyToSend(const Link& link) const;
   void SendDuty(Link& link, std::uint32_t permille, Clock::time_point now);
   // Marks the readings stale when their deadline has passed; sends duty 0 at that moment.
   void CheckFreshness(Link& link, Clock::time_point now);
   void SetStale(Link& link, bool stale, Clock::time_point now);
+  // A commanded duty is only as fresh as the step that commanded it: when the host stops stepping
+  // the component (an executor stuck elsewhere, a fault), the valve closes too.
+  void CheckStepping(Link& link, Clock::time_point now);
   // Logs a fault line (a warning) unless kFaultLinesPerSecond came this second already; the
   // count of those left out is logged when the second is over.
   void LogFault(Link& link, Clock::time_point now, const char* format, ...)
@@ -112,8 +121,10 @@ class RigDriver final : public Component {
   speed_t speed_ = B115200;
   rig::Divider divider_;
 
-  // Step() -> link thread: the commanded duty, permille.
+  // Step() -> link thread: the commanded duty, permille; steps so far and their period.
   std::atomic<std::uint32_t> commanded_permille_{0};
+  std::atomic<std::uint64_t> steps_{0};
+  std::atomic<TimeNs> step_period_ns_{0};
   // Link thread -> Step(): readings, single producer, single consumer.
   std::array<rig::Reading, kReadingQueueSize> readings_{};
   alignas(64) std::atomic<std::uint64_t> readings_head_{0};  // next to take (Step)

@@ -277,11 +277,13 @@ TEST_F(RigDriverTest, ASilentBoardGetsDutyZeroWithinTheDeadline) {
   harness_.Feed("duty", Percent(60.0));
   ASSERT_TRUE(StepUntil([&] { return board.applied_duty_permille() == 600; }));
 
-  // From here on nothing steps the driver: its link thread alone must close the valve.
   board.StopStreaming();
   const Clock::time_point silent = Clock::now();
-  const std::optional<Command> closed = board.WaitForCommand(DutyIs(0), kTimeout, silent);
-  ASSERT_TRUE(closed.has_value());
+  std::optional<Command> closed;
+  ASSERT_TRUE(StepUntil([&] {
+    closed = board.WaitForCommand(DutyIs(0), 0ms, silent);
+    return closed.has_value();
+  }));
   const double latency_ms =
       std::chrono::duration<double, std::milli>(closed->received - silent).count();
   RecordProperty("silence_to_duty_zero_ms", std::to_string(latency_ms));
@@ -302,6 +304,27 @@ TEST_F(RigDriverTest, ASilentBoardGetsDutyZeroWithinTheDeadline) {
   EXPECT_FALSE(Health().stale());
 }
 
+TEST_F(RigDriverTest, AComponentThatStopsSteppingGetsTheValveClosed) {
+  SimulatedBoard board;
+  CapturedLog log;
+  Start(board.slave_path());
+  board.StartStreaming(10ms);
+  harness_.Feed("duty", Percent(60.0));
+  ASSERT_TRUE(StepUntil([&] { return board.applied_duty_permille() == 600; }));
+  // The host stops stepping (an executor stuck elsewhere): the readings stay fresh, the command
+  // does not.
+  const Clock::time_point last_step = Clock::now();
+  const std::optional<Command> closed = board.WaitForCommand(DutyIs(0), kTimeout, last_step);
+  ASSERT_TRUE(closed.has_value());
+  // The deadline (100 ms) on top of the component's period (10 ms).
+  EXPECT_GE(closed->received - last_step, 110ms - 1ms);
+  EXPECT_LE(closed->received - last_step, 110ms + kDeadlineMargin);
+  EXPECT_THAT(log.Lines(), Contains(HasSubstr("not stepped for 0.1 s past its period: valve "
+                                              "closed (duty 0) until it steps again")));
+  ASSERT_TRUE(StepUntil([&] { return board.applied_duty_permille() == 600; }));
+  EXPECT_FALSE(Health().stale());  // the readings were fine throughout
+}
+
 TEST_F(RigDriverTest, RepeatedReadingsAreStaleData) {
   SimulatedBoard board;
   Start(board.slave_path());
@@ -314,6 +337,7 @@ TEST_F(RigDriverTest, RepeatedReadingsAreStaleData) {
   std::optional<Command> closed;
   while (!closed && Clock::now() - stuck < kTimeout) {
     board.SendRaw(Reading(1));
+    Step();
     closed = board.WaitForCommand(DutyIs(0), 10ms, stuck);
   }
   ASSERT_TRUE(closed.has_value());
