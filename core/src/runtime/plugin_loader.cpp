@@ -53,10 +53,6 @@ void PluginCatalog::LoadAll() {
     }
     std::sort(files.begin(), files.end());  // load order, and so duplicate reports, are stable
     for (const fs::path& file : files) {
-      const bool already_loaded = std::any_of(plugins_.begin(), plugins_.end(), [&](const auto& p) {
-        return fs::equivalent(p.file, file, error);
-      });
-      if (already_loaded) continue;
       Status status = LoadFile(file.string());
       if (!status.ok()) problems_.push_back(status.message());
     }
@@ -89,6 +85,13 @@ Status PluginCatalog::Load(const std::string& name_or_path) {
 }
 
 Status PluginCatalog::LoadFile(const std::string& path) {
+  // A file reached twice (two search path entries, or --plugin naming one the search path
+  // loaded) is one plugin, not a duplicate of itself.
+  const bool already_loaded = std::any_of(plugins_.begin(), plugins_.end(), [&](const auto& p) {
+    std::error_code error;
+    return fs::equivalent(p.file, path, error);
+  });
+  if (already_loaded) return Status::Ok();
   // RTLD_LOCAL: two plugins may define the same internal symbols without clashing.
   void* raw = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (raw == nullptr) {

@@ -45,6 +45,19 @@ TEST(PluginLoader, LoadsByNameFromTheSearchPath) {
   EXPECT_NE(catalog.Find("test/Constant"), nullptr);
 }
 
+TEST(PluginLoader, NamingAPluginTheSearchPathLoadedIsNoDuplicate) {
+  // `plexus run --plugin NAME` after LoadAll(): the same file, by name, by path, or reached
+  // through a second search path entry, is one plugin.
+  PluginCatalog catalog(std::vector<std::string>{PluginDir("test_good"), PluginDir("test_good")});
+  catalog.LoadAll();
+  EXPECT_TRUE(catalog.problems().empty()) << catalog.problems().front();
+  const Status by_name = catalog.Load("test_good");
+  EXPECT_TRUE(by_name.ok()) << by_name.message();
+  const Status by_path = catalog.Load(PluginFile("test_good"));
+  EXPECT_TRUE(by_path.ok()) << by_path.message();
+  EXPECT_EQ(catalog.plugins().size(), 1u);
+}
+
 TEST(PluginLoader, SearchesTheEnvironmentThenNextToTheLibplexusLoaded) {
   // This test links libplexus from the build tree: build/lib/libplexus.so, plugins in
   // build/lib/plexus/plugins. An installed libplexus finds <prefix>/lib/plexus/plugins the same way.
