@@ -7,6 +7,7 @@
 #include "std/gain/gain.h"
 #include "std/pid/pid.h"
 #include "std/signal_source/signal_source.h"
+#include "std/tuning/coordinate_descent_tuner.h"
 
 PLEXUS_PLUGIN("plexus_std", "0.1.0") {
   using namespace plexus::std_blocks;
@@ -15,8 +16,12 @@ PLEXUS_PLUGIN("plexus_std", "0.1.0") {
   plugin.Add<Gain>("std/Gain", "y = clamp(gain * u + bias, output_min, output_max)");
   plugin.Add<FirstOrderPlant>("std/FirstOrderPlant",
                               "First-order lag tau dy/dt = gain u - y, exact discretization");
-  plugin.Add<Pid>("std/Pid", "PID with limits, anti-windup, filtered derivative and feedforward");
+  plugin.Add<Pid>("std/Pid",
+                  "PID with limits, anti-windup, filtered derivative, feedforward, gain schedules");
   plugin.Add<Delay>("std/Delay", "One-step delay z^-1 that breaks feedback loops");
+  plugin.Add<CoordinateDescentTuner>(
+      "std/CoordinateDescentTuner",
+      "Tunes a PID's gains on the running graph by coordinate descent (PneuNet Algorithm 1)");
   plugin.Add<CsvRecorder>("std/CsvRecorder",
                           "Records topics of any type to CSV, one file per topic, nothing lost");
 }

@@ -61,7 +61,7 @@ Actuator::Actuator()
           {.default_value = std::vector<double>{27000, 36000, 48000, 63000}, .min = 0.0,
            .min_size = 2, .unit = "ohm",
            .doc = "the flex sensor's resistance at each of sensor_angles"})),
-      sensor_noise_(DeclareReal("sensor_noise", {.default_value = 100.0, .min = 0.0, .unit = "ohm",
+      sensor_noise_(DeclareReal("sensor_noise", {.default_value = 20.0, .min = 0.0, .unit = "ohm",
                                                  .doc = "standard deviation of the reading"})),
       max_substep_(DeclareReal(
           "max_substep", {.default_value = 0.0005, .min = 1e-6, .max = 0.01, .unit = "s",

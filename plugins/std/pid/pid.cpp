@@ -76,6 +76,9 @@ Pid::Pid()
       measurement_(DeclareInput<msg::Scalar>("measurement", {.doc = "controlled variable y"})),
       feedforward_(DeclareInput<msg::Scalar>(
           "feedforward", {.doc = "added to the command before saturation", .required = false})),
+      gains_input_(DeclareInput<msg::PidGains>(
+          "gains", {.doc = "gains that replace kp, ki and kd from their first sample (a tuner's)",
+                    .required = false})),
       command_(DeclareOutput<msg::Scalar>(
           "command", {.doc = "actuator command u", .safe_value = msg::Scalar{}})) {
   SetPeriodicTrigger(kDefaultRateHz);
@@ -104,7 +107,6 @@ Status Pid::Configure(const ConfigureContext&) {
         "back_calculation (it is " +
         FormatParameterValue(back_calculation_gain_) + ")");
   }
-  gains_ = {.kp = kp_, .ki = ki_, .kd = kd_};
   if (Status s = ConfigureSchedule(); !s.ok()) return s;
   law_ = PidLaw(options);
   return Status::Ok();
@@ -114,6 +116,7 @@ Status Pid::ConfigureSchedule() {
   gain_schedule_.reset();
   Schedule schedule = Schedule::kNone;
   if (Status s = ResolveChoice("schedule", schedule_, kSchedule, schedule); !s.ok()) return s;
+
   if (schedule == Schedule::kNone) {
     // Schedule values without a schedule are a half-edited graph, not something to ignore.
     for (const auto& [name, values] :
@@ -155,11 +158,31 @@ Status Pid::ConfigureSchedule() {
 }
 
 Status Pid::Activate() {
+  gains_ = {.kp = kp_, .ki = ki_, .kd = kd_};  // until the gains input says otherwise
   law_.Reset();
   return Status::Ok();
 }
 
 StepResult Pid::Step(const StepContext& context) {
+  // Before anything can return: every input is consumed after each step, so a gains sample must
+  // be taken in the step that sees it.
+  if (gains_input_.HasNew()) {
+    if (gain_schedule_) {
+      log().Error("a sample on the gains input, but schedule is %s: one of them must set the "
+                  "gains (unbind gains, or set schedule none)",
+                  schedule_.c_str());
+      return StepResult::kError;
+    }
+    const msg::PidGains& given = gains_input_.Latest();
+    if (!std::isfinite(given.kp()) || !std::isfinite(given.ki()) || !std::isfinite(given.kd()) ||
+        given.kp() < 0 || given.ki() < 0 || given.kd() < 0) {
+      // Kept out of the law: a negative or NaN gain would destabilise or poison the loop.
+      log().Error("gains input refused: kp %g, ki %g, kd %g (each must be finite and >= 0)",
+                  given.kp(), given.ki(), given.kd());
+      return StepResult::kError;
+    }
+    gains_ = {.kp = given.kp(), .ki = given.ki(), .kd = given.kd()};
+  }
   if (!reference_.HasValue() || !measurement_.HasValue()) {
     // Nothing to control against yet: hold the actuator at the safe command (value 0).
     command_.Write(msg::Scalar{});

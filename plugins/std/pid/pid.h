@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "plexus/component.h"
+#include "plexus/msg/control.h"
 #include "plexus/msg/signals.h"
 #include "std/common/choices.h"
 #include "std/pid/gain_schedule.h"
@@ -60,6 +61,7 @@ class Pid final : public Component {
   Input<msg::Scalar>& reference_;
   Input<msg::Scalar>& measurement_;
   Input<msg::Scalar>& feedforward_;
+  Input<msg::PidGains>& gains_input_;
   Output<msg::Scalar>& command_;
 
   PidLaw::Gains gains_;                      // without a schedule

@@ -47,6 +47,7 @@ TEST_F(PidTest, TopologyMatchesReadme) {
       pid, {{.name = "reference"},
             {.name = "measurement"},
             {.name = "feedforward", .required = false},
+            {.name = "gains", .type = "plexus::msg::PidGains", .required = false},
             {.name = "command", .direction = PortDirection::kOutput, .has_safe_value = true}});
   test::ExpectParameters(
       pid,
@@ -264,6 +265,56 @@ TEST_F(PidTest, ErrorMessagesRefuseAScheduleThatDoesNotFitItsBounds) {
   EXPECT_THAT(unscheduled.Configure().message(),
               HasSubstr("ki_schedule is set but schedule is none (set schedule to piecewise or "
                         "fuzzy, or remove it)"));
+}
+
+msg::PidGains Gains(double kp, double ki, double kd) {
+  msg::PidGains gains;
+  gains.kp(kp);
+  gains.ki(ki);
+  gains.kd(kd);
+  return gains;
+}
+
+TEST_F(PidTest, BehaviourGainsInputReplacesTheParametersFromItsFirstSample) {
+  Start({{"kp", "1"}});
+  EXPECT_DOUBLE_EQ(StepAt(0.00, 1.0, 0.0), 1.0);
+  harness_.Feed("gains", Gains(3, 0, 0));
+  EXPECT_DOUBLE_EQ(StepAt(0.01, 1.0, 0.0), 3.0);
+  EXPECT_DOUBLE_EQ(StepAt(0.02, 1.0, 0.5), 1.5);  // kept until the next sample
+  // Activation starts again from the parameters.
+  harness_.Deactivate();
+  ASSERT_TRUE(harness_.Activate().ok());
+  EXPECT_DOUBLE_EQ(StepAt(1.00, 1.0, 0.0), 1.0);
+}
+
+TEST_F(PidTest, BehaviourGainsArrivingBeforeTheFirstMeasurementAreNotLost) {
+  Start({{"kp", "1"}});
+  harness_.Feed("gains", Gains(4, 0, 0));
+  EXPECT_EQ(harness_.Step(0), StepResult::kOk);  // no reference or measurement yet
+  EXPECT_DOUBLE_EQ(StepAt(0.01, 1.0, 0.0), 4.0);
+}
+
+TEST_F(PidTest, ErrorMessagesRefuseNegativeOrNonFiniteGainsOnTheInput) {
+  Start({});
+  harness_.Feed("gains", Gains(1, -0.5, 0));
+  test::CapturedLog log;
+  EXPECT_EQ(harness_.Step(0), StepResult::kError);
+  EXPECT_THAT(log.Lines(), ElementsAre("ERROR under_test: gains input refused: kp 1, ki -0.5, kd 0 "
+                                       "(each must be finite and >= 0)"));
+}
+
+TEST(PidGainsInput, FaultsWhenGainsArriveWhileAScheduleSetsThem) {
+  ComponentHarness harness(std::make_unique<Pid>());
+  for (const auto& [name, value] : kScheduled) ASSERT_TRUE(harness.Set(name, value).ok());
+  ASSERT_TRUE(harness.Set("schedule", "fuzzy").ok());
+  ASSERT_TRUE(harness.Start().ok());
+  EXPECT_EQ(harness.Step(0), StepResult::kOk);
+  harness.Feed("gains", Gains(1, 1, 0));
+  test::CapturedLog log;
+  EXPECT_EQ(harness.Step(kPeriodNs), StepResult::kError);
+  EXPECT_THAT(log.Lines(), ElementsAre("ERROR under_test: a sample on the gains input, but schedule "
+                                       "is fuzzy: one of them must set the gains (unbind gains, or "
+                                       "set schedule none)"));
 }
 
 TEST_F(PidTest, BehaviourWritesTheSafeCommandUntilBothInputsHaveASample) {

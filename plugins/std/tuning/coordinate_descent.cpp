@@ -1,5 +1,6 @@
 #include "std/tuning/coordinate_descent.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "plexus/parameters.h"
@@ -43,7 +44,27 @@ CoordinateDescent::CoordinateDescent(Options options)
     : options_(std::move(options)),
       parameters_(options_.initial),
       best_parameters_(options_.initial),
-      step_(options_.initial_step) {}
+      step_(options_.initial_step) {
+  const std::size_t n = parameters_.size();
+  const auto sweeps = static_cast<std::size_t>(options_.max_iterations);
+  trace_.resize(1 + 2 * n * sweeps);
+  for (Evaluation& evaluation : trace_) {
+    evaluation.parameters.resize(n);
+    evaluation.step.resize(n);
+  }
+}
+
+CoordinateDescent::Evaluation& CoordinateDescent::Record(double error) {
+  // Copies into a slot sized at construction: assignment of equal sizes does not allocate.
+  Evaluation& evaluation = trace_[trace_size_++];
+  evaluation.iteration = count_;
+  evaluation.coordinate = phase_ == Phase::kInitial ? -1 : static_cast<int>(coordinate_);
+  std::copy(parameters_.begin(), parameters_.end(), evaluation.parameters.begin());
+  std::copy(step_.begin(), step_.end(), evaluation.step.begin());
+  evaluation.error = error;
+  evaluation.accepted = false;
+  return evaluation;
+}
 
 void CoordinateDescent::Randomize(Options& options, const std::vector<double>& low,
                                   const std::vector<double>& high,
@@ -60,11 +81,7 @@ void CoordinateDescent::Randomize(Options& options, const std::vector<double>& l
 void CoordinateDescent::Tell(double error) {
   if (done()) return;
   if (std::isnan(error)) error = Infeasible();
-  Evaluation evaluation{.iteration = count_,
-                        .coordinate = phase_ == Phase::kInitial ? -1 : static_cast<int>(coordinate_),
-                        .parameters = parameters_,
-                        .step = step_,
-                        .error = error};
+  Evaluation& evaluation = Record(error);
   const std::size_t i = coordinate_;
   switch (phase_) {
     case Phase::kInitial:
@@ -72,7 +89,6 @@ void CoordinateDescent::Tell(double error) {
       best_error_ = error;
       evaluation.accepted = true;
       evaluation.best_error = best_error_;
-      trace_.push_back(std::move(evaluation));
       StartSweepOrStop();
       return;
     case Phase::kPlus:
@@ -99,13 +115,12 @@ void CoordinateDescent::Tell(double error) {
       return;
   }
   evaluation.best_error = best_error_;
-  trace_.push_back(std::move(evaluation));
 }
 
 void CoordinateDescent::Accept(double error) {
   step_[coordinate_] *= options_.increase;
   best_error_ = error;
-  best_parameters_ = parameters_;
+  std::copy(parameters_.begin(), parameters_.end(), best_parameters_.begin());
 }
 
 void CoordinateDescent::NextCoordinate() {
@@ -129,7 +144,7 @@ void CoordinateDescent::StartSweepOrStop() {
   }
   if (!stop_reason_.empty()) {
     phase_ = Phase::kDone;
-    best_parameters_ = parameters_;
+    std::copy(parameters_.begin(), parameters_.end(), best_parameters_.begin());
     return;
   }
   coordinate_ = 0;

@@ -30,6 +30,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -63,7 +64,9 @@ class CoordinateDescent {
   // positive, a threshold below 0, N below 0 or step factors that do not grow and shrink.
   static Status Check(const Options& options);
 
-  // Options must pass Check().
+  // Options must pass Check(). Reserves the trace for the most experiments the options allow,
+  // 1 + 2 n N (the initial one, then at most two per coordinate and sweep), so that Tell()
+  // never allocates: a tuner can run the search from a real-time step.
   explicit CoordinateDescent(Options options);
 
   // Random K in [low, high) and dK in (0, max_step] per coordinate, from `seed`, as the study's
@@ -75,7 +78,7 @@ class CoordinateDescent {
   // The K to run the next experiment with; meaningless once done().
   const std::vector<double>& candidate() const { return parameters_; }
   // The error M(candidate()) of that experiment: a number, or Infeasible() for a K that cannot be
-  // run. NaN is taken as infeasible.
+  // run. NaN is taken as infeasible. Allocates nothing.
   void Tell(double error);
   static constexpr double Infeasible() { return std::numeric_limits<double>::infinity(); }
 
@@ -87,7 +90,7 @@ class CoordinateDescent {
   const std::vector<double>& step() const { return step_; }
   // Why it stopped: "step below threshold" or "iteration limit"; empty while running.
   const std::string& stop_reason() const { return stop_reason_; }
-  const std::vector<Evaluation>& trace() const { return trace_; }
+  std::span<const Evaluation> trace() const { return {trace_.data(), trace_size_}; }
 
  private:
   enum class Phase { kInitial, kPlus, kMinus, kDone };
@@ -96,6 +99,8 @@ class CoordinateDescent {
   void NextCoordinate();
   void StartSweepOrStop();
   void Accept(double error);
+  // The next trace slot, filled with this experiment's K, dK and error.
+  Evaluation& Record(double error);
 
   Options options_;
   std::vector<double> parameters_;       // K as Algorithm 1 holds it, probes included
@@ -106,7 +111,8 @@ class CoordinateDescent {
   std::size_t coordinate_ = 0;
   Phase phase_ = Phase::kInitial;
   std::string stop_reason_;
-  std::vector<Evaluation> trace_;
+  std::vector<Evaluation> trace_;  // sized up front; the first trace_size_ are recorded
+  std::size_t trace_size_ = 0;
 };
 
 }  // namespace plexus::std_blocks

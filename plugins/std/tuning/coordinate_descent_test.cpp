@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "support/allocation_counter.h"
+
 namespace plexus::std_blocks {
 namespace {
 
@@ -124,6 +126,15 @@ TEST(CoordinateDescent, ZeroIterationsRunsOnlyTheInitialExperiment) {
   EXPECT_EQ(search.trace().size(), 1u);
   EXPECT_EQ(search.stop_reason(), "iteration limit");
   EXPECT_THAT(search.best(), ElementsAre(2, 0));
+}
+
+TEST(CoordinateDescent, TellAllocatesNothing) {
+  CoordinateDescent search({.initial = {5, 5}, .initial_step = {0.3, 0.3}, .stop_threshold = 0,
+                            .max_iterations = 500});
+  plexus::testing::AllocationScope scope;
+  while (!search.done()) search.Tell(Bowl(search.candidate()));
+  EXPECT_EQ(scope.allocations(), 0u);
+  EXPECT_EQ(search.iterations(), 500);
 }
 
 TEST(CoordinateDescent, RandomizeIsReproducibleAndWithinItsRanges) {
