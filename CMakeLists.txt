@@ -48,6 +48,7 @@ endif()
 
 add_subdirectory(core)
 add_subdirectory(plugins)
+add_subdirectory(tools)
 include(cmake/PlexusInstall.cmake)
 if(PLEXUS_BUILD_TESTS)
   add_subdirectory(tests)

@@ -7,6 +7,7 @@ packages=(
   libtinyxml2-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
   cyclonedds-dev cyclonedds-tools  # the interoperability test peer (tests/interop)
   python3  # bench/summarize.py
+  python3-matplotlib  # the PneuNet plots (scripts/run-example.sh, scripts/pneunet-campaign.sh)
 )
 missing=()
 for p in "${packages[@]}"; do

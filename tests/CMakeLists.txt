@@ -17,6 +17,7 @@ set(PLEXUS_PRIVATE_INCLUDE "${CMAKE_SOURCE_DIR}/core/src")
 add_subdirectory(core)
 add_subdirectory(cli)
 add_subdirectory(interop)
+add_subdirectory(pneunet_campaign)
 add_subdirectory(sdk)
 add_subdirectory(testrun)
 
