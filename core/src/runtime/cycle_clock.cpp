@@ -32,20 +32,34 @@ bool HasInvariantTsc() {
 #endif
   return false;
 }
-}  // namespace
+struct Calibration {
+  bool use_tsc = false;
+  double ns_per_tick = 1.0;
+};
 
-CycleClock::CycleClock() : use_tsc_(HasInvariantTsc()) {
+Calibration Calibrate() {
+  Calibration calibration{.use_tsc = HasInvariantTsc()};
 #if defined(__x86_64__)
-  if (!use_tsc_) return;
-  // Calibrate against CLOCK_MONOTONIC over 5 ms; step times need percent accuracy, not better.
+  if (!calibration.use_tsc) return calibration;
+  // Against CLOCK_MONOTONIC over 5 ms; step times need percent accuracy, not better.
   const std::uint64_t ns_start = MonotonicNs();
   const std::uint64_t tsc_start = __rdtsc();
   while (MonotonicNs() - ns_start < 5'000'000) {
   }
   const std::uint64_t ns_elapsed = MonotonicNs() - ns_start;
   const std::uint64_t tsc_elapsed = __rdtsc() - tsc_start;
-  ns_per_tick_ = static_cast<double>(ns_elapsed) / static_cast<double>(tsc_elapsed);
+  calibration.ns_per_tick = static_cast<double>(ns_elapsed) / static_cast<double>(tsc_elapsed);
 #endif
+  return calibration;
+}
+}  // namespace
+
+// Once per process, not per executor: a process that runs many short hosts one after another
+// (the PneuNet campaign, a host per 10 ms trial) spent half its time in the 5 ms calibration.
+CycleClock::CycleClock() {
+  static const Calibration calibration = Calibrate();  // thread-safe initialisation
+  use_tsc_ = calibration.use_tsc;
+  ns_per_tick_ = calibration.ns_per_tick;
 }
 
 std::uint64_t CycleClock::Now() const {
