@@ -22,7 +22,8 @@
 # API (bench/micro/executor_bench.cpp). (b) DDS ping-pong between two `plexus` processes,
 # (c) raw Fast DDS with Plexus' QoS and UDPv4 only, (c') the same with default transports
 # (bench/raw/raw_pingpong.cpp). (e) simulated-time speed of configs/examples/closed_loop.xml,
-# with and without its recorder. (f) period jitter of a 1 kHz component against a bare
+# with and without its recorder. (g) the PneuNet campaign, Table III's 1050 trials with 1 and 2
+# workers (bench/pneunet_campaign.sh). (f) period jitter of a 1 kHz component against a bare
 # clock_nanosleep loop (bench/raw/bare_loop.cpp). And the floor of one thread wake-up through an
 # eventfd (bench/raw/wake_latency.cpp), which explains (b) against (c).
 set -euo pipefail
@@ -129,6 +130,9 @@ for ((rep = 1; rep <= reps; ++rep)); do
   run_sim closed_loop "$bench_root/configs/examples/closed_loop.xml"
   run_sim no_recorder "$out/closed_loop_no_recorder.xml"
 done
+
+# ---- (g): the PneuNet campaign (Table III in simulation), 1 and 2 workers ----
+BENCH_OUT="$out" BENCH_REPS="$reps" PLEXUS_BENCH_NO_BUILD=1 "$bench_root/bench/pneunet_campaign.sh"
 
 # ---- (f): period jitter, plexus and the bare loop alternating ----
 for ((rep = 1; rep <= reps; ++rep)); do

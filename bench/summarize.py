@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Turns the output directory of bench/run.sh into a Markdown report.
 
-   python3 bench/summarize.py OUT_DIR
+   python3 bench/summarize.py OUT_DIR [SECTION...]
+
+SECTION is micro, pingpong, sim, campaign or jitter (default: all, in that order).
 
 Reads OUT_DIR/results.txt (one "<label> key=value ..." line per measurement, repetitions in the
 order they ran), OUT_DIR/micro.json (Google Benchmark) and OUT_DIR/machine.txt. Every figure is
@@ -158,6 +160,29 @@ def sim_section(results):
     return lines
 
 
+def campaign_section(results):
+    lines = ["### (g) PneuNet campaign, Table III in simulation (tools/pneunet_campaign)", "",
+             "| workers | whole run (s) | 4 tunings (s) | trials | trials (s) | trials/s | "
+             "ms per trial (one worker's) | target |",
+             "|---|---|---|---|---|---|---|---|"]
+    for jobs in (1, 2):
+        runs = [r for r in results.get(f"campaign.jobs{jobs}", []) if r.get("exit") == 0]
+        if not runs:
+            continue
+        walls = [r["wall_ns"] / 1e9 for r in runs]
+        rates = [r["trials"] / r["trials_s"] for r in runs]
+        lines.append(f"| {jobs} | {fmt(median(walls), 2)} [{', '.join(f'{w:.2f}' for w in walls)}] | "
+                     f"{fmt(median([r['tuning_s'] for r in runs]), 2)} | {int(runs[0]['trials'])} | "
+                     f"{fmt(median([r['trials_s'] for r in runs]), 2)} | {fmt(median(rates), 0)} | "
+                     f"{fmt(median([r['per_trial_ms'] for r in runs]), 1)} | whole run < 60 s |")
+    one, two = results.get("campaign.jobs1", []), results.get("campaign.jobs2", [])
+    if one and two:
+        lines.append("\nSpeed-up of the trials, 2 workers over 1: "
+                     f"{ratio_text([r['trials_s'] for r in one], [r['trials_s'] for r in two])}.")
+    lines.append("Whole run: wall time of the process, plugin loading and the tunings included.")
+    return lines
+
+
 def jitter_section(results):
     plexus = results.get("plexus_1khz.step_jitter", [])
     bare = results.get("bare_1khz.step_jitter", [])
@@ -193,9 +218,16 @@ def main():
     except OSError:
         machine = "unknown"
     lines = ["## Benchmark report", "", machine, ""]
-    for section in (micro_section(f"{out}/micro.json"), pingpong_section(results),
-                    sim_section(results), jitter_section(results)):
-        lines += section + [""]
+    sections = {"micro": lambda: micro_section(f"{out}/micro.json"),
+                "pingpong": lambda: pingpong_section(results),
+                "sim": lambda: sim_section(results),
+                "campaign": lambda: campaign_section(results),
+                "jitter": lambda: jitter_section(results)}
+    for name in sys.argv[2:]:
+        if name not in sections:
+            sys.exit(f"summarize.py: no section {name!r}; sections: {', '.join(sections)}")
+    for name in sys.argv[2:] or sections:
+        lines += sections[name]() + [""]
     print("\n".join(lines))
 
 
