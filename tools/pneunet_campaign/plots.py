@@ -126,8 +126,10 @@ def plot_responses(directory, results, plots):
                 if not match:
                     ax.set_visible(False)
                     continue
-                draw_response(ax, os.path.join(directory, match[0]["response_directory"]),
-                              float(match[0]["measured_from_s"]))
+                lead_in = float(match[0]["measured_from_s"])
+                draw_response(ax, os.path.join(directory, match[0]["response_directory"]), lead_in)
+                # The lead-in and the first periods after it: at 5 Hz the whole run is a blur.
+                ax.set_xlim(0, min(float(match[0]["measured_to_s"]), lead_in + max(3 / frequency, 3)))
                 ax.set_title("%s PID, %s gains: E = %.2f deg" % (
                     variant_label, tuning_label, float(match[0]["error_deg"])), fontsize=9)
         axes[0][0].legend(fontsize=7, loc="lower right")
