@@ -68,7 +68,9 @@ CoordinateDescentTuner::CoordinateDescentTuner()
       gains_(DeclareOutput<msg::PidGains>(
           "gains", {.doc = "the candidate gains; the best ones once the search stopped"})),
       metric_(DeclareOutput<msg::Scalar>("metric",
-                                         {.doc = "M(K) of each finished experiment"})) {
+                                         {.doc = "M(K) of each finished experiment"})),
+      best_metric_(DeclareOutput<msg::Scalar>(
+          "best_metric", {.doc = "the search's best M(K) after each finished experiment"})) {
   SetPeriodicTrigger(kDefaultRateHz);
 }
 
@@ -155,6 +157,9 @@ StepResult CoordinateDescentTuner::Step(const StepContext& context) {
     metric_sample.value(metric);
     metric_.Write(metric_sample);
     search_->Tell(metric);
+    msg::Scalar best_sample;
+    best_sample.value(search_->best_error());
+    best_metric_.Write(best_sample);
     SkipInfeasible();
     experiment_ = Experiment{.start_ns = context.now_ns};
     return Step(context);  // one level: a new experiment starts resting
@@ -185,7 +190,9 @@ StepResult CoordinateDescentTuner::Step(const StepContext& context) {
 
 Status CoordinateDescentTuner::WriteTrace() const {
   std::error_code error;
-  std::filesystem::create_directories(std::filesystem::path(trace_path_).parent_path(), error);
+  // A file in the current directory (output directory ".") has no folder to make.
+  const std::filesystem::path folder = std::filesystem::path(trace_path_).parent_path();
+  if (!folder.empty()) std::filesystem::create_directories(folder, error);
   if (error) {
     return Status::Error("cannot create the folder of " + trace_path_ + ": " + error.message());
   }

@@ -68,6 +68,7 @@ class CoordinateDescentTuner final : public Component {
   Output<msg::Scalar>& reference_;
   Output<msg::PidGains>& gains_;
   Output<msg::Scalar>& metric_;
+  Output<msg::Scalar>& best_metric_;
 
   CoordinateDescent::Options options_;
   std::optional<CoordinateDescent> search_;

@@ -64,7 +64,8 @@ TEST_F(TunerTest, TopologyDrivesAReferenceAndThePidsGains) {
                      {.name = "reference", .direction = PortDirection::kOutput},
                      {.name = "gains", .direction = PortDirection::kOutput,
                       .type = "plexus::msg::PidGains"},
-                     {.name = "metric", .direction = PortDirection::kOutput}});
+                     {.name = "metric", .direction = PortDirection::kOutput},
+                     {.name = "best_metric", .direction = PortDirection::kOutput}});
 }
 
 TEST_F(TunerTest, AnExperimentRestsThenStepsThroughTheReferencesAndMeasuresMetricFive) {
@@ -87,6 +88,9 @@ TEST_F(TunerTest, AnExperimentRestsThenStepsThroughTheReferencesAndMeasuresMetri
   // M = (50 + 100 + 100) / 100.
   ASSERT_EQ(harness_.Written("metric"), 1u);
   EXPECT_DOUBLE_EQ(harness_.Latest<Scalar>("metric").value(), 2.5);
+  // The first experiment's error is the best so far.
+  ASSERT_EQ(harness_.Written("best_metric"), 1u);
+  EXPECT_DOUBLE_EQ(harness_.Latest<Scalar>("best_metric").value(), 2.5);
   // The first experiment ran the initial K; the second probes kp + dkp.
   EXPECT_DOUBLE_EQ(harness_.Latest<PidGains>("gains").kp(), 1.1);
 }
@@ -125,6 +129,7 @@ TEST_F(TunerTest, FollowsAlgorithmOneOnThePlantAndEndsTheRunWithTheBestGains) {
   EXPECT_NEAR(best.ki(), 2.0, 0.01);
   // One experiment is 0.3 s: 30 steps for each candidate that could be run.
   EXPECT_EQ(harness_.Written("metric"), experiments);
+  EXPECT_EQ(harness_.Written("best_metric"), experiments);
   EXPECT_EQ(finished_at, static_cast<int>(experiments) * 30);
 
   // The trace: one row per experiment, the best error never increasing.
@@ -144,6 +149,8 @@ TEST_F(TunerTest, FollowsAlgorithmOneOnThePlantAndEndsTheRunWithTheBestGains) {
     previous_best = best_error;
   }
   EXPECT_EQ(rows, direct.trace().size());
+  // best_metric, written with each metric, ends at the trace's best error: that of the gains.
+  EXPECT_EQ(harness_.Latest<Scalar>("best_metric").value(), previous_best);
 }
 
 TEST_F(TunerTest, CandidatesBelowTheMinimumGainsAreNotRun) {
@@ -175,6 +182,24 @@ TEST_F(TunerTest, WithoutFinishingItHoldsTheBestGains) {
          {"max_iterations", "1"}, {"finish_when_done", "false"}});
   EXPECT_EQ(RunUntilFinished(harness_, [](const PidGains&, double r) { return r; }, 1000), -1);
   EXPECT_EQ(harness_.Latest<Scalar>("reference").value(), 0.0);  // the rest reference
+}
+
+TEST_F(TunerTest, WritesTheTraceIntoTheCurrentDirectory) {
+  // The default output directory "." gives a trace path with no folder to create.
+  const std::filesystem::path previous = std::filesystem::current_path();
+  std::filesystem::current_path(directory_.str());
+  for (const auto& [name, value] :
+       {std::pair{"references", "1"}, {"hold_time", "0.1"}, {"rest_time", "0"},
+        {"initial_gains", "1"}, {"initial_step", "0.5"}, {"random_low", "0"},
+        {"random_high", "1"}, {"random_max_step", "1"}, {"min_gains", "0"},
+        {"max_iterations", "1"}}) {
+    ASSERT_TRUE(harness_.Set(name, value).ok()) << name;
+  }
+  ASSERT_TRUE(harness_.Start({.simulated = true, .output_directory = "."}).ok());
+  EXPECT_GT(RunUntilFinished(harness_, [](const PidGains&, double r) { return r; }, 1000), 0);
+  harness_.Deactivate();
+  std::filesystem::current_path(previous);
+  EXPECT_TRUE(std::filesystem::exists(directory_ / "coordinate_descent_trace.csv"));
 }
 
 TEST_F(TunerTest, ErrorMessagesNameMismatchedSizes) {
