@@ -58,6 +58,7 @@ plexus_layer(plexus_testrun
   src/testrun/test_file.cpp
   src/testrun/instruments.cpp
   src/testrun/assertions.cpp
+  src/testrun/launch.cpp
   src/testrun/runner.cpp
   src/testrun/report.cpp)
 

@@ -198,6 +198,85 @@ TEST(Assertions, StateIsSeenWhereItHoldsInTheWindow) {
   EXPECT_FALSE(Evaluate(spec, recording).passed);
 }
 
+TEST(Assertions, MonotonicMeasuresTheLargestStepAgainstTheDirection) {
+  // Steps: -1, 0, +0.5, -2, +0.25.
+  const Recording recording = WithSeries({4.0, 3.0, 3.0, 3.5, 1.5, 1.75});
+  AssertionSpec spec = On(AssertionKind::kMonotonic);
+  spec.direction = Direction::kNonIncreasing;
+  AssertionResult result = Evaluate(spec, recording);
+  EXPECT_FALSE(result.passed);
+  EXPECT_EQ(result.measured, 0.5);
+  EXPECT_EQ(result.Describe(),
+            "expect_monotonic y.value: largest rise over [0, 0.06] s is 0.5 (from 3 at 0.02 s to "
+            "3.5 at 0.03 s; 6 samples); expected at most 0 (non_increasing)");
+  // Without the rises: a flat step is allowed by non_increasing, not by decreasing.
+  spec.to_s = 0.02;
+  result = Evaluate(spec, recording);
+  EXPECT_TRUE(result.passed);
+  EXPECT_EQ(result.measured, 0.0);
+  spec.direction = Direction::kDecreasing;
+  result = Evaluate(spec, recording);
+  EXPECT_FALSE(result.passed);
+  EXPECT_EQ(result.Describe(),
+            "expect_monotonic y.value: largest rise over [0, 0.02] s is 0 (from 3 at 0.01 s to 3 "
+            "at 0.02 s; 3 samples); expected below 0 (decreasing)");
+  spec.to_s = 0.01;
+  result = Evaluate(spec, recording);
+  EXPECT_TRUE(result.passed);
+  EXPECT_EQ(result.measured, -1.0);
+  // Against a rising direction the measure is the largest fall.
+  spec = On(AssertionKind::kMonotonic);
+  spec.direction = Direction::kNonDecreasing;
+  spec.from_s = 0.02;
+  result = Evaluate(spec, recording);
+  EXPECT_FALSE(result.passed);
+  EXPECT_EQ(result.measured, 2.0);
+  EXPECT_EQ(result.measurement,
+            "largest fall over [0.02, 0.06] s is 2 (from 3.5 at 0.03 s to 1.5 at 0.04 s; 4 "
+            "samples)");
+  spec.from_s = 0.04;
+  spec.direction = Direction::kIncreasing;
+  result = Evaluate(spec, recording);
+  EXPECT_TRUE(result.passed);
+  EXPECT_EQ(result.measured, -0.25);
+  EXPECT_EQ(result.expected, "below 0 (increasing)");
+  // One sample has no step: nothing was measured.
+  spec.from_s = 0.05;
+  result = Evaluate(spec, recording);
+  EXPECT_FALSE(result.passed);
+  EXPECT_TRUE(std::isnan(result.measured));
+  EXPECT_EQ(result.measurement, "fewer than two samples in [0.05, 0.06] s (1 sample)");
+}
+
+TEST(Assertions, FinishedNamesWhoEndedTheRunAndWhen) {
+  Recording recording;
+  recording.end_ns = 4'232 * kNsPerSecond;
+  recording.finished_by = "tuner";
+  AssertionSpec spec{.kind = AssertionKind::kFinished, .where = {"t.test.xml", 4},
+                     .component = "tuner"};
+  AssertionResult result = Evaluate(spec, recording);
+  EXPECT_TRUE(result.passed);
+  EXPECT_EQ(result.measured, 4232.0);
+  EXPECT_EQ(result.Describe(),
+            "expect_finished component tuner: the run ended at 4232 s, finished by component "
+            "tuner; expected finished by tuner");
+  spec.finished_within_s = 4232.0;  // the bound itself passes
+  EXPECT_TRUE(Evaluate(spec, recording).passed);
+  spec.finished_within_s = 4000.0;
+  result = Evaluate(spec, recording);
+  EXPECT_FALSE(result.passed);
+  EXPECT_EQ(result.expected, "finished by tuner within 4000 s");
+  spec.component = "player";
+  spec.finished_within_s.reset();
+  EXPECT_FALSE(Evaluate(spec, recording).passed);
+  recording.finished_by.clear();
+  result = Evaluate(spec, recording);
+  EXPECT_FALSE(result.passed);
+  EXPECT_EQ(result.Describe(),
+            "expect_finished component player: the run ran to its duration (4232 s); expected "
+            "finished by player");
+}
+
 TEST(Assertions, NumbersPrintInTheirShortestExactForm) {
   EXPECT_EQ(FormatNumber(0.1), "0.1");
   EXPECT_EQ(FormatNumber(1e-9), "1e-09");

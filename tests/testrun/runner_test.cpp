@@ -8,7 +8,12 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <signal.h>
+
+#include <cerrno>
+#include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <numbers>
 
@@ -289,6 +294,118 @@ TEST_F(RunnerTest, WallClockRunsTheSameTest) {
           {.mode = internal::ClockMode::kWall});
   const AssertionResult result = Only(outcome);
   EXPECT_TRUE(result.passed) << result.Describe();
+}
+
+TEST_F(RunnerTest, MonotonicOnTheStepResponse) {
+  // y rises at every step, by the most at the first: y(0.001) - y(0) = 1 - exp(-dt / tau).
+  AssertionResult result = Only(RunPlant(
+      "<expect_monotonic topic=\"plant_output\" field=\"value\" direction=\"increasing\"/>\n"));
+  EXPECT_TRUE(result.passed) << result.Describe();
+  EXPECT_LT(result.measured, 0.0);
+  result = Only(RunPlant(
+      "<expect_monotonic topic=\"plant_output\" field=\"value\" direction=\"decreasing\"/>\n"));
+  EXPECT_FALSE(result.passed);
+  EXPECT_NEAR(result.measured, StepResponse(kDt) - StepResponse(0.0), 1e-12);
+}
+
+TEST_F(RunnerTest, FinishedByTheTunerWhenItsSearchStops) {
+  // tuner_plant.xml: two experiments of 0.1 s, then the tuner's step at 0.2 s ends the run.
+  const std::string test = "<test graph=\"" + kFixtures + "tuner_plant.xml\" duration=\"1\">\n";
+  const RunSettings settings{.output_directory = directory_.str()};
+  AssertionResult result =
+      Only(Run(test + "<expect_finished component=\"tuner\" within=\"0.2\"/>\n</test>\n",
+               settings));
+  EXPECT_TRUE(result.passed) << result.Describe();
+  EXPECT_DOUBLE_EQ(result.measured, 0.2);
+  EXPECT_EQ(result.measurement, "the run ended at 0.2 s, finished by component tuner");
+  result =
+      Only(Run(test + "<expect_finished component=\"tuner\" within=\"0.19\"/>\n</test>\n",
+               settings));
+  EXPECT_FALSE(result.passed);
+  result = Only(Run(test + "<expect_finished component=\"plant\"/>\n</test>\n", settings));
+  EXPECT_FALSE(result.passed);
+  EXPECT_EQ(result.Describe(),
+            "expect_finished component plant: the run ended at 0.2 s, finished by component "
+            "tuner; expected finished by plant");
+  // The best metric never rises, and the plant's run to its duration finishes nobody.
+  result = Only(Run(test +
+                        "<expect_monotonic topic=\"best_metric\" field=\"value\" "
+                        "direction=\"non_increasing\"/>\n</test>\n",
+                    settings));
+  EXPECT_TRUE(result.passed) << result.Describe();
+  result = Only(RunPlant("<expect_finished component=\"plant\"/>\n"));
+  EXPECT_FALSE(result.passed);
+  EXPECT_EQ(result.measurement, "the run ran to its duration (3 s)");
+  EXPECT_THAT(Errors(RunPlant("<expect_finished component=\"tunr\"/>\n")),
+              ElementsAre(directory_ / "t.test.xml" +
+                          ":3: error: no component \"tunr\" in graph " + kFixtures +
+                          "plant.xml; components: plant"));
+}
+
+TEST_F(RunnerTest, ATestFileCanAskForTheWallClock) {
+  const auto start = std::chrono::steady_clock::now();
+  const AssertionResult result =
+      Only(Run("<test graph=\"" + kFixtures +
+               "plant.xml\" duration=\"0.2\" clock=\"wall\">\n"
+               "<drive topic=\"command\" field=\"value\"><value at=\"0\" value=\"1\"/></drive>\n"
+               "<expect_rate topic=\"plant_output\" min_hz=\"500\"/>\n</test>\n"));
+  EXPECT_TRUE(result.passed) << result.Describe();
+  EXPECT_GE(std::chrono::steady_clock::now() - start, std::chrono::milliseconds(200));
+}
+
+TEST_F(RunnerTest, LaunchedProgramsRunAroundTheGraphInTheirOwnTemporaryDirectory) {
+  // The helper records {tmp} and its pid (exec keeps it), says it is ready, then serves.
+  const std::string record = directory_ / "launched";
+  const std::string body =
+      "<launch name=\"helper\" program=\"/bin/sh\" args=\"-c 'echo {tmp} $$ > " + record +
+      "; echo serving; exec sleep 60'\" ready=\"serving\"/>\n"
+      "<expect_value topic=\"plant_output\" field=\"value\" at=\"1\" equals=\"" +
+      Number(StepResponse(1.0)) + "\" tolerance=\"1e-12\"/>\n";
+  const AssertionResult result = Only(RunPlant(body));
+  EXPECT_TRUE(result.passed) << result.Describe();
+  std::ifstream in(record);
+  std::string temporary;
+  pid_t pid = 0;
+  ASSERT_TRUE(in >> temporary >> pid);
+  EXPECT_THAT(temporary, HasSubstr("plexus-test-"));
+  EXPECT_FALSE(std::filesystem::exists(temporary));  // removed after the test
+  EXPECT_EQ(kill(pid, 0), -1);                       // stopped and reaped
+  EXPECT_EQ(errno, ESRCH);
+}
+
+TEST_F(RunnerTest, LaunchProblemsSayWhatTheProgramDidAndPrinted) {
+  const std::string file = directory_ / "t.test.xml";
+  const RunSettings settings{.program_directory = directory_.str()};
+  EXPECT_THAT(Errors(RunPlant("<launch program=\"no_such_helper\"/>\n"
+                              "<expect_rate topic=\"plant_output\" min_hz=\"1\"/>\n",
+                              settings)),
+              ElementsAre(file + ":3: error: <launch name=\"no_such_helper\">: program "
+                                 "\"no_such_helper\" does not exist (a bare name is looked up "
+                                 "next to the plexus executable, in " +
+                          directory_.str() + "; else give a path)"));
+  EXPECT_THAT(Errors(RunPlant("<launch program=\"/bin/sh\" args=\"-c 'echo broken >&amp;2; exit "
+                              "3'\" ready=\"serving\"/>\n"
+                              "<expect_rate topic=\"plant_output\" min_hz=\"1\"/>\n")),
+              ElementsAre(file + ":3: error: <launch name=\"sh\">: /bin/sh exited with code 3 "
+                                 "before printing \"serving\"; it printed:\nbroken\n"));
+  EXPECT_THAT(Errors(RunPlant("<launch program=\"/bin/sh\" args=\"-c 'echo starting; sleep 60'\" "
+                              "ready=\"serving\" ready_timeout=\"0.3\"/>\n"
+                              "<expect_rate topic=\"plant_output\" min_hz=\"1\"/>\n")),
+              ElementsAre(file + ":3: error: <launch name=\"sh\">: /bin/sh did not print "
+                                 "\"serving\" within 0.3 s (ready_timeout); it printed:\n"
+                                 "starting\n"));
+  // A helper that fails during the run is an error too, with what it printed.
+  EXPECT_THAT(Errors(RunPlant("<launch program=\"/bin/sh\" args=\"-c 'echo gone; exit 4'\"/>\n"
+                              "<expect_rate topic=\"plant_output\" min_hz=\"1\"/>\n")),
+              ElementsAre(file + ":3: error: <launch name=\"sh\">: /bin/sh exited with code 4 "
+                                 "during the test; it printed:\ngone\n"));
+  // {tmp} in a setting is the test's directory.
+  const std::vector<std::string> errors =
+      Errors(RunPlant("<set param=\"plant.time_constant\" value=\"{tmp}\"/>\n"
+                      "<expect_rate topic=\"plant_output\" min_hz=\"1\"/>\n"));
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_THAT(errors[0], HasSubstr("plexus-test-"));
+  EXPECT_THAT(errors[0], ::testing::Not(HasSubstr("{tmp}")));
 }
 
 TEST_F(RunnerTest, ProblemsNameTheTestFileLineAndTheValidChoices) {

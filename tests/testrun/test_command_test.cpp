@@ -12,6 +12,7 @@ namespace plexus {
 namespace {
 
 using ::testing::HasSubstr;
+using ::testing::Not;
 using testing::ProcessResult;
 using testing::ReadFile;
 using testing::RunProcess;
@@ -77,6 +78,30 @@ TEST(TestCommand, SetOverridesTheTestsParameters) {
   EXPECT_EQ(result.exit_code, 0) << result.out << result.err;
 }
 
+TEST(TestCommand, TmpInSetsAndProgramsNextToPlexus) {
+  TemporaryDirectory directory;
+  const std::string path = WriteFailingTest(directory);
+  // --set values get the test's temporary directory too (here as a bad value, to see it).
+  ProcessResult result =
+      RunProcess({kPlexus, "test", path, "--set", "plant.time_constant={tmp}/x"});
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_THAT(result.err, HasSubstr("plexus-test-"));
+  EXPECT_THAT(result.err, Not(HasSubstr("{tmp}")));
+  // A bare program name is looked up next to the plexus executable.
+  const std::string launching = directory / "launching.test.xml";
+  std::ofstream(launching) << "<test graph=\"" << kFixtures << "plant.xml\" duration=\"1\">\n"
+                           << "  <launch program=\"no_such_helper\"/>\n"
+                           << "  <expect_rate topic=\"plant_output\" min_hz=\"1\"/>\n"
+                           << "</test>\n";
+  result = RunProcess({kPlexus, "test", launching});
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_THAT(result.err, HasSubstr(launching + ":2: error: <launch name=\"no_such_helper\">: "
+                                                "program \"no_such_helper\" does not exist (a "
+                                                "bare name is looked up next to the plexus "
+                                                "executable, in " +
+                                    std::string(PLEXUS_BINARY_DIR) + "/bin; else give a path)"));
+}
+
 TEST(TestCommand, ErrorsAreNotPasses) {
   TemporaryDirectory directory;
   const std::string empty = directory / "empty.test.xml";
@@ -86,7 +111,8 @@ TEST(TestCommand, ErrorsAreNotPasses) {
   EXPECT_EQ(result.err, empty +
                             ":1: error: the test has no assertion, so it would prove nothing; "
                             "add one of expect_value, expect_settles, expect_overshoot, "
-                            "expect_error, expect_rate, expect_deadline, expect_state\n"
+                            "expect_error, expect_rate, expect_deadline, expect_state, "
+                            "expect_monotonic, expect_finished\n"
                             "plexus: " +
                             empty + ": 1 error, nothing was run\n");
   EXPECT_THAT(result.out, HasSubstr(empty + ": error, not run: 1 problem\n"

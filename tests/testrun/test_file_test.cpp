@@ -84,6 +84,73 @@ TEST(TestFile, ReadsEveryElement) {
   EXPECT_FALSE(test.assertions[7].expect_seen);
 }
 
+TEST(TestFile, ReadsMonotonicFinishedLaunchesAndTheClock) {
+  const LoadedTest loaded = LoadTestText(R"(<test graph="g.xml" duration="10" clock="wall">
+  <launch program="pneunet_board_sim" args="--link {tmp}/board  --silent-at 2"
+          ready="ready on"/>
+  <launch name="shell" program="/bin/sh" args="-c 'echo up; sleep 9' &quot;&quot;"
+          ready_timeout="2.5"/>
+  <launch name="local" program="helpers/serve"/>
+  <expect_monotonic topic="best" field="value" direction="non_increasing" from="1"/>
+  <expect_finished component="tuner" within="8"/>
+  <expect_finished component="tuner"/>
+</test>)",
+                                         "dir/t.test.xml");
+  ASSERT_THAT(Errors(loaded), ElementsAre());
+  const TestSpec& test = loaded.test;
+  EXPECT_TRUE(test.wall_clock);
+  ASSERT_EQ(test.launches.size(), 3u);
+  EXPECT_EQ(test.launches[0].name, "pneunet_board_sim");
+  EXPECT_EQ(test.launches[0].program, "pneunet_board_sim");  // looked up when it runs
+  EXPECT_THAT(test.launches[0].args, ElementsAre("--link", "{tmp}/board", "--silent-at", "2"));
+  EXPECT_EQ(test.launches[0].ready, "ready on");
+  EXPECT_EQ(test.launches[0].ready_timeout_s, 10.0);
+  EXPECT_EQ(test.launches[0].where.line, 2);
+  EXPECT_EQ(test.launches[1].name, "shell");
+  EXPECT_THAT(test.launches[1].args, ElementsAre("-c", "echo up; sleep 9", ""));
+  EXPECT_EQ(test.launches[1].ready, "");
+  EXPECT_EQ(test.launches[1].ready_timeout_s, 2.5);
+  EXPECT_EQ(test.launches[2].program, "dir/helpers/serve");  // a path: the test file's directory
+  ASSERT_EQ(test.assertions.size(), 3u);
+  EXPECT_EQ(test.assertions[0].kind, AssertionKind::kMonotonic);
+  EXPECT_EQ(test.assertions[0].direction, Direction::kNonIncreasing);
+  EXPECT_EQ(test.assertions[0].from_s, 1.0);
+  EXPECT_EQ(test.assertions[1].kind, AssertionKind::kFinished);
+  EXPECT_EQ(test.assertions[1].component, "tuner");
+  EXPECT_EQ(test.assertions[1].finished_within_s, 8.0);
+  EXPECT_FALSE(test.assertions[2].finished_within_s.has_value());
+  EXPECT_FALSE(LoadTestText(R"(<test graph="g.xml" duration="1">
+  <expect_finished component="c"/></test>)",
+                            "t.test.xml")
+                   .test.wall_clock);
+}
+
+TEST(TestFile, MistakesInTheNewElementsNameTheChoices) {
+  EXPECT_THAT(
+      ErrorsOf(R"(<test graph="g.xml" duration="2" clock="real">
+  <expect_monotonic topic="y" field="value" direction="up"/>
+  <expect_finished component="c" within="3" from="1"/>
+  <launch program="sim" args="-c 'unclosed"/>
+  <launch program="sim" ready_timeout="0"/>
+  <launch args="x"/>
+</test>)"),
+      ElementsAre(
+          "dir/t.test.xml:1: error: attribute clock of <test>: value \"real\" is not one of: "
+          "lockstep, wall",
+          "dir/t.test.xml:2: error: attribute direction of <expect_monotonic>: value \"up\" is "
+          "not one of: non_increasing, non_decreasing, increasing, decreasing",
+          "dir/t.test.xml:3: error: unknown attribute \"from\" on <expect_finished>; valid "
+          "attributes: component, within",
+          "dir/t.test.xml:3: error: attribute within of <expect_finished>: time 3 s is after the "
+          "end of the run (duration 2 s)",
+          "dir/t.test.xml:4: error: <launch args=\"-c 'unclosed\">: a ' quote is not closed",
+          "dir/t.test.xml:5: error: attribute ready_timeout of <launch>: timeout 0 s is not "
+          "positive",
+          "dir/t.test.xml:5: error: a <launch> named \"sim\" is already at dir/t.test.xml:4; "
+          "give this one another name=\"...\"",
+          "dir/t.test.xml:6: error: <launch> is missing required attribute \"program\""));
+}
+
 TEST(TestFile, SignalsFollowTheirFormulas) {
   const SignalSpec ramp{.waveform = Waveform::kRamp, .amplitude = 2, .offset = 1, .start_s = 1};
   EXPECT_EQ(ramp.Evaluate(0), 1.0);
@@ -106,8 +173,9 @@ TEST(TestFile, UnknownElementsAndAttributesListTheValidOnes) {
 </test>)"),
       ElementsAre(
           "dir/t.test.xml:2: error: unknown element <expect_vlaue> in <test>; did you mean "
-          "<expect_value>? valid elements: set, remove, drive, expect_value, expect_settles, "
-          "expect_overshoot, expect_error, expect_rate, expect_deadline, expect_state",
+          "<expect_value>? valid elements: set, remove, drive, launch, expect_value, "
+          "expect_settles, expect_overshoot, expect_error, expect_rate, expect_deadline, "
+          "expect_state, expect_monotonic, expect_finished",
           "dir/t.test.xml:3: error: unknown attribute \"tolerence\" on <expect_value>; did you "
           "mean \"tolerance\"? valid attributes: topic, field, at, equals, tolerance",
           "dir/t.test.xml:3: error: <expect_value> is missing required attribute \"tolerance\""));
@@ -140,7 +208,8 @@ TEST(TestFile, ATestWithoutAssertionsIsAnError) {
 </test>)"),
               ElementsAre("dir/t.test.xml:1: error: the test has no assertion, so it would prove "
                           "nothing; add one of expect_value, expect_settles, expect_overshoot, "
-                          "expect_error, expect_rate, expect_deadline, expect_state"));
+                          "expect_error, expect_rate, expect_deadline, expect_state, "
+                          "expect_monotonic, expect_finished"));
 }
 
 TEST(TestFile, MalformedFilesGetTheGraphLoadersErrors) {

@@ -236,6 +236,59 @@ AssertionResult Evaluate(const AssertionSpec& spec, const Recording& recording) 
       result.passed = seen.has_value() == spec.expect_seen;
       break;
     }
+    case AssertionKind::kMonotonic: {
+      // Steps are taken against the direction: a rise breaks non_increasing and decreasing.
+      const bool against_rise =
+          spec.direction == Direction::kNonIncreasing || spec.direction == Direction::kDecreasing;
+      const bool strict =
+          spec.direction == Direction::kIncreasing || spec.direction == Direction::kDecreasing;
+      const std::string step_name = against_rise ? "rise" : "fall";
+      result.expected = std::string(strict ? "below 0" : "at most 0") + " (" +
+                        DirectionName(spec.direction) + ")";
+      const auto [begin, end] = WindowOf(series.times, from, to, /*closed=*/true);
+      if (end - begin < 2) {
+        result.measurement = "fewer than two samples in " + Window(from, to, true) + " (" +
+                             Plural(end - begin, "sample") + ")";
+        break;
+      }
+      std::size_t worst = begin + 1;  // the sample that ends the worst step
+      const auto against = [&](std::size_t i) {
+        const double step = series.values[i] - series.values[i - 1];
+        return against_rise ? step : 0.0 - step;  // not -step: a flat step is 0, not -0
+      };
+      for (std::size_t i = begin + 2; i < end; ++i) {
+        if (against(i) > against(worst)) worst = i;
+      }
+      result.measured = against(worst);
+      result.measurement = "largest " + step_name + " over " + Window(from, to, true) + " is " +
+                           FormatNumber(result.measured) + " (from " +
+                           FormatNumber(series.values[worst - 1]) + " at " +
+                           FormatSeconds(series.times[worst - 1]) + " s to " +
+                           FormatNumber(series.values[worst]) + " at " +
+                           FormatSeconds(series.times[worst]) + " s; " +
+                           Plural(end - begin, "sample") + ")";
+      result.passed = strict ? result.measured < 0.0 : result.measured <= 0.0;
+      break;
+    }
+    case AssertionKind::kFinished: {
+      result.subject = "component " + spec.component;
+      result.expected =
+          "finished by " + spec.component +
+          (spec.finished_within_s ? " within " + FormatNumber(*spec.finished_within_s) + " s"
+                                  : "");
+      result.measured = static_cast<double>(recording.end_ns) / 1e9;
+      if (recording.finished_by.empty()) {
+        result.measurement =
+            "the run ran to its duration (" + FormatSeconds(recording.end_ns) + " s)";
+        break;
+      }
+      result.measurement = "the run ended at " + FormatSeconds(recording.end_ns) +
+                           " s, finished by component " + recording.finished_by;
+      result.passed = recording.finished_by == spec.component &&
+                      (!spec.finished_within_s ||
+                       recording.end_ns <= SecondsToNs(*spec.finished_within_s));
+      break;
+    }
   }
   return result;
 }

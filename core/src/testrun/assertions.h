@@ -11,6 +11,9 @@
 //   expect_deadline   worst age of the topic's newest sample over [from, to] (before the first
 //                     sample, the time since the start of the run)
 //   expect_state      the component's state at some time in [from, to], or never
+//   expect_monotonic  the largest step between consecutive samples in [from, to] against the
+//                     direction; at most 0 (non_increasing, non_decreasing) or below 0 (strict)
+//   expect_finished   the component whose StepResult::kFinished ended the run, and when
 #pragma once
 
 #include <limits>
@@ -31,6 +34,9 @@ struct Recording {
   std::map<std::pair<std::string, std::string>, Series> fields;  // per (topic, field path)
   // Per watched component, its state changes; the first is its state at the start of the run.
   std::map<std::string, std::vector<StateChange>> states;
+  // The component whose StepResult::kFinished ended the run at end_ns; empty: it ran to its
+  // duration.
+  std::string finished_by;
 };
 
 struct AssertionResult {
@@ -38,7 +44,8 @@ struct AssertionResult {
   bool passed = false;
   std::string subject;  // "plant_output.value", "component plant", "plant.u (topic command)"
   // The measured number (seconds for times, percent, Hz; for expect_state the time the state
-  // was first seen); NaN when there was nothing to measure.
+  // was first seen, for expect_finished the end of the run); NaN when there was nothing to
+  // measure.
   double measured = std::numeric_limits<double>::quiet_NaN();
   std::string measurement;  // "value at 0.5 s is 0.3934"
   std::string expected;     // "0.3935 ± 0.001"

@@ -12,6 +12,7 @@
 #include "plexus/internal/idl_registry.h"
 #include "reflect/idl_parser.h"
 #include "runtime/host.h"
+#include "testrun/launch.h"
 #include "testrun/test_file.h"
 
 namespace plexus::testrun {
@@ -102,6 +103,10 @@ bool TestBuild::Build(const RunSettings& settings) {
   for (AssertionSpec assertion : test_.assertions) {
     if (assertion.kind == AssertionKind::kDeadline && !ResolveDeadline(assertion)) continue;
     if (assertion.kind == AssertionKind::kState) AddStateMonitor(assertion);
+    if (assertion.kind == AssertionKind::kFinished &&
+        FindComponent(assertion.component, assertion.where) == nullptr) {
+      continue;
+    }
     assertions_.push_back(std::move(assertion));
   }
   AddProbes();
@@ -160,8 +165,10 @@ const graph::ComponentSpec* TestBuild::FindComponent(const std::string& name,
   for (const graph::ComponentSpec& component : loaded_.graph.components) {
     if (component.name == name) return &component;
   }
-  std::vector<std::string> all;
-  for (const auto& component : loaded_.graph.components) all.push_back(component.name);
+  std::vector<std::string> all;  // the graph's own: the test did not write the instruments
+  for (const auto& component : loaded_.graph.components) {
+    if (instruments_.count(component.name) == 0) all.push_back(component.name);
+  }
   Error(where, "no component " + Quoted(name) + " in graph " + test_.graph_file +
                    DidYouMean(name, all,
                               all.empty() ? "it has no components" : "components: " + Join(all)));
@@ -317,7 +324,9 @@ void TestBuild::AddProbes() {
     }
   };
   for (const AssertionSpec& assertion : assertions_) {
-    if (assertion.kind == AssertionKind::kState) continue;
+    if (assertion.kind == AssertionKind::kState || assertion.kind == AssertionKind::kFinished) {
+      continue;
+    }
     use(assertion.topic, assertion.field, assertion.where);
     if (assertion.kind == AssertionKind::kError) {
       use(assertion.reference_topic, assertion.reference_field, assertion.where);
@@ -369,7 +378,8 @@ void TestBuild::AddProbes() {
 
 bool TestBuild::Run(const RunSettings& settings, Recording& recording) {
   const graph::GraphSpec& graph = loaded_.graph;
-  const internal::RunOptions options{.mode = settings.mode,
+  const internal::RunOptions options{.mode = test_.wall_clock ? internal::ClockMode::kWall
+                                                              : settings.mode,
                                      .duration_ns = SecondsToNs(test_.duration_s),
                                      .dds = false,
                                      .seed = test_.seed.value_or(graph.seed.value_or(0)),
@@ -402,6 +412,7 @@ bool TestBuild::Run(const RunSettings& settings, Recording& recording) {
   // Times since the start of the run, as the test file gives them.
   const TimeNs start = report.start_ns;
   recording.end_ns = report.end_ns - start;
+  if (report.finished_by != nullptr) recording.finished_by = report.finished_by->name();
   for (const auto& [topic, probe] : probes_) {
     auto& arrivals = recording.arrivals[topic];
     for (const TimeNs time : probe->arrivals()) arrivals.push_back(time - start);
@@ -428,12 +439,39 @@ bool TestBuild::Run(const RunSettings& settings, Recording& recording) {
 
 }  // namespace
 
-TestOutcome RunTest(const TestSpec& test, const internal::PluginCatalog& plugins,
-                    const RunSettings& settings) {
-  TestOutcome outcome{.file = test.file, .name = test.name};
+TestOutcome RunTest(const TestSpec& as_written, const internal::PluginCatalog& plugins,
+                    const RunSettings& given_settings) {
+  TestOutcome outcome{.file = as_written.file, .name = as_written.name};
+  const TemporaryDirectory temporary;
+  if (!temporary.error().empty()) {
+    outcome.errors.push_back({as_written.graph_where, temporary.error()});
+    return outcome;
+  }
+  // {tmp} in settings and launch arguments is this test's directory.
+  TestSpec test = as_written;
+  RunSettings settings = given_settings;
+  for (ParameterOverride& setting : test.overrides) {
+    setting.value = ReplaceTemporaryDirectory(setting.value, temporary.path());
+  }
+  for (std::string& setting : settings.overrides) {
+    setting = ReplaceTemporaryDirectory(setting, temporary.path());
+  }
+  for (LaunchSpec& launch : test.launches) {
+    for (std::string& arg : launch.args) arg = ReplaceTemporaryDirectory(arg, temporary.path());
+  }
   TestBuild build(test, plugins, outcome.errors);
+  if (!build.Build(settings)) return outcome;
+  // Started once the graph is known to be good, so that a broken test starts nothing.
+  LaunchedPrograms programs(
+      settings.program_directory.empty() ? ExecutableDirectory() : settings.program_directory,
+      temporary.path());
+  for (const LaunchSpec& launch : test.launches) {
+    if (!programs.Start(launch, outcome.errors)) return outcome;
+  }
   Recording recording;
-  if (!build.Build(settings) || !build.Run(settings, recording)) return outcome;
+  const bool ran = build.Run(settings, recording);
+  programs.StopAll(outcome.errors);
+  if (!ran) return outcome;
   for (const AssertionSpec& assertion : build.assertions()) {
     outcome.results.push_back(Evaluate(assertion, recording));
   }

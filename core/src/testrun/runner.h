@@ -1,7 +1,8 @@
 // Running one test: its graph loaded as `plexus run` loads it, the test's overrides and removals
 // applied, drivers, probes and state monitors added (instruments.h), the whole checked by the
 // graph check, run through the host in lockstep time (or on the wall clock), and every assertion
-// evaluated over what the probes recorded (assertions.h). In-process only: no DDS.
+// evaluated over what the probes recorded (assertions.h). In-process only: no DDS. The test's
+// helper programs (launch.h) run around the graph, with {tmp} its own temporary directory.
 #pragma once
 
 #include <string>
@@ -19,6 +20,8 @@ struct RunSettings {
   // "component.param=value", applied after the test file's <set>s (plexus test --set).
   std::vector<std::string> overrides;
   std::string output_directory = ".";
+  // Where <launch> looks up a program given by a bare name; empty: next to this executable.
+  std::string program_directory;
 };
 
 struct TestOutcome {

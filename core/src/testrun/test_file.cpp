@@ -57,6 +57,34 @@ std::optional<double> ParseNumber(const std::string& text) {
   return value;
 }
 
+// Words separated by spaces; '...' and "..." make one word of what they enclose.
+std::vector<std::string> SplitArguments(std::string_view text, std::string& problem) {
+  std::vector<std::string> words;
+  std::optional<std::string> word;
+  char quote = 0;
+  for (const char c : text) {
+    if (quote != 0) {
+      if (c == quote) {
+        quote = 0;
+      } else {
+        word->push_back(c);
+      }
+    } else if (c == '\'' || c == '"') {
+      quote = c;
+      if (!word) word.emplace();
+    } else if (c == ' ' || c == '\t' || c == '\n') {
+      if (word) words.push_back(std::move(*word));
+      word.reset();
+    } else {
+      if (!word) word.emplace();
+      word->push_back(c);
+    }
+  }
+  if (quote != 0) problem = std::string("a ") + quote + " quote is not closed";
+  if (word) words.push_back(std::move(*word));
+  return words;
+}
+
 class TestLoader : private graph::XmlReader {
  public:
   explicit TestLoader(LoadedTest& loaded) : XmlReader(loaded.errors), loaded_(loaded) {}
@@ -94,7 +122,7 @@ class TestLoader : private graph::XmlReader {
 
   void ReadTest(const XMLElement& root, const std::string& file) {
     TestSpec& test = loaded_.test;
-    CheckAttributes(root, file, {"name", "graph", "duration", "seed"});
+    CheckAttributes(root, file, {"name", "graph", "duration", "seed", "clock"});
     if (const char* name = root.Attribute("name")) test.name = name;
     test.graph_where = {file, root.GetLineNum()};
     if (const auto graph_file = Required(root, file, "graph")) {
@@ -113,6 +141,9 @@ class TestLoader : private graph::XmlReader {
             Read<std::int64_t>(root, file, "seed", {.type = ParameterType::kInteger}, check_seed)) {
       test.seed = static_cast<std::uint64_t>(*seed);
     }
+    const ParameterSchema clocks{.type = ParameterType::kEnum, .choices = {"lockstep", "wall"}};
+    test.wall_clock =
+        Read<std::string>(root, file, "clock", clocks, kNoCheck).value_or("lockstep") == "wall";
     std::vector<std::string> assertion_names;
     for (const AssertionKind kind : kAssertionKinds) assertion_names.push_back(AssertionName(kind));
     for (const XMLElement* child : Children(root, file)) {
@@ -123,11 +154,13 @@ class TestLoader : private graph::XmlReader {
         ReadRemove(*child, file);
       } else if (name == "drive") {
         ReadDrive(*child, file);
+      } else if (name == "launch") {
+        ReadLaunch(*child, file);
       } else if (const auto kind = std::find(assertion_names.begin(), assertion_names.end(), name);
                  kind != assertion_names.end()) {
         ReadAssertion(*child, file, kAssertionKinds[kind - assertion_names.begin()]);
       } else {
-        std::vector<std::string> valid = {"set", "remove", "drive"};
+        std::vector<std::string> valid = {"set", "remove", "drive", "launch"};
         valid.insert(valid.end(), assertion_names.begin(), assertion_names.end());
         UnknownElement(*child, root, file, valid);
       }
@@ -163,6 +196,39 @@ class TestLoader : private graph::XmlReader {
     if (const auto component = Required(element, file, "component")) {
       loaded_.test.removals.push_back({*component, {file, element.GetLineNum()}});
     }
+  }
+
+  // <launch program args ready ready_timeout name>: args split at spaces, as a shell does for
+  // unescaped words in '...' or "..." quotes (no other shell syntax).
+  void ReadLaunch(const XMLElement& element, const std::string& file) {
+    CheckAttributes(element, file, {"program", "args", "ready", "ready_timeout", "name"});
+    ExpectNoChildren(element, file);
+    LaunchSpec launch{.where = {file, element.GetLineNum()}};
+    const auto program = Required(element, file, "program");
+    if (const char* args = element.Attribute("args")) {
+      std::string problem;
+      launch.args = SplitArguments(args, problem);
+      if (!problem.empty()) Error(launch.where, "<launch args=" + Quoted(args) + ">: " + problem);
+    }
+    if (const char* ready = element.Attribute("ready")) launch.ready = ready;
+    const auto check_timeout = [](double timeout) {
+      return timeout > 0.0 ? std::string() : "timeout " + Format(timeout) + " s is not positive";
+    };
+    launch.ready_timeout_s =
+        Read<double>(element, file, "ready_timeout", kTime, check_timeout).value_or(10.0);
+    if (!program) return;
+    // A bare name is looked up next to the plexus executable when the test runs.
+    launch.program = program->find('/') == std::string::npos ? *program : Resolve(file, *program);
+    const char* name = element.Attribute("name");
+    launch.name = name != nullptr ? name : std::filesystem::path(*program).filename().string();
+    for (const LaunchSpec& other : loaded_.test.launches) {
+      if (other.name == launch.name) {
+        Error(launch.where, "a <launch> named " + Quoted(launch.name) + " is already at " +
+                                other.where.ToString() + "; give this one another name=\"...\"");
+        return;
+      }
+    }
+    loaded_.test.launches.push_back(std::move(launch));
   }
 
   void ReadDrive(const XMLElement& element, const std::string& file) {
@@ -315,7 +381,7 @@ class TestLoader : private graph::XmlReader {
   void ReadAssertion(const XMLElement& element, const std::string& file, AssertionKind kind) {
     AssertionSpec assertion{.kind = kind, .where = {file, element.GetLineNum()}};
     ExpectNoChildren(element, file);
-    // The attributes of each kind, besides the window (from, to) that all but expect_value take.
+    // The attributes of each kind, with the window (from, to) where the kind has one.
     std::vector<std::string> attributes;
     switch (kind) {
       case AssertionKind::kValue:
@@ -340,6 +406,12 @@ class TestLoader : private graph::XmlReader {
       case AssertionKind::kState:
         attributes = {"component", "state", "expect", "from", "to"};
         break;
+      case AssertionKind::kMonotonic:
+        attributes = {"topic", "field", "direction", "from", "to"};
+        break;
+      case AssertionKind::kFinished:
+        attributes = {"component", "within"};
+        break;
     }
     CheckAttributes(element, file, attributes);
     bool ok = true;
@@ -353,7 +425,7 @@ class TestLoader : private graph::XmlReader {
       ok &= value.has_value();
       into = value.value_or(0.0);
     };
-    if (kind != AssertionKind::kValue) {
+    if (kind != AssertionKind::kValue && kind != AssertionKind::kFinished) {
       assertion.from_s = Time(element, file, "from", false).value_or(0.0);
       assertion.to_s = Time(element, file, "to", false);
       if (assertion.to_s && *assertion.to_s <= assertion.from_s) {
@@ -452,6 +524,30 @@ class TestLoader : private graph::XmlReader {
         assertion.expect_seen = expect.value_or("seen") == "seen";
         break;
       }
+      case AssertionKind::kMonotonic: {
+        required("topic", assertion.topic);
+        required("field", assertion.field);
+        ParameterSchema directions{.type = ParameterType::kEnum};
+        for (const Direction direction :
+             {Direction::kNonIncreasing, Direction::kNonDecreasing, Direction::kIncreasing,
+              Direction::kDecreasing}) {
+          directions.choices.push_back(DirectionName(direction));
+        }
+        if (Required(element, file, "direction")) {
+          const auto direction = Read<std::string>(element, file, "direction", directions, kNoCheck);
+          ok &= direction.has_value();
+          const auto position = std::find(directions.choices.begin(), directions.choices.end(),
+                                          direction.value_or(directions.choices.front()));
+          assertion.direction = static_cast<Direction>(position - directions.choices.begin());
+        } else {
+          ok = false;
+        }
+        break;
+      }
+      case AssertionKind::kFinished:
+        required("component", assertion.component);
+        assertion.finished_within_s = Time(element, file, "within", /*required=*/false);
+        break;
     }
     // An assertion with a problem is reported and left out (the "no assertion" error is for
     // files without other errors).

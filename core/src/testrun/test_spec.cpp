@@ -43,6 +43,24 @@ const char* AssertionName(AssertionKind kind) {
       return "expect_deadline";
     case AssertionKind::kState:
       return "expect_state";
+    case AssertionKind::kMonotonic:
+      return "expect_monotonic";
+    case AssertionKind::kFinished:
+      return "expect_finished";
+  }
+  return "?";
+}
+
+const char* DirectionName(Direction direction) {
+  switch (direction) {
+    case Direction::kNonIncreasing:
+      return "non_increasing";
+    case Direction::kNonDecreasing:
+      return "non_decreasing";
+    case Direction::kIncreasing:
+      return "increasing";
+    case Direction::kDecreasing:
+      return "decreasing";
   }
   return "?";
 }

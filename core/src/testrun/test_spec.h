@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "component_instance.h"
@@ -61,24 +62,52 @@ struct DriveSpec {
   SourceLocation where;
 };
 
-enum class AssertionKind { kValue, kSettles, kOvershoot, kError, kRate, kDeadline, kState };
+// A helper program (<launch>) that the test starts before the graph and stops after the run, as
+// ros2 launch_testing's processes: a simulated device, a server the graph talks to.
+struct LaunchSpec {
+  std::string name;     // the <launch> name, else the program's file name
+  std::string program;  // a bare name (next to the plexus executable) or a path, resolved
+  std::vector<std::string> args;  // "{tmp}" is replaced when the test runs
+  std::string ready;  // a text to wait for in its stdout or stderr; empty: do not wait
+  double ready_timeout_s = 10.0;
+  SourceLocation where;
+};
+
+// The text that a test's launch arguments and settings may contain for its temporary directory.
+inline constexpr std::string_view kTemporaryDirectoryMarker = "{tmp}";
+
+enum class AssertionKind {
+  kValue,
+  kSettles,
+  kOvershoot,
+  kError,
+  kRate,
+  kDeadline,
+  kState,
+  kMonotonic,
+  kFinished
+};
 inline constexpr AssertionKind kAssertionKinds[] = {
-    AssertionKind::kValue, AssertionKind::kSettles, AssertionKind::kOvershoot,
-    AssertionKind::kError, AssertionKind::kRate,    AssertionKind::kDeadline,
-    AssertionKind::kState};
+    AssertionKind::kValue,    AssertionKind::kSettles,   AssertionKind::kOvershoot,
+    AssertionKind::kError,    AssertionKind::kRate,      AssertionKind::kDeadline,
+    AssertionKind::kState,    AssertionKind::kMonotonic, AssertionKind::kFinished};
 // The element name of a kind: "expect_value", ...
 const char* AssertionName(AssertionKind kind);
 
 enum class ErrorMetric { kMeanAbsolute, kRms, kMax };
 const char* ErrorMetricName(ErrorMetric metric);  // "mean_abs", "rms", "max"
 
+enum class Direction { kNonIncreasing, kNonDecreasing, kIncreasing, kDecreasing };
+// "non_increasing", "non_decreasing", "increasing", "decreasing"
+const char* DirectionName(Direction direction);
+
 // One assertion. Which members matter depends on the kind, as noted; assertions.h defines what
 // each measures.
 struct AssertionSpec {
   AssertionKind kind = AssertionKind::kValue;
   SourceLocation where;
-  std::string topic;  // all but kState (kDeadline: or component + port)
-  std::string field;  // kValue, kSettles, kOvershoot, kError
+  std::string topic;  // all but kState and kFinished (kDeadline: or component + port)
+  std::string field;  // kValue, kSettles, kOvershoot, kError, kMonotonic
   // The window; `to` unset: the end of the run.
   double from_s = 0.0;
   std::optional<double> to_s;
@@ -109,6 +138,11 @@ struct AssertionSpec {
   // kState: `state` seen at some time in the window, or never.
   internal::LifecycleState state = internal::LifecycleState::kFault;
   bool expect_seen = true;
+  // kMonotonic: no step between consecutive samples in the window against `direction`.
+  Direction direction = Direction::kNonDecreasing;
+  // kFinished: `component` ended the run (StepResult::kFinished), no later than `within_s` when
+  // set (kSettles' `within_s` is required; this one is optional).
+  std::optional<double> finished_within_s;
 };
 
 struct TestSpec {
@@ -118,6 +152,10 @@ struct TestSpec {
   SourceLocation graph_where;
   double duration_s = 0.0;
   std::optional<std::uint64_t> seed;  // unset: the graph's
+  // clock="wall": the test runs on the wall clock whatever the command line says (a graph with
+  // hardware in the loop, which a lockstep run cannot wait for).
+  bool wall_clock = false;
+  std::vector<LaunchSpec> launches;  // in file order
   std::vector<ParameterOverride> overrides;
   std::vector<Removal> removals;
   std::vector<DriveSpec> drives;
