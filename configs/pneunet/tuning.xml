@@ -22,6 +22,7 @@
     <output port="reference" topic="reference"/>
     <output port="gains" topic="gains"/>
     <output port="metric" topic="metric"/>
+    <output port="best_metric" topic="best_metric"/>
   </component>
 
   <component name="controller" type="std/Pid" rate="100">
