@@ -129,6 +129,27 @@ TEST(Assertions, ErrorPairsEachSampleWithTheReferenceHeldAtItsTime) {
             "reference sample at or before it");
 }
 
+TEST(Assertions, ErrorWithALowerBoundPassesOnlyAtOrAboveIt) {
+  Recording recording = WithSeries({1.0, 2.0, 4.0, 4.0}, 10 * kMs);
+  recording.fields[{"r", "value"}] = Series{{0, 20 * kMs}, {1.0, 5.0}};  // errors 0, 1, 1, 1
+  AssertionSpec spec = On(AssertionKind::kError);
+  spec.reference_topic = "r";
+  spec.reference_field = "value";
+  spec.min_error = 0.75;
+  AssertionResult result = Evaluate(spec, recording);
+  EXPECT_EQ(result.measured, 0.75);
+  EXPECT_TRUE(result.passed);
+  EXPECT_EQ(result.expected, "at least 0.75");
+  spec.min_error = 0.8;
+  EXPECT_FALSE(Evaluate(spec, recording).passed);
+  spec.max_error = 2.0;
+  result = Evaluate(spec, recording);
+  EXPECT_FALSE(result.passed);
+  EXPECT_EQ(result.expected, "between 0.8 and 2");
+  spec.min_error = 0.5;
+  EXPECT_TRUE(Evaluate(spec, recording).passed);
+}
+
 TEST(Assertions, RateCountsSamplesInAHalfOpenWindow) {
   const Recording recording = WithSeries(std::vector<double>(100, 0.0));  // 100 Hz for 1 s
   AssertionSpec spec = On(AssertionKind::kRate);

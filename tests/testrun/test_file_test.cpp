@@ -151,6 +151,14 @@ TEST(TestFile, MistakesInTheNewElementsNameTheChoices) {
           "dir/t.test.xml:6: error: <launch> is missing required attribute \"program\""));
 }
 
+TEST(TestFile, AnErrorAssertionNeedsABound) {
+  EXPECT_THAT(ErrorsOf("<test graph=\"g.xml\" duration=\"1\">\n"
+                       "<expect_error topic=\"y\" field=\"value\" reference_topic=\"r\" "
+                       "metric=\"rms\"/>\n</test>\n"),
+              ElementsAre("dir/t.test.xml:2: error: <expect_error> needs a bound: max=\"...\", "
+                          "min=\"...\" or both"));
+}
+
 TEST(TestFile, SignalsFollowTheirFormulas) {
   const SignalSpec ramp{.waveform = Waveform::kRamp, .amplitude = 2, .offset = 1, .start_s = 1};
   EXPECT_EQ(ramp.Evaluate(0), 1.0);

@@ -134,7 +134,11 @@ AssertionResult Evaluate(const AssertionSpec& spec, const Recording& recording) 
       break;
     }
     case AssertionKind::kError: {
-      result.expected = "at most " + FormatNumber(spec.max_error);
+      result.expected = spec.min_error && spec.max_error
+                            ? "between " + FormatNumber(*spec.min_error) + " and " +
+                                  FormatNumber(*spec.max_error)
+                        : spec.max_error ? "at most " + FormatNumber(*spec.max_error)
+                                         : "at least " + FormatNumber(spec.min_error.value_or(0));
       const Series& reference = FindSeries(recording, spec.reference_topic, spec.reference_field);
       const auto [begin, end] = WindowOf(series.times, from, to, /*closed=*/true);
       double sum = 0.0;
@@ -163,7 +167,8 @@ AssertionResult Evaluate(const AssertionSpec& spec, const Recording& recording) 
       result.measured = measured;
       result.measurement =
           what + " is " + FormatNumber(measured) + " (" + Plural(count, "sample") + ")";
-      result.passed = measured <= spec.max_error;
+      result.passed = (!spec.max_error || measured <= *spec.max_error) &&
+                      (!spec.min_error || measured >= *spec.min_error);
       break;
     }
     case AssertionKind::kRate: {

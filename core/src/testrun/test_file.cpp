@@ -395,7 +395,7 @@ class TestLoader : private graph::XmlReader {
         break;
       case AssertionKind::kError:
         attributes = {"topic", "field", "reference_topic", "reference_field", "metric", "max",
-                      "from",  "to"};
+                      "min",   "from", "to"};
         break;
       case AssertionKind::kRate:
         attributes = {"topic", "min_hz", "from", "to"};
@@ -479,7 +479,13 @@ class TestLoader : private graph::XmlReader {
         } else {
           ok = false;
         }
-        number("max", kNonNegative, assertion.max_error);
+        // At most max, at least min (a tracking that must be poor: a plant that lags), or both.
+        assertion.max_error = Read<double>(element, file, "max", kNonNegative, kNoCheck);
+        assertion.min_error = Read<double>(element, file, "min", kNonNegative, kNoCheck);
+        if (!element.Attribute("max") && !element.Attribute("min")) {
+          Error(assertion.where, "<expect_error> needs a bound: max=\"...\", min=\"...\" or both");
+          ok = false;
+        }
         break;
       }
       case AssertionKind::kRate:

@@ -123,11 +123,13 @@ struct AssertionSpec {
   // the last sample in the window).
   double max_percent = 0.0;
   std::optional<double> final_value;
-  // kError: metric of (field - reference's field held at each sample) at most max_error.
+  // kError: metric of (field - reference's field held at each sample) at most max_error and at
+  // least min_error, where given (one of them is).
   std::string reference_topic;
   std::string reference_field;
   ErrorMetric metric = ErrorMetric::kMeanAbsolute;
-  double max_error = 0.0;
+  std::optional<double> max_error;
+  std::optional<double> min_error;
   // kRate
   double min_hz = 0.0;
   // kDeadline: the bound is max_age_s, else the port's declared deadline, else the topic's QoS
