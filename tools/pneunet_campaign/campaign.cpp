@@ -8,6 +8,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <mutex>
 #include <sstream>
@@ -281,41 +282,30 @@ void Check(const CampaignOptions& options) {
 
 }  // namespace
 
-const char* VariantName(Variant variant) {
-  switch (variant) {
-    case Variant::kOrdinary:
-      return "ordinary";
-    case Variant::kPiecewise:
-      return "piecewise";
-    case Variant::kFuzzy:
-      return "fuzzy";
-  }
-  return "?";
+namespace {
+
+// One row per variant, in the order of the enum.
+struct VariantNames {
+  const char* name;   // as in results.csv
+  const char* title;  // as in Table III
+  const char* graph;  // in the config directory
+};
+constexpr VariantNames kVariantNames[] = {
+    {"ordinary", "Ordinary PID", "pid.xml"},
+    {"piecewise", "Piecewise PID", "piecewise_pid.xml"},
+    {"fuzzy", "Fuzzy PID", "fuzzy_pid.xml"},
+};
+static_assert(std::size(kVariantNames) == std::size(kVariants));
+
+const VariantNames& NamesOf(Variant variant) {
+  return kVariantNames[static_cast<std::size_t>(variant)];
 }
 
-const char* VariantTitle(Variant variant) {
-  switch (variant) {
-    case Variant::kOrdinary:
-      return "Ordinary PID";
-    case Variant::kPiecewise:
-      return "Piecewise PID";
-    case Variant::kFuzzy:
-      return "Fuzzy PID";
-  }
-  return "?";
-}
+}  // namespace
 
-const char* GraphFileOf(Variant variant) {
-  switch (variant) {
-    case Variant::kOrdinary:
-      return "pid.xml";
-    case Variant::kPiecewise:
-      return "piecewise_pid.xml";
-    case Variant::kFuzzy:
-      return "fuzzy_pid.xml";
-  }
-  return "?";
-}
+const char* VariantName(Variant variant) { return NamesOf(variant).name; }
+const char* VariantTitle(Variant variant) { return NamesOf(variant).title; }
+const char* GraphFileOf(Variant variant) { return NamesOf(variant).graph; }
 
 const char* TuningName(Tuning tuning) { return tuning == Tuning::kManual ? "manual" : "automatic"; }
 
