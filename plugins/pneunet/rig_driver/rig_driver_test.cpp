@@ -160,6 +160,21 @@ TEST_F(RigDriverTest, StreamsReadingsAsResistancesWithoutFaults) {
   EXPECT_EQ(board.faults_received(), 0u);  // what the host sends parses on the board
 }
 
+TEST_F(RigDriverTest, AReadThatFillsItsBufferExactlyIsNoEndOfFile) {
+  // The link reads in 512-byte chunks and reads again after a full one; with nothing more
+  // waiting, that read must not look like the board going away.
+  SimulatedBoard board;
+  Start(board.slave_path(), {{"stale_deadline", "2"}});
+  board.Reset();
+  ASSERT_TRUE(StepUntil([&] { return Health().frames_ok() >= 1; }));
+  board.SendRaw(std::string(512, 'x'));  // garbage between lines: 512 bytes discarded
+  ASSERT_TRUE(StepUntil([&] { return Health().bytes_discarded() >= 512; }));
+  board.SendReading(600);
+  ASSERT_TRUE(StepUntil([&] { return Health().frames_ok() >= 2; }));
+  EXPECT_EQ(Health().disconnects(), 0u);
+  EXPECT_EQ(Health().connects(), 1u);
+}
+
 TEST_F(RigDriverTest, SendsTheCommandedDutyAndPublishesTheDutyTheBoardApplies) {
   SimulatedBoard board;
   Start(board.slave_path());

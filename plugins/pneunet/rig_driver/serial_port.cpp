@@ -27,8 +27,10 @@ bool SerialPort::Open(const std::string& device, speed_t speed, std::string& err
   ::cfmakeraw(&settings);
   settings.c_cflag |= CLOCAL | CREAD;  // no modem control lines; receiver on
   settings.c_cflag &= ~(CSTOPB | CRTSCTS);
-  // Reads return what is there, never wait: the I/O thread waits in poll().
-  settings.c_cc[VMIN] = 0;
+  // Reads never wait (O_NONBLOCK; the I/O thread waits in poll()). VMIN 1, not 0: with VMIN 0 a
+  // tty read with nothing waiting returns 0, indistinguishable from the end of file, where
+  // VMIN 1 gives EAGAIN and keeps 0 for a hang-up.
+  settings.c_cc[VMIN] = 1;
   settings.c_cc[VTIME] = 0;
   if (::cfsetispeed(&settings, speed) != 0 || ::cfsetospeed(&settings, speed) != 0) {
     return fail("setting the baud rate");

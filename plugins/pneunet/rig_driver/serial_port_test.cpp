@@ -40,7 +40,7 @@ TEST(SerialPort, SetsTheDeviceRawAtTheChosenSpeed) {
   EXPECT_EQ(settings.c_cflag & CSIZE, static_cast<tcflag_t>(CS8));
   EXPECT_EQ(settings.c_cflag & (CSTOPB | PARENB | CRTSCTS), 0u);
   EXPECT_NE(settings.c_cflag & CLOCAL, 0u);
-  EXPECT_EQ(settings.c_cc[VMIN], 0);
+  EXPECT_EQ(settings.c_cc[VMIN], 1);  // EAGAIN, not 0, when nothing is waiting
   EXPECT_EQ(settings.c_cc[VTIME], 0);
   EXPECT_NE(::fcntl(port.fd(), F_GETFL) & O_NONBLOCK, 0);
 }
