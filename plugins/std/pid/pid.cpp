@@ -181,7 +181,13 @@ StepResult Pid::Step(const StepContext& context) {
                   given.kp(), given.ki(), given.kd());
       return StepResult::kError;
     }
-    gains_ = {.kp = given.kp(), .ki = given.ki(), .kd = given.kd()};
+    const PidLaw::Gains next{.kp = given.kp(), .ki = given.ki(), .kd = given.kd()};
+    if (next.kp != gains_.kp || next.ki != gains_.ki || next.kd != gains_.kd) {
+      // New gains on the input start the law afresh: a tuner's experiment must not inherit the
+      // integral of the candidate before it (with ki 0 it would stay frozen the whole run).
+      law_.Reset();
+    }
+    gains_ = next;
   }
   if (!reference_.HasValue() || !measurement_.HasValue()) {
     // Nothing to control against yet: hold the actuator at the safe command (value 0).

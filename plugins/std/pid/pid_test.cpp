@@ -287,6 +287,16 @@ TEST_F(PidTest, BehaviourGainsInputReplacesTheParametersFromItsFirstSample) {
   EXPECT_DOUBLE_EQ(StepAt(1.00, 1.0, 0.0), 1.0);
 }
 
+TEST_F(PidTest, BehaviourNewGainsOnTheInputStartTheIntegralAfresh) {
+  Start({{"kp", "0"}, {"ki", "1"}});
+  EXPECT_DOUBLE_EQ(StepAt(0.00, 1.0, 0.0), 0.01);
+  EXPECT_DOUBLE_EQ(StepAt(0.01, 1.0, 0.0), 0.02);
+  harness_.Feed("gains", Gains(0, 2, 0));  // a tuner's next candidate
+  EXPECT_DOUBLE_EQ(StepAt(0.02, 1.0, 0.0), 2 * 0.01);
+  harness_.Feed("gains", Gains(0, 2, 0));  // the same gains again: nothing is reset
+  EXPECT_DOUBLE_EQ(StepAt(0.03, 1.0, 0.0), 2 * 0.02);
+}
+
 TEST_F(PidTest, BehaviourGainsArrivingBeforeTheFirstMeasurementAreNotLost) {
   Start({{"kp", "1"}});
   harness_.Feed("gains", Gains(4, 0, 0));

@@ -142,7 +142,7 @@ void CoordinateDescent::StartSweepOrStop() {
   } else if (count_ >= options_.max_iterations) {
     stop_reason_ = "iteration limit";
   }
-  if (!stop_reason_.empty()) {
+  if (*stop_reason_ != '\0') {
     phase_ = Phase::kDone;
     std::copy(parameters_.begin(), parameters_.end(), best_parameters_.begin());
     return;

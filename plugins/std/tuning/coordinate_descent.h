@@ -89,7 +89,8 @@ class CoordinateDescent {
   std::int64_t iterations() const { return count_; }
   const std::vector<double>& step() const { return step_; }
   // Why it stopped: "step below threshold" or "iteration limit"; empty while running.
-  const std::string& stop_reason() const { return stop_reason_; }
+  // A literal, so that stopping (inside a real-time step) allocates nothing.
+  const char* stop_reason() const { return stop_reason_; }
   std::span<const Evaluation> trace() const { return {trace_.data(), trace_size_}; }
 
  private:
@@ -110,7 +111,7 @@ class CoordinateDescent {
   std::int64_t count_ = 0;
   std::size_t coordinate_ = 0;
   Phase phase_ = Phase::kInitial;
-  std::string stop_reason_;
+  const char* stop_reason_ = "";
   std::vector<Evaluation> trace_;  // sized up front; the first trace_size_ are recorded
   std::size_t trace_size_ = 0;
 };

@@ -57,7 +57,7 @@ TEST(CoordinateDescent, FollowsAlgorithmOneStepByStep) {
     EXPECT_EQ(search.trace().back().accepted, row.accepted);
   }
   EXPECT_TRUE(search.done());
-  EXPECT_EQ(search.stop_reason(), "iteration limit");
+  EXPECT_STREQ(search.stop_reason(), "iteration limit");
   EXPECT_EQ(search.iterations(), 3);
   EXPECT_THAT(search.best(), Pointwise(DoubleNear(1e-12), std::vector<double>{1.1, -1.82}));
   EXPECT_NEAR(search.best_error(), 0.0424, 1e-12);
@@ -72,7 +72,7 @@ TEST(CoordinateDescent, ConvergesOnABowlAndStopsByTheStepThreshold) {
       Minimize({.initial = {5, 5}, .initial_step = {0.3, 0.3}, .stop_threshold = 1e-6,
            .max_iterations = 10'000},
           Bowl);
-  EXPECT_EQ(search.stop_reason(), "step below threshold");
+  EXPECT_STREQ(search.stop_reason(), "step below threshold");
   EXPECT_LT(search.iterations(), 10'000);
   EXPECT_NEAR(search.best()[0], 1.0, 1e-4);
   EXPECT_NEAR(search.best()[1], -2.0, 1e-4);
@@ -124,17 +124,20 @@ TEST(CoordinateDescent, ZeroIterationsRunsOnlyTheInitialExperiment) {
   const CoordinateDescent search =
       Minimize({.initial = {2, 0}, .initial_step = {1, 1}, .max_iterations = 0}, Bowl);
   EXPECT_EQ(search.trace().size(), 1u);
-  EXPECT_EQ(search.stop_reason(), "iteration limit");
+  EXPECT_STREQ(search.stop_reason(), "iteration limit");
   EXPECT_THAT(search.best(), ElementsAre(2, 0));
 }
 
-TEST(CoordinateDescent, TellAllocatesNothing) {
-  CoordinateDescent search({.initial = {5, 5}, .initial_step = {0.3, 0.3}, .stop_threshold = 0,
-                            .max_iterations = 500});
-  plexus::testing::AllocationScope scope;
-  while (!search.done()) search.Tell(Bowl(search.candidate()));
-  EXPECT_EQ(scope.allocations(), 0u);
-  EXPECT_EQ(search.iterations(), 500);
+TEST(CoordinateDescent, TellAllocatesNothingWhicheverRuleStopsIt) {
+  for (const double threshold : {0.0, 1e-6}) {
+    CoordinateDescent search({.initial = {5, 5}, .initial_step = {0.3, 0.3},
+                              .stop_threshold = threshold, .max_iterations = 500});
+    plexus::testing::AllocationScope scope;
+    while (!search.done()) search.Tell(Bowl(search.candidate()));
+    EXPECT_EQ(scope.allocations(), 0u) << search.stop_reason();
+    EXPECT_STREQ(search.stop_reason(),
+                 threshold == 0.0 ? "iteration limit" : "step below threshold");
+  }
 }
 
 TEST(CoordinateDescent, RandomizeIsReproducibleAndWithinItsRanges) {

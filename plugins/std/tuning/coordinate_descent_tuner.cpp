@@ -134,7 +134,7 @@ StepResult CoordinateDescentTuner::Step(const StepContext& context) {
       reported_done_ = true;
       const std::vector<double>& best = search_->best();
       log().Info("search stopped (%s) after %lld sweeps: best kp %g, ki %g, kd %g, M %g",
-                 search_->stop_reason().c_str(), static_cast<long long>(search_->iterations()),
+                 search_->stop_reason(), static_cast<long long>(search_->iterations()),
                  best[0], best.size() > 1 ? best[1] : 0.0, best.size() > 2 ? best[2] : 0.0,
                  search_->best_error());
     }
