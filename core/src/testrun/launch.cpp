@@ -2,6 +2,7 @@
 
 #include <fcntl.h>
 #include <signal.h>
+#include <sys/prctl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -138,10 +139,16 @@ bool LaunchedPrograms::Start(const LaunchSpec& launch, std::vector<Diagnostic>& 
     if (input >= 0) close(input);
     return fail("cannot open " + program.log_path + " for its output: " + reason);
   }
+  const pid_t parent = getpid();
   const pid_t pid = fork();
   if (pid == 0) {
     // Its own process group, so that stopping it also stops what it started (sh -c ...).
     setpgid(0, 0);
+    // That group no longer gets the terminal's SIGINT: if plexus test dies (Ctrl-C, a CI
+    // timeout's SIGKILL), the kernel stops the helper instead of leaving it holding a PTY. (The
+    // signal follows the forking thread: launches run on the thread that runs the test.)
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (getppid() != parent) _exit(128 + SIGTERM);  // the parent died before prctl took effect
     dup2(input, STDIN_FILENO);
     dup2(log, STDOUT_FILENO);
     dup2(log, STDERR_FILENO);
