@@ -277,7 +277,7 @@ void Check(const CampaignOptions& options) {
   }
   if (!(options.lead_in_s >= 0.0)) refuse("the lead-in must be >= 0 s");
   if (options.min_periods < 1) refuse("at least one period must be measured");
-  if (options.jobs < 1) refuse("jobs must be at least 1");
+  if (options.jobs < 1 || options.jobs > 64) refuse("jobs must be from 1 to 64");
 }
 
 }  // namespace

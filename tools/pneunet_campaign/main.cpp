@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 #include <sstream>
+#include <utility>
 
 #include "campaign.h"
 #include "cli/arguments.h"
@@ -76,9 +77,11 @@ int Run(int argc, char** argv) {
   settings.output_directory = parsed->Value("output-dir").value_or("out/pneunet_campaign");
   const auto integer = [&](const char* name, auto& into) {
     if (const auto text = parsed->Value(name)) {
+      using Target = std::remove_reference_t<decltype(into)>;
       const auto value = plexus::cli::ParseInteger(*text);
-      if (!value) return false;
-      into = static_cast<std::remove_reference_t<decltype(into)>>(*value);
+      // Out of the target's range is as wrong as not a number (--trials 4294967297 is not 1).
+      if (!value || !std::in_range<Target>(*value)) return false;
+      into = static_cast<Target>(*value);
     }
     return true;
   };
