@@ -15,6 +15,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <thread>
 #include <numbers>
 
 #include "support/files.h"
@@ -371,6 +372,27 @@ TEST_F(RunnerTest, LaunchedProgramsRunAroundTheGraphInTheirOwnTemporaryDirectory
   EXPECT_FALSE(std::filesystem::exists(temporary));  // removed after the test
   EXPECT_EQ(kill(pid, 0), -1);                       // stopped and reaped
   EXPECT_EQ(errno, ESRCH);
+}
+
+TEST_F(RunnerTest, WhatAHelperStartedGoesWithItEvenWhenTheHelperEndedFirst) {
+  // The helper starts a background sleep, records its pid and exits at once, successfully.
+  const std::string record = directory_ / "background";
+  const std::string body =
+      "<launch name=\"starter\" program=\"/bin/sh\" args=\"-c 'sleep 60 &amp; echo $! > " +
+      record + "'\"/>\n"
+      "<expect_value topic=\"plant_output\" field=\"value\" at=\"1\" equals=\"" +
+      Number(StepResponse(1.0)) + "\" tolerance=\"1e-12\"/>\n";
+  const AssertionResult result = Only(RunPlant(body));
+  EXPECT_TRUE(result.passed) << result.Describe();
+  std::ifstream in(record);
+  pid_t background = 0;
+  ASSERT_TRUE(in >> background);
+  // Killed with its group when the test ended; reaped by init, so give it a moment to vanish.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  while (kill(background, 0) == 0 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  EXPECT_EQ(kill(background, 0), -1) << "the helper's background sleep outlived the test";
 }
 
 TEST_F(RunnerTest, LaunchProblemsSayWhatTheProgramDidAndPrinted) {

@@ -53,9 +53,20 @@ std::string DescribeStatus(int status) {
 }
 
 // The wait status if `pid` has ended, without waiting.
-std::optional<int> Ended(pid_t pid) {
+// Whether `pid` has exited, without reaping it: until it is reaped its ID cannot be reused, so
+// its process group (what it started) can still be killed safely.
+bool HasExited(pid_t pid) {
+  siginfo_t info{};
+  return waitid(P_PID, static_cast<id_t>(pid), &info, WEXITED | WNOHANG | WNOWAIT) == 0 &&
+         info.si_pid == pid;
+}
+
+// Kills what is left of the process group `pid` leads, then reaps the leader: its status.
+int KillGroupAndReap(pid_t pid) {
+  kill(-pid, SIGKILL);
   int status = 0;
-  return waitpid(pid, &status, WNOHANG) == pid ? std::optional<int>(status) : std::nullopt;
+  waitpid(pid, &status, 0);
+  return status;
 }
 
 }  // namespace
@@ -175,11 +186,12 @@ bool LaunchedPrograms::Start(const LaunchSpec& launch, std::vector<Diagnostic>& 
   for (;;) {
     // Checked before the output, so that a program that printed its ready text and then exited
     // is reported as exited.
-    const std::optional<int> status = Ended(pid);
+    const bool exited = HasExited(pid);
     const std::string output = ReadLog(started.log_path);
-    if (status) {
+    if (exited) {
       started.pid = -1;
-      return fail(path + " " + DescribeStatus(*status) + " before printing " +
+      const int status = KillGroupAndReap(pid);
+      return fail(path + " " + DescribeStatus(status) + " before printing " +
                   Quoted(launch.ready) + "; " + Printed(output));
     }
     if (output.find(launch.ready) != std::string::npos) return true;
@@ -196,16 +208,15 @@ std::optional<int> LaunchedPrograms::Stop(Program& program) {
   if (program.pid < 0) return std::nullopt;
   const pid_t pid = program.pid;
   program.pid = -1;
-  if (const std::optional<int> status = Ended(pid)) return status;
-  kill(-pid, SIGTERM);
-  const auto deadline = Clock::now() + kTerminateGrace;
-  while (Clock::now() < deadline) {
-    if (Ended(pid)) return std::nullopt;
-    std::this_thread::sleep_for(kPollInterval);
+  const bool ended_by_itself = HasExited(pid);
+  if (!ended_by_itself) {
+    kill(-pid, SIGTERM);
+    const auto deadline = Clock::now() + kTerminateGrace;
+    while (Clock::now() < deadline && !HasExited(pid)) std::this_thread::sleep_for(kPollInterval);
   }
-  kill(-pid, SIGKILL);
-  waitpid(pid, nullptr, 0);
-  return std::nullopt;
+  // Whatever the helper started goes with it, even when the helper itself is gone.
+  const int status = KillGroupAndReap(pid);
+  return ended_by_itself ? std::optional<int>(status) : std::nullopt;
 }
 
 void LaunchedPrograms::StopAll(std::vector<Diagnostic>& errors) {
