@@ -320,9 +320,11 @@ void RigDriver::Handle(Link& link, const rig::StreamEvent& event, Clock::time_po
       log().Info("board on %s started: protocol %u, reset cause 0x%02X", device_.c_str(),
                  hello->firmware, hello->reset_cause);
     }
-    if (hello->firmware != rig::kProtocolVersion) {
-      log().Error("the board on %s speaks protocol %u, this driver %u: flash "
-                  "plugins/pneunet/rig_driver/firmware/pneunet_rig",
+    link.wrong_protocol = hello->firmware != rig::kProtocolVersion;
+    if (link.wrong_protocol) {
+      log().Error("the board on %s speaks protocol %u, this driver %u: its readings are ignored "
+                  "and the valve stays closed; flash plugins/pneunet/rig_driver/firmware/"
+                  "pneunet_rig",
                   device_.c_str(), hello->firmware, rig::kProtocolVersion);
     }
     link.sequence.Restart();
@@ -332,6 +334,7 @@ void RigDriver::Handle(Link& link, const rig::StreamEvent& event, Clock::time_po
 
 void RigDriver::HandleReading(Link& link, const rig::Reading& reading, std::uint64_t offset,
                               Clock::time_point now) {
+  if (link.wrong_protocol) return;
   const auto at = static_cast<unsigned long long>(offset);
   using Verdict = rig::SequenceTracker::Verdict;
   const rig::SequenceTracker::Result order = link.sequence.Observe(reading.seq);

@@ -362,6 +362,23 @@ TEST_F(RigDriverTest, RepeatedReadingsAreStaleData) {
   EXPECT_EQ(harness_.Written("resistance"), 2u);  // old data is not published
 }
 
+TEST_F(RigDriverTest, ABoardOfAnotherProtocolVersionKeepsTheValveClosed) {
+  SimulatedBoard board;
+  CapturedLog log;
+  Start(board.slave_path());
+  harness_.Feed("duty", Percent(90.0));
+  board.SendRaw(rig::Encode(rig::Hello{.firmware = rig::kProtocolVersion + 1, .reset_cause = 2}));
+  for (int i = 0; i < 20; ++i) board.SendReading(600);
+  ASSERT_TRUE(StepUntil([&] { return Health().frames_ok() >= 21 && Health().frames_sent() >= 5; }));
+  EXPECT_EQ(harness_.Written("resistance"), 0u);  // its readings are not trusted
+  EXPECT_TRUE(Health().stale());
+  for (const Command& command : board.Commands()) EXPECT_EQ(command.duty_permille, 0u);
+  EXPECT_EQ(CountLines(log.Lines(), "the board on " + board.slave_path() + " speaks protocol 2, "
+                                    "this driver 1: its readings are ignored and the valve stays "
+                                    "closed; flash plugins/pneunet/rig_driver/firmware/pneunet_rig"),
+            1);
+}
+
 TEST_F(RigDriverTest, ABoardThatNeverSpeaksKeepsTheValveClosedAndIsReported) {
   SimulatedBoard board;
   CapturedLog log;
