@@ -66,6 +66,33 @@ void Executor::RequestStop() {
 
 TimeNs Executor::WallNow() const { return ClockNs(CLOCK_MONOTONIC) + monotonic_to_graph_ns_; }
 
+namespace {
+
+// The calling thread's CPU affinity and scheduling, put back when the run ends: the thread that
+// ran one graph (plexus test runs many, and forks helpers) must not keep another's SCHED_FIFO.
+class ThreadSettingsRestorer {
+ public:
+  ThreadSettingsRestorer() {
+    saved_affinity_ = pthread_getaffinity_np(pthread_self(), sizeof affinity_, &affinity_) == 0;
+    saved_scheduling_ = pthread_getschedparam(pthread_self(), &policy_, &parameters_) == 0;
+  }
+  ~ThreadSettingsRestorer() {
+    if (saved_scheduling_) pthread_setschedparam(pthread_self(), policy_, &parameters_);
+    if (saved_affinity_) pthread_setaffinity_np(pthread_self(), sizeof affinity_, &affinity_);
+  }
+  ThreadSettingsRestorer(const ThreadSettingsRestorer&) = delete;
+  ThreadSettingsRestorer& operator=(const ThreadSettingsRestorer&) = delete;
+
+ private:
+  cpu_set_t affinity_{};
+  int policy_ = SCHED_OTHER;
+  sched_param parameters_{};
+  bool saved_affinity_ = false;
+  bool saved_scheduling_ = false;
+};
+
+}  // namespace
+
 void Executor::ApplyThreadSettings(ExecutorReport& report) {
   if (options_.mode != ClockMode::kWall) return;
   if (!options_.cpus.empty()) {
@@ -123,6 +150,7 @@ bool Executor::WaitUntil(TimeNs deadline_ns) {
 
 ExecutorReport Executor::Run() {
   report_ = ExecutorReport{};
+  const ThreadSettingsRestorer restore_thread_settings;
   ApplyThreadSettings(report_);
   // On the wall clock the schedule starts now, not when the executor was made: configuring the
   // components in between (opening devices, DDS discovery) must not count as overruns.

@@ -4,6 +4,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+#include <pthread.h>
+#include <sched.h>
 
 #include <thread>
 
@@ -230,6 +232,28 @@ TEST(Executor, RequestStopFromAnotherThreadEndsAnUnboundedWallClockRun) {
   rig.executor().RequestStop();
   runner.join();  // a broken stop hangs here and the test times out
   EXPECT_GE(report.steps, 5u);
+}
+
+TEST(Executor, AWallClockRunGivesTheThreadBackItsCpuAffinity) {
+  cpu_set_t before;
+  ASSERT_EQ(pthread_getaffinity_np(pthread_self(), sizeof before, &before), 0);
+  if (CPU_COUNT(&before) < 2) GTEST_SKIP() << "needs a thread allowed on two CPUs";
+  int first_cpu = 0;
+  while (!CPU_ISSET(first_cpu, &before)) ++first_cpu;
+  Rig rig;
+  rig.Add<Ticker>("ticker", 1000.0).set_record(false);
+  TopicBuffer& out = rig.Topic("out");
+  rig.Connect(0, "out", out);
+  ASSERT_TRUE(rig.ExecutorRig::Build({.mode = ClockMode::kWall,
+                                                    .duration_ns = SecondsToNs(0.02),
+                                                    .cpus = {first_cpu}})
+                  .ok());
+  const ExecutorReport report = rig.executor().Run();
+  EXPECT_TRUE(report.warnings.empty()) << report.warnings.front();
+  cpu_set_t after;
+  ASSERT_EQ(pthread_getaffinity_np(pthread_self(), sizeof after, &after), 0);
+  EXPECT_TRUE(CPU_EQUAL(&before, &after)) << "the run pinned this thread to CPU " << first_cpu
+                                          << " and left it there";
 }
 
 TEST(Executor, StepsAllocateNothingAfterActivation) {
