@@ -17,6 +17,8 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_package(tinyxml2 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(ZLIB REQUIRED)
 
 # The SDK's options structs are meant for designated initializers that name only what differs
 # from the defaults; g++ 12's -Wextra flags every omitted member of those, so that one is off.

@@ -5,6 +5,7 @@
 #   plexus_graph    graph XML loading and validation
 #   plexus_runtime  plugin loader, topics, executor and clocks, Fast DDS bridge, host
 #   plexus_testrun  config-driven integration tests: test files, instruments, assertions
+#   plexus_monitor  the DDS tools: discovery graph, QoS match analysis, raw endpoints, MCAP
 set(PLEXUS_PRIVATE_INCLUDE "${CMAKE_CURRENT_SOURCE_DIR}/src")
 
 function(plexus_layer name)
@@ -14,7 +15,8 @@ function(plexus_layer name)
     "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>"
     "$<BUILD_INTERFACE:${PLEXUS_PRIVATE_INCLUDE}>"
     "$<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/plexus_msgs_generated>")
-  target_link_libraries(${name} PUBLIC fastcdr fastrtps tinyxml2::tinyxml2 Threads::Threads)
+  target_link_libraries(${name} PUBLIC fastcdr fastrtps tinyxml2::tinyxml2 Threads::Threads
+                                       yaml-cpp ZLIB::ZLIB)
   add_dependencies(${name} plexus_msgs)
 endfunction()
 
@@ -34,7 +36,9 @@ plexus_layer(plexus_reflect
   src/reflect/type.cpp
   src/reflect/idl_parser.cpp
   src/reflect/cdr_decoder.cpp
-  src/reflect/fields.cpp)
+  src/reflect/fields.cpp
+  src/reflect/idl_writer.cpp
+  src/reflect/value_text.cpp)
 
 plexus_layer(plexus_graph
   src/graph/graph_spec.cpp
@@ -62,18 +66,28 @@ plexus_layer(plexus_testrun
   src/testrun/runner.cpp
   src/testrun/report.cpp)
 
+plexus_layer(plexus_monitor
+  src/monitor/domain_view.cpp
+  src/monitor/raw_endpoints.cpp
+  src/monitor/type_discovery.cpp
+  src/monitor/qos_match.cpp
+  src/monitor/expectation.cpp
+  src/monitor/topic_statistics.cpp
+  src/monitor/mcap.cpp)
+
 add_library(plexus SHARED
   $<TARGET_OBJECTS:plexus_msgs>
   $<TARGET_OBJECTS:plexus_base>
   $<TARGET_OBJECTS:plexus_reflect>
   $<TARGET_OBJECTS:plexus_graph>
   $<TARGET_OBJECTS:plexus_runtime>
-  $<TARGET_OBJECTS:plexus_testrun>)
+  $<TARGET_OBJECTS:plexus_testrun>
+  $<TARGET_OBJECTS:plexus_monitor>)
 target_include_directories(plexus PUBLIC
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>"
   "$<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/plexus_msgs_generated>"
   "$<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>")
-target_link_libraries(plexus PUBLIC fastcdr fastrtps PRIVATE tinyxml2::tinyxml2 Threads::Threads ${CMAKE_DL_LIBS})
+target_link_libraries(plexus PUBLIC fastcdr fastrtps PRIVATE tinyxml2::tinyxml2 Threads::Threads yaml-cpp ZLIB::ZLIB ${CMAKE_DL_LIBS})
 # The soname changes with the SDK's ABI major, as plugins do (docs/sdk.md). Hosts look for plugins
 # in plexus/plugins next to this library, wherever it is (plugin_loader.h).
 set_target_properties(plexus PROPERTIES
@@ -103,6 +117,10 @@ add_executable(plexus_cli
   src/cli/graph_loading.cpp
   src/cli/new_command.cpp
   src/cli/test_command.cpp
+  src/cli/tool_options.cpp
+  src/cli/topic_command.cpp
+  src/cli/node_command.cpp
+  src/cli/record_command.cpp
   "${PLEXUS_EMBEDDED_TEMPLATES}")
 target_link_libraries(plexus_cli PRIVATE plexus)
 target_include_directories(plexus_cli PRIVATE "${PLEXUS_PRIVATE_INCLUDE}")

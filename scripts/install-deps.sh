@@ -5,6 +5,9 @@ packages=(
   build-essential cmake pkg-config
   libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools
   libtinyxml2-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
+  libyaml-cpp-dev  # YAML values of `plexus topic pub` and `topic echo`
+  zlib1g-dev  # CRC-32 of MCAP recordings (`plexus record`)
+  graphviz  # `plexus graph` renders SVG with dot when it is installed (tested where it is)
   cyclonedds-dev cyclonedds-tools  # the interoperability test peer (tests/interop)
   python3  # bench/summarize.py
   python3-matplotlib  # the PneuNet plots (scripts/run-example.sh, scripts/pneunet-campaign.sh)

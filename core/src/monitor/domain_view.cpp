@@ -1,0 +1,1 @@
+#include "monitor/domain_view.h"

@@ -1,0 +1,1 @@
+#include "monitor/qos_match.h"

@@ -1,0 +1,1 @@
+#include "monitor/raw_endpoints.h"

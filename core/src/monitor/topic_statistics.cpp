@@ -1,0 +1,1 @@
+#include "monitor/topic_statistics.h"

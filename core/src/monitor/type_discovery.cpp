@@ -1,0 +1,1 @@
+#include "monitor/type_discovery.h"

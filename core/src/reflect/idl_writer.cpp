@@ -1,0 +1,1 @@
+#include "reflect/idl_writer.h"

@@ -1,0 +1,1 @@
+#include "reflect/value_text.h"
