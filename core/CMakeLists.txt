@@ -68,7 +68,9 @@ plexus_layer(plexus_testrun
 
 plexus_layer(plexus_monitor
   src/monitor/domain_view.cpp
+  src/monitor/dds_qos.cpp
   src/monitor/raw_endpoints.cpp
+  src/monitor/type_catalog.cpp
   src/monitor/type_discovery.cpp
   src/monitor/qos_match.cpp
   src/monitor/expectation.cpp

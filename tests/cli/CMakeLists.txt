@@ -10,3 +10,16 @@ plexus_test(plexus_cli_test
 target_compile_definitions(plexus_cli_test PRIVATE
   PLEXUS_TEST_PLUGIN_FILE="$<TARGET_FILE:test_lifecycle>")
 add_dependencies(plexus_cli_test test_lifecycle plexus_cli plexus_std)
+
+# The DDS tools (docs/tools.md) against live hosts and dds_peer, a plain Fast DDS program.
+foreach(verb topic node record)
+  plexus_test(${verb}_command_test
+    SOURCES ${verb}_command_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp"
+    LIBRARIES plexus)
+  target_compile_definitions(${verb}_command_test PRIVATE
+    PLEXUS_DDS_PEER="$<TARGET_FILE:dds_peer>"
+    PLEXUS_DDS_PEER_IDL="${CMAKE_SOURCE_DIR}/tests/tools/dds_peer.idl")
+  add_dependencies(${verb}_command_test plexus_cli plexus_std dds_peer)
+endforeach()
+
+plexus_test(arguments_test SOURCES arguments_test.cpp "${CMAKE_SOURCE_DIR}/core/src/cli/arguments.cpp")

@@ -34,6 +34,7 @@ class ChildProcess {
   // Reads the child's stderr until it contains `text` or `timeout` passes; true if it does.
   bool WaitForStderr(const std::string& text, std::chrono::milliseconds timeout);
   void Signal(int signal);
+  pid_t pid() const { return pid_; }
   // Waits for the child to end (SIGKILL after `timeout`) and collects the rest of its output.
   ProcessResult Wait(std::chrono::milliseconds timeout = std::chrono::seconds(60));
 

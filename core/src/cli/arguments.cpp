@@ -1,10 +1,24 @@
 #include "cli/arguments.h"
 
+#include <cctype>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 
 namespace plexus::cli {
+
+namespace {
+
+std::string ValidOptions(const std::vector<OptionSpec>& options) {
+  std::string valid;
+  for (const OptionSpec& option : options) {
+    valid += " --" + option.name;
+    if (option.short_name != '\0') valid += std::string(" (-") + option.short_name + ")";
+  }
+  return valid;
+}
+
+}  // namespace
 
 std::optional<std::string> ParsedArguments::Value(const std::string& option) const {
   auto it = values.find(option);
@@ -28,11 +42,28 @@ std::optional<ParsedArguments> ParseArguments(const std::vector<std::string>& ar
       parsed.help = true;
       continue;
     }
-    if (argument.rfind("--", 0) != 0 || argument.size() == 2) {
-      parsed.positionals.push_back(argument);
+    std::string name;
+    const bool short_form = argument.size() == 2 && argument[0] == '-' && argument[1] != '-';
+    if (short_form) {
+      for (const OptionSpec& candidate : options) {
+        if (candidate.short_name == argument[1]) name = candidate.name;
+      }
+    }
+    if (short_form && name.empty() && !std::isalpha(static_cast<unsigned char>(argument[1]))) {
+      parsed.positionals.push_back(argument);  // "-1": a number
       continue;
     }
-    std::string name = argument.substr(2);
+    if (short_form) {
+      if (name.empty()) {
+        error = "unknown option " + argument + "; valid options:" + ValidOptions(options) + " --help";
+        return std::nullopt;
+      }
+    } else if (argument.rfind("--", 0) != 0 || argument.size() == 2) {
+      parsed.positionals.push_back(argument);
+      continue;
+    } else {
+      name = argument.substr(2);
+    }
     std::optional<std::string> inline_value;
     if (const auto equals = name.find('='); equals != std::string::npos) {
       inline_value = name.substr(equals + 1);
@@ -43,9 +74,7 @@ std::optional<ParsedArguments> ParseArguments(const std::vector<std::string>& ar
       if (candidate.name == name) spec = &candidate;
     }
     if (spec == nullptr) {
-      std::string valid;
-      for (const OptionSpec& candidate : options) valid += " --" + candidate.name;
-      error = "unknown option --" + name + "; valid options:" + valid + " --help";
+      error = "unknown option --" + name + "; valid options:" + ValidOptions(options) + " --help";
       return std::nullopt;
     }
     if (!spec->repeatable && parsed.Has(name)) {
@@ -77,7 +106,9 @@ std::string FormatHelp(const std::string& usage, const std::string& description,
   std::string text = "Usage: " + usage + "\n\n" + description + "\n";
   if (!options.empty()) text += "\nOptions:\n";
   for (const OptionSpec& option : options) {
-    std::string left = "  --" + option.name;
+    std::string left = option.short_name != '\0' ? std::string("  -") + option.short_name + ", --"
+                                                  : std::string("  --");
+    left += option.name;
     if (!option.value_name.empty()) left += " " + option.value_name;
     if (left.size() < 28) left.resize(28, ' ');
     else left += "\n" + std::string(28, ' ');

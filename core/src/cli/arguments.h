@@ -1,5 +1,6 @@
 // Command-line parsing shared by every plexus verb, so they all follow one set of conventions:
-// `--flag`, `--option VALUE` or `--option=VALUE`, repeatable options, positionals, `--help`.
+// `--flag`, `--option VALUE` or `--option=VALUE`, short aliases (`-n 5`), repeatable options,
+// positionals, `--help`. A lone `-` and negative numbers (`-1.5`) are positionals.
 #pragma once
 
 #include <map>
@@ -20,6 +21,7 @@ struct OptionSpec {
   std::string value_name;   // empty: a flag without a value
   std::string help;
   bool repeatable = false;
+  char short_name = '\0';  // '\0': none; else `-n 5` is `--count 5` (ros2 style: -n, -o, -v)
 };
 
 struct ParsedArguments {

@@ -14,5 +14,12 @@ int PluginsCommand(const std::vector<std::string>& arguments);
 int TestCommand(const std::vector<std::string>& arguments);
 // cli/new_command.cpp
 int NewCommand(const std::vector<std::string>& arguments);
+// The DDS tools (docs/tools.md): cli/topic_command.cpp, cli/node_command.cpp,
+// cli/record_command.cpp.
+int TopicCommand(const std::vector<std::string>& arguments);
+int NodeCommand(const std::vector<std::string>& arguments);
+int GraphCommand(const std::vector<std::string>& arguments);
+int RecordCommand(const std::vector<std::string>& arguments);
+int PlayCommand(const std::vector<std::string>& arguments);
 
 }  // namespace plexus::cli

@@ -18,6 +18,13 @@ constexpr const char* kUsage =
     "  test FILE...   run config-driven integration tests (*.test.xml)\n"
     "  new plugin NAME  write a new plugin folder that builds and passes its test\n"
     "\n"
+    "DDS tools (any DDS application on the domain; docs/tools.md):\n"
+    "  topic list|info|echo|hz|bw|delay|pub   topics, QoS matching, samples, rate, bandwidth\n"
+    "  node list      participants with their process and host\n"
+    "  graph          the live graph of participants and topics (Graphviz DOT or SVG)\n"
+    "  record         topics to an MCAP file (Foxglove, PlotJuggler)\n"
+    "  play FILE      an MCAP recording back onto the domain\n"
+    "\n"
     "`plexus VERB --help` describes each verb. Exit codes: 0 success, 1 failed (bad graph,\n"
     "component fault), 2 DDS error, 3 bad arguments.\n";
 
@@ -39,6 +46,11 @@ int main(int argc, char** argv) {
   if (verb == "plugins") return plexus::cli::PluginsCommand(arguments);
   if (verb == "test") return plexus::cli::TestCommand(arguments);
   if (verb == "new") return plexus::cli::NewCommand(arguments);
-  std::cerr << "plexus: unknown verb \"" << verb << "\"; verbs: run, check, plugins, test, new (see plexus --help)\n";
+  if (verb == "topic") return plexus::cli::TopicCommand(arguments);
+  if (verb == "node") return plexus::cli::NodeCommand(arguments);
+  if (verb == "graph") return plexus::cli::GraphCommand(arguments);
+  if (verb == "record") return plexus::cli::RecordCommand(arguments);
+  if (verb == "play") return plexus::cli::PlayCommand(arguments);
+  std::cerr << "plexus: unknown verb \"" << verb << "\"; verbs: run, check, plugins, test, new, topic, node, graph, record, play (see plexus --help)\n";
   return plexus::cli::kExitBadArguments;
 }

@@ -1,1 +1,194 @@
+// plexus node list and plexus graph: the participants of a domain, and the live graph of
+// participants and topics as Graphviz DOT (docs/tools.md).
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <set>
+
 #include "cli/commands.h"
+#include "cli/tool_options.h"
+#include "monitor/qos_match.h"
+
+namespace plexus::cli {
+
+namespace {
+
+using monitor::DomainSnapshot;
+using monitor::EndpointKind;
+
+constexpr auto kDiscoveryWindow = std::chrono::seconds(1);
+
+std::map<std::string, double> MeasureParticipants(const DomainSnapshot& graph) {
+  double hosts = 0;
+  for (const auto& participant : graph.participants) hosts += participant.plexus ? 1 : 0;
+  return {{"participants", static_cast<double>(graph.participants.size())},
+          {"plexus_hosts", hosts},
+          {"topics", static_cast<double>(graph.Topics().size())},
+          {"endpoints", static_cast<double>(graph.endpoints.size())}};
+}
+
+const std::vector<monitor::MetricSpec> kParticipantMetrics = {
+    {"participants", "", "participants on the domain, other than this tool"},
+    {"plexus_hosts", "", "participants that are Plexus hosts"},
+    {"topics", "", "topics with at least one endpoint"},
+    {"endpoints", "", "writers and readers on the domain, other than this tool's"}};
+
+// Discovery for the verbs that only look: --timeout (default 1 s), or until --expect holds.
+DomainSnapshot Discover(monitor::DomainView& view, const ToolSettings& settings) {
+  return view.WaitUntil(
+      [&](const DomainSnapshot& graph) {
+        return StopRequested() || ExpectationsMet(settings, MeasureParticipants(graph));
+      },
+      settings.Deadline(kDiscoveryWindow));
+}
+
+std::string DotEscape(const std::string& text) {
+  std::string escaped;
+  for (char c : text) {
+    if (c == '"' || c == '\\') escaped += '\\';
+    escaped += c;
+  }
+  return escaped;
+}
+
+}  // namespace
+
+int NodeCommand(const std::vector<std::string>& argv) {
+  if (argv.empty() || argv[0] != "list") {
+    if (!argv.empty() && (argv[0] == "--help" || argv[0] == "-h")) {
+      std::cout << "Usage: plexus node list [options]\n\nVerbs: list\n";
+      return kExitOk;
+    }
+    return Fail(kExitBadArguments, "node verbs: list (see plexus node list --help)");
+  }
+  const std::vector<OptionSpec> options = {kDomainOption, kTimeoutOption, kExpectOption};
+  std::string error;
+  auto arguments = ParseArguments({argv.begin() + 1, argv.end()}, options, error);
+  if (!arguments) return Fail(kExitBadArguments, error);
+  if (arguments->help) {
+    std::cout << FormatHelp("plexus node list [options]",
+                            "Lists the participants of the domain (Plexus hosts and any other DDS "
+                            "application)\nwith their process and host where they tell them, and "
+                            "their endpoints.\nDiscovery runs for --timeout (default 1 s), or "
+                            "until every --expect holds.",
+                            options);
+    return kExitOk;
+  }
+  auto settings = ReadToolSettings(*arguments, "node list", kParticipantMetrics, error);
+  if (!settings) return Fail(kExitBadArguments, error);
+  auto view = OpenDomain(*settings);
+  if (!view) return kExitDdsError;
+  InstallStopSignals();
+  const DomainSnapshot graph = Discover(*view, *settings);
+  std::printf("%-28s %-36s %-20s %-12s %7s %7s %7s\n", "NAME", "GUID PREFIX", "VENDOR", "HOST",
+              "PID", "WRITERS", "READERS");
+  for (const monitor::ParticipantInfo& participant : graph.participants) {
+    int writers = 0, readers = 0;
+    for (const monitor::EndpointInfo& endpoint : graph.endpoints) {
+      if (endpoint.participant_guid_prefix != participant.guid_prefix) continue;
+      (endpoint.kind == EndpointKind::kWriter ? writers : readers)++;
+    }
+    std::printf("%-28s %-36s %-20s %-12s %7s %7d %7d\n",
+                participant.name.empty() ? "(unnamed)" : participant.name.c_str(),
+                participant.guid_prefix.c_str(), participant.vendor.c_str(),
+                participant.host.empty() ? "?" : participant.host.c_str(),
+                participant.pid == 0 ? "?" : std::to_string(participant.pid).c_str(), writers,
+                readers);
+  }
+  return ReportExpectations(*settings, MeasureParticipants(graph));
+}
+
+// Participants are boxes, topics ellipses; an edge per writer (participant -> topic) and per
+// reader (topic -> participant), red and dashed where its QoS matches no peer's.
+std::string GraphDot(const DomainSnapshot& graph) {
+  std::string dot = "digraph dds {\n  rankdir=LR;\n  node [fontname=\"Helvetica\"];\n";
+  for (const monitor::ParticipantInfo& participant : graph.participants) {
+    std::string label = participant.name.empty() ? participant.guid_prefix : participant.name;
+    if (participant.pid != 0) label += "\\npid " + std::to_string(participant.pid);
+    if (!participant.host.empty()) label += " on " + DotEscape(participant.host);
+    dot += "  \"p:" + participant.guid_prefix + "\" [shape=box, label=\"" + DotEscape(label) +
+           "\"];\n";
+  }
+  for (const std::string& topic : graph.Topics()) {
+    std::set<std::string> types;
+    for (const monitor::EndpointInfo& endpoint : graph.endpoints) {
+      if (endpoint.topic == topic) types.insert(endpoint.type_name);
+    }
+    std::string label = DotEscape(topic);
+    for (const std::string& type : types) label += "\\n" + DotEscape(type);
+    dot += "  \"t:" + DotEscape(topic) + "\" [shape=ellipse, label=\"" + label + "\"];\n";
+  }
+  for (const monitor::EndpointInfo& endpoint : graph.endpoints) {
+    const bool writer = endpoint.kind == EndpointKind::kWriter;
+    const auto peers = writer ? graph.ReadersOf(endpoint.topic) : graph.WritersOf(endpoint.topic);
+    bool matches_all = true;
+    for (const monitor::EndpointInfo* peer : peers) {
+      matches_all &= writer ? monitor::AnalyzeMatch(endpoint.qos, peer->qos).matched()
+                            : monitor::AnalyzeMatch(peer->qos, endpoint.qos).matched();
+    }
+    const std::string participant = "\"p:" + endpoint.participant_guid_prefix + "\"";
+    const std::string topic = "\"t:" + DotEscape(endpoint.topic) + "\"";
+    dot += "  " + (writer ? participant + " -> " + topic : topic + " -> " + participant);
+    dot += matches_all ? ";\n" : " [color=red, style=dashed, label=\"QoS mismatch\"];\n";
+  }
+  dot += "}\n";
+  return dot;
+}
+
+int GraphCommand(const std::vector<std::string>& argv) {
+  const std::vector<OptionSpec> options = {
+      {"output", "FILE", "write FILE.dot, or FILE.svg rendered by Graphviz' dot (default: DOT "
+                         "on stdout)", false, 'o'},
+      kDomainOption, kTimeoutOption, kExpectOption};
+  std::string error;
+  auto arguments = ParseArguments(argv, options, error);
+  if (!arguments) return Fail(kExitBadArguments, error);
+  if (arguments->help) {
+    std::cout << FormatHelp("plexus graph [options]",
+                            "The live graph of the domain's participants and topics, as Graphviz "
+                            "DOT; edges whose QoS\nmatches no peer are red. Discovery runs for "
+                            "--timeout (default 1 s), or until every --expect holds.",
+                            options);
+    return kExitOk;
+  }
+  auto settings = ReadToolSettings(*arguments, "graph", kParticipantMetrics, error);
+  if (!settings) return Fail(kExitBadArguments, error);
+  const std::string output = arguments->Value("output").value_or("");
+  const bool svg = output.size() > 4 && output.compare(output.size() - 4, 4, ".svg") == 0;
+  auto view = OpenDomain(*settings);
+  if (!view) return kExitDdsError;
+  InstallStopSignals();
+  const DomainSnapshot graph = Discover(*view, *settings);
+  const std::string dot = GraphDot(graph);
+  if (output.empty()) {
+    std::fwrite(dot.data(), 1, dot.size(), stdout);
+  } else if (!svg) {
+    std::ofstream file(output);
+    file << dot;
+    if (!file) return Fail(kExitFailed, "cannot write " + output);
+  } else {
+    // dot reads the graph on its stdin and writes the SVG itself.
+    FILE* pipe = popen(("dot -Tsvg -o '" + output + "' 2>&1").c_str(), "w");
+    if (pipe == nullptr) return Fail(kExitFailed, "cannot start Graphviz' dot");
+    std::fwrite(dot.data(), 1, dot.size(), pipe);
+    const int status = pclose(pipe);
+    if (status != 0) {
+      return Fail(kExitFailed,
+                  WIFEXITED(status) && WEXITSTATUS(status) == 127
+                      ? "cannot render " + output +
+                            ": Graphviz' dot is not installed (Debian: apt-get install graphviz); "
+                            "write a .dot file instead"
+                      : "Graphviz' dot failed to render " + output);
+    }
+  }
+  if (!output.empty()) {
+    std::fprintf(stderr, "wrote %s: %zu participants, %zu topics\n", output.c_str(),
+                 graph.participants.size(), graph.Topics().size());
+  }
+  return ReportExpectations(*settings, MeasureParticipants(graph));
+}
+
+}  // namespace plexus::cli

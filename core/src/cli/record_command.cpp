@@ -1,1 +1,300 @@
+// plexus record and plexus play: topics to an MCAP file and back (docs/tools.md). Recordings use
+// MCAP's `cdr` message encoding and `omgidl` schemas, so Foxglove and PlotJuggler open them; the
+// channel metadata carries the writers' QoS, so that play can offer readers what they saw.
+#include <fnmatch.h>
+#include <time.h>
+
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+#include <thread>
+
 #include "cli/commands.h"
+#include "cli/tool_options.h"
+#include "monitor/dds_qos.h"
+#include "monitor/mcap.h"
+#include "monitor/raw_endpoints.h"
+#include "monitor/type_discovery.h"
+#include "reflect/idl_writer.h"
+
+namespace plexus::cli {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string ByteSize(double bytes) {
+  char text[32];
+  if (bytes < 1024) std::snprintf(text, sizeof text, "%.0f B", bytes);
+  else if (bytes < 1024 * 1024) std::snprintf(text, sizeof text, "%.1f KiB", bytes / 1024);
+  else std::snprintf(text, sizeof text, "%.1f MiB", bytes / (1024 * 1024));
+  return text;
+}
+
+std::string DefaultRecordingName() {
+  const std::time_t now = std::time(nullptr);
+  std::tm local{};
+  localtime_r(&now, &local);
+  char text[64];
+  std::strftime(text, sizeof text, "plexus_%Y%m%d_%H%M%S.mcap", &local);
+  return text;
+}
+
+bool Selected(const std::string& topic, const std::vector<std::string>& patterns) {
+  for (const std::string& pattern : patterns) {
+    if (fnmatch(pattern.c_str(), topic.c_str(), 0) == 0) return true;
+  }
+  return false;
+}
+
+// One recorded topic: its channel and the reader feeding it.
+struct RecordedTopic {
+  std::uint16_t channel = 0;
+  std::uint32_t sequence = 0;
+  std::unique_ptr<monitor::RawReader> reader;
+};
+
+}  // namespace
+
+int RecordCommand(const std::vector<std::string>& argv) {
+  const std::vector<OptionSpec> options = {
+      {"all", "", "record every topic (except the tools' own)", false, 'a'},
+      {"output", "FILE", "the MCAP file (default plexus_<date>_<time>.mcap)", false, 'o'},
+      {"duration", "SECONDS", "stop after this long (default: at SIGINT/SIGTERM)"},
+      kDomainOption, kTimeoutOption, kExpectOption, kIdlOption, kPluginOption};
+  const std::vector<monitor::MetricSpec> metrics = {
+      {"messages", "", "messages recorded"},
+      {"topics", "", "topics recorded"},
+      {"bytes", "B", "size of the file"}};
+  std::string error;
+  auto arguments = ParseArguments(argv, options, error);
+  if (!arguments) return Fail(kExitBadArguments, error);
+  if (arguments->help) {
+    std::cout << FormatHelp(
+        "plexus record [TOPIC|PATTERN...] [-a] [-o FILE] [options]",
+        "Records topics to an MCAP file: message encoding cdr, schemas as OMG IDL (omgidl), the "
+        "writers'\nQoS in the channel metadata. Topics are chosen by name or shell pattern "
+        "('imu/*'), or all\nwith -a, and picked up as their writers appear. SIGINT ends the "
+        "recording without losing\nwhat was received; the size and duration are printed at the "
+        "end.",
+        options);
+    return kExitOk;
+  }
+  std::vector<std::string> patterns = arguments->positionals;
+  if (arguments->Has("all")) patterns = {"*"};
+  if (patterns.empty()) {
+    return Fail(kExitBadArguments, "record needs TOPIC names or patterns, or -a for all topics");
+  }
+  auto settings = ReadToolSettings(*arguments, "record", metrics, error);
+  if (!settings) return Fail(kExitBadArguments, error);
+  std::optional<Clock::duration> duration;
+  if (auto text = arguments->Value("duration")) {
+    auto seconds = ParseDouble(*text);
+    if (!seconds || *seconds <= 0) {
+      return Fail(kExitBadArguments, "--duration needs a positive number of seconds, not \"" +
+                                         *text + "\"");
+    }
+    duration = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(*seconds));
+  }
+  auto catalog = LoadTypeCatalog(*arguments, *settings);
+  if (!catalog) return kExitBadArguments;
+  const std::string path = arguments->Value("output").value_or(DefaultRecordingName());
+  auto file = monitor::McapWriter::Create(path);
+  if (!file.ok()) return Fail(kExitFailed, file.message());
+  InstallStopSignals();
+  auto view = OpenDomain(*settings);
+  if (!view) return kExitDdsError;
+
+  std::mutex mutex;  // the file, between the readers' threads
+  std::map<std::string, RecordedTopic> recorded;
+  Status write_error = Status::Ok();
+  const Clock::time_point started = Clock::now();
+  Clock::time_point end = settings->Deadline(std::chrono::hours(24 * 365));
+  if (duration) end = std::min(end, started + *duration);
+
+  // New topics are picked up as their writers appear, until the end.
+  while (!StopRequested() && Clock::now() < end) {
+    const monitor::DomainSnapshot graph = view->Snapshot();
+    for (const std::string& topic : graph.Topics()) {
+      if (recorded.count(topic) != 0 || !Selected(topic, patterns)) continue;
+      const auto writers = graph.WritersOf(topic);
+      if (writers.empty()) continue;
+      const monitor::EndpointInfo& first = *writers.front();
+      std::vector<monitor::EndpointQos> offered;
+      for (const auto* writer : writers) {
+        if (writer->type_name == first.type_name) offered.push_back(writer->qos);
+      }
+      std::string note;
+      monitor::EndpointQos qos = monitor::ReaderQosFor(offered, note);
+      if (!note.empty()) std::fprintf(stderr, "plexus: %s: %s\n", topic.c_str(), note.c_str());
+      // A recorder keeps every sample it gets: KEEP_ALL between the listener's takes.
+      qos.history = monitor::History::kKeepAll;
+
+      const reflect::Type* type = catalog->Find(first.type_name);
+      if (type == nullptr) type = view->types().Find(first.type_name);
+      // The file is locked only while adding to it: a reader's thread may be waiting for it
+      // while holding Fast DDS' locks, which creating a reader takes too.
+      std::unique_lock lock(mutex);
+      std::uint16_t schema = 0;  // 0: MCAP's "no schema"
+      if (type != nullptr) {
+        const std::string idl = reflect::WriteIdl(*type);
+        schema = file->AddSchema(first.type_name, "omgidl",
+                                 {reinterpret_cast<const std::uint8_t*>(idl.data()), idl.size()});
+      } else {
+        std::fprintf(stderr,
+                     "plexus: recording \"%s\" without a schema: %s is not a Plexus type, no "
+                     "--idl file defines it, and %s\n",
+                     topic.c_str(), first.type_name.c_str(),
+                     view->types().WhyUnavailable(first.type_name).c_str());
+      }
+      RecordedTopic& entry = recorded[topic];
+      entry.channel =
+          file->AddChannel(schema, topic, "cdr", monitor::QosMetadata(first.qos, first.keyed));
+      lock.unlock();
+      auto reader = monitor::RawReader::Create(
+          *view, topic, first.type_name, first.keyed, qos,
+          [&, channel = entry.channel, counter = &entry.sequence](const monitor::RawSample& sample) {
+            std::lock_guard file_lock(mutex);
+            Status written = file->WriteMessage(channel, (*counter)++,
+                                                static_cast<std::uint64_t>(sample.reception_ns),
+                                                static_cast<std::uint64_t>(sample.source_ns),
+                                                sample.payload);
+            if (!written.ok() && write_error.ok()) write_error = written;
+          });
+      if (!reader.ok()) {
+        std::fprintf(stderr, "plexus: cannot record \"%s\": %s\n", topic.c_str(),
+                     reader.message().c_str());
+        continue;
+      }
+      entry.reader = std::move(*reader);
+      std::fprintf(stderr, "recording \"%s\" [%s]\n", topic.c_str(), first.type_name.c_str());
+    }
+    WaitUntil(std::min(end, Clock::now() + std::chrono::milliseconds(100)));
+  }
+  // Readers go first: no sample arrives while the file closes, and none taken is lost.
+  for (auto& [topic, entry] : recorded) entry.reader.reset();
+  const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
+  auto summary = file->Close();
+  if (!summary.ok()) return Fail(kExitFailed, summary.message());
+  if (!write_error.ok()) return Fail(kExitFailed, write_error.message());
+  std::printf("recorded %zu topics, %llu messages, %s in %.1f s to %s\n", recorded.size(),
+              static_cast<unsigned long long>(summary->message_count),
+              ByteSize(static_cast<double>(summary->bytes_written)).c_str(), seconds, path.c_str());
+  return ReportExpectations(*settings,
+                            {{"messages", static_cast<double>(summary->message_count)},
+                             {"topics", static_cast<double>(recorded.size())},
+                             {"bytes", static_cast<double>(summary->bytes_written)}});
+}
+
+int PlayCommand(const std::vector<std::string>& argv) {
+  const std::vector<OptionSpec> options = {
+      {"rate", "FACTOR", "play FACTOR times as fast as recorded (default 1)", false, 'r'},
+      {"fast", "", "as fast as possible, ignoring the recorded timing"},
+      {"topics", "PATTERN", "play only topics matching PATTERN", true},
+      {"wait-readers", "N", "wait for N matched readers on every topic before playing (default 0)"},
+      kDomainOption, kTimeoutOption, kExpectOption};
+  const std::vector<monitor::MetricSpec> metrics = {{"messages", "", "messages played"}};
+  std::string error;
+  auto arguments = ParseArguments(argv, options, error);
+  if (!arguments) return Fail(kExitBadArguments, error);
+  if (arguments->help) {
+    std::cout << FormatHelp(
+        "plexus play FILE [options]",
+        "Plays an MCAP recording on the domain: each channel through a writer of the recorded "
+        "topic, type\nname and QoS, so readers see what they saw from the original writer; with "
+        "the recorded timing,\nscaled by --rate, or --fast.",
+        options);
+    return kExitOk;
+  }
+  if (arguments->positionals.size() != 1) {
+    return Fail(kExitBadArguments, "play needs one FILE (see plexus play --help)");
+  }
+  auto settings = ReadToolSettings(*arguments, "play", metrics, error);
+  if (!settings) return Fail(kExitBadArguments, error);
+  double rate = 1.0;
+  if (auto text = arguments->Value("rate")) {
+    auto value = ParseDouble(*text);
+    if (!value || *value <= 0) {
+      return Fail(kExitBadArguments, "--rate needs a positive factor, not \"" + *text + "\"");
+    }
+    rate = *value;
+  }
+  const bool fast = arguments->Has("fast");
+  long long wait_readers = 0;
+  if (auto text = arguments->Value("wait-readers")) {
+    auto value = ParseInteger(*text);
+    if (!value || *value < 0) {
+      return Fail(kExitBadArguments,
+                  "--wait-readers needs a non-negative integer, not \"" + *text + "\"");
+    }
+    wait_readers = *value;
+  }
+  const std::vector<std::string> patterns = arguments->All("topics");
+
+  auto recording = monitor::McapReader::Open(arguments->positionals[0]);
+  if (!recording.ok()) return Fail(kExitFailed, recording.message());
+  if (!recording->note().empty()) std::fprintf(stderr, "plexus: %s\n", recording->note().c_str());
+  InstallStopSignals();
+  auto view = OpenDomain(*settings);
+  if (!view) return kExitDdsError;
+
+  std::map<std::uint16_t, std::unique_ptr<monitor::RawWriter>> writers;
+  for (const auto& [id, channel] : recording->channels()) {
+    if (!patterns.empty() && !Selected(channel.topic, patterns)) continue;
+    if (channel.message_encoding != "cdr") {
+      std::fprintf(stderr, "plexus: skipping channel \"%s\": message encoding %s, not cdr\n",
+                   channel.topic.c_str(), channel.message_encoding.c_str());
+      continue;
+    }
+    auto qos = monitor::QosFromMetadata(channel.metadata);
+    if (!qos.ok()) {
+      return Fail(kExitFailed, arguments->positionals[0] + ": channel \"" + channel.topic +
+                                   "\": " + qos.message());
+    }
+    qos->topic_name = channel.topic;
+    // Writers keep every sample until reliable readers have it: play loses nothing.
+    qos->history = monitor::History::kKeepAll;
+    auto writer = monitor::RawWriter::Create(*view, channel.topic, qos->type_name,
+                                             monitor::KeyedFromMetadata(channel.metadata), *qos);
+    if (!writer.ok()) return Fail(kExitDdsError, writer.message());
+    writers[id] = std::move(*writer);
+  }
+  const Clock::time_point deadline = settings->Deadline(std::chrono::hours(24 * 365));
+  for (auto& [id, writer] : writers) {
+    if (wait_readers > 0 && !writer->WaitForReaders(static_cast<int>(wait_readers), deadline)) {
+      return Fail(kExitFailed, "fewer than " + std::to_string(wait_readers) +
+                                   " readers matched before the timeout");
+    }
+  }
+
+  std::uint64_t played = 0;
+  std::optional<std::uint64_t> first_log_time;
+  const Clock::time_point started = Clock::now();
+  for (;;) {
+    if (StopRequested() || Clock::now() >= deadline) break;
+    reflect::Result<const monitor::McapMessage*> next = recording->Next();
+    if (!next.ok()) return Fail(kExitFailed, next.message());
+    const monitor::McapMessage* message = *next;
+    if (message == nullptr) break;
+    auto writer = writers.find(message->channel_id);
+    if (writer == writers.end()) continue;
+    if (!first_log_time) first_log_time = message->log_time_ns;
+    if (!fast) {
+      const double offset =
+          static_cast<double>(message->log_time_ns - *first_log_time) / 1e9 / rate;
+      WaitUntil(started + std::chrono::duration_cast<Clock::duration>(
+                              std::chrono::duration<double>(offset)));
+    }
+    Status written = writer->second->Write(message->data);
+    if (!written.ok()) return Fail(kExitDdsError, written.message());
+    ++played;
+  }
+  const std::size_t topics = writers.size();
+  writers.clear();  // waits for reliable readers' acknowledgements
+  std::printf("played %llu messages on %zu topics in %.1f s\n",
+              static_cast<unsigned long long>(played), topics,
+              std::chrono::duration<double>(Clock::now() - started).count());
+  return ReportExpectations(*settings, {{"messages", static_cast<double>(played)}});
+}
+
+}  // namespace plexus::cli

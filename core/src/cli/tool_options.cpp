@@ -1,1 +1,140 @@
 #include "cli/tool_options.h"
+
+#include <signal.h>
+
+#include <atomic>
+#include <cstdio>
+#include <cstdlib>
+#include <thread>
+
+#include "cli/graph_loading.h"
+#include "runtime/plugin_loader.h"
+
+namespace plexus::cli {
+
+const OptionSpec kDomainOption = {"domain", "N",
+                                  "DDS domain id (default: $PLEXUS_DOMAIN, else 0)"};
+const OptionSpec kTimeoutOption = {"timeout", "SECONDS", "stop after this long at most"};
+const OptionSpec kExpectOption = {
+    "expect", "CRITERION",
+    "success criterion such as 'rate>=95' or 'writers==1'; exit code 1 when one fails", true};
+const OptionSpec kIdlOption = {"idl", "FILE",
+                               "IDL file defining types that their writers do not announce",
+                               true};
+
+namespace {
+
+std::atomic<bool> stop_requested{false};
+
+void OnStopSignal(int) { stop_requested.store(true); }
+
+}  // namespace
+
+std::chrono::steady_clock::time_point ToolSettings::Deadline(
+    std::chrono::steady_clock::duration fallback) const {
+  return std::chrono::steady_clock::now() + timeout.value_or(fallback);
+}
+
+std::optional<ToolSettings> ReadToolSettings(const ParsedArguments& arguments,
+                                             const std::string& verb,
+                                             const std::vector<monitor::MetricSpec>& metrics,
+                                             std::string& error) {
+  ToolSettings settings;
+  std::optional<long long> domain = 0;
+  if (auto text = arguments.Value("domain")) {
+    domain = ParseInteger(*text);
+    if (!domain) {
+      error = "--domain needs an integer, not \"" + *text + "\"";
+      return std::nullopt;
+    }
+  } else if (const char* environment = std::getenv("PLEXUS_DOMAIN")) {
+    domain = ParseInteger(environment);
+    if (!domain) {
+      error = std::string("PLEXUS_DOMAIN must be an integer, not \"") + environment + "\"";
+      return std::nullopt;
+    }
+  }
+  if (*domain < 0 || *domain > 232) {
+    error = "DDS domain id " + std::to_string(*domain) + " is out of range [0, 232]";
+    return std::nullopt;
+  }
+  settings.domain_id = static_cast<int>(*domain);
+  if (auto text = arguments.Value("timeout")) {
+    auto seconds = ParseDouble(*text);
+    if (!seconds || *seconds <= 0) {
+      error = "--timeout needs a positive number of seconds, not \"" + *text + "\"";
+      return std::nullopt;
+    }
+    settings.timeout = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+        std::chrono::duration<double>(*seconds));
+  }
+  auto expectations = monitor::ParseExpectations(arguments.All("expect"), metrics, verb);
+  if (!expectations.ok()) {
+    error = expectations.message();
+    return std::nullopt;
+  }
+  settings.expectations = std::move(*expectations);
+  settings.idl_files = arguments.All("idl");
+  return settings;
+}
+
+std::unique_ptr<monitor::DomainView> OpenDomain(const ToolSettings& settings) {
+  auto view = monitor::DomainView::Create({.domain_id = settings.domain_id});
+  if (!view.ok()) {
+    std::fprintf(stderr, "plexus: %s\n", view.message().c_str());
+    return nullptr;
+  }
+  return std::move(*view);
+}
+
+std::optional<monitor::TypeCatalog> LoadTypeCatalog(const ParsedArguments& arguments,
+                                                    const ToolSettings& settings) {
+  // Loading the plugins registers their IDL; they stay loaded for the rest of the process.
+  static internal::PluginCatalog plugins;
+  if (!LoadPlugins(arguments, plugins)) return std::nullopt;
+  auto catalog = monitor::TypeCatalog::Load(settings.idl_files);
+  if (!catalog.ok()) {
+    std::fprintf(stderr, "plexus: %s\n", catalog.message().c_str());
+    return std::nullopt;
+  }
+  return std::move(*catalog);
+}
+
+void InstallStopSignals() {
+  struct sigaction action {};
+  action.sa_handler = OnStopSignal;
+  sigemptyset(&action.sa_mask);
+  sigaction(SIGINT, &action, nullptr);
+  sigaction(SIGTERM, &action, nullptr);
+}
+
+bool StopRequested() { return stop_requested.load(); }
+
+bool WaitUntil(std::chrono::steady_clock::time_point deadline, const std::function<bool()>& done,
+               std::chrono::milliseconds poll) {
+  while (!StopRequested()) {
+    if (done && done()) return true;
+    const auto now = std::chrono::steady_clock::now();
+    if (now >= deadline) return true;
+    std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(poll, deadline - now));
+  }
+  return false;
+}
+
+int ReportExpectations(const ToolSettings& settings,
+                       const std::map<std::string, double>& measured) {
+  const auto results = monitor::EvaluateExpectations(settings.expectations, measured);
+  for (const monitor::ExpectationResult& result : results) {
+    std::fprintf(stderr, "%s\n", result.sentence.c_str());
+  }
+  return monitor::ExitCode(results);
+}
+
+bool ExpectationsMet(const ToolSettings& settings,
+                     const std::map<std::string, double>& measured) {
+  return !settings.expectations.empty() &&
+         monitor::ExitCode(monitor::EvaluateExpectations(settings.expectations, measured)) ==
+             kExitOk;
+}
+
+}  // namespace plexus::cli

@@ -1,1 +1,71 @@
+// What the DDS tool verbs share (topic, node, graph, record, play): their common options, the
+// domain and the tool's participant, stopping on SIGINT/SIGTERM, the types they can decode, and
+// `--expect` criteria turned into exit codes (cli/arguments.h; docs/tools.md):
+//   0 every expectation held, 1 one failed (or the verb could not do its job), 2 DDS error,
+//   3 bad arguments.
 #pragma once
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "cli/arguments.h"
+#include "monitor/domain_view.h"
+#include "monitor/expectation.h"
+#include "monitor/type_catalog.h"
+
+namespace plexus::cli {
+
+extern const OptionSpec kDomainOption;
+extern const OptionSpec kTimeoutOption;
+extern const OptionSpec kExpectOption;
+extern const OptionSpec kIdlOption;
+
+struct ToolSettings {
+  int domain_id = 0;
+  // --timeout: the longest the verb runs; nullopt: until its job is done or SIGINT.
+  std::optional<std::chrono::steady_clock::duration> timeout;
+  std::vector<monitor::Expectation> expectations;
+  std::vector<std::string> idl_files;
+
+  // now + timeout, or `fallback` from now when no --timeout was given.
+  std::chrono::steady_clock::time_point Deadline(
+      std::chrono::steady_clock::duration fallback) const;
+};
+
+// Reads --domain (else $PLEXUS_DOMAIN, else 0), --timeout, --expect (checked against `metrics`,
+// the metrics `verb` measures) and --idl. nullopt with `error` set on a bad value.
+std::optional<ToolSettings> ReadToolSettings(const ParsedArguments& arguments,
+                                             const std::string& verb,
+                                             const std::vector<monitor::MetricSpec>& metrics,
+                                             std::string& error);
+
+// The tool's participant; nullptr after printing the reason (exit with kExitDdsError).
+std::unique_ptr<monitor::DomainView> OpenDomain(const ToolSettings& settings);
+
+// Types known to this process: libplexus', every plugin's on the search path, and --idl files.
+// nullopt after printing the reason (a bad --idl file: exit with kExitBadArguments).
+std::optional<monitor::TypeCatalog> LoadTypeCatalog(const ParsedArguments& arguments,
+                                                    const ToolSettings& settings);
+
+// SIGINT and SIGTERM end the verb's wait instead of the process, so that it can finish its
+// output (record closes its file, hz prints its last window).
+void InstallStopSignals();
+bool StopRequested();
+// Sleeps until `deadline`, a stop signal or `done()`, checking every `poll`; true unless stopped
+// by a signal.
+bool WaitUntil(std::chrono::steady_clock::time_point deadline,
+               const std::function<bool()>& done = nullptr,
+               std::chrono::milliseconds poll = std::chrono::milliseconds(20));
+
+// Evaluates the expectations against what was measured, prints one line each on stderr, and
+// returns kExitOk or kExitFailed.
+int ReportExpectations(const ToolSettings& settings, const std::map<std::string, double>& measured);
+
+// True when every expectation already holds, so discovery verbs can stop waiting early.
+bool ExpectationsMet(const ToolSettings& settings, const std::map<std::string, double>& measured);
+
+}  // namespace plexus::cli

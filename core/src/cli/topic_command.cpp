@@ -1,1 +1,666 @@
+// plexus topic list | info | echo | hz | bw | delay | pub: the ros2 topic verbs, on any DDS
+// application of the domain (docs/tools.md).
+#include <time.h>
+
+#include <cstdio>
+#include <iostream>
+#include <mutex>
+#include <set>
+
 #include "cli/commands.h"
+#include "cli/tool_options.h"
+#include "monitor/dds_qos.h"
+#include "monitor/qos_match.h"
+#include "monitor/raw_endpoints.h"
+#include "monitor/topic_statistics.h"
+#include "monitor/type_discovery.h"
+#include "reflect/cdr_decoder.h"
+#include "reflect/fields.h"
+#include "reflect/value_text.h"
+
+namespace plexus::cli {
+
+namespace {
+
+using monitor::DomainSnapshot;
+using monitor::EndpointInfo;
+using monitor::EndpointKind;
+using Clock = std::chrono::steady_clock;
+
+constexpr auto kDiscoveryWindow = std::chrono::seconds(1);
+
+std::string Plural(std::size_t count, const std::string& word) {
+  return std::to_string(count) + " " + word + (count == 1 ? "" : "s");
+}
+
+// "plexus/closed_loop (pid 1234 on robot)": who owns an endpoint.
+std::string Owner(const DomainSnapshot& graph, const EndpointInfo& endpoint) {
+  const monitor::ParticipantInfo* participant =
+      graph.FindParticipant(endpoint.participant_guid_prefix);
+  if (participant == nullptr) return "participant " + endpoint.participant_guid_prefix;
+  std::string text = participant->name.empty() ? participant->guid_prefix : participant->name;
+  std::string where;
+  if (participant->pid != 0) where = "pid " + std::to_string(participant->pid);
+  if (!participant->host.empty()) where += (where.empty() ? "on " : " on ") + participant->host;
+  if (!where.empty()) text += " (" + where + ")";
+  return text;
+}
+
+int TopicList(const std::vector<std::string>& argv) {
+  const std::vector<OptionSpec> options = {
+      {"verbose", "", "also every endpoint: its participant, process, host and QoS", false, 'v'},
+      kDomainOption, kTimeoutOption, kExpectOption};
+  const std::vector<monitor::MetricSpec> metrics = {
+      {"topics", "", "topics with at least one endpoint"}};
+  std::string error;
+  auto arguments = ParseArguments(argv, options, error);
+  if (!arguments) return Fail(kExitBadArguments, error);
+  if (arguments->help) {
+    std::cout << FormatHelp("plexus topic list [-v] [options]",
+                            "Lists the topics of the domain with their types and how many "
+                            "writers and readers each has.\nDiscovery runs for --timeout "
+                            "(default 1 s), or until every --expect holds.",
+                            options);
+    return kExitOk;
+  }
+  auto settings = ReadToolSettings(*arguments, "topic list", metrics, error);
+  if (!settings) return Fail(kExitBadArguments, error);
+  auto view = OpenDomain(*settings);
+  if (!view) return kExitDdsError;
+  InstallStopSignals();
+  auto measure = [](const DomainSnapshot& graph) {
+    return std::map<std::string, double>{{"topics", static_cast<double>(graph.Topics().size())}};
+  };
+  const DomainSnapshot graph = view->WaitUntil(
+      [&](const DomainSnapshot& g) { return StopRequested() || ExpectationsMet(*settings, measure(g)); },
+      settings->Deadline(kDiscoveryWindow));
+
+  const bool verbose = arguments->Has("verbose");
+  for (const std::string& topic : graph.Topics()) {
+    const auto writers = graph.WritersOf(topic);
+    const auto readers = graph.ReadersOf(topic);
+    std::set<std::string> types;
+    for (const auto* endpoint : writers) types.insert(endpoint->type_name);
+    for (const auto* endpoint : readers) types.insert(endpoint->type_name);
+    std::string type_text;
+    for (const std::string& type : types) type_text += (type_text.empty() ? "" : " | ") + type;
+    std::printf("%s [%s] %s, %s\n", topic.c_str(), type_text.c_str(),
+                Plural(writers.size(), "writer").c_str(), Plural(readers.size(), "reader").c_str());
+    if (!verbose) continue;
+    for (const auto* list : {&writers, &readers}) {
+      for (const EndpointInfo* endpoint : *list) {
+        std::printf("    %s %s of %s\n      %s\n",
+                    endpoint->kind == EndpointKind::kWriter ? "writer" : "reader",
+                    endpoint->guid.c_str(), Owner(graph, *endpoint).c_str(),
+                    monitor::DescribeQos(endpoint->qos, endpoint->kind == EndpointKind::kWriter ? monitor::Role::kWriter : monitor::Role::kReader).c_str());
+      }
+    }
+  }
+  return ReportExpectations(*settings, measure(graph));
+}
+
+int TopicInfo(const std::vector<std::string>& argv) {
+  const std::vector<OptionSpec> options = {kDomainOption, kTimeoutOption, kExpectOption};
+  const std::vector<monitor::MetricSpec> metrics = {
+      {"writers", "", "writers of the topic"},
+      {"readers", "", "readers of the topic"},
+      {"matched", "", "writer-reader pairs whose QoS match"},
+      {"mismatched", "", "writer-reader pairs that cannot match"}};
+  std::string error;
+  auto arguments = ParseArguments(argv, options, error);
+  if (!arguments) return Fail(kExitBadArguments, error);
+  if (arguments->help) {
+    std::cout << FormatHelp(
+        "plexus topic info TOPIC [options]",
+        "Every writer and reader of TOPIC with its QoS, and for each writer-reader pair a verdict "
+        "per QoS\npolicy that says why the pair does not match. Discovery runs for --timeout "
+        "(default 1 s),\nor until every --expect holds.",
+        options);
+    return kExitOk;
+  }
+  if (arguments->positionals.size() != 1) {
+    return Fail(kExitBadArguments, "topic info needs one TOPIC (see plexus topic info --help)");
+  }
+  const std::string topic = arguments->positionals[0];
+  auto settings = ReadToolSettings(*arguments, "topic info", metrics, error);
+  if (!settings) return Fail(kExitBadArguments, error);
+  auto view = OpenDomain(*settings);
+  if (!view) return kExitDdsError;
+  InstallStopSignals();
+
+  auto measure = [&](const DomainSnapshot& graph) {
+    std::map<std::string, double> measured;
+    const auto writers = graph.WritersOf(topic);
+    const auto readers = graph.ReadersOf(topic);
+    int matched = 0, mismatched = 0;
+    for (const auto* writer : writers) {
+      for (const auto* reader : readers) {
+        (monitor::AnalyzeMatch(writer->qos, reader->qos).matched() ? matched : mismatched)++;
+      }
+    }
+    measured["writers"] = static_cast<double>(writers.size());
+    measured["readers"] = static_cast<double>(readers.size());
+    measured["matched"] = matched;
+    measured["mismatched"] = mismatched;
+    return measured;
+  };
+  const DomainSnapshot graph = view->WaitUntil(
+      [&](const DomainSnapshot& g) { return StopRequested() || ExpectationsMet(*settings, measure(g)); },
+      settings->Deadline(kDiscoveryWindow));
+
+  const auto writers = graph.WritersOf(topic);
+  const auto readers = graph.ReadersOf(topic);
+  std::printf("topic %s: %s, %s\n", topic.c_str(), Plural(writers.size(), "writer").c_str(),
+              Plural(readers.size(), "reader").c_str());
+  for (const auto* list : {&writers, &readers}) {
+    for (const EndpointInfo* endpoint : *list) {
+      std::printf("  %s %s [%s]\n    of %s\n    %s\n",
+                  endpoint->kind == EndpointKind::kWriter ? "writer" : "reader",
+                  endpoint->guid.c_str(), endpoint->type_name.c_str(),
+                  Owner(graph, *endpoint).c_str(), monitor::DescribeQos(endpoint->qos, endpoint->kind == EndpointKind::kWriter ? monitor::Role::kWriter : monitor::Role::kReader).c_str());
+    }
+  }
+  if (!writers.empty() && !readers.empty()) std::printf("matches:\n");
+  for (const EndpointInfo* writer : writers) {
+    for (const EndpointInfo* reader : readers) {
+      const monitor::MatchAnalysis analysis = monitor::AnalyzeMatch(writer->qos, reader->qos);
+      std::printf("  writer %s -> reader %s: %s\n", writer->guid.c_str(), reader->guid.c_str(),
+                  analysis.matched() ? "match" : "NO MATCH");
+      for (const monitor::MatchRow& row : analysis.rows) {
+        std::printf("    %-12s offered %-22s requested %-22s %s\n",
+                    std::string(monitor::PolicyName(row.policy)).c_str(),
+                    row.offered.c_str(), row.requested.c_str(), row.ok ? "ok" : "MISMATCH");
+        if (!row.ok) std::printf("      %s\n", row.explanation.c_str());
+      }
+    }
+  }
+  return ReportExpectations(*settings, measure(graph));
+}
+
+// What echo, hz, bw and delay share: find the topic's writers, read it with QoS every writer can
+// match, and stop on -n, --duration, --timeout or a signal.
+struct Subscription {
+  std::unique_ptr<monitor::DomainView> view;
+  std::string topic;
+  std::string type_name;
+  bool keyed = false;
+  monitor::EndpointQos qos;
+};
+
+// Waits for the topic's writers and picks the reader QoS; prints why when it cannot.
+std::optional<Subscription> Subscribe(const ToolSettings& settings, const std::string& topic,
+                                      int& exit_code) {
+  Subscription subscription;
+  subscription.topic = topic;
+  subscription.view = OpenDomain(settings);
+  if (!subscription.view) {
+    exit_code = kExitDdsError;
+    return std::nullopt;
+  }
+  const DomainSnapshot graph = subscription.view->WaitUntil(
+      [&](const DomainSnapshot& g) { return StopRequested() || !g.WritersOf(topic).empty(); },
+      settings.Deadline(std::chrono::hours(24 * 365)));
+  const auto writers = graph.WritersOf(topic);
+  if (writers.empty()) {
+    std::string known;
+    for (const std::string& name : graph.Topics()) known += (known.empty() ? "" : ", ") + name;
+    std::fprintf(stderr, "plexus: no writer of topic \"%s\" appeared on domain %d%s%s\n",
+                 topic.c_str(), settings.domain_id, known.empty() ? "" : "; topics seen: ",
+                 known.c_str());
+    exit_code = kExitFailed;
+    return std::nullopt;
+  }
+  subscription.type_name = writers.front()->type_name;
+  subscription.keyed = writers.front()->keyed;
+  std::vector<monitor::EndpointQos> offered;
+  for (const EndpointInfo* writer : writers) {
+    if (writer->type_name != subscription.type_name) {
+      std::fprintf(stderr, "plexus: topic \"%s\" has writers of two types, %s and %s; reading %s\n",
+                   topic.c_str(), subscription.type_name.c_str(), writer->type_name.c_str(),
+                   subscription.type_name.c_str());
+      continue;
+    }
+    offered.push_back(writer->qos);
+  }
+  std::string note;
+  subscription.qos = monitor::ReaderQosFor(offered, note);
+  if (!note.empty()) std::fprintf(stderr, "plexus: %s\n", note.c_str());
+  return subscription;
+}
+
+// The type of a subscribed topic: a Plexus type, an --idl one, or one its writers announce.
+const reflect::Type* ResolveType(const monitor::TypeCatalog& catalog, Subscription& subscription,
+                                 const ToolSettings& settings, std::string& why) {
+  if (const reflect::Type* type = catalog.Find(subscription.type_name)) return type;
+  const auto discovery_deadline =
+      std::min(settings.Deadline(std::chrono::seconds(3)), Clock::now() + std::chrono::seconds(3));
+  if (const reflect::Type* type =
+          subscription.view->types().WaitFor(subscription.type_name, discovery_deadline)) {
+    return type;
+  }
+  why = "cannot decode topic \"" + subscription.topic + "\": its type " + subscription.type_name +
+        " is not a Plexus type, no --idl file defines it, and " +
+        subscription.view->types().WhyUnavailable(subscription.type_name) +
+        ". `plexus topic hz`, `bw` and `record` work without the type.";
+  return nullptr;
+}
+
+std::int64_t RealtimeNs() {
+  timespec now{};
+  clock_gettime(CLOCK_REALTIME, &now);
+  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
+}
+
+int TopicEcho(const std::vector<std::string>& argv) {
+  const std::vector<OptionSpec> options = {
+      {"once", "", "print one sample, then exit"},
+      {"count", "N", "print N samples, then exit", false, 'n'},
+      {"field", "PATH", "print only this field (header.stamp_ns, values[2], ...)"},
+      {"json", "", "one JSON object per line instead of YAML"},
+      {"flow", "", "YAML lists on one line: [1, 2, 3]"},
+      {"truncate-length", "N", "shorten strings and sequences longer than N"},
+      kDomainOption, kTimeoutOption, kExpectOption, kIdlOption, kPluginOption};
+  const std::vector<monitor::MetricSpec> metrics = {{"samples", "", "samples received"}};
+  std::string error;
+  auto arguments = ParseArguments(argv, options, error);
+  if (!arguments) return Fail(kExitBadArguments, error);
+  if (arguments->help) {
+    std::cout << FormatHelp(
+        "plexus topic echo TOPIC [options]",
+        "Prints the samples of TOPIC as YAML (or JSON Lines with --json), decoded with the type "
+        "its writers\nname: a Plexus type, one from an --idl file, or one the writers announce "
+        "(type discovery).\nRuns until -n/--once samples, --timeout or SIGINT.",
+        options);
+    return kExitOk;
+  }
+  if (arguments->positionals.size() != 1) {
+    return Fail(kExitBadArguments, "topic echo needs one TOPIC (see plexus topic echo --help)");
+  }
+  auto settings = ReadToolSettings(*arguments, "topic echo", metrics, error);
+  if (!settings) return Fail(kExitBadArguments, error);
+  std::optional<long long> wanted;
+  if (arguments->Has("once")) wanted = 1;
+  if (auto text = arguments->Value("count")) {
+    wanted = ParseInteger(*text);
+    if (!wanted || *wanted <= 0) {
+      return Fail(kExitBadArguments, "--count needs a positive integer, not \"" + *text + "\"");
+    }
+  }
+  reflect::TextOptions text_options;
+  text_options.flow_lists = arguments->Has("flow");
+  if (auto text = arguments->Value("truncate-length")) {
+    auto length = ParseInteger(*text);
+    if (!length || *length <= 0) {
+      return Fail(kExitBadArguments,
+                  "--truncate-length needs a positive integer, not \"" + *text + "\"");
+    }
+    text_options.truncate_length = static_cast<std::size_t>(*length);
+  }
+  auto catalog = LoadTypeCatalog(*arguments, *settings);
+  if (!catalog) return kExitBadArguments;
+  InstallStopSignals();
+  int exit_code = kExitOk;
+  auto subscription = Subscribe(*settings, arguments->positionals[0], exit_code);
+  if (!subscription) return exit_code;
+  std::string why;
+  const reflect::Type* type = ResolveType(*catalog, *subscription, *settings, why);
+  if (type == nullptr) return Fail(kExitFailed, why);
+  std::optional<reflect::FieldPath> field;
+  if (auto path = arguments->Value("field")) {
+    auto resolved = reflect::ResolveFieldPath(*type, *path);
+    if (!resolved.ok()) return Fail(kExitBadArguments, "--field: " + resolved.message());
+    field = std::move(*resolved);
+  }
+  const bool json = arguments->Has("json");
+
+  std::mutex mutex;
+  long long printed = 0;
+  auto print = [&](const monitor::RawSample& sample) {
+    std::lock_guard lock(mutex);
+    if (wanted && printed >= *wanted) return;
+    reflect::Result<reflect::Value> value = reflect::DecodeSample(*type, sample.payload);
+    if (!value.ok()) {
+      std::fprintf(stderr, "plexus: sample %llu from writer %s: %s\n",
+                   static_cast<unsigned long long>(sample.writer_sequence),
+                   sample.writer_guid.c_str(), value.message().c_str());
+      return;
+    }
+    const reflect::Type* shown_type = type;
+    const reflect::Value* shown = &*value;
+    if (field) {
+      auto selected = reflect::SelectField(*value, *field);
+      if (!selected.ok()) {
+        std::fprintf(stderr, "plexus: %s\n", selected.message().c_str());
+        return;
+      }
+      shown = *selected;
+      shown_type = field->type;
+    }
+    const std::string text = json ? reflect::FormatJson(*shown_type, *shown) + "\n"
+                                  : reflect::FormatYaml(*shown_type, *shown, text_options) + "---\n";
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    std::fflush(stdout);
+    ++printed;
+  };
+  auto reader = monitor::RawReader::Create(*subscription->view, subscription->topic,
+                                           subscription->type_name, subscription->keyed,
+                                           subscription->qos, print);
+  if (!reader.ok()) return Fail(kExitDdsError, reader.message());
+  WaitUntil(settings->Deadline(std::chrono::hours(24 * 365)), [&] {
+    std::lock_guard lock(mutex);
+    return wanted && printed >= *wanted;
+  });
+  reader->reset();
+  std::map<std::string, double> measured = {{"samples", static_cast<double>(printed)}};
+  if (wanted && printed < *wanted) {
+    std::fprintf(stderr, "plexus: received %lld of %lld samples of \"%s\" before the timeout\n",
+                 printed, *wanted, subscription->topic.c_str());
+    exit_code = kExitFailed;
+  }
+  const int expected = ReportExpectations(*settings, measured);
+  return exit_code != kExitOk ? exit_code : expected;
+}
+
+// topic hz, bw and delay: a window of measurements printed every second, and once at the end.
+enum class Measure { kRate, kBandwidth, kDelay };
+
+int TopicMeasure(const std::vector<std::string>& argv, Measure measure) {
+  const char* verb = measure == Measure::kRate        ? "hz"
+                     : measure == Measure::kBandwidth ? "bw"
+                                                      : "delay";
+  const std::vector<OptionSpec> options = {
+      {"window", "N", "measure over the last N samples (default 10000)", false, 'w'},
+      {"duration", "SECONDS", "measure this long, print once and exit"},
+      kDomainOption, kTimeoutOption, kExpectOption, kIdlOption, kPluginOption};
+  const std::vector<monitor::MetricSpec> metrics =
+      measure == Measure::kRate        ? monitor::RateWindow::MetricSpecs()
+      : measure == Measure::kBandwidth ? monitor::BandwidthWindow::MetricSpecs()
+                                       : monitor::DelayWindow::MetricSpecs();
+  std::string error;
+  auto arguments = ParseArguments(argv, options, error);
+  if (!arguments) return Fail(kExitBadArguments, error);
+  const std::string usage = std::string("plexus topic ") + verb + " TOPIC [options]";
+  if (arguments->help) {
+    const char* what =
+        measure == Measure::kRate
+            ? "The rate of TOPIC: mean, min, max and standard deviation of the period between "
+              "samples. Needs no type."
+        : measure == Measure::kBandwidth
+            ? "The bandwidth of TOPIC: serialized bytes per second and message sizes. Needs no "
+              "type."
+            : "The delay of TOPIC from each sample's header.stamp_ns (Plexus types; else the "
+              "writer's\nDDS source timestamp) to its receipt here, on the realtime clock.";
+    std::cout << FormatHelp(usage, std::string(what) +
+                                       "\nPrints every second until --duration, --timeout or "
+                                       "SIGINT, then once more for the whole window.",
+                            options);
+    return kExitOk;
+  }
+  if (arguments->positionals.size() != 1) {
+    return Fail(kExitBadArguments, std::string("topic ") + verb + " needs one TOPIC (see " +
+                                       usage.substr(0, usage.find(" TOPIC")) + " --help)");
+  }
+  auto settings = ReadToolSettings(*arguments, std::string("topic ") + verb, metrics, error);
+  if (!settings) return Fail(kExitBadArguments, error);
+  std::size_t window = 10000;
+  if (auto text = arguments->Value("window")) {
+    auto value = ParseInteger(*text);
+    if (!value || *value < 2) {
+      return Fail(kExitBadArguments, "--window needs an integer of at least 2, not \"" + *text + "\"");
+    }
+    window = static_cast<std::size_t>(*value);
+  }
+  std::optional<Clock::duration> duration;
+  if (auto text = arguments->Value("duration")) {
+    auto seconds = ParseDouble(*text);
+    if (!seconds || *seconds <= 0) {
+      return Fail(kExitBadArguments, "--duration needs a positive number of seconds, not \"" +
+                                         *text + "\"");
+    }
+    duration = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(*seconds));
+  }
+  std::optional<monitor::TypeCatalog> catalog;
+  if (measure == Measure::kDelay) {
+    catalog = LoadTypeCatalog(*arguments, *settings);
+    if (!catalog) return kExitBadArguments;
+  }
+  InstallStopSignals();
+  const Clock::time_point started = Clock::now();
+  int exit_code = kExitOk;
+  auto subscription = Subscribe(*settings, arguments->positionals[0], exit_code);
+  if (!subscription) return exit_code;
+
+  // delay: where the stamp is. Types with a Plexus header carry it; others use the DDS stamp.
+  std::optional<reflect::FieldPath> stamp_field;
+  const reflect::Type* type = nullptr;
+  if (measure == Measure::kDelay) {
+    std::string why;
+    type = ResolveType(*catalog, *subscription, *settings, why);
+    if (type != nullptr) {
+      auto path = reflect::ResolveFieldPath(*type, "header.stamp_ns");
+      if (path.ok()) stamp_field = std::move(*path);
+    }
+    if (!stamp_field) {
+      std::fprintf(stderr,
+                   "plexus: %s has no header.stamp_ns; measuring from the writer's DDS source "
+                   "timestamp instead\n",
+                   subscription->type_name.c_str());
+    }
+  }
+
+  std::mutex mutex;
+  monitor::RateWindow rate(window);
+  monitor::BandwidthWindow bandwidth(window);
+  monitor::DelayWindow delay(window);
+  auto on_sample = [&](const monitor::RawSample& sample) {
+    const std::int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                 Clock::now().time_since_epoch())
+                                 .count();
+    std::lock_guard lock(mutex);
+    switch (measure) {
+      case Measure::kRate: rate.Add(now); break;
+      case Measure::kBandwidth: bandwidth.Add(now, sample.payload.size()); break;
+      case Measure::kDelay: {
+        std::int64_t stamp = sample.source_ns;
+        if (stamp_field) {
+          auto value = reflect::DecodeSample(*type, sample.payload);
+          if (!value.ok()) {
+            std::fprintf(stderr, "plexus: %s\n", value.message().c_str());
+            return;
+          }
+          auto selected = reflect::SelectField(*value, *stamp_field);
+          if (selected.ok()) stamp = static_cast<std::int64_t>(std::get<std::uint64_t>((*selected)->data));
+        }
+        delay.Add(stamp, RealtimeNs());
+        break;
+      }
+    }
+  };
+  auto reader = monitor::RawReader::Create(*subscription->view, subscription->topic,
+                                           subscription->type_name, subscription->keyed,
+                                           subscription->qos, on_sample);
+  if (!reader.ok()) return Fail(kExitDdsError, reader.message());
+
+  auto report = [&] {
+    std::lock_guard lock(mutex);
+    switch (measure) {
+      case Measure::kRate: return rate.Format();
+      case Measure::kBandwidth: return bandwidth.Format();
+      case Measure::kDelay: return delay.Format();
+    }
+    return std::string();
+  };
+  Clock::time_point end = settings->Deadline(std::chrono::hours(24 * 365));
+  if (duration) end = std::min(end, started + *duration);
+  // With --duration the window is printed once, at the end; else every second as ros2 does.
+  while (Clock::now() < end && !StopRequested()) {
+    const auto next = std::min(end, Clock::now() + std::chrono::seconds(1));
+    if (!WaitUntil(next)) break;
+    if (!duration && Clock::now() < end) std::printf("%s\n", report().c_str());
+  }
+  reader->reset();
+  std::printf("%s\n", report().c_str());
+  std::map<std::string, double> measured;
+  {
+    std::lock_guard lock(mutex);
+    measured = measure == Measure::kRate        ? rate.Metrics()
+               : measure == Measure::kBandwidth ? bandwidth.Metrics()
+                                                : delay.Metrics();
+  }
+  return ReportExpectations(*settings, measured);
+}
+
+int TopicPub(const std::vector<std::string>& argv) {
+  const std::vector<OptionSpec> options = {
+      {"rate", "HZ", "publish at this rate (default 1)", false, 'r'},
+      {"once", "", "publish one sample, then exit (waits for readers, as ros2 -w)", false, '1'},
+      {"times", "N", "publish N samples, then exit", false, 't'},
+      {"wait-readers", "N", "wait for N matched readers before publishing (default: 1 with "
+                            "--once, else 0)"},
+      {"reliability", "KIND", "reliable (default) or best_effort"},
+      {"durability", "KIND", "volatile (default) or transient_local"},
+      {"depth", "N", "history depth (default 10)"},
+      kDomainOption, kTimeoutOption, kExpectOption, kIdlOption, kPluginOption};
+  const std::vector<monitor::MetricSpec> metrics = {
+      {"samples", "", "samples published"}, {"readers", "", "matched readers at the end"}};
+  std::string error;
+  auto arguments = ParseArguments(argv, options, error);
+  if (!arguments) return Fail(kExitBadArguments, error);
+  if (arguments->help) {
+    std::cout << FormatHelp(
+        "plexus topic pub TOPIC TYPE [VALUES] [options]",
+        "Publishes samples of TYPE on TOPIC. VALUES is YAML ('{value: 1.5}'); fields it does not "
+        "name keep\ntheir defaults, and a header.stamp_ns or header.seq left 0 is filled in "
+        "(realtime clock, count).\nRuns until --once/--times, --timeout or SIGINT.",
+        options);
+    return kExitOk;
+  }
+  if (arguments->positionals.size() < 2 || arguments->positionals.size() > 3) {
+    return Fail(kExitBadArguments,
+                "topic pub needs TOPIC TYPE [VALUES] (see plexus topic pub --help)");
+  }
+  const std::string topic = arguments->positionals[0];
+  const std::string type_name = arguments->positionals[1];
+  const std::string values = arguments->positionals.size() == 3 ? arguments->positionals[2] : "";
+  auto settings = ReadToolSettings(*arguments, "topic pub", metrics, error);
+  if (!settings) return Fail(kExitBadArguments, error);
+
+  double rate_hz = 1.0;
+  if (auto text = arguments->Value("rate")) {
+    auto value = ParseDouble(*text);
+    if (!value || *value <= 0) {
+      return Fail(kExitBadArguments, "--rate needs a positive number of Hz, not \"" + *text + "\"");
+    }
+    rate_hz = *value;
+  }
+  std::optional<long long> times;
+  if (arguments->Has("once")) times = 1;
+  if (auto text = arguments->Value("times")) {
+    times = ParseInteger(*text);
+    if (!times || *times <= 0) {
+      return Fail(kExitBadArguments, "--times needs a positive integer, not \"" + *text + "\"");
+    }
+  }
+  long long wait_readers = arguments->Has("once") ? 1 : 0;
+  if (auto text = arguments->Value("wait-readers")) {
+    auto value = ParseInteger(*text);
+    if (!value || *value < 0) {
+      return Fail(kExitBadArguments,
+                  "--wait-readers needs a non-negative integer, not \"" + *text + "\"");
+    }
+    wait_readers = *value;
+  }
+  auto qos = monitor::WriterQosFromOptions(arguments->Value("reliability").value_or("reliable"),
+                                           arguments->Value("durability").value_or("volatile"),
+                                           arguments->Value("depth").value_or("10"));
+  if (!qos.ok()) return Fail(kExitBadArguments, qos.message());
+  qos->topic_name = topic;
+  qos->type_name = type_name;
+
+  auto catalog = LoadTypeCatalog(*arguments, *settings);
+  if (!catalog) return kExitBadArguments;
+  const reflect::Type* type = catalog->Find(type_name);
+  if (type == nullptr) {
+    return Fail(kExitBadArguments, "unknown type " + type_name +
+                                       ": topic pub knows Plexus types, the plugins' types and "
+                                       "those of --idl files (plexus plugins lists the plugins)");
+  }
+  auto value = reflect::ParseValueText(*type, values);
+  if (!value.ok()) return Fail(kExitBadArguments, "VALUES: " + value.message());
+  std::optional<reflect::FieldPath> stamp_field, seq_field;
+  if (auto path = reflect::ResolveFieldPath(*type, "header.stamp_ns"); path.ok()) stamp_field = *path;
+  if (auto path = reflect::ResolveFieldPath(*type, "header.seq"); path.ok()) seq_field = *path;
+  auto field_is_zero = [&](const std::optional<reflect::FieldPath>& path) {
+    if (!path) return false;
+    auto selected = reflect::SelectField(*value, *path);
+    return selected.ok() && std::get<std::uint64_t>((*selected)->data) == 0;
+  };
+  const bool fill_stamp = field_is_zero(stamp_field);
+  const bool fill_seq = field_is_zero(seq_field);
+
+  InstallStopSignals();
+  auto view = OpenDomain(*settings);
+  if (!view) return kExitDdsError;
+  auto writer = monitor::RawWriter::Create(*view, topic, type_name, /*keyed=*/false, *qos);
+  if (!writer.ok()) return Fail(kExitDdsError, writer.message());
+  const Clock::time_point deadline = settings->Deadline(std::chrono::hours(24 * 365));
+  if (wait_readers > 0 &&
+      !(*writer)->WaitForReaders(static_cast<int>(wait_readers), deadline)) {
+    return Fail(kExitFailed, "no reader of \"" + topic + "\" matched before the timeout");
+  }
+
+  long long published = 0;
+  const auto period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(1.0 / rate_hz));
+  Clock::time_point next = Clock::now();
+  while (!StopRequested() && (!times || published < *times) && Clock::now() < deadline) {
+    reflect::Value sample = *value;
+    auto set = [&](const reflect::FieldPath& path, std::uint64_t number) {
+      auto* field = const_cast<reflect::Value*>(*reflect::SelectField(sample, path));
+      field->data = number;
+    };
+    if (fill_stamp) set(*stamp_field, static_cast<std::uint64_t>(RealtimeNs()));
+    if (fill_seq) set(*seq_field, static_cast<std::uint64_t>(published + 1));
+    auto payload = reflect::EncodeSample(*type, sample);
+    if (!payload.ok()) return Fail(kExitBadArguments, "VALUES: " + payload.message());
+    Status written = (*writer)->Write(*payload);
+    if (!written.ok()) return Fail(kExitDdsError, written.message());
+    ++published;
+    std::printf("publishing #%lld on %s\n", published, topic.c_str());
+    std::fflush(stdout);
+    if (times && published >= *times) break;
+    next += period;
+    WaitUntil(std::min(next, deadline));
+  }
+  const std::map<std::string, double> measured = {
+      {"samples", static_cast<double>(published)},
+      {"readers", static_cast<double>((*writer)->counts().matched)}};
+  writer->reset();  // waits for reliable readers' acknowledgements
+  return ReportExpectations(*settings, measured);
+}
+
+}  // namespace
+
+int TopicCommand(const std::vector<std::string>& arguments) {
+  constexpr const char* kVerbs = "list, info, echo, hz, bw, delay, pub";
+  if (arguments.empty() || arguments[0] == "--help" || arguments[0] == "-h") {
+    std::cout << "Usage: plexus topic VERB [arguments]\n\nVerbs: " << kVerbs
+              << "\n`plexus topic VERB --help` describes each. Exit codes: 0 ok, 1 an "
+                 "expectation failed\n(or the verb could not do its job), 2 DDS error, 3 bad "
+                 "arguments.\n";
+    return arguments.empty() ? kExitBadArguments : kExitOk;
+  }
+  const std::string verb = arguments[0];
+  const std::vector<std::string> rest(arguments.begin() + 1, arguments.end());
+  if (verb == "list") return TopicList(rest);
+  if (verb == "info") return TopicInfo(rest);
+  if (verb == "echo") return TopicEcho(rest);
+  if (verb == "hz") return TopicMeasure(rest, Measure::kRate);
+  if (verb == "bw") return TopicMeasure(rest, Measure::kBandwidth);
+  if (verb == "delay") return TopicMeasure(rest, Measure::kDelay);
+  if (verb == "pub") return TopicPub(rest);
+  return Fail(kExitBadArguments,
+              "unknown verb \"topic " + verb + "\"; topic verbs: " + kVerbs);
+}
+
+}  // namespace plexus::cli

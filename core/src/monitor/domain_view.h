@@ -1,1 +1,104 @@
+// What the DDS tools see of a domain: one participant of their own that listens to discovery and
+// keeps the live graph of every other participant, writer and reader on the domain, whatever
+// wrote them (Plexus hosts, plain Fast DDS applications, other vendors). The `plexus topic`,
+// `node`, `graph`, `record` and `play` verbs all start from a DomainView.
+//
+// Example:
+//   auto view = monitor::DomainView::Create({.domain_id = 7});
+//   if (!view.ok()) return report(view.message());
+//   DomainSnapshot graph = (*view)->WaitUntil(
+//       [](const DomainSnapshot& s) { return !s.WritersOf("setpoint").empty(); }, deadline);
 #pragma once
+
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "monitor/qos_match.h"
+#include "reflect/result.h"
+
+namespace eprosima::fastdds::dds {
+class DomainParticipant;
+}
+
+namespace plexus::monitor {
+
+class TypeDiscovery;
+
+struct ParticipantInfo {
+  std::string guid_prefix;  // "01.0f.5a.3c.21.10.00.00.01.00.00.00"
+  std::string name;         // the participant's name ("plexus/closed_loop"), may be empty
+  std::string vendor;       // "eProsima Fast DDS", "Eclipse Cyclone DDS", or the vendor id
+  // Where it runs, when it says: Plexus hosts put host and pid in their user data; other Fast DDS
+  // applications give their pid in the GUID prefix (and the host when statistics are on).
+  std::string host;
+  int pid = 0;          // 0: unknown
+  std::string graph;    // the graph a Plexus host runs; empty for other applications
+  bool plexus = false;  // a Plexus host
+};
+
+enum class EndpointKind { kWriter, kReader };
+
+struct EndpointInfo {
+  EndpointKind kind = EndpointKind::kWriter;
+  std::string guid;  // "<participant prefix>|<entity id>"
+  std::string participant_guid_prefix;
+  std::string topic;
+  std::string type_name;
+  bool keyed = false;
+  EndpointQos qos;
+  // Whether discovery carried a type object or type information for it (type discovery).
+  bool announces_type = false;
+};
+
+struct DomainSnapshot {
+  std::vector<ParticipantInfo> participants;
+  std::vector<EndpointInfo> endpoints;
+
+  const ParticipantInfo* FindParticipant(std::string_view guid_prefix) const;
+  std::vector<const EndpointInfo*> WritersOf(std::string_view topic) const;
+  std::vector<const EndpointInfo*> ReadersOf(std::string_view topic) const;
+  // Every topic with at least one endpoint, sorted.
+  std::vector<std::string> Topics() const;
+};
+
+struct DomainViewOptions {
+  int domain_id = 0;
+  std::string participant_name = "plexus/tool";
+};
+
+class DomainView {
+ public:
+  // Creates the tool's participant; an error names the domain.
+  static reflect::Result<std::unique_ptr<DomainView>> Create(const DomainViewOptions& options);
+  ~DomainView();
+  DomainView(const DomainView&) = delete;
+  DomainView& operator=(const DomainView&) = delete;
+
+  // The graph as discovered so far, without the tool's own participant and endpoints.
+  DomainSnapshot Snapshot() const;
+  // Waits until `done` holds for the graph (checked at every discovery event) or `deadline`
+  // passes; returns the last graph either way.
+  DomainSnapshot WaitUntil(const std::function<bool(const DomainSnapshot&)>& done,
+                           std::chrono::steady_clock::time_point deadline) const;
+
+  eprosima::fastdds::dds::DomainParticipant& participant();
+  TypeDiscovery& types();
+  int domain_id() const;
+  // The tool's own participant's GUID prefix, to recognise its own endpoints.
+  const std::string& own_guid_prefix() const;
+
+  struct Impl;
+
+ private:
+  explicit DomainView(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+// "01.0f.5a.3c.21.10.00.00.01.00.00.00", as in Fast DDS' own logs.
+std::string FormatGuidPrefix(const unsigned char (&prefix)[12]);
+
+}  // namespace plexus::monitor

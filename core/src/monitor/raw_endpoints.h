@@ -1,1 +1,81 @@
+// Readers and writers that carry serialized samples without knowing their type: what `topic hz`,
+// `bw`, `delay`, `echo`, `record`, `pub` and `play` use, so that none of them needs a type's
+// generated code. The endpoints register a pass-through type under the remote type's name, which
+// Fast DDS 2.9 matches on the name alone (no type objects are announced), as eProsima's DDS
+// Router does. Payloads keep their 4-byte encapsulation header (CDR_LE/CDR_BE, ...), as MCAP's
+// `cdr` message encoding and reflect::DecodeSample expect.
+//
+// Example:
+//   auto reader = monitor::RawReader::Create(view, "setpoint", "plexus::msg::Scalar",
+//       /*keyed=*/false, qos, [&](const monitor::RawSample& s) { rate.Add(s.reception_ns); });
 #pragma once
+
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "monitor/domain_view.h"
+#include "reflect/result.h"
+
+namespace plexus::monitor {
+
+struct RawSample {
+  std::vector<std::uint8_t> payload;  // encapsulation header + CDR, as on the wire
+  std::int64_t source_ns = 0;         // the writer's source timestamp (realtime clock)
+  std::int64_t reception_ns = 0;      // when this process received it (realtime clock)
+  std::string writer_guid;            // as EndpointInfo::guid
+  std::uint64_t writer_sequence = 0;  // the writer's RTPS sequence number
+};
+
+// What a raw endpoint has seen of its peers.
+struct MatchCounts {
+  int matched = 0;            // currently matched remote endpoints
+  int incompatible_qos = 0;   // how often a peer's QoS refused a match
+  std::string last_incompatible_policy;  // "RELIABILITY", ...: the last policy that refused
+};
+
+class RawReader {
+ public:
+  // Called on a Fast DDS thread, one sample at a time, in the order received.
+  using Callback = std::function<void(const RawSample&)>;
+
+  static reflect::Result<std::unique_ptr<RawReader>> Create(
+      DomainView& view, const std::string& topic, const std::string& type_name, bool keyed,
+      const EndpointQos& qos, Callback callback);
+  ~RawReader();  // deletes the reader: no callback runs after it returns
+
+  MatchCounts counts() const;
+
+  struct Impl;
+
+ private:
+  explicit RawReader(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+class RawWriter {
+ public:
+  static reflect::Result<std::unique_ptr<RawWriter>> Create(
+      DomainView& view, const std::string& topic, const std::string& type_name, bool keyed,
+      const EndpointQos& qos);
+  // Waits (at most 5 s) for reliable readers to acknowledge what was written, then deletes it.
+  ~RawWriter();
+
+  // `payload` with its encapsulation header; `source_ns` 0 stamps it now.
+  Status Write(std::span<const std::uint8_t> payload, std::int64_t source_ns = 0);
+  MatchCounts counts() const;
+  // Waits until at least `readers` readers are matched or `deadline`; true if they are.
+  bool WaitForReaders(int readers, std::chrono::steady_clock::time_point deadline) const;
+
+  struct Impl;
+
+ private:
+  explicit RawWriter(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace plexus::monitor

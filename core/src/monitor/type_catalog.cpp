@@ -1,0 +1,38 @@
+#include "monitor/type_catalog.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "plexus/internal/idl_registry.h"
+#include "reflect/idl_parser.h"
+
+namespace plexus::monitor {
+
+reflect::Result<TypeCatalog> TypeCatalog::Load(const std::vector<std::string>& idl_files) {
+  std::vector<internal::IdlSource> sources = internal::RegisteredIdlSources();
+  for (const std::string& path : idl_files) {
+    std::ifstream file(path);
+    if (!file) return Status::Error("cannot read IDL file " + path);
+    std::ostringstream text;
+    text << file.rdbuf();
+    sources.push_back({path, text.str()});
+  }
+  reflect::IdlParseResult parsed = reflect::ParseIdl(sources);
+  if (!parsed.errors.empty()) {
+    std::string message = parsed.errors.front();
+    if (parsed.errors.size() > 1) {
+      message += " (and " + std::to_string(parsed.errors.size() - 1) + " more problems)";
+    }
+    return Status::Error(message);
+  }
+  TypeCatalog catalog;
+  catalog.registry_ = std::move(parsed.registry);
+  return catalog;
+}
+
+const reflect::Type* TypeCatalog::Find(std::string_view type_name) const {
+  const reflect::Type* type = registry_.Find(type_name);
+  return type != nullptr && type->kind == reflect::TypeKind::kStruct ? type : nullptr;
+}
+
+}  // namespace plexus::monitor

@@ -1,0 +1,76 @@
+// plexus node list and plexus graph against a live Plexus host and a plain Fast DDS program on
+// loopback. DDS domain ids 80-82.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <string>
+
+#include "support/files.h"
+#include "support/process.h"
+
+namespace plexus {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using testing::ChildProcess;
+using testing::ProcessResult;
+using testing::ReadFile;
+using testing::RunProcess;
+using testing::TemporaryDirectory;
+
+const std::string kPlexus = std::string(PLEXUS_BINARY_DIR) + "/bin/plexus";
+const std::string kPeer = PLEXUS_DDS_PEER;
+const std::string kExample = std::string(PLEXUS_SOURCE_DIR) + "/configs/examples/closed_loop.xml";
+
+TEST(NodeList, ShowsHostsAndPlainDdsApplicationsWithTheirProcesses) {
+  TemporaryDirectory output;
+  ChildProcess host({kPlexus, "run", kExample, "--domain", "80", "--duration", "60",
+                     "--output-dir", output.str()});
+  ChildProcess peer({kPeer, "publish", "--domain", "80", "--topic", "readings", "--rate", "5"});
+  ProcessResult list = RunProcess({kPlexus, "node", "list", "--domain", "80", "--timeout", "20",
+                                   "--expect", "participants>=2", "--expect", "plexus_hosts==1"});
+  ASSERT_EQ(list.exit_code, 0) << list.err;
+  char hostname[256] = {};
+  gethostname(hostname, sizeof hostname - 1);
+  EXPECT_THAT(list.out, AllOf(HasSubstr("plexus/closed_loop"), HasSubstr("eProsima Fast DDS"),
+                              HasSubstr(hostname), HasSubstr(std::to_string(host.pid()))));
+  // The plain program's pid comes from its GUID prefix.
+  EXPECT_THAT(list.out, HasSubstr(std::to_string(peer.pid())));
+}
+
+TEST(Graph, WritesDotAndRendersSvgWithGraphviz) {
+  TemporaryDirectory output;
+  ChildProcess host({kPlexus, "run", kExample, "--domain", "81", "--duration", "60",
+                     "--output-dir", output.str()});
+  ProcessResult dot = RunProcess({kPlexus, "graph", "--domain", "81", "--timeout", "20",
+                                  "--expect", "topics>=4"});
+  ASSERT_EQ(dot.exit_code, 0) << dot.err;
+  EXPECT_THAT(dot.out, AllOf(HasSubstr("digraph dds {"), HasSubstr("\"t:setpoint\""),
+                             HasSubstr("plexus/closed_loop"), HasSubstr("-> \"t:setpoint\"")));
+
+  if (std::system("command -v dot >/dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "Graphviz' dot is not installed (scripts/install-deps.sh installs it)";
+  }
+  const std::string svg = (output / "graph.svg").string();
+  ProcessResult rendered = RunProcess({kPlexus, "graph", "-o", svg, "--domain", "81",
+                                       "--timeout", "20", "--expect", "topics>=4"});
+  ASSERT_EQ(rendered.exit_code, 0) << rendered.err;
+  EXPECT_THAT(ReadFile(svg), AllOf(HasSubstr("<svg"), HasSubstr("setpoint")));
+}
+
+TEST(Graph, MarksEndpointsWhoseQosMatchesNoPeer) {
+  ChildProcess writer({kPeer, "publish", "--domain", "82", "--topic", "mismatch", "--rate", "5",
+                       "--reliability", "best_effort"});
+  ChildProcess reader({kPeer, "subscribe", "--domain", "82", "--topic", "mismatch",
+                       "--reliability", "reliable"});
+  ProcessResult dot = RunProcess({kPlexus, "graph", "--domain", "82", "--timeout", "20",
+                                  "--expect", "endpoints>=2"});
+  ASSERT_EQ(dot.exit_code, 0) << dot.err;
+  EXPECT_THAT(dot.out, HasSubstr("[color=red, style=dashed, label=\"QoS mismatch\"]"));
+}
+
+}  // namespace
+}  // namespace plexus

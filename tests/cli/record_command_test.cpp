@@ -1,0 +1,153 @@
+// plexus record and plexus play, run as users run them, on loopback: recording a live host to
+// MCAP, stopping with SIGINT without losing samples, and a record -> play -> record round trip
+// that compares every sample and its order. DDS domain ids 83-86.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <map>
+#include <string>
+#include <vector>
+
+#include "monitor/mcap.h"
+#include "support/files.h"
+#include "support/process.h"
+
+namespace plexus {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::MatchesRegex;
+using testing::ChildProcess;
+using testing::ProcessResult;
+using testing::RunProcess;
+using testing::TemporaryDirectory;
+
+const std::string kPlexus = std::string(PLEXUS_BINARY_DIR) + "/bin/plexus";
+const std::string kExample = std::string(PLEXUS_SOURCE_DIR) + "/configs/examples/closed_loop.xml";
+
+struct RecordedMessage {
+  std::uint64_t log_time_ns = 0;
+  std::vector<std::uint8_t> data;
+};
+
+struct Recording {
+  std::map<std::string, monitor::McapChannel> channels;  // by topic
+  std::map<std::string, std::string> schemas;            // topic -> schema encoding + text
+  std::map<std::string, std::vector<RecordedMessage>> messages;  // by topic, in file order
+};
+
+Recording ReadRecording(const std::string& path) {
+  Recording recording;
+  auto reader = monitor::McapReader::Open(path);
+  EXPECT_TRUE(reader.ok()) << reader.message();
+  if (!reader.ok()) return recording;
+  EXPECT_FALSE(reader->scanned()) << reader->note();
+  for (const auto& [id, channel] : reader->channels()) {
+    recording.channels[channel.topic] = channel;
+    auto schema = reader->schemas().find(channel.schema_id);
+    if (schema != reader->schemas().end()) {
+      recording.schemas[channel.topic] =
+          schema->second.encoding + "\n" +
+          std::string(schema->second.data.begin(), schema->second.data.end());
+    }
+  }
+  for (;;) {
+    auto next = reader->Next();
+    EXPECT_TRUE(next.ok()) << next.message();
+    if (!next.ok() || *next == nullptr) break;
+    const monitor::McapMessage& message = **next;
+    recording.messages[reader->channels().at(message.channel_id).topic].push_back(
+        {message.log_time_ns, {message.data.begin(), message.data.end()}});
+  }
+  return recording;
+}
+
+TEST(Record, WritesCdrMessagesWithOmgIdlSchemasAndTheWritersQos) {
+  TemporaryDirectory output;
+  ChildProcess host({kPlexus, "run", kExample, "--domain", "83", "--duration", "60",
+                     "--output-dir", output.str()});
+  const std::string path = (output / "run.mcap").string();
+  ProcessResult record = RunProcess({kPlexus, "record", "setpoint", "plant_*", "-o", path,
+                                     "--duration", "3", "--domain", "83", "--expect",
+                                     "topics==2", "--expect", "messages>=100"});
+  ASSERT_EQ(record.exit_code, 0) << record.err;
+  EXPECT_THAT(record.out, MatchesRegex("recorded 2 topics, [0-9]+ messages, [0-9.]+ KiB in "
+                                       "[0-9.]+ s to .*run.mcap\n"));
+  const Recording recording = ReadRecording(path);
+  ASSERT_EQ(recording.channels.size(), 2u);
+  const monitor::McapChannel& setpoint = recording.channels.at("setpoint");
+  EXPECT_EQ(setpoint.message_encoding, "cdr");
+  EXPECT_EQ(setpoint.metadata.at("dds.type_name"), "plexus::msg::Scalar");
+  EXPECT_EQ(setpoint.metadata.at("dds.reliability"), "RELIABLE");
+  EXPECT_EQ(setpoint.metadata.at("dds.durability"), "VOLATILE");
+  EXPECT_THAT(recording.schemas.at("setpoint"),
+              AllOf(HasSubstr("omgidl\n"), HasSubstr("module plexus"), HasSubstr("struct Scalar"),
+                    HasSubstr("struct SampleHeader")));
+  EXPECT_TRUE(recording.channels.count("plant_output"));
+  // 3 s of a 100 Hz topic, less the time discovery took.
+  EXPECT_GT(recording.messages.at("setpoint").size(), 100u);
+}
+
+TEST(Record, SigintEndsTheRecordingWithEverySampleReceivedInTheFile) {
+  TemporaryDirectory output;
+  ChildProcess host({kPlexus, "run", kExample, "--domain", "84", "--duration", "60",
+                     "--output-dir", output.str()});
+  const std::string path = (output / "interrupted.mcap").string();
+  ChildProcess record({kPlexus, "record", "-a", "-o", path, "--domain", "84"});
+  ASSERT_TRUE(record.WaitForStderr("recording \"setpoint\"", std::chrono::seconds(20)));
+  std::this_thread::sleep_for(std::chrono::seconds(1));  // let samples flow: not a timing check
+  record.Signal(SIGINT);
+  ProcessResult ended = record.Wait(std::chrono::seconds(20));
+  ASSERT_EQ(ended.exit_code, 0) << ended.err;
+  const Recording recording = ReadRecording(path);
+  std::size_t messages = 0;
+  for (const auto& [topic, list] : recording.messages) messages += list.size();
+  // What the recorder reported is what the file holds, and the file is complete (not scanned).
+  EXPECT_THAT(ended.out, HasSubstr(" " + std::to_string(messages) + " messages"));
+  EXPECT_GT(messages, 0u);
+}
+
+TEST(RecordPlay, ARecordingPlayedBackIsRecordedAgainSampleForSampleInOrder) {
+  TemporaryDirectory output;
+  const std::string first = (output / "first.mcap").string();
+  const std::string second = (output / "second.mcap").string();
+  {
+    ChildProcess host({kPlexus, "run", kExample, "--domain", "85", "--duration", "60",
+                       "--output-dir", output.str()});
+    ProcessResult record = RunProcess({kPlexus, "record", "setpoint", "command", "-o", first,
+                                       "--duration", "2", "--domain", "85", "--expect",
+                                       "topics==2"});
+    ASSERT_EQ(record.exit_code, 0) << record.err;
+  }
+  // Played on a domain of its own, where the second recorder is the only reader.
+  ChildProcess rerecord({kPlexus, "record", "-a", "-o", second, "--domain", "86"});
+  // --rate 4 plays the 2 s in about 0.5 s; how long it took is not asserted (no timing in tests).
+  ProcessResult play = RunProcess({kPlexus, "play", first, "--rate", "4", "--wait-readers", "1",
+                                   "--domain", "86", "--timeout", "60"});
+  ASSERT_EQ(play.exit_code, 0) << play.err;
+  rerecord.Signal(SIGINT);
+  ProcessResult ended = rerecord.Wait(std::chrono::seconds(20));
+  ASSERT_EQ(ended.exit_code, 0) << ended.err;
+
+  const Recording original = ReadRecording(first);
+  const Recording replayed = ReadRecording(second);
+  ASSERT_EQ(replayed.channels.size(), 2u);
+  for (const char* topic : {"setpoint", "command"}) {
+    const auto& before = original.messages.at(topic);
+    const auto& after = replayed.messages.at(topic);
+    ASSERT_EQ(after.size(), before.size()) << topic;
+    for (std::size_t i = 0; i < before.size(); ++i) {
+      ASSERT_EQ(after[i].data, before[i].data) << topic << " sample " << i;
+    }
+    // Played with the writer's QoS and type: readers saw what they saw from the original.
+    EXPECT_EQ(replayed.channels.at(topic).metadata.at("dds.reliability"),
+              original.channels.at(topic).metadata.at("dds.reliability"));
+    EXPECT_EQ(replayed.channels.at(topic).metadata.at("dds.type_name"),
+              original.channels.at(topic).metadata.at("dds.type_name"));
+  }
+}
+
+}  // namespace
+}  // namespace plexus

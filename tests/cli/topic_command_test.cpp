@@ -1,0 +1,210 @@
+// plexus topic list | info | echo | hz | bw | delay | pub, run as users run them, against live
+// Plexus hosts and against dds_peer, a plain Fast DDS program (tests/tools/dds_peer.cpp, no
+// Plexus code in it), on loopback. Each test has a DDS domain id of its own (70-79).
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "support/files.h"
+#include "support/process.h"
+
+namespace plexus {
+namespace {
+
+using ::testing::AllOf;
+using ::testing::HasSubstr;
+using ::testing::Not;
+using testing::ChildProcess;
+using testing::ProcessResult;
+using testing::RunProcess;
+using testing::TemporaryDirectory;
+
+const std::string kPlexus = std::string(PLEXUS_BINARY_DIR) + "/bin/plexus";
+const std::string kPeer = PLEXUS_DDS_PEER;
+const std::string kExample = std::string(PLEXUS_SOURCE_DIR) + "/configs/examples/closed_loop.xml";
+
+// The example closed loop on the wall clock (its three topics exported to DDS, 100 Hz setpoint).
+ChildProcess RunExample(const std::string& domain, const TemporaryDirectory& output) {
+  return ChildProcess({kPlexus, "run", kExample, "--domain", domain, "--duration", "60",
+                       "--output-dir", output.str()});
+}
+
+std::size_t Count(const std::string& text, const std::string& part) {
+  std::size_t count = 0;
+  for (auto at = text.find(part); at != std::string::npos; at = text.find(part, at + 1)) ++count;
+  return count;
+}
+
+TEST(TopicList, ShowsAHostsTopicsWithTypesAndCountsAndWithVItsProcess) {
+  TemporaryDirectory output;
+  ChildProcess host = RunExample("70", output);
+  ProcessResult list = RunProcess({kPlexus, "topic", "list", "--domain", "70", "--timeout", "20",
+                                   "--expect", "topics>=4"});
+  ASSERT_EQ(list.exit_code, 0) << list.err;
+  EXPECT_THAT(list.out, AllOf(HasSubstr("setpoint [plexus::msg::Scalar] 1 writer, 0 readers"),
+                              HasSubstr("plant_output [plexus::msg::Scalar] 1 writer, 0 readers"),
+                              HasSubstr("plexus/log [plexus::msg::LogEntry] 1 writer")));
+  EXPECT_THAT(list.err, HasSubstr("topics>=4: measured"));
+
+  ProcessResult verbose = RunProcess({kPlexus, "topic", "list", "-v", "--domain", "70"});
+  ASSERT_EQ(verbose.exit_code, 0) << verbose.err;
+  EXPECT_THAT(verbose.out, AllOf(HasSubstr("writer "), HasSubstr("of plexus/closed_loop (pid "),
+                                 HasSubstr("RELIABLE, VOLATILE, deadline infinite")));
+}
+
+TEST(TopicList, AFailedExpectationExitsOneAndBadArgumentsThree) {
+  ProcessResult none = RunProcess({kPlexus, "topic", "list", "--domain", "71", "--timeout", "0.5",
+                                   "--expect", "topics>=1"});
+  EXPECT_EQ(none.exit_code, 1) << none.err;
+  EXPECT_THAT(none.err, HasSubstr("topics>=1: measured 0, FAILED"));
+
+  ProcessResult misspelt =
+      RunProcess({kPlexus, "topic", "list", "--domain", "71", "--expect", "topic>=1"});
+  EXPECT_EQ(misspelt.exit_code, 3);
+  EXPECT_THAT(misspelt.err, HasSubstr("unknown metric \"topic\""));
+  ProcessResult unknown_verb = RunProcess({kPlexus, "topic", "show"});
+  EXPECT_EQ(unknown_verb.exit_code, 3);
+  EXPECT_THAT(unknown_verb.err, HasSubstr("topic verbs: list, info, echo, hz, bw, delay, pub"));
+  ProcessResult bad_domain = RunProcess({kPlexus, "topic", "list", "--domain", "300"});
+  EXPECT_EQ(bad_domain.exit_code, 3);
+}
+
+TEST(TopicInfo, ExplainsWhyABestEffortWriterAndAReliableReaderDoNotMatch) {
+  ChildProcess writer({kPeer, "publish", "--domain", "72", "--topic", "mismatch", "--rate", "10",
+                       "--reliability", "best_effort"});
+  ChildProcess reader({kPeer, "subscribe", "--domain", "72", "--topic", "mismatch",
+                       "--reliability", "reliable"});
+  ProcessResult info = RunProcess({kPlexus, "topic", "info", "mismatch", "--domain", "72",
+                                   "--timeout", "20", "--expect", "writers==1", "--expect",
+                                   "readers==1"});
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_THAT(info.out, AllOf(HasSubstr("topic mismatch: 1 writer, 1 reader"),
+                              HasSubstr("NO MATCH"),
+                              HasSubstr("offered BEST_EFFORT"),
+                              HasSubstr("requested RELIABLE"),
+                              HasSubstr("the writer offers BEST_EFFORT but the reader requests "
+                                        "RELIABLE")));
+  ProcessResult expect_match = RunProcess({kPlexus, "topic", "info", "mismatch", "--domain", "72",
+                                           "--timeout", "3", "--expect", "matched>=1"});
+  EXPECT_EQ(expect_match.exit_code, 1);
+  EXPECT_THAT(expect_match.err, HasSubstr("matched>=1: measured 0, FAILED"));
+}
+
+TEST(TopicEcho, PrintsPlexusSamplesAsYamlJsonOrOneField) {
+  TemporaryDirectory output;
+  ChildProcess host = RunExample("73", output);
+  ProcessResult yaml = RunProcess(
+      {kPlexus, "topic", "echo", "setpoint", "-n", "3", "--domain", "73", "--timeout", "20"});
+  ASSERT_EQ(yaml.exit_code, 0) << yaml.err;
+  EXPECT_EQ(Count(yaml.out, "---\n"), 3u) << yaml.out;
+  EXPECT_THAT(yaml.out, AllOf(HasSubstr("header:\n  stamp_ns: "), HasSubstr("\n  seq: "),
+                              HasSubstr("\nvalue: ")));
+
+  ProcessResult json = RunProcess({kPlexus, "topic", "echo", "setpoint", "--once", "--json",
+                                   "--domain", "73", "--timeout", "20"});
+  ASSERT_EQ(json.exit_code, 0) << json.err;
+  EXPECT_THAT(json.out, AllOf(HasSubstr("{\"header\":{\"stamp_ns\":"), HasSubstr("\"value\":")));
+  EXPECT_EQ(Count(json.out, "\n"), 1u);
+
+  ProcessResult field = RunProcess({kPlexus, "topic", "echo", "setpoint", "--once", "--field",
+                                    "header.seq", "--domain", "73", "--timeout", "20"});
+  ASSERT_EQ(field.exit_code, 0) << field.err;
+  EXPECT_THAT(field.out, Not(HasSubstr("value")));
+
+  ProcessResult bad_field = RunProcess({kPlexus, "topic", "echo", "setpoint", "--once", "--field",
+                                        "vlaue", "--domain", "73", "--timeout", "20"});
+  EXPECT_EQ(bad_field.exit_code, 3);
+  EXPECT_THAT(bad_field.err, HasSubstr("fields: header, value"));
+}
+
+TEST(TopicEcho, DecodesAForeignFastDdsTypeThroughTypeDiscovery) {
+  ChildProcess peer({kPeer, "publish", "--domain", "74", "--topic", "readings", "--rate", "20"});
+  ProcessResult echo = RunProcess(
+      {kPlexus, "topic", "echo", "readings", "-n", "2", "--domain", "74", "--timeout", "20"});
+  ASSERT_EQ(echo.exit_code, 0) << echo.err;
+  EXPECT_THAT(echo.out, AllOf(HasSubstr("value: "), HasSubstr("label: reading-")));
+}
+
+TEST(TopicEcho, SaysWhyATypeWithoutTypeObjectsCannotBeDecoded) {
+  ChildProcess peer({kPeer, "publish", "--domain", "75", "--topic", "opaque", "--rate", "20",
+                     "--no-type-object"});
+  ProcessResult echo = RunProcess(
+      {kPlexus, "topic", "echo", "opaque", "--once", "--domain", "75", "--timeout", "20"});
+  EXPECT_EQ(echo.exit_code, 1);
+  EXPECT_THAT(echo.err, AllOf(HasSubstr("cannot decode topic \"opaque\""),
+                              HasSubstr("is not a Plexus type, no --idl file defines it"),
+                              HasSubstr("hz`, `bw` and `record` work without the type")));
+  // The same samples decode with the IDL given by hand.
+  ProcessResult with_idl = RunProcess({kPlexus, "topic", "echo", "opaque", "--once", "--idl",
+                                       PLEXUS_DDS_PEER_IDL, "--domain", "75", "--timeout", "20"});
+  ASSERT_EQ(with_idl.exit_code, 0) << with_idl.err;
+  EXPECT_THAT(with_idl.out, HasSubstr("label: reading-"));
+}
+
+TEST(TopicHz, MeasuresAPlainFastDdsPublisherWithoutItsType) {
+  ChildProcess peer({kPeer, "publish", "--domain", "76", "--topic", "opaque", "--rate", "50",
+                     "--no-type-object"});
+  ProcessResult hz = RunProcess({kPlexus, "topic", "hz", "opaque", "--duration", "3", "--domain",
+                                 "76", "--timeout", "30", "--expect", "rate>=40", "--expect",
+                                 "rate<=60", "--expect", "samples>=50"});
+  EXPECT_EQ(hz.exit_code, 0) << hz.out << hz.err;
+  EXPECT_THAT(hz.out, AllOf(HasSubstr("average rate: "), HasSubstr("std dev")));
+  ProcessResult bw = RunProcess({kPlexus, "topic", "bw", "opaque", "--duration", "2", "--domain",
+                                 "76", "--timeout", "30", "--expect", "size_min>=32"});
+  EXPECT_EQ(bw.exit_code, 0) << bw.out << bw.err;
+  // Too high a bar fails, with exit code 1.
+  ProcessResult too_fast = RunProcess({kPlexus, "topic", "hz", "opaque", "--duration", "1.5",
+                                       "--domain", "76", "--timeout", "30", "--expect",
+                                       "rate>=500"});
+  EXPECT_EQ(too_fast.exit_code, 1);
+  EXPECT_THAT(too_fast.err, HasSubstr("rate>=500: measured"));
+}
+
+TEST(TopicDelay, MeasuresFromTheHeaderStampOfAHost) {
+  TemporaryDirectory output;
+  ChildProcess host = RunExample("77", output);
+  ProcessResult delay = RunProcess({kPlexus, "topic", "delay", "setpoint", "--duration", "2",
+                                    "--domain", "77", "--timeout", "30", "--expect",
+                                    "samples>=50", "--expect", "delay_max<0.5"});
+  EXPECT_EQ(delay.exit_code, 0) << delay.out << delay.err;
+  EXPECT_THAT(delay.out, HasSubstr("average delay: "));
+}
+
+TEST(TopicPub, PublishesYamlValuesThatEchoReads) {
+  ChildProcess echo({kPlexus, "topic", "echo", "commanded", "--once", "--domain", "78",
+                     "--timeout", "30"});
+  ProcessResult pub = RunProcess({kPlexus, "topic", "pub", "commanded", "plexus::msg::Scalar",
+                                  "{value: 2.5}", "--rate", "5", "--times", "40", "--domain", "78",
+                                  "--expect", "readers>=1"});
+  ProcessResult echoed = echo.Wait(std::chrono::seconds(30));
+  EXPECT_EQ(pub.exit_code, 0) << pub.err;
+  ASSERT_EQ(echoed.exit_code, 0) << echoed.err;
+  EXPECT_THAT(echoed.out, HasSubstr("value: 2.5"));
+  // header.seq was filled in (left 0 in the values).
+  EXPECT_THAT(echoed.out, Not(HasSubstr("seq: 0\n")));
+
+  ProcessResult bad_value = RunProcess({kPlexus, "topic", "pub", "commanded",
+                                        "plexus::msg::Scalar", "{vlaue: 2.5}", "--once",
+                                        "--domain", "78"});
+  EXPECT_EQ(bad_value.exit_code, 3);
+  EXPECT_THAT(bad_value.err, HasSubstr("no field \"vlaue\" in plexus::msg::Scalar"));
+  ProcessResult bad_type =
+      RunProcess({kPlexus, "topic", "pub", "commanded", "plexus::msg::Scalr", "{}", "--once"});
+  EXPECT_EQ(bad_type.exit_code, 3);
+  EXPECT_THAT(bad_type.err, HasSubstr("unknown type plexus::msg::Scalr"));
+}
+
+TEST(TopicList, StatisticsTopicsAppearWhenAHostRunsWithStatistics) {
+  TemporaryDirectory output;
+  ChildProcess host({kPlexus, "run", kExample, "--domain", "79", "--duration", "60",
+                     "--statistics", "--output-dir", output.str()});
+  ProcessResult info = RunProcess({kPlexus, "topic", "info",
+                                   "_fastdds_statistics_publication_throughput", "--domain", "79",
+                                   "--timeout", "20", "--expect", "writers>=1"});
+  EXPECT_EQ(info.exit_code, 0) << info.out << info.err;
+  EXPECT_THAT(info.out, HasSubstr("eprosima::fastdds::statistics::"));
+}
+
+}  // namespace
+}  // namespace plexus
