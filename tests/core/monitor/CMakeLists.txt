@@ -1,1 +1,2 @@
 # Tests of core/src/monitor (the DDS tools' library), one executable per source.
+plexus_test(qos_match_test SOURCES qos_match_test.cpp LIBRARIES plexus)
