@@ -1,2 +1,3 @@
 # Tests of core/src/monitor (the DDS tools' library), one executable per source.
 plexus_test(qos_match_test SOURCES qos_match_test.cpp LIBRARIES plexus)
+plexus_test(expectation_test SOURCES expectation_test.cpp LIBRARIES plexus)
