@@ -9,4 +9,5 @@ plexus_test(plexus_reflect_test
     idl_parser_test.cpp
     cdr_decoder_test.cpp
     fields_test.cpp
+    idl_writer_test.cpp
   LIBRARIES plexus_reflect plexus_base plexus_msgs reflect_test_msgs fastcdr fastrtps)
