@@ -10,4 +10,6 @@ plexus_test(plexus_reflect_test
     cdr_decoder_test.cpp
     fields_test.cpp
     idl_writer_test.cpp
-  LIBRARIES plexus_reflect plexus_base plexus_msgs reflect_test_msgs fastcdr fastrtps)
+    value_text_test.cpp
+  LIBRARIES plexus_reflect plexus_base plexus_msgs reflect_test_msgs fastcdr fastrtps
+            yaml-cpp)
