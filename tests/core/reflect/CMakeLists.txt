@@ -9,4 +9,7 @@ plexus_test(plexus_reflect_test
     idl_parser_test.cpp
     cdr_decoder_test.cpp
     fields_test.cpp
-  LIBRARIES plexus_reflect plexus_base plexus_msgs reflect_test_msgs fastcdr fastrtps)
+    idl_writer_test.cpp
+    value_text_test.cpp
+  LIBRARIES plexus_reflect plexus_base plexus_msgs reflect_test_msgs fastcdr fastrtps
+            yaml-cpp)
