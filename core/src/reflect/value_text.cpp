@@ -76,59 +76,42 @@ bool IsPlainSafe(std::string_view text) {
   // What YAML 1.1 readers (PyYAML) take for a bool or null, whatever its case; YAML 1.2 is
   // stricter. (PyYAML leaves y and n strings, so that fields named y stay unquoted.)
   std::string lower(text);
-  std::transform(lower.begin(), lower.end(), lower.begin(),
-                 [](char c) { return static_cast<char>(std::tolower(static_cast<unsigned char>(c))); });
+  std::transform(lower.begin(), lower.end(), lower.begin(), [](char c) {
+    return static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  });
   constexpr std::string_view kSpecial[] = {"true", "false", "yes", "no", "on", "off", "null"};
   return std::find(std::begin(kSpecial), std::end(kSpecial), lower) == std::end(kSpecial);
 }
 
-std::string HexEscape(const char* format, char c) {
-  char escaped[8];
-  std::snprintf(escaped, sizeof(escaped), format, static_cast<unsigned char>(c));
-  return escaped;
+// Double-quoted, with the escapes that YAML and JSON share and, for the other control
+// characters, YAML's \xNN (and \0) or JSON's \u00NN. Other bytes stay as they are (UTF-8).
+std::string Quoted(std::string_view text, bool json) {
+  constexpr std::string_view kSpecial = "\"\\\n\t\r";
+  constexpr std::string_view kEscapes[] = {"\\\"", "\\\\", "\\n", "\\t", "\\r"};
+  std::string quoted = "\"";
+  for (char c : text) {
+    const std::size_t special = kSpecial.find(c);
+    if (special != std::string_view::npos) {
+      quoted += kEscapes[special];
+    } else if (c == '\0' && !json) {
+      quoted += "\\0";
+    } else if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) {
+      char escaped[8];
+      std::snprintf(escaped, sizeof(escaped), json ? "\\u%04x" : "\\x%02x",
+                    static_cast<unsigned char>(c));
+      quoted += escaped;
+    } else {
+      quoted += c;
+    }
+  }
+  return quoted + "\"";
 }
 
 std::string YamlString(std::string_view text) {
-  if (IsPlainSafe(text)) return std::string(text);
-  std::string quoted = "\"";
-  for (char c : text) {
-    switch (c) {
-      case '"': quoted += "\\\""; break;
-      case '\\': quoted += "\\\\"; break;
-      case '\n': quoted += "\\n"; break;
-      case '\t': quoted += "\\t"; break;
-      case '\r': quoted += "\\r"; break;
-      case '\0': quoted += "\\0"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) {
-          quoted += HexEscape("\\x%02x", c);
-        } else {
-          quoted += c;
-        }
-    }
-  }
-  return quoted + "\"";
+  return IsPlainSafe(text) ? std::string(text) : Quoted(text, /*json=*/false);
 }
 
-std::string JsonString(std::string_view text) {
-  std::string quoted = "\"";
-  for (char c : text) {
-    switch (c) {
-      case '"': quoted += "\\\""; break;
-      case '\\': quoted += "\\\\"; break;
-      case '\n': quoted += "\\n"; break;
-      case '\t': quoted += "\\t"; break;
-      case '\r': quoted += "\\r"; break;
-      default:
-        if (static_cast<unsigned char>(c) < 0x20 || c == 0x7F) {
-          quoted += HexEscape("\\u%04x", c);
-        } else {
-          quoted += c;
-        }
-    }
-  }
-  return quoted + "\"";
-}
+std::string JsonString(std::string_view text) { return Quoted(text, /*json=*/true); }
 
 // The type of a struct's field, or nullptr when the type does not describe the value.
 const Type* FieldType(const Type* type, std::size_t index, const std::string& name) {
@@ -367,8 +350,8 @@ std::optional<double> ParseReal(std::string_view text, bool& out_of_range) {
 
 std::string IntegerRange(Primitive primitive) {
   const std::size_t bits = 8 * PrimitiveSize(primitive);
-  const std::uint64_t all = bits == 64 ? std::numeric_limits<std::uint64_t>::max()
-                                       : (std::uint64_t{1} << bits) - 1;
+  const std::uint64_t all =
+      bits == 64 ? std::numeric_limits<std::uint64_t>::max() : (std::uint64_t{1} << bits) - 1;
   if (!IsSigned(primitive)) return "0 to " + std::to_string(all);
   const std::uint64_t max = all >> 1;
   return "-" + std::to_string(max + 1) + " to " + std::to_string(max);
@@ -414,8 +397,7 @@ class TextParser {
       const auto member = std::find_if(type.members.begin(), type.members.end(),
                                        [&](const Member& m) { return m.name == name; });
       if (member == type.members.end()) {
-        return Fail("no field \"" + name + "\" in " + type.name + "; fields: " +
-                    MemberNames(type));
+        return Fail("no field \"" + name + "\" in " + type.name + "; fields: " + MemberNames(type));
       }
       const auto index = static_cast<std::size_t>(member - type.members.begin());
       if (given[index]) return Fail("field \"" + name + "\" is given twice");
@@ -570,8 +552,7 @@ class TextParser {
 
   bool Fail(std::string message) {
     // "value.x: ..."; at the root the message stands alone.
-    const std::string_view where =
-        std::string_view(path_).substr(path_.starts_with('.') ? 1 : 0);
+    const std::string_view where = std::string_view(path_).substr(path_.starts_with('.') ? 1 : 0);
     error_ = where.empty() ? std::move(message) : std::string(where) + ": " + message;
     return false;
   }

@@ -75,8 +75,9 @@ struct TextOptions {
   std::size_t truncate_length = 0;
 };
 
-// Formatting follows the value; the type gives float precision and names nothing that the value
-// does not hold, so a value of another shape is still printed, as it is.
+// Both print what the value holds, which should have the shape of `type` (decoded samples do);
+// the type gives float fields their float precision. A value of another shape is still printed,
+// as it is, rather than refused. JSON is never truncated: it is for programs.
 std::string FormatYaml(const Type& type, const Value& value, const TextOptions& options = {});
 std::string FormatJson(const Type& type, const Value& value);
 

@@ -174,8 +174,8 @@ TEST(FormatYaml, WritesNestedStructsAsIndentedBlocks) {
 TEST(FormatYaml, WritesListsInBlockOrFlowStyle) {
   Value value = DefaultValue(Command());
   At(value, "values") = Reals({1, 2.5, -3, 0, 1e21});
-  At(value, "path") = List({Struct({{"x", Real(1)}, {"y", Real(2)}}),
-                            Struct({{"x", Real(3)}, {"y", Real(4)}})});
+  At(value, "path") =
+      List({Struct({{"x", Real(1)}, {"y", Real(2)}}), Struct({{"x", Real(3)}, {"y", Real(4)}})});
   At(value, "rows") = List({Reals({1, 2}), Reals({}), Reals({3})});
   At(value, "name") = Text("ab c");
   At(value, "mode") = Enum(1, "MEDIUM");
@@ -295,7 +295,7 @@ TEST(FormatJson, WritesOneCompactLine) {
   EXPECT_THAT(json, ::testing::HasSubstr(R"("doubles":["nan","inf",-0.0,1.0e+21,)"));
 }
 
-TEST(ParseValueText, RoundTripsEveryField) { 
+TEST(ParseValueText, RoundTripsEveryField) {
   ExpectRoundTrips(LinkedType("reflect_test::Everything"), FullEverything());
 }
 
@@ -387,9 +387,12 @@ TEST(ParseValueText, ErrorsNameTheFieldAndTheChoices) {
   EXPECT_EQ(ErrorOf(Command(), "{values: [1]}"), "values: 1 element given, the array has 5");
   EXPECT_EQ(ErrorOf(Command(), "{ids: [1, 2, 3, 4]}"),
             "ids: 4 elements given, the sequence holds at most 3");
-  EXPECT_EQ(ErrorOf(Command(), "{mode: FAST}"), "mode: no enumerator \"FAST\"; enumerators: SLOW, MEDIUM");
-  EXPECT_EQ(ErrorOf(Command(), "{mode: 2}"), "mode: no enumerator \"2\"; enumerators: SLOW, MEDIUM");
-  EXPECT_EQ(ErrorOf(Command(), "{small: 128}"), "small: 128 is out of range for int8 (-128 to 127)");
+  EXPECT_EQ(ErrorOf(Command(), "{mode: FAST}"),
+            "mode: no enumerator \"FAST\"; enumerators: SLOW, MEDIUM");
+  EXPECT_EQ(ErrorOf(Command(), "{mode: 2}"),
+            "mode: no enumerator \"2\"; enumerators: SLOW, MEDIUM");
+  EXPECT_EQ(ErrorOf(Command(), "{small: 128}"),
+            "small: 128 is out of range for int8 (-128 to 127)");
   EXPECT_EQ(ErrorOf(Command(), "{port: -1}"), "port: -1 is out of range for uint16 (0 to 65535)");
   EXPECT_EQ(ErrorOf(Command(), "{ids: [99999999999999999999]}"),
             "ids[0]: 99999999999999999999 is out of range for int32 (-2147483648 to 2147483647)");
@@ -418,7 +421,8 @@ TEST(ParseValueText, ErrorsNameTheFieldAndTheChoices) {
 TEST(ParseValueText, IntegersUseTheirWholeRange) {
   const Type& everything = LinkedType("reflect_test::Everything");
   Result<Value> value = ParseValueText(
-      everything, "{u64: 18446744073709551615, i64: -9223372036854775808, ll: 9223372036854775807}");
+      everything,
+      "{u64: 18446744073709551615, i64: -9223372036854775808, ll: 9223372036854775807}");
   ASSERT_TRUE(value.ok()) << value.message();
   EXPECT_EQ(At(*value, "u64"), Uint(UINT64_MAX));
   EXPECT_EQ(At(*value, "i64"), Int(INT64_MIN));
