@@ -38,14 +38,14 @@
 // range, string bounds (wstring in characters), one character for char / wchar, no NUL in
 // strings. Numbers may be quoted; floats also take .nan, .inf, -.inf, nan, inf, -inf, and
 // integers; a float field is rounded to float. Enums take an enumerator's name or value. A
-// string field takes any scalar as text (`{text: 12}` is "12"). An empty text, `{}` or a null
-// field (`header:` with nothing after it) leaves the default. Errors name the field and the
-// valid choices:
+// string field takes any scalar as text (`{text: 12}` is "12"). An empty text, `{}` or a struct
+// field given as null (`header:` with nothing after it) leaves the default; null for any other
+// field is an error. Errors name the field path and the valid choices:
 //   no field "vlaue" in plexus::msg::Scalar; fields: header, value
 //   value.x: "abc" is not a number (double)
 //   values: 6 elements given, the array has 5
 //   mode: no enumerator "FAST"; enumerators: SLOW, MEDIUM
-//   YAML syntax error at line 1, column 8: end of map flow not found
+//   YAML syntax error at line 1, column 1: end of map flow not found
 //
 // ParseValueText(t, FormatYaml(t, v)) == v and ParseValueText(t, FormatJson(t, v)) == v for every
 // v of the shape of t (as decoded samples are) unless the YAML was truncated.
