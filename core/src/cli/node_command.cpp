@@ -54,6 +54,41 @@ std::string DotEscape(const std::string& text) {
   return escaped;
 }
 
+// Runs Graphviz' `dot -Tsvg -o PATH` with the graph on its stdin (no shell: any path is safe).
+// Returns why it failed, or "".
+std::string RenderSvg(const std::string& dot, const std::string& path) {
+  int pipe_fds[2];
+  if (pipe(pipe_fds) != 0) return "cannot start Graphviz' dot: no pipe";
+  const pid_t child = fork();
+  if (child == 0) {
+    dup2(pipe_fds[0], STDIN_FILENO);
+    close(pipe_fds[0]);
+    close(pipe_fds[1]);
+    execlp("dot", "dot", "-Tsvg", "-o", path.c_str(), static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  close(pipe_fds[0]);
+  if (child < 0) {
+    close(pipe_fds[1]);
+    return "cannot start Graphviz' dot";
+  }
+  for (std::size_t written = 0; written < dot.size();) {
+    const ssize_t n = write(pipe_fds[1], dot.data() + written, dot.size() - written);
+    if (n <= 0) break;
+    written += static_cast<std::size_t>(n);
+  }
+  close(pipe_fds[1]);
+  int status = 0;
+  waitpid(child, &status, 0);
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return "";
+  if (WIFEXITED(status) && WEXITSTATUS(status) == 127) {
+    return "cannot render " + path +
+           ": Graphviz' dot is not installed (Debian: apt-get install graphviz); write a .dot "
+           "file instead";
+  }
+  return "Graphviz' dot failed to render " + path + " (see its message above)";
+}
+
 }  // namespace
 
 int NodeCommand(const std::vector<std::string>& argv) {
@@ -101,6 +136,8 @@ int NodeCommand(const std::vector<std::string>& argv) {
   return ReportExpectations(*settings, MeasureParticipants(graph));
 }
 
+namespace {
+
 // Participants are boxes, topics ellipses; an edge per writer (participant -> topic) and per
 // reader (topic -> participant), red and dashed where its QoS matches no peer's.
 std::string GraphDot(const DomainSnapshot& graph) {
@@ -138,6 +175,8 @@ std::string GraphDot(const DomainSnapshot& graph) {
   return dot;
 }
 
+}  // namespace
+
 int GraphCommand(const std::vector<std::string>& argv) {
   const std::vector<OptionSpec> options = {
       {"output", "FILE", "write FILE.dot, or FILE.svg rendered by Graphviz' dot (default: DOT "
@@ -170,19 +209,8 @@ int GraphCommand(const std::vector<std::string>& argv) {
     file << dot;
     if (!file) return Fail(kExitFailed, "cannot write " + output);
   } else {
-    // dot reads the graph on its stdin and writes the SVG itself.
-    FILE* pipe = popen(("dot -Tsvg -o '" + output + "' 2>&1").c_str(), "w");
-    if (pipe == nullptr) return Fail(kExitFailed, "cannot start Graphviz' dot");
-    std::fwrite(dot.data(), 1, dot.size(), pipe);
-    const int status = pclose(pipe);
-    if (status != 0) {
-      return Fail(kExitFailed,
-                  WIFEXITED(status) && WEXITSTATUS(status) == 127
-                      ? "cannot render " + output +
-                            ": Graphviz' dot is not installed (Debian: apt-get install graphviz); "
-                            "write a .dot file instead"
-                      : "Graphviz' dot failed to render " + output);
-    }
+    const std::string failure = RenderSvg(dot, output);
+    if (!failure.empty()) return Fail(kExitFailed, failure);
   }
   if (!output.empty()) {
     std::fprintf(stderr, "wrote %s: %zu participants, %zu topics\n", output.c_str(),

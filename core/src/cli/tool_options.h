@@ -6,6 +6,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -13,6 +14,7 @@
 #include <vector>
 
 #include "cli/arguments.h"
+#include "cli/graph_loading.h"  // Fail, kPluginOption
 #include "monitor/domain_view.h"
 #include "monitor/expectation.h"
 #include "monitor/type_catalog.h"

@@ -373,9 +373,9 @@ int TopicMeasure(const std::vector<std::string>& argv, Measure measure) {
       {"duration", "SECONDS", "measure this long, print once and exit"},
       kDomainOption, kTimeoutOption, kExpectOption, kIdlOption, kPluginOption};
   const std::vector<monitor::MetricSpec> metrics =
-      measure == Measure::kRate        ? monitor::RateWindow::MetricSpecs()
-      : measure == Measure::kBandwidth ? monitor::BandwidthWindow::MetricSpecs()
-                                       : monitor::DelayWindow::MetricSpecs();
+      measure == Measure::kRate        ? monitor::RateMetricSpecs()
+      : measure == Measure::kBandwidth ? monitor::BandwidthMetricSpecs()
+                                       : monitor::DelayMetricSpecs();
   std::string error;
   auto arguments = ParseArguments(argv, options, error);
   if (!arguments) return Fail(kExitBadArguments, error);
@@ -484,9 +484,9 @@ int TopicMeasure(const std::vector<std::string>& argv, Measure measure) {
   auto report = [&] {
     std::lock_guard lock(mutex);
     switch (measure) {
-      case Measure::kRate: return rate.Format();
-      case Measure::kBandwidth: return bandwidth.Format();
-      case Measure::kDelay: return delay.Format();
+      case Measure::kRate: return monitor::FormatRate(rate.Report());
+      case Measure::kBandwidth: return monitor::FormatBandwidth(bandwidth.Report());
+      case Measure::kDelay: return monitor::FormatDelay(delay.Report());
     }
     return std::string();
   };
@@ -503,9 +503,9 @@ int TopicMeasure(const std::vector<std::string>& argv, Measure measure) {
   std::map<std::string, double> measured;
   {
     std::lock_guard lock(mutex);
-    measured = measure == Measure::kRate        ? rate.Metrics()
-               : measure == Measure::kBandwidth ? bandwidth.Metrics()
-                                                : delay.Metrics();
+    measured = measure == Measure::kRate        ? monitor::Metrics(rate.Report())
+               : measure == Measure::kBandwidth ? monitor::Metrics(bandwidth.Report())
+                                                : monitor::Metrics(delay.Report());
   }
   return ReportExpectations(*settings, measured);
 }

@@ -85,7 +85,7 @@ void ApplyCommon(const EndpointQos& qos, EndpointDdsQos& endpoint) {
   }
   endpoint.data_sharing().off();  // as Plexus hosts (docs/architecture.md, Fast DDS settings)
   endpoint.endpoint().history_memory_policy =
-      eprosima::fastrtps::rtps::DYNAMIC_REALLOC_MEMORY_MODE;
+      eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
 }
 
 template <typename Group>

@@ -177,6 +177,7 @@ struct DomainView::Impl final : public dds::DomainParticipantListener {
   void on_participant_discovery(dds::DomainParticipant*,
                                 rtps::ParticipantDiscoveryInfo&& info) override {
     if (IsOwn(info.info.m_guid.guidPrefix)) return;
+    types.OnParticipantDiscovery(info);
     const std::string prefix = FormatGuidPrefix(info.info.m_guid.guidPrefix.value);
     {
       std::lock_guard lock(mutex);
@@ -202,6 +203,7 @@ struct DomainView::Impl final : public dds::DomainParticipantListener {
   void on_publisher_discovery(dds::DomainParticipant*,
                               rtps::WriterDiscoveryInfo&& info) override {
     if (IsOwn(info.info.guid().guidPrefix)) return;
+    types.OnPublisherDiscovery(info);
     EndpointInfo endpoint = DescribeEndpoint(EndpointKind::kWriter, info.info);
     Update(std::move(endpoint), info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER ||
                                     info.status == rtps::WriterDiscoveryInfo::IGNORED_WRITER);
@@ -214,20 +216,20 @@ struct DomainView::Impl final : public dds::DomainParticipantListener {
     Update(std::move(endpoint), info.status == rtps::ReaderDiscoveryInfo::REMOVED_READER);
   }
 
-  void on_type_discovery(dds::DomainParticipant* from, const rtps::SampleIdentity&,
-                         const eprosima::fastrtps::string_255& topic,
-                         const eprosima::fastrtps::types::TypeIdentifier* identifier,
-                         const eprosima::fastrtps::types::TypeObject* object,
+  void on_type_discovery(dds::DomainParticipant*, const rtps::SampleIdentity&,
+                         const eprosima::fastrtps::string_255&,
+                         const eprosima::fastrtps::types::TypeIdentifier*,
+                         const eprosima::fastrtps::types::TypeObject*,
                          eprosima::fastrtps::types::DynamicType_ptr dynamic_type) override {
-    types.OnTypeDiscovery(from, topic, identifier, object, std::move(dynamic_type));
+    types.OnTypeDiscovery(dynamic_type);
     changed.notify_all();
   }
 
   void on_type_information_received(
-      dds::DomainParticipant* from, const eprosima::fastrtps::string_255 topic_name,
+      dds::DomainParticipant* from, const eprosima::fastrtps::string_255,
       const eprosima::fastrtps::string_255 type_name,
       const eprosima::fastrtps::types::TypeInformation& type_information) override {
-    types.OnTypeInformationReceived(from, topic_name, type_name, type_information);
+    types.OnTypeInformationReceived(from, type_name, type_information);
     changed.notify_all();
   }
 

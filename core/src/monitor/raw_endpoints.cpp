@@ -40,7 +40,7 @@ class PassThroughType final : public dds::TopicDataType {
  public:
   PassThroughType(const std::string& name, bool keyed) {
     setName(name.c_str());
-    // Only an initial size: payloads grow as needed (DYNAMIC_REALLOC histories below).
+    // Only an initial size: payloads grow as needed (histories preallocate and grow: monitor/dds_qos.cpp).
     m_typeSize = 4096;
     m_isGetKeyDefined = keyed;
     auto_fill_type_object(false);
