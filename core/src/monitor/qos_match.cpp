@@ -273,7 +273,7 @@ bool MatchAnalysis::matched() const {
   return std::all_of(rows.begin(), rows.end(), [](const MatchRow& row) { return row.ok; });
 }
 
-std::vector<const MatchRow*> MatchAnalysis::mismatches() const {
+std::vector<const MatchRow*> MatchAnalysis::mismatches() const& {
   std::vector<const MatchRow*> failed;
   for (const auto& row : rows) {
     if (!row.ok) failed.push_back(&row);

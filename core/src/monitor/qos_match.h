@@ -119,8 +119,9 @@ struct MatchAnalysis {
   std::vector<MatchRow> rows;  // one per Policy, in Policy order (history always ok)
 
   bool matched() const;
-  // The rows that are not ok, in row order; they point into `rows`.
-  std::vector<const MatchRow*> mismatches() const;
+  // The rows that are not ok, in row order; they point into `rows`, hence not of a temporary.
+  std::vector<const MatchRow*> mismatches() const&;
+  std::vector<const MatchRow*> mismatches() const&& = delete;
 };
 
 MatchAnalysis AnalyzeMatch(const EndpointQos& writer, const EndpointQos& reader);

@@ -21,8 +21,9 @@ EndpointQos Endpoint() {
 
 // The mismatching policies of a pair, in row order.
 std::vector<Policy> Mismatched(const EndpointQos& writer, const EndpointQos& reader) {
+  const MatchAnalysis analysis = AnalyzeMatch(writer, reader);
   std::vector<Policy> policies;
-  for (const MatchRow* row : AnalyzeMatch(writer, reader).mismatches()) {
+  for (const MatchRow* row : analysis.mismatches()) {
     policies.push_back(row->policy);
   }
   return policies;
@@ -176,7 +177,8 @@ TEST(AnalyzeMatchTest, LivelinessKindOfferedMustBeAtLeastRequested) {
   EndpointQos writer = Endpoint();
   EndpointQos reader = Endpoint();
   reader.liveliness = Liveliness::kManualByTopic;
-  EXPECT_EQ(AnalyzeMatch(writer, reader).mismatches()[0]->explanation,
+  ASSERT_THAT(Mismatched(writer, reader), ElementsAre(Policy::kLiveliness));
+  EXPECT_EQ(RowOf(AnalyzeMatch(writer, reader), Policy::kLiveliness).explanation,
             "the writer offers AUTOMATIC liveliness but the reader requests MANUAL_BY_TOPIC: a "
             "reader never matches a writer of a weaker liveliness kind (AUTOMATIC < "
             "MANUAL_BY_PARTICIPANT < MANUAL_BY_TOPIC); make the writer MANUAL_BY_TOPIC or the "
@@ -200,7 +202,8 @@ TEST(AnalyzeMatchTest, LivelinessOfferedLeaseMustNotExceedRequested) {
   writer.liveliness_lease = reader.liveliness_lease;  // equal leases match
   EXPECT_THAT(Mismatched(writer, reader), IsEmpty());
   writer.liveliness_lease = QosDuration::Infinite();
-  EXPECT_THAT(AnalyzeMatch(writer, reader).mismatches()[0]->explanation,
+  ASSERT_THAT(Mismatched(writer, reader), ElementsAre(Policy::kLiveliness));
+  EXPECT_THAT(RowOf(AnalyzeMatch(writer, reader), Policy::kLiveliness).explanation,
               HasSubstr("lease is infinite but the reader requires 1 s"));
   reader.liveliness_lease = QosDuration::Infinite();
   EXPECT_THAT(Mismatched(writer, reader), IsEmpty());

@@ -63,7 +63,7 @@ TEST(RateWindowTest, TheDefaultWindowHoldsTenThousandSamples) {
   for (std::int64_t i = 0; i < 20000; ++i) window.Add(i * kMs);
   const RateReport report = window.Report();
   EXPECT_EQ(report.total_samples, 20000u);
-  EXPECT_EQ(report.window_samples, kDefaultWindow);
+  EXPECT_EQ(report.window_samples, 10000u);
   EXPECT_NEAR(*report.rate_hz, 1000.0, 1e-9);
 }
 
