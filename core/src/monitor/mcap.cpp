@@ -46,16 +46,14 @@ constexpr std::uint64_t kFooterRecordSize = kRecordPrefixSize + kFooterContentSi
 // The footer's summary_crc covers the summary up to and including summary_offset_start.
 constexpr std::uint64_t kFooterBytesUnderSummaryCrc = kRecordPrefixSize + 16;
 
-constexpr std::string_view kLibrary =
-    "plexus " PLEXUS_INTERNAL_STRINGIFY(PLEXUS_ABI_MAJOR) "." PLEXUS_INTERNAL_STRINGIFY(
-        PLEXUS_ABI_MINOR);
+constexpr std::string_view kLibrary = "plexus " PLEXUS_INTERNAL_STRINGIFY(
+    PLEXUS_ABI_MAJOR) "." PLEXUS_INTERNAL_STRINGIFY(PLEXUS_ABI_MINOR);
 
 std::string_view OpcodeName(std::uint8_t opcode) {
   constexpr std::string_view kNames[] = {
-      "reserved",    "Header",         "Footer",     "Schema",   "Channel",
-      "Message",     "Chunk",          "MessageIndex", "ChunkIndex", "Attachment",
-      "AttachmentIndex", "Statistics", "Metadata",   "MetadataIndex", "SummaryOffset",
-      "DataEnd"};
+      "reserved", "Header",        "Footer",        "Schema",     "Channel",         "Message",
+      "Chunk",    "MessageIndex",  "ChunkIndex",    "Attachment", "AttachmentIndex", "Statistics",
+      "Metadata", "MetadataIndex", "SummaryOffset", "DataEnd"};
   return opcode < std::size(kNames) ? kNames[opcode] : "unknown";
 }
 
@@ -144,7 +142,8 @@ void PutChannel(std::vector<std::uint8_t>& out, const McapChannel& channel) {
   EndRecord(out, content);
 }
 
-void PutIdToU64Map(std::vector<std::uint8_t>& out, const std::map<std::uint16_t, std::uint64_t>& map) {
+void PutIdToU64Map(std::vector<std::uint8_t>& out,
+                   const std::map<std::uint16_t, std::uint64_t>& map) {
   Put<std::uint32_t>(out, static_cast<std::uint32_t>(map.size() * 10));
   for (const auto& [id, value] : map) {
     Put(out, id);
@@ -171,9 +170,11 @@ class FieldReader {
  public:
   // `label` names the record in errors ("run.mcap: record at byte 1234 (opcode 0x04 Channel)"),
   // `extent` what ends where `bytes` ends ("the record", "metadata").
-  FieldReader(std::span<const std::uint8_t> bytes, std::uint64_t file_offset,
-              std::string label, std::string extent = "the record")
-      : bytes_(bytes), file_offset_(file_offset), label_(std::move(label)),
+  FieldReader(std::span<const std::uint8_t> bytes, std::uint64_t file_offset, std::string label,
+              std::string extent = "the record")
+      : bytes_(bytes),
+        file_offset_(file_offset),
+        label_(std::move(label)),
         extent_(std::move(extent)) {}
 
   const Status& status() const { return status_; }
@@ -304,7 +305,8 @@ class File {
     if (fd_ < 0 || ::fstat(fd_, &info) != 0) {
       return Status::Error("cannot open " + path.string() + ": " + std::strerror(errno));
     }
-    if (!S_ISREG(info.st_mode)) return Status::Error("cannot read " + path.string() + ": not a file");
+    if (!S_ISREG(info.st_mode))
+      return Status::Error("cannot read " + path.string() + ": not a file");
     size_ = static_cast<std::uint64_t>(info.st_size);
     return Status::Ok();
   }
@@ -315,8 +317,8 @@ class File {
   Status ReadAt(std::uint64_t offset, std::span<std::uint8_t> out, const std::string& name) const {
     std::size_t done = 0;
     while (done < out.size()) {
-      ssize_t got = ::pread(fd_, out.data() + done, out.size() - done,
-                            static_cast<off_t>(offset + done));
+      ssize_t got =
+          ::pread(fd_, out.data() + done, out.size() - done, static_cast<off_t>(offset + done));
       if (got < 0 && errno == EINTR) continue;
       if (got <= 0) {
         return Status::Error(name + ": cannot read " + Bytes(out.size()) + " at byte " +
@@ -341,8 +343,12 @@ class DataWalker {
  public:
   DataWalker(const File& file, const std::string& name, std::uint64_t limit, bool tolerate_cut,
              Definitions& definitions)
-      : file_(file), name_(name), limit_(limit), tolerate_cut_(tolerate_cut),
-        definitions_(definitions), data_crc_(Crc32(0, kMagic)) {}
+      : file_(file),
+        name_(name),
+        limit_(limit),
+        tolerate_cut_(tolerate_cut),
+        definitions_(definitions),
+        data_crc_(Crc32(0, kMagic)) {}
 
   // Reads the Header, which must be the first record; a file cut inside it has no messages.
   Status ReadHeader() {
@@ -416,8 +422,8 @@ class DataWalker {
           status = ReadContent(*prefix);
           if (!status.ok()) return status;
           FieldReader in(content_, prefix->offset + kRecordPrefixSize, Label(*prefix));
-          reflect::Result<bool> got_message = ReadDefinitionOrMessage(prefix->opcode, in,
-                                                                      prefix->offset);
+          reflect::Result<bool> got_message =
+              ReadDefinitionOrMessage(prefix->opcode, in, prefix->offset);
           if (!got_message.ok()) return got_message.status();
           if (prefix->opcode == kChunk) status = OpenChunk(in, *prefix);
           if (!status.ok()) return status;
@@ -541,7 +547,8 @@ class DataWalker {
     std::uint64_t uncompressed_size = in.Read<std::uint64_t>("uncompressed_size");
     std::uint32_t uncompressed_crc = in.Read<std::uint32_t>("uncompressed_crc");
     std::string compression = in.ReadString("compression");
-    std::span<const std::uint8_t> records = in.Take("records", in.Read<std::uint64_t>("records length"));
+    std::span<const std::uint8_t> records =
+        in.Take("records", in.Read<std::uint64_t>("records length"));
     if (!in.ok()) return in.status();
     if (!compression.empty()) {
       in.Fail("compression \"" + compression +
@@ -593,9 +600,9 @@ class DataWalker {
   bool tolerate_cut_;
   Definitions& definitions_;
   std::uint64_t position_ = kMagic.size();
-  std::uint32_t data_crc_;  // of everything from the magic up to position_
+  std::uint32_t data_crc_;               // of everything from the magic up to position_
   std::uint32_t crc_before_record_ = 0;  // data_crc_ before the last record read
-  std::vector<std::uint8_t> content_;  // of the last record read; chunk_records_ points into it
+  std::vector<std::uint8_t> content_;    // of the last record read; chunk_records_ points into it
   std::span<const std::uint8_t> chunk_records_;
   std::size_t chunk_position_ = 0;
   std::uint64_t chunk_offset_ = 0;
@@ -624,8 +631,8 @@ struct McapWriter::State {
   Status failure = Status::Ok();
   std::optional<McapSummary> closed;
 
-  std::vector<McapSchema> schemas;  // schemas[id - 1]
-  std::vector<McapChannel> channels;  // channels[id - 1]
+  std::vector<McapSchema> schemas;                // schemas[id - 1]
+  std::vector<McapChannel> channels;              // channels[id - 1]
   std::vector<std::uint8_t> pending_definitions;  // Schema and Channel records not yet written
 
   std::vector<std::uint8_t> chunk;  // the current chunk's records
@@ -704,7 +711,8 @@ struct McapWriter::State {
     chunk.clear();
     chunk_messages.clear();
     // So that a recorder killed later leaves this chunk on disk.
-    if (failure.ok() && std::fflush(file) != 0) Fail(std::string("cannot write: ") + std::strerror(errno));
+    if (failure.ok() && std::fflush(file) != 0)
+      Fail(std::string("cannot write: ") + std::strerror(errno));
   }
 
   Status WriteMessage(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time,
@@ -796,7 +804,7 @@ struct McapWriter::State {
       Put(group, index.chunk_length);
       PutIdToU64Map(group, index.message_index_offsets);
       Put(group, index.message_index_length);
-      PutString(group, "");  // compression
+      PutString(group, "");            // compression
       Put(group, index.records_size);  // compressed_size
       Put(group, index.records_size);  // uncompressed_size
       EndRecord(group, record);
@@ -817,7 +825,8 @@ struct McapWriter::State {
     footer.insert(footer.end(), kMagic.begin(), kMagic.end());
     Write(footer);
 
-    if (failure.ok() && std::fflush(file) != 0) Fail(std::string("cannot write: ") + std::strerror(errno));
+    if (failure.ok() && std::fflush(file) != 0)
+      Fail(std::string("cannot write: ") + std::strerror(errno));
     if (std::fclose(file) != 0) Fail(std::string("cannot close: ") + std::strerror(errno));
     file = nullptr;
     if (!failure.ok()) return failure;
@@ -919,11 +928,11 @@ struct McapReader::State {
   // The Footer, or why there is none.
   std::optional<Footer> ReadFooter(std::string& why_not) {
     std::uint64_t size = file.size();
-    if (size < 2 * kMagic.size() + kFooterRecordSize) {
-      why_not = "is too short to end with a Footer and the MCAP magic (cut short?)";
+    std::array<std::uint8_t, kFooterRecordSize + kMagic.size()> tail;
+    if (size < kMagic.size() + tail.size()) {
+      why_not = "does not end with the MCAP magic (cut short, or still being written?)";
       return std::nullopt;
     }
-    std::array<std::uint8_t, kFooterRecordSize + kMagic.size()> tail;
     Status status = file.ReadAt(size - tail.size(), tail, name);
     if (!status.ok()) {
       why_not = status.message();
@@ -936,8 +945,9 @@ struct McapReader::State {
     Footer footer;
     footer.offset = size - tail.size();
     if (tail[0] != kFooter || LoadLittle(tail.data() + 1, 8) != kFooterContentSize) {
-      why_not = "ends with the MCAP magic, but the " + Bytes(kFooterRecordSize) + " before it (at byte " +
-                std::to_string(footer.offset) + ") are not a Footer record";
+      why_not = "ends with the MCAP magic, but the " + Bytes(kFooterRecordSize) +
+                " before it (at byte " + std::to_string(footer.offset) +
+                ") are not a Footer record";
       return std::nullopt;
     }
     footer.summary_start = LoadLittle(tail.data() + 9, 8);
@@ -951,25 +961,27 @@ struct McapReader::State {
     if (footer.summary_start == 0) return Status::Error("has no summary section");
     std::string where = "the Footer (at byte " + std::to_string(footer.offset) + ") says the ";
     if (footer.summary_start < kMagic.size() || footer.summary_start > footer.offset) {
-      return Status::Error(where + "summary starts at byte " + std::to_string(footer.summary_start) +
-                           ", outside the file's records");
+      return Status::Error(where + "summary starts at byte " +
+                           std::to_string(footer.summary_start) + ", outside the file's records");
     }
     if (footer.summary_offset_start != 0 && (footer.summary_offset_start < footer.summary_start ||
                                              footer.summary_offset_start > footer.offset)) {
       return Status::Error(where + "summary offsets start at byte " +
-                           std::to_string(footer.summary_offset_start) +
-                           ", outside the summary");
+                           std::to_string(footer.summary_offset_start) + ", outside the summary");
     }
-    std::vector<std::uint8_t> summary(footer.offset - footer.summary_start + kFooterBytesUnderSummaryCrc);
+    std::vector<std::uint8_t> summary(footer.offset - footer.summary_start +
+                                      kFooterBytesUnderSummaryCrc);
     Status status = file.ReadAt(footer.summary_start, summary, name);
     if (!status.ok()) return status;
-    if (std::uint32_t crc = Crc32(0, summary); footer.summary_crc != 0 && crc != footer.summary_crc) {
+    if (std::uint32_t crc = Crc32(0, summary);
+        footer.summary_crc != 0 && crc != footer.summary_crc) {
       return Status::Error("has a summary_crc of " + Hex(footer.summary_crc, 8) +
                            " in the Footer at byte " + std::to_string(footer.offset) +
                            ", but the summary hashes to " + Hex(crc, 8));
     }
-    std::uint64_t end = (footer.summary_offset_start != 0 ? footer.summary_offset_start : footer.offset) -
-                        footer.summary_start;
+    std::uint64_t end =
+        (footer.summary_offset_start != 0 ? footer.summary_offset_start : footer.offset) -
+        footer.summary_start;
     Definitions found;
     std::optional<McapStatistics> found_statistics;
     for (std::uint64_t at = 0; at < end;) {
@@ -1010,8 +1022,10 @@ struct McapReader::State {
       if (*message == nullptr) break;
       std::uint64_t time = (*message)->log_time_ns;
       bool first = statistics.message_count == 0;
-      statistics.message_start_time_ns = first ? time : std::min(statistics.message_start_time_ns, time);
-      statistics.message_end_time_ns = first ? time : std::max(statistics.message_end_time_ns, time);
+      statistics.message_start_time_ns =
+          first ? time : std::min(statistics.message_start_time_ns, time);
+      statistics.message_end_time_ns =
+          first ? time : std::max(statistics.message_end_time_ns, time);
       ++statistics.message_count;
       ++statistics.channel_message_counts[(*message)->channel_id];
     }
@@ -1042,7 +1056,8 @@ reflect::Result<McapReader> McapReader::Open(const std::filesystem::path& path) 
   status = state->file.ReadAt(0, magic, state->name);
   if (!status.ok()) return status;
   if (magic != kMagic) {
-    return Status::Error(state->name + ": not an MCAP file (it does not start with the MCAP magic)");
+    return Status::Error(state->name +
+                         ": not an MCAP file (it does not start with the MCAP magic)");
   }
 
   std::string why_not;

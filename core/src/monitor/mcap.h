@@ -108,8 +108,7 @@ class McapWriter {
   std::uint16_t AddSchema(std::string name, std::string encoding,
                           std::span<const std::uint8_t> data);
   // `schema_id` is 0 (no schema) or an id AddSchema returned; otherwise the writer fails as above.
-  std::uint16_t AddChannel(std::uint16_t schema_id, std::string topic,
-                           std::string message_encoding,
+  std::uint16_t AddChannel(std::uint16_t schema_id, std::string topic, std::string message_encoding,
                            std::map<std::string, std::string> metadata);
 
   // Adds a Message to the current chunk (copying `data` once, into the chunk), and writes the
