@@ -20,6 +20,7 @@ add_subdirectory(interop)
 add_subdirectory(pneunet_campaign)
 add_subdirectory(sdk)
 add_subdirectory(testrun)
+add_subdirectory(tools)
 
 # Every *.test.xml under tests/ and configs/ is a ctest test of its own, run by `plexus test`
 # (docs/testing.md): adding a file adds a test.
