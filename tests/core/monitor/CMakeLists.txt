@@ -3,3 +3,10 @@ plexus_test(qos_match_test SOURCES qos_match_test.cpp LIBRARIES plexus)
 plexus_test(expectation_test SOURCES expectation_test.cpp LIBRARIES plexus)
 plexus_test(topic_statistics_test SOURCES topic_statistics_test.cpp LIBRARIES plexus)
 plexus_test(mcap_test SOURCES mcap_test.cpp LIBRARIES plexus ZLIB::ZLIB)  # zlib: the test recomputes CRCs itself
+
+# Runs tests/tools/dds_peer, a plain Fast DDS application, as the foreign publisher.
+plexus_test(type_discovery_test
+  SOURCES type_discovery_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp"
+  LIBRARIES plexus)
+target_compile_definitions(type_discovery_test PRIVATE DDS_PEER_PATH="$<TARGET_FILE:dds_peer>")
+add_dependencies(type_discovery_test dds_peer)
