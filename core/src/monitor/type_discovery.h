@@ -87,6 +87,8 @@ class TypeDiscovery {
   void OnTypeDiscovery(const eprosima::fastrtps::types::TypeObject* object,
                        const eprosima::fastrtps::types::DynamicType_ptr& type);
   // Starts a TypeLookup for the type (register_remote_type) unless it is known or asked for;
+  // Fast DDS then registers a DynamicPubSubType under type_name with the participant, so a tool
+  // registering a pass-through type of that name must unregister_type(type_name) first.
   // its answer is converted like OnTypeDiscovery's. Types that discovery-time typing can build
   // are asked for too, since an announcement may carry the TypeInformation without the TypeObject.
   void OnTypeInformationReceived(eprosima::fastdds::dds::DomainParticipant* participant,
