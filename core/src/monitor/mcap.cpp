@@ -814,14 +814,14 @@ struct McapWriter::State {
     std::uint64_t summary_offset_start = offset;
     Write(summary_offsets);
     std::vector<std::uint8_t> footer;
+    // Written in two parts: summary_crc covers the first.
     record = BeginRecord(footer, kFooter);
+    PatchLength(footer, record - 8, kFooterContentSize);
     Put(footer, summary_start);
     Put(footer, summary_offset_start);
-    EndRecord(footer, record);
-    PatchLength(footer, record - 8, kFooterContentSize);
     Write(footer);
     footer.clear();
-    Put(footer, crc);  // summary_crc: the summary and the footer so far
+    Put(footer, crc);  // summary_crc
     footer.insert(footer.end(), kMagic.begin(), kMagic.end());
     Write(footer);
 
