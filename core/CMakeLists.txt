@@ -38,7 +38,8 @@ plexus_layer(plexus_reflect
   src/reflect/cdr_decoder.cpp
   src/reflect/fields.cpp
   src/reflect/idl_writer.cpp
-  src/reflect/value_text.cpp)
+  src/reflect/value_text.cpp
+  src/reflect/key_hash.cpp)
 
 plexus_layer(plexus_graph
   src/graph/graph_spec.cpp

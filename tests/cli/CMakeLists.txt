@@ -18,8 +18,9 @@ foreach(verb topic node record)
     LIBRARIES plexus)
   target_compile_definitions(${verb}_command_test PRIVATE
     PLEXUS_DDS_PEER="$<TARGET_FILE:dds_peer>"
-    PLEXUS_DDS_PEER_IDL="${CMAKE_SOURCE_DIR}/tests/tools/dds_peer.idl")
-  add_dependencies(${verb}_command_test plexus_cli plexus_std dds_peer)
+    PLEXUS_DDS_PEER_IDL="${CMAKE_SOURCE_DIR}/tests/tools/dds_peer.idl"
+    PLEXUS_TEST_PLUGIN_FILE="$<TARGET_FILE:test_lifecycle>")
+  add_dependencies(${verb}_command_test plexus_cli plexus_std dds_peer test_lifecycle)
 endforeach()
 
 plexus_test(arguments_test SOURCES arguments_test.cpp "${CMAKE_SOURCE_DIR}/core/src/cli/arguments.cpp")

@@ -29,7 +29,7 @@ TEST(NodeList, ShowsHostsAndPlainDdsApplicationsWithTheirProcesses) {
   TemporaryDirectory output;
   ChildProcess host({kPlexus, "run", kExample, "--domain", "80", "--duration", "60",
                      "--output-dir", output.str()});
-  ChildProcess peer({kPeer, "publish", "--domain", "80", "--topic", "readings", "--rate", "5"});
+  ChildProcess peer({kPeer, "publish", "--domain", "80", "--topic", "readings", "--rate", "5", "--count", "1000000"});
   ProcessResult list = RunProcess({kPlexus, "node", "list", "--domain", "80", "--timeout", "20",
                                    "--expect", "participants>=2", "--expect", "plexus_hosts==1"});
   ASSERT_EQ(list.exit_code, 0) << list.err;
@@ -37,7 +37,7 @@ TEST(NodeList, ShowsHostsAndPlainDdsApplicationsWithTheirProcesses) {
   gethostname(hostname, sizeof hostname - 1);
   EXPECT_THAT(list.out, AllOf(HasSubstr("plexus/closed_loop"), HasSubstr("eProsima Fast DDS"),
                               HasSubstr(hostname), HasSubstr(std::to_string(host.pid()))));
-  // The plain program's pid comes from its GUID prefix.
+  // The plain program's pid and host come from Fast DDS' physical-data properties.
   EXPECT_THAT(list.out, HasSubstr(std::to_string(peer.pid())));
 }
 
@@ -54,7 +54,7 @@ TEST(Graph, WritesDotAndRendersSvgWithGraphviz) {
   if (std::system("command -v dot >/dev/null 2>&1") != 0) {
     GTEST_SKIP() << "Graphviz' dot is not installed (scripts/install-deps.sh installs it)";
   }
-  const std::string svg = (output / "graph.svg").string();
+  const std::string svg = output / "graph.svg";
   ProcessResult rendered = RunProcess({kPlexus, "graph", "-o", svg, "--domain", "81",
                                        "--timeout", "20", "--expect", "topics>=4"});
   ASSERT_EQ(rendered.exit_code, 0) << rendered.err;
@@ -62,7 +62,7 @@ TEST(Graph, WritesDotAndRendersSvgWithGraphviz) {
 }
 
 TEST(Graph, MarksEndpointsWhoseQosMatchesNoPeer) {
-  ChildProcess writer({kPeer, "publish", "--domain", "82", "--topic", "mismatch", "--rate", "5",
+  ChildProcess writer({kPeer, "publish", "--domain", "82", "--topic", "mismatch", "--rate", "5", "--count", "1000000",
                        "--reliability", "best_effort"});
   ChildProcess reader({kPeer, "subscribe", "--domain", "82", "--topic", "mismatch",
                        "--reliability", "reliable"});

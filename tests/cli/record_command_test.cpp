@@ -68,7 +68,7 @@ TEST(Record, WritesCdrMessagesWithOmgIdlSchemasAndTheWritersQos) {
   TemporaryDirectory output;
   ChildProcess host({kPlexus, "run", kExample, "--domain", "83", "--duration", "60",
                      "--output-dir", output.str()});
-  const std::string path = (output / "run.mcap").string();
+  const std::string path = output / "run.mcap";
   ProcessResult record = RunProcess({kPlexus, "record", "setpoint", "plant_*", "-o", path,
                                      "--duration", "3", "--domain", "83", "--expect",
                                      "topics==2", "--expect", "messages>=100"});
@@ -94,7 +94,7 @@ TEST(Record, SigintEndsTheRecordingWithEverySampleReceivedInTheFile) {
   TemporaryDirectory output;
   ChildProcess host({kPlexus, "run", kExample, "--domain", "84", "--duration", "60",
                      "--output-dir", output.str()});
-  const std::string path = (output / "interrupted.mcap").string();
+  const std::string path = output / "interrupted.mcap";
   ChildProcess record({kPlexus, "record", "-a", "-o", path, "--domain", "84"});
   ASSERT_TRUE(record.WaitForStderr("recording \"setpoint\"", std::chrono::seconds(20)));
   std::this_thread::sleep_for(std::chrono::seconds(1));  // let samples flow: not a timing check
@@ -111,8 +111,8 @@ TEST(Record, SigintEndsTheRecordingWithEverySampleReceivedInTheFile) {
 
 TEST(RecordPlay, ARecordingPlayedBackIsRecordedAgainSampleForSampleInOrder) {
   TemporaryDirectory output;
-  const std::string first = (output / "first.mcap").string();
-  const std::string second = (output / "second.mcap").string();
+  const std::string first = output / "first.mcap";
+  const std::string second = output / "second.mcap";
   {
     ChildProcess host({kPlexus, "run", kExample, "--domain", "85", "--duration", "60",
                        "--output-dir", output.str()});

@@ -23,6 +23,8 @@ using testing::TemporaryDirectory;
 const std::string kPlexus = std::string(PLEXUS_BINARY_DIR) + "/bin/plexus";
 const std::string kPeer = PLEXUS_DDS_PEER;
 const std::string kExample = std::string(PLEXUS_SOURCE_DIR) + "/configs/examples/closed_loop.xml";
+const std::string kGraphs = std::string(PLEXUS_TEST_DATA_DIR) + "/graphs/";
+const std::string kProbePlugin = PLEXUS_TEST_PLUGIN_FILE;
 
 // The example closed loop on the wall clock (its three topics exported to DDS, 100 Hz setpoint).
 ChildProcess RunExample(const std::string& domain, const TemporaryDirectory& output) {
@@ -71,7 +73,7 @@ TEST(TopicList, AFailedExpectationExitsOneAndBadArgumentsThree) {
 }
 
 TEST(TopicInfo, ExplainsWhyABestEffortWriterAndAReliableReaderDoNotMatch) {
-  ChildProcess writer({kPeer, "publish", "--domain", "72", "--topic", "mismatch", "--rate", "10",
+  ChildProcess writer({kPeer, "publish", "--domain", "72", "--topic", "mismatch", "--rate", "10", "--count", "1000000",
                        "--reliability", "best_effort"});
   ChildProcess reader({kPeer, "subscribe", "--domain", "72", "--topic", "mismatch",
                        "--reliability", "reliable"});
@@ -112,14 +114,34 @@ TEST(TopicEcho, PrintsPlexusSamplesAsYamlJsonOrOneField) {
   ASSERT_EQ(field.exit_code, 0) << field.err;
   EXPECT_THAT(field.out, Not(HasSubstr("value")));
 
+  // The host's diagnostics, a keyed topic (by host and component).
+  ProcessResult diagnostics = RunProcess({kPlexus, "topic", "echo", "plexus/diagnostics", "-n",
+                                          "4", "--domain", "73", "--timeout", "20"});
+  ASSERT_EQ(diagnostics.exit_code, 0) << diagnostics.err;
+  EXPECT_THAT(diagnostics.out, AllOf(HasSubstr("component_name: controller"),
+                                     HasSubstr("component_type: std/Pid")));
+
   ProcessResult bad_field = RunProcess({kPlexus, "topic", "echo", "setpoint", "--once", "--field",
                                         "vlaue", "--domain", "73", "--timeout", "20"});
   EXPECT_EQ(bad_field.exit_code, 3);
   EXPECT_THAT(bad_field.err, HasSubstr("fields: header, value"));
 }
 
+TEST(TopicEcho, ReadsAHostsLogLinesIncludingThoseBeforeItJoined) {
+  TemporaryDirectory output;
+  // The lifecycle probes log every lifecycle call; the log topic keeps its last 100 lines for
+  // readers that join late (TRANSIENT_LOCAL), as this one does.
+  ChildProcess host({kPlexus, "run", kGraphs + "lifecycle.xml", "--plugin", kProbePlugin,
+                     "--domain", "73", "--duration", "60", "--output-dir", output.str()});
+  ASSERT_TRUE(host.WaitForStderr("lifecycle: activate", std::chrono::seconds(20)));
+  ProcessResult log = RunProcess({kPlexus, "topic", "echo", "plexus/log", "-n", "2", "--domain",
+                                  "73", "--timeout", "20"});
+  ASSERT_EQ(log.exit_code, 0) << log.err;
+  EXPECT_THAT(log.out, AllOf(HasSubstr("severity: SEVERITY_INFO"), HasSubstr("text: \"lifecycle: configure\"")));
+}
+
 TEST(TopicEcho, DecodesAForeignFastDdsTypeThroughTypeDiscovery) {
-  ChildProcess peer({kPeer, "publish", "--domain", "74", "--topic", "readings", "--rate", "20"});
+  ChildProcess peer({kPeer, "publish", "--domain", "74", "--topic", "readings", "--rate", "20", "--count", "1000000"});
   ProcessResult echo = RunProcess(
       {kPlexus, "topic", "echo", "readings", "-n", "2", "--domain", "74", "--timeout", "20"});
   ASSERT_EQ(echo.exit_code, 0) << echo.err;
@@ -127,7 +149,7 @@ TEST(TopicEcho, DecodesAForeignFastDdsTypeThroughTypeDiscovery) {
 }
 
 TEST(TopicEcho, SaysWhyATypeWithoutTypeObjectsCannotBeDecoded) {
-  ChildProcess peer({kPeer, "publish", "--domain", "75", "--topic", "opaque", "--rate", "20",
+  ChildProcess peer({kPeer, "publish", "--domain", "75", "--topic", "opaque", "--rate", "20", "--count", "1000000",
                      "--no-type-object"});
   ProcessResult echo = RunProcess(
       {kPlexus, "topic", "echo", "opaque", "--once", "--domain", "75", "--timeout", "20"});
@@ -143,7 +165,7 @@ TEST(TopicEcho, SaysWhyATypeWithoutTypeObjectsCannotBeDecoded) {
 }
 
 TEST(TopicHz, MeasuresAPlainFastDdsPublisherWithoutItsType) {
-  ChildProcess peer({kPeer, "publish", "--domain", "76", "--topic", "opaque", "--rate", "50",
+  ChildProcess peer({kPeer, "publish", "--domain", "76", "--topic", "opaque", "--rate", "50", "--count", "1000000",
                      "--no-type-object"});
   ProcessResult hz = RunProcess({kPlexus, "topic", "hz", "opaque", "--duration", "3", "--domain",
                                  "76", "--timeout", "30", "--expect", "rate>=40", "--expect",

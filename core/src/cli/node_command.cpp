@@ -19,7 +19,7 @@ namespace {
 using monitor::DomainSnapshot;
 using monitor::EndpointKind;
 
-constexpr auto kDiscoveryWindow = std::chrono::seconds(1);
+constexpr auto kDiscoveryWindow = std::chrono::seconds(2);
 
 std::map<std::string, double> MeasureParticipants(const DomainSnapshot& graph) {
   double hosts = 0;
@@ -36,7 +36,7 @@ const std::vector<monitor::MetricSpec> kParticipantMetrics = {
     {"topics", "", "topics with at least one endpoint"},
     {"endpoints", "", "writers and readers on the domain, other than this tool's"}};
 
-// Discovery for the verbs that only look: --timeout (default 1 s), or until --expect holds.
+// Discovery for the verbs that only look: --timeout (default 2 s), or until --expect holds.
 DomainSnapshot Discover(monitor::DomainView& view, const ToolSettings& settings) {
   return view.WaitUntil(
       [&](const DomainSnapshot& graph) {
@@ -107,7 +107,7 @@ int NodeCommand(const std::vector<std::string>& argv) {
     std::cout << FormatHelp("plexus node list [options]",
                             "Lists the participants of the domain (Plexus hosts and any other DDS "
                             "application)\nwith their process and host where they tell them, and "
-                            "their endpoints.\nDiscovery runs for --timeout (default 1 s), or "
+                            "their endpoints.\nDiscovery runs for --timeout (default 2 s), or "
                             "until every --expect holds.",
                             options);
     return kExitOk;
@@ -189,7 +189,7 @@ int GraphCommand(const std::vector<std::string>& argv) {
     std::cout << FormatHelp("plexus graph [options]",
                             "The live graph of the domain's participants and topics, as Graphviz "
                             "DOT; edges whose QoS\nmatches no peer are red. Discovery runs for "
-                            "--timeout (default 1 s), or until every --expect holds.",
+                            "--timeout (default 2 s), or until every --expect holds.",
                             options);
     return kExitOk;
   }

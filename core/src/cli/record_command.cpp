@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <iostream>
+#include <list>
 #include <mutex>
 #include <thread>
 
@@ -15,6 +16,7 @@
 #include "monitor/mcap.h"
 #include "monitor/raw_endpoints.h"
 #include "monitor/type_discovery.h"
+#include "reflect/idl_parser.h"
 #include "reflect/idl_writer.h"
 
 namespace plexus::cli {
@@ -152,7 +154,7 @@ int RecordCommand(const std::vector<std::string>& argv) {
           file->AddChannel(schema, topic, "cdr", monitor::QosMetadata(first.qos, first.keyed));
       lock.unlock();
       auto reader = monitor::RawReader::Create(
-          *view, topic, first.type_name, first.keyed, qos,
+          *view, topic, first.type_name, first.keyed, type, qos,
           [&, channel = entry.channel, counter = &entry.sequence](const monitor::RawSample& sample) {
             std::lock_guard file_lock(mutex);
             Status written = file->WriteMessage(channel, (*counter)++,
@@ -238,6 +240,7 @@ int PlayCommand(const std::vector<std::string>& argv) {
   auto view = OpenDomain(*settings);
   if (!view) return kExitDdsError;
 
+  std::list<reflect::TypeRegistry> schema_types;  // of keyed channels; outlive the writers
   std::map<std::uint16_t, std::unique_ptr<monitor::RawWriter>> writers;
   for (const auto& [id, channel] : recording->channels()) {
     if (!patterns.empty() && !Selected(channel.topic, patterns)) continue;
@@ -254,8 +257,28 @@ int PlayCommand(const std::vector<std::string>& argv) {
     qos->topic_name = channel.topic;
     // Writers keep every sample until reliable readers have it: play loses nothing.
     qos->history = monitor::History::kKeepAll;
-    auto writer = monitor::RawWriter::Create(*view, channel.topic, qos->type_name,
-                                             monitor::KeyedFromMetadata(channel.metadata), *qos);
+    // The schema's type computes the keys of a keyed topic; an unkeyed one needs none.
+    const bool keyed = monitor::KeyedFromMetadata(channel.metadata);
+    const reflect::Type* type = nullptr;
+    if (keyed) {
+      auto schema = recording->schemas().find(channel.schema_id);
+      if (schema == recording->schemas().end() || schema->second.encoding != "omgidl") {
+        std::fprintf(stderr, "plexus: skipping keyed channel \"%s\": it has no omgidl schema\n",
+                     channel.topic.c_str());
+        continue;
+      }
+      reflect::IdlParseResult parsed = reflect::ParseIdl(
+          {{schema->second.name + ".idl",
+            std::string(schema->second.data.begin(), schema->second.data.end())}});
+      if (!parsed.errors.empty()) {
+        return Fail(kExitFailed, arguments->positionals[0] + ": the schema of channel \"" +
+                                     channel.topic + "\": " + parsed.errors.front());
+      }
+      schema_types.push_back(std::move(parsed.registry));
+      type = schema_types.back().Find(qos->type_name);
+    }
+    auto writer =
+        monitor::RawWriter::Create(*view, channel.topic, qos->type_name, keyed, type, *qos);
     if (!writer.ok()) return Fail(kExitDdsError, writer.message());
     writers[id] = std::move(*writer);
   }

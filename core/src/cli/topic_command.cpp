@@ -16,6 +16,7 @@
 #include "monitor/type_discovery.h"
 #include "reflect/cdr_decoder.h"
 #include "reflect/fields.h"
+#include "reflect/key_hash.h"
 #include "reflect/value_text.h"
 
 namespace plexus::cli {
@@ -27,7 +28,7 @@ using monitor::EndpointInfo;
 using monitor::EndpointKind;
 using Clock = std::chrono::steady_clock;
 
-constexpr auto kDiscoveryWindow = std::chrono::seconds(1);
+constexpr auto kDiscoveryWindow = std::chrono::seconds(2);
 
 std::string Plural(std::size_t count, const std::string& word) {
   return std::to_string(count) + " " + word + (count == 1 ? "" : "s");
@@ -59,7 +60,7 @@ int TopicList(const std::vector<std::string>& argv) {
     std::cout << FormatHelp("plexus topic list [-v] [options]",
                             "Lists the topics of the domain with their types and how many "
                             "writers and readers each has.\nDiscovery runs for --timeout "
-                            "(default 1 s), or until every --expect holds.",
+                            "(default 2 s), or until every --expect holds.",
                             options);
     return kExitOk;
   }
@@ -114,7 +115,7 @@ int TopicInfo(const std::vector<std::string>& argv) {
         "plexus topic info TOPIC [options]",
         "Every writer and reader of TOPIC with its QoS, and for each writer-reader pair a verdict "
         "per QoS\npolicy that says why the pair does not match. Discovery runs for --timeout "
-        "(default 1 s),\nor until every --expect holds.",
+        "(default 2 s),\nor until every --expect holds.",
         options);
     return kExitOk;
   }
@@ -343,7 +344,7 @@ int TopicEcho(const std::vector<std::string>& argv) {
     ++printed;
   };
   auto reader = monitor::RawReader::Create(*subscription->view, subscription->topic,
-                                           subscription->type_name, subscription->keyed,
+                                           subscription->type_name, subscription->keyed, type,
                                            subscription->qos, print);
   if (!reader.ok()) return Fail(kExitDdsError, reader.message());
   WaitUntil(settings->Deadline(std::chrono::hours(24 * 365)), [&] {
@@ -419,23 +420,24 @@ int TopicMeasure(const std::vector<std::string>& argv, Measure measure) {
     }
     duration = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(*seconds));
   }
-  std::optional<monitor::TypeCatalog> catalog;
-  if (measure == Measure::kDelay) {
-    catalog = LoadTypeCatalog(*arguments, *settings);
-    if (!catalog) return kExitBadArguments;
-  }
+  auto catalog = LoadTypeCatalog(*arguments, *settings);
+  if (!catalog) return kExitBadArguments;
   InstallStopSignals();
   const Clock::time_point started = Clock::now();
   int exit_code = kExitOk;
   auto subscription = Subscribe(*settings, arguments->positionals[0], exit_code);
   if (!subscription) return exit_code;
 
-  // delay: where the stamp is. Types with a Plexus header carry it; others use the DDS stamp.
+  // The type is needed by delay, for the stamp (types with a Plexus header carry it; others use
+  // the DDS stamp), and to read a keyed topic at all (its instance keys).
   std::optional<reflect::FieldPath> stamp_field;
   const reflect::Type* type = nullptr;
-  if (measure == Measure::kDelay) {
-    std::string why;
+  std::string why;
+  if (measure == Measure::kDelay || subscription->keyed) {
     type = ResolveType(*catalog, *subscription, *settings, why);
+  }
+  if (subscription->keyed && type == nullptr) return Fail(kExitFailed, why);
+  if (measure == Measure::kDelay) {
     if (type != nullptr) {
       auto path = reflect::ResolveFieldPath(*type, "header.stamp_ns");
       if (path.ok()) stamp_field = std::move(*path);
@@ -477,7 +479,7 @@ int TopicMeasure(const std::vector<std::string>& argv, Measure measure) {
     }
   };
   auto reader = monitor::RawReader::Create(*subscription->view, subscription->topic,
-                                           subscription->type_name, subscription->keyed,
+                                           subscription->type_name, subscription->keyed, type,
                                            subscription->qos, on_sample);
   if (!reader.ok()) return Fail(kExitDdsError, reader.message());
 
@@ -522,7 +524,8 @@ int TopicPub(const std::vector<std::string>& argv) {
       {"depth", "N", "history depth (default 10)"},
       kDomainOption, kTimeoutOption, kExpectOption, kIdlOption, kPluginOption};
   const std::vector<monitor::MetricSpec> metrics = {
-      {"samples", "", "samples published"}, {"readers", "", "matched readers at the end"}};
+      {"samples", "", "samples published"},
+      {"readers", "", "the most readers matched at one time during the run"}};
   std::string error;
   auto arguments = ParseArguments(argv, options, error);
   if (!arguments) return Fail(kExitBadArguments, error);
@@ -601,7 +604,8 @@ int TopicPub(const std::vector<std::string>& argv) {
   InstallStopSignals();
   auto view = OpenDomain(*settings);
   if (!view) return kExitDdsError;
-  auto writer = monitor::RawWriter::Create(*view, topic, type_name, /*keyed=*/false, *qos);
+  auto writer = monitor::RawWriter::Create(*view, topic, type_name, reflect::IsKeyed(*type), type,
+                                           *qos);
   if (!writer.ok()) return Fail(kExitDdsError, writer.message());
   const Clock::time_point deadline = settings->Deadline(std::chrono::hours(24 * 365));
   if (wait_readers > 0 &&
@@ -610,6 +614,7 @@ int TopicPub(const std::vector<std::string>& argv) {
   }
 
   long long published = 0;
+  int most_readers = 0;
   const auto period = std::chrono::duration_cast<Clock::duration>(
       std::chrono::duration<double>(1.0 / rate_hz));
   Clock::time_point next = Clock::now();
@@ -626,6 +631,7 @@ int TopicPub(const std::vector<std::string>& argv) {
     Status written = (*writer)->Write(*payload);
     if (!written.ok()) return Fail(kExitDdsError, written.message());
     ++published;
+    most_readers = std::max(most_readers, (*writer)->counts().matched);
     std::printf("publishing #%lld on %s\n", published, topic.c_str());
     std::fflush(stdout);
     if (times && published >= *times) break;
@@ -634,7 +640,7 @@ int TopicPub(const std::vector<std::string>& argv) {
   }
   const std::map<std::string, double> measured = {
       {"samples", static_cast<double>(published)},
-      {"readers", static_cast<double>((*writer)->counts().matched)}};
+      {"readers", static_cast<double>(most_readers)}};
   writer->reset();  // waits for reliable readers' acknowledgements
   return ReportExpectations(*settings, measured);
 }

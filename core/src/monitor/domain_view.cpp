@@ -77,19 +77,21 @@ ParticipantInfo DescribeParticipant(const rtps::ParticipantProxyData& data) {
     if (auto it = identity.find("host"); it != identity.end()) info.host = it->second;
     if (auto it = identity.find("pid"); it != identity.end()) info.pid = std::atoi(it->second.c_str());
   }
-  // Fast DDS sends these when its statistics module is built in (Debian's is).
+  // Fast DDS sends these when its statistics module is built in (Debian's is); the host comes
+  // as "name:<numeric id>".
   for (const auto& property : data.m_properties) {
     const std::string name = property.first();
-    if (name == "fastdds.physical_data.host" && info.host.empty()) info.host = property.second();
-    if (name == "fastdds.physical_data.process" && info.pid == 0) {
-      info.pid = std::atoi(property.second().c_str());
+    const std::string value = property.second();
+    if (name == "fastdds.physical_data.host" && info.host.empty()) {
+      const std::size_t colon = value.rfind(':');
+      const bool numeric_suffix =
+          colon != std::string::npos && colon + 1 < value.size() &&
+          value.find_first_not_of("0123456789", colon + 1) == std::string::npos;
+      info.host = numeric_suffix ? value.substr(0, colon) : value;
     }
-  }
-  // Fast DDS 2.x writes its process id into bytes 4-7 of the GUID prefix.
-  if (info.pid == 0 && data.m_VendorId == rtps::c_VendorId_eProsima) {
-    const auto& prefix = data.m_guid.guidPrefix.value;
-    info.pid = static_cast<int>(prefix[4] | (prefix[5] << 8) | (prefix[6] << 16) |
-                                (static_cast<unsigned>(prefix[7]) << 24));
+    if (name == "fastdds.physical_data.process" && info.pid == 0) {
+      info.pid = std::atoi(value.c_str());
+    }
   }
   return info;
 }
@@ -205,8 +207,7 @@ struct DomainView::Impl final : public dds::DomainParticipantListener {
     if (IsOwn(info.info.guid().guidPrefix)) return;
     types.OnPublisherDiscovery(info);
     EndpointInfo endpoint = DescribeEndpoint(EndpointKind::kWriter, info.info);
-    Update(std::move(endpoint), info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER ||
-                                    info.status == rtps::WriterDiscoveryInfo::IGNORED_WRITER);
+    Update(std::move(endpoint), info.status == rtps::WriterDiscoveryInfo::REMOVED_WRITER);
   }
 
   void on_subscriber_discovery(dds::DomainParticipant*,
@@ -219,9 +220,9 @@ struct DomainView::Impl final : public dds::DomainParticipantListener {
   void on_type_discovery(dds::DomainParticipant*, const rtps::SampleIdentity&,
                          const eprosima::fastrtps::string_255&,
                          const eprosima::fastrtps::types::TypeIdentifier*,
-                         const eprosima::fastrtps::types::TypeObject*,
+                         const eprosima::fastrtps::types::TypeObject* object,
                          eprosima::fastrtps::types::DynamicType_ptr dynamic_type) override {
-    types.OnTypeDiscovery(dynamic_type);
+    types.OnTypeDiscovery(object, dynamic_type);
     changed.notify_all();
   }
 

@@ -33,7 +33,7 @@ struct ParticipantInfo {
   std::string name;         // the participant's name ("plexus/closed_loop"), may be empty
   std::string vendor;       // "eProsima Fast DDS", "Eclipse Cyclone DDS", or the vendor id
   // Where it runs, when it says: Plexus hosts put host and pid in their user data; other Fast DDS
-  // applications give their pid in the GUID prefix (and the host when statistics are on).
+  // applications send both as properties when Fast DDS was built with its statistics module.
   std::string host;
   int pid = 0;          // 0: unknown
   std::string graph;    // the graph a Plexus host runs; empty for other applications

@@ -19,6 +19,8 @@
 #include <mutex>
 
 #include "monitor/dds_qos.h"
+#include "reflect/cdr_decoder.h"
+#include "reflect/key_hash.h"
 
 namespace plexus::monitor {
 
@@ -27,33 +29,29 @@ namespace rtps = eprosima::fastrtps::rtps;
 
 namespace {
 
-// What a RawWriter hands to write(): bytes it does not own.
-struct OutgoingPayload {
-  const std::uint8_t* bytes = nullptr;
-  std::size_t size = 0;
-};
-
-// Carries payloads through as they are. Readers get a std::vector<uint8_t> per sample; writers
-// are given an OutgoingPayload. Keys cannot be computed without the type: a keyed topic's
-// samples are read (Fast DDS takes the key hash from the writer's inline QoS) but not written.
+// Carries payloads through as they are: a sample, on either side, is the std::vector<uint8_t> of
+// its serialized bytes. A keyed topic needs the instance key of each sample, which takes the
+// type: it is decoded (reflect::KeyHash) from the bytes.
 class PassThroughType final : public dds::TopicDataType {
  public:
-  PassThroughType(const std::string& name, bool keyed) {
+  PassThroughType(const std::string& name, const reflect::Type* keyed_type)
+      : keyed_type_(keyed_type) {
     setName(name.c_str());
-    // Only an initial size: payloads grow as needed (histories preallocate and grow: monitor/dds_qos.cpp).
+    // Only an initial size: payloads grow as needed (histories preallocate and grow:
+    // monitor/dds_qos.cpp).
     m_typeSize = 4096;
-    m_isGetKeyDefined = keyed;
+    m_isGetKeyDefined = keyed_type != nullptr;
     auto_fill_type_object(false);
     auto_fill_type_information(false);
   }
 
   bool serialize(void* data, rtps::SerializedPayload_t* payload) override {
-    const auto* outgoing = static_cast<const OutgoingPayload*>(data);
-    if (outgoing->size < 4) return false;  // not even an encapsulation header
-    if (payload->max_size < outgoing->size) payload->reserve(static_cast<uint32_t>(outgoing->size));
-    std::memcpy(payload->data, outgoing->bytes, outgoing->size);
-    payload->length = static_cast<uint32_t>(outgoing->size);
-    payload->encapsulation = outgoing->bytes[1] == 0x01 ? CDR_LE : CDR_BE;
+    const auto* bytes = static_cast<const std::vector<std::uint8_t>*>(data);
+    if (bytes->size() < 4) return false;  // not even an encapsulation header
+    if (payload->max_size < bytes->size()) payload->reserve(static_cast<uint32_t>(bytes->size()));
+    std::memcpy(payload->data, bytes->data(), bytes->size());
+    payload->length = static_cast<uint32_t>(bytes->size());
+    payload->encapsulation = (*bytes)[1] == 0x01 ? CDR_LE : CDR_BE;
     return true;
   }
 
@@ -64,18 +62,31 @@ class PassThroughType final : public dds::TopicDataType {
   }
 
   std::function<uint32_t()> getSerializedSizeProvider(void* data) override {
-    const auto* outgoing = static_cast<const OutgoingPayload*>(data);
-    return [size = outgoing->size]() { return static_cast<uint32_t>(size); };
+    const auto* bytes = static_cast<const std::vector<std::uint8_t>*>(data);
+    return [size = bytes->size()]() { return static_cast<uint32_t>(size); };
   }
 
   void* createData() override { return new std::vector<std::uint8_t>(); }
   void deleteData(void* data) override { delete static_cast<std::vector<std::uint8_t>*>(data); }
 
-  bool getKey(void*, rtps::InstanceHandle_t*, bool) override { return false; }
+  bool getKey(void* data, rtps::InstanceHandle_t* handle, bool force_md5) override {
+    if (keyed_type_ == nullptr) return false;
+    const auto* bytes = static_cast<const std::vector<std::uint8_t>*>(data);
+    reflect::Result<reflect::Value> sample = reflect::DecodeSample(*keyed_type_, *bytes);
+    if (!sample.ok()) return false;
+    reflect::Result<std::array<std::uint8_t, 16>> hash =
+        reflect::KeyHash(*keyed_type_, *sample, force_md5);
+    if (!hash.ok()) return false;
+    for (std::size_t i = 0; i < hash->size(); ++i) handle->value[i] = (*hash)[i];
+    return true;
+  }
 
   // Never plain: a plain type lets Fast DDS 2.9 switch data sharing on by itself.
   bool is_plain() const override { return false; }
   bool is_bounded() const override { return false; }
+
+ private:
+  const reflect::Type* keyed_type_;
 };
 
 std::int64_t NanosecondsOf(const eprosima::fastrtps::rtps::Time_t& time) {
@@ -113,11 +124,26 @@ std::string GuidText(const rtps::GUID_t& guid) {
 
 // The topic of that name, made with a pass-through type of that name; an existing topic is
 // reused when its type name agrees.
+// A keyed topic needs `type` (to compute keys); an unkeyed one takes nullptr.
 reflect::Result<dds::Topic*> PassThroughTopic(DomainView& view, const std::string& topic_name,
-                                              const std::string& type_name, bool keyed) {
+                                              const std::string& type_name, bool keyed,
+                                              const reflect::Type* type) {
+  if (keyed && type == nullptr) {
+    return Status::Error("topic \"" + topic_name + "\" is keyed (" + type_name +
+                         "), and its instance keys cannot be computed without the type: give "
+                         "its IDL with --idl FILE");
+  }
   dds::DomainParticipant& participant = view.participant();
+  // Fast DDS registers a dynamic type of that name itself when a TypeLookup answers (type
+  // discovery); the raw endpoints need theirs instead, or samples would land in DynamicData.
+  dds::TypeSupport registered = participant.find_type(type_name);
+  if (!registered.empty() && dynamic_cast<PassThroughType*>(registered.get()) == nullptr &&
+      participant.unregister_type(type_name) != ReturnCode_t::RETCODE_OK) {
+    return Status::Error("type " + type_name +
+                         " is registered here by type discovery and in use; cannot read it raw");
+  }
   if (participant.find_type(type_name).empty()) {
-    dds::TypeSupport support(new PassThroughType(type_name, keyed));
+    dds::TypeSupport support(new PassThroughType(type_name, keyed ? type : nullptr));
     if (support.register_type(&participant) != ReturnCode_t::RETCODE_OK) {
       return Status::Error("Fast DDS refused to register type " + type_name);
     }
@@ -212,8 +238,8 @@ RawReader::~RawReader() = default;
 
 reflect::Result<std::unique_ptr<RawReader>> RawReader::Create(
     DomainView& view, const std::string& topic_name, const std::string& type_name, bool keyed,
-    const EndpointQos& qos, Callback callback) {
-  reflect::Result<dds::Topic*> topic = PassThroughTopic(view, topic_name, type_name, keyed);
+    const reflect::Type* type, const EndpointQos& qos, Callback callback) {
+  reflect::Result<dds::Topic*> topic = PassThroughTopic(view, topic_name, type_name, keyed, type);
   if (!topic.ok()) return topic.status();
   auto impl = std::make_unique<Impl>();
   impl->view = &view;
@@ -243,6 +269,7 @@ struct RawWriter::Impl final : public dds::DataWriterListener {
   dds::DataWriter* writer = nullptr;
   bool reliable = false;
   MatchTracker tracker;
+  std::vector<std::uint8_t> outgoing;  // the sample being written, reused
 
   ~Impl() override {
     if (writer != nullptr) {
@@ -266,17 +293,10 @@ struct RawWriter::Impl final : public dds::DataWriterListener {
 RawWriter::RawWriter(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 RawWriter::~RawWriter() = default;
 
-reflect::Result<std::unique_ptr<RawWriter>> RawWriter::Create(DomainView& view,
-                                                              const std::string& topic_name,
-                                                              const std::string& type_name,
-                                                              bool keyed,
-                                                              const EndpointQos& qos) {
-  if (keyed) {
-    return Status::Error("topic \"" + topic_name + "\" is keyed (" + type_name +
-                         "), and Plexus tools cannot compute instance keys without the type's "
-                         "generated code: writing keyed topics is not supported");
-  }
-  reflect::Result<dds::Topic*> topic = PassThroughTopic(view, topic_name, type_name, keyed);
+reflect::Result<std::unique_ptr<RawWriter>> RawWriter::Create(
+    DomainView& view, const std::string& topic_name, const std::string& type_name, bool keyed,
+    const reflect::Type* type, const EndpointQos& qos) {
+  reflect::Result<dds::Topic*> topic = PassThroughTopic(view, topic_name, type_name, keyed, type);
   if (!topic.ok()) return topic.status();
   auto impl = std::make_unique<Impl>();
   impl->view = &view;
@@ -298,13 +318,12 @@ reflect::Result<std::unique_ptr<RawWriter>> RawWriter::Create(DomainView& view,
 }
 
 Status RawWriter::Write(std::span<const std::uint8_t> payload, std::int64_t source_ns) {
-  OutgoingPayload outgoing{payload.data(), payload.size()};
+  impl_->outgoing.assign(payload.begin(), payload.end());
   if (source_ns == 0) source_ns = RealtimeNow();
-  eprosima::fastrtps::rtps::Time_t stamp;
-  stamp.seconds(static_cast<int32_t>(source_ns / 1'000'000'000));
-  stamp.nanosec(static_cast<uint32_t>(source_ns % 1'000'000'000));
+  const eprosima::fastrtps::Time_t stamp(static_cast<int32_t>(source_ns / 1'000'000'000),
+                                         static_cast<uint32_t>(source_ns % 1'000'000'000));
   const ReturnCode_t result =
-      impl_->writer->write_w_timestamp(&outgoing, dds::HANDLE_NIL, stamp);
+      impl_->writer->write_w_timestamp(&impl_->outgoing, dds::HANDLE_NIL, stamp);
   if (result != ReturnCode_t::RETCODE_OK) {
     return Status::Error("Fast DDS refused to write a " + std::to_string(payload.size()) +
                          "-byte sample on \"" + impl_->writer->get_topic()->get_name() +

@@ -2,12 +2,13 @@
 // `bw`, `delay`, `echo`, `record`, `pub` and `play` use, so that none of them needs a type's
 // generated code. The endpoints register a pass-through type under the remote type's name, which
 // Fast DDS 2.9 matches on the name alone (no type objects are announced), as eProsima's DDS
-// Router does. Payloads keep their 4-byte encapsulation header (CDR_LE/CDR_BE, ...), as MCAP's
+// Router does. A keyed topic also needs the type (reflect::Type), from which the endpoints compute
+// each sample's instance key; an unkeyed one needs none (pass nullptr). Payloads keep their 4-byte encapsulation header (CDR_LE/CDR_BE, ...), as MCAP's
 // `cdr` message encoding and reflect::DecodeSample expect.
 //
 // Example:
 //   auto reader = monitor::RawReader::Create(view, "setpoint", "plexus::msg::Scalar",
-//       /*keyed=*/false, qos, [&](const monitor::RawSample& s) { rate.Add(s.reception_ns); });
+//       /*keyed=*/false, /*type=*/nullptr, qos, [&](const monitor::RawSample& s) { rate.Add(s.reception_ns); });
 #pragma once
 
 #include <chrono>
@@ -20,6 +21,7 @@
 
 #include "monitor/domain_view.h"
 #include "reflect/result.h"
+#include "reflect/type.h"
 
 namespace plexus::monitor {
 
@@ -45,7 +47,7 @@ class RawReader {
 
   static reflect::Result<std::unique_ptr<RawReader>> Create(
       DomainView& view, const std::string& topic, const std::string& type_name, bool keyed,
-      const EndpointQos& qos, Callback callback);
+      const reflect::Type* type, const EndpointQos& qos, Callback callback);
   ~RawReader();  // deletes the reader: no callback runs after it returns
 
   MatchCounts counts() const;
@@ -61,7 +63,7 @@ class RawWriter {
  public:
   static reflect::Result<std::unique_ptr<RawWriter>> Create(
       DomainView& view, const std::string& topic, const std::string& type_name, bool keyed,
-      const EndpointQos& qos);
+      const reflect::Type* type, const EndpointQos& qos);
   // Waits (at most 5 s) for reliable readers to acknowledge what was written, then deletes it.
   ~RawWriter();
 
