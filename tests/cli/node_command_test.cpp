@@ -31,7 +31,7 @@ TEST(NodeList, ShowsHostsAndPlainDdsApplicationsWithTheirProcesses) {
                      "--output-dir", output.str()});
   ChildProcess peer({kPeer, "publish", "--domain", "80", "--topic", "readings", "--rate", "5", "--count", "1000000"});
   ProcessResult list = RunProcess({kPlexus, "node", "list", "--domain", "80", "--timeout", "20",
-                                   "--expect", "participants>=2", "--expect", "plexus_hosts==1"});
+                                   "--expect", "participants>=2", "--expect", "plexus_hosts>=1"});
   ASSERT_EQ(list.exit_code, 0) << list.err;
   char hostname[256] = {};
   gethostname(hostname, sizeof hostname - 1);
@@ -49,7 +49,7 @@ TEST(Graph, WritesDotAndRendersSvgWithGraphviz) {
                                   "--expect", "topics>=4"});
   ASSERT_EQ(dot.exit_code, 0) << dot.err;
   EXPECT_THAT(dot.out, AllOf(HasSubstr("digraph dds {"), HasSubstr("\"t:setpoint\""),
-                             HasSubstr("plexus/closed_loop"), HasSubstr("-> \"t:setpoint\"")));
+                             HasSubstr("plexus/closed_loop\\npid "), HasSubstr("-> \"t:setpoint\"")));
 
   if (std::system("command -v dot >/dev/null 2>&1") != 0) {
     GTEST_SKIP() << "Graphviz' dot is not installed (scripts/install-deps.sh installs it)";

@@ -38,6 +38,16 @@ struct Recording {
   std::map<std::string, std::vector<RecordedMessage>> messages;  // by topic, in file order
 };
 
+// header.seq of a plexus::msg::Scalar sample: after the 4-byte encapsulation (CDR_LE here) and
+// the 8-byte stamp_ns.
+std::uint64_t HeaderSeq(const std::vector<std::uint8_t>& payload) {
+  EXPECT_GE(payload.size(), 20u);
+  EXPECT_EQ(payload[1], 0x01) << "little-endian CDR";
+  std::uint64_t seq = 0;
+  for (int i = 7; i >= 0; --i) seq = (seq << 8) | payload[12 + i];
+  return seq;
+}
+
 Recording ReadRecording(const std::string& path) {
   Recording recording;
   auto reader = monitor::McapReader::Open(path);
@@ -73,7 +83,7 @@ TEST(Record, WritesCdrMessagesWithOmgIdlSchemasAndTheWritersQos) {
                                      "--duration", "3", "--domain", "83", "--expect",
                                      "topics==2", "--expect", "messages>=100"});
   ASSERT_EQ(record.exit_code, 0) << record.err;
-  EXPECT_THAT(record.out, MatchesRegex("recorded 2 topics, [0-9]+ messages, [0-9.]+ KiB in "
+  EXPECT_THAT(record.out, MatchesRegex("recorded 2 topics, [0-9]+ messages, [0-9.]+ [kKM]?B in "
                                        "[0-9.]+ s to .*run.mcap\n"));
   const Recording recording = ReadRecording(path);
   ASSERT_EQ(recording.channels.size(), 2u);
@@ -101,12 +111,17 @@ TEST(Record, SigintEndsTheRecordingWithEverySampleReceivedInTheFile) {
   record.Signal(SIGINT);
   ProcessResult ended = record.Wait(std::chrono::seconds(20));
   ASSERT_EQ(ended.exit_code, 0) << ended.err;
-  const Recording recording = ReadRecording(path);
+  const Recording recording = ReadRecording(path);  // complete: its summary is read, not scanned
   std::size_t messages = 0;
   for (const auto& [topic, list] : recording.messages) messages += list.size();
-  // What the recorder reported is what the file holds, and the file is complete (not scanned).
   EXPECT_THAT(ended.out, HasSubstr(" " + std::to_string(messages) + " messages"));
-  EXPECT_GT(messages, 0u);
+  // Nothing was lost on the way, to the last sample: the setpoint's header.seq counts up by one
+  // through the whole recording (reliable topic, KEEP_ALL reader).
+  const auto& setpoints = recording.messages.at("setpoint");
+  ASSERT_GT(setpoints.size(), 10u);
+  for (std::size_t i = 1; i < setpoints.size(); ++i) {
+    ASSERT_EQ(HeaderSeq(setpoints[i].data), HeaderSeq(setpoints[i - 1].data) + 1) << "sample " << i;
+  }
 }
 
 TEST(RecordPlay, ARecordingPlayedBackIsRecordedAgainSampleForSampleInOrder) {

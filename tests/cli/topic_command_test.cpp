@@ -1,6 +1,6 @@
 // plexus topic list | info | echo | hz | bw | delay | pub, run as users run them, against live
 // Plexus hosts and against dds_peer, a plain Fast DDS program (tests/tools/dds_peer.cpp, no
-// Plexus code in it), on loopback. Each test has a DDS domain id of its own (70-79).
+// Plexus code in it), on loopback. Each test has a DDS domain id of its own (70-79, 87).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -49,7 +49,8 @@ TEST(TopicList, ShowsAHostsTopicsWithTypesAndCountsAndWithVItsProcess) {
                               HasSubstr("plexus/log [plexus::msg::LogEntry] 1 writer")));
   EXPECT_THAT(list.err, HasSubstr("topics>=4: measured"));
 
-  ProcessResult verbose = RunProcess({kPlexus, "topic", "list", "-v", "--domain", "70"});
+  ProcessResult verbose = RunProcess({kPlexus, "topic", "list", "-v", "--domain", "70",
+                                      "--timeout", "20", "--expect", "topics>=4"});
   ASSERT_EQ(verbose.exit_code, 0) << verbose.err;
   EXPECT_THAT(verbose.out, AllOf(HasSubstr("writer "), HasSubstr("of plexus/closed_loop (pid "),
                                  HasSubstr("RELIABLE, VOLATILE, deadline infinite")));
@@ -78,8 +79,8 @@ TEST(TopicInfo, ExplainsWhyABestEffortWriterAndAReliableReaderDoNotMatch) {
   ChildProcess reader({kPeer, "subscribe", "--domain", "72", "--topic", "mismatch",
                        "--reliability", "reliable"});
   ProcessResult info = RunProcess({kPlexus, "topic", "info", "mismatch", "--domain", "72",
-                                   "--timeout", "20", "--expect", "writers==1", "--expect",
-                                   "readers==1"});
+                                   "--timeout", "20", "--expect", "writers>=1", "--expect",
+                                   "readers>=1"});
   ASSERT_EQ(info.exit_code, 0) << info.err;
   EXPECT_THAT(info.out, AllOf(HasSubstr("topic mismatch: 1 writer, 1 reader"),
                               HasSubstr("NO MATCH"),
@@ -87,10 +88,14 @@ TEST(TopicInfo, ExplainsWhyABestEffortWriterAndAReliableReaderDoNotMatch) {
                               HasSubstr("requested RELIABLE"),
                               HasSubstr("the writer offers BEST_EFFORT but the reader requests "
                                         "RELIABLE")));
-  ProcessResult expect_match = RunProcess({kPlexus, "topic", "info", "mismatch", "--domain", "72",
-                                           "--timeout", "3", "--expect", "matched>=1"});
+  // Expecting the pair to match fails, with both ends seen.
+  ProcessResult expect_match =
+      RunProcess({kPlexus, "topic", "info", "mismatch", "--domain", "72", "--timeout", "3",
+                  "--expect", "writers>=1", "--expect", "readers>=1", "--expect", "matched>=1"});
   EXPECT_EQ(expect_match.exit_code, 1);
-  EXPECT_THAT(expect_match.err, HasSubstr("matched>=1: measured 0, FAILED"));
+  EXPECT_THAT(expect_match.err, AllOf(HasSubstr("writers>=1: measured 1, passed"),
+                                      HasSubstr("readers>=1: measured 1, passed"),
+                                      HasSubstr("matched>=1: measured 0, FAILED")));
 }
 
 TEST(TopicEcho, PrintsPlexusSamplesAsYamlJsonOrOneField) {
@@ -112,7 +117,7 @@ TEST(TopicEcho, PrintsPlexusSamplesAsYamlJsonOrOneField) {
   ProcessResult field = RunProcess({kPlexus, "topic", "echo", "setpoint", "--once", "--field",
                                     "header.seq", "--domain", "73", "--timeout", "20"});
   ASSERT_EQ(field.exit_code, 0) << field.err;
-  EXPECT_THAT(field.out, Not(HasSubstr("value")));
+  EXPECT_THAT(field.out, ::testing::MatchesRegex("[0-9]+\n---\n"));
 
   // The host's diagnostics, a keyed topic (by host and component).
   ProcessResult diagnostics = RunProcess({kPlexus, "topic", "echo", "plexus/diagnostics", "-n",
@@ -132,10 +137,10 @@ TEST(TopicEcho, ReadsAHostsLogLinesIncludingThoseBeforeItJoined) {
   // The lifecycle probes log every lifecycle call; the log topic keeps its last 100 lines for
   // readers that join late (TRANSIENT_LOCAL), as this one does.
   ChildProcess host({kPlexus, "run", kGraphs + "lifecycle.xml", "--plugin", kProbePlugin,
-                     "--domain", "73", "--duration", "60", "--output-dir", output.str()});
+                     "--domain", "87", "--duration", "60", "--output-dir", output.str()});
   ASSERT_TRUE(host.WaitForStderr("lifecycle: activate", std::chrono::seconds(20)));
   ProcessResult log = RunProcess({kPlexus, "topic", "echo", "plexus/log", "-n", "2", "--domain",
-                                  "73", "--timeout", "20"});
+                                  "87", "--timeout", "20"});
   ASSERT_EQ(log.exit_code, 0) << log.err;
   EXPECT_THAT(log.out, AllOf(HasSubstr("severity: SEVERITY_INFO"), HasSubstr("text: \"lifecycle: configure\"")));
 }
@@ -156,7 +161,7 @@ TEST(TopicEcho, SaysWhyATypeWithoutTypeObjectsCannotBeDecoded) {
   EXPECT_EQ(echo.exit_code, 1);
   EXPECT_THAT(echo.err, AllOf(HasSubstr("cannot decode topic \"opaque\""),
                               HasSubstr("is not a Plexus type, no --idl file defines it"),
-                              HasSubstr("hz`, `bw` and `record` work without the type")));
+                              HasSubstr("hz`, `bw` and `record` need no type for a topic without @key fields")));
   // The same samples decode with the IDL given by hand.
   ProcessResult with_idl = RunProcess({kPlexus, "topic", "echo", "opaque", "--once", "--idl",
                                        PLEXUS_DDS_PEER_IDL, "--domain", "75", "--timeout", "20"});

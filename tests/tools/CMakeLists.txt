@@ -24,3 +24,12 @@ target_compile_options(dds_peer_types PRIVATE -w -Wno-pedantic)
 
 add_executable(dds_peer dds_peer.cpp)
 target_link_libraries(dds_peer PRIVATE dds_peer_types fastcdr fastrtps)
+
+# Foxglove's libraries read what plexus record writes (tools/recording_check).
+add_test(NAME recording_check
+  COMMAND "${CMAKE_CURRENT_SOURCE_DIR}/recording_check_test.sh" "$<TARGET_FILE:plexus_cli>"
+          "${CMAKE_SOURCE_DIR}/configs/examples/closed_loop.xml"
+          "${CMAKE_SOURCE_DIR}/scripts/check-recording.sh")
+set_tests_properties(recording_check PROPERTIES
+  SKIP_RETURN_CODE 77 TIMEOUT 180
+  ENVIRONMENT "PLEXUS_RECORDING_CHECK_DIR=${CMAKE_BINARY_DIR}/recording_check")

@@ -19,7 +19,9 @@ namespace {
 using monitor::DomainSnapshot;
 using monitor::EndpointKind;
 
-constexpr auto kDiscoveryWindow = std::chrono::seconds(2);
+// Discovery of an endpoint can take up to its participant's announcement period (3 s in Fast DDS
+// 2.9) when the first exchange is missed; most take 0.1-0.2 s (docs/tools.md).
+constexpr auto kDiscoveryWindow = std::chrono::seconds(3);
 
 std::map<std::string, double> MeasureParticipants(const DomainSnapshot& graph) {
   double hosts = 0;
@@ -36,7 +38,7 @@ const std::vector<monitor::MetricSpec> kParticipantMetrics = {
     {"topics", "", "topics with at least one endpoint"},
     {"endpoints", "", "writers and readers on the domain, other than this tool's"}};
 
-// Discovery for the verbs that only look: --timeout (default 2 s), or until --expect holds.
+// Discovery for the verbs that only look: --timeout (default 3 s), or until --expect holds.
 DomainSnapshot Discover(monitor::DomainView& view, const ToolSettings& settings) {
   return view.WaitUntil(
       [&](const DomainSnapshot& graph) {
@@ -107,7 +109,7 @@ int NodeCommand(const std::vector<std::string>& argv) {
     std::cout << FormatHelp("plexus node list [options]",
                             "Lists the participants of the domain (Plexus hosts and any other DDS "
                             "application)\nwith their process and host where they tell them, and "
-                            "their endpoints.\nDiscovery runs for --timeout (default 2 s), or "
+                            "their endpoints.\nDiscovery runs for --timeout (default 3 s), or "
                             "until every --expect holds.",
                             options);
     return kExitOk;
@@ -143,11 +145,12 @@ namespace {
 std::string GraphDot(const DomainSnapshot& graph) {
   std::string dot = "digraph dds {\n  rankdir=LR;\n  node [fontname=\"Helvetica\"];\n";
   for (const monitor::ParticipantInfo& participant : graph.participants) {
-    std::string label = participant.name.empty() ? participant.guid_prefix : participant.name;
+    // Escaped part by part: "\\n" is DOT's line break and must stay as it is.
+    std::string label =
+        DotEscape(participant.name.empty() ? participant.guid_prefix : participant.name);
     if (participant.pid != 0) label += "\\npid " + std::to_string(participant.pid);
     if (!participant.host.empty()) label += " on " + DotEscape(participant.host);
-    dot += "  \"p:" + participant.guid_prefix + "\" [shape=box, label=\"" + DotEscape(label) +
-           "\"];\n";
+    dot += "  \"p:" + participant.guid_prefix + "\" [shape=box, label=\"" + label + "\"];\n";
   }
   for (const std::string& topic : graph.Topics()) {
     std::set<std::string> types;
@@ -189,7 +192,7 @@ int GraphCommand(const std::vector<std::string>& argv) {
     std::cout << FormatHelp("plexus graph [options]",
                             "The live graph of the domain's participants and topics, as Graphviz "
                             "DOT; edges whose QoS\nmatches no peer are red. Discovery runs for "
-                            "--timeout (default 2 s), or until every --expect holds.",
+                            "--timeout (default 3 s), or until every --expect holds.",
                             options);
     return kExitOk;
   }

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <iostream>
 #include <list>
+#include <set>
 #include <mutex>
 #include <thread>
 
@@ -15,6 +16,7 @@
 #include "monitor/dds_qos.h"
 #include "monitor/mcap.h"
 #include "monitor/raw_endpoints.h"
+#include "monitor/topic_statistics.h"
 #include "monitor/type_discovery.h"
 #include "reflect/idl_parser.h"
 #include "reflect/idl_writer.h"
@@ -24,14 +26,6 @@ namespace plexus::cli {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-std::string ByteSize(double bytes) {
-  char text[32];
-  if (bytes < 1024) std::snprintf(text, sizeof text, "%.0f B", bytes);
-  else if (bytes < 1024 * 1024) std::snprintf(text, sizeof text, "%.1f KiB", bytes / 1024);
-  else std::snprintf(text, sizeof text, "%.1f MiB", bytes / (1024 * 1024));
-  return text;
-}
 
 std::string DefaultRecordingName() {
   const std::time_t now = std::time(nullptr);
@@ -54,7 +48,12 @@ struct RecordedTopic {
   std::uint16_t channel = 0;
   std::uint32_t sequence = 0;
   std::unique_ptr<monitor::RawReader> reader;
+  int incompatible_reported = 0;  // writers refused for their QoS, already reported
 };
+
+// How long a topic whose writers announce their type waits for it before being recorded
+// without a schema (type discovery takes about 0.1 s here: core/src/monitor/TYPE_DISCOVERY.md).
+constexpr auto kTypeDiscoveryWait = std::chrono::seconds(2);
 
 }  // namespace
 
@@ -91,12 +90,8 @@ int RecordCommand(const std::vector<std::string>& argv) {
   if (!settings) return Fail(kExitBadArguments, error);
   std::optional<Clock::duration> duration;
   if (auto text = arguments->Value("duration")) {
-    auto seconds = ParseDouble(*text);
-    if (!seconds || *seconds <= 0) {
-      return Fail(kExitBadArguments, "--duration needs a positive number of seconds, not \"" +
-                                         *text + "\"");
-    }
-    duration = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(*seconds));
+    duration = ParseSeconds("duration", *text, error);
+    if (!duration) return Fail(kExitBadArguments, error);
   }
   auto catalog = LoadTypeCatalog(*arguments, *settings);
   if (!catalog) return kExitBadArguments;
@@ -109,19 +104,40 @@ int RecordCommand(const std::vector<std::string>& argv) {
 
   std::mutex mutex;  // the file, between the readers' threads
   std::map<std::string, RecordedTopic> recorded;
+  std::map<std::string, Clock::time_point> awaiting_type;  // topic -> when its writer appeared
+  std::set<std::string> refused;                            // said once why, not retried
   Status write_error = Status::Ok();
-  const Clock::time_point started = Clock::now();
-  Clock::time_point end = settings->Deadline(std::chrono::hours(24 * 365));
-  if (duration) end = std::min(end, started + *duration);
+  // --duration counts from the first topic picked up, so that discovery does not shorten it.
+  std::optional<Clock::time_point> started;
+  const Clock::time_point deadline = settings->Deadline();
+  auto end = [&] { return duration && started ? std::min(deadline, *started + *duration) : deadline; };
 
   // New topics are picked up as their writers appear, until the end.
-  while (!StopRequested() && Clock::now() < end) {
+  while (!StopRequested() && Clock::now() < end()) {
     const monitor::DomainSnapshot graph = view->Snapshot();
     for (const std::string& topic : graph.Topics()) {
-      if (recorded.count(topic) != 0 || !Selected(topic, patterns)) continue;
+      if (recorded.count(topic) != 0 || refused.count(topic) != 0 || !Selected(topic, patterns)) {
+        continue;
+      }
       const auto writers = graph.WritersOf(topic);
       if (writers.empty()) continue;
       const monitor::EndpointInfo& first = *writers.front();
+      const reflect::Type* type = catalog->Find(first.type_name);
+      if (type == nullptr) type = view->types().Find(first.type_name);
+      // A type its writers announce comes a moment after them: worth a short wait, for the
+      // schema (and, for a keyed topic, the keys).
+      if (type == nullptr && first.announces_type) {
+        const auto seen = awaiting_type.try_emplace(topic, Clock::now()).first->second;
+        if (Clock::now() - seen < kTypeDiscoveryWait) continue;
+      }
+      if (type == nullptr && first.keyed) {
+        std::fprintf(stderr, "plexus: cannot record \"%s\": it is keyed, and %s is not a Plexus "
+                             "type, no --idl file defines it, and %s\n",
+                     topic.c_str(), first.type_name.c_str(),
+                     view->types().WhyUnavailable(first.type_name).c_str());
+        refused.insert(topic);
+        continue;
+      }
       std::vector<monitor::EndpointQos> offered;
       for (const auto* writer : writers) {
         if (writer->type_name == first.type_name) offered.push_back(writer->qos);
@@ -132,8 +148,6 @@ int RecordCommand(const std::vector<std::string>& argv) {
       // A recorder keeps every sample it gets: KEEP_ALL between the listener's takes.
       qos.history = monitor::History::kKeepAll;
 
-      const reflect::Type* type = catalog->Find(first.type_name);
-      if (type == nullptr) type = view->types().Find(first.type_name);
       // The file is locked only while adding to it: a reader's thread may be waiting for it
       // while holding Fast DDS' locks, which creating a reader takes too.
       std::unique_lock lock(mutex);
@@ -166,22 +180,38 @@ int RecordCommand(const std::vector<std::string>& argv) {
       if (!reader.ok()) {
         std::fprintf(stderr, "plexus: cannot record \"%s\": %s\n", topic.c_str(),
                      reader.message().c_str());
+        recorded.erase(topic);  // its channel stays in the file, without messages
+        refused.insert(topic);
         continue;
       }
       entry.reader = std::move(*reader);
+      if (!started) started = Clock::now();
       std::fprintf(stderr, "recording \"%s\" [%s]\n", topic.c_str(), first.type_name.c_str());
     }
-    WaitUntil(std::min(end, Clock::now() + std::chrono::milliseconds(100)));
+    // A writer that appeared later with QoS the reader cannot match is not recorded: say so.
+    for (auto& [topic, entry] : recorded) {
+      const monitor::MatchCounts counts = entry.reader->counts();
+      if (counts.incompatible_qos > entry.incompatible_reported) {
+        std::fprintf(stderr,
+                     "plexus: a writer of \"%s\" offers QoS the recorder's reader does not match "
+                     "(%s): its samples are not recorded (plexus topic info %s says why)\n",
+                     topic.c_str(), counts.last_incompatible_policy.c_str(), topic.c_str());
+        entry.incompatible_reported = counts.incompatible_qos;
+      }
+    }
+    WaitUntil(std::min(end(), Clock::now() + std::chrono::milliseconds(100)));
   }
   // Readers go first: no sample arrives while the file closes, and none taken is lost.
   for (auto& [topic, entry] : recorded) entry.reader.reset();
-  const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
+  const double seconds =
+      started ? std::chrono::duration<double>(Clock::now() - *started).count() : 0.0;
   auto summary = file->Close();
   if (!summary.ok()) return Fail(kExitFailed, summary.message());
   if (!write_error.ok()) return Fail(kExitFailed, write_error.message());
   std::printf("recorded %zu topics, %llu messages, %s in %.1f s to %s\n", recorded.size(),
               static_cast<unsigned long long>(summary->message_count),
-              ByteSize(static_cast<double>(summary->bytes_written)).c_str(), seconds, path.c_str());
+              monitor::FormatBytes(static_cast<double>(summary->bytes_written)).c_str(), seconds,
+              path.c_str());
   return ReportExpectations(*settings,
                             {{"messages", static_cast<double>(summary->message_count)},
                              {"topics", static_cast<double>(recorded.size())},
@@ -215,21 +245,17 @@ int PlayCommand(const std::vector<std::string>& argv) {
   if (!settings) return Fail(kExitBadArguments, error);
   double rate = 1.0;
   if (auto text = arguments->Value("rate")) {
-    auto value = ParseDouble(*text);
-    if (!value || *value <= 0) {
-      return Fail(kExitBadArguments, "--rate needs a positive factor, not \"" + *text + "\"");
+    const std::optional<double> value = ParseDouble(*text);
+    if (!value || *value < 1e-3 || *value > 1e6) {
+      return Fail(kExitBadArguments, "--rate needs a factor in [0.001, 1e6], not \"" + *text + "\"");
     }
     rate = *value;
   }
   const bool fast = arguments->Has("fast");
-  long long wait_readers = 0;
+  std::optional<long long> wait_readers = 0;
   if (auto text = arguments->Value("wait-readers")) {
-    auto value = ParseInteger(*text);
-    if (!value || *value < 0) {
-      return Fail(kExitBadArguments,
-                  "--wait-readers needs a non-negative integer, not \"" + *text + "\"");
-    }
-    wait_readers = *value;
+    wait_readers = ParseCount("wait-readers", *text, 0, 1000, error);
+    if (!wait_readers) return Fail(kExitBadArguments, error);
   }
   const std::vector<std::string> patterns = arguments->All("topics");
 
@@ -282,11 +308,13 @@ int PlayCommand(const std::vector<std::string>& argv) {
     if (!writer.ok()) return Fail(kExitDdsError, writer.message());
     writers[id] = std::move(*writer);
   }
-  const Clock::time_point deadline = settings->Deadline(std::chrono::hours(24 * 365));
+  const Clock::time_point deadline = settings->Deadline();
   for (auto& [id, writer] : writers) {
-    if (wait_readers > 0 && !writer->WaitForReaders(static_cast<int>(wait_readers), deadline)) {
-      return Fail(kExitFailed, "fewer than " + std::to_string(wait_readers) +
-                                   " readers matched before the timeout");
+    WaitUntil(deadline, [&] { return writer->counts().matched >= *wait_readers; });
+    if (writer->counts().matched < *wait_readers) {
+      return Fail(kExitFailed, "fewer than " + std::to_string(*wait_readers) +
+                                   " readers matched before " +
+                                   (StopRequested() ? "the stop signal" : "the timeout"));
     }
   }
 
@@ -303,20 +331,30 @@ int PlayCommand(const std::vector<std::string>& argv) {
     if (writer == writers.end()) continue;
     if (!first_log_time) first_log_time = message->log_time_ns;
     if (!fast) {
-      const double offset =
-          static_cast<double>(message->log_time_ns - *first_log_time) / 1e9 / rate;
-      WaitUntil(started + std::chrono::duration_cast<Clock::duration>(
-                              std::chrono::duration<double>(offset)));
+      // Log times need not grow (several receiving threads, a clock step, another recorder):
+      // an earlier one is played at once.
+      const double offset_s =
+          message->log_time_ns > *first_log_time
+              ? static_cast<double>(message->log_time_ns - *first_log_time) / 1e9 / rate
+              : 0.0;
+      const double bounded_s =
+          std::min(offset_s, std::chrono::duration<double>(ToolSettings::kForever).count());
+      WaitUntil(std::min(deadline, started + std::chrono::duration_cast<Clock::duration>(
+                                                 std::chrono::duration<double>(bounded_s))));
     }
     Status written = writer->second->Write(message->data);
-    if (!written.ok()) return Fail(kExitDdsError, written.message());
+    if (!written.ok()) {
+      return Fail(kExitDdsError, arguments->positionals[0] + ": the message at byte " +
+                                     std::to_string(message->file_offset) + ": " +
+                                     written.message());
+    }
     ++played;
   }
+  const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
   const std::size_t topics = writers.size();
   writers.clear();  // waits for reliable readers' acknowledgements
   std::printf("played %llu messages on %zu topics in %.1f s\n",
-              static_cast<unsigned long long>(played), topics,
-              std::chrono::duration<double>(Clock::now() - started).count());
+              static_cast<unsigned long long>(played), topics, seconds);
   return ReportExpectations(*settings, {{"messages", static_cast<double>(played)}});
 }
 

@@ -26,20 +26,52 @@ namespace {
 
 std::atomic<bool> stop_requested{false};
 
-void OnStopSignal(int) { stop_requested.store(true); }
+void OnStopSignal(int signal_number) {
+  stop_requested.store(true);
+  // The next one is not caught: a verb stuck in Fast DDS (acknowledgements) can still be ended.
+  struct sigaction fallback {};
+  fallback.sa_handler = SIG_DFL;
+  sigaction(signal_number, &fallback, nullptr);
+}
 
 }  // namespace
 
 std::chrono::steady_clock::time_point ToolSettings::Deadline(
     std::chrono::steady_clock::duration fallback) const {
-  return std::chrono::steady_clock::now() + timeout.value_or(fallback);
+  return started + timeout.value_or(fallback);
 }
+
+std::optional<std::chrono::steady_clock::duration> ParseSeconds(const std::string& name,
+                                                               const std::string& text,
+                                                               std::string& error) {
+  const std::optional<double> seconds = ParseDouble(text);
+  const double most = std::chrono::duration<double>(ToolSettings::kForever).count();
+  if (!seconds || *seconds <= 0 || *seconds > most) {
+    error = "--" + name + " needs a positive number of seconds up to a year, not \"" + text + "\"";
+    return std::nullopt;
+  }
+  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(*seconds));
+}
+
+std::optional<long long> ParseCount(const std::string& name, const std::string& text,
+                                    long long minimum, long long maximum, std::string& error) {
+  const std::optional<long long> value = ParseInteger(text);
+  if (!value || *value < minimum || *value > maximum) {
+    error = "--" + name + " needs an integer in [" + std::to_string(minimum) + ", " +
+            std::to_string(maximum) + "], not \"" + text + "\"";
+    return std::nullopt;
+  }
+  return value;
+}
+
 
 std::optional<ToolSettings> ReadToolSettings(const ParsedArguments& arguments,
                                              const std::string& verb,
                                              const std::vector<monitor::MetricSpec>& metrics,
                                              std::string& error) {
   ToolSettings settings;
+  settings.started = std::chrono::steady_clock::now();
   std::optional<long long> domain = 0;
   if (auto text = arguments.Value("domain")) {
     domain = ParseInteger(*text);
@@ -60,13 +92,8 @@ std::optional<ToolSettings> ReadToolSettings(const ParsedArguments& arguments,
   }
   settings.domain_id = static_cast<int>(*domain);
   if (auto text = arguments.Value("timeout")) {
-    auto seconds = ParseDouble(*text);
-    if (!seconds || *seconds <= 0) {
-      error = "--timeout needs a positive number of seconds, not \"" + *text + "\"";
-      return std::nullopt;
-    }
-    settings.timeout = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-        std::chrono::duration<double>(*seconds));
+    settings.timeout = ParseSeconds("timeout", *text, error);
+    if (!settings.timeout) return std::nullopt;
   }
   auto expectations = monitor::ParseExpectations(arguments.All("expect"), metrics, verb);
   if (!expectations.ok()) {
@@ -132,6 +159,12 @@ int ReportExpectations(const ToolSettings& settings,
 
 bool ExpectationsMet(const ToolSettings& settings,
                      const std::map<std::string, double>& measured) {
+  for (const monitor::Expectation& expectation : settings.expectations) {
+    if (expectation.comparison != monitor::Comparison::kGreaterEqual &&
+        expectation.comparison != monitor::Comparison::kGreater) {
+      return false;
+    }
+  }
   return !settings.expectations.empty() &&
          monitor::ExitCode(monitor::EvaluateExpectations(settings.expectations, measured)) ==
              kExitOk;

@@ -28,15 +28,29 @@ extern const OptionSpec kIdlOption;
 
 struct ToolSettings {
   int domain_id = 0;
-  // --timeout: the longest the verb runs; nullopt: until its job is done or SIGINT.
+  std::chrono::steady_clock::time_point started;  // when the settings were read
+  // --timeout: the longest the verb runs, from `started`; nullopt: until its job is done or
+  // SIGINT.
   std::optional<std::chrono::steady_clock::duration> timeout;
   std::vector<monitor::Expectation> expectations;
   std::vector<std::string> idl_files;
 
-  // now + timeout, or `fallback` from now when no --timeout was given.
+  // started + timeout, or started + `fallback` when no --timeout was given: the same instant
+  // however often it is asked.
   std::chrono::steady_clock::time_point Deadline(
-      std::chrono::steady_clock::duration fallback) const;
+      std::chrono::steady_clock::duration fallback = kForever) const;
+  // What "no end" is: a year, far enough and still safe to add to a time point.
+  static constexpr std::chrono::steady_clock::duration kForever = std::chrono::hours(24 * 365);
 };
+
+// "--NAME" as a positive number of seconds, at most a year; nullopt with `error` set otherwise.
+std::optional<std::chrono::steady_clock::duration> ParseSeconds(const std::string& name,
+                                                               const std::string& text,
+                                                               std::string& error);
+// "--NAME" as an integer in [minimum, maximum]; nullopt with `error` set otherwise.
+std::optional<long long> ParseCount(const std::string& name, const std::string& text,
+                                    long long minimum, long long maximum, std::string& error);
+
 
 // Reads --domain (else $PLEXUS_DOMAIN, else 0), --timeout, --expect (checked against `metrics`,
 // the metrics `verb` measures) and --idl. nullopt with `error` set on a bad value.
@@ -54,7 +68,7 @@ std::optional<monitor::TypeCatalog> LoadTypeCatalog(const ParsedArguments& argum
                                                     const ToolSettings& settings);
 
 // SIGINT and SIGTERM end the verb's wait instead of the process, so that it can finish its
-// output (record closes its file, hz prints its last window).
+// output (record closes its file, hz prints its last window); a second one ends the process.
 void InstallStopSignals();
 bool StopRequested();
 // Sleeps until `deadline`, a stop signal or `done()`, checking every `poll`; true unless stopped
@@ -67,7 +81,9 @@ bool WaitUntil(std::chrono::steady_clock::time_point deadline,
 // returns kExitOk or kExitFailed.
 int ReportExpectations(const ToolSettings& settings, const std::map<std::string, double>& measured);
 
-// True when every expectation already holds, so discovery verbs can stop waiting early.
+// True when the verbs that only look may stop discovering: every expectation holds and is a
+// lower bound (>=, >), which more discovery cannot undo. `writers==1` or `mismatched==0` also
+// hold for a graph not yet discovered, so they always get the whole window.
 bool ExpectationsMet(const ToolSettings& settings, const std::map<std::string, double>& measured);
 
 }  // namespace plexus::cli

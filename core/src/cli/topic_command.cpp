@@ -28,7 +28,13 @@ using monitor::EndpointInfo;
 using monitor::EndpointKind;
 using Clock = std::chrono::steady_clock;
 
-constexpr auto kDiscoveryWindow = std::chrono::seconds(2);
+// Discovery of an endpoint can take up to its participant's announcement period (3 s in Fast DDS
+// 2.9) when the first exchange is missed; most take 0.1-0.2 s (docs/tools.md).
+constexpr auto kDiscoveryWindow = std::chrono::seconds(3);
+
+monitor::Role RoleOf(const EndpointInfo& endpoint) {
+  return endpoint.kind == EndpointKind::kWriter ? monitor::Role::kWriter : monitor::Role::kReader;
+}
 
 std::string Plural(std::size_t count, const std::string& word) {
   return std::to_string(count) + " " + word + (count == 1 ? "" : "s");
@@ -60,7 +66,7 @@ int TopicList(const std::vector<std::string>& argv) {
     std::cout << FormatHelp("plexus topic list [-v] [options]",
                             "Lists the topics of the domain with their types and how many "
                             "writers and readers each has.\nDiscovery runs for --timeout "
-                            "(default 2 s), or until every --expect holds.",
+                            "(default 3 s), or until every --expect holds.",
                             options);
     return kExitOk;
   }
@@ -93,7 +99,7 @@ int TopicList(const std::vector<std::string>& argv) {
         std::printf("    %s %s of %s\n      %s\n",
                     endpoint->kind == EndpointKind::kWriter ? "writer" : "reader",
                     endpoint->guid.c_str(), Owner(graph, *endpoint).c_str(),
-                    monitor::DescribeQos(endpoint->qos, endpoint->kind == EndpointKind::kWriter ? monitor::Role::kWriter : monitor::Role::kReader).c_str());
+                    monitor::DescribeQos(endpoint->qos, RoleOf(*endpoint)).c_str());
       }
     }
   }
@@ -115,7 +121,7 @@ int TopicInfo(const std::vector<std::string>& argv) {
         "plexus topic info TOPIC [options]",
         "Every writer and reader of TOPIC with its QoS, and for each writer-reader pair a verdict "
         "per QoS\npolicy that says why the pair does not match. Discovery runs for --timeout "
-        "(default 2 s),\nor until every --expect holds.",
+        "(default 3 s),\nor until every --expect holds.",
         options);
     return kExitOk;
   }
@@ -158,7 +164,7 @@ int TopicInfo(const std::vector<std::string>& argv) {
       std::printf("  %s %s [%s]\n    of %s\n    %s\n",
                   endpoint->kind == EndpointKind::kWriter ? "writer" : "reader",
                   endpoint->guid.c_str(), endpoint->type_name.c_str(),
-                  Owner(graph, *endpoint).c_str(), monitor::DescribeQos(endpoint->qos, endpoint->kind == EndpointKind::kWriter ? monitor::Role::kWriter : monitor::Role::kReader).c_str());
+                  Owner(graph, *endpoint).c_str(), monitor::DescribeQos(endpoint->qos, RoleOf(*endpoint)).c_str());
     }
   }
   if (!writers.empty() && !readers.empty()) std::printf("matches:\n");
@@ -168,7 +174,9 @@ int TopicInfo(const std::vector<std::string>& argv) {
       std::printf("  writer %s -> reader %s: %s\n", writer->guid.c_str(), reader->guid.c_str(),
                   analysis.matched() ? "match" : "NO MATCH");
       for (const monitor::MatchRow& row : analysis.rows) {
-        std::printf("    %-12s offered %-22s requested %-22s %s\n",
+        // Discovery does not carry history settings: a row of them would show defaults.
+        if (row.policy == monitor::Policy::kHistory) continue;
+        std::printf("    %-12s offered %-28s requested %-28s %s\n",
                     std::string(monitor::PolicyName(row.policy)).c_str(),
                     row.offered.c_str(), row.requested.c_str(), row.ok ? "ok" : "MISMATCH");
         if (!row.ok) std::printf("      %s\n", row.explanation.c_str());
@@ -176,6 +184,17 @@ int TopicInfo(const std::vector<std::string>& argv) {
     }
   }
   return ReportExpectations(*settings, measure(graph));
+}
+
+// The field at `path` when it is an unsigned 64-bit integer, as a Plexus header's stamp_ns and
+// seq are; nullopt for types that have no such field (or one of another type).
+std::optional<reflect::FieldPath> UnsignedField(const reflect::Type& type, const char* path) {
+  auto resolved = reflect::ResolveFieldPath(type, path);
+  if (!resolved.ok() || resolved->type->kind != reflect::TypeKind::kPrimitive ||
+      resolved->type->primitive != reflect::Primitive::kUInt64) {
+    return std::nullopt;
+  }
+  return std::move(*resolved);
 }
 
 // What echo, hz, bw and delay share: find the topic's writers, read it with QoS every writer can
@@ -200,7 +219,7 @@ std::optional<Subscription> Subscribe(const ToolSettings& settings, const std::s
   }
   const DomainSnapshot graph = subscription.view->WaitUntil(
       [&](const DomainSnapshot& g) { return StopRequested() || !g.WritersOf(topic).empty(); },
-      settings.Deadline(std::chrono::hours(24 * 365)));
+      settings.Deadline());
   const auto writers = graph.WritersOf(topic);
   if (writers.empty()) {
     std::string known;
@@ -242,15 +261,10 @@ const reflect::Type* ResolveType(const monitor::TypeCatalog& catalog, Subscripti
   why = "cannot decode topic \"" + subscription.topic + "\": its type " + subscription.type_name +
         " is not a Plexus type, no --idl file defines it, and " +
         subscription.view->types().WhyUnavailable(subscription.type_name) +
-        ". `plexus topic hz`, `bw` and `record` work without the type.";
+        ". `plexus topic hz`, `bw` and `record` need no type for a topic without @key fields.";
   return nullptr;
 }
 
-std::int64_t RealtimeNs() {
-  timespec now{};
-  clock_gettime(CLOCK_REALTIME, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
-}
 
 int TopicEcho(const std::vector<std::string>& argv) {
   const std::vector<OptionSpec> options = {
@@ -282,19 +296,14 @@ int TopicEcho(const std::vector<std::string>& argv) {
   std::optional<long long> wanted;
   if (arguments->Has("once")) wanted = 1;
   if (auto text = arguments->Value("count")) {
-    wanted = ParseInteger(*text);
-    if (!wanted || *wanted <= 0) {
-      return Fail(kExitBadArguments, "--count needs a positive integer, not \"" + *text + "\"");
-    }
+    wanted = ParseCount("count", *text, 1, 1'000'000'000, error);
+    if (!wanted) return Fail(kExitBadArguments, error);
   }
   reflect::TextOptions text_options;
   text_options.flow_lists = arguments->Has("flow");
   if (auto text = arguments->Value("truncate-length")) {
-    auto length = ParseInteger(*text);
-    if (!length || *length <= 0) {
-      return Fail(kExitBadArguments,
-                  "--truncate-length needs a positive integer, not \"" + *text + "\"");
-    }
+    auto length = ParseCount("truncate-length", *text, 1, 1'000'000'000, error);
+    if (!length) return Fail(kExitBadArguments, error);
     text_options.truncate_length = static_cast<std::size_t>(*length);
   }
   auto catalog = LoadTypeCatalog(*arguments, *settings);
@@ -347,15 +356,16 @@ int TopicEcho(const std::vector<std::string>& argv) {
                                            subscription->type_name, subscription->keyed, type,
                                            subscription->qos, print);
   if (!reader.ok()) return Fail(kExitDdsError, reader.message());
-  WaitUntil(settings->Deadline(std::chrono::hours(24 * 365)), [&] {
+  WaitUntil(settings->Deadline(), [&] {
     std::lock_guard lock(mutex);
     return wanted && printed >= *wanted;
   });
   reader->reset();
   std::map<std::string, double> measured = {{"samples", static_cast<double>(printed)}};
   if (wanted && printed < *wanted) {
-    std::fprintf(stderr, "plexus: received %lld of %lld samples of \"%s\" before the timeout\n",
-                 printed, *wanted, subscription->topic.c_str());
+    std::fprintf(stderr, "plexus: received %lld of %lld samples of \"%s\" before %s\n", printed,
+                 *wanted, subscription->topic.c_str(),
+                 StopRequested() ? "the stop signal" : "the timeout");
     exit_code = kExitFailed;
   }
   const int expected = ReportExpectations(*settings, measured);
@@ -371,7 +381,7 @@ int TopicMeasure(const std::vector<std::string>& argv, Measure measure) {
                                                       : "delay";
   const std::vector<OptionSpec> options = {
       {"window", "N", "measure over the last N samples (default 10000)", false, 'w'},
-      {"duration", "SECONDS", "measure this long, print once and exit"},
+      {"duration", "SECONDS", "measure this long from the first sample, print once and exit"},
       kDomainOption, kTimeoutOption, kExpectOption, kIdlOption, kPluginOption};
   const std::vector<monitor::MetricSpec> metrics =
       measure == Measure::kRate        ? monitor::RateMetricSpecs()
@@ -385,10 +395,10 @@ int TopicMeasure(const std::vector<std::string>& argv, Measure measure) {
     const char* what =
         measure == Measure::kRate
             ? "The rate of TOPIC: mean, min, max and standard deviation of the period between "
-              "samples. Needs no type."
+              "samples. Needs no type\n(but a keyed topic's)."
         : measure == Measure::kBandwidth
             ? "The bandwidth of TOPIC: serialized bytes per second and message sizes. Needs no "
-              "type."
+              "type\n(but a keyed topic's)."
             : "The delay of TOPIC from each sample's header.stamp_ns (Plexus types; else the "
               "writer's\nDDS source timestamp) to its receipt here, on the realtime clock.";
     std::cout << FormatHelp(usage, std::string(what) +
@@ -405,25 +415,18 @@ int TopicMeasure(const std::vector<std::string>& argv, Measure measure) {
   if (!settings) return Fail(kExitBadArguments, error);
   std::size_t window = 10000;
   if (auto text = arguments->Value("window")) {
-    auto value = ParseInteger(*text);
-    if (!value || *value < 2) {
-      return Fail(kExitBadArguments, "--window needs an integer of at least 2, not \"" + *text + "\"");
-    }
+    auto value = ParseCount("window", *text, 2, 10'000'000, error);
+    if (!value) return Fail(kExitBadArguments, error);
     window = static_cast<std::size_t>(*value);
   }
   std::optional<Clock::duration> duration;
   if (auto text = arguments->Value("duration")) {
-    auto seconds = ParseDouble(*text);
-    if (!seconds || *seconds <= 0) {
-      return Fail(kExitBadArguments, "--duration needs a positive number of seconds, not \"" +
-                                         *text + "\"");
-    }
-    duration = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(*seconds));
+    duration = ParseSeconds("duration", *text, error);
+    if (!duration) return Fail(kExitBadArguments, error);
   }
   auto catalog = LoadTypeCatalog(*arguments, *settings);
   if (!catalog) return kExitBadArguments;
   InstallStopSignals();
-  const Clock::time_point started = Clock::now();
   int exit_code = kExitOk;
   auto subscription = Subscribe(*settings, arguments->positionals[0], exit_code);
   if (!subscription) return exit_code;
@@ -438,19 +441,17 @@ int TopicMeasure(const std::vector<std::string>& argv, Measure measure) {
   }
   if (subscription->keyed && type == nullptr) return Fail(kExitFailed, why);
   if (measure == Measure::kDelay) {
-    if (type != nullptr) {
-      auto path = reflect::ResolveFieldPath(*type, "header.stamp_ns");
-      if (path.ok()) stamp_field = std::move(*path);
-    }
+    if (type != nullptr) stamp_field = UnsignedField(*type, "header.stamp_ns");
     if (!stamp_field) {
       std::fprintf(stderr,
-                   "plexus: %s has no header.stamp_ns; measuring from the writer's DDS source "
-                   "timestamp instead\n",
+                   "plexus: %s has no header.stamp_ns (unsigned long long); measuring from the "
+                   "writer's DDS source timestamp instead\n",
                    subscription->type_name.c_str());
     }
   }
 
   std::mutex mutex;
+  std::optional<Clock::time_point> first_sample;
   monitor::RateWindow rate(window);
   monitor::BandwidthWindow bandwidth(window);
   monitor::DelayWindow delay(window);
@@ -459,6 +460,7 @@ int TopicMeasure(const std::vector<std::string>& argv, Measure measure) {
                                  Clock::now().time_since_epoch())
                                  .count();
     std::lock_guard lock(mutex);
+    if (!first_sample) first_sample = Clock::now();
     switch (measure) {
       case Measure::kRate: rate.Add(now); break;
       case Measure::kBandwidth: bandwidth.Add(now, sample.payload.size()); break;
@@ -471,13 +473,18 @@ int TopicMeasure(const std::vector<std::string>& argv, Measure measure) {
             return;
           }
           auto selected = reflect::SelectField(*value, *stamp_field);
-          if (selected.ok()) stamp = static_cast<std::int64_t>(std::get<std::uint64_t>((*selected)->data));
+          if (selected.ok()) {
+            stamp = static_cast<std::int64_t>(std::get<std::uint64_t>((*selected)->data));
+          }
         }
-        delay.Add(stamp, RealtimeNs());
+        delay.Add(stamp, monitor::RealtimeNs());
         break;
       }
     }
   };
+  // Measured from now on: what writers kept for late joiners would arrive as one burst and skew
+  // every statistic of the window.
+  subscription->qos.durability = monitor::Durability::kVolatile;
   auto reader = monitor::RawReader::Create(*subscription->view, subscription->topic,
                                            subscription->type_name, subscription->keyed, type,
                                            subscription->qos, on_sample);
@@ -492,13 +499,19 @@ int TopicMeasure(const std::vector<std::string>& argv, Measure measure) {
     }
     return std::string();
   };
-  Clock::time_point end = settings->Deadline(std::chrono::hours(24 * 365));
-  if (duration) end = std::min(end, started + *duration);
+  // --duration counts from the first sample, so that discovery and matching (up to a few
+  // seconds: docs/tools.md) do not eat into the measurement; --timeout bounds the whole run.
+  const Clock::time_point deadline = settings->Deadline();
+  auto end = [&] {
+    std::lock_guard lock(mutex);
+    if (!duration || !first_sample) return deadline;
+    return std::min(deadline, *first_sample + *duration);
+  };
   // With --duration the window is printed once, at the end; else every second as ros2 does.
-  while (Clock::now() < end && !StopRequested()) {
-    const auto next = std::min(end, Clock::now() + std::chrono::seconds(1));
-    if (!WaitUntil(next)) break;
-    if (!duration && Clock::now() < end) std::printf("%s\n", report().c_str());
+  while (Clock::now() < end() && !StopRequested()) {
+    const auto next = std::min(end(), Clock::now() + std::chrono::seconds(1));
+    if (!WaitUntil(next, [&] { return Clock::now() >= end(); })) break;
+    if (!duration && Clock::now() < end()) std::printf("%s\n", report().c_str());
   }
   reader->reset();
   std::printf("%s\n", report().c_str());
@@ -548,30 +561,25 @@ int TopicPub(const std::vector<std::string>& argv) {
   auto settings = ReadToolSettings(*arguments, "topic pub", metrics, error);
   if (!settings) return Fail(kExitBadArguments, error);
 
-  double rate_hz = 1.0;
+  Clock::duration period = std::chrono::seconds(1);
   if (auto text = arguments->Value("rate")) {
-    auto value = ParseDouble(*text);
-    if (!value || *value <= 0) {
-      return Fail(kExitBadArguments, "--rate needs a positive number of Hz, not \"" + *text + "\"");
+    const std::optional<double> hz = ParseDouble(*text);
+    if (!hz || *hz < 1e-6 || *hz > 1e6) {
+      return Fail(kExitBadArguments, "--rate needs a number of Hz in [1e-6, 1e6], not \"" + *text +
+                                         "\"");
     }
-    rate_hz = *value;
+    period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / *hz));
   }
   std::optional<long long> times;
   if (arguments->Has("once")) times = 1;
   if (auto text = arguments->Value("times")) {
-    times = ParseInteger(*text);
-    if (!times || *times <= 0) {
-      return Fail(kExitBadArguments, "--times needs a positive integer, not \"" + *text + "\"");
-    }
+    times = ParseCount("times", *text, 1, 1'000'000'000, error);
+    if (!times) return Fail(kExitBadArguments, error);
   }
-  long long wait_readers = arguments->Has("once") ? 1 : 0;
+  std::optional<long long> wait_readers = arguments->Has("once") ? 1 : 0;
   if (auto text = arguments->Value("wait-readers")) {
-    auto value = ParseInteger(*text);
-    if (!value || *value < 0) {
-      return Fail(kExitBadArguments,
-                  "--wait-readers needs a non-negative integer, not \"" + *text + "\"");
-    }
-    wait_readers = *value;
+    wait_readers = ParseCount("wait-readers", *text, 0, 1000, error);
+    if (!wait_readers) return Fail(kExitBadArguments, error);
   }
   auto qos = monitor::WriterQosFromOptions(arguments->Value("reliability").value_or("reliable"),
                                            arguments->Value("durability").value_or("volatile"),
@@ -590,9 +598,8 @@ int TopicPub(const std::vector<std::string>& argv) {
   }
   auto value = reflect::ParseValueText(*type, values);
   if (!value.ok()) return Fail(kExitBadArguments, "VALUES: " + value.message());
-  std::optional<reflect::FieldPath> stamp_field, seq_field;
-  if (auto path = reflect::ResolveFieldPath(*type, "header.stamp_ns"); path.ok()) stamp_field = *path;
-  if (auto path = reflect::ResolveFieldPath(*type, "header.seq"); path.ok()) seq_field = *path;
+  const std::optional<reflect::FieldPath> stamp_field = UnsignedField(*type, "header.stamp_ns");
+  const std::optional<reflect::FieldPath> seq_field = UnsignedField(*type, "header.seq");
   auto field_is_zero = [&](const std::optional<reflect::FieldPath>& path) {
     if (!path) return false;
     auto selected = reflect::SelectField(*value, *path);
@@ -607,16 +614,16 @@ int TopicPub(const std::vector<std::string>& argv) {
   auto writer = monitor::RawWriter::Create(*view, topic, type_name, reflect::IsKeyed(*type), type,
                                            *qos);
   if (!writer.ok()) return Fail(kExitDdsError, writer.message());
-  const Clock::time_point deadline = settings->Deadline(std::chrono::hours(24 * 365));
-  if (wait_readers > 0 &&
-      !(*writer)->WaitForReaders(static_cast<int>(wait_readers), deadline)) {
-    return Fail(kExitFailed, "no reader of \"" + topic + "\" matched before the timeout");
+  const Clock::time_point deadline = settings->Deadline();
+  WaitUntil(deadline, [&] { return (*writer)->counts().matched >= *wait_readers; });
+  if ((*writer)->counts().matched < *wait_readers) {
+    return Fail(kExitFailed, "fewer than " + std::to_string(*wait_readers) + " readers of \"" +
+                                 topic + "\" matched before " +
+                                 (StopRequested() ? "the stop signal" : "the timeout"));
   }
 
   long long published = 0;
   int most_readers = 0;
-  const auto period = std::chrono::duration_cast<Clock::duration>(
-      std::chrono::duration<double>(1.0 / rate_hz));
   Clock::time_point next = Clock::now();
   while (!StopRequested() && (!times || published < *times) && Clock::now() < deadline) {
     reflect::Value sample = *value;
@@ -624,7 +631,7 @@ int TopicPub(const std::vector<std::string>& argv) {
       auto* field = const_cast<reflect::Value*>(*reflect::SelectField(sample, path));
       field->data = number;
     };
-    if (fill_stamp) set(*stamp_field, static_cast<std::uint64_t>(RealtimeNs()));
+    if (fill_stamp) set(*stamp_field, static_cast<std::uint64_t>(monitor::RealtimeNs()));
     if (fill_seq) set(*seq_field, static_cast<std::uint64_t>(published + 1));
     auto payload = reflect::EncodeSample(*type, sample);
     if (!payload.ok()) return Fail(kExitBadArguments, "VALUES: " + payload.message());

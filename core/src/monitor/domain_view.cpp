@@ -23,12 +23,6 @@ namespace rtps = eprosima::fastrtps::rtps;
 
 namespace {
 
-std::string FormatEntityId(const rtps::EntityId_t& id) {
-  char text[12];
-  std::snprintf(text, sizeof text, "%02x.%02x.%02x.%02x", id.value[0], id.value[1], id.value[2],
-                id.value[3]);
-  return text;
-}
 
 std::string VendorName(const rtps::VendorId_t& vendor) {
   const unsigned code = (static_cast<unsigned>(vendor[0]) << 8) | vendor[1];
@@ -101,7 +95,7 @@ EndpointInfo DescribeEndpoint(EndpointKind kind, const ProxyData& data) {
   EndpointInfo info;
   info.kind = kind;
   info.participant_guid_prefix = FormatGuidPrefix(data.guid().guidPrefix.value);
-  info.guid = info.participant_guid_prefix + "|" + FormatEntityId(data.guid().entityId);
+  info.guid = FormatGuid(data.guid().guidPrefix.value, data.guid().entityId.value);
   info.topic = data.topicName().to_string();
   info.type_name = data.typeName().to_string();
   info.keyed = data.topicKind() == rtps::WITH_KEY;
@@ -120,6 +114,13 @@ std::string FormatGuidPrefix(const unsigned char (&prefix)[12]) {
     text += byte;
   }
   return text;
+}
+
+std::string FormatGuid(const unsigned char (&prefix)[12], const unsigned char (&entity)[4]) {
+  char text[16];
+  std::snprintf(text, sizeof text, "|%02x.%02x.%02x.%02x", entity[0], entity[1], entity[2],
+                entity[3]);
+  return FormatGuidPrefix(prefix) + text;
 }
 
 const ParticipantInfo* DomainSnapshot::FindParticipant(std::string_view guid_prefix) const {
@@ -152,7 +153,6 @@ std::vector<std::string> DomainSnapshot::Topics() const {
 }
 
 struct DomainView::Impl final : public dds::DomainParticipantListener {
-  int domain_id = 0;
   dds::DomainParticipant* participant = nullptr;
   std::string own_prefix;
   TypeDiscovery types;
@@ -260,7 +260,6 @@ DomainView::~DomainView() = default;
 
 reflect::Result<std::unique_ptr<DomainView>> DomainView::Create(const DomainViewOptions& options) {
   auto impl = std::make_unique<Impl>();
-  impl->domain_id = options.domain_id;
   dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
   qos.name(options.participant_name);
   // UDP only, as Plexus hosts: it reaches every participant on the machine and the network.
@@ -314,7 +313,5 @@ eprosima::fastdds::dds::DomainParticipant& DomainView::participant() {
   return *impl_->participant;
 }
 TypeDiscovery& DomainView::types() { return impl_->types; }
-int DomainView::domain_id() const { return impl_->domain_id; }
-const std::string& DomainView::own_guid_prefix() const { return impl_->own_prefix; }
 
 }  // namespace plexus::monitor

@@ -87,9 +87,6 @@ class DomainView {
 
   eprosima::fastdds::dds::DomainParticipant& participant();
   TypeDiscovery& types();
-  int domain_id() const;
-  // The tool's own participant's GUID prefix, to recognise its own endpoints.
-  const std::string& own_guid_prefix() const;
 
   struct Impl;
 
@@ -100,5 +97,7 @@ class DomainView {
 
 // "01.0f.5a.3c.21.10.00.00.01.00.00.00", as in Fast DDS' own logs.
 std::string FormatGuidPrefix(const unsigned char (&prefix)[12]);
+// An endpoint: "<prefix>|00.00.01.03", as EndpointInfo::guid.
+std::string FormatGuid(const unsigned char (&prefix)[12], const unsigned char (&entity)[4]);
 
 }  // namespace plexus::monitor

@@ -150,14 +150,9 @@ void CheckPartition(MatchRow& row, const EndpointQos& writer, const EndpointQos&
       if (PartitionsMatch(w, r)) return;
     }
   }
-  const bool patterns_on_both_sides = std::any_of(writer_partitions.begin(),
-                                                  writer_partitions.end(), IsPattern) &&
-                                      std::any_of(reader_partitions.begin(),
-                                                  reader_partitions.end(), IsPattern);
   Fail(row, "the writer's partitions are " + DescribePartitions(writer_partitions) +
                 " but the reader's are " + DescribePartitions(reader_partitions) +
-                ": no partition of one matches a partition of the other" +
-                (patterns_on_both_sides ? " (two patterns never match each other)" : "") + "; add " +
+                ": no partition of one matches a partition of the other; add " +
                 PartitionToAdd(reader_partitions, "writer") + " or " +
                 PartitionToAdd(writer_partitions, "reader"));
 }
@@ -260,13 +255,12 @@ std::string Describe(const EndpointQos& qos, Policy policy, Role role) {
 }
 
 bool PartitionsMatch(std::string_view writer_partition, std::string_view reader_partition) {
-  const bool writer_pattern = IsPattern(writer_partition);
-  const bool reader_pattern = IsPattern(reader_partition);
-  if (writer_pattern && reader_pattern) return false;
-  if (!writer_pattern && !reader_pattern) return writer_partition == reader_partition;
-  const std::string pattern(writer_pattern ? writer_partition : reader_partition);
-  const std::string name(writer_pattern ? reader_partition : writer_partition);
-  return fnmatch(pattern.c_str(), name.c_str(), 0) == 0;
+  // Fast DDS 2.9's rule (StringMatching::matchString): each name is tried as a pattern against
+  // the other. The DDS specification says two patterns never match; Fast DDS decides here.
+  const std::string writer_name(writer_partition);
+  const std::string reader_name(reader_partition);
+  return fnmatch(writer_name.c_str(), reader_name.c_str(), FNM_NOESCAPE) == 0 ||
+         fnmatch(reader_name.c_str(), writer_name.c_str(), FNM_NOESCAPE) == 0;
 }
 
 bool MatchAnalysis::matched() const {

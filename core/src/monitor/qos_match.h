@@ -15,9 +15,11 @@
 //                  AUTOMATIC < MANUAL_BY_PARTICIPANT < MANUAL_BY_TOPIC
 //                and offered lease duration <= requested lease duration
 //   ownership    the same kind (the strength only ranks writers of one instance)
-//   partition    some writer partition matches some reader partition: equal names, or one a
-//                fnmatch pattern (*, ?, [...]) that matches the other's name; two patterns never
-//                match each other; no partitions at all means the default partition "".
+//   partition    some writer partition matches some reader partition: equal names, or one,
+//                as an fnmatch pattern (*, ?, [...]), matches the other. That is Fast DDS 2.9's
+//                rule, which also lets two patterns match ("rig*" and "rig?"), where the DDS
+//                specification says they never do: Fast DDS is what decides. No partitions at
+//                all means the default partition "".
 // History is shown (Describe) but takes no part in matching.
 //
 // Example:

@@ -3,7 +3,6 @@
 #include <time.h>
 
 #include <algorithm>
-#include <condition_variable>
 #include <cstring>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -51,7 +50,8 @@ class PassThroughType final : public dds::TopicDataType {
     if (payload->max_size < bytes->size()) payload->reserve(static_cast<uint32_t>(bytes->size()));
     std::memcpy(payload->data, bytes->data(), bytes->size());
     payload->length = static_cast<uint32_t>(bytes->size());
-    payload->encapsulation = (*bytes)[1] == 0x01 ? CDR_LE : CDR_BE;
+    // The low bit of every encapsulation kind (CDR, PL_CDR, XCDR2...) is its endianness.
+    payload->encapsulation = ((*bytes)[1] & 0x01) != 0 ? CDR_LE : CDR_BE;
     return true;
   }
 
@@ -85,6 +85,8 @@ class PassThroughType final : public dds::TopicDataType {
   bool is_plain() const override { return false; }
   bool is_bounded() const override { return false; }
 
+  const reflect::Type* keyed_type() const { return keyed_type_; }
+
  private:
   const reflect::Type* keyed_type_;
 };
@@ -93,11 +95,6 @@ std::int64_t NanosecondsOf(const eprosima::fastrtps::rtps::Time_t& time) {
   return static_cast<std::int64_t>(time.seconds()) * 1'000'000'000 + time.nanosec();
 }
 
-std::int64_t RealtimeNow() {
-  timespec now{};
-  clock_gettime(CLOCK_REALTIME, &now);
-  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
-}
 
 std::string PolicyName(dds::QosPolicyId_t id) {
   switch (id) {
@@ -115,12 +112,6 @@ std::string PolicyName(dds::QosPolicyId_t id) {
   }
 }
 
-std::string GuidText(const rtps::GUID_t& guid) {
-  char entity[12];
-  std::snprintf(entity, sizeof entity, "%02x.%02x.%02x.%02x", guid.entityId.value[0],
-                guid.entityId.value[1], guid.entityId.value[2], guid.entityId.value[3]);
-  return FormatGuidPrefix(guid.guidPrefix.value) + "|" + entity;
-}
 
 // The topic of that name, made with a pass-through type of that name; an existing topic is
 // reused when its type name agrees.
@@ -137,10 +128,16 @@ reflect::Result<dds::Topic*> PassThroughTopic(DomainView& view, const std::strin
   // Fast DDS registers a dynamic type of that name itself when a TypeLookup answers (type
   // discovery); the raw endpoints need theirs instead, or samples would land in DynamicData.
   dds::TypeSupport registered = participant.find_type(type_name);
-  if (!registered.empty() && dynamic_cast<PassThroughType*>(registered.get()) == nullptr &&
+  const auto* pass_through = dynamic_cast<const PassThroughType*>(registered.get());
+  if (!registered.empty() && pass_through == nullptr &&
       participant.unregister_type(type_name) != ReturnCode_t::RETCODE_OK) {
     return Status::Error("type " + type_name +
                          " is registered here by type discovery and in use; cannot read it raw");
+  }
+  if (pass_through != nullptr && (pass_through->keyed_type() != nullptr) != keyed) {
+    return Status::Error("type " + type_name + " is open here as " +
+                         (keyed ? "unkeyed" : "keyed") + " already; topic \"" + topic_name +
+                         "\" needs it " + (keyed ? "keyed" : "unkeyed"));
   }
   if (participant.find_type(type_name).empty()) {
     dds::TypeSupport support(new PassThroughType(type_name, keyed ? type : nullptr));
@@ -167,11 +164,8 @@ reflect::Result<dds::Topic*> PassThroughTopic(DomainView& view, const std::strin
 class MatchTracker {
  public:
   void SetMatched(int matched) {
-    {
-      std::lock_guard lock(mutex_);
-      counts_.matched = matched;
-    }
-    changed_.notify_all();
+    std::lock_guard lock(mutex_);
+    counts_.matched = matched;
   }
   void AddIncompatible(int total, dds::QosPolicyId_t policy) {
     std::lock_guard lock(mutex_);
@@ -182,14 +176,8 @@ class MatchTracker {
     std::lock_guard lock(mutex_);
     return counts_;
   }
-  bool WaitForMatched(int matched, std::chrono::steady_clock::time_point deadline) const {
-    std::unique_lock lock(mutex_);
-    return changed_.wait_until(lock, deadline, [&] { return counts_.matched >= matched; });
-  }
-
  private:
   mutable std::mutex mutex_;
-  mutable std::condition_variable changed_;
   MatchCounts counts_;
 };
 
@@ -217,8 +205,9 @@ struct RawReader::Impl final : public dds::DataReaderListener {
       if (!info.valid_data) continue;
       sample.source_ns = NanosecondsOf(info.source_timestamp);
       sample.reception_ns = NanosecondsOf(info.reception_timestamp);
-      if (sample.reception_ns <= 0) sample.reception_ns = RealtimeNow();
-      sample.writer_guid = GuidText(info.sample_identity.writer_guid());
+      if (sample.reception_ns <= 0) sample.reception_ns = RealtimeNs();
+      const rtps::GUID_t& writer = info.sample_identity.writer_guid();
+      sample.writer_guid = FormatGuid(writer.guidPrefix.value, writer.entityId.value);
       sample.writer_sequence = info.sample_identity.sequence_number().to64long();
       callback(sample);
     }
@@ -319,7 +308,7 @@ reflect::Result<std::unique_ptr<RawWriter>> RawWriter::Create(
 
 Status RawWriter::Write(std::span<const std::uint8_t> payload, std::int64_t source_ns) {
   impl_->outgoing.assign(payload.begin(), payload.end());
-  if (source_ns == 0) source_ns = RealtimeNow();
+  if (source_ns == 0) source_ns = RealtimeNs();
   const eprosima::fastrtps::Time_t stamp(static_cast<int32_t>(source_ns / 1'000'000'000),
                                          static_cast<uint32_t>(source_ns % 1'000'000'000));
   const ReturnCode_t result =
@@ -334,8 +323,10 @@ Status RawWriter::Write(std::span<const std::uint8_t> payload, std::int64_t sour
 
 MatchCounts RawWriter::counts() const { return impl_->tracker.counts(); }
 
-bool RawWriter::WaitForReaders(int readers, std::chrono::steady_clock::time_point deadline) const {
-  return impl_->tracker.WaitForMatched(readers, deadline);
+std::int64_t RealtimeNs() {
+  timespec now{};
+  clock_gettime(CLOCK_REALTIME, &now);
+  return static_cast<std::int64_t>(now.tv_sec) * 1'000'000'000 + now.tv_nsec;
 }
 
 }  // namespace plexus::monitor

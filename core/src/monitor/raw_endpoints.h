@@ -11,7 +11,6 @@
 //       /*keyed=*/false, /*type=*/nullptr, qos, [&](const monitor::RawSample& s) { rate.Add(s.reception_ns); });
 #pragma once
 
-#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -70,8 +69,6 @@ class RawWriter {
   // `payload` with its encapsulation header; `source_ns` 0 stamps it now.
   Status Write(std::span<const std::uint8_t> payload, std::int64_t source_ns = 0);
   MatchCounts counts() const;
-  // Waits until at least `readers` readers are matched or `deadline`; true if they are.
-  bool WaitForReaders(int readers, std::chrono::steady_clock::time_point deadline) const;
 
   struct Impl;
 
@@ -79,5 +76,9 @@ class RawWriter {
   explicit RawWriter(std::unique_ptr<Impl> impl);
   std::unique_ptr<Impl> impl_;
 };
+
+// The realtime clock (CLOCK_REALTIME) in nanoseconds, which DDS source timestamps and the header
+// stamps of Plexus hosts on the wall clock use.
+std::int64_t RealtimeNs();
 
 }  // namespace plexus::monitor

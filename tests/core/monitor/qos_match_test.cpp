@@ -281,9 +281,13 @@ TEST(PartitionsMatchTest, NamesMatchEquallyAndPatternsByFnmatch) {
   EXPECT_TRUE(PartitionsMatch("rig[12]", "rig2"));
   EXPECT_FALSE(PartitionsMatch("rig[12]", "rig3"));
   EXPECT_FALSE(PartitionsMatch("sim*", "rig_a"));
-  // Two patterns never match each other, not even identical ones.
-  EXPECT_FALSE(PartitionsMatch("rig*", "rig*"));
-  EXPECT_FALSE(PartitionsMatch("*", "rig?"));
+  // Fast DDS tries each side as a pattern against the other, so two patterns can match (the
+  // DDS specification says they never do).
+  EXPECT_TRUE(PartitionsMatch("rig*", "rig*"));
+  EXPECT_TRUE(PartitionsMatch("*", "rig?"));
+  EXPECT_FALSE(PartitionsMatch("rig*", "sim?"));
+  // FNM_NOESCAPE, as Fast DDS: a backslash is an ordinary character.
+  EXPECT_TRUE(PartitionsMatch("rig\\*", "rig\\_a"));
   // The default partition is the name "": a "*" matches it, a plain name does not.
   EXPECT_TRUE(PartitionsMatch("*", ""));
   EXPECT_TRUE(PartitionsMatch("", ""));
@@ -333,14 +337,13 @@ TEST(AnalyzeMatchTest, PatternsOnBothSidesAskForAPlainName) {
   EndpointQos writer = Endpoint();
   EndpointQos reader = Endpoint();
   writer.partitions = {"rig*"};
-  reader.partitions = {"rig?"};
+  reader.partitions = {"sim?"};
   const MatchAnalysis analysis = AnalyzeMatch(writer, reader);
   ASSERT_THAT(Mismatched(writer, reader), ElementsAre(Policy::kPartition));
   EXPECT_EQ(analysis.mismatches()[0]->explanation,
-            "the writer's partitions are \"rig*\" but the reader's are \"rig?\": no partition of "
-            "one matches a partition of the other (two patterns never match each other); add a "
-            "name that matches \"rig?\" to the writer's partitions or a name that matches "
-            "\"rig*\" to the reader's partitions");
+            "the writer's partitions are \"rig*\" but the reader's are \"sim?\": no partition of "
+            "one matches a partition of the other; add a name that matches \"sim?\" to the "
+            "writer's partitions or a name that matches \"rig*\" to the reader's partitions");
 }
 
 TEST(DescribeTest, ShowsEachPolicyOfAnEndpoint) {
