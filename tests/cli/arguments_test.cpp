@@ -36,6 +36,15 @@ TEST(ParseArguments, ADigitAliasIsAnOptionOnlyWhereOneIsDeclared) {
   EXPECT_THAT(parsed->positionals, ElementsAre("-2", "-1.5"));
 }
 
+TEST(ParseArguments, DoubleDashEndsTheOptions) {
+  std::string error;
+  auto parsed = ParseArguments({"-v", "--", "-n", "--count"}, kOptions, error);
+  ASSERT_TRUE(parsed) << error;
+  EXPECT_TRUE(parsed->Has("verbose"));
+  EXPECT_FALSE(parsed->Has("count"));
+  EXPECT_THAT(parsed->positionals, ElementsAre("-n", "--count"));
+}
+
 TEST(ParseArguments, AnUnknownShortOptionListsTheValidOnes) {
   std::string error;
   EXPECT_FALSE(ParseArguments({"-x"}, kOptions, error));

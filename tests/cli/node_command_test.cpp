@@ -51,6 +51,13 @@ TEST(Graph, WritesDotAndRendersSvgWithGraphviz) {
   EXPECT_THAT(dot.out, AllOf(HasSubstr("digraph dds {"), HasSubstr("\"t:setpoint\""),
                              HasSubstr("plexus/closed_loop\\npid "), HasSubstr("-> \"t:setpoint\"")));
 
+  // Without Graphviz, a sentence that says so (dot is looked up on PATH).
+  ProcessResult no_dot = RunProcess({kPlexus, "graph", "-o", output / "none.svg", "--domain", "81",
+                                     "--timeout", "20", "--expect", "topics>=4"},
+                                    {"PATH=/nonexistent"});
+  EXPECT_EQ(no_dot.exit_code, 1);
+  EXPECT_THAT(no_dot.err, HasSubstr("Graphviz' dot is not installed"));
+
   if (std::system("command -v dot >/dev/null 2>&1") != 0) {
     GTEST_SKIP() << "Graphviz' dot is not installed (scripts/install-deps.sh installs it)";
   }

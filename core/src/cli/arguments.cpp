@@ -38,6 +38,11 @@ std::optional<ParsedArguments> ParseArguments(const std::vector<std::string>& ar
   ParsedArguments parsed;
   for (std::size_t i = 0; i < arguments.size(); ++i) {
     const std::string& argument = arguments[i];
+    if (argument == "--") {  // the end of options: the rest are positionals ("-5", "--x")
+      parsed.positionals.insert(parsed.positionals.end(), arguments.begin() + i + 1,
+                                arguments.end());
+      break;
+    }
     if (argument == "--help" || argument == "-h") {
       parsed.help = true;
       continue;
@@ -58,7 +63,7 @@ std::optional<ParsedArguments> ParseArguments(const std::vector<std::string>& ar
         error = "unknown option " + argument + "; valid options:" + ValidOptions(options) + " --help";
         return std::nullopt;
       }
-    } else if (argument.rfind("--", 0) != 0 || argument.size() == 2) {
+    } else if (argument.rfind("--", 0) != 0) {
       parsed.positionals.push_back(argument);
       continue;
     } else {

@@ -1,6 +1,7 @@
 // Command-line parsing shared by every plexus verb, so they all follow one set of conventions:
-// `--flag`, `--option VALUE` or `--option=VALUE`, short aliases (`-n 5`), repeatable options,
-// positionals, `--help`. A lone `-` and negative numbers (`-1.5`) are positionals.
+// `--flag`, `--option VALUE` or `--option=VALUE`, short aliases (`-n 5`; not `-n5`), repeatable
+// options, positionals, `--help`, and `--` ending the options. A lone `-`, and a `-` with a
+// digit that no option declares as its alias (`-2`, `-1.5`), are positionals.
 #pragma once
 
 #include <map>

@@ -1,7 +1,13 @@
 // plexus node list and plexus graph: the participants of a domain, and the live graph of
 // participants and topics as Graphviz DOT (docs/tools.md).
+#include <fcntl.h>
+#include <signal.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <cstdio>
 #include <fstream>
@@ -18,10 +24,6 @@ namespace {
 
 using monitor::DomainSnapshot;
 using monitor::EndpointKind;
-
-// Discovery of an endpoint can take up to its participant's announcement period (3 s in Fast DDS
-// 2.9) when the first exchange is missed; most take 0.1-0.2 s (docs/tools.md).
-constexpr auto kDiscoveryWindow = std::chrono::seconds(3);
 
 std::map<std::string, double> MeasureParticipants(const DomainSnapshot& graph) {
   double hosts = 0;
@@ -56,38 +58,42 @@ std::string DotEscape(const std::string& text) {
   return escaped;
 }
 
-// Runs Graphviz' `dot -Tsvg -o PATH` with the graph on its stdin (no shell: any path is safe).
-// Returns why it failed, or "".
+// Runs Graphviz' `dot -Tsvg -o PATH` with the graph on its stdin (spawned without a shell: any
+// path is safe). Returns why it failed, or "".
 std::string RenderSvg(const std::string& dot, const std::string& path) {
   int pipe_fds[2];
-  if (pipe(pipe_fds) != 0) return "cannot start Graphviz' dot: no pipe";
-  const pid_t child = fork();
-  if (child == 0) {
-    dup2(pipe_fds[0], STDIN_FILENO);
-    close(pipe_fds[0]);
-    close(pipe_fds[1]);
-    execlp("dot", "dot", "-Tsvg", "-o", path.c_str(), static_cast<char*>(nullptr));
-    _exit(127);
-  }
+  if (pipe2(pipe_fds, O_CLOEXEC) != 0) return "cannot start Graphviz' dot: no pipe";
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_adddup2(&actions, pipe_fds[0], STDIN_FILENO);
+  const std::string output = "-o" + path;
+  char* const argv[] = {const_cast<char*>("dot"), const_cast<char*>("-Tsvg"),
+                        const_cast<char*>(output.c_str()), nullptr};
+  pid_t child = -1;
+  const int spawned = posix_spawnp(&child, "dot", &actions, nullptr, argv, environ);
+  posix_spawn_file_actions_destroy(&actions);
   close(pipe_fds[0]);
-  if (child < 0) {
+  if (spawned != 0) {
     close(pipe_fds[1]);
-    return "cannot start Graphviz' dot";
+    return spawned == ENOENT ? "cannot render " + path +
+                                   ": Graphviz' dot is not installed (Debian: apt-get install "
+                                   "graphviz); write a .dot file instead"
+                             : "cannot start Graphviz' dot: " + std::string(strerror(spawned));
   }
+  // A dot that dies early must not take this process with it (SIGPIPE).
+  struct sigaction ignore {}, previous {};
+  ignore.sa_handler = SIG_IGN;
+  sigaction(SIGPIPE, &ignore, &previous);
   for (std::size_t written = 0; written < dot.size();) {
     const ssize_t n = write(pipe_fds[1], dot.data() + written, dot.size() - written);
     if (n <= 0) break;
     written += static_cast<std::size_t>(n);
   }
   close(pipe_fds[1]);
+  sigaction(SIGPIPE, &previous, nullptr);
   int status = 0;
   waitpid(child, &status, 0);
   if (WIFEXITED(status) && WEXITSTATUS(status) == 0) return "";
-  if (WIFEXITED(status) && WEXITSTATUS(status) == 127) {
-    return "cannot render " + path +
-           ": Graphviz' dot is not installed (Debian: apt-get install graphviz); write a .dot "
-           "file instead";
-  }
   return "Graphviz' dot failed to render " + path + " (see its message above)";
 }
 
@@ -101,25 +107,23 @@ int NodeCommand(const std::vector<std::string>& argv) {
     }
     return Fail(kExitBadArguments, "node verbs: list (see plexus node list --help)");
   }
-  const std::vector<OptionSpec> options = {kDomainOption, kTimeoutOption, kExpectOption};
-  std::string error;
-  auto arguments = ParseArguments({argv.begin() + 1, argv.end()}, options, error);
-  if (!arguments) return Fail(kExitBadArguments, error);
-  if (arguments->help) {
-    std::cout << FormatHelp("plexus node list [options]",
-                            "Lists the participants of the domain (Plexus hosts and any other DDS "
-                            "application)\nwith their process and host where they tell them, and "
-                            "their endpoints.\nDiscovery runs for --timeout (default 3 s), or "
-                            "until every --expect holds.",
-                            options);
-    return kExitOk;
-  }
-  auto settings = ReadToolSettings(*arguments, "node list", kParticipantMetrics, error);
-  if (!settings) return Fail(kExitBadArguments, error);
-  auto view = OpenDomain(*settings);
+  const ToolVerb verb = {
+      .name = "node list",
+      .usage = "plexus node list [options]",
+      .description = "Lists the participants of the domain (Plexus hosts and any other DDS "
+                     "application)\nwith their process and host where they tell them, and their "
+                     "endpoints.\nDiscovery runs for --timeout (default 3 s), or until every "
+                     "--expect (a lower bound) holds.",
+      .options = {kDomainOption, kTimeoutOption, kExpectOption},
+      .metrics = kParticipantMetrics};
+  int exit_code = kExitOk;
+  auto invocation = ParseToolArguments(verb, {argv.begin() + 1, argv.end()}, exit_code);
+  if (!invocation) return exit_code;
+  const ToolSettings& settings = invocation->settings;
+  auto view = OpenDomain(settings);
   if (!view) return kExitDdsError;
   InstallStopSignals();
-  const DomainSnapshot graph = Discover(*view, *settings);
+  const DomainSnapshot graph = Discover(*view, settings);
   std::printf("%-28s %-36s %-20s %-12s %7s %7s %7s\n", "NAME", "GUID PREFIX", "VENDOR", "HOST",
               "PID", "WRITERS", "READERS");
   for (const monitor::ParticipantInfo& participant : graph.participants) {
@@ -135,7 +139,7 @@ int NodeCommand(const std::vector<std::string>& argv) {
                 participant.pid == 0 ? "?" : std::to_string(participant.pid).c_str(), writers,
                 readers);
   }
-  return ReportExpectations(*settings, MeasureParticipants(graph));
+  return ReportExpectations(settings, MeasureParticipants(graph));
 }
 
 namespace {
@@ -181,29 +185,29 @@ std::string GraphDot(const DomainSnapshot& graph) {
 }  // namespace
 
 int GraphCommand(const std::vector<std::string>& argv) {
-  const std::vector<OptionSpec> options = {
-      {"output", "FILE", "write FILE.dot, or FILE.svg rendered by Graphviz' dot (default: DOT "
-                         "on stdout)", false, 'o'},
-      kDomainOption, kTimeoutOption, kExpectOption};
-  std::string error;
-  auto arguments = ParseArguments(argv, options, error);
-  if (!arguments) return Fail(kExitBadArguments, error);
-  if (arguments->help) {
-    std::cout << FormatHelp("plexus graph [options]",
-                            "The live graph of the domain's participants and topics, as Graphviz "
-                            "DOT; edges whose QoS\nmatches no peer are red. Discovery runs for "
-                            "--timeout (default 3 s), or until every --expect holds.",
-                            options);
-    return kExitOk;
-  }
-  auto settings = ReadToolSettings(*arguments, "graph", kParticipantMetrics, error);
-  if (!settings) return Fail(kExitBadArguments, error);
-  const std::string output = arguments->Value("output").value_or("");
+  const ToolVerb verb = {
+      .name = "graph",
+      .usage = "plexus graph [options]",
+      .description = "The live graph of the domain's participants and topics, as Graphviz DOT; "
+                     "edges whose QoS\nmatches no peer are red. Discovery runs for --timeout "
+                     "(default 3 s), or until every --expect\n(a lower bound) holds.",
+      .options = {{"output", "FILE",
+                   "write FILE.dot, or FILE.svg rendered by Graphviz' dot (default: DOT on "
+                   "stdout)",
+                   false, 'o'},
+                  kDomainOption, kTimeoutOption, kExpectOption},
+      .metrics = kParticipantMetrics};
+  int exit_code = kExitOk;
+  auto invocation = ParseToolArguments(verb, argv, exit_code);
+  if (!invocation) return exit_code;
+  const ParsedArguments& arguments = invocation->arguments;
+  const ToolSettings& settings = invocation->settings;
+  const std::string output = arguments.Value("output").value_or("");
   const bool svg = output.size() > 4 && output.compare(output.size() - 4, 4, ".svg") == 0;
-  auto view = OpenDomain(*settings);
+  auto view = OpenDomain(settings);
   if (!view) return kExitDdsError;
   InstallStopSignals();
-  const DomainSnapshot graph = Discover(*view, *settings);
+  const DomainSnapshot graph = Discover(*view, settings);
   const std::string dot = GraphDot(graph);
   if (output.empty()) {
     std::fwrite(dot.data(), 1, dot.size(), stdout);
@@ -219,7 +223,7 @@ int GraphCommand(const std::vector<std::string>& argv) {
     std::fprintf(stderr, "wrote %s: %zu participants, %zu topics\n", output.c_str(),
                  graph.participants.size(), graph.Topics().size());
   }
-  return ReportExpectations(*settings, MeasureParticipants(graph));
+  return ReportExpectations(settings, MeasureParticipants(graph));
 }
 
 }  // namespace plexus::cli

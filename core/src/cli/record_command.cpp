@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <list>
 #include <set>
 #include <mutex>
@@ -58,48 +59,48 @@ constexpr auto kTypeDiscoveryWait = std::chrono::seconds(2);
 }  // namespace
 
 int RecordCommand(const std::vector<std::string>& argv) {
-  const std::vector<OptionSpec> options = {
-      {"all", "", "record every topic (except the tools' own)", false, 'a'},
-      {"output", "FILE", "the MCAP file (default plexus_<date>_<time>.mcap)", false, 'o'},
-      {"duration", "SECONDS", "stop after this long (default: at SIGINT/SIGTERM)"},
-      kDomainOption, kTimeoutOption, kExpectOption, kIdlOption, kPluginOption};
-  const std::vector<monitor::MetricSpec> metrics = {
-      {"messages", "", "messages recorded"},
-      {"topics", "", "topics recorded"},
-      {"bytes", "B", "size of the file"}};
+  const ToolVerb verb = {
+      .name = "record",
+      .usage = "plexus record [TOPIC|PATTERN...] [-a] [-o FILE] [options]",
+      .description =
+          "Records topics to an MCAP file: message encoding cdr, schemas as OMG IDL (omgidl), the "
+          "writers'\nQoS in the channel metadata. Topics are chosen by name or shell pattern "
+          "('imu/*'), or all\nwith -a, and picked up as their writers appear. SIGINT ends the "
+          "recording without losing\nwhat was received; the size and duration are printed at "
+          "the end.",
+      .options = {{"all", "", "record every topic (except the tools' own)", false, 'a'},
+                  {"output", "FILE", "the MCAP file (default plexus_<date>_<time>.mcap)", false,
+                   'o'},
+                  {"duration", "SECONDS",
+                   "stop after this long from the first topic (default: at SIGINT/SIGTERM)"},
+                  kDomainOption, kTimeoutOption, kExpectOption, kIdlOption, kPluginOption},
+      .metrics = {{"messages", "", "messages recorded"},
+                  {"topics", "", "topics recorded"},
+                  {"bytes", "B", "size of the file"}},
+      .max_positionals = std::numeric_limits<std::size_t>::max()};
+  int exit_code = kExitOk;
+  auto invocation = ParseToolArguments(verb, argv, exit_code);
+  if (!invocation) return exit_code;
+  const ParsedArguments& arguments = invocation->arguments;
+  const ToolSettings& settings = invocation->settings;
   std::string error;
-  auto arguments = ParseArguments(argv, options, error);
-  if (!arguments) return Fail(kExitBadArguments, error);
-  if (arguments->help) {
-    std::cout << FormatHelp(
-        "plexus record [TOPIC|PATTERN...] [-a] [-o FILE] [options]",
-        "Records topics to an MCAP file: message encoding cdr, schemas as OMG IDL (omgidl), the "
-        "writers'\nQoS in the channel metadata. Topics are chosen by name or shell pattern "
-        "('imu/*'), or all\nwith -a, and picked up as their writers appear. SIGINT ends the "
-        "recording without losing\nwhat was received; the size and duration are printed at the "
-        "end.",
-        options);
-    return kExitOk;
-  }
-  std::vector<std::string> patterns = arguments->positionals;
-  if (arguments->Has("all")) patterns = {"*"};
+  std::vector<std::string> patterns = arguments.positionals;
+  if (arguments.Has("all")) patterns = {"*"};
   if (patterns.empty()) {
     return Fail(kExitBadArguments, "record needs TOPIC names or patterns, or -a for all topics");
   }
-  auto settings = ReadToolSettings(*arguments, "record", metrics, error);
-  if (!settings) return Fail(kExitBadArguments, error);
   std::optional<Clock::duration> duration;
-  if (auto text = arguments->Value("duration")) {
+  if (auto text = arguments.Value("duration")) {
     duration = ParseSeconds("duration", *text, error);
     if (!duration) return Fail(kExitBadArguments, error);
   }
-  auto catalog = LoadTypeCatalog(*arguments, *settings);
+  auto catalog = LoadTypeCatalog(arguments, settings);
   if (!catalog) return kExitBadArguments;
-  const std::string path = arguments->Value("output").value_or(DefaultRecordingName());
+  const std::string path = arguments.Value("output").value_or(DefaultRecordingName());
   auto file = monitor::McapWriter::Create(path);
   if (!file.ok()) return Fail(kExitFailed, file.message());
   InstallStopSignals();
-  auto view = OpenDomain(*settings);
+  auto view = OpenDomain(settings);
   if (!view) return kExitDdsError;
 
   std::mutex mutex;  // the file, between the readers' threads
@@ -109,7 +110,7 @@ int RecordCommand(const std::vector<std::string>& argv) {
   Status write_error = Status::Ok();
   // --duration counts from the first topic picked up, so that discovery does not shorten it.
   std::optional<Clock::time_point> started;
-  const Clock::time_point deadline = settings->Deadline();
+  const Clock::time_point deadline = settings.Deadline();
   auto end = [&] { return duration && started ? std::min(deadline, *started + *duration) : deadline; };
 
   // New topics are picked up as their writers appear, until the end.
@@ -212,58 +213,58 @@ int RecordCommand(const std::vector<std::string>& argv) {
               static_cast<unsigned long long>(summary->message_count),
               monitor::FormatBytes(static_cast<double>(summary->bytes_written)).c_str(), seconds,
               path.c_str());
-  return ReportExpectations(*settings,
+  return ReportExpectations(settings,
                             {{"messages", static_cast<double>(summary->message_count)},
                              {"topics", static_cast<double>(recorded.size())},
                              {"bytes", static_cast<double>(summary->bytes_written)}});
 }
 
 int PlayCommand(const std::vector<std::string>& argv) {
-  const std::vector<OptionSpec> options = {
-      {"rate", "FACTOR", "play FACTOR times as fast as recorded (default 1)", false, 'r'},
-      {"fast", "", "as fast as possible, ignoring the recorded timing"},
-      {"topics", "PATTERN", "play only topics matching PATTERN", true},
-      {"wait-readers", "N", "wait for N matched readers on every topic before playing (default 0)"},
-      kDomainOption, kTimeoutOption, kExpectOption};
-  const std::vector<monitor::MetricSpec> metrics = {{"messages", "", "messages played"}};
+  const ToolVerb verb = {
+      .name = "play",
+      .usage = "plexus play FILE [options]",
+      .description =
+          "Plays an MCAP recording on the domain: each channel through a writer of the recorded "
+          "topic, type\nname and QoS, so readers see what they saw from the original writer; "
+          "with the recorded timing,\nscaled by --rate, or --fast.",
+      .options = {{"rate", "FACTOR", "play FACTOR times as fast as recorded (default 1)", false,
+                   'r'},
+                  {"fast", "", "as fast as possible, ignoring the recorded timing"},
+                  {"topics", "PATTERN", "play only topics matching PATTERN", true},
+                  {"wait-readers", "N",
+                   "wait for N matched readers on every topic before playing (default 0)"},
+                  kDomainOption, kTimeoutOption, kExpectOption},
+      .metrics = {{"messages", "", "messages played"}},
+      .min_positionals = 1,
+      .max_positionals = 1,
+      .positionals_wanted = "one FILE"};
+  int exit_code = kExitOk;
+  auto invocation = ParseToolArguments(verb, argv, exit_code);
+  if (!invocation) return exit_code;
+  const ParsedArguments& arguments = invocation->arguments;
+  const ToolSettings& settings = invocation->settings;
   std::string error;
-  auto arguments = ParseArguments(argv, options, error);
-  if (!arguments) return Fail(kExitBadArguments, error);
-  if (arguments->help) {
-    std::cout << FormatHelp(
-        "plexus play FILE [options]",
-        "Plays an MCAP recording on the domain: each channel through a writer of the recorded "
-        "topic, type\nname and QoS, so readers see what they saw from the original writer; with "
-        "the recorded timing,\nscaled by --rate, or --fast.",
-        options);
-    return kExitOk;
-  }
-  if (arguments->positionals.size() != 1) {
-    return Fail(kExitBadArguments, "play needs one FILE (see plexus play --help)");
-  }
-  auto settings = ReadToolSettings(*arguments, "play", metrics, error);
-  if (!settings) return Fail(kExitBadArguments, error);
   double rate = 1.0;
-  if (auto text = arguments->Value("rate")) {
+  if (auto text = arguments.Value("rate")) {
     const std::optional<double> value = ParseDouble(*text);
     if (!value || *value < 1e-3 || *value > 1e6) {
       return Fail(kExitBadArguments, "--rate needs a factor in [0.001, 1e6], not \"" + *text + "\"");
     }
     rate = *value;
   }
-  const bool fast = arguments->Has("fast");
+  const bool fast = arguments.Has("fast");
   std::optional<long long> wait_readers = 0;
-  if (auto text = arguments->Value("wait-readers")) {
+  if (auto text = arguments.Value("wait-readers")) {
     wait_readers = ParseCount("wait-readers", *text, 0, 1000, error);
     if (!wait_readers) return Fail(kExitBadArguments, error);
   }
-  const std::vector<std::string> patterns = arguments->All("topics");
+  const std::vector<std::string> patterns = arguments.All("topics");
 
-  auto recording = monitor::McapReader::Open(arguments->positionals[0]);
+  auto recording = monitor::McapReader::Open(arguments.positionals[0]);
   if (!recording.ok()) return Fail(kExitFailed, recording.message());
   if (!recording->note().empty()) std::fprintf(stderr, "plexus: %s\n", recording->note().c_str());
   InstallStopSignals();
-  auto view = OpenDomain(*settings);
+  auto view = OpenDomain(settings);
   if (!view) return kExitDdsError;
 
   std::list<reflect::TypeRegistry> schema_types;  // of keyed channels; outlive the writers
@@ -277,7 +278,7 @@ int PlayCommand(const std::vector<std::string>& argv) {
     }
     auto qos = monitor::QosFromMetadata(channel.metadata);
     if (!qos.ok()) {
-      return Fail(kExitFailed, arguments->positionals[0] + ": channel \"" + channel.topic +
+      return Fail(kExitFailed, arguments.positionals[0] + ": channel \"" + channel.topic +
                                    "\": " + qos.message());
     }
     qos->topic_name = channel.topic;
@@ -297,7 +298,7 @@ int PlayCommand(const std::vector<std::string>& argv) {
           {{schema->second.name + ".idl",
             std::string(schema->second.data.begin(), schema->second.data.end())}});
       if (!parsed.errors.empty()) {
-        return Fail(kExitFailed, arguments->positionals[0] + ": the schema of channel \"" +
+        return Fail(kExitFailed, arguments.positionals[0] + ": the schema of channel \"" +
                                      channel.topic + "\": " + parsed.errors.front());
       }
       schema_types.push_back(std::move(parsed.registry));
@@ -308,7 +309,7 @@ int PlayCommand(const std::vector<std::string>& argv) {
     if (!writer.ok()) return Fail(kExitDdsError, writer.message());
     writers[id] = std::move(*writer);
   }
-  const Clock::time_point deadline = settings->Deadline();
+  const Clock::time_point deadline = settings.Deadline();
   for (auto& [id, writer] : writers) {
     WaitUntil(deadline, [&] { return writer->counts().matched >= *wait_readers; });
     if (writer->counts().matched < *wait_readers) {
@@ -344,7 +345,7 @@ int PlayCommand(const std::vector<std::string>& argv) {
     }
     Status written = writer->second->Write(message->data);
     if (!written.ok()) {
-      return Fail(kExitDdsError, arguments->positionals[0] + ": the message at byte " +
+      return Fail(kExitDdsError, arguments.positionals[0] + ": the message at byte " +
                                      std::to_string(message->file_offset) + ": " +
                                      written.message());
     }
@@ -355,7 +356,7 @@ int PlayCommand(const std::vector<std::string>& argv) {
   writers.clear();  // waits for reliable readers' acknowledgements
   std::printf("played %llu messages on %zu topics in %.1f s\n",
               static_cast<unsigned long long>(played), topics, seconds);
-  return ReportExpectations(*settings, {{"messages", static_cast<double>(played)}});
+  return ReportExpectations(settings, {{"messages", static_cast<double>(played)}});
 }
 
 }  // namespace plexus::cli

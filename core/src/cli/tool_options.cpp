@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdio>
 #include <cstdlib>
+#include <iostream>
 #include <thread>
 
 #include "cli/graph_loading.h"
@@ -66,6 +67,8 @@ std::optional<long long> ParseCount(const std::string& name, const std::string& 
 }
 
 
+namespace {
+
 std::optional<ToolSettings> ReadToolSettings(const ParsedArguments& arguments,
                                              const std::string& verb,
                                              const std::vector<monitor::MetricSpec>& metrics,
@@ -103,6 +106,36 @@ std::optional<ToolSettings> ReadToolSettings(const ParsedArguments& arguments,
   settings.expectations = std::move(*expectations);
   settings.idl_files = arguments.All("idl");
   return settings;
+}
+
+}  // namespace
+
+std::optional<ToolInvocation> ParseToolArguments(const ToolVerb& verb,
+                                                 const std::vector<std::string>& argv,
+                                                 int& exit_code) {
+  std::string error;
+  auto arguments = ParseArguments(argv, verb.options, error);
+  if (!arguments) {
+    exit_code = Fail(kExitBadArguments, error);
+    return std::nullopt;
+  }
+  if (arguments->help) {
+    std::cout << FormatHelp(verb.usage, verb.description, verb.options);
+    exit_code = kExitOk;
+    return std::nullopt;
+  }
+  const std::size_t given = arguments->positionals.size();
+  if (given < verb.min_positionals || given > verb.max_positionals) {
+    exit_code = Fail(kExitBadArguments, verb.name + " needs " + verb.positionals_wanted +
+                                            " (see plexus " + verb.name + " --help)");
+    return std::nullopt;
+  }
+  auto settings = ReadToolSettings(*arguments, verb.name, verb.metrics, error);
+  if (!settings) {
+    exit_code = Fail(kExitBadArguments, error);
+    return std::nullopt;
+  }
+  return ToolInvocation{std::move(*arguments), std::move(*settings)};
 }
 
 std::unique_ptr<monitor::DomainView> OpenDomain(const ToolSettings& settings) {

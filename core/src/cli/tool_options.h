@@ -52,12 +52,35 @@ std::optional<long long> ParseCount(const std::string& name, const std::string& 
                                     long long minimum, long long maximum, std::string& error);
 
 
-// Reads --domain (else $PLEXUS_DOMAIN, else 0), --timeout, --expect (checked against `metrics`,
-// the metrics `verb` measures) and --idl. nullopt with `error` set on a bad value.
-std::optional<ToolSettings> ReadToolSettings(const ParsedArguments& arguments,
-                                             const std::string& verb,
-                                             const std::vector<monitor::MetricSpec>& metrics,
-                                             std::string& error);
+// How long the verbs that only look (topic list and info, node list, graph) collect discovery by
+// default. Discovery of an endpoint can take up to its participant's announcement period (3 s in
+// Fast DDS 2.9) when the first exchange is missed; most take 0.1-0.2 s (docs/tools.md).
+inline constexpr auto kDiscoveryWindow = std::chrono::seconds(3);
+
+// A tool verb's command line, as its --help shows it.
+struct ToolVerb {
+  std::string name;         // "topic echo"
+  std::string usage;        // "plexus topic echo TOPIC [options]"
+  std::string description;  // what --help prints under the usage
+  std::vector<OptionSpec> options;
+  std::vector<monitor::MetricSpec> metrics;  // what --expect may name
+  std::size_t min_positionals = 0;
+  std::size_t max_positionals = 0;
+  std::string positionals_wanted;  // "one TOPIC", for the error when they are not given
+};
+
+struct ToolInvocation {
+  ParsedArguments arguments;
+  ToolSettings settings;
+};
+
+// Parses a verb's arguments and its common options: --domain (else $PLEXUS_DOMAIN, else 0),
+// --timeout, --expect (checked against the verb's metrics) and --idl. nullopt when the verb is
+// done already: --help was printed (exit_code kExitOk) or an argument was bad (printed,
+// kExitBadArguments).
+std::optional<ToolInvocation> ParseToolArguments(const ToolVerb& verb,
+                                                 const std::vector<std::string>& argv,
+                                                 int& exit_code);
 
 // The tool's participant; nullptr after printing the reason (exit with kExitDdsError).
 std::unique_ptr<monitor::DomainView> OpenDomain(const ToolSettings& settings);

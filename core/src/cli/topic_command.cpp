@@ -28,10 +28,6 @@ using monitor::EndpointInfo;
 using monitor::EndpointKind;
 using Clock = std::chrono::steady_clock;
 
-// Discovery of an endpoint can take up to its participant's announcement period (3 s in Fast DDS
-// 2.9) when the first exchange is missed; most take 0.1-0.2 s (docs/tools.md).
-constexpr auto kDiscoveryWindow = std::chrono::seconds(3);
-
 monitor::Role RoleOf(const EndpointInfo& endpoint) {
   return endpoint.kind == EndpointKind::kWriter ? monitor::Role::kWriter : monitor::Role::kReader;
 }
@@ -54,35 +50,32 @@ std::string Owner(const DomainSnapshot& graph, const EndpointInfo& endpoint) {
 }
 
 int TopicList(const std::vector<std::string>& argv) {
-  const std::vector<OptionSpec> options = {
-      {"verbose", "", "also every endpoint: its participant, process, host and QoS", false, 'v'},
-      kDomainOption, kTimeoutOption, kExpectOption};
-  const std::vector<monitor::MetricSpec> metrics = {
-      {"topics", "", "topics with at least one endpoint"}};
-  std::string error;
-  auto arguments = ParseArguments(argv, options, error);
-  if (!arguments) return Fail(kExitBadArguments, error);
-  if (arguments->help) {
-    std::cout << FormatHelp("plexus topic list [-v] [options]",
-                            "Lists the topics of the domain with their types and how many "
-                            "writers and readers each has.\nDiscovery runs for --timeout "
-                            "(default 3 s), or until every --expect holds.",
-                            options);
-    return kExitOk;
-  }
-  auto settings = ReadToolSettings(*arguments, "topic list", metrics, error);
-  if (!settings) return Fail(kExitBadArguments, error);
-  auto view = OpenDomain(*settings);
+  const ToolVerb verb = {
+      .name = "topic list",
+      .usage = "plexus topic list [-v] [options]",
+      .description = "Lists the topics of the domain with their types and how many writers and "
+                     "readers each has.\nDiscovery runs for --timeout (default 3 s), or until "
+                     "every --expect (a lower bound) holds.",
+      .options = {{"verbose", "", "also every endpoint: its participant, process, host and QoS",
+                   false, 'v'},
+                  kDomainOption, kTimeoutOption, kExpectOption},
+      .metrics = {{"topics", "", "topics with at least one endpoint"}}};
+  int exit_code = kExitOk;
+  auto invocation = ParseToolArguments(verb, argv, exit_code);
+  if (!invocation) return exit_code;
+  const ParsedArguments& arguments = invocation->arguments;
+  const ToolSettings& settings = invocation->settings;
+  auto view = OpenDomain(settings);
   if (!view) return kExitDdsError;
   InstallStopSignals();
   auto measure = [](const DomainSnapshot& graph) {
     return std::map<std::string, double>{{"topics", static_cast<double>(graph.Topics().size())}};
   };
   const DomainSnapshot graph = view->WaitUntil(
-      [&](const DomainSnapshot& g) { return StopRequested() || ExpectationsMet(*settings, measure(g)); },
-      settings->Deadline(kDiscoveryWindow));
+      [&](const DomainSnapshot& g) { return StopRequested() || ExpectationsMet(settings, measure(g)); },
+      settings.Deadline(kDiscoveryWindow));
 
-  const bool verbose = arguments->Has("verbose");
+  const bool verbose = arguments.Has("verbose");
   for (const std::string& topic : graph.Topics()) {
     const auto writers = graph.WritersOf(topic);
     const auto readers = graph.ReadersOf(topic);
@@ -103,35 +96,32 @@ int TopicList(const std::vector<std::string>& argv) {
       }
     }
   }
-  return ReportExpectations(*settings, measure(graph));
+  return ReportExpectations(settings, measure(graph));
 }
 
 int TopicInfo(const std::vector<std::string>& argv) {
-  const std::vector<OptionSpec> options = {kDomainOption, kTimeoutOption, kExpectOption};
-  const std::vector<monitor::MetricSpec> metrics = {
-      {"writers", "", "writers of the topic"},
-      {"readers", "", "readers of the topic"},
-      {"matched", "", "writer-reader pairs whose QoS match"},
-      {"mismatched", "", "writer-reader pairs that cannot match"}};
-  std::string error;
-  auto arguments = ParseArguments(argv, options, error);
-  if (!arguments) return Fail(kExitBadArguments, error);
-  if (arguments->help) {
-    std::cout << FormatHelp(
-        "plexus topic info TOPIC [options]",
-        "Every writer and reader of TOPIC with its QoS, and for each writer-reader pair a verdict "
-        "per QoS\npolicy that says why the pair does not match. Discovery runs for --timeout "
-        "(default 3 s),\nor until every --expect holds.",
-        options);
-    return kExitOk;
-  }
-  if (arguments->positionals.size() != 1) {
-    return Fail(kExitBadArguments, "topic info needs one TOPIC (see plexus topic info --help)");
-  }
-  const std::string topic = arguments->positionals[0];
-  auto settings = ReadToolSettings(*arguments, "topic info", metrics, error);
-  if (!settings) return Fail(kExitBadArguments, error);
-  auto view = OpenDomain(*settings);
+  const ToolVerb verb = {
+      .name = "topic info",
+      .usage = "plexus topic info TOPIC [options]",
+      .description =
+          "Every writer and reader of TOPIC with its QoS, and for each writer-reader pair a "
+          "verdict per QoS\npolicy that says why the pair does not match. Discovery runs for "
+          "--timeout (default 3 s),\nor until every --expect (a lower bound) holds.",
+      .options = {kDomainOption, kTimeoutOption, kExpectOption},
+      .metrics = {{"writers", "", "writers of the topic"},
+                  {"readers", "", "readers of the topic"},
+                  {"matched", "", "writer-reader pairs whose QoS match"},
+                  {"mismatched", "", "writer-reader pairs that cannot match"}},
+      .min_positionals = 1,
+      .max_positionals = 1,
+      .positionals_wanted = "one TOPIC"};
+  int exit_code = kExitOk;
+  auto invocation = ParseToolArguments(verb, argv, exit_code);
+  if (!invocation) return exit_code;
+  const ParsedArguments& arguments = invocation->arguments;
+  const ToolSettings& settings = invocation->settings;
+  const std::string topic = arguments.positionals[0];
+  auto view = OpenDomain(settings);
   if (!view) return kExitDdsError;
   InstallStopSignals();
 
@@ -152,8 +142,8 @@ int TopicInfo(const std::vector<std::string>& argv) {
     return measured;
   };
   const DomainSnapshot graph = view->WaitUntil(
-      [&](const DomainSnapshot& g) { return StopRequested() || ExpectationsMet(*settings, measure(g)); },
-      settings->Deadline(kDiscoveryWindow));
+      [&](const DomainSnapshot& g) { return StopRequested() || ExpectationsMet(settings, measure(g)); },
+      settings.Deadline(kDiscoveryWindow));
 
   const auto writers = graph.WritersOf(topic);
   const auto readers = graph.ReadersOf(topic);
@@ -183,7 +173,7 @@ int TopicInfo(const std::vector<std::string>& argv) {
       }
     }
   }
-  return ReportExpectations(*settings, measure(graph));
+  return ReportExpectations(settings, measure(graph));
 }
 
 // The field at `path` when it is an unsigned 64-bit integer, as a Plexus header's stamp_ns and
@@ -267,61 +257,58 @@ const reflect::Type* ResolveType(const monitor::TypeCatalog& catalog, Subscripti
 
 
 int TopicEcho(const std::vector<std::string>& argv) {
-  const std::vector<OptionSpec> options = {
-      {"once", "", "print one sample, then exit"},
-      {"count", "N", "print N samples, then exit", false, 'n'},
-      {"field", "PATH", "print only this field (header.stamp_ns, values[2], ...)"},
-      {"json", "", "one JSON object per line instead of YAML"},
-      {"flow", "", "YAML lists on one line: [1, 2, 3]"},
-      {"truncate-length", "N", "shorten strings and sequences longer than N"},
-      kDomainOption, kTimeoutOption, kExpectOption, kIdlOption, kPluginOption};
-  const std::vector<monitor::MetricSpec> metrics = {{"samples", "", "samples received"}};
+  const ToolVerb verb = {
+      .name = "topic echo",
+      .usage = "plexus topic echo TOPIC [options]",
+      .description =
+          "Prints the samples of TOPIC as YAML (or JSON Lines with --json), decoded with the type "
+          "its writers\nname: a Plexus type, one from an --idl file, or one the writers announce "
+          "(type discovery).\nRuns until -n/--once samples, --timeout or SIGINT.",
+      .options = {{"once", "", "print one sample, then exit"},
+                  {"count", "N", "print N samples, then exit", false, 'n'},
+                  {"field", "PATH", "print only this field (header.stamp_ns, values[2], ...)"},
+                  {"json", "", "one JSON object per line instead of YAML"},
+                  {"flow", "", "YAML lists on one line: [1, 2, 3]"},
+                  {"truncate-length", "N", "shorten strings and sequences longer than N"},
+                  kDomainOption, kTimeoutOption, kExpectOption, kIdlOption, kPluginOption},
+      .metrics = {{"samples", "", "samples received"}},
+      .min_positionals = 1,
+      .max_positionals = 1,
+      .positionals_wanted = "one TOPIC"};
+  int exit_code = kExitOk;
+  auto invocation = ParseToolArguments(verb, argv, exit_code);
+  if (!invocation) return exit_code;
+  const ParsedArguments& arguments = invocation->arguments;
+  const ToolSettings& settings = invocation->settings;
   std::string error;
-  auto arguments = ParseArguments(argv, options, error);
-  if (!arguments) return Fail(kExitBadArguments, error);
-  if (arguments->help) {
-    std::cout << FormatHelp(
-        "plexus topic echo TOPIC [options]",
-        "Prints the samples of TOPIC as YAML (or JSON Lines with --json), decoded with the type "
-        "its writers\nname: a Plexus type, one from an --idl file, or one the writers announce "
-        "(type discovery).\nRuns until -n/--once samples, --timeout or SIGINT.",
-        options);
-    return kExitOk;
-  }
-  if (arguments->positionals.size() != 1) {
-    return Fail(kExitBadArguments, "topic echo needs one TOPIC (see plexus topic echo --help)");
-  }
-  auto settings = ReadToolSettings(*arguments, "topic echo", metrics, error);
-  if (!settings) return Fail(kExitBadArguments, error);
   std::optional<long long> wanted;
-  if (arguments->Has("once")) wanted = 1;
-  if (auto text = arguments->Value("count")) {
+  if (arguments.Has("once")) wanted = 1;
+  if (auto text = arguments.Value("count")) {
     wanted = ParseCount("count", *text, 1, 1'000'000'000, error);
     if (!wanted) return Fail(kExitBadArguments, error);
   }
   reflect::TextOptions text_options;
-  text_options.flow_lists = arguments->Has("flow");
-  if (auto text = arguments->Value("truncate-length")) {
+  text_options.flow_lists = arguments.Has("flow");
+  if (auto text = arguments.Value("truncate-length")) {
     auto length = ParseCount("truncate-length", *text, 1, 1'000'000'000, error);
     if (!length) return Fail(kExitBadArguments, error);
     text_options.truncate_length = static_cast<std::size_t>(*length);
   }
-  auto catalog = LoadTypeCatalog(*arguments, *settings);
+  auto catalog = LoadTypeCatalog(arguments, settings);
   if (!catalog) return kExitBadArguments;
   InstallStopSignals();
-  int exit_code = kExitOk;
-  auto subscription = Subscribe(*settings, arguments->positionals[0], exit_code);
+  auto subscription = Subscribe(settings, arguments.positionals[0], exit_code);
   if (!subscription) return exit_code;
   std::string why;
-  const reflect::Type* type = ResolveType(*catalog, *subscription, *settings, why);
+  const reflect::Type* type = ResolveType(*catalog, *subscription, settings, why);
   if (type == nullptr) return Fail(kExitFailed, why);
   std::optional<reflect::FieldPath> field;
-  if (auto path = arguments->Value("field")) {
+  if (auto path = arguments.Value("field")) {
     auto resolved = reflect::ResolveFieldPath(*type, *path);
     if (!resolved.ok()) return Fail(kExitBadArguments, "--field: " + resolved.message());
     field = std::move(*resolved);
   }
-  const bool json = arguments->Has("json");
+  const bool json = arguments.Has("json");
 
   std::mutex mutex;
   long long printed = 0;
@@ -356,7 +343,7 @@ int TopicEcho(const std::vector<std::string>& argv) {
                                            subscription->type_name, subscription->keyed, type,
                                            subscription->qos, print);
   if (!reader.ok()) return Fail(kExitDdsError, reader.message());
-  WaitUntil(settings->Deadline(), [&] {
+  WaitUntil(settings.Deadline(), [&] {
     std::lock_guard lock(mutex);
     return wanted && printed >= *wanted;
   });
@@ -368,7 +355,7 @@ int TopicEcho(const std::vector<std::string>& argv) {
                  StopRequested() ? "the stop signal" : "the timeout");
     exit_code = kExitFailed;
   }
-  const int expected = ReportExpectations(*settings, measured);
+  const int expected = ReportExpectations(settings, measured);
   return exit_code != kExitOk ? exit_code : expected;
 }
 
@@ -376,59 +363,56 @@ int TopicEcho(const std::vector<std::string>& argv) {
 enum class Measure { kRate, kBandwidth, kDelay };
 
 int TopicMeasure(const std::vector<std::string>& argv, Measure measure) {
-  const char* verb = measure == Measure::kRate        ? "hz"
+  const char* name = measure == Measure::kRate        ? "hz"
                      : measure == Measure::kBandwidth ? "bw"
                                                       : "delay";
-  const std::vector<OptionSpec> options = {
-      {"window", "N", "measure over the last N samples (default 10000)", false, 'w'},
-      {"duration", "SECONDS", "measure this long from the first sample, print once and exit"},
-      kDomainOption, kTimeoutOption, kExpectOption, kIdlOption, kPluginOption};
-  const std::vector<monitor::MetricSpec> metrics =
-      measure == Measure::kRate        ? monitor::RateMetricSpecs()
-      : measure == Measure::kBandwidth ? monitor::BandwidthMetricSpecs()
-                                       : monitor::DelayMetricSpecs();
+  const char* description =
+      measure == Measure::kRate
+          ? "The rate of TOPIC: mean, min, max and standard deviation of the period between "
+            "samples. Needs no type\n(but a keyed topic's)."
+      : measure == Measure::kBandwidth
+          ? "The bandwidth of TOPIC: serialized bytes per second and message sizes. Needs no "
+            "type\n(but a keyed topic's)."
+          : "The delay of TOPIC from each sample's header.stamp_ns (Plexus types; else the "
+            "writer's\nDDS source timestamp) to its receipt here, on the realtime clock.";
+  const ToolVerb verb = {
+      .name = std::string("topic ") + name,
+      .usage = std::string("plexus topic ") + name + " TOPIC [options]",
+      .description = std::string(description) +
+                     "\nPrints every second until --duration, --timeout or SIGINT, then once "
+                     "more for the whole window.\nWithout samples it waits for them: --timeout "
+                     "bounds the run.",
+      .options = {{"window", "N", "measure over the last N samples (default 10000)", false, 'w'},
+                  {"duration", "SECONDS",
+                   "measure this long from the first sample, print once and exit"},
+                  kDomainOption, kTimeoutOption, kExpectOption, kIdlOption, kPluginOption},
+      .metrics = measure == Measure::kRate        ? monitor::RateMetricSpecs()
+                 : measure == Measure::kBandwidth ? monitor::BandwidthMetricSpecs()
+                                                  : monitor::DelayMetricSpecs(),
+      .min_positionals = 1,
+      .max_positionals = 1,
+      .positionals_wanted = "one TOPIC"};
+  int exit_code = kExitOk;
+  auto invocation = ParseToolArguments(verb, argv, exit_code);
+  if (!invocation) return exit_code;
+  const ParsedArguments& arguments = invocation->arguments;
+  const ToolSettings& settings = invocation->settings;
   std::string error;
-  auto arguments = ParseArguments(argv, options, error);
-  if (!arguments) return Fail(kExitBadArguments, error);
-  const std::string usage = std::string("plexus topic ") + verb + " TOPIC [options]";
-  if (arguments->help) {
-    const char* what =
-        measure == Measure::kRate
-            ? "The rate of TOPIC: mean, min, max and standard deviation of the period between "
-              "samples. Needs no type\n(but a keyed topic's)."
-        : measure == Measure::kBandwidth
-            ? "The bandwidth of TOPIC: serialized bytes per second and message sizes. Needs no "
-              "type\n(but a keyed topic's)."
-            : "The delay of TOPIC from each sample's header.stamp_ns (Plexus types; else the "
-              "writer's\nDDS source timestamp) to its receipt here, on the realtime clock.";
-    std::cout << FormatHelp(usage, std::string(what) +
-                                       "\nPrints every second until --duration, --timeout or "
-                                       "SIGINT, then once more for the whole window.",
-                            options);
-    return kExitOk;
-  }
-  if (arguments->positionals.size() != 1) {
-    return Fail(kExitBadArguments, std::string("topic ") + verb + " needs one TOPIC (see " +
-                                       usage.substr(0, usage.find(" TOPIC")) + " --help)");
-  }
-  auto settings = ReadToolSettings(*arguments, std::string("topic ") + verb, metrics, error);
-  if (!settings) return Fail(kExitBadArguments, error);
   std::size_t window = 10000;
-  if (auto text = arguments->Value("window")) {
+  if (auto text = arguments.Value("window")) {
     auto value = ParseCount("window", *text, 2, 10'000'000, error);
     if (!value) return Fail(kExitBadArguments, error);
     window = static_cast<std::size_t>(*value);
   }
   std::optional<Clock::duration> duration;
-  if (auto text = arguments->Value("duration")) {
+  if (auto text = arguments.Value("duration")) {
     duration = ParseSeconds("duration", *text, error);
     if (!duration) return Fail(kExitBadArguments, error);
   }
-  auto catalog = LoadTypeCatalog(*arguments, *settings);
+  auto catalog = LoadTypeCatalog(arguments, settings);
   if (!catalog) return kExitBadArguments;
   InstallStopSignals();
-  int exit_code = kExitOk;
-  auto subscription = Subscribe(*settings, arguments->positionals[0], exit_code);
+  auto subscription = Subscribe(settings, arguments.positionals[0], exit_code);
   if (!subscription) return exit_code;
 
   // The type is needed by delay, for the stamp (types with a Plexus header carry it; others use
@@ -437,7 +421,7 @@ int TopicMeasure(const std::vector<std::string>& argv, Measure measure) {
   const reflect::Type* type = nullptr;
   std::string why;
   if (measure == Measure::kDelay || subscription->keyed) {
-    type = ResolveType(*catalog, *subscription, *settings, why);
+    type = ResolveType(*catalog, *subscription, settings, why);
   }
   if (subscription->keyed && type == nullptr) return Fail(kExitFailed, why);
   if (measure == Measure::kDelay) {
@@ -501,7 +485,7 @@ int TopicMeasure(const std::vector<std::string>& argv, Measure measure) {
   };
   // --duration counts from the first sample, so that discovery and matching (up to a few
   // seconds: docs/tools.md) do not eat into the measurement; --timeout bounds the whole run.
-  const Clock::time_point deadline = settings->Deadline();
+  const Clock::time_point deadline = settings.Deadline();
   auto end = [&] {
     std::lock_guard lock(mutex);
     if (!duration || !first_sample) return deadline;
@@ -522,47 +506,44 @@ int TopicMeasure(const std::vector<std::string>& argv, Measure measure) {
                : measure == Measure::kBandwidth ? monitor::Metrics(bandwidth.Report())
                                                 : monitor::Metrics(delay.Report());
   }
-  return ReportExpectations(*settings, measured);
+  return ReportExpectations(settings, measured);
 }
 
 int TopicPub(const std::vector<std::string>& argv) {
-  const std::vector<OptionSpec> options = {
-      {"rate", "HZ", "publish at this rate (default 1)", false, 'r'},
-      {"once", "", "publish one sample, then exit (waits for readers, as ros2 -w)", false, '1'},
-      {"times", "N", "publish N samples, then exit", false, 't'},
-      {"wait-readers", "N", "wait for N matched readers before publishing (default: 1 with "
-                            "--once, else 0)"},
-      {"reliability", "KIND", "reliable (default) or best_effort"},
-      {"durability", "KIND", "volatile (default) or transient_local"},
-      {"depth", "N", "history depth (default 10)"},
-      kDomainOption, kTimeoutOption, kExpectOption, kIdlOption, kPluginOption};
-  const std::vector<monitor::MetricSpec> metrics = {
-      {"samples", "", "samples published"},
-      {"readers", "", "the most readers matched at one time during the run"}};
+  const ToolVerb verb = {
+      .name = "topic pub",
+      .usage = "plexus topic pub TOPIC TYPE [VALUES] [options]",
+      .description =
+          "Publishes samples of TYPE on TOPIC. VALUES is YAML ('{value: 1.5}'); fields it does "
+          "not name keep\ntheir defaults, and a header.stamp_ns or header.seq left 0 is filled in "
+          "(realtime clock, count).\nRuns until --once/--times, --timeout or SIGINT.",
+      .options = {{"rate", "HZ", "publish at this rate (default 1)", false, 'r'},
+                  {"once", "", "publish one sample, then exit (waits for readers, as ros2 -w)",
+                   false, '1'},
+                  {"times", "N", "publish N samples, then exit", false, 't'},
+                  {"wait-readers", "N",
+                   "wait for N matched readers before publishing (default: 1 with --once, else 0)"},
+                  {"reliability", "KIND", "reliable (default) or best_effort"},
+                  {"durability", "KIND", "volatile (default) or transient_local"},
+                  {"depth", "N", "history depth (default 10)"},
+                  kDomainOption, kTimeoutOption, kExpectOption, kIdlOption, kPluginOption},
+      .metrics = {{"samples", "", "samples published"},
+                  {"readers", "", "the most readers matched at one time during the run"}},
+      .min_positionals = 2,
+      .max_positionals = 3,
+      .positionals_wanted = "TOPIC TYPE [VALUES]"};
+  int exit_code = kExitOk;
+  auto invocation = ParseToolArguments(verb, argv, exit_code);
+  if (!invocation) return exit_code;
+  const ParsedArguments& arguments = invocation->arguments;
+  const ToolSettings& settings = invocation->settings;
   std::string error;
-  auto arguments = ParseArguments(argv, options, error);
-  if (!arguments) return Fail(kExitBadArguments, error);
-  if (arguments->help) {
-    std::cout << FormatHelp(
-        "plexus topic pub TOPIC TYPE [VALUES] [options]",
-        "Publishes samples of TYPE on TOPIC. VALUES is YAML ('{value: 1.5}'); fields it does not "
-        "name keep\ntheir defaults, and a header.stamp_ns or header.seq left 0 is filled in "
-        "(realtime clock, count).\nRuns until --once/--times, --timeout or SIGINT.",
-        options);
-    return kExitOk;
-  }
-  if (arguments->positionals.size() < 2 || arguments->positionals.size() > 3) {
-    return Fail(kExitBadArguments,
-                "topic pub needs TOPIC TYPE [VALUES] (see plexus topic pub --help)");
-  }
-  const std::string topic = arguments->positionals[0];
-  const std::string type_name = arguments->positionals[1];
-  const std::string values = arguments->positionals.size() == 3 ? arguments->positionals[2] : "";
-  auto settings = ReadToolSettings(*arguments, "topic pub", metrics, error);
-  if (!settings) return Fail(kExitBadArguments, error);
+  const std::string topic = arguments.positionals[0];
+  const std::string type_name = arguments.positionals[1];
+  const std::string values = arguments.positionals.size() == 3 ? arguments.positionals[2] : "";
 
   Clock::duration period = std::chrono::seconds(1);
-  if (auto text = arguments->Value("rate")) {
+  if (auto text = arguments.Value("rate")) {
     const std::optional<double> hz = ParseDouble(*text);
     if (!hz || *hz < 1e-6 || *hz > 1e6) {
       return Fail(kExitBadArguments, "--rate needs a number of Hz in [1e-6, 1e6], not \"" + *text +
@@ -571,24 +552,24 @@ int TopicPub(const std::vector<std::string>& argv) {
     period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(1.0 / *hz));
   }
   std::optional<long long> times;
-  if (arguments->Has("once")) times = 1;
-  if (auto text = arguments->Value("times")) {
+  if (arguments.Has("once")) times = 1;
+  if (auto text = arguments.Value("times")) {
     times = ParseCount("times", *text, 1, 1'000'000'000, error);
     if (!times) return Fail(kExitBadArguments, error);
   }
-  std::optional<long long> wait_readers = arguments->Has("once") ? 1 : 0;
-  if (auto text = arguments->Value("wait-readers")) {
+  std::optional<long long> wait_readers = arguments.Has("once") ? 1 : 0;
+  if (auto text = arguments.Value("wait-readers")) {
     wait_readers = ParseCount("wait-readers", *text, 0, 1000, error);
     if (!wait_readers) return Fail(kExitBadArguments, error);
   }
-  auto qos = monitor::WriterQosFromOptions(arguments->Value("reliability").value_or("reliable"),
-                                           arguments->Value("durability").value_or("volatile"),
-                                           arguments->Value("depth").value_or("10"));
+  auto qos = monitor::WriterQosFromOptions(arguments.Value("reliability").value_or("reliable"),
+                                           arguments.Value("durability").value_or("volatile"),
+                                           arguments.Value("depth").value_or("10"));
   if (!qos.ok()) return Fail(kExitBadArguments, qos.message());
   qos->topic_name = topic;
   qos->type_name = type_name;
 
-  auto catalog = LoadTypeCatalog(*arguments, *settings);
+  auto catalog = LoadTypeCatalog(arguments, settings);
   if (!catalog) return kExitBadArguments;
   const reflect::Type* type = catalog->Find(type_name);
   if (type == nullptr) {
@@ -609,12 +590,12 @@ int TopicPub(const std::vector<std::string>& argv) {
   const bool fill_seq = field_is_zero(seq_field);
 
   InstallStopSignals();
-  auto view = OpenDomain(*settings);
+  auto view = OpenDomain(settings);
   if (!view) return kExitDdsError;
   auto writer = monitor::RawWriter::Create(*view, topic, type_name, reflect::IsKeyed(*type), type,
                                            *qos);
   if (!writer.ok()) return Fail(kExitDdsError, writer.message());
-  const Clock::time_point deadline = settings->Deadline();
+  const Clock::time_point deadline = settings.Deadline();
   WaitUntil(deadline, [&] { return (*writer)->counts().matched >= *wait_readers; });
   if ((*writer)->counts().matched < *wait_readers) {
     return Fail(kExitFailed, "fewer than " + std::to_string(*wait_readers) + " readers of \"" +
@@ -649,7 +630,7 @@ int TopicPub(const std::vector<std::string>& argv) {
       {"samples", static_cast<double>(published)},
       {"readers", static_cast<double>(most_readers)}};
   writer->reset();  // waits for reliable readers' acknowledgements
-  return ReportExpectations(*settings, measured);
+  return ReportExpectations(settings, measured);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "monitor/dds_qos.h"
 
 #include <algorithm>
+#include <cstdint>
 
 namespace plexus::monitor {
 
@@ -8,6 +9,10 @@ namespace dds = eprosima::fastdds::dds;
 using eprosima::fastrtps::Duration_t;
 
 namespace {
+
+// The most a tool's endpoint keeps (ApplyCommon).
+constexpr std::int32_t kMaxInstances = 1000;
+constexpr std::int32_t kMaxSamplesPerInstance = 5000;
 
 QosDuration DurationOf(const Duration_t& duration) {
   if (duration == eprosima::fastrtps::c_TimeInfinite) return QosDuration::Infinite();
@@ -83,6 +88,12 @@ void ApplyCommon(const EndpointQos& qos, EndpointDdsQos& endpoint) {
     endpoint.history().kind = dds::KEEP_LAST_HISTORY_QOS;
     endpoint.history().depth = std::max(1, qos.history_depth);
   }
+  // Fast DDS' defaults (10 instances, 400 samples each) would make a tool drop the samples of a
+  // keyed topic's 11th instance (plexus/diagnostics has one per component). Memory still grows
+  // only as samples come (PREALLOCATED_WITH_REALLOC, 100 allocated at first).
+  endpoint.resource_limits().max_instances = kMaxInstances;
+  endpoint.resource_limits().max_samples_per_instance = kMaxSamplesPerInstance;
+  endpoint.resource_limits().max_samples = kMaxInstances * kMaxSamplesPerInstance;
   endpoint.data_sharing().off();  // as Plexus hosts (docs/architecture.md, Fast DDS settings)
   endpoint.endpoint().history_memory_policy =
       eprosima::fastrtps::rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
@@ -207,8 +218,9 @@ reflect::Result<EndpointQos> WriterQosFromOptions(const std::string& reliability
   }
   char* end = nullptr;
   const long value = std::strtol(depth.c_str(), &end, 10);
-  if (depth.empty() || *end != '\0' || value < 1 || value > 100000) {
-    return Status::Error("--depth needs an integer in [1, 100000], not \"" + depth + "\"");
+  if (depth.empty() || *end != '\0' || value < 1 || value > kMaxSamplesPerInstance) {
+    return Status::Error("--depth needs an integer in [1, " +
+                         std::to_string(kMaxSamplesPerInstance) + "], not \"" + depth + "\"");
   }
   qos.history_depth = static_cast<std::int32_t>(value);
   return qos;
@@ -241,7 +253,7 @@ std::map<std::string, std::string> QosMetadata(const EndpointQos& qos, bool keye
       {"dds.partitions", [&] {
          std::string joined;
          for (const std::string& partition : qos.partitions) {
-           joined += (joined.empty() ? "" : ",") + partition;
+           joined += (joined.empty() ? "" : "\n") + partition;
          }
          return joined;
        }()},
@@ -289,15 +301,21 @@ reflect::Result<EndpointQos> QosFromMetadata(const std::map<std::string, std::st
     if (!status.ok()) return status;
   }
   if (const std::string* strength = text("dds.ownership_strength")) {
-    qos.ownership_strength = std::atoi(strength->c_str());
+    char* end = nullptr;
+    const long value = std::strtol(strength->c_str(), &end, 10);
+    if (strength->empty() || *end != '\0' || value < 0 || value > INT32_MAX) {
+      return Status::Error("dds.ownership_strength is \"" + *strength +
+                           "\", not a non-negative integer");
+    }
+    qos.ownership_strength = static_cast<std::int32_t>(value);
   }
   if (const std::string* partitions = text("dds.partitions"); partitions && !partitions->empty()) {
     std::size_t start = 0;
     for (;;) {
-      const std::size_t comma = partitions->find(',', start);
-      qos.partitions.push_back(partitions->substr(start, comma - start));
-      if (comma == std::string::npos) break;
-      start = comma + 1;
+      const std::size_t separator = partitions->find('\n', start);
+      qos.partitions.push_back(partitions->substr(start, separator - start));
+      if (separator == std::string::npos) break;
+      start = separator + 1;
     }
   }
   return qos;

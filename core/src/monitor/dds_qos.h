@@ -53,7 +53,8 @@ reflect::Result<EndpointQos> WriterQosFromOptions(const std::string& reliability
 std::string DescribeQos(const EndpointQos& qos, Role role);
 
 // A recorded writer's QoS as MCAP channel metadata ("dds.reliability": "RELIABLE", ...,
-// "dds.type_name", "dds.keyed"), and back; an error names the key and the valid values.
+// "dds.type_name", "dds.keyed"; "dds.partitions" one name a line), and back; an error names the
+// key and the valid values.
 std::map<std::string, std::string> QosMetadata(const EndpointQos& qos, bool keyed);
 reflect::Result<EndpointQos> QosFromMetadata(const std::map<std::string, std::string>& metadata);
 bool KeyedFromMetadata(const std::map<std::string, std::string>& metadata);

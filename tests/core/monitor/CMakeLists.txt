@@ -10,3 +10,5 @@ plexus_test(type_discovery_test
   LIBRARIES plexus)
 target_compile_definitions(type_discovery_test PRIVATE DDS_PEER_PATH="$<TARGET_FILE:dds_peer>")
 add_dependencies(type_discovery_test dds_peer)
+plexus_test(dds_qos_test SOURCES dds_qos_test.cpp LIBRARIES plexus)
+plexus_test(type_catalog_test SOURCES type_catalog_test.cpp LIBRARIES plexus)
