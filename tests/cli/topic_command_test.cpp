@@ -202,7 +202,7 @@ TEST(TopicPub, PublishesYamlValuesThatEchoReads) {
   ChildProcess echo({kPlexus, "topic", "echo", "commanded", "--once", "--domain", "78",
                      "--timeout", "30"});
   ProcessResult pub = RunProcess({kPlexus, "topic", "pub", "commanded", "plexus::msg::Scalar",
-                                  "{value: 2.5}", "--rate", "5", "--times", "40", "--domain", "78",
+                                  "{value: 2.5}", "--rate", "20", "--times", "40", "--domain", "78",
                                   "--expect", "readers>=1"});
   ProcessResult echoed = echo.Wait(std::chrono::seconds(30));
   EXPECT_EQ(pub.exit_code, 0) << pub.err;
