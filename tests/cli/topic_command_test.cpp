@@ -1,6 +1,6 @@
 // plexus topic list | info | echo | hz | bw | delay | pub, run as users run them, against live
 // Plexus hosts and against dds_peer, a plain Fast DDS program (tests/tools/dds_peer.cpp, no
-// Plexus code in it), on loopback. Each test has a DDS domain id of its own (70-79, 87).
+// Plexus code in it), on loopback. Each test has a DDS domain id of its own (70-79, 87, 89).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -220,6 +220,16 @@ TEST(TopicPub, PublishesYamlValuesThatEchoReads) {
       RunProcess({kPlexus, "topic", "pub", "commanded", "plexus::msg::Scalr", "{}", "--once"});
   EXPECT_EQ(bad_type.exit_code, 3);
   EXPECT_THAT(bad_type.err, HasSubstr("unknown type plexus::msg::Scalr"));
+}
+
+TEST(TopicPub, AWriterFastDdsRefusesIsADdsErrorWithExitCodeTwo) {
+  // Fast DDS 2.9 has no persistence service configured: a PERSISTENT writer cannot be made.
+  ProcessResult refused = RunProcess({kPlexus, "topic", "pub", "kept", "plexus::msg::Scalar",
+                                      "{value: 1}", "--durability", "persistent", "--once",
+                                      "--domain", "89", "--timeout", "5"});
+  EXPECT_EQ(refused.exit_code, 2) << refused.err;
+  EXPECT_THAT(refused.err, HasSubstr("plexus: Fast DDS could not create a writer for \"kept\" "
+                                     "(type plexus::msg::Scalar)"));
 }
 
 TEST(TopicList, StatisticsTopicsAppearWhenAHostRunsWithStatistics) {
