@@ -1,8 +1,10 @@
 // plexus topic list | info | echo | hz | bw | delay | pub, run as users run them, against live
 // Plexus hosts and against dds_peer, a plain Fast DDS program (tests/tools/dds_peer.cpp, no
-// Plexus code in it), on loopback. Each test has a DDS domain id of its own (70-79, 87, 89).
+// Plexus code in it), on loopback. Each test has a DDS domain id of its own (68-79, 87, 89).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <signal.h>
 
 #include <string>
 
@@ -98,6 +100,36 @@ TEST(TopicInfo, ExplainsWhyABestEffortWriterAndAReliableReaderDoNotMatch) {
                                       HasSubstr("matched>=1: measured 0, FAILED")));
 }
 
+TEST(TopicInfo, ShowsTheMatchedPairOfTwoHostsSharingATopic) {
+  TemporaryDirectory output;
+  ChildProcess reader({kPlexus, "run", kGraphs + "dds_reader.xml", "--domain", "68",
+                       "--duration", "60", "--output-dir", output.str()});
+  ChildProcess writer({kPlexus, "run", kGraphs + "dds_writer.xml", "--domain", "68",
+                       "--duration", "60"});
+  ProcessResult info = RunProcess({kPlexus, "topic", "info", "signal", "--domain", "68",
+                                   "--timeout", "20", "--expect", "writers>=1", "--expect",
+                                   "readers>=1", "--expect", "matched>=1"});
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_THAT(info.out, AllOf(HasSubstr("topic signal: 1 writer, 1 reader"),
+                              HasSubstr("of plexus/dds_writer (pid "),
+                              HasSubstr("of plexus/dds_reader (pid "), HasSubstr(": match\n")));
+}
+
+TEST(TopicPub, FeedsAGraphThatReadsTheTopic) {
+  TemporaryDirectory output;
+  ChildProcess host({kPlexus, "run", kGraphs + "dds_reader.xml", "--domain", "69", "--duration",
+                     "60", "--output-dir", output.str()});
+  ProcessResult pub = RunProcess({kPlexus, "topic", "pub", "signal", "plexus::msg::Scalar",
+                                  "{value: 0.5}", "--rate", "50", "--times", "20",
+                                  "--wait-readers", "1", "--domain", "69", "--timeout", "30"});
+  ASSERT_EQ(pub.exit_code, 0) << pub.err;
+  host.Signal(SIGINT);
+  ProcessResult ran = host.Wait(std::chrono::seconds(30));
+  ASSERT_EQ(ran.exit_code, 0) << ran.err;
+  // The graph's gain (x10) ran on what was published.
+  EXPECT_THAT(testing::ReadFile(output / "scaled.csv"), HasSubstr(",5\n"));
+}
+
 TEST(TopicEcho, PrintsPlexusSamplesAsYamlJsonOrOneField) {
   TemporaryDirectory output;
   ChildProcess host = RunExample("73", output);
@@ -191,6 +223,15 @@ TEST(TopicHz, MeasuresAPlainFastDdsPublisherWithoutItsType) {
 TEST(TopicDelay, MeasuresFromTheHeaderStampOfAHost) {
   TemporaryDirectory output;
   ChildProcess host = RunExample("77", output);
+  // The host's 100 Hz setpoint, plexus::msg::Scalar: 4 bytes of encapsulation and 3 x 8 of data.
+  ProcessResult hz = RunProcess({kPlexus, "topic", "hz", "setpoint", "--duration", "2", "--domain",
+                                 "77", "--timeout", "30", "--expect", "rate>=90", "--expect",
+                                 "rate<=110"});
+  EXPECT_EQ(hz.exit_code, 0) << hz.out << hz.err;
+  ProcessResult bw = RunProcess({kPlexus, "topic", "bw", "setpoint", "--duration", "1", "--domain",
+                                 "77", "--timeout", "30", "--expect", "size_min==28", "--expect",
+                                 "size_max==28"});
+  EXPECT_EQ(bw.exit_code, 0) << bw.out << bw.err;
   ProcessResult delay = RunProcess({kPlexus, "topic", "delay", "setpoint", "--duration", "2",
                                     "--domain", "77", "--timeout", "30", "--expect",
                                     "samples>=50", "--expect", "delay_max<0.5"});
