@@ -51,6 +51,9 @@ TEST(Graph, WritesDotAndRendersSvgWithGraphviz) {
   EXPECT_THAT(dot.out, AllOf(HasSubstr("digraph dds {"), HasSubstr("\"t:setpoint\""),
                              HasSubstr("plexus/closed_loop\\npid "), HasSubstr("-> \"t:setpoint\"")));
 
+  ProcessResult png = RunProcess({kPlexus, "graph", "-o", output / "graph.png", "--domain", "81"});
+  EXPECT_EQ(png.exit_code, 3);
+  EXPECT_THAT(png.err, HasSubstr("graph -o takes FILE.dot or FILE.svg"));
   // Without Graphviz, a sentence that says so (dot is looked up on PATH).
   ProcessResult no_dot = RunProcess({kPlexus, "graph", "-o", output / "none.svg", "--domain", "81",
                                      "--timeout", "20", "--expect", "topics>=4"},

@@ -136,6 +136,18 @@ TEST(RecordPlay, ARecordingPlayedBackIsRecordedAgainSampleForSampleInOrder) {
                                        "topics==2"});
     ASSERT_EQ(record.exit_code, 0) << record.err;
   }
+  // A filter that matches no channel, and a recording of no topic, are failures.
+  ProcessResult nothing_played = RunProcess({kPlexus, "play", first, "--topics", "nothing*",
+                                             "--domain", "86", "--timeout", "5"});
+  EXPECT_EQ(nothing_played.exit_code, 1);
+  EXPECT_THAT(nothing_played.err, HasSubstr("matches --topics"));
+  ProcessResult nothing_recorded =
+      RunProcess({kPlexus, "record", "nothing*", "-o", output / "nothing.mcap", "--duration",
+                  "0.5", "--domain", "86"});
+  EXPECT_EQ(nothing_recorded.exit_code, 1);
+  EXPECT_THAT(nothing_recorded.err,
+              HasSubstr("no topic matching the given names or patterns was recorded"));
+
   // Played on a domain of its own, where the second recorder is the only reader.
   ChildProcess rerecord({kPlexus, "record", "-a", "-o", second, "--domain", "86"});
   // --rate 4 plays the 2 s in about 0.5 s; how long it took is not asserted (no timing in tests).

@@ -1,6 +1,6 @@
 // plexus topic list | info | echo | hz | bw | delay | pub, run as users run them, against live
 // Plexus hosts and against dds_peer, a plain Fast DDS program (tests/tools/dds_peer.cpp, no
-// Plexus code in it), on loopback. Each test has a DDS domain id of its own (68-79, 87, 89).
+// Plexus code in it), on loopback. Each test has a DDS domain id of its own (68-79, 87, 89, 94).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -73,6 +73,12 @@ TEST(TopicList, AFailedExpectationExitsOneAndBadArgumentsThree) {
   EXPECT_THAT(unknown_verb.err, HasSubstr("topic verbs: list, info, echo, hz, bw, delay, pub"));
   ProcessResult bad_domain = RunProcess({kPlexus, "topic", "list", "--domain", "300"});
   EXPECT_EQ(bad_domain.exit_code, 3);
+  // No writer at all: the verb fails, and each expectation still says it was not measured.
+  ProcessResult no_writer = RunProcess({kPlexus, "topic", "hz", "nosuch", "--domain", "71",
+                                        "--timeout", "0.5", "--expect", "rate>=1"});
+  EXPECT_EQ(no_writer.exit_code, 1);
+  EXPECT_THAT(no_writer.err, AllOf(HasSubstr("no writer of topic \"nosuch\" appeared on domain 71"),
+                                   HasSubstr("rate>=1: could not be measured, FAILED")));
 }
 
 TEST(TopicInfo, ExplainsWhyABestEffortWriterAndAReliableReaderDoNotMatch) {
@@ -193,12 +199,28 @@ TEST(TopicEcho, SaysWhyATypeWithoutTypeObjectsCannotBeDecoded) {
   EXPECT_EQ(echo.exit_code, 1);
   EXPECT_THAT(echo.err, AllOf(HasSubstr("cannot decode topic \"opaque\""),
                               HasSubstr("is not a Plexus type, no --idl file defines it"),
-                              HasSubstr("hz`, `bw` and `record` need no type for a topic without @key fields")));
+                              HasSubstr("hz`, `bw` and `record` work without the type")));
   // The same samples decode with the IDL given by hand.
   ProcessResult with_idl = RunProcess({kPlexus, "topic", "echo", "opaque", "--once", "--idl",
                                        PLEXUS_DDS_PEER_IDL, "--domain", "75", "--timeout", "20"});
   ASSERT_EQ(with_idl.exit_code, 0) << with_idl.err;
   EXPECT_THAT(with_idl.out, HasSubstr("label: reading-"));
+}
+
+TEST(TopicEcho, SaysWhenAWritersQosDoesNotMatchWhatItWasToldToRead) {
+  ChildProcess writer({kPeer, "publish", "--domain", "94", "--topic", "lossy", "--rate", "20",
+                       "--count", "1000000", "--reliability", "best_effort"});
+  ProcessResult echo = RunProcess({kPlexus, "topic", "echo", "lossy", "--once", "--reliability",
+                                   "reliable", "--domain", "94", "--timeout", "4"});
+  EXPECT_EQ(echo.exit_code, 1);
+  EXPECT_THAT(echo.err, AllOf(HasSubstr("a writer of \"lossy\" offers QoS this reader does not "
+                                        "match (RELIABILITY)"),
+                              HasSubstr("received 0 of 1 samples")));
+  // Asking for what the writer offers reads it.
+  ProcessResult matched = RunProcess({kPlexus, "topic", "echo", "lossy", "--once",
+                                      "--reliability", "best_effort", "--domain", "94",
+                                      "--timeout", "20"});
+  EXPECT_EQ(matched.exit_code, 0) << matched.err;
 }
 
 TEST(TopicHz, MeasuresAPlainFastDdsPublisherWithoutItsType) {

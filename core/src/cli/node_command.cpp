@@ -203,7 +203,14 @@ int GraphCommand(const std::vector<std::string>& argv) {
   const ParsedArguments& arguments = invocation->arguments;
   const ToolSettings& settings = invocation->settings;
   const std::string output = arguments.Value("output").value_or("");
-  const bool svg = output.size() > 4 && output.compare(output.size() - 4, 4, ".svg") == 0;
+  auto ends_with = [&](const char* suffix) {
+    const std::size_t length = std::strlen(suffix);
+    return output.size() > length && output.compare(output.size() - length, length, suffix) == 0;
+  };
+  const bool svg = ends_with(".svg");
+  if (!output.empty() && !svg && !ends_with(".dot")) {
+    return Fail(kExitBadArguments, "graph -o takes FILE.dot or FILE.svg, not \"" + output + "\"");
+  }
   auto view = OpenDomain(settings);
   if (!view) return kExitDdsError;
   InstallStopSignals();

@@ -73,7 +73,8 @@ int RecordCommand(const std::vector<std::string>& argv) {
                    'o'},
                   {"duration", "SECONDS",
                    "stop after this long from the first topic (default: at SIGINT/SIGTERM)"},
-                  kDomainOption, kTimeoutOption, kExpectOption, kIdlOption, kPluginOption},
+                  kReaderReliabilityOption, kReaderDurabilityOption, kDomainOption,
+                  kTimeoutOption, kExpectOption, kIdlOption, kPluginOption},
       .metrics = {{"messages", "", "messages recorded"},
                   {"topics", "", "topics recorded"},
                   {"bytes", "B", "size of the file"}},
@@ -88,6 +89,9 @@ int RecordCommand(const std::vector<std::string>& argv) {
   if (arguments.Has("all")) patterns = {"*"};
   if (patterns.empty()) {
     return Fail(kExitBadArguments, "record needs TOPIC names or patterns, or -a for all topics");
+  }
+  if (monitor::EndpointQos chosen; !ApplyReaderQosOptions(arguments, chosen, error)) {
+    return Fail(kExitBadArguments, error);
   }
   std::optional<Clock::duration> duration;
   if (auto text = arguments.Value("duration")) {
@@ -108,10 +112,15 @@ int RecordCommand(const std::vector<std::string>& argv) {
   std::map<std::string, Clock::time_point> awaiting_type;  // topic -> when its writer appeared
   std::set<std::string> refused;                            // said once why, not retried
   Status write_error = Status::Ok();
-  // --duration counts from the first topic picked up, so that discovery does not shorten it.
+  // --duration counts from the first topic picked up, so that discovery does not shorten it;
+  // with none picked up, from the start.
+  const Clock::time_point run_start = Clock::now();
   std::optional<Clock::time_point> started;
+  Clock::time_point last_flush = run_start;
   const Clock::time_point deadline = settings.Deadline();
-  auto end = [&] { return duration && started ? std::min(deadline, *started + *duration) : deadline; };
+  auto end = [&] {
+    return duration ? std::min(deadline, started.value_or(run_start) + *duration) : deadline;
+  };
 
   // New topics are picked up as their writers appear, until the end.
   while (!StopRequested() && Clock::now() < end()) {
@@ -145,7 +154,10 @@ int RecordCommand(const std::vector<std::string>& argv) {
       }
       std::string note;
       monitor::EndpointQos qos = monitor::ReaderQosFor(offered, note);
-      if (!note.empty()) std::fprintf(stderr, "plexus: %s: %s\n", topic.c_str(), note.c_str());
+      if (!ApplyReaderQosOptions(arguments, qos, error)) return Fail(kExitBadArguments, error);
+      if (!note.empty() && !arguments.Has("reliability") && !arguments.Has("durability")) {
+        std::fprintf(stderr, "plexus: %s: %s\n", topic.c_str(), note.c_str());
+      }
       // A recorder keeps every sample it gets: KEEP_ALL between the listener's takes.
       qos.history = monitor::History::kKeepAll;
 
@@ -191,14 +203,14 @@ int RecordCommand(const std::vector<std::string>& argv) {
     }
     // A writer that appeared later with QoS the reader cannot match is not recorded: say so.
     for (auto& [topic, entry] : recorded) {
-      const monitor::MatchCounts counts = entry.reader->counts();
-      if (counts.incompatible_qos > entry.incompatible_reported) {
-        std::fprintf(stderr,
-                     "plexus: a writer of \"%s\" offers QoS the recorder's reader does not match "
-                     "(%s): its samples are not recorded (plexus topic info %s says why)\n",
-                     topic.c_str(), counts.last_incompatible_policy.c_str(), topic.c_str());
-        entry.incompatible_reported = counts.incompatible_qos;
-      }
+      ReportIncompatibleWriters(*entry.reader, topic, entry.incompatible_reported);
+    }
+    // A recorder killed hard loses at most the last second (the open chunk).
+    if (Clock::now() - last_flush >= std::chrono::seconds(1)) {
+      std::lock_guard lock(mutex);
+      Status flushed = file->FlushChunk();
+      if (!flushed.ok() && write_error.ok()) write_error = flushed;
+      last_flush = Clock::now();
     }
     WaitUntil(std::min(end(), Clock::now() + std::chrono::milliseconds(100)));
   }
@@ -209,14 +221,18 @@ int RecordCommand(const std::vector<std::string>& argv) {
   auto summary = file->Close();
   if (!summary.ok()) return Fail(kExitFailed, summary.message());
   if (!write_error.ok()) return Fail(kExitFailed, write_error.message());
-  std::printf("recorded %zu topics, %llu messages, %s in %.1f s to %s\n", recorded.size(),
-              static_cast<unsigned long long>(summary->message_count),
+  std::printf("recorded %s, %s, %s in %.1f s to %s\n", Plural(recorded.size(), "topic").c_str(),
+              Plural(summary->message_count, "message").c_str(),
               monitor::FormatBytes(static_cast<double>(summary->bytes_written)).c_str(), seconds,
               path.c_str());
-  return ReportExpectations(settings,
-                            {{"messages", static_cast<double>(summary->message_count)},
-                             {"topics", static_cast<double>(recorded.size())},
-                             {"bytes", static_cast<double>(summary->bytes_written)}});
+  const int expected =
+      ReportExpectations(settings, {{"messages", static_cast<double>(summary->message_count)},
+                                    {"topics", static_cast<double>(recorded.size())},
+                                    {"bytes", static_cast<double>(summary->bytes_written)}});
+  if (recorded.empty()) {
+    return Fail(kExitFailed, "no topic matching the given names or patterns was recorded");
+  }
+  return expected;
 }
 
 int PlayCommand(const std::vector<std::string>& argv) {
@@ -309,14 +325,27 @@ int PlayCommand(const std::vector<std::string>& argv) {
     if (!writer.ok()) return Fail(kExitDdsError, writer.message());
     writers[id] = std::move(*writer);
   }
+  if (writers.empty()) {
+    return Fail(kExitFailed, "no channel of " + arguments.positionals[0] + " to play" +
+                                 (patterns.empty() ? "" : " matches --topics"));
+  }
   const Clock::time_point deadline = settings.Deadline();
-  for (auto& [id, writer] : writers) {
-    WaitUntil(deadline, [&] { return writer->counts().matched >= *wait_readers; });
-    if (writer->counts().matched < *wait_readers) {
-      return Fail(kExitFailed, "fewer than " + std::to_string(*wait_readers) +
-                                   " readers matched before " +
-                                   (StopRequested() ? "the stop signal" : "the timeout"));
+  auto lacking_readers = [&] {
+    std::string topics;
+    for (const auto& [id, writer] : writers) {
+      if (writer->counts().matched < *wait_readers) {
+        topics += (topics.empty() ? "\"" : ", \"") + recording->channels().at(id).topic + "\"";
+      }
     }
+    return topics;
+  };
+  WaitUntil(deadline, [&] { return lacking_readers().empty(); });
+  if (const std::string topics = lacking_readers(); !topics.empty()) {
+    return Fail(kExitFailed, "fewer than " +
+                                 Plural(static_cast<std::size_t>(*wait_readers), "reader") +
+                                 " matched before " +
+                                 (StopRequested() ? "the stop signal" : "the timeout") + " on " +
+                                 topics + " (--wait-readers counts on every topic played)");
   }
 
   std::uint64_t played = 0;
@@ -354,8 +383,8 @@ int PlayCommand(const std::vector<std::string>& argv) {
   const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
   const std::size_t topics = writers.size();
   writers.clear();  // waits for reliable readers' acknowledgements
-  std::printf("played %llu messages on %zu topics in %.1f s\n",
-              static_cast<unsigned long long>(played), topics, seconds);
+  std::printf("played %s on %s in %.1f s\n", Plural(played, "message").c_str(),
+              Plural(topics, "topic").c_str(), seconds);
   return ReportExpectations(settings, {{"messages", static_cast<double>(played)}});
 }
 

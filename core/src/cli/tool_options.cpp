@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "cli/graph_loading.h"
+#include "monitor/dds_qos.h"
 #include "runtime/plugin_loader.h"
 
 namespace plexus::cli {
@@ -22,6 +23,11 @@ const OptionSpec kExpectOption = {
 const OptionSpec kIdlOption = {"idl", "FILE",
                                "IDL file defining types that their writers do not announce",
                                true};
+
+const OptionSpec kReaderReliabilityOption = {
+    "reliability", "KIND", "read RELIABLE or BEST_EFFORT (default: what every writer offers)"};
+const OptionSpec kReaderDurabilityOption = {
+    "durability", "KIND", "read VOLATILE or TRANSIENT_LOCAL (default: what every writer offers)"};
 
 namespace {
 
@@ -179,6 +185,37 @@ bool WaitUntil(std::chrono::steady_clock::time_point deadline, const std::functi
     std::this_thread::sleep_for(std::min<std::chrono::steady_clock::duration>(poll, deadline - now));
   }
   return false;
+}
+
+std::string Plural(std::size_t count, const std::string& word) {
+  return std::to_string(count) + " " + word + (count == 1 ? "" : "s");
+}
+
+void ReportIncompatibleWriters(const monitor::RawReader& reader, const std::string& topic,
+                               int& reported) {
+  const monitor::MatchCounts counts = reader.counts();
+  if (counts.incompatible_qos <= reported) return;
+  std::fprintf(stderr,
+               "plexus: a writer of \"%s\" offers QoS this reader does not match (%s): its samples "
+               "do not arrive; `plexus topic info %s` says why, and --reliability or --durability "
+               "choose what to read\n",
+               topic.c_str(), counts.last_incompatible_policy.c_str(), topic.c_str());
+  reported = counts.incompatible_qos;
+}
+
+bool ApplyReaderQosOptions(const ParsedArguments& arguments, monitor::EndpointQos& qos,
+                           std::string& error) {
+  if (!arguments.Has("reliability") && !arguments.Has("durability")) return true;
+  auto chosen = monitor::QosFromOptions(
+      arguments.Value("reliability").value_or(std::string(monitor::KindName(qos.reliability))),
+      arguments.Value("durability").value_or(std::string(monitor::KindName(qos.durability))), "1");
+  if (!chosen.ok()) {
+    error = chosen.message();
+    return false;
+  }
+  qos.reliability = chosen->reliability;
+  qos.durability = chosen->durability;
+  return true;
 }
 
 int ReportExpectations(const ToolSettings& settings,

@@ -17,6 +17,7 @@
 #include "cli/graph_loading.h"  // Fail, kPluginOption
 #include "monitor/domain_view.h"
 #include "monitor/expectation.h"
+#include "monitor/raw_endpoints.h"
 #include "monitor/type_catalog.h"
 
 namespace plexus::cli {
@@ -99,6 +100,22 @@ bool StopRequested();
 bool WaitUntil(std::chrono::steady_clock::time_point deadline,
                const std::function<bool()>& done = nullptr,
                std::chrono::milliseconds poll = std::chrono::milliseconds(20));
+
+// "1 topic", "2 topics".
+std::string Plural(std::size_t count, const std::string& word);
+
+// Says, once per new refusal, that a writer of `topic` offers QoS that `reader` does not match
+// (its samples do not arrive), as ros2 topic echo does; `reported` counts the refusals said.
+void ReportIncompatibleWriters(const monitor::RawReader& reader, const std::string& topic,
+                               int& reported);
+
+// --reliability and --durability of the verbs that read: what to ask for instead of what every
+// writer offers.
+extern const OptionSpec kReaderReliabilityOption;
+extern const OptionSpec kReaderDurabilityOption;
+// Applies them to `qos`; false with `error` set on a bad value.
+bool ApplyReaderQosOptions(const ParsedArguments& arguments, monitor::EndpointQos& qos,
+                           std::string& error);
 
 // Evaluates the expectations against what was measured, prints one line each on stderr, and
 // returns kExitOk or kExitFailed.

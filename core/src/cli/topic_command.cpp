@@ -32,10 +32,6 @@ monitor::Role RoleOf(const EndpointInfo& endpoint) {
   return endpoint.kind == EndpointKind::kWriter ? monitor::Role::kWriter : monitor::Role::kReader;
 }
 
-std::string Plural(std::size_t count, const std::string& word) {
-  return std::to_string(count) + " " + word + (count == 1 ? "" : "s");
-}
-
 // "plexus/closed_loop (pid 1234 on robot)": who owns an endpoint.
 std::string Owner(const DomainSnapshot& graph, const EndpointInfo& endpoint) {
   const monitor::ParticipantInfo* participant =
@@ -198,7 +194,8 @@ struct Subscription {
 };
 
 // Waits for the topic's writers and picks the reader QoS; prints why when it cannot.
-std::optional<Subscription> Subscribe(const ToolSettings& settings, const std::string& topic,
+std::optional<Subscription> Subscribe(const ParsedArguments& arguments,
+                                      const ToolSettings& settings, const std::string& topic,
                                       int& exit_code) {
   Subscription subscription;
   subscription.topic = topic;
@@ -217,6 +214,7 @@ std::optional<Subscription> Subscribe(const ToolSettings& settings, const std::s
     std::fprintf(stderr, "plexus: no writer of topic \"%s\" appeared on domain %d%s%s\n",
                  topic.c_str(), settings.domain_id, known.empty() ? "" : "; topics seen: ",
                  known.c_str());
+    ReportExpectations(settings, {});  // each says it could not be measured
     exit_code = kExitFailed;
     return std::nullopt;
   }
@@ -234,7 +232,14 @@ std::optional<Subscription> Subscribe(const ToolSettings& settings, const std::s
   }
   std::string note;
   subscription.qos = monitor::ReaderQosFor(offered, note);
-  if (!note.empty()) std::fprintf(stderr, "plexus: %s\n", note.c_str());
+  std::string error;
+  if (!ApplyReaderQosOptions(arguments, subscription.qos, error)) {
+    exit_code = Fail(kExitBadArguments, error);
+    return std::nullopt;
+  }
+  if (!note.empty() && !arguments.Has("reliability") && !arguments.Has("durability")) {
+    std::fprintf(stderr, "plexus: %s\n", note.c_str());
+  }
   return subscription;
 }
 
@@ -251,7 +256,9 @@ const reflect::Type* ResolveType(const monitor::TypeCatalog& catalog, Subscripti
   why = "cannot decode topic \"" + subscription.topic + "\": its type " + subscription.type_name +
         " is not a Plexus type, no --idl file defines it, and " +
         subscription.view->types().WhyUnavailable(subscription.type_name) +
-        ". `plexus topic hz`, `bw` and `record` need no type for a topic without @key fields.";
+        (subscription.keyed
+             ? ". The topic is keyed, so every verb needs its type (for the instance keys)."
+             : ". `plexus topic hz`, `bw` and `record` work without the type.");
   return nullptr;
 }
 
@@ -270,7 +277,8 @@ int TopicEcho(const std::vector<std::string>& argv) {
                   {"json", "", "one JSON object per line instead of YAML"},
                   {"flow", "", "YAML lists on one line: [1, 2, 3]"},
                   {"truncate-length", "N", "shorten strings and sequences longer than N"},
-                  kDomainOption, kTimeoutOption, kExpectOption, kIdlOption, kPluginOption},
+                  kReaderReliabilityOption, kReaderDurabilityOption, kDomainOption,
+                  kTimeoutOption, kExpectOption, kIdlOption, kPluginOption},
       .metrics = {{"samples", "", "samples received"}},
       .min_positionals = 1,
       .max_positionals = 1,
@@ -297,7 +305,7 @@ int TopicEcho(const std::vector<std::string>& argv) {
   auto catalog = LoadTypeCatalog(arguments, settings);
   if (!catalog) return kExitBadArguments;
   InstallStopSignals();
-  auto subscription = Subscribe(settings, arguments.positionals[0], exit_code);
+  auto subscription = Subscribe(arguments, settings, arguments.positionals[0], exit_code);
   if (!subscription) return exit_code;
   std::string why;
   const reflect::Type* type = ResolveType(*catalog, *subscription, settings, why);
@@ -343,7 +351,9 @@ int TopicEcho(const std::vector<std::string>& argv) {
                                            subscription->type_name, subscription->keyed, type,
                                            subscription->qos, print);
   if (!reader.ok()) return Fail(kExitDdsError, reader.message());
+  int incompatible_reported = 0;
   WaitUntil(settings.Deadline(), [&] {
+    ReportIncompatibleWriters(**reader, subscription->topic, incompatible_reported);
     std::lock_guard lock(mutex);
     return wanted && printed >= *wanted;
   });
@@ -385,7 +395,8 @@ int TopicMeasure(const std::vector<std::string>& argv, Measure measure) {
       .options = {{"window", "N", "measure over the last N samples (default 10000)", false, 'w'},
                   {"duration", "SECONDS",
                    "measure this long from the first sample, print once and exit"},
-                  kDomainOption, kTimeoutOption, kExpectOption, kIdlOption, kPluginOption},
+                  kReaderReliabilityOption, kDomainOption, kTimeoutOption, kExpectOption,
+                  kIdlOption, kPluginOption},
       .metrics = measure == Measure::kRate        ? monitor::RateMetricSpecs()
                  : measure == Measure::kBandwidth ? monitor::BandwidthMetricSpecs()
                                                   : monitor::DelayMetricSpecs(),
@@ -412,7 +423,7 @@ int TopicMeasure(const std::vector<std::string>& argv, Measure measure) {
   auto catalog = LoadTypeCatalog(arguments, settings);
   if (!catalog) return kExitBadArguments;
   InstallStopSignals();
-  auto subscription = Subscribe(settings, arguments.positionals[0], exit_code);
+  auto subscription = Subscribe(arguments, settings, arguments.positionals[0], exit_code);
   if (!subscription) return exit_code;
 
   // The type is needed by delay, for the stamp (types with a Plexus header carry it; others use
@@ -467,7 +478,7 @@ int TopicMeasure(const std::vector<std::string>& argv, Measure measure) {
     }
   };
   // Measured from now on: what writers kept for late joiners would arrive as one burst and skew
-  // every statistic of the window.
+  // every statistic of the window (hence no --durability here).
   subscription->qos.durability = monitor::Durability::kVolatile;
   auto reader = monitor::RawReader::Create(*subscription->view, subscription->topic,
                                            subscription->type_name, subscription->keyed, type,
@@ -492,9 +503,14 @@ int TopicMeasure(const std::vector<std::string>& argv, Measure measure) {
     return std::min(deadline, *first_sample + *duration);
   };
   // With --duration the window is printed once, at the end; else every second as ros2 does.
+  int incompatible_reported = 0;
   while (Clock::now() < end() && !StopRequested()) {
     const auto next = std::min(end(), Clock::now() + std::chrono::seconds(1));
-    if (!WaitUntil(next, [&] { return Clock::now() >= end(); })) break;
+    const bool running = WaitUntil(next, [&] {
+      ReportIncompatibleWriters(**reader, subscription->topic, incompatible_reported);
+      return Clock::now() >= end();
+    });
+    if (!running) break;
     if (!duration && Clock::now() < end()) std::printf("%s\n", report().c_str());
   }
   reader->reset();
@@ -522,7 +538,8 @@ int TopicPub(const std::vector<std::string>& argv) {
                    false, '1'},
                   {"times", "N", "publish N samples, then exit", false, 't'},
                   {"wait-readers", "N",
-                   "wait for N matched readers before publishing (default: 1 with --once, else 0)"},
+                   "wait for N matched readers before publishing (default: 1 with --once or "
+                   "--times, else 0)"},
                   {"reliability", "KIND", "reliable (default) or best_effort"},
                   {"durability", "KIND", "volatile (default) or transient_local"},
                   {"depth", "N", "history depth (default 10)"},
@@ -557,12 +574,14 @@ int TopicPub(const std::vector<std::string>& argv) {
     times = ParseCount("times", *text, 1, 1'000'000'000, error);
     if (!times) return Fail(kExitBadArguments, error);
   }
-  std::optional<long long> wait_readers = arguments.Has("once") ? 1 : 0;
+  // As ros2 topic pub -w: with a set number of samples, wait for a reader, or the first go to
+  // nobody.
+  std::optional<long long> wait_readers = times ? 1 : 0;
   if (auto text = arguments.Value("wait-readers")) {
     wait_readers = ParseCount("wait-readers", *text, 0, 1000, error);
     if (!wait_readers) return Fail(kExitBadArguments, error);
   }
-  auto qos = monitor::WriterQosFromOptions(arguments.Value("reliability").value_or("reliable"),
+  auto qos = monitor::QosFromOptions(arguments.Value("reliability").value_or("reliable"),
                                            arguments.Value("durability").value_or("volatile"),
                                            arguments.Value("depth").value_or("10"));
   if (!qos.ok()) return Fail(kExitBadArguments, qos.message());
@@ -598,7 +617,7 @@ int TopicPub(const std::vector<std::string>& argv) {
   const Clock::time_point deadline = settings.Deadline();
   WaitUntil(deadline, [&] { return (*writer)->counts().matched >= *wait_readers; });
   if ((*writer)->counts().matched < *wait_readers) {
-    return Fail(kExitFailed, "fewer than " + std::to_string(*wait_readers) + " readers of \"" +
+    return Fail(kExitFailed, "fewer than " + Plural(static_cast<std::size_t>(*wait_readers), "reader") + " of \"" +
                                  topic + "\" matched before " +
                                  (StopRequested() ? "the stop signal" : "the timeout"));
   }

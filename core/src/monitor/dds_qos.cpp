@@ -204,7 +204,7 @@ EndpointQos ReaderQosFor(const std::vector<EndpointQos>& writers, std::string& n
   return reader;
 }
 
-reflect::Result<EndpointQos> WriterQosFromOptions(const std::string& reliability,
+reflect::Result<EndpointQos> QosFromOptions(const std::string& reliability,
                                                   const std::string& durability,
                                                   const std::string& depth) {
   EndpointQos qos;

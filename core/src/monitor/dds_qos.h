@@ -43,8 +43,9 @@ void ApplyEndpointQos(const EndpointQos& qos, eprosima::fastdds::dds::DataWriter
 // (empty when nothing was).
 EndpointQos ReaderQosFor(const std::vector<EndpointQos>& writers, std::string& note);
 
-// `topic pub`'s writer: "reliable" | "best_effort", "volatile" | "transient_local", a depth.
-reflect::Result<EndpointQos> WriterQosFromOptions(const std::string& reliability,
+// The QoS the tools' --reliability, --durability and --depth name: "reliable" | "best_effort",
+// "volatile" | "transient_local" (any case), a depth.
+reflect::Result<EndpointQos> QosFromOptions(const std::string& reliability,
                                                   const std::string& durability,
                                                   const std::string& depth);
 

@@ -897,6 +897,12 @@ std::uint16_t McapWriter::AddChannel(std::uint16_t schema_id, std::string topic,
   return channel.id;
 }
 
+Status McapWriter::FlushChunk() {
+  if (state_->closed) return Status::Error(state_->name + ": FlushChunk after Close");
+  if (state_->failure.ok() && !state_->chunk.empty()) state_->WriteChunk();
+  return state_->failure;
+}
+
 Status McapWriter::WriteMessage(std::uint16_t channel_id, std::uint32_t sequence,
                                 std::uint64_t log_time_ns, std::uint64_t publish_time_ns,
                                 std::span<const std::uint8_t> data) {

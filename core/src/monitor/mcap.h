@@ -117,6 +117,11 @@ class McapWriter {
   Status WriteMessage(std::uint16_t channel_id, std::uint32_t sequence, std::uint64_t log_time_ns,
                       std::uint64_t publish_time_ns, std::span<const std::uint8_t> data);
 
+  // Writes the open chunk now, however small (and flushes it to the file), so that a recorder
+  // killed later loses nothing written before: `plexus record` calls it once a second. Nothing
+  // to do without messages since the last chunk. Fails as WriteMessage does.
+  Status FlushChunk();
+
   // Writes the last chunk, DataEnd, the summary, the Footer and the magic, and closes the file.
   // Only the first call does anything; a failed writer reports its first error.
   reflect::Result<McapSummary> Close();

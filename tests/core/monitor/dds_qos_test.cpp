@@ -85,15 +85,15 @@ TEST(QosFromMetadata, NamesTheKeyAndTheValidValues) {
   EXPECT_THAT(QosFromMetadata(metadata).message(), HasSubstr("no dds.type_name"));
 }
 
-TEST(WriterQosFromOptions, TakesAnyCaseAndRefusesTheRest) {
-  auto qos = WriterQosFromOptions("best_effort", "Transient_Local", "5");
+TEST(QosFromOptions, TakesAnyCaseAndRefusesTheRest) {
+  auto qos = QosFromOptions("best_effort", "Transient_Local", "5");
   ASSERT_TRUE(qos.ok()) << qos.message();
   EXPECT_EQ(qos->reliability, Reliability::kBestEffort);
   EXPECT_EQ(qos->durability, Durability::kTransientLocal);
   EXPECT_EQ(qos->history_depth, 5);
-  EXPECT_THAT(WriterQosFromOptions("sure", "volatile", "1").message(),
+  EXPECT_THAT(QosFromOptions("sure", "volatile", "1").message(),
               HasSubstr("--reliability: \"sure\" is not one of BEST_EFFORT, RELIABLE"));
-  EXPECT_THAT(WriterQosFromOptions("reliable", "volatile", "0").message(),
+  EXPECT_THAT(QosFromOptions("reliable", "volatile", "0").message(),
               HasSubstr("--depth needs an integer in [1, 5000]"));
 }
 

@@ -486,6 +486,25 @@ TEST(McapTest, DestroyingAnOpenWriterCompletesTheFile) {
   EXPECT_EQ(ReadAll(reader), (std::vector<WrittenMessage>{{1, 0, 5, 5, {1, 2, 3}}}));
 }
 
+TEST(McapTest, AFlushedChunkSurvivesAWriterThatIsKilled) {
+  reflect::Result<McapWriter> writer = McapWriter::Create("live.mcap");
+  ASSERT_TRUE(writer.ok());
+  const std::uint16_t channel = writer->AddChannel(0, "/x", "raw", {});
+  ASSERT_TRUE(writer->WriteMessage(channel, 0, 5, 5, Bytes{1}).ok());
+  ASSERT_TRUE(writer->WriteMessage(channel, 1, 6, 6, Bytes{2}).ok());
+  ASSERT_TRUE(writer->FlushChunk().ok());
+  ASSERT_TRUE(writer->FlushChunk().ok());  // nothing new: no empty chunk
+  ASSERT_TRUE(writer->WriteMessage(channel, 2, 7, 7, Bytes{3}).ok());  // in the open chunk
+  // What is on disk now is what a recorder killed at this point leaves.
+  WriteFileBytes("killed.mcap", ReadFileBytes("live.mcap"));
+  McapReader reader = OpenOk("killed.mcap");
+  EXPECT_TRUE(reader.truncated());
+  EXPECT_EQ(ReadAll(reader),
+            (std::vector<WrittenMessage>{{channel, 0, 5, 5, {1}}, {channel, 1, 6, 6, {2}}}));
+  ASSERT_TRUE(writer->Close().ok());
+  EXPECT_EQ(OpenOk("live.mcap").statistics().chunk_count, 2u);
+}
+
 TEST(McapTest, WriterErrorsNameThePathAndTheReason) {
   reflect::Result<McapWriter> missing = McapWriter::Create("no/such/dir/x.mcap");
   ASSERT_FALSE(missing.ok());
