@@ -38,7 +38,8 @@ TEST(NodeList, ShowsHostsAndPlainDdsApplicationsWithTheirProcesses) {
   EXPECT_THAT(list.out, AllOf(HasSubstr("plexus/closed_loop"), HasSubstr("eProsima Fast DDS"),
                               HasSubstr(hostname), HasSubstr(std::to_string(host.pid()))));
   // The plain program's pid and host come from Fast DDS' physical-data properties.
-  EXPECT_THAT(list.out, HasSubstr(std::to_string(peer.pid())));
+  EXPECT_THAT(list.out, ::testing::ContainsRegex("dds_peer +[0-9a-f.]+ +eProsima Fast DDS +[^ ]+ +" +
+                                                 std::to_string(peer.pid()) + " "));
 }
 
 TEST(Graph, WritesDotAndRendersSvgWithGraphviz) {
@@ -46,7 +47,7 @@ TEST(Graph, WritesDotAndRendersSvgWithGraphviz) {
   ChildProcess host({kPlexus, "run", kExample, "--domain", "81", "--duration", "60",
                      "--output-dir", output.str()});
   ProcessResult dot = RunProcess({kPlexus, "graph", "--domain", "81", "--timeout", "20",
-                                  "--expect", "topics>=4"});
+                                  "--expect", "topics>=5"});
   ASSERT_EQ(dot.exit_code, 0) << dot.err;
   EXPECT_THAT(dot.out, AllOf(HasSubstr("digraph dds {"), HasSubstr("\"t:setpoint\""),
                              HasSubstr("plexus/closed_loop\\npid "), HasSubstr("-> \"t:setpoint\"")));
@@ -56,7 +57,7 @@ TEST(Graph, WritesDotAndRendersSvgWithGraphviz) {
   EXPECT_THAT(png.err, HasSubstr("graph -o takes FILE.dot or FILE.svg"));
   // Without Graphviz, a sentence that says so (dot is looked up on PATH).
   ProcessResult no_dot = RunProcess({kPlexus, "graph", "-o", output / "none.svg", "--domain", "81",
-                                     "--timeout", "20", "--expect", "topics>=4"},
+                                     "--timeout", "20", "--expect", "topics>=5"},
                                     {"PATH=/nonexistent"});
   EXPECT_EQ(no_dot.exit_code, 1);
   EXPECT_THAT(no_dot.err, HasSubstr("Graphviz' dot is not installed"));
@@ -66,7 +67,7 @@ TEST(Graph, WritesDotAndRendersSvgWithGraphviz) {
   }
   const std::string svg = output / "graph.svg";
   ProcessResult rendered = RunProcess({kPlexus, "graph", "-o", svg, "--domain", "81",
-                                       "--timeout", "20", "--expect", "topics>=4"});
+                                       "--timeout", "20", "--expect", "topics>=5"});
   ASSERT_EQ(rendered.exit_code, 0) << rendered.err;
   EXPECT_THAT(ReadFile(svg), AllOf(HasSubstr("<svg"), HasSubstr("setpoint")));
 }

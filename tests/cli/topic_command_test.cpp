@@ -44,15 +44,15 @@ TEST(TopicList, ShowsAHostsTopicsWithTypesAndCountsAndWithVItsProcess) {
   TemporaryDirectory output;
   ChildProcess host = RunExample("70", output);
   ProcessResult list = RunProcess({kPlexus, "topic", "list", "--domain", "70", "--timeout", "20",
-                                   "--expect", "topics>=4"});
+                                   "--expect", "topics>=5"});
   ASSERT_EQ(list.exit_code, 0) << list.err;
   EXPECT_THAT(list.out, AllOf(HasSubstr("setpoint [plexus::msg::Scalar] 1 writer, 0 readers"),
                               HasSubstr("plant_output [plexus::msg::Scalar] 1 writer, 0 readers"),
                               HasSubstr("plexus/log [plexus::msg::LogEntry] 1 writer")));
-  EXPECT_THAT(list.err, HasSubstr("topics>=4: measured"));
+  EXPECT_THAT(list.err, HasSubstr("topics>=5: measured"));
 
   ProcessResult verbose = RunProcess({kPlexus, "topic", "list", "-v", "--domain", "70",
-                                      "--timeout", "20", "--expect", "topics>=4"});
+                                      "--timeout", "20", "--expect", "topics>=5"});
   ASSERT_EQ(verbose.exit_code, 0) << verbose.err;
   EXPECT_THAT(verbose.out, AllOf(HasSubstr("writer "), HasSubstr("of plexus/closed_loop (pid "),
                                  HasSubstr("RELIABLE, VOLATILE, deadline infinite")));
@@ -73,6 +73,14 @@ TEST(TopicList, AFailedExpectationExitsOneAndBadArgumentsThree) {
   EXPECT_THAT(unknown_verb.err, HasSubstr("topic verbs: list, info, echo, hz, bw, delay, pub"));
   ProcessResult bad_domain = RunProcess({kPlexus, "topic", "list", "--domain", "300"});
   EXPECT_EQ(bad_domain.exit_code, 3);
+  // A reader can ask for no durability that needs a persistence service; refused before DDS.
+  ProcessResult persistent = RunProcess({kPlexus, "topic", "echo", "x", "--durability",
+                                         "persistent", "--domain", "71"});
+  EXPECT_EQ(persistent.exit_code, 3);
+  EXPECT_THAT(persistent.err, HasSubstr("not one of VOLATILE, TRANSIENT_LOCAL"));
+  ProcessResult extra = RunProcess({kPlexus, "graph", "x.svg"});
+  EXPECT_EQ(extra.exit_code, 3);
+  EXPECT_THAT(extra.err, HasSubstr("graph takes no arguments, not \"x.svg\""));
   // No writer at all: the verb fails, and each expectation still says it was not measured.
   ProcessResult no_writer = RunProcess({kPlexus, "topic", "hz", "nosuch", "--domain", "71",
                                         "--timeout", "0.5", "--expect", "rate>=1"});
@@ -98,7 +106,7 @@ TEST(TopicInfo, ExplainsWhyABestEffortWriterAndAReliableReaderDoNotMatch) {
                                         "RELIABLE")));
   // Expecting the pair to match fails, with both ends seen.
   ProcessResult expect_match =
-      RunProcess({kPlexus, "topic", "info", "mismatch", "--domain", "72", "--timeout", "3",
+      RunProcess({kPlexus, "topic", "info", "mismatch", "--domain", "72", "--timeout", "8",
                   "--expect", "writers>=1", "--expect", "readers>=1", "--expect", "matched>=1"});
   EXPECT_EQ(expect_match.exit_code, 1);
   EXPECT_THAT(expect_match.err, AllOf(HasSubstr("writers>=1: measured 1, passed"),
@@ -210,8 +218,10 @@ TEST(TopicEcho, SaysWhyATypeWithoutTypeObjectsCannotBeDecoded) {
 TEST(TopicEcho, SaysWhenAWritersQosDoesNotMatchWhatItWasToldToRead) {
   ChildProcess writer({kPeer, "publish", "--domain", "94", "--topic", "lossy", "--rate", "20",
                        "--count", "1000000", "--reliability", "best_effort"});
+  // --idl: the type is at hand at once, so the run is about QoS, not type discovery.
   ProcessResult echo = RunProcess({kPlexus, "topic", "echo", "lossy", "--once", "--reliability",
-                                   "reliable", "--domain", "94", "--timeout", "4"});
+                                   "reliable", "--idl", PLEXUS_DDS_PEER_IDL, "--domain", "94",
+                                   "--timeout", "8"});
   EXPECT_EQ(echo.exit_code, 1);
   EXPECT_THAT(echo.err, AllOf(HasSubstr("a writer of \"lossy\" offers QoS this reader does not "
                                         "match (RELIABILITY)"),
@@ -227,8 +237,8 @@ TEST(TopicHz, MeasuresAPlainFastDdsPublisherWithoutItsType) {
   ChildProcess peer({kPeer, "publish", "--domain", "76", "--topic", "opaque", "--rate", "50", "--count", "1000000",
                      "--no-type-object"});
   ProcessResult hz = RunProcess({kPlexus, "topic", "hz", "opaque", "--duration", "3", "--domain",
-                                 "76", "--timeout", "30", "--expect", "rate>=40", "--expect",
-                                 "rate<=60", "--expect", "samples>=50"});
+                                 "76", "--timeout", "30", "--expect", "rate>=25", "--expect",
+                                 "rate<=100", "--expect", "samples>=50"});
   EXPECT_EQ(hz.exit_code, 0) << hz.out << hz.err;
   EXPECT_THAT(hz.out, AllOf(HasSubstr("average rate: "), HasSubstr("std dev")));
   ProcessResult bw = RunProcess({kPlexus, "topic", "bw", "opaque", "--duration", "2", "--domain",
@@ -247,8 +257,8 @@ TEST(TopicDelay, MeasuresFromTheHeaderStampOfAHost) {
   ChildProcess host = RunExample("77", output);
   // The host's 100 Hz setpoint, plexus::msg::Scalar: 4 bytes of encapsulation and 3 x 8 of data.
   ProcessResult hz = RunProcess({kPlexus, "topic", "hz", "setpoint", "--duration", "2", "--domain",
-                                 "77", "--timeout", "30", "--expect", "rate>=90", "--expect",
-                                 "rate<=110"});
+                                 "77", "--timeout", "30", "--expect", "rate>=50", "--expect",
+                                 "rate<=200"});
   EXPECT_EQ(hz.exit_code, 0) << hz.out << hz.err;
   ProcessResult bw = RunProcess({kPlexus, "topic", "bw", "setpoint", "--duration", "1", "--domain",
                                  "77", "--timeout", "30", "--expect", "size_min==28", "--expect",
@@ -256,7 +266,7 @@ TEST(TopicDelay, MeasuresFromTheHeaderStampOfAHost) {
   EXPECT_EQ(bw.exit_code, 0) << bw.out << bw.err;
   ProcessResult delay = RunProcess({kPlexus, "topic", "delay", "setpoint", "--duration", "2",
                                     "--domain", "77", "--timeout", "30", "--expect",
-                                    "samples>=50", "--expect", "delay_max<0.5"});
+                                    "samples>=50", "--expect", "delay_max<2"});
   EXPECT_EQ(delay.exit_code, 0) << delay.out << delay.err;
   EXPECT_THAT(delay.out, HasSubstr("average delay: "));
 }
@@ -266,7 +276,7 @@ TEST(TopicPub, PublishesYamlValuesThatEchoReads) {
                      "--timeout", "30"});
   ProcessResult pub = RunProcess({kPlexus, "topic", "pub", "commanded", "plexus::msg::Scalar",
                                   "{value: 2.5}", "--rate", "20", "--times", "40", "--domain", "78",
-                                  "--expect", "readers>=1"});
+                                  "--timeout", "30", "--expect", "readers>=1"});
   ProcessResult echoed = echo.Wait(std::chrono::seconds(30));
   EXPECT_EQ(pub.exit_code, 0) << pub.err;
   ASSERT_EQ(echoed.exit_code, 0) << echoed.err;

@@ -112,8 +112,8 @@ int RecordCommand(const std::vector<std::string>& argv) {
   std::map<std::string, Clock::time_point> awaiting_type;  // topic -> when its writer appeared
   std::set<std::string> refused;                            // said once why, not retried
   Status write_error = Status::Ok();
-  // --duration counts from the first topic picked up, so that discovery does not shorten it;
-  // with none picked up, from the start.
+  // --duration counts from the first matching writer seen, so that discovery does not shorten
+  // it; with none seen, from the start.
   const Clock::time_point run_start = Clock::now();
   std::optional<Clock::time_point> started;
   Clock::time_point last_flush = run_start;
@@ -122,8 +122,12 @@ int RecordCommand(const std::vector<std::string>& argv) {
     return duration ? std::min(deadline, started.value_or(run_start) + *duration) : deadline;
   };
 
-  // New topics are picked up as their writers appear, until the end.
-  while (!StopRequested() && Clock::now() < end()) {
+  auto failed = [&] {
+    std::lock_guard lock(mutex);
+    return !write_error.ok();
+  };
+  // New topics are picked up as their writers appear, until the end (or a write error).
+  while (!StopRequested() && Clock::now() < end() && !failed()) {
     const monitor::DomainSnapshot graph = view->Snapshot();
     for (const std::string& topic : graph.Topics()) {
       if (recorded.count(topic) != 0 || refused.count(topic) != 0 || !Selected(topic, patterns)) {
@@ -132,6 +136,8 @@ int RecordCommand(const std::vector<std::string>& argv) {
       const auto writers = graph.WritersOf(topic);
       if (writers.empty()) continue;
       const monitor::EndpointInfo& first = *writers.front();
+      // --duration counts from the first matching writer, however long its type takes.
+      if (!started) started = Clock::now();
       const reflect::Type* type = catalog->Find(first.type_name);
       if (type == nullptr) type = view->types().Find(first.type_name);
       // A type its writers announce comes a moment after them: worth a short wait, for the
@@ -161,21 +167,22 @@ int RecordCommand(const std::vector<std::string>& argv) {
       // A recorder keeps every sample it gets: KEEP_ALL between the listener's takes.
       qos.history = monitor::History::kKeepAll;
 
-      // The file is locked only while adding to it: a reader's thread may be waiting for it
-      // while holding Fast DDS' locks, which creating a reader takes too.
-      std::unique_lock lock(mutex);
-      std::uint16_t schema = 0;  // 0: MCAP's "no schema"
-      if (type != nullptr) {
-        const std::string idl = reflect::WriteIdl(*type);
-        schema = file->AddSchema(first.type_name, "omgidl",
-                                 {reinterpret_cast<const std::uint8_t*>(idl.data()), idl.size()});
-      } else {
+      if (type == nullptr) {
         std::fprintf(stderr,
                      "plexus: recording \"%s\" without a schema: %s is not a Plexus type, no "
                      "--idl file defines it, and %s\n",
                      topic.c_str(), first.type_name.c_str(),
                      view->types().WhyUnavailable(first.type_name).c_str());
       }
+      const std::string idl = type != nullptr ? reflect::WriteIdl(*type) : std::string();
+      // The file is locked only while adding to it: a reader's thread may be waiting for it
+      // while holding Fast DDS' locks, which creating a reader takes too.
+      std::unique_lock lock(mutex);
+      const std::uint16_t schema =  // 0: MCAP's "no schema"
+          type == nullptr ? 0
+                          : file->AddSchema(first.type_name, "omgidl",
+                                            {reinterpret_cast<const std::uint8_t*>(idl.data()),
+                                             idl.size()});
       RecordedTopic& entry = recorded[topic];
       entry.channel =
           file->AddChannel(schema, topic, "cdr", monitor::QosMetadata(first.qos, first.keyed));
@@ -198,7 +205,6 @@ int RecordCommand(const std::vector<std::string>& argv) {
         continue;
       }
       entry.reader = std::move(*reader);
-      if (!started) started = Clock::now();
       std::fprintf(stderr, "recording \"%s\" [%s]\n", topic.c_str(), first.type_name.c_str());
     }
     // A writer that appeared later with QoS the reader cannot match is not recorded: say so.
@@ -319,6 +325,11 @@ int PlayCommand(const std::vector<std::string>& argv) {
       }
       schema_types.push_back(std::move(parsed.registry));
       type = schema_types.back().Find(qos->type_name);
+      if (type == nullptr) {
+        return Fail(kExitFailed, arguments.positionals[0] + ": the schema of channel \"" +
+                                     channel.topic + "\" does not define its type " +
+                                     qos->type_name + " (needed for the keys of a keyed topic)");
+      }
     }
     auto writer =
         monitor::RawWriter::Create(*view, channel.topic, qos->type_name, keyed, type, *qos);

@@ -3,6 +3,7 @@
 #include <signal.h>
 
 #include <atomic>
+#include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
@@ -33,12 +34,15 @@ namespace {
 
 std::atomic<bool> stop_requested{false};
 
-void OnStopSignal(int signal_number) {
+static_assert(std::atomic<bool>::is_always_lock_free, "set from a signal handler");
+
+void OnStopSignal(int) {
   stop_requested.store(true);
   // The next one is not caught: a verb stuck in Fast DDS (acknowledgements) can still be ended.
   struct sigaction fallback {};
   fallback.sa_handler = SIG_DFL;
-  sigaction(signal_number, &fallback, nullptr);
+  sigaction(SIGINT, &fallback, nullptr);
+  sigaction(SIGTERM, &fallback, nullptr);
 }
 
 }  // namespace
@@ -132,8 +136,11 @@ std::optional<ToolInvocation> ParseToolArguments(const ToolVerb& verb,
   }
   const std::size_t given = arguments->positionals.size();
   if (given < verb.min_positionals || given > verb.max_positionals) {
-    exit_code = Fail(kExitBadArguments, verb.name + " needs " + verb.positionals_wanted +
-                                            " (see plexus " + verb.name + " --help)");
+    exit_code = Fail(kExitBadArguments,
+                     (verb.max_positionals == 0
+                          ? verb.name + " takes no arguments, not \"" + arguments->positionals[0] + "\""
+                          : verb.name + " needs " + verb.positionals_wanted) +
+                         " (see plexus " + verb.name + " --help)");
     return std::nullopt;
   }
   auto settings = ReadToolSettings(*arguments, verb.name, verb.metrics, error);
@@ -169,6 +176,8 @@ std::optional<monitor::TypeCatalog> LoadTypeCatalog(const ParsedArguments& argum
 void InstallStopSignals() {
   struct sigaction action {};
   action.sa_handler = OnStopSignal;
+  // Writes interrupted on other threads (stdout, the recording) resume instead of failing.
+  action.sa_flags = SA_RESTART;
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
@@ -206,6 +215,15 @@ void ReportIncompatibleWriters(const monitor::RawReader& reader, const std::stri
 bool ApplyReaderQosOptions(const ParsedArguments& arguments, monitor::EndpointQos& qos,
                            std::string& error) {
   if (!arguments.Has("reliability") && !arguments.Has("durability")) return true;
+  // A reader needs no persistence service for these two; the stronger kinds would need one.
+  if (auto durability = arguments.Value("durability")) {
+    std::string upper = *durability;
+    for (char& c : upper) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+    if (upper != "VOLATILE" && upper != "TRANSIENT_LOCAL") {
+      error = "--durability: \"" + *durability + "\" is not one of VOLATILE, TRANSIENT_LOCAL (any case)";
+      return false;
+    }
+  }
   auto chosen = monitor::QosFromOptions(
       arguments.Value("reliability").value_or(std::string(monitor::KindName(qos.reliability))),
       arguments.Value("durability").value_or(std::string(monitor::KindName(qos.durability))), "1");

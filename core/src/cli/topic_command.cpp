@@ -232,6 +232,9 @@ std::optional<Subscription> Subscribe(const ParsedArguments& arguments,
   }
   std::string note;
   subscription.qos = monitor::ReaderQosFor(offered, note);
+  // Samples are taken as they arrive; KEEP_ALL keeps those that a reliable repair or a late
+  // joiner's history delivers in a burst.
+  subscription.qos.history = monitor::History::kKeepAll;
   std::string error;
   if (!ApplyReaderQosOptions(arguments, subscription.qos, error)) {
     exit_code = Fail(kExitBadArguments, error);
@@ -289,6 +292,9 @@ int TopicEcho(const std::vector<std::string>& argv) {
   const ParsedArguments& arguments = invocation->arguments;
   const ToolSettings& settings = invocation->settings;
   std::string error;
+  if (monitor::EndpointQos chosen; !ApplyReaderQosOptions(arguments, chosen, error)) {
+    return Fail(kExitBadArguments, error);
+  }
   std::optional<long long> wanted;
   if (arguments.Has("once")) wanted = 1;
   if (auto text = arguments.Value("count")) {
@@ -409,6 +415,9 @@ int TopicMeasure(const std::vector<std::string>& argv, Measure measure) {
   const ParsedArguments& arguments = invocation->arguments;
   const ToolSettings& settings = invocation->settings;
   std::string error;
+  if (monitor::EndpointQos chosen; !ApplyReaderQosOptions(arguments, chosen, error)) {
+    return Fail(kExitBadArguments, error);
+  }
   std::size_t window = 10000;
   if (auto text = arguments.Value("window")) {
     auto value = ParseCount("window", *text, 2, 10'000'000, error);
