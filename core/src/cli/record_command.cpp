@@ -393,7 +393,11 @@ int PlayCommand(const std::vector<std::string>& argv) {
   }
   const double seconds = std::chrono::duration<double>(Clock::now() - started).count();
   const std::size_t topics = writers.size();
-  writers.clear();  // waits for reliable readers' acknowledgements
+  // Reliable readers get what was played: at most 5 s for all topics together.
+  const Clock::time_point acknowledged_by =
+      std::min(deadline, Clock::now() + std::chrono::seconds(5));
+  for (auto& [id, writer] : writers) writer->WaitForAcknowledgments(acknowledged_by);
+  writers.clear();
   std::printf("played %s on %s in %.1f s\n", Plural(played, "message").c_str(),
               Plural(topics, "topic").c_str(), seconds);
   return ReportExpectations(settings, {{"messages", static_cast<double>(played)}});

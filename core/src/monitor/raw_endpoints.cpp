@@ -259,10 +259,22 @@ struct RawWriter::Impl final : public dds::DataWriterListener {
   bool reliable = false;
   MatchTracker tracker;
   std::vector<std::uint8_t> outgoing;  // the sample being written, reused
+  bool acknowledged = false;            // WaitForAcknowledgments ran
+
+  void WaitForAcknowledgments(std::chrono::steady_clock::time_point deadline) {
+    acknowledged = true;
+    if (!reliable) return;
+    const auto left = std::max(std::chrono::steady_clock::duration::zero(),
+                               deadline - std::chrono::steady_clock::now());
+    const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
+    writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(
+        static_cast<int32_t>(ns / 1'000'000'000), static_cast<uint32_t>(ns % 1'000'000'000)));
+  }
 
   ~Impl() override {
     if (writer != nullptr) {
-      if (reliable) writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(5, 0));
+      if (!acknowledged) WaitForAcknowledgments(std::chrono::steady_clock::now() +
+                                                std::chrono::seconds(5));
       writer->set_listener(nullptr);
       publisher->delete_datawriter(writer);
     }
@@ -322,6 +334,10 @@ Status RawWriter::Write(std::span<const std::uint8_t> payload, std::int64_t sour
 }
 
 MatchCounts RawWriter::counts() const { return impl_->tracker.counts(); }
+
+void RawWriter::WaitForAcknowledgments(std::chrono::steady_clock::time_point deadline) {
+  impl_->WaitForAcknowledgments(deadline);
+}
 
 std::int64_t RealtimeNs() {
   timespec now{};

@@ -11,6 +11,7 @@
 //       /*keyed=*/false, /*type=*/nullptr, qos, [&](const monitor::RawSample& s) { rate.Add(s.reception_ns); });
 #pragma once
 
+#include <chrono>
 #include <cstdint>
 #include <functional>
 #include <memory>
@@ -63,8 +64,13 @@ class RawWriter {
   static reflect::Result<std::unique_ptr<RawWriter>> Create(
       DomainView& view, const std::string& topic, const std::string& type_name, bool keyed,
       const reflect::Type* type, const EndpointQos& qos);
-  // Waits (at most 5 s) for reliable readers to acknowledge what was written, then deletes it.
+  // Waits (at most 5 s, unless WaitForAcknowledgments ran) for reliable readers to acknowledge
+  // what was written, then deletes it.
   ~RawWriter();
+
+  // Waits until reliable readers have acknowledged every sample written, or `deadline`; several
+  // writers can share one deadline this way instead of waiting 5 s each one after the other.
+  void WaitForAcknowledgments(std::chrono::steady_clock::time_point deadline);
 
   // `payload` with its encapsulation header; `source_ns` 0 stamps it now.
   Status Write(std::span<const std::uint8_t> payload, std::int64_t source_ns = 0);
