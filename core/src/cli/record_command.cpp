@@ -78,7 +78,8 @@ int RecordCommand(const std::vector<std::string>& argv) {
       .metrics = {{"messages", "", "messages recorded"},
                   {"topics", "", "topics recorded"},
                   {"bytes", "B", "size of the file"}},
-      .max_positionals = std::numeric_limits<std::size_t>::max()};
+      .max_positionals = std::numeric_limits<std::size_t>::max(),
+      .reads = true};
   int exit_code = kExitOk;
   auto invocation = ParseToolArguments(verb, argv, exit_code);
   if (!invocation) return exit_code;
@@ -89,9 +90,6 @@ int RecordCommand(const std::vector<std::string>& argv) {
   if (arguments.Has("all")) patterns = {"*"};
   if (patterns.empty()) {
     return Fail(kExitBadArguments, "record needs TOPIC names or patterns, or -a for all topics");
-  }
-  if (monitor::EndpointQos chosen; !ApplyReaderQosOptions(arguments, chosen, error)) {
-    return Fail(kExitBadArguments, error);
   }
   std::optional<Clock::duration> duration;
   if (auto text = arguments.Value("duration")) {

@@ -144,7 +144,8 @@ std::optional<ToolInvocation> ParseToolArguments(const ToolVerb& verb,
     return std::nullopt;
   }
   auto settings = ReadToolSettings(*arguments, verb.name, verb.metrics, error);
-  if (!settings) {
+  monitor::EndpointQos reader_qos;
+  if (!settings || (verb.reads && !ApplyReaderQosOptions(*arguments, reader_qos, error))) {
     exit_code = Fail(kExitBadArguments, error);
     return std::nullopt;
   }

@@ -68,6 +68,9 @@ struct ToolVerb {
   std::size_t min_positionals = 0;
   std::size_t max_positionals = 0;
   std::string positionals_wanted;  // "one TOPIC", for the error when they are not given
+  // It reads samples and takes kReaderReliabilityOption/kReaderDurabilityOption: their values
+  // are checked with the other arguments, before any DDS entity exists.
+  bool reads = false;
 };
 
 struct ToolInvocation {

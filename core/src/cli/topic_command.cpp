@@ -285,16 +285,14 @@ int TopicEcho(const std::vector<std::string>& argv) {
       .metrics = {{"samples", "", "samples received"}},
       .min_positionals = 1,
       .max_positionals = 1,
-      .positionals_wanted = "one TOPIC"};
+      .positionals_wanted = "one TOPIC",
+      .reads = true};
   int exit_code = kExitOk;
   auto invocation = ParseToolArguments(verb, argv, exit_code);
   if (!invocation) return exit_code;
   const ParsedArguments& arguments = invocation->arguments;
   const ToolSettings& settings = invocation->settings;
   std::string error;
-  if (monitor::EndpointQos chosen; !ApplyReaderQosOptions(arguments, chosen, error)) {
-    return Fail(kExitBadArguments, error);
-  }
   std::optional<long long> wanted;
   if (arguments.Has("once")) wanted = 1;
   if (auto text = arguments.Value("count")) {
@@ -408,16 +406,14 @@ int TopicMeasure(const std::vector<std::string>& argv, Measure measure) {
                                                   : monitor::DelayMetricSpecs(),
       .min_positionals = 1,
       .max_positionals = 1,
-      .positionals_wanted = "one TOPIC"};
+      .positionals_wanted = "one TOPIC",
+      .reads = true};
   int exit_code = kExitOk;
   auto invocation = ParseToolArguments(verb, argv, exit_code);
   if (!invocation) return exit_code;
   const ParsedArguments& arguments = invocation->arguments;
   const ToolSettings& settings = invocation->settings;
   std::string error;
-  if (monitor::EndpointQos chosen; !ApplyReaderQosOptions(arguments, chosen, error)) {
-    return Fail(kExitBadArguments, error);
-  }
   std::size_t window = 10000;
   if (auto text = arguments.Value("window")) {
     auto value = ParseCount("window", *text, 2, 10'000'000, error);
