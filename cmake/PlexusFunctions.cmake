@@ -75,9 +75,14 @@ function(plexus_add_idl target)
     foreach(dir IN LISTS include_dirs)
       list(APPEND include_flags -I "${dir}")
     endforeach()
+    # fastddsgen preprocesses into a temporary directory (default /tmp) under the IDL file's
+    # name, so two builds at once (two trees, or two targets with a common.idl) read each other's
+    # half-written files: each IDL file gets a directory of its own.
+    set(temporary "${CMAKE_CURRENT_BINARY_DIR}/${target}_fastddsgen_tmp/${stem}")
     add_custom_command(
       OUTPUT "${out}/${stem}.cxx" "${out}/${stem}.h"
-      COMMAND "${PLEXUS_FASTDDSGEN}" -replace -d "${out}" ${include_flags}
+      COMMAND "${CMAKE_COMMAND}" -E make_directory "${temporary}"
+      COMMAND "${PLEXUS_FASTDDSGEN}" -replace -d "${out}" -t "${temporary}" ${include_flags}
               "${idl}" > "${out}/${stem}.fastddsgen.log"
       ${use_sdk_headers}
       DEPENDS "${idl}" ${ARG_FILES}
