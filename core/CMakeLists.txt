@@ -30,6 +30,7 @@ plexus_layer(plexus_base
   src/idl_registry.cpp
   src/topic_buffer.cpp
   src/component_instance.cpp
+  src/dds_identity.cpp
   src/testing/component_harness.cpp)
 
 plexus_layer(plexus_reflect
@@ -51,9 +52,13 @@ plexus_layer(plexus_graph
 
 plexus_layer(plexus_runtime
   src/runtime/plugin_loader.cpp
+  src/runtime/shared_object_file.cpp
   src/runtime/executor.cpp
+  src/runtime/step_watchdog.cpp
   src/runtime/cycle_clock.cpp
+  src/runtime/dds_settings.cpp
   src/runtime/dds_bridge.cpp
+  src/runtime/standby_writers.cpp
   src/runtime/host.cpp
   src/runtime/diagnostics_publisher.cpp
   src/sample_text.cpp)
@@ -124,6 +129,7 @@ add_executable(plexus_cli
   src/cli/topic_command.cpp
   src/cli/node_command.cpp
   src/cli/record_command.cpp
+  src/cli/supervisor.cpp
   "${PLEXUS_EMBEDDED_TEMPLATES}")
 target_link_libraries(plexus_cli PRIVATE plexus)
 target_include_directories(plexus_cli PRIVATE "${PLEXUS_PRIVATE_INCLUDE}")

@@ -7,6 +7,7 @@ namespace plexus {
 Component::Component() : logger_("") {}
 Component::~Component() = default;
 
+Status Component::CheckParameters() const { return Status::Ok(); }
 Status Component::Configure(const ConfigureContext&) { return Status::Ok(); }
 Status Component::Activate() { return Status::Ok(); }
 void Component::Deactivate() {}

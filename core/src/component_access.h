@@ -55,7 +55,15 @@ class PortAccess {
   static void MarkConsumed(InputBase& input) {
     if (input.topic_ != nullptr) input.consumed_ = input.topic_->written();
   }
-  static bool WriteSafeValue(OutputBase& output) { return output.WriteSafeValue(); }
+  // The output's declared safe value, or nullptr.
+  static const void* SafeValue(const OutputBase& output) { return output.SafeValue(); }
+  // Writes the declared safe value into the output's topic; false when none was declared.
+  static bool WriteSafeValue(OutputBase& output) {
+    const void* safe = output.SafeValue();
+    if (safe == nullptr) return false;
+    if (output.topic_ != nullptr) output.topic_->Write(safe);
+    return true;
+  }
 };
 
 }  // namespace plexus::internal

@@ -1,5 +1,13 @@
 #include "component_instance.h"
 
+#include <cxxabi.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <exception>
+#include <typeinfo>
 #include <variant>
 
 #include "component_access.h"
@@ -16,16 +24,58 @@ const char* LifecycleStateName(LifecycleState state) {
   return "?";
 }
 
+const char* ComponentCallName(ComponentCall call) {
+  switch (call) {
+    case ComponentCall::kConstructor: return "its constructor";
+    case ComponentCall::kCheckParameters: return "CheckParameters()";
+    case ComponentCall::kConfigure: return "Configure()";
+    case ComponentCall::kActivate: return "Activate()";
+    case ComponentCall::kStep: return "Step()";
+    case ComponentCall::kDeactivate: return "Deactivate()";
+    case ComponentCall::kCleanup: return "Cleanup()";
+  }
+  return "?";
+}
+
+std::string DescribeCurrentException() {
+  const std::type_info* type = abi::__cxa_current_exception_type();
+  std::string type_name = "an unknown type";
+  if (type != nullptr) {
+    int status = 0;
+    char* demangled = abi::__cxa_demangle(type->name(), nullptr, nullptr, &status);
+    type_name = status == 0 && demangled != nullptr ? demangled : type->name();
+    std::free(demangled);
+  }
+  try {
+    throw;
+  } catch (const std::exception& exception) {
+    return type_name + ": " + exception.what();
+  } catch (...) {
+    return "an exception of type " + type_name;
+  }
+}
+
 ComponentInstance::ComponentInstance(std::shared_ptr<void> library,
                                      std::unique_ptr<Component> component, std::string name,
                                      std::string type_name)
     : library_(std::move(library)), component_(std::move(component)) {
   ComponentAccess::SetIdentity(*component_, std::move(name), std::move(type_name));
+  for (const auto& port : component_->ports()) {
+    if (port->schema().direction != PortDirection::kOutput) continue;
+    std::string& list = port->schema().has_safe_value ? safe_outputs_ : outputs_without_safe_value_;
+    list += (list.empty() ? "" : ", ") + port->name();
+  }
 }
 
 ComponentInstance::~ComponentInstance() {
-  // The component's code lives in library_; destroy it while the library is still loaded.
-  component_.reset();
+  // The component's code lives in library_; destroy it while the library is still loaded. A
+  // destructor that throws is one more fault of plugin code: say so and go on.
+  try {
+    component_.reset();
+  } catch (...) {
+    std::fprintf(stderr, "plexus: the destructor of a component threw %s\n",
+                 DescribeCurrentException().c_str());
+  }
 }
 
 std::string ComponentInstance::Describe() const {
@@ -35,6 +85,51 @@ std::string ComponentInstance::Describe() const {
 Status ComponentInstance::Refuse(const char* call, const char* required_state) const {
   return Status::Error(Describe() + ": " + call + " called in state " +
                        LifecycleStateName(state()) + "; it needs state " + required_state);
+}
+
+template <typename Body>
+bool ComponentInstance::Guarded(ComponentCall call, Body&& call_body, std::string& thrown) {
+  capture_.captured = false;
+  LogService::CaptureOnThisThread(&capture_);
+  bool returned = true;
+  try {
+    call_body();
+  } catch (...) {
+    returned = false;
+    thrown = "threw " + DescribeCurrentException();
+    RecordFault(call, false, 0, thrown.c_str());
+  }
+  LogService::CaptureOnThisThread(nullptr);
+  return returned;
+}
+
+void ComponentInstance::RecordFault(ComponentCall call, bool during_run, TimeNs graph_time_ns,
+                                    const char* reason) {
+  // The first fault is the one to report: a later one (Deactivate() of a faulted component
+  // throwing too) is logged by its caller but does not replace it.
+  if (fault_claimed_.exchange(true, std::memory_order_acq_rel)) return;
+  fault_.call = call;
+  fault_.during_run = during_run;
+  fault_.graph_time_ns = graph_time_ns;
+  std::snprintf(fault_.reason, sizeof fault_.reason, "%s", reason);
+  has_fault_.store(true, std::memory_order_release);
+}
+
+const FaultReport* ComponentInstance::fault() const {
+  return has_fault_.load(std::memory_order_acquire) ? &fault_ : nullptr;
+}
+
+std::string ComponentInstance::DescribeFault() const {
+  const FaultReport* report = fault();
+  if (report == nullptr) return Describe() + " is in state " + LifecycleStateName(state());
+  std::string text = Describe() + " faulted in " + ComponentCallName(report->call);
+  if (report->during_run) {
+    char when[48];
+    std::snprintf(when, sizeof when, " %.3f s into the run",
+                  NsToSeconds(report->graph_time_ns - run_start_ns_));
+    text += when;
+  }
+  return text + ": " + report->reason;
 }
 
 Status ComponentInstance::SetParameter(const std::string& parameter, const ParameterValue& value) {
@@ -68,45 +163,122 @@ Status ComponentInstance::Connect(const std::string& port_name, TopicBuffer* top
   return Status::Ok();
 }
 
+Status ComponentInstance::CheckParameters() const {
+  Status status = Status::Ok();
+  try {
+    status = component_->CheckParameters();
+  } catch (...) {
+    return Status::Error("CheckParameters() threw " + DescribeCurrentException());
+  }
+  return status;
+}
+
 Status ComponentInstance::Configure(const ConfigureContext& context) {
   if (state() != LifecycleState::kUnconfigured) return Refuse("Configure", "unconfigured");
-  configure_called_ = true;
-  Status status = component_->Configure(context);
+  Status status = CheckParameters();
   if (!status.ok()) {
-    state_ = LifecycleState::kFault;
+    RecordFault(ComponentCall::kCheckParameters, false, 0, status.message().c_str());
+    state_.store(LifecycleState::kFault, std::memory_order_release);
+    return Status::Error(Describe() + ": parameters refused: " + status.message());
+  }
+  configure_called_ = true;
+  status = Status::Ok();
+  std::string thrown;
+  if (!Guarded(ComponentCall::kConfigure, [&] { status = component_->Configure(context); },
+               thrown)) {
+    state_.store(LifecycleState::kFault, std::memory_order_release);
+    return Status::Error(Describe() + ": configure failed: Configure() " + thrown);
+  }
+  if (!status.ok()) {
+    RecordFault(ComponentCall::kConfigure, false, 0, status.message().c_str());
+    state_.store(LifecycleState::kFault, std::memory_order_release);
     return Status::Error(Describe() + ": configure failed: " + status.message());
   }
-  state_ = LifecycleState::kInactive;
+  state_.store(LifecycleState::kInactive, std::memory_order_release);
   return Status::Ok();
 }
 
 Status ComponentInstance::Activate() {
   if (state() != LifecycleState::kInactive) return Refuse("Activate", "inactive");
   inputs_.clear();
+  required_inputs_.clear();
   PortAccess::ForEachInput(*component_, [this](InputBase& input) {
     PortAccess::MarkConsumed(input);
     inputs_.push_back(&input);
+    if (input.schema().required) required_inputs_.push_back(&input);
   });
+  held_.store(false, std::memory_order_relaxed);
   steps_before_activation_ = statistics_.step_count.load(std::memory_order_relaxed);
   activate_called_ = true;
-  Status status = component_->Activate();
-  if (!status.ok()) {
-    state_ = LifecycleState::kFault;
+  Status status = Status::Ok();
+  std::string thrown;
+  const bool returned =
+      Guarded(ComponentCall::kActivate, [&] { status = component_->Activate(); }, thrown);
+  if (!returned || !status.ok()) {
+    if (returned) RecordFault(ComponentCall::kActivate, false, 0, status.message().c_str());
+    state_.store(LifecycleState::kFault, std::memory_order_release);
     WriteSafeValues();
-    return Status::Error(Describe() + ": activate failed: " + status.message());
+    return Status::Error(Describe() + ": activate failed: " +
+                         (returned ? status.message() : "Activate() " + thrown));
   }
-  state_ = LifecycleState::kActive;
+  state_.store(LifecycleState::kActive, std::memory_order_release);
   return Status::Ok();
 }
 
 StepResult ComponentInstance::Step(const StepContext& context) {
   if (state() != LifecycleState::kActive) return StepResult::kError;
-  const StepResult result = component_->Step(context);
+  capture_.captured = false;
+  LogService::CaptureOnThisThread(&capture_);
+  StepResult result = StepResult::kError;
+  bool threw = false;
+  try {
+    result = component_->Step(context);
+  } catch (...) {
+    // The fault path may allocate: the exception already did.
+    threw = true;
+    RecordFault(ComponentCall::kStep, true, context.now_ns,
+                ("threw " + DescribeCurrentException()).c_str());
+  }
+  LogService::CaptureOnThisThread(nullptr);
+  if (abandoned()) {
+    // The watchdog gave up on this step and the host has shut down without it; this thread may
+    // touch nothing of the graph again.
+    for (;;) pause();
+  }
   for (InputBase* input : inputs_) PortAccess::MarkConsumed(*input);
   statistics_.step_count.store(statistics_.step_count.load(std::memory_order_relaxed) + 1,
                                std::memory_order_relaxed);
-  if (result == StepResult::kError) Fault();
+  if (threw || result == StepResult::kError) {
+    if (!threw) {
+      char reason[sizeof FaultReport::reason];
+      if (capture_.captured) {
+        std::snprintf(reason, sizeof reason, "returned StepResult::kError; it logged: %s",
+                      capture_.text);
+      } else {
+        std::snprintf(reason, sizeof reason,
+                      "returned StepResult::kError without logging a reason");
+      }
+      RecordFault(ComponentCall::kStep, true, context.now_ns, reason);
+    }
+    state_.store(LifecycleState::kFault, std::memory_order_release);
+    WriteSafeValues();
+    LogFault();
+    return StepResult::kError;
+  }
   return result;
+}
+
+void ComponentInstance::LogFault() const {
+  const FaultReport* report = fault();
+  if (report == nullptr) return;
+  const char* safe = safe_outputs_.empty() ? "none (no output declares one)" : safe_outputs_.c_str();
+  const char* others_prefix =
+      outputs_without_safe_value_.empty() ? "" : "; outputs without one keep their last sample: ";
+  host_log_.Error("component \"%s\" (%s) faulted in %s %.3f s into the run: %s; safe values "
+                  "written: %s%s%s",
+                  name().c_str(), type_name().c_str(), ComponentCallName(report->call),
+                  NsToSeconds(report->graph_time_ns - run_start_ns_), report->reason, safe,
+                  others_prefix, outputs_without_safe_value_.c_str());
 }
 
 void ComponentInstance::RecordStepDuration(std::uint64_t duration_ns) {
@@ -116,25 +288,69 @@ void ComponentInstance::RecordStepDuration(std::uint64_t duration_ns) {
   }
 }
 
-void ComponentInstance::Fault() {
-  state_ = LifecycleState::kFault;
-  WriteSafeValues();
+bool ComponentInstance::UpdateHold(TimeNs now_ns) {
+  const InputBase* lost = nullptr;
+  for (const InputBase* input : required_inputs_) {
+    if (input->IsSourceLost()) {
+      lost = input;
+      break;
+    }
+  }
+  const bool was_held = held_.load(std::memory_order_relaxed);
+  if (lost != nullptr && !was_held) {
+    std::snprintf(held_by_, sizeof held_by_, "%s (topic %s)", lost->name().c_str(),
+                  lost->topic_name().c_str());
+    held_.store(true, std::memory_order_relaxed);
+    WriteSafeValues();
+    host_log_.Warn("component \"%s\" (%s) held %.3f s into the run: its required input %s lost "
+                   "its writer or missed its deadline; not stepped until a sample comes, safe "
+                   "values written: %s",
+                   name().c_str(), type_name().c_str(), NsToSeconds(now_ns - run_start_ns_),
+                   held_by_, safe_outputs_.empty() ? "none" : safe_outputs_.c_str());
+  } else if (lost == nullptr && was_held) {
+    held_.store(false, std::memory_order_relaxed);
+    host_log_.Info("component \"%s\" (%s) resumed %.3f s into the run: %s has samples again",
+                   name().c_str(), type_name().c_str(), NsToSeconds(now_ns - run_start_ns_),
+                   held_by_);
+    held_by_[0] = '\0';
+  }
+  return lost != nullptr;
+}
+
+void ComponentInstance::FaultFromWatchdog(TimeNs graph_time_ns, const char* reason) {
+  RecordFault(ComponentCall::kStep, true, graph_time_ns, reason);
+  abandoned_.store(true, std::memory_order_release);
+  state_.store(LifecycleState::kFault, std::memory_order_release);
 }
 
 void ComponentInstance::Deactivate() {
-  if (!activate_called_) return;
+  if (!activate_called_ || abandoned()) return;
   activate_called_ = false;
-  component_->Deactivate();
+  std::string thrown;
+  if (!Guarded(ComponentCall::kDeactivate, [&] { component_->Deactivate(); }, thrown)) {
+    state_.store(LifecycleState::kFault, std::memory_order_release);
+    host_log_.Error("%s: Deactivate() %s; its safe values are written anyway",
+                    Describe().c_str(), thrown.c_str());
+  }
   WriteSafeValues();
-  if (state() == LifecycleState::kActive) state_ = LifecycleState::kInactive;
+  if (state() == LifecycleState::kActive) {
+    state_.store(LifecycleState::kInactive, std::memory_order_release);
+  }
 }
 
 void ComponentInstance::Cleanup() {
+  if (abandoned()) return;
   if (activate_called_) Deactivate();
   if (!configure_called_) return;
   configure_called_ = false;
-  component_->Cleanup();
-  if (state() == LifecycleState::kInactive) state_ = LifecycleState::kUnconfigured;
+  std::string thrown;
+  if (!Guarded(ComponentCall::kCleanup, [&] { component_->Cleanup(); }, thrown)) {
+    state_.store(LifecycleState::kFault, std::memory_order_release);
+    host_log_.Error("%s: Cleanup() %s", Describe().c_str(), thrown.c_str());
+  }
+  if (state() == LifecycleState::kInactive) {
+    state_.store(LifecycleState::kUnconfigured, std::memory_order_release);
+  }
 }
 
 void ComponentInstance::WriteSafeValues() {

@@ -165,7 +165,20 @@ void LogService::SetSink(std::function<void(const LogLine&)> sink) {
   state.sink = std::move(sink);
 }
 
+namespace {
+thread_local LogCapture* thread_capture = nullptr;
+}  // namespace
+
+void LogService::CaptureOnThisThread(LogCapture* capture) { thread_capture = capture; }
+
 void LogService::Enqueue(LogLevel level, const char* source, const char* format, va_list args) {
+  if (level >= LogLevel::kWarn && thread_capture != nullptr) {
+    va_list copy;
+    va_copy(copy, args);
+    std::vsnprintf(thread_capture->text, sizeof thread_capture->text, format, copy);
+    va_end(copy);
+    thread_capture->captured = true;
+  }
   State& state = GetState();
   if (level < state.minimum.load(std::memory_order_relaxed)) return;
   std::size_t ticket = 0;

@@ -15,6 +15,13 @@ struct LogLine {
   char text[512] = {};
 };
 
+// The newest line of level warn or above that a thread logged while the host ran one of a
+// component's calls: the component's own reason, for the host's fault report.
+struct LogCapture {
+  char text[256] = {};
+  bool captured = false;
+};
+
 class LogService {
  public:
   // Lines below this level are discarded at the call site; default kInfo, or PLEXUS_LOG_LEVEL.
@@ -32,6 +39,9 @@ class LogService {
 
   // Queues one line; real-time safe (no allocation, no lock, no system call but the clock).
   static void Enqueue(LogLevel level, const char* source, const char* format, va_list args);
+  // Lines of level warn or above logged on the calling thread are also copied to `capture`,
+  // whatever the minimum level; nullptr stops. Real-time safe.
+  static void CaptureOnThisThread(LogCapture* capture);
 };
 
 }  // namespace plexus::internal

@@ -5,6 +5,20 @@ set_target_properties(test_lifecycle PROPERTIES
   CXX_VISIBILITY_PRESET hidden
   LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/test_plugins")
 
+# Plugins that misbehave on purpose, for the fault containment tests.
+foreach(name misbehaving throwing_constructor)
+  add_library(test_${name} MODULE plugins/${name}_plugin.cpp)
+  target_link_libraries(test_${name} PRIVATE plexus)
+  set_target_properties(test_${name} PROPERTIES
+    CXX_VISIBILITY_PRESET hidden
+    LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/test_plugins")
+endforeach()
+plexus_test(fault_test SOURCES fault_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp")
+target_compile_definitions(fault_test PRIVATE
+  PLEXUS_MISBEHAVING_PLUGIN_FILE="$<TARGET_FILE:test_misbehaving>"
+  PLEXUS_THROWING_CONSTRUCTOR_PLUGIN_FILE="$<TARGET_FILE:test_throwing_constructor>")
+add_dependencies(fault_test test_misbehaving test_throwing_constructor plexus_cli plexus_std)
+
 plexus_test(plexus_cli_test
   SOURCES plexus_cli_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp")
 target_compile_definitions(plexus_cli_test PRIVATE

@@ -60,10 +60,11 @@ void ChildProcess::Pump(int timeout_ms) {
   }
 }
 
-bool ChildProcess::WaitForStderr(const std::string& text, std::chrono::milliseconds timeout) {
+bool ChildProcess::WaitFor(std::string ProcessResult::*stream, const std::string& text,
+                           std::chrono::milliseconds timeout) {
   const auto deadline = Clock::now() + timeout;
-  while (result_.err.find(text) == std::string::npos) {
-    if (Clock::now() >= deadline) return false;
+  while ((result_.*stream).find(text) == std::string::npos) {
+    if (done_ || Clock::now() >= deadline) return false;
     Pump(20);
     int status = 0;
     if (waitpid(pid_, &status, WNOHANG) == pid_) {
@@ -72,10 +73,18 @@ bool ChildProcess::WaitForStderr(const std::string& text, std::chrono::milliseco
       done_ = true;
       result_.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
       result_.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
-      return result_.err.find(text) != std::string::npos;
+      return (result_.*stream).find(text) != std::string::npos;
     }
   }
   return true;
+}
+
+bool ChildProcess::WaitForStderr(const std::string& text, std::chrono::milliseconds timeout) {
+  return WaitFor(&ProcessResult::err, text, timeout);
+}
+
+bool ChildProcess::WaitForStdout(const std::string& text, std::chrono::milliseconds timeout) {
+  return WaitFor(&ProcessResult::out, text, timeout);
 }
 
 void ChildProcess::Signal(int signal) {

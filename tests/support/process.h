@@ -31,8 +31,13 @@ class ChildProcess {
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
 
-  // Reads the child's stderr until it contains `text` or `timeout` passes; true if it does.
+  // Reads the child's stderr (stdout) until it contains `text`, the child ends or `timeout`
+  // passes; true if it does.
   bool WaitForStderr(const std::string& text, std::chrono::milliseconds timeout);
+  bool WaitForStdout(const std::string& text, std::chrono::milliseconds timeout);
+  // What the child wrote so far.
+  const std::string& out() const { return result_.out; }
+  const std::string& err() const { return result_.err; }
   void Signal(int signal);
   pid_t pid() const { return pid_; }
   // Waits for the child to end (SIGKILL after `timeout`) and collects the rest of its output.
@@ -40,6 +45,8 @@ class ChildProcess {
 
  private:
   void Pump(int timeout_ms);
+  bool WaitFor(std::string ProcessResult::*stream, const std::string& text,
+               std::chrono::milliseconds timeout);
 
   pid_t pid_ = -1;
   int out_fd_ = -1;

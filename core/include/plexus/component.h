@@ -10,15 +10,40 @@
 // thread that received the DDS sample that triggered it while the executor was idle, so a
 // component must not assume one thread, only that its calls never overlap):
 //
-//   UNCONFIGURED --Configure()--> INACTIVE --Activate()--> ACTIVE (Step() ...)
+//   UNCONFIGURED --CheckParameters(), Configure()--> INACTIVE --Activate()--> ACTIVE (Step() ...)
 //   ACTIVE --Deactivate()--> INACTIVE --Cleanup()--> UNCONFIGURED
-//   any call that fails, or Step() returning kError --> FAULT
+//   any call that fails or throws, Step() returning kError, or a step the watchdog gives up on
+//   --> FAULT
 //
 // In FAULT the host no longer steps the component and writes the safe value of each output that
 // declares one; a fault during start-up stops the run with the component's message. Deactivate()
-// and Cleanup() still run for a faulted component so that it can release its resources. At
-// shutdown (end of --duration, SIGINT, SIGTERM, a step returning kFinished) components are deactivated and cleaned up in the
+// and Cleanup() still run for a faulted component so that it can release its resources (not for
+// one whose step never returned: its thread is still inside it). At shutdown (end of --duration,
+// SIGINT, SIGTERM, a step returning kFinished) components are deactivated and cleaned up in the
 // reverse of the order they were configured.
+//
+// What the host guarantees around plugin code (docs/architecture.md, "Faults"):
+// - Every call into a component (its constructor, CheckParameters(), the lifecycle calls) is a
+//   boundary. A C++ exception that escapes it faults that component: the host logs, and reports
+//   on plexus/diagnostics, the component, the call, the graph time and the exception's type and
+//   what(), writes its safe values, and applies the graph's fault policy (<executor
+//   on_fault="continue|stop">: keep the rest of the graph running, or stop the whole host). A
+//   fault reported by kError gets the same report, with the component's own last warning or
+//   error line as the reason.
+// - Every step has a budget (the graph's budget_ms; by default the component's period, or the
+//   host's shortest period for an input-triggered component). Steps over budget are counted per
+//   component, published on plexus/diagnostics and reported live, at most once a second, naming
+//   the component. A step that has not returned after the component's watchdog_ms (by default 10
+//   budgets, at least 1 s) is given up on: the component is faulted, its safe values go out on
+//   DDS from the watchdog's thread, and the host stops; the step's thread is abandoned. A second
+//   SIGINT or SIGTERM ends the process at once.
+// - A crash of the whole process (a segfault, an abort, SIGKILL, the out-of-memory killer) is
+//   covered by `plexus run`'s supervisor, a parent process that publishes the host's declared
+//   safe values over DDS when the host dies and says which component was stepping.
+// - A required input whose topic comes from another process over DDS and whose writer is lost
+//   (its liveliness lease expired, or it unmatched) or misses the topic's deadline holds the
+//   component: it is not stepped, its safe values are written, and both are logged and published
+//   on plexus/diagnostics; it resumes with the next sample.
 //
 // Example:
 //   class Gain final : public plexus::Component {
@@ -85,8 +110,16 @@ class Component {
 
   // ---- Lifecycle, overridden by components. Never two at once (see the top of this file). ----
 
-  // UNCONFIGURED -> INACTIVE. Check parameters beyond their declared ranges, open resources
-  // (files, devices), allocate everything Step() will need. May allocate and block.
+  // Checks the parameter values beyond their declared types and ranges: relations between
+  // parameters (output_min < output_max), the shapes of tables and schedules. Runs in `plexus
+  // check` (on an instance that is never configured) and before every Configure(), so a graph
+  // that checks clean never fails at configure for its parameters. Must not open resources or
+  // look at anything but the parameters. Start the message with the parameter's name
+  // ("output_max (-5) must be greater than output_min (5)"): the error then points at the line
+  // of the graph that set it.
+  virtual Status CheckParameters() const;
+  // UNCONFIGURED -> INACTIVE. Open resources (files, devices), allocate everything Step() will
+  // need. May allocate and block.
   virtual Status Configure(const ConfigureContext& context);
   // INACTIVE -> ACTIVE. Reset state to start a run (integrators, filters). May allocate.
   virtual Status Activate();

@@ -96,10 +96,17 @@ class InputBase : public PortBase {
   bool HasValue() const { return topic_ != nullptr && topic_->written() > 0; }
   // Graph time at which the newest sample arrived; requires HasValue().
   TimeNs LatestTimeNs() const { return topic_->WriteTime(topic_->written()); }
-  // The newest sample is older than the declared deadline (or none has come yet).
+  // The input cannot be trusted now: the newest sample is older than the declared deadline (or
+  // none has come yet), or the topic's writer in another process was lost (its DDS liveliness
+  // lease expired, or it unmatched) or missed the topic's DDS deadline, until a new sample comes.
   bool IsStale(TimeNs now_ns) const {
+    if (IsSourceLost()) return true;
     return schema_.deadline_ns > 0 && (!HasValue() || now_ns - LatestTimeNs() > schema_.deadline_ns);
   }
+  // The topic's writer in another process was lost or missed its DDS deadline, and no sample
+  // came since. While a required input is in this state the host holds the component: it is not
+  // stepped and its declared safe values are written (component.h).
+  bool IsSourceLost() const { return topic_ != nullptr && topic_->source_lost(); }
   // Samples this reader never saw because the writer overwrote them (history depth too small).
   std::uint64_t lost() const { return lost_; }
 
@@ -187,8 +194,9 @@ class OutputBase : public PortBase {
 
  private:
   friend class internal::PortAccess;
-  // Writes the declared safe value; false when none was declared.
-  virtual bool WriteSafeValue() = 0;
+  // The declared safe value (of the port's type), or nullptr when none was declared. The host
+  // writes it into the topic, and over DDS from its watchdog or its supervisor process.
+  virtual const void* SafeValue() const = 0;
 };
 
 template <typename T>
@@ -204,11 +212,7 @@ class Output final : public OutputBase {
   }
 
  private:
-  bool WriteSafeValue() override {
-    if (!safe_value_) return false;
-    Write(*safe_value_);
-    return true;
-  }
+  const void* SafeValue() const override { return safe_value_ ? &*safe_value_ : nullptr; }
 
   std::optional<T> safe_value_;
 };

@@ -1,6 +1,7 @@
 #include "cli/commands.h"
 
 #include <signal.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cmath>
@@ -12,6 +13,7 @@
 
 #include "cli/arguments.h"
 #include "cli/graph_loading.h"
+#include "cli/supervisor.h"
 #include "graph/graph_xml.h"
 #include "graph/validator.h"
 #include "log_service.h"
@@ -45,8 +47,16 @@ bool LoadAndCheck(const std::string& path, const ParsedArguments& arguments,
 }
 
 std::atomic<internal::Host*> signalled_host{nullptr};
+std::atomic<int> stop_signals{0};
 
+// The first SIGINT or SIGTERM stops the run (components are deactivated, safe values written);
+// a second one ends the process at once, whatever the host is doing.
 void OnStopSignal(int) {
+  if (stop_signals.fetch_add(1) > 0) {
+    constexpr char kMessage[] = "plexus: second interrupt: exiting at once\n";
+    [[maybe_unused]] const ssize_t written = write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
+    _exit(130);
+  }
   if (internal::Host* host = signalled_host.load()) host->Stop();
 }
 
@@ -63,6 +73,8 @@ std::string FormatDuration(std::uint64_t ns) {
 int RunCommand(const std::vector<std::string>& argv) {
   const std::vector<OptionSpec> options = {
       {"sim", "", "lockstep simulated time: one thread, as fast as possible, deterministic"},
+      {"rate", "FACTOR",
+       "with --sim: pace simulated time at FACTOR times real time (10: ten times faster)"},
       {"duration", "SECONDS", "stop after this much graph time (default: until SIGINT/SIGTERM)"},
       {"domain", "N", "DDS domain id (default: the graph's, else $PLEXUS_DOMAIN, else 0)"},
       kSetOption,
@@ -70,6 +82,8 @@ int RunCommand(const std::vector<std::string>& argv) {
       {"output-dir", "DIR", "where components write files (default: current directory)"},
       {"no-dds", "", "in-process only: no DDS participant, nothing visible to other processes"},
       {"statistics", "", "publish Fast DDS statistics topics (for Fast DDS Monitor)"},
+      {"no-supervisor", "",
+       "no supervisor process: nobody publishes the safe values if this process dies"},
       kPluginOption};
   std::string error;
   auto arguments = ParseArguments(argv, options, error);
@@ -95,6 +109,18 @@ int RunCommand(const std::vector<std::string>& argv) {
                                          *duration + "\"");
     }
     run_options.duration_ns = SecondsToNs(*seconds);
+  }
+  if (auto rate = arguments->Value("rate")) {
+    auto factor = ParseDouble(*rate);
+    if (!factor || !(*factor > 0) || *factor > 1e6) {
+      return Fail(kExitBadArguments, "--rate needs a real-time factor in (0, 1e6], not \"" +
+                                         *rate + "\"");
+    }
+    if (run_options.mode != internal::ClockMode::kSimulated) {
+      return Fail(kExitBadArguments,
+                  "--rate paces simulated time and needs --sim; a wall-clock run is real time");
+    }
+    run_options.real_time_factor = *factor;
   }
   run_options.dds = !arguments->Has("no-dds");
   run_options.statistics = arguments->Has("statistics");
@@ -134,29 +160,51 @@ int RunCommand(const std::vector<std::string>& argv) {
     run_options.seed = graph.seed.value_or(0);
   }
 
+  // With DDS, a supervisor process covers what this one cannot survive (cli/supervisor.h).
+  std::unique_ptr<Supervisor> supervisor;
+  if (run_options.dds && !arguments->Has("no-supervisor")) {
+    auto prepared =
+        Supervisor::Prepare(graph, *checked.validation.graph, catalog, run_options.domain_id);
+    if (!prepared.ok()) return Fail(kExitFailed, prepared.message());
+    if (!(*prepared)->empty()) {
+      supervisor = std::move(*prepared);
+      if (const int code = supervisor->ForkAndSupervise(); code >= 0) return code;
+      run_options.step_record = supervisor->step_record();
+    }
+  }
+  // Every way out of here below is orderly: what ran has written its safe values itself.
+  struct OrderlyEnd {
+    Supervisor* supervisor;
+    ~OrderlyEnd() {
+      if (supervisor != nullptr) supervisor->SetPhase(HostPhase::kShutDown);
+    }
+  } orderly_end{supervisor.get()};
+
   internal::LogService::Start();
-  Status status = Status::Ok();
-  auto host = internal::Host::Create(graph, *checked.validation.graph, catalog, run_options,
-                                     status);
-  if (!host) {
+  auto created = internal::Host::Create(graph, *checked.validation.graph, catalog, run_options);
+  if (!created.ok()) {
     internal::LogService::Stop();
-    return Fail(run_options.dds ? kExitDdsError : kExitFailed, status.message());
+    return Fail(run_options.dds ? kExitDdsError : kExitFailed, created.message());
   }
-  status = host->Start();
-  if (!status.ok()) {
-    internal::LogService::Stop();
-    return Fail(kExitFailed, status.message());
-  }
+  std::unique_ptr<internal::Host> host = std::move(*created);
+  // Ctrl-C during a slow start (a device that takes its time to open) ends it too.
   signalled_host = host.get();
   struct sigaction action {};
   action.sa_handler = OnStopSignal;
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+  if (Status status = host->Start(); !status.ok()) {
+    internal::LogService::Stop();
+    return Fail(kExitFailed, status.message());
+  }
 
-  const internal::ExecutorReport report = host->Run();
+  if (supervisor) supervisor->SetPhase(HostPhase::kRunning);
+  const internal::RunReport run = host->Run();
+  const internal::ExecutorReport& report = run.executor;
   std::vector<internal::LifecycleState> final_states;  // as the run ended, before shutdown
   for (const auto& instance : host->instances()) final_states.push_back(instance->state());
+  if (supervisor) supervisor->SetPhase(HostPhase::kShuttingDown);
   host->Shutdown();
   signalled_host = nullptr;
   internal::LogService::Stop();
@@ -172,22 +220,32 @@ int RunCommand(const std::vector<std::string>& argv) {
     std::printf("  the run ended when component \"%s\" (%s) finished its work\n",
                 report.finished_by->name().c_str(), report.finished_by->type_name().c_str());
   }
-  std::printf("  %-24s %-24s %10s %10s %10s %9s  %s\n", "component", "type", "steps", "last",
-              "max", "overruns", "state");
-  bool faulted = false;
+  std::printf("  %-24s %-24s %10s %10s %10s %9s %11s  %s\n", "component", "type", "steps",
+              "last", "max", "overruns", "over budget", "state");
+  // Faults of the run and of the shutdown (a Deactivate() that threw) alike.
+  std::vector<const internal::ComponentInstance*> faulted;
   for (std::size_t i = 0; i < host->instances().size(); ++i) {
     const auto& instance = host->instances()[i];
     const auto& statistics = instance->statistics();
-    faulted |= final_states[i] == internal::LifecycleState::kFault;
-    std::printf("  %-24s %-24s %10llu %10s %10s %9llu  %s\n", instance->name().c_str(),
+    if (instance->fault() != nullptr) faulted.push_back(instance.get());
+    std::printf("  %-24s %-24s %10llu %10s %10s %9llu %11llu  %s\n", instance->name().c_str(),
                 instance->type_name().c_str(),
                 static_cast<unsigned long long>(statistics.step_count.load()),
                 FormatDuration(statistics.last_step_ns.load()).c_str(),
                 FormatDuration(statistics.max_step_ns.load()).c_str(),
                 static_cast<unsigned long long>(statistics.overruns.load()),
+                static_cast<unsigned long long>(statistics.over_budget.load()),
                 internal::LifecycleStateName(final_states[i]));
   }
-  if (faulted) return Fail(kExitFailed, "a component faulted (see its log above)");
+  // The host names every fault itself: the component's own log may have said nothing.
+  for (const internal::ComponentInstance* instance : faulted) {
+    std::fprintf(stderr, "plexus: %s\n", instance->DescribeFault().c_str());
+  }
+  if (!faulted.empty()) {
+    return Fail(kExitFailed, faulted.size() == 1 ? "a component faulted"
+                                                 : std::to_string(faulted.size()) +
+                                                       " components faulted");
+  }
   return kExitOk;
 }
 

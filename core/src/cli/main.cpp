@@ -1,10 +1,14 @@
 // plexus: the host executable. `plexus VERB ...`; each verb has --help.
+#include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <string>
 #include <vector>
 
 #include "cli/arguments.h"
 #include "cli/commands.h"
+#include "log_service.h"
+#include "runtime/host.h"
 
 namespace {
 
@@ -28,9 +32,7 @@ constexpr const char* kUsage =
     "`plexus VERB --help` describes each verb. Exit codes: 0 success, 1 failed (bad graph,\n"
     "component fault), 2 DDS error, 3 bad arguments.\n";
 
-}  // namespace
-
-int main(int argc, char** argv) {
+int Run(int argc, char** argv) {
   if (argc < 2) {
     std::cerr << kUsage;
     return plexus::cli::kExitBadArguments;
@@ -53,4 +55,19 @@ int main(int argc, char** argv) {
   if (verb == "play") return plexus::cli::PlayCommand(arguments);
   std::cerr << "plexus: unknown verb \"" << verb << "\"; verbs: run, check, plugins, test, new, topic, node, graph, record, play (see plexus --help)\n";
   return plexus::cli::kExitBadArguments;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const int code = Run(argc, argv);
+  if (plexus::internal::Host::AnyHostAbandoned()) {
+    // A step that never returned still runs on a thread of this process; the static
+    // destructors of a normal exit would wait for it (runtime/host.h).
+    plexus::internal::LogService::Flush();
+    std::cout.flush();
+    std::fflush(nullptr);
+    std::_Exit(code);
+  }
+  return code;
 }

@@ -30,6 +30,13 @@ class ComponentCatalog {
   virtual ~ComponentCatalog() = default;
   virtual const ComponentSchema* Find(std::string_view type_name) const = 0;
   virtual std::vector<std::string> TypeNames() const = 0;
+  // The type's own checks of these parameter values (Component::CheckParameters), one value per
+  // schema parameter in schema order, on an instance that is never configured. Types without
+  // code to run (test instruments) have none.
+  virtual Status CheckParameters(std::string_view /*type_name*/,
+                                 const std::vector<ParameterValue>& /*values*/) const {
+    return Status::Ok();
+  }
 };
 
 }  // namespace plexus::graph

@@ -48,4 +48,11 @@ std::string CheckDeadline(TimeNs deadline_ns) {
          " ms is negative (0 means no deadline)";
 }
 
+std::string CheckStepTime(TimeNs time_ns) {
+  constexpr TimeNs kHour = 3600 * kNsPerSecond;
+  if (time_ns > 0 && time_ns <= kHour) return "";
+  return FormatParameterValue(static_cast<double>(time_ns) / 1e6) +
+         " ms is out of range (0, 3600000] ms";
+}
+
 }  // namespace plexus::graph

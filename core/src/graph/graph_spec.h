@@ -45,6 +45,10 @@ struct ComponentSpec {
   std::string name;
   std::string type;
   std::optional<double> rate_hz;  // overrides the component's default rate
+  // Step budget and watchdog time; unset: from the period (component.h, "What the host
+  // guarantees").
+  std::optional<TimeNs> budget_ns;
+  std::optional<TimeNs> watchdog_ns;
   std::vector<ParameterSetting> parameters;  // later settings of one name override earlier ones
   std::vector<PortBinding> bindings;
   SourceLocation where;
@@ -56,6 +60,8 @@ struct QosSpec {
   Reliability reliability = Reliability::kReliable;
   int depth = 1;            // KEEP_LAST history depth, also the in-process ring size
   TimeNs deadline_ns = 0;   // 0: none
+  // DDS liveliness lease (AUTOMATIC): a writer that falls silent for longer is lost; 0: none.
+  TimeNs liveliness_ns = 0;
 };
 
 struct TopicSpec {
@@ -65,9 +71,13 @@ struct TopicSpec {
   SourceLocation where;
 };
 
+// What a component's fault does to the rest of the graph.
+enum class FaultPolicySpec { kContinue, kStop };
+
 struct ExecutorSpec {
   int priority = 0;       // SCHED_FIFO priority when > 0
   std::vector<int> cpus;  // CPU affinity; empty: any
+  FaultPolicySpec on_fault = FaultPolicySpec::kContinue;
   SourceLocation where;
 };
 
@@ -92,5 +102,7 @@ std::string CheckPriority(std::int64_t priority);
 std::string CheckCpu(std::int64_t cpu);
 std::string CheckDepth(std::int64_t depth);
 std::string CheckDeadline(TimeNs deadline_ns);
+// A step budget or watchdog time: positive, at most an hour.
+std::string CheckStepTime(TimeNs time_ns);
 
 }  // namespace plexus::graph

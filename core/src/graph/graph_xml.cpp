@@ -121,8 +121,26 @@ class GraphLoader : private XmlReader {
     loaded_.graph.seed = seed;
   }
 
+  // A time attribute written in milliseconds (may be fractional), as nanoseconds; `check` says
+  // what is wrong with a value in range of the conversion, which the errors call `what`.
+  std::optional<TimeNs> ReadMilliseconds(const XMLElement& element, const std::string& file,
+                                         const char* attribute, const char* what,
+                                         std::string (*check)(TimeNs time_ns)) {
+    const auto to_ns = [](double ms) { return static_cast<TimeNs>(std::llround(ms * 1e6)); };
+    const auto checked = [&](double ms) {
+      constexpr double kMaxMs = static_cast<double>(std::numeric_limits<TimeNs>::max()) / 1e6;
+      if (!(std::abs(ms) < kMaxMs)) {
+        return std::string(what) + " " + FormatParameterValue(ms) + " ms is out of range";
+      }
+      return check(to_ns(ms));
+    };
+    const auto ms = Read<double>(element, file, attribute, {.type = ParameterType::kReal}, checked);
+    if (!ms) return std::nullopt;
+    return to_ns(*ms);
+  }
+
   void ReadExecutor(const XMLElement& element, const std::string& file) {
-    CheckAttributes(element, file, {"priority", "cpus"});
+    CheckAttributes(element, file, {"priority", "cpus", "on_fault"});
     ExpectNoChildren(element, file);
     ExecutorSpec& executor = loaded_.graph.executor;
     executor.where = {file, element.GetLineNum()};
@@ -140,10 +158,16 @@ class GraphLoader : private XmlReader {
             element, file, "cpus", {.type = ParameterType::kIntegerArray}, check_cpus)) {
       executor.cpus.assign(cpus->begin(), cpus->end());
     }
+    if (const auto on_fault = Read<std::string>(
+            element, file, "on_fault",
+            {.type = ParameterType::kEnum, .choices = {"continue", "stop"}}, kNoCheck)) {
+      executor.on_fault = *on_fault == "stop" ? FaultPolicySpec::kStop : FaultPolicySpec::kContinue;
+    }
   }
 
   void ReadTopic(const XMLElement& element, const std::string& file) {
-    CheckAttributes(element, file, {"name", "reliability", "depth", "deadline_ms", "export"});
+    CheckAttributes(element, file,
+                    {"name", "reliability", "depth", "deadline_ms", "liveliness_ms", "export"});
     ExpectNoChildren(element, file);
     TopicSpec topic{.where = {file, element.GetLineNum()}};
     const auto name = Required(element, file, "name");
@@ -157,20 +181,19 @@ class GraphLoader : private XmlReader {
                                               {.type = ParameterType::kInteger}, CheckDepth)) {
       topic.qos.depth = static_cast<int>(*depth);
     }
-    // Milliseconds in the file, nanoseconds in the model; the range check keeps the conversion
-    // from overflowing.
-    const auto to_ns = [](double ms) { return static_cast<TimeNs>(std::llround(ms * 1e6)); };
-    const auto check_deadline = [&](double deadline_ms) {
-      constexpr double kMaxDeadlineMs =
-          static_cast<double>(std::numeric_limits<TimeNs>::max()) / 1e6;
-      if (std::abs(deadline_ms) >= kMaxDeadlineMs) {
-        return "deadline " + FormatParameterValue(deadline_ms) + " ms is out of range";
-      }
-      return CheckDeadline(to_ns(deadline_ms));
+    if (const auto deadline =
+            ReadMilliseconds(element, file, "deadline_ms", "deadline", CheckDeadline)) {
+      topic.qos.deadline_ns = *deadline;
+    }
+    const auto check_lease = [](TimeNs lease_ns) {
+      return lease_ns >= 0 ? std::string()
+                           : "liveliness lease " +
+                                 FormatParameterValue(static_cast<double>(lease_ns) / 1e6) +
+                                 " ms is negative (0 means none)";
     };
-    if (const auto deadline_ms = Read<double>(element, file, "deadline_ms",
-                                              {.type = ParameterType::kReal}, check_deadline)) {
-      topic.qos.deadline_ns = to_ns(*deadline_ms);
+    if (const auto lease =
+            ReadMilliseconds(element, file, "liveliness_ms", "liveliness lease", check_lease)) {
+      topic.qos.liveliness_ns = *lease;
     }
     if (const auto exported =
             Read<bool>(element, file, "export", {.type = ParameterType::kBool}, kNoCheck)) {
@@ -188,12 +211,16 @@ class GraphLoader : private XmlReader {
   }
 
   void ReadComponent(const XMLElement& element, const std::string& file) {
-    CheckAttributes(element, file, {"name", "type", "rate"});
+    CheckAttributes(element, file, {"name", "type", "rate", "budget_ms", "watchdog_ms"});
     ComponentSpec component{.where = {file, element.GetLineNum()}};
     const auto name = Required(element, file, "name");
     const auto type = Required(element, file, "type");
     component.rate_hz =
         Read<double>(element, file, "rate", {.type = ParameterType::kReal}, CheckRate);
+    component.budget_ns =
+        ReadMilliseconds(element, file, "budget_ms", "budget", CheckStepTime);
+    component.watchdog_ns =
+        ReadMilliseconds(element, file, "watchdog_ms", "watchdog", CheckStepTime);
     for (const XMLElement* child : Children(element, file)) {
       const std::string_view child_name = child->Name();
       if (child_name == "param") {

@@ -13,6 +13,7 @@
 #include <mutex>
 #include <set>
 
+#include "dds_identity.h"
 #include "monitor/dds_qos.h"
 #include "monitor/type_discovery.h"
 
@@ -40,31 +41,14 @@ std::string VendorName(const rtps::VendorId_t& vendor) {
   }
 }
 
-// "plexus;graph=closed_loop;host=robot;pid=1234" (runtime/dds_bridge.cpp) -> its fields.
-std::map<std::string, std::string> PlexusIdentity(const std::vector<rtps::octet>& user_data) {
-  std::map<std::string, std::string> fields;
-  const std::string text(user_data.begin(), user_data.end());
-  if (text.rfind("plexus;", 0) != 0) return fields;
-  std::size_t start = 7;
-  while (start < text.size()) {
-    std::size_t end = text.find(';', start);
-    if (end == std::string::npos) end = text.size();
-    const std::string item = text.substr(start, end - start);
-    if (const std::size_t equals = item.find('='); equals != std::string::npos) {
-      fields[item.substr(0, equals)] = item.substr(equals + 1);
-    }
-    start = end + 1;
-  }
-  fields["plexus"] = "";
-  return fields;
-}
-
 ParticipantInfo DescribeParticipant(const rtps::ParticipantProxyData& data) {
   ParticipantInfo info;
   info.guid_prefix = FormatGuidPrefix(data.m_guid.guidPrefix.value);
   info.name = data.m_participantName.to_string();
   info.vendor = VendorName(data.m_VendorId);
-  const auto identity = PlexusIdentity(data.m_userData.data_vec());
+  const std::vector<rtps::octet>& user_data = data.m_userData.data_vec();
+  const auto identity =
+      internal::ParsePlexusIdentity(std::string(user_data.begin(), user_data.end()));
   if (identity.count("plexus") != 0) {
     info.plexus = true;
     if (auto it = identity.find("graph"); it != identity.end()) info.graph = it->second;

@@ -6,7 +6,9 @@
 #include <atomic>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
 #include <fastdds/dds/subscriber/DataReader.hpp>
 #include <fastdds/dds/subscriber/DataReaderListener.hpp>
@@ -15,8 +17,7 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TopicDataType.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
-#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
-#include <fastrtps/utils/md5.h>
+#include <chrono>
 #include <map>
 #include <mutex>
 #include <set>
@@ -24,7 +25,9 @@
 #include <unordered_map>
 #include <vector>
 
+#include "dds_identity.h"
 #include "plexus/msg/diagnostics.h"
+#include "runtime/dds_settings.h"
 
 namespace plexus::internal {
 
@@ -37,119 +40,10 @@ namespace {
 // thread may allocate; it is not the executor's) instead of through the publisher thread.
 thread_local bool publishing_inline = false;
 
-// A TopicDataType for any Plexus message type, driven by its TypeSupport. It mirrors what
-// fastddsgen's *PubSubType does, once for all types, so that plugins never include Fast DDS.
-class ErasedTopicDataType final : public dds::TopicDataType {
- public:
-  explicit ErasedTopicDataType(const TypeSupport& type) : type_(type) {
-    setName(std::string(type.name).c_str());
-    std::size_t size = type.max_serialized_size;
-    size += eprosima::fastcdr::Cdr::alignment(size, 4);  // possible submessage alignment
-    m_typeSize = static_cast<uint32_t>(size) + 4;         // encapsulation
-    m_isGetKeyDefined = type.has_key;
-    key_buffer_.assign(std::max<std::size_t>(type.key_max_serialized_size, 16), 0);
-    auto_fill_type_object(false);
-    auto_fill_type_information(false);
-  }
-
-  bool serialize(void* data, rtps::SerializedPayload_t* payload) override {
-    eprosima::fastcdr::FastBuffer buffer(reinterpret_cast<char*>(payload->data),
-                                         payload->max_size);
-    eprosima::fastcdr::Cdr cdr(buffer, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN,
-                               eprosima::fastcdr::Cdr::DDS_CDR);
-    payload->encapsulation =
-        cdr.endianness() == eprosima::fastcdr::Cdr::BIG_ENDIANNESS ? CDR_BE : CDR_LE;
-    cdr.serialize_encapsulation();
-    if (!type_.serialize(data, cdr)) return false;
-    payload->length = static_cast<uint32_t>(cdr.getSerializedDataLength());
-    return true;
-  }
-
-  bool deserialize(rtps::SerializedPayload_t* payload, void* data) override {
-    eprosima::fastcdr::FastBuffer buffer(reinterpret_cast<char*>(payload->data), payload->length);
-    eprosima::fastcdr::Cdr cdr(buffer, eprosima::fastcdr::Cdr::DEFAULT_ENDIAN,
-                               eprosima::fastcdr::Cdr::DDS_CDR);
-    try {
-      cdr.read_encapsulation();
-    } catch (const eprosima::fastcdr::exception::Exception&) {
-      return false;
-    }
-    payload->encapsulation =
-        cdr.endianness() == eprosima::fastcdr::Cdr::BIG_ENDIANNESS ? CDR_BE : CDR_LE;
-    return type_.deserialize(data, cdr);
-  }
-
-  std::function<uint32_t()> getSerializedSizeProvider(void* data) override {
-    return [this, data]() {
-      return static_cast<uint32_t>(type_.serialized_size(data)) + 4u;
-    };
-  }
-
-  void* createData() override {
-    void* memory = ::operator new(type_.size, std::align_val_t(type_.alignment));
-    type_.construct(memory);
-    return memory;
-  }
-
-  void deleteData(void* data) override {
-    type_.destroy(data);
-    ::operator delete(data, std::align_val_t(type_.alignment));
-  }
-
-  bool getKey(void* data, rtps::InstanceHandle_t* handle, bool force_md5) override {
-    if (!m_isGetKeyDefined) return false;
-    eprosima::fastcdr::FastBuffer buffer(reinterpret_cast<char*>(key_buffer_.data()),
-                                         type_.key_max_serialized_size);
-    eprosima::fastcdr::Cdr cdr(buffer, eprosima::fastcdr::Cdr::BIG_ENDIANNESS);
-    type_.serialize_key(data, cdr);
-    if (force_md5 || type_.key_max_serialized_size > 16) {
-      md5_.init();
-      md5_.update(key_buffer_.data(), static_cast<unsigned int>(cdr.getSerializedDataLength()));
-      md5_.finalize();
-      for (uint8_t i = 0; i < 16; ++i) handle->value[i] = md5_.digest[i];
-    } else {
-      for (uint8_t i = 0; i < 16; ++i) handle->value[i] = key_buffer_[i];
-    }
-    return true;
-  }
-
-  // Never plain: a plain type lets Fast DDS 2.9 switch on data sharing by itself (hazard 1).
-  bool is_plain() const override { return false; }
-  bool is_bounded() const override { return false; }
-
- private:
-  const TypeSupport& type_;
-  std::vector<unsigned char> key_buffer_;
-  MD5 md5_;
-};
-
-dds::ReliabilityQosPolicyKind ReliabilityOf(const graph::QosSpec& qos) {
-  return qos.reliability == graph::Reliability::kReliable ? dds::RELIABLE_RELIABILITY_QOS
-                                                          : dds::BEST_EFFORT_RELIABILITY_QOS;
-}
-
-eprosima::fastrtps::Duration_t DurationOf(TimeNs ns) {
-  return eprosima::fastrtps::Duration_t(static_cast<int32_t>(ns / kNsPerSecond),
-                         static_cast<uint32_t>(ns % kNsPerSecond));
-}
-
-// The graph's QoS for one topic, the same on writers and readers so that they always match;
-// plus what every Plexus endpoint gets (data sharing off: hazard 1).
-template <typename EndpointQos>
-void ApplyTopicQos(const graph::QosSpec& spec, EndpointQos& qos) {
-  qos.reliability().kind = ReliabilityOf(spec);
-  qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
-  qos.history().depth = spec.depth;
-  qos.durability().kind = dds::VOLATILE_DURABILITY_QOS;
-  if (spec.deadline_ns > 0) qos.deadline().period = DurationOf(spec.deadline_ns);
-  qos.data_sharing().off();
-  qos.endpoint().history_memory_policy = rtps::PREALLOCATED_WITH_REALLOC_MEMORY_MODE;
-}
-
 // Samples on their way between the executor thread and a Fast DDS thread, in either direction:
 // received (listener -> executor) or to publish (executor -> publisher thread). One producer and
-// one consumer, each touching only its own counter and the slots the other released; the
-// listener takes producer_mutex() because Fast DDS may call it from more than one thread. The
+// one consumer, each touching only its own counter and the slots the other released (a reader
+// channel makes sure only one listener thread produces at a time, ReaderChannel::draining). The
 // executor's side never locks or allocates.
 class SampleQueue {
  public:
@@ -191,7 +85,11 @@ class SampleQueue {
     return tail - head > 1;
   }
 
-  std::mutex& producer_mutex() { return producer_mutex_; }
+  // No free slot: the producer would get the scratch slot.
+  bool full() const {
+    return tail_.load(std::memory_order_relaxed) - head_.load(std::memory_order_acquire) >=
+           slots_.size();
+  }
   // Nothing queued, and nothing being consumed (a slot is released only after its sink ran).
   bool empty() const {
     return head_.load(std::memory_order_acquire) == tail_.load(std::memory_order_acquire);
@@ -207,41 +105,186 @@ class SampleQueue {
   const TypeSupport& type_;
   std::vector<void*> slots_;
   void* scratch_ = nullptr;
-  std::mutex producer_mutex_;
   alignas(64) std::atomic<std::uint64_t> head_{0};
   alignas(64) std::atomic<std::uint64_t> tail_{0};
   std::atomic<std::uint64_t> dropped_{0};
 };
 
+// Who the other participants are, to name a lost writer: filled from discovery.
+class PeerDirectory final : public dds::DomainParticipantListener {
+ public:
+  void on_participant_discovery(dds::DomainParticipant*,
+                                rtps::ParticipantDiscoveryInfo&& info) override {
+    const std::vector<rtps::octet>& user_data = info.info.m_userData.data_vec();
+    const std::string peer = DescribePeer(std::string(user_data.begin(), user_data.end()),
+                                          info.info.m_participantName.to_string());
+    const rtps::GuidPrefix_t prefix = info.info.m_guid.guidPrefix;
+    if (info.status == rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) {
+      std::lock_guard lock(mutex_);
+      peers_[prefix] = peer;
+      return;
+    }
+    if (info.status == rtps::ParticipantDiscoveryInfo::DROPPED_PARTICIPANT) {
+      Logger("dds").Warn("%s stopped answering: its participant lease expired, so all its "
+                         "writers and readers are gone",
+                         peer.c_str());
+    }
+    std::lock_guard lock(mutex_);
+    peers_.erase(prefix);
+  }
+
+  // "plexus/plant (pid 12 on robot)", or "an unknown participant".
+  std::string Describe(const rtps::InstanceHandle_t& endpoint) const {
+    rtps::GUID_t guid;
+    rtps::iHandle2GUID(guid, endpoint);
+    std::lock_guard lock(mutex_);
+    const auto found = peers_.find(guid.guidPrefix);
+    return found == peers_.end() ? std::string("an unknown participant") : found->second;
+  }
+
+ private:
+  mutable std::mutex mutex_;
+  std::map<rtps::GuidPrefix_t, std::string> peers_;
+};
+
+const char* PolicyName(dds::QosPolicyId_t policy) {
+  switch (policy) {
+    case dds::RELIABILITY_QOS_POLICY_ID: return "reliability";
+    case dds::DURABILITY_QOS_POLICY_ID: return "durability";
+    case dds::DEADLINE_QOS_POLICY_ID: return "deadline";
+    case dds::LIVELINESS_QOS_POLICY_ID: return "liveliness";
+    case dds::OWNERSHIP_QOS_POLICY_ID: return "ownership";
+    case dds::PARTITION_QOS_POLICY_ID: return "partition";
+    case dds::LATENCYBUDGET_QOS_POLICY_ID: return "latency budget";
+    case dds::DESTINATIONORDER_QOS_POLICY_ID: return "destination order";
+    case dds::PRESENTATION_QOS_POLICY_ID: return "presentation";
+    case dds::DATAREPRESENTATION_QOS_POLICY_ID: return "data representation";
+    default: return "another policy";
+  }
+}
+
+std::string FormatMs(TimeNs ns) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g ms", static_cast<double>(ns) / 1e6);
+  return text;
+}
+
 }  // namespace
 
 struct DdsBridge::Impl {
+  struct WriterChannel;
+  // What a writer is told about its readers and its own deadline.
+  struct WriterListener final : public dds::DataWriterListener {
+    WriterChannel* channel = nullptr;
+    void on_offered_deadline_missed(dds::DataWriter*,
+                                    const dds::OfferedDeadlineMissedStatus&) override {
+      if (!channel->deadline_missed.exchange(true)) {
+        Logger("dds").Warn("topic \"%s\": this host wrote nothing within the topic's %s deadline "
+                           "(is its writer faulted or held?)",
+                           channel->topic->name().c_str(), FormatMs(channel->deadline_ns).c_str());
+      }
+    }
+    void on_offered_incompatible_qos(dds::DataWriter*,
+                                     const dds::OfferedIncompatibleQosStatus& status) override {
+      Logger("dds").Warn("topic \"%s\": a reader requests a %s this writer does not offer, so "
+                         "they do not match (plexus topic info %s explains it)",
+                         channel->topic->name().c_str(), PolicyName(status.last_policy_id),
+                         channel->topic->name().c_str());
+    }
+  };
   struct WriterChannel {
+    TopicBuffer* topic = nullptr;
     dds::DataWriter* writer = nullptr;
     bool reliable = false;
+    bool droppable = false;
+    TimeNs deadline_ns = 0;
     std::uint64_t published = 0;  // sequence number of the last sample queued for DDS
     std::unique_ptr<SampleQueue> queue;  // executor -> publisher thread
+    std::unique_ptr<WriterListener> listener;
+    // The topic's deadline passed without a write; cleared (and said) by the next write.
+    std::atomic<bool> deadline_missed{false};
   };
   // Its own listener, so that a callback never looks anything up in a container that a later
   // AddReader() may be changing.
   struct ReaderChannel final : public dds::DataReaderListener {
     Impl* impl = nullptr;
     TopicBuffer* topic = nullptr;
+    TimeNs deadline_ns = 0;
+    TimeNs liveliness_ns = 0;
     std::unique_ptr<SampleQueue> queue;  // listener -> executor
     dds::DataReader* reader = nullptr;
+    // One listener thread takes samples at a time; another that finds it busy leaves a note
+    // (pending) for it instead of waiting (no lock is held while calling into Fast DDS).
+    std::atomic<bool> draining{false};
+    std::atomic<int> pending{0};
+    // The writer was lost or missed the deadline, and no sample came since (Import() moves it
+    // into the topic).
+    std::atomic<bool> lost{false};
+    std::atomic<bool> deadline_missed{false};
+    std::atomic<int> matched{0};
+    std::atomic<std::uint64_t> missed_deadlines{0};
+
     void on_data_available(dds::DataReader* data_reader) override {
       impl->OnDataAvailable(*this, data_reader);
+    }
+    void on_subscription_matched(dds::DataReader*,
+                                 const dds::SubscriptionMatchedStatus& status) override {
+      matched.store(status.current_count);
+      const std::string peer = impl->peers.Describe(status.last_publication_handle);
+      if (status.current_count_change > 0) {
+        Logger("dds").Debug("topic \"%s\": matched a writer of %s", topic->name().c_str(),
+                            peer.c_str());
+        return;
+      }
+      if (status.current_count_change < 0 && status.current_count == 0) {
+        lost.store(true, std::memory_order_release);
+        Logger("dds").Warn("topic \"%s\": its writer in %s went away (unmatched); its readers "
+                           "here are held until a sample comes",
+                           topic->name().c_str(), peer.c_str());
+      }
+    }
+    void on_liveliness_changed(dds::DataReader*,
+                               const dds::LivelinessChangedStatus& status) override {
+      const std::string peer = impl->peers.Describe(status.last_publication_handle);
+      if (status.alive_count_change < 0 && status.alive_count == 0) {
+        lost.store(true, std::memory_order_release);
+        Logger("dds").Warn("topic \"%s\": its writer in %s lost its liveliness (no sign of life "
+                           "for the topic's %s lease); its readers here are held until a "
+                           "sample comes",
+                           topic->name().c_str(), peer.c_str(), FormatMs(liveliness_ns).c_str());
+      } else if (status.alive_count_change > 0 && lost.load()) {
+        Logger("dds").Info("topic \"%s\": its writer in %s is alive again", topic->name().c_str(),
+                           peer.c_str());
+      }
+    }
+    void on_requested_deadline_missed(dds::DataReader*,
+                                      const dds::RequestedDeadlineMissedStatus& status) override {
+      missed_deadlines.store(static_cast<std::uint64_t>(status.total_count));
+      if (deadline_missed.exchange(true)) return;  // said once until samples come again
+      lost.store(true, std::memory_order_release);
+      Logger("dds").Warn("topic \"%s\": no sample within its %s deadline; its readers here are "
+                         "held until a sample comes",
+                         topic->name().c_str(), FormatMs(deadline_ns).c_str());
+    }
+    void on_requested_incompatible_qos(
+        dds::DataReader*, const dds::RequestedIncompatibleQosStatus& status) override {
+      Logger("dds").Warn("topic \"%s\": a writer offers a %s this reader cannot accept, so they "
+                         "do not match (plexus topic info %s explains it)",
+                         topic->name().c_str(), PolicyName(status.last_policy_id),
+                         topic->name().c_str());
     }
   };
 
   int domain_id = 0;
   std::string graph_name;
+  bool wait_when_full = false;
+  PeerDirectory peers;
   dds::DomainParticipant* participant = nullptr;
   dds::Publisher* publisher = nullptr;
   dds::Subscriber* subscriber = nullptr;
   std::set<std::string> registered_types;
   std::map<std::string, dds::Topic*> topics;
-  std::unordered_map<TopicBuffer*, WriterChannel> writers;
+  std::unordered_map<TopicBuffer*, std::unique_ptr<WriterChannel>> writers;
   // DataWriter::write() allocates (about five times per sample in Fast DDS 2.9, measured by
   // tests/core/runtime/host_test.cpp), so it runs on this thread, never on the executor's.
   std::thread publisher_thread;
@@ -257,10 +300,7 @@ struct DdsBridge::Impl {
 
   ~Impl() {
     StopPublisher();
-    for (auto& [topic, channel] : writers) {
-      // Let reliable readers get the last samples (the safe values) before the writer goes.
-      if (channel.reliable) channel.writer->wait_for_acknowledgments(eprosima::fastrtps::Duration_t(1, 0));
-    }
+    Flush();
     if (participant != nullptr) {
       participant->delete_contained_entities();
       dds::DomainParticipantFactory::get_instance()->delete_participant(participant);
@@ -269,10 +309,24 @@ struct DdsBridge::Impl {
     if (publisher_fd >= 0) close(publisher_fd);
   }
 
+  void Write(WriterChannel& channel, void* sample) {
+    channel.writer->write(sample);
+    if (channel.deadline_missed.exchange(false)) {
+      Logger("dds").Info("topic \"%s\": this host writes again", channel.topic->name().c_str());
+    }
+  }
+
   void PublishQueued() {
     for (auto& [topic, channel] : writers) {
-      while (channel.queue->PopOne([&](void* sample) { channel.writer->write(sample); })) {
+      while (channel->queue->PopOne([&](void* sample) { Write(*channel, sample); })) {
       }
+    }
+  }
+
+  void SignalPublisher() {
+    if (!publisher_signalled.exchange(true, std::memory_order_seq_cst)) {
+      const std::uint64_t one = 1;
+      [[maybe_unused]] const ssize_t written = write(publisher_fd, &one, sizeof one);
     }
   }
 
@@ -301,11 +355,34 @@ struct DdsBridge::Impl {
     publisher_thread.join();
   }
 
+  void Flush() {
+    using Clock = std::chrono::steady_clock;
+    const Clock::time_point deadline = Clock::now() + std::chrono::seconds(1);
+    // What still waits in the queues goes first.
+    if (publisher_thread.joinable()) {
+      for (;;) {
+        bool queued = false;
+        for (const auto& [topic, channel] : writers) queued |= !channel->queue->empty();
+        if (!queued || Clock::now() >= deadline) break;
+        SignalPublisher();
+        std::this_thread::sleep_for(std::chrono::milliseconds(1));
+      }
+    } else {
+      PublishQueued();
+    }
+    for (const auto& [topic, channel] : writers) {
+      if (!channel->reliable) continue;
+      const auto left = std::chrono::duration_cast<std::chrono::nanoseconds>(deadline - Clock::now());
+      if (left.count() <= 0) break;
+      channel->writer->wait_for_acknowledgments(DurationOf(left.count()));
+    }
+  }
+
   Status RegisterType(const TypeSupport& type) {
     const std::string name(type.name);
     if (registered_types.count(name) != 0) return Status::Ok();
     // The participant keeps the TypeSupport, and so the TopicDataType, for its lifetime.
-    dds::TypeSupport support(new ErasedTopicDataType(type));
+    dds::TypeSupport support(MakeTopicDataType(type).release());
     if (support.register_type(participant) != ReturnCode_t::RETCODE_OK) {
       return Status::Error("Fast DDS refused to register type " + name);
     }
@@ -331,9 +408,11 @@ struct DdsBridge::Impl {
   }
 
   void OnDataAvailable(ReaderChannel& channel, dds::DataReader* reader) {
+    channel.pending.fetch_add(1, std::memory_order_acq_rel);
+    if (channel.draining.exchange(true, std::memory_order_acq_rel)) return;  // it sees pending
     bool any = false;
-    {
-      std::lock_guard lock(channel.queue->producer_mutex());
+    for (;;) {
+      channel.pending.store(0, std::memory_order_release);
       dds::SampleInfo info;
       for (;;) {
         void* slot = channel.queue->ProducerSlot();
@@ -342,8 +421,20 @@ struct DdsBridge::Impl {
         channel.queue->Commit(slot);
         any = true;
       }
+      channel.draining.store(false, std::memory_order_release);
+      if (channel.pending.load(std::memory_order_acquire) == 0 ||
+          channel.draining.exchange(true, std::memory_order_acq_rel)) {
+        break;
+      }
     }
     if (!any) return;
+    if (channel.lost.exchange(false, std::memory_order_acq_rel) &&
+        channel.deadline_missed.exchange(false)) {
+      Logger("dds").Info("topic \"%s\": samples again (%llu deadlines missed in all)",
+                         channel.topic->name().c_str(),
+                         static_cast<unsigned long long>(channel.missed_deadlines.load()));
+    }
+    channel.deadline_missed.store(false);
     bool ran = false;
     if (Executor* target = executor.load(std::memory_order_acquire)) {
       publishing_inline = true;
@@ -360,23 +451,14 @@ struct DdsBridge::Impl {
 DdsBridge::DdsBridge(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 DdsBridge::~DdsBridge() = default;
 
-std::unique_ptr<DdsBridge> DdsBridge::Create(const DdsBridgeOptions& options, Status& status) {
+reflect::Result<std::unique_ptr<DdsBridge>> DdsBridge::Create(const DdsBridgeOptions& options) {
   auto impl = std::make_unique<Impl>();
   impl->domain_id = options.domain_id;
   impl->graph_name = options.graph_name;
+  impl->wait_when_full = options.wait_when_full;
   impl->wake_fd = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
 
-  dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
-  qos.name("plexus/" + options.graph_name);
-  qos.transport().use_builtin_transports = false;
-  qos.transport().user_transports.push_back(
-      std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
-  char host[256] = {};
-  gethostname(host, sizeof host - 1);
-  const std::string identity = "plexus;graph=" + options.graph_name + ";host=" + host +
-                               ";pid=" + std::to_string(getpid());
-  qos.user_data().data_vec(std::vector<eprosima::fastrtps::rtps::octet>(identity.begin(),
-                                                                         identity.end()));
+  dds::DomainParticipantQos qos = ParticipantQos(options.graph_name, kRoleHost);
   if (options.statistics) {
     qos.properties().properties().emplace_back(
         "fastdds.statistics",
@@ -386,49 +468,59 @@ std::unique_ptr<DdsBridge> DdsBridge::Create(const DdsBridgeOptions& options, St
         "RESENT_DATAS_TOPIC;SAMPLE_DATAS_TOPIC;PDP_PACKETS_TOPIC;EDP_PACKETS_TOPIC;"
         "DISCOVERY_TOPIC;PHYSICAL_DATA_TOPIC");
   }
-  impl->participant =
-      dds::DomainParticipantFactory::get_instance()->create_participant(options.domain_id, qos);
+  // The directory hears of participants only; each endpoint has a listener of its own.
+  impl->participant = dds::DomainParticipantFactory::get_instance()->create_participant(
+      options.domain_id, qos, &impl->peers, dds::StatusMask::none());
   if (impl->participant == nullptr) {
-    status = Status::Error("Fast DDS could not create a participant on domain " +
-                           std::to_string(options.domain_id) + " (see Fast DDS' error above)");
-    return nullptr;
+    return Status::Error("Fast DDS could not create a participant on domain " +
+                         std::to_string(options.domain_id) + " (see Fast DDS' error above)");
   }
   impl->publisher = impl->participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
   impl->subscriber = impl->participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   if (impl->publisher == nullptr || impl->subscriber == nullptr) {
-    status = Status::Error("Fast DDS could not create a publisher or subscriber");
-    return nullptr;
+    return Status::Error("Fast DDS could not create a publisher or subscriber");
   }
 
   // The log topic: keyed by nothing, best effort, a little history for late joiners.
   dds::Topic* log_topic = nullptr;
-  status = impl->TopicFor("plexus/log", TypeSupportFor<plexus::msg::LogEntry>(), log_topic);
-  if (!status.ok()) return nullptr;
+  Status status = impl->TopicFor("plexus/log", TypeSupportFor<plexus::msg::LogEntry>(), log_topic);
+  if (!status.ok()) return status;
   dds::DataWriterQos log_qos = dds::DATAWRITER_QOS_DEFAULT;
   log_qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
   log_qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
   log_qos.history().depth = 100;
   log_qos.data_sharing().off();
   impl->log_writer = impl->publisher->create_datawriter(log_topic, log_qos);
+  char host[256] = {};
+  gethostname(host, sizeof host - 1);
   impl->log_entry.host(host);
-  status = Status::Ok();
   return std::unique_ptr<DdsBridge>(new DdsBridge(std::move(impl)));
 }
 
-Status DdsBridge::AddWriter(TopicBuffer& topic, const graph::QosSpec& spec) {
+Status DdsBridge::AddWriter(TopicBuffer& topic, const graph::QosSpec& spec, WriterOptions options) {
   dds::Topic* dds_topic = nullptr;
   Status status = impl_->TopicFor(topic.name(), topic.type(), dds_topic);
   if (!status.ok()) return status;
   dds::DataWriterQos qos = dds::DATAWRITER_QOS_DEFAULT;
   ApplyTopicQos(spec, qos);
-  dds::DataWriter* writer = impl_->publisher->create_datawriter(dds_topic, qos);
+  auto channel = std::make_unique<Impl::WriterChannel>();
+  channel->topic = &topic;
+  channel->reliable = spec.reliability == graph::Reliability::kReliable;
+  channel->droppable = options.droppable;
+  channel->deadline_ns = spec.deadline_ns;
+  channel->published = topic.written();
+  channel->queue = std::make_unique<SampleQueue>(
+      topic.type(), std::max<std::size_t>(64, 2 * static_cast<std::size_t>(spec.depth)));
+  channel->listener = std::make_unique<Impl::WriterListener>();
+  channel->listener->channel = channel.get();
+  dds::DataWriter* writer = impl_->publisher->create_datawriter(
+      dds_topic, qos, channel->listener.get(),
+      dds::StatusMask::offered_deadline_missed() << dds::StatusMask::offered_incompatible_qos());
   if (writer == nullptr) {
     return Status::Error("Fast DDS could not create a writer for topic \"" + topic.name() + "\"");
   }
-  impl_->writers[&topic] = Impl::WriterChannel{
-      writer, spec.reliability == graph::Reliability::kReliable, topic.written(),
-      std::make_unique<SampleQueue>(
-          topic.type(), std::max<std::size_t>(64, 2 * static_cast<std::size_t>(spec.depth)))};
+  channel->writer = writer;
+  impl_->writers[&topic] = std::move(channel);
   if (!impl_->publisher_thread.joinable()) impl_->StartPublisher();
   return Status::Ok();
 }
@@ -442,6 +534,8 @@ Status DdsBridge::AddReader(TopicBuffer& topic, const graph::QosSpec& spec) {
   auto channel = std::make_unique<Impl::ReaderChannel>();
   channel->impl = impl_.get();
   channel->topic = &topic;
+  channel->deadline_ns = spec.deadline_ns;
+  channel->liveliness_ns = spec.liveliness_ns;
   // Room for a burst of several ticks' worth of samples between two executor wake-ups.
   channel->queue = std::make_unique<SampleQueue>(
       topic.type(), std::max<std::size_t>(64, 2 * static_cast<std::size_t>(spec.depth)));
@@ -449,7 +543,11 @@ Status DdsBridge::AddReader(TopicBuffer& topic, const graph::QosSpec& spec) {
   impl_->readers.push_back(std::move(channel));
   // The channel is complete before the reader exists: its listener may fire at once.
   dds::DataReader* reader = impl_->subscriber->create_datareader(
-      dds_topic, qos, raw_channel, dds::StatusMask::data_available());
+      dds_topic, qos, raw_channel,
+      dds::StatusMask::data_available() << dds::StatusMask::subscription_matched()
+                                        << dds::StatusMask::liveliness_changed()
+                                        << dds::StatusMask::requested_deadline_missed()
+                                        << dds::StatusMask::requested_incompatible_qos());
   if (reader == nullptr) {
     return Status::Error("Fast DDS could not create a reader for topic \"" + topic.name() + "\"");
   }
@@ -462,6 +560,8 @@ bool DdsBridge::Import() {
   for (auto& channel : impl_->readers) {
     TopicBuffer& topic = *channel->topic;
     more |= channel->queue->PopOne([&](const void* sample) { topic.WriteReceived(sample); });
+    // After the pop: a sample that came after the loss has cleared it.
+    topic.set_source_lost(channel->lost.load(std::memory_order_acquire));
   }
   return more;
 }
@@ -469,30 +569,43 @@ bool DdsBridge::Import() {
 void DdsBridge::Export(TopicBuffer& topic) {
   auto it = impl_->writers.find(&topic);
   if (it == impl_->writers.end()) return;
-  Impl::WriterChannel& channel = it->second;
+  Impl::WriterChannel& channel = *it->second;
   if (channel.published == topic.written()) return;
   std::uint64_t next = std::max(channel.published + 1, topic.oldest());
   // Direct only when nothing older waits in the queue (it empties after each write), so samples
   // of one topic never overtake each other.
   if (publishing_inline && channel.queue->empty()) {
     for (; next <= topic.written(); ++next) {
-      channel.writer->write(const_cast<void*>(topic.Sample(next)));
+      impl_->Write(channel, const_cast<void*>(topic.Sample(next)));
     }
     channel.published = topic.written();
     return;
   }
   for (; next <= topic.written(); ++next) {
+    if (impl_->wait_when_full && !channel.droppable) {
+      // Lockstep is not real time: wait for the publisher thread rather than lose the sample.
+      while (channel.queue->full()) {
+        impl_->SignalPublisher();
+        sched_yield();
+      }
+    }
+    if (channel.droppable && channel.queue->full()) continue;
     void* slot = channel.queue->ProducerSlot();
     topic.type().copy(slot, topic.Sample(next));
     channel.queue->Commit(slot);
   }
   channel.published = topic.written();
   // One wake-up per batch: a system call, but one that never blocks.
-  if (!impl_->publisher_signalled.exchange(true, std::memory_order_seq_cst)) {
-    const std::uint64_t one = 1;
-    [[maybe_unused]] const ssize_t written = write(impl_->publisher_fd, &one, sizeof one);
-  }
+  impl_->SignalPublisher();
 }
+
+void DdsBridge::WriteNow(TopicBuffer& topic, const void* sample) {
+  auto it = impl_->writers.find(&topic);
+  if (it == impl_->writers.end()) return;
+  impl_->Write(*it->second, const_cast<void*>(sample));
+}
+
+void DdsBridge::Flush() { impl_->Flush(); }
 
 int DdsBridge::wake_fd() const { return impl_->wake_fd; }
 
@@ -520,7 +633,7 @@ std::uint64_t DdsBridge::dropped_received() const {
 
 std::uint64_t DdsBridge::dropped_sent() const {
   std::uint64_t dropped = 0;
-  for (const auto& [topic, channel] : impl_->writers) dropped += channel.queue->dropped();
+  for (const auto& [topic, channel] : impl_->writers) dropped += channel->queue->dropped();
   return dropped;
 }
 

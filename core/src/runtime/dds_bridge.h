@@ -1,29 +1,36 @@
 // The Fast DDS side of a host: one DomainParticipant, a DataWriter per exported topic written in
 // this process, a DataReader per topic read here but written elsewhere.
 //
-// Settings chosen from ../shared/notes/fastdds-2.9-facts.md, which this bridge must survive:
+// Settings chosen from the Fast DDS 2.9 hazards measured on our machines (docs/architecture.md,
+// "Fast DDS settings, and why"), which this bridge must survive:
 // - data sharing off on every endpoint, and types declared not plain, so Fast DDS never turns it
-//   on by itself (hazard 1: reader segfault under a flood; it also bypasses the transport choice);
-// - UDPv4 as the only transport (hazard 2: SHM-only readers stalled under overload); on loopback
-//   the default transports were 6-26 % faster at the median but worse at p99 (docs/performance.md);
+//   on by itself (a reader segfaulted under a flood; it also bypasses the transport choice);
+// - UDPv4 as the only transport (SHM-only readers stalled under overload); on loopback the
+//   default transports were 6-26 % faster at the median but worse at p99 (docs/performance.md);
 // - no type objects announced (Cyclone rejects Fast DDS 2.9's TypeInformation, which breaks
 //   Cyclone -> Plexus); plain @final types interoperate both ways without them;
 // - received samples are queued by the listener and moved into topics by the executor, so no
-//   component ever runs on a Fast DDS thread (hazard 3);
+//   component ever runs inside Fast DDS on its behalf without the executor's token;
 // - samples to publish are copied by the executor into a queue that a publisher thread hands to
 //   DataWriter::write(), which allocates: the executor thread never calls Fast DDS;
 // - when the executor is idle, the ticks that received samples trigger run on the listener's
 //   thread (Executor::RunReceivedTicks), and what they write is written there directly: a reply
 //   then costs no thread wake-up, as with a raw listener. Ticks never run on two threads at once.
+//
+// Peers. Every reader watches its writers: a writer whose liveliness lease expires, that
+// unmatches, or that misses the topic's deadline makes the topic's source lost (the reading
+// components' required inputs hold them, component.h) until the next sample; each of these, an
+// incompatible QoS and a participant whose lease expired is logged, naming the peer.
 #pragma once
 
 #include <memory>
 #include <string>
 
 #include "graph/graph_spec.h"
+#include "log_service.h"
 #include "plexus/internal/topic_buffer.h"
 #include "plexus/status.h"
-#include "log_service.h"
+#include "reflect/result.h"
 #include "runtime/executor.h"
 
 namespace plexus::internal {
@@ -33,22 +40,39 @@ struct DdsBridgeOptions {
   std::string graph_name;
   // Fast DDS statistics topics (for eProsima's Fast DDS Monitor).
   bool statistics = false;
+  // A full queue to the publisher thread makes Export() wait (a lockstep run, which is not real
+  // time) instead of dropping the sample.
+  bool wait_when_full = false;
+};
+
+struct WriterOptions {
+  // Samples that find the queue full are dropped, never waited for and not counted as lost:
+  // only the newest matters (the graph clock).
+  bool droppable = false;
 };
 
 class DdsBridge final : public TopicTransport {
  public:
   // Creates the participant; an error names the domain and Fast DDS' reason where it gives one.
-  static std::unique_ptr<DdsBridge> Create(const DdsBridgeOptions& options, Status& status);
+  static reflect::Result<std::unique_ptr<DdsBridge>> Create(const DdsBridgeOptions& options);
   ~DdsBridge() override;
 
   // Before the run: endpoints for one topic.
-  Status AddWriter(TopicBuffer& topic, const graph::QosSpec& qos);
+  Status AddWriter(TopicBuffer& topic, const graph::QosSpec& qos, WriterOptions options = {});
   Status AddReader(TopicBuffer& topic, const graph::QosSpec& qos);
 
   void AttachExecutor(Executor* executor) override;
+  // Also moves each DDS-fed topic's source state (lost or not) into the topic.
   bool Import() override;
   void Export(TopicBuffer& topic) override;
   int wake_fd() const override;
+
+  // Writes `sample` (of the topic's type) on the topic's writer now, from any thread: the
+  // watchdog's way of sending safe values while the executor thread is stuck.
+  void WriteNow(TopicBuffer& topic, const void* sample);
+  // Hands every queued sample to Fast DDS and waits, at most a second in all, until reliable
+  // readers have acknowledged them (the safe values at shutdown).
+  void Flush();
 
   // Publishes a log line on "plexus/log" (from the log thread).
   void PublishLog(const LogLine& line);

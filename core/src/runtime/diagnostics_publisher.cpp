@@ -14,29 +14,61 @@ plexus::msg::ComponentState StateOf(LifecycleState state) {
 }
 }  // namespace
 
+void FillDiagnostics(const ComponentInstance& instance, TimeNs budget_ns, TimeNs now_ns,
+                     plexus::msg::ComponentDiagnostics& sample) {
+  const StepStatistics& statistics = instance.statistics();
+  sample.header().stamp_ns(static_cast<std::uint64_t>(now_ns));
+  const LifecycleState state = instance.state();
+  sample.state(StateOf(state));
+  sample.step_count(statistics.step_count.load(std::memory_order_relaxed));
+  sample.last_step_ns(statistics.last_step_ns.load(std::memory_order_relaxed));
+  sample.max_step_ns(statistics.max_step_ns.load(std::memory_order_relaxed));
+  sample.overruns(statistics.overruns.load(std::memory_order_relaxed));
+  sample.budget_ns(static_cast<std::uint64_t>(budget_ns));
+  sample.over_budget(statistics.over_budget.load(std::memory_order_relaxed));
+  sample.held(instance.held());
+  sample.held_by() = instance.held() ? instance.held_by() : "";
+  // Built once, when the fault comes: the fault path may allocate.
+  if (state == LifecycleState::kFault && sample.fault().size() == 0 &&
+      instance.fault() != nullptr) {
+    sample.fault() = instance.DescribeFault().c_str();
+  }
+}
+
+plexus::msg::ComponentDiagnostics DiagnosticsSampleFor(const ComponentInstance& instance,
+                                                       const std::string& host_name) {
+  plexus::msg::ComponentDiagnostics sample;
+  sample.host(host_name);
+  sample.component_name(instance.name());
+  sample.component_type(instance.type_name());
+  return sample;
+}
+
 DiagnosticsPublisher::DiagnosticsPublisher(std::vector<const ComponentInstance*> watched,
-                                           std::string host_name)
-    : watched_(std::move(watched)), samples_(watched_.size()) {
+                                           std::vector<TimeNs> budgets_ns, std::string host_name)
+    : watched_(std::move(watched)), budgets_ns_(std::move(budgets_ns)) {
   SetPeriodicTrigger(1.0);
-  for (std::size_t i = 0; i < watched_.size(); ++i) {
-    samples_[i].host(host_name);
-    samples_[i].component_name(watched_[i]->name());
-    samples_[i].component_type(watched_[i]->type_name());
+  for (const ComponentInstance* instance : watched_) {
+    samples_.push_back(DiagnosticsSampleFor(*instance, host_name));
   }
 }
 
 StepResult DiagnosticsPublisher::Step(const StepContext& context) {
   for (std::size_t i = 0; i < watched_.size(); ++i) {
-    const StepStatistics& statistics = watched_[i]->statistics();
-    plexus::msg::ComponentDiagnostics& sample = samples_[i];
-    sample.header().stamp_ns(static_cast<std::uint64_t>(context.now_ns));
-    sample.state(StateOf(watched_[i]->state()));
-    sample.step_count(statistics.step_count.load(std::memory_order_relaxed));
-    sample.last_step_ns(statistics.last_step_ns.load(std::memory_order_relaxed));
-    sample.max_step_ns(statistics.max_step_ns.load(std::memory_order_relaxed));
-    sample.overruns(statistics.overruns.load(std::memory_order_relaxed));
-    output_.Write(sample);
+    FillDiagnostics(*watched_[i], budgets_ns_[i], context.now_ns, samples_[i]);
+    output_.Write(samples_[i]);
   }
+  return StepResult::kOk;
+}
+
+ClockPublisher::ClockPublisher(double real_time_factor) {
+  SetPeriodicTrigger(100.0);
+  sample_.real_time_factor(real_time_factor);
+}
+
+StepResult ClockPublisher::Step(const StepContext& context) {
+  sample_.header().stamp_ns(static_cast<std::uint64_t>(context.now_ns));
+  output_.Write(sample_);
   return StepResult::kOk;
 }
 

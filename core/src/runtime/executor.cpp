@@ -33,12 +33,17 @@ Executor::Executor(std::vector<ScheduledComponent> components, ExecutorOptions o
       previous_step_(components_.size(), -1),
       options_(std::move(options)),
       transport_(transport),
+      budget_reports_(components_.size()),
       now_ns_(*clock) {
+  record_ = options_.step_record != nullptr ? options_.step_record : &own_record_;
   stop_fd_ = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   if (options_.mode == ClockMode::kWall) {
     const TimeNs monotonic = ClockNs(CLOCK_MONOTONIC);
     monotonic_to_graph_ns_ = ClockNs(CLOCK_REALTIME) - monotonic;
     start_ns_ = monotonic + monotonic_to_graph_ns_;
+  }
+  // A paced lockstep run sleeps between ticks too, on the same timer.
+  if (options_.mode == ClockMode::kWall || options_.real_time_factor > 0) {
     timer_fd_ = timerfd_create(CLOCK_MONOTONIC, TFD_NONBLOCK | TFD_CLOEXEC);
     epoll_fd_ = epoll_create1(EPOLL_CLOEXEC);
     for (int fd : {timer_fd_, stop_fd_, transport_ != nullptr ? transport_->wake_fd() : -1}) {
@@ -127,10 +132,7 @@ bool Executor::WaitUntil(TimeNs deadline_ns) {
   epoll_event events[4];
   for (;;) {
     const int count = epoll_wait(epoll_fd_, events, 4, -1);
-    if (count < 0) {
-      if (errno == EINTR) return false;
-      return false;
-    }
+    if (count < 0) return false;  // EINTR: a signal; the caller looks at why
     bool other = false;
     for (int i = 0; i < count; ++i) {
       std::uint64_t value = 0;
@@ -148,6 +150,14 @@ bool Executor::WaitUntil(TimeNs deadline_ns) {
   }
 }
 
+TimeNs Executor::NextTickTime() const {
+  TimeNs next_tick = kNever;
+  for (std::size_t i = 0; i < components_.size(); ++i) {
+    if (components_[i].period_ns > 0 && next_due_[i] < next_tick) next_tick = next_due_[i];
+  }
+  return next_tick;
+}
+
 ExecutorReport Executor::Run() {
   report_ = ExecutorReport{};
   const ThreadSettingsRestorer restore_thread_settings;
@@ -157,12 +167,20 @@ ExecutorReport Executor::Run() {
   if (options_.mode == ClockMode::kWall) start_ns_ = WallNow();
   now_ns_ = start_ns_;
   report_.start_ns = start_ns_;
+  record_->run_start_ns.store(start_ns_, std::memory_order_relaxed);
+  record_->graph_time_ns.store(start_ns_, std::memory_order_relaxed);
   for (std::size_t i = 0; i < components_.size(); ++i) {
     activations_[i] = 0;
     next_due_[i] = start_ns_;
+    budget_reports_[i] = BudgetReport{};
+    components_[i].instance->SetRunStart(start_ns_);
   }
+  overrun_report_ = OverrunReport{};
+  longest_step_ns_ = 0;
   const TimeNs end_ns = options_.duration_ns > 0 ? start_ns_ + options_.duration_ns : kNever;
   end_ns_ = end_ns;
+  const bool paced = options_.mode == ClockMode::kSimulated && options_.real_time_factor > 0;
+  if (paced) paced_wall_start_ns_ = ClockNs(CLOCK_MONOTONIC) + monotonic_to_graph_ns_;
   // A real-time executor keeps every tick on its own SCHED_FIFO thread.
   const bool received_ticks = options_.mode == ClockMode::kWall && options_.priority <= 0 &&
                               transport_ != nullptr;
@@ -170,13 +188,20 @@ ExecutorReport Executor::Run() {
   accepting_received_ticks_.store(received_ticks, std::memory_order_release);
 
   while (!stop_requested_.load(std::memory_order_relaxed)) {
-    TimeNs next_tick = kNever;
-    for (std::size_t i = 0; i < components_.size(); ++i) {
-      if (components_[i].period_ns > 0 && next_due_[i] < next_tick) next_tick = next_due_[i];
-    }
     if (options_.mode == ClockMode::kSimulated) {
       // Lockstep: DDS input, if any, is taken at tick boundaries only.
+      const TimeNs next_tick = NextTickTime();
       if (next_tick >= end_ns) break;
+      if (paced) {
+        const auto graph_elapsed = static_cast<double>(next_tick - start_ns_);
+        const TimeNs wall_due =
+            paced_wall_start_ns_ +
+            static_cast<TimeNs>(graph_elapsed / options_.real_time_factor);
+        if (ClockNs(CLOCK_MONOTONIC) + monotonic_to_graph_ns_ < wall_due &&
+            !WaitUntil(wall_due)) {
+          continue;  // woken for a stop request (or DDS input, taken at the tick)
+        }
+      }
       now_ns_ = next_tick;
       if (transport_ != nullptr) {
         // Each queued sample gets a tick of its own, at this same instant.
@@ -185,8 +210,12 @@ ExecutorReport Executor::Run() {
       RunTick();
       continue;
     }
-    const TimeNs deadline = std::min(next_tick, end_ns);
-    if (import_pending_) {
+    // The schedule and the pending imports belong to whichever thread holds the token.
+    AcquireTicks();
+    const TimeNs deadline = std::min(NextTickTime(), end_ns);
+    const bool import_pending = import_pending_;
+    ReleaseTicks();
+    if (import_pending) {
       // Samples from DDS still queued: give the next one its tick now.
     } else if (deadline == kNever) {
       // Only input-triggered components: sleep until input or stop.
@@ -211,6 +240,7 @@ ExecutorReport Executor::Run() {
     ReleaseTicks();
     transport_->AttachExecutor(nullptr);
   }
+  ReportPendingTimingProblems();
   // A bounded lockstep run has covered its whole duration even though its last tick came earlier.
   report_.end_ns = options_.mode == ClockMode::kWall ? WallNow()
                    : end_ns != kNever && !stop_requested_ ? end_ns
@@ -255,8 +285,84 @@ TimeNs Executor::DueTime(std::size_t component, std::uint64_t activation) const 
   return start_ns_ + static_cast<TimeNs>(std::llround(static_cast<double>(activation) * 1e9 / rate));
 }
 
+std::uint64_t Executor::FirstActivationAfter(std::size_t component, TimeNs now_ns) const {
+  // An estimate from the rate, then corrected by at most a step or two for DueTime()'s rounding:
+  // a tick that comes hours late costs no more than one that comes a period late.
+  const ScheduledComponent& scheduled = components_[component];
+  const auto elapsed = static_cast<double>(now_ns - start_ns_);
+  const double estimate = scheduled.rate_hz > 0
+                              ? elapsed * scheduled.rate_hz / 1e9
+                              : elapsed / static_cast<double>(scheduled.period_ns);
+  std::uint64_t activation = static_cast<std::uint64_t>(std::max(0.0, std::floor(estimate))) + 1;
+  while (DueTime(component, activation) <= now_ns) ++activation;
+  while (activation > 1 && DueTime(component, activation - 1) > now_ns) --activation;
+  return activation;
+}
+
+void Executor::NoteOverBudget(std::size_t component, std::uint64_t duration_ns,
+                              std::uint64_t now_ticks) {
+  ScheduledComponent& scheduled = components_[component];
+  auto& counter = scheduled.instance->statistics().over_budget;
+  counter.store(counter.load(std::memory_order_relaxed) + 1, std::memory_order_relaxed);
+  ++report_.over_budget;
+  BudgetReport& pending = budget_reports_[component];
+  ++pending.count;
+  pending.longest_ns = std::max(pending.longest_ns, duration_ns);
+  if (pending.ever_reported &&
+      cycle_clock_.TicksToNs(now_ticks - pending.reported_ticks) < kNsPerSecond) {
+    return;
+  }
+  const Logger logger("executor");
+  logger.Warn("component \"%s\" (%s): %llu step%s over its %.3f ms budget%s, the longest %.3f ms",
+              scheduled.instance->name().c_str(), scheduled.instance->type_name().c_str(),
+              static_cast<unsigned long long>(pending.count), pending.count == 1 ? "" : "s",
+              static_cast<double>(scheduled.budget_ns) / 1e6,
+              pending.ever_reported ? " in the last second" : "",
+              static_cast<double>(pending.longest_ns) / 1e6);
+  pending = BudgetReport{.reported_ticks = now_ticks, .ever_reported = true};
+}
+
+void Executor::NoteOverruns(std::uint64_t missed, std::uint64_t now_ticks) {
+  overrun_report_.missed += missed;
+  if (overrun_report_.ever_reported &&
+      cycle_clock_.TicksToNs(now_ticks - overrun_report_.reported_ticks) < kNsPerSecond) {
+    return;
+  }
+  const ComponentInstance& slowest = *components_[longest_step_component_].instance;
+  const Logger logger("executor");
+  logger.Warn("the executor fell behind: %llu activation%s skipped%s; the longest step meanwhile "
+              "was component \"%s\" (%s), %.3f ms",
+              static_cast<unsigned long long>(overrun_report_.missed),
+              overrun_report_.missed == 1 ? "" : "s",
+              overrun_report_.ever_reported ? " in the last second" : "", slowest.name().c_str(),
+              slowest.type_name().c_str(), static_cast<double>(longest_step_ns_) / 1e6);
+  overrun_report_ = OverrunReport{.reported_ticks = now_ticks, .ever_reported = true};
+  longest_step_ns_ = 0;
+}
+
+void Executor::ReportPendingTimingProblems() {
+  const Logger logger("executor");
+  for (std::size_t i = 0; i < components_.size(); ++i) {
+    const BudgetReport& pending = budget_reports_[i];
+    if (pending.count == 0) continue;
+    logger.Warn("component \"%s\" (%s): %llu more step%s over its %.3f ms budget, the longest "
+                "%.3f ms",
+                components_[i].instance->name().c_str(),
+                components_[i].instance->type_name().c_str(),
+                static_cast<unsigned long long>(pending.count), pending.count == 1 ? "" : "s",
+                static_cast<double>(components_[i].budget_ns) / 1e6,
+                static_cast<double>(pending.longest_ns) / 1e6);
+  }
+  if (overrun_report_.missed > 0) {
+    logger.Warn("the executor fell behind: %llu more activation%s skipped",
+                static_cast<unsigned long long>(overrun_report_.missed),
+                overrun_report_.missed == 1 ? "" : "s");
+  }
+}
+
 void Executor::RunTick() {
   ++report_.ticks;
+  const bool timed = options_.mode == ClockMode::kWall;
   std::uint64_t last_ticks = cycle_clock_.Now();
   for (std::size_t i = 0; i < components_.size(); ++i) {
     ScheduledComponent& scheduled = components_[i];
@@ -264,41 +370,57 @@ void Executor::RunTick() {
     const bool due = periodic ? next_due_[i] <= now_ns_
                               : scheduled.trigger != nullptr && scheduled.trigger->HasNew();
     if (!due) continue;
-    if (scheduled.instance->state() != LifecycleState::kActive) {
-      if (periodic) next_due_[i] = DueTime(i, ++activations_[i]);
-      continue;
-    }
-    const TimeNs dt = previous_step_[i] < 0
-                          ? (periodic ? scheduled.period_ns : 0)
-                          : now_ns_ - previous_step_[i];
-    const StepContext context{.now_ns = now_ns_, .dt_ns = dt, .period_ns = scheduled.period_ns,
-                              .step_index = scheduled.instance->steps_since_activation()};
-    const StepResult result = scheduled.instance->Step(context);
-    const std::uint64_t ticks = cycle_clock_.Now();
-    scheduled.instance->RecordStepDuration(cycle_clock_.TicksToNs(ticks - last_ticks));
-    last_ticks = ticks;
-    previous_step_[i] = now_ns_;
-    ++report_.steps;
-    if (result == StepResult::kError) report_.faulted = true;
-    if (result == StepResult::kFinished && report_.finished_by == nullptr) {
-      report_.finished_by = scheduled.instance;
-      RequestStop();  // the rest of this tick still runs
-    }
-    for (TopicBuffer* topic : scheduled.exported_outputs) transport_->Export(*topic);
-    if (periodic) {
-      next_due_[i] = DueTime(i, ++activations_[i]);
-      if (next_due_[i] <= now_ns_) {
-        // More than one period late: skip the missed activations rather than run a burst.
-        std::uint64_t missed = 0;
-        while (next_due_[i] <= now_ns_) {
-          next_due_[i] = DueTime(i, ++activations_[i]);
-          ++missed;
+    ComponentInstance& instance = *scheduled.instance;
+    const bool steps = instance.state() == LifecycleState::kActive && !instance.UpdateHold(now_ns_);
+    if (steps) {
+      const TimeNs dt = previous_step_[i] < 0
+                            ? (periodic ? scheduled.period_ns : 0)
+                            : now_ns_ - previous_step_[i];
+      const StepContext context{.now_ns = now_ns_, .dt_ns = dt, .period_ns = scheduled.period_ns,
+                                .step_index = instance.steps_since_activation()};
+      record_->graph_time_ns.store(now_ns_, std::memory_order_relaxed);
+      record_->stepping.store(StepRecord::Pack(last_ticks, i), std::memory_order_release);
+      const StepResult result = instance.Step(context);
+      record_->stepping.store(0, std::memory_order_release);
+      const std::uint64_t ticks = cycle_clock_.Now();
+      const std::uint64_t duration_ns = cycle_clock_.TicksToNs(ticks - last_ticks);
+      instance.RecordStepDuration(duration_ns);
+      if (timed) {
+        if (duration_ns > longest_step_ns_) {
+          longest_step_ns_ = duration_ns;
+          longest_step_component_ = i;
         }
-        auto& overruns = scheduled.instance->statistics().overruns;
-        overruns.store(overruns.load(std::memory_order_relaxed) + missed,
-                       std::memory_order_relaxed);
-        report_.overruns += missed;
+        if (scheduled.budget_ns > 0 && duration_ns > static_cast<std::uint64_t>(scheduled.budget_ns)) {
+          NoteOverBudget(i, duration_ns, ticks);
+        }
       }
+      last_ticks = ticks;
+      previous_step_[i] = now_ns_;
+      ++report_.steps;
+      if (result == StepResult::kError) {
+        report_.faulted = true;
+        if (report_.first_fault == nullptr) report_.first_fault = &instance;
+        if (options_.on_fault == FaultPolicy::kStop) RequestStop();  // the tick still completes
+      }
+      if (result == StepResult::kFinished && report_.finished_by == nullptr) {
+        report_.finished_by = &instance;
+        RequestStop();  // the rest of this tick still runs
+      }
+    }
+    // A held or faulted component's safe values, written as it changed state, go out too.
+    for (TopicBuffer* topic : scheduled.exported_outputs) transport_->Export(*topic);
+    if (!periodic) continue;
+    next_due_[i] = DueTime(i, ++activations_[i]);
+    if (next_due_[i] <= now_ns_) {
+      // More than one period late: skip the missed activations rather than run a burst.
+      const std::uint64_t next = FirstActivationAfter(i, now_ns_);
+      const std::uint64_t missed = next - activations_[i];
+      activations_[i] = next;
+      next_due_[i] = DueTime(i, next);
+      auto& overruns = instance.statistics().overruns;
+      overruns.store(overruns.load(std::memory_order_relaxed) + missed, std::memory_order_relaxed);
+      report_.overruns += missed;
+      if (timed) NoteOverruns(missed, last_ticks);
     }
   }
 }

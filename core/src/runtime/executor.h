@@ -7,11 +7,16 @@
 // the order the graph check computed (writers before their feedthrough readers), so a multi-rate
 // graph is deterministic.
 //
-// Clocks. kSimulated: lockstep, time jumps from tick to tick, nothing waits; the same graph and
-// seed give bit-identical outputs. kWall: graph time is CLOCK_MONOTONIC shifted to the epoch at
-// start (steady, and readable as a date); the thread sleeps until the next tick on an absolute
-// deadline, wakes early for DDS input, and counts overruns (activations skipped because a tick
-// came more than one period late).
+// Clocks. kSimulated: lockstep, time jumps from tick to tick, nothing waits (unless a real-time
+// factor paces it); the same graph and seed give bit-identical outputs. kWall: graph time is
+// CLOCK_MONOTONIC shifted to the epoch at start (steady, and readable as a date); the thread
+// sleeps until the next tick on an absolute deadline, wakes early for DDS input, counts overruns
+// (activations skipped because a tick came more than one period late) and steps over their
+// component's budget, and says both in the log at most once a second, naming who.
+//
+// Faults. A step that faults (component_instance.h) stops only that component, or, with
+// FaultPolicy::kStop, ends the run after the current tick. Before each step the executor says in
+// its StepRecord which component steps since when, for the watchdog and the supervisor.
 #pragma once
 
 #include <sys/types.h>
@@ -23,6 +28,7 @@
 
 #include "component_instance.h"
 #include "runtime/cycle_clock.h"
+#include "runtime/step_record.h"
 
 namespace plexus::internal {
 
@@ -48,11 +54,23 @@ class TopicTransport {
   virtual int wake_fd() const = 0;
 };
 
+// What a component's fault does to the rest of the graph (<executor on_fault=...>).
+enum class FaultPolicy {
+  kContinue,  // the faulted component stops; the rest of the graph keeps running
+  kStop,      // the whole run ends after the tick in which a component faulted
+};
+
 struct ExecutorOptions {
   ClockMode mode = ClockMode::kSimulated;
   TimeNs duration_ns = 0;  // 0: until RequestStop()
   int priority = 0;        // SCHED_FIFO priority when > 0 (kWall only)
   std::vector<int> cpus;   // CPU affinity of the executor thread; empty: unchanged
+  FaultPolicy on_fault = FaultPolicy::kContinue;
+  // kSimulated only: graph seconds per wall-clock second (10: ten times faster than real time);
+  // 0: as fast as possible.
+  double real_time_factor = 0.0;
+  // Where the executor says what it steps; nullptr: a record of its own.
+  StepRecord* step_record = nullptr;
 };
 
 struct ScheduledComponent {
@@ -60,6 +78,7 @@ struct ScheduledComponent {
   TimeNs period_ns = 0;            // nominal period (rounded); 0: input-triggered
   double rate_hz = 0.0;            // exact rate of a periodic component
   InputBase* trigger = nullptr;    // input-triggered only
+  TimeNs budget_ns = 0;            // a step longer than this is over budget (kWall); 0: none
   std::vector<TopicBuffer*> exported_outputs;  // topics to hand to the transport after a step
 };
 
@@ -69,7 +88,10 @@ struct ExecutorReport {
   std::uint64_t ticks = 0;
   std::uint64_t steps = 0;
   std::uint64_t overruns = 0;
-  bool faulted = false;  // some component returned kError
+  std::uint64_t over_budget = 0;  // steps longer than their component's budget
+  bool faulted = false;  // some component faulted in a step
+  // The first component that faulted in a step, or nullptr.
+  const ComponentInstance* first_fault = nullptr;
   // The component whose StepResult::kFinished ended the run, or nullptr.
   const ComponentInstance* finished_by = nullptr;
   std::vector<std::string> warnings;  // e.g. SCHED_FIFO refused; also logged when they happen
@@ -89,6 +111,9 @@ class Executor {
   ExecutorReport Run();
   // Async-signal-safe: ends Run() after the current tick.
   void RequestStop();
+  bool stop_requested() const { return stop_requested_.load(std::memory_order_relaxed); }
+  const StepRecord& step_record() const { return *record_; }
+  const std::vector<ScheduledComponent>& schedule() const { return components_; }
 
   // For the transport, on the thread on which DDS samples arrived, after queueing them: when the
   // executor is idle in a wall-clock run, runs the ticks they trigger right here (so a reply needs
@@ -100,9 +125,17 @@ class Executor {
  private:
   void RunTick();
   TimeNs DueTime(std::size_t component, std::uint64_t activation) const;
-  bool WaitUntil(TimeNs deadline_ns);  // kWall; false when woken for another reason
+  // The first activation of `component` due after `now_ns`.
+  std::uint64_t FirstActivationAfter(std::size_t component, TimeNs now_ns) const;
+  TimeNs NextTickTime() const;
+  bool WaitUntil(TimeNs deadline_ns);  // false when woken for another reason
   TimeNs WallNow() const;
   void ApplyThreadSettings(ExecutorReport& report);
+  // Counts a step over budget and says so, at most once a second per component.
+  void NoteOverBudget(std::size_t component, std::uint64_t duration_ns, std::uint64_t now_ticks);
+  // Says how many activations were skipped, at most once a second.
+  void NoteOverruns(std::uint64_t missed, std::uint64_t now_ticks);
+  void ReportPendingTimingProblems();
 
   std::vector<ScheduledComponent> components_;
   // Activation k of a periodic component is due at start + round(k * 1e9 / rate): computed from
@@ -111,11 +144,31 @@ class Executor {
   std::vector<TimeNs> next_due_;
   std::vector<std::uint64_t> activations_;
   std::vector<TimeNs> previous_step_;  // -1: never stepped
+  // Over-budget steps not yet reported, per component, and when the last report was.
+  struct BudgetReport {
+    std::uint64_t count = 0;
+    std::uint64_t longest_ns = 0;
+    std::uint64_t reported_ticks = 0;
+    bool ever_reported = false;
+  };
+  std::vector<BudgetReport> budget_reports_;
+  // Skipped activations not yet reported, and the longest step meanwhile.
+  struct OverrunReport {
+    std::uint64_t missed = 0;
+    std::uint64_t reported_ticks = 0;
+    bool ever_reported = false;
+  } overrun_report_;
+  std::uint64_t longest_step_ns_ = 0;  // since the last overrun report
+  std::size_t longest_step_component_ = 0;
   ExecutorOptions options_;
+  StepRecord own_record_;
+  StepRecord* record_ = nullptr;
   TopicTransport* transport_;
   CycleClock cycle_clock_;
   TimeNs& now_ns_;
-  bool import_pending_ = false;  // samples from DDS wait for another tick
+  // Samples from DDS wait for another tick. Like next_due_, only touched by the thread holding
+  // the tick token (busy_).
+  bool import_pending_ = false;
   TimeNs end_ns_ = 0;
   // Held by whichever thread runs ticks (the executor's, or a DDS thread in RunReceivedTicks());
   // acquiring it orders all of the executor's state between the two.
@@ -125,6 +178,7 @@ class Executor {
   void ReleaseTicks() { busy_.store(false, std::memory_order_release); }
   TimeNs start_ns_ = 0;
   TimeNs monotonic_to_graph_ns_ = 0;
+  TimeNs paced_wall_start_ns_ = 0;  // kSimulated with a real-time factor: wall time of start_ns_
   std::atomic<bool> stop_requested_{false};
   int stop_fd_ = -1;   // eventfd written by RequestStop()
   int timer_fd_ = -1;  // absolute-deadline timer (kWall)

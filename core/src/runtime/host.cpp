@@ -1,9 +1,15 @@
 #include "runtime/host.h"
 
+#include <poll.h>
+#include <pthread.h>
+#include <sys/eventfd.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <map>
+#include <thread>
 
 #include "component_access.h"
 #include "log_service.h"
@@ -12,67 +18,105 @@
 namespace plexus::internal {
 
 namespace {
+
+std::atomic<bool> any_host_abandoned{false};
+
 std::string HostName() {
   char name[256] = {};
   gethostname(name, sizeof name - 1);
   return name;
 }
+
+// A component's watchdog time unless the graph sets one: ten budgets, and never less than a
+// second (a loaded machine can stall a healthy step for a good fraction of that).
+TimeNs DefaultWatchdog(TimeNs budget_ns) { return std::max(kNsPerSecond, 10 * budget_ns); }
+
+// After a stop request, a step gets this long before the host gives up on it.
+constexpr TimeNs kStopGrace = kNsPerSecond / 2;
+
 }  // namespace
 
-std::unique_ptr<Host> Host::Create(const graph::GraphSpec& graph,
-                                   const graph::ResolvedGraph& resolved,
-                                   const PluginCatalog& catalog, const RunOptions& options,
-                                   Status& status) {
+bool Host::AnyHostAbandoned() { return any_host_abandoned.load(); }
+
+reflect::Result<std::unique_ptr<Host>> Host::Create(const graph::GraphSpec& graph,
+                                                    const graph::ResolvedGraph& resolved,
+                                                    const PluginCatalog& catalog,
+                                                    const RunOptions& options) {
   return Create(
       graph, resolved,
       [&catalog](const std::string& type_name, const std::string& name) {
         return catalog.Create(type_name, name);
       },
-      options, status);
+      options);
 }
 
-std::unique_ptr<Host> Host::Create(const graph::GraphSpec& graph,
-                                   const graph::ResolvedGraph& resolved,
-                                   const InstanceFactory& make_instance, const RunOptions& options,
-                                   Status& status) {
+reflect::Result<std::unique_ptr<Host>> Host::Create(const graph::GraphSpec& graph,
+                                                    const graph::ResolvedGraph& resolved,
+                                                    const InstanceFactory& make_instance,
+                                                    const RunOptions& options) {
   std::unique_ptr<Host> host(new Host());
   host->options_ = options;
   host->graph_directory_ = std::filesystem::path(graph.file).parent_path().string();
+  host->host_name_ = HostName();
+  host->wake_fd_ = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
 
   for (const graph::ResolvedComponent& component : resolved.components) {
     auto instance = make_instance(component.schema->type_name, component.spec->name);
+    if (!instance.ok()) return instance.status();
     const auto& schemas = component.schema->parameters;
     for (std::size_t i = 0; i < schemas.size(); ++i) {
-      status = instance->SetParameter(schemas[i].name, component.parameter_values[i]);
-      if (!status.ok()) return nullptr;
+      Status status = (*instance)->SetParameter(schemas[i].name, component.parameter_values[i]);
+      if (!status.ok()) return status;
     }
-    host->instances_.push_back(std::move(instance));
+    host->instances_.push_back(std::move(*instance));
   }
+
+  // Step budgets: the graph's, else the period; an input-triggered component gets the host's
+  // shortest period, since a step that long makes the next tick late.
+  TimeNs shortest_period = 0;
+  for (const graph::ResolvedComponent& component : resolved.components) {
+    if (component.rate_hz <= 0) continue;
+    const TimeNs period = SecondsToNs(1.0 / component.rate_hz);
+    if (shortest_period == 0 || period < shortest_period) shortest_period = period;
+  }
+  for (const graph::ResolvedComponent& component : resolved.components) {
+    const TimeNs budget = component.spec->budget_ns.value_or(
+        component.rate_hz > 0 ? SecondsToNs(1.0 / component.rate_hz) : shortest_period);
+    host->budgets_ns_.push_back(budget);
+    host->watchdogs_ns_.push_back(component.spec->watchdog_ns.value_or(DefaultWatchdog(budget)));
+  }
+
   std::vector<const ComponentInstance*> watched;
   for (const auto& instance : host->instances_) watched.push_back(instance.get());
-  auto diagnostics = std::make_unique<ComponentInstance>(
-      nullptr, std::make_unique<DiagnosticsPublisher>(watched, HostName()), "plexus_host",
-      "plexus/Diagnostics");
-  ComponentInstance* diagnostics_instance = diagnostics.get();
-  host->instances_.push_back(std::move(diagnostics));
+  auto add_host_component = [&](std::unique_ptr<Component> component, const char* name,
+                                const char* type) {
+    host->instances_.push_back(std::make_unique<ComponentInstance>(nullptr, std::move(component),
+                                                                   name, type));
+    // The host's own components have no budget; they still get the watchdog.
+    host->budgets_ns_.push_back(0);
+    host->watchdogs_ns_.push_back(DefaultWatchdog(0));
+    return host->instances_.back().get();
+  };
+  ComponentInstance* diagnostics_instance = add_host_component(
+      std::make_unique<DiagnosticsPublisher>(watched, host->budgets_ns_, host->host_name_),
+      "plexus_host", "plexus/Diagnostics");
 
   if (options.dds) {
-    host->bridge_ = DdsBridge::Create(
-        DdsBridgeOptions{.domain_id = options.domain_id, .graph_name = graph.name,
-                         .statistics = options.statistics},
-        status);
-    if (!status.ok()) return nullptr;
-    DdsBridge* bridge = host->bridge_.get();
-    LogService::SetSink([bridge](const LogLine& line) { bridge->PublishLog(line); });
+    auto bridge = DdsBridge::Create(DdsBridgeOptions{
+        .domain_id = options.domain_id, .graph_name = graph.name, .statistics = options.statistics,
+        // Lockstep is not real time: it may wait for the publisher rather than drop samples.
+        .wait_when_full = options.mode == ClockMode::kSimulated});
+    if (!bridge.ok()) return bridge.status();
+    host->bridge_ = std::move(*bridge);
+    DdsBridge* raw_bridge = host->bridge_.get();
+    LogService::SetSink([raw_bridge](const LogLine& line) { raw_bridge->PublishLog(line); });
   }
 
   // Topics, and the ports bound to them.
-  std::map<std::string, TopicBuffer*> topics_by_name;
   auto make_topic = [&](const std::string& name, const TypeSupport& type,
                         const graph::QosSpec& qos) {
     host->topics_.push_back(std::make_unique<TopicBuffer>(
         name, type, static_cast<std::size_t>(qos.depth), &host->now_ns_));
-    topics_by_name[name] = host->topics_.back().get();
     return host->topics_.back().get();
   };
   std::map<std::string, std::size_t> instance_index;
@@ -86,36 +130,54 @@ std::unique_ptr<Host> Host::Create(const graph::GraphSpec& graph,
                                                                               buffer);
     };
     if (topic.writer) {
-      status = connect(*topic.writer);
-      if (!status.ok()) return nullptr;
+      if (Status status = connect(*topic.writer); !status.ok()) return status;
     }
     for (const graph::Endpoint& reader : topic.readers) {
-      status = connect(reader);
-      if (!status.ok()) return nullptr;
+      if (Status status = connect(reader); !status.ok()) return status;
     }
     if (host->bridge_ && topic.exported) {
-      status = topic.writer ? host->bridge_->AddWriter(*buffer, topic.qos)
-                            : host->bridge_->AddReader(*buffer, topic.qos);
-      if (!status.ok()) return nullptr;
+      Status status = topic.writer ? host->bridge_->AddWriter(*buffer, topic.qos)
+                                   : host->bridge_->AddReader(*buffer, topic.qos);
+      if (!status.ok()) return status;
     }
   }
   const graph::QosSpec diagnostics_qos{
       .reliability = graph::Reliability::kReliable,
       .depth = static_cast<int>(std::max<std::size_t>(1, watched.size()))};
-  TopicBuffer* diagnostics_topic = make_topic(
+  host->diagnostics_topic_ = make_topic(
       kDiagnosticsTopic, TypeSupportFor<plexus::msg::ComponentDiagnostics>(), diagnostics_qos);
-  status = diagnostics_instance->Connect("diagnostics", diagnostics_topic);
-  if (!status.ok()) return nullptr;
+  if (Status status = diagnostics_instance->Connect("diagnostics", host->diagnostics_topic_);
+      !status.ok()) {
+    return status;
+  }
   if (host->bridge_) {
-    status = host->bridge_->AddWriter(*diagnostics_topic, diagnostics_qos);
-    if (!status.ok()) return nullptr;
+    if (Status status = host->bridge_->AddWriter(*host->diagnostics_topic_, diagnostics_qos);
+        !status.ok()) {
+      return status;
+    }
+  }
+  if (host->bridge_ && options.mode == ClockMode::kSimulated) {
+    ComponentInstance* clock_instance =
+        add_host_component(std::make_unique<ClockPublisher>(options.real_time_factor),
+                           "plexus_clock", "plexus/Clock");
+    // Only the newest time matters: a tool that falls behind loses old clock samples, and the
+    // lockstep run never waits for them.
+    const graph::QosSpec clock_qos{.reliability = graph::Reliability::kBestEffort, .depth = 1};
+    TopicBuffer* clock_topic =
+        make_topic(kClockTopic, TypeSupportFor<plexus::msg::Clock>(), clock_qos);
+    if (Status status = clock_instance->Connect("clock", clock_topic); !status.ok()) return status;
+    if (Status status = host->bridge_->AddWriter(*clock_topic, clock_qos, {.droppable = true});
+        !status.ok()) {
+      return status;
+    }
   }
 
-  // The schedule: graph order, then the diagnostics publisher (it reports on this tick's steps).
+  // The schedule: graph order, then the host's own components (diagnostics report on this
+  // tick's steps).
   std::vector<ScheduledComponent> schedule;
   for (std::size_t i = 0; i < host->instances_.size(); ++i) {
     ComponentInstance& instance = *host->instances_[i];
-    ScheduledComponent scheduled{.instance = &instance};
+    ScheduledComponent scheduled{.instance = &instance, .budget_ns = host->budgets_ns_[i]};
     const Trigger& trigger = instance.component().trigger();
     if (trigger.kind == Trigger::Kind::kInput) {
       scheduled.trigger = static_cast<InputBase*>(instance.component().FindPort(trigger.input));
@@ -136,10 +198,16 @@ std::unique_ptr<Host> Host::Create(const graph::GraphSpec& graph,
   }
   host->executor_ = std::make_unique<Executor>(
       std::move(schedule),
-      ExecutorOptions{.mode = options.mode, .duration_ns = options.duration_ns,
-                      .priority = graph.executor.priority, .cpus = graph.executor.cpus},
+      ExecutorOptions{.mode = options.mode,
+                      .duration_ns = options.duration_ns,
+                      .priority = graph.executor.priority,
+                      .cpus = graph.executor.cpus,
+                      .on_fault = graph.executor.on_fault == graph::FaultPolicySpec::kStop
+                                      ? FaultPolicy::kStop
+                                      : FaultPolicy::kContinue,
+                      .real_time_factor = options.real_time_factor,
+                      .step_record = options.step_record},
       host->bridge_.get(), &host->now_ns_);
-  status = Status::Ok();
   return host;
 }
 
@@ -149,6 +217,15 @@ Host::~Host() {
     LogService::Flush();  // lines logged during shutdown still reach the log topic
     LogService::SetSink(nullptr);
   }
+  if (abandoned_) {
+    // The stuck step's thread may still use all of it: it is never freed (see host.h).
+    for (auto& instance : instances_) instance.release();
+    for (auto& topic : topics_) topic.release();
+    bridge_.release();
+    executor_.release();
+    return;
+  }
+  if (wake_fd_ >= 0) close(wake_fd_);
 }
 
 TopicBuffer* Host::FindTopic(const std::string& name) const {
@@ -181,9 +258,106 @@ Status Host::Start() {
   return Status::Ok();
 }
 
-ExecutorReport Host::Run() { return executor_->Run(); }
+void Host::Wake() const {
+  const std::uint64_t one = 1;
+  [[maybe_unused]] const ssize_t written = write(wake_fd_, &one, sizeof one);
+}
 
-void Host::Stop() { executor_->RequestStop(); }
+RunReport Host::Run() {
+  // Shared with the executor thread, which outlives the host when its step never returns.
+  struct Outcome {
+    ExecutorReport report;
+    std::atomic<bool> finished{false};
+  };
+  auto outcome = std::make_shared<Outcome>();
+  const StepRecord& record = executor_->step_record();
+  auto watchdog = std::make_unique<StepWatchdog>(
+      record, watchdogs_ns_,
+      [this](std::size_t component, TimeNs elapsed) { OnHungStep(component, elapsed); });
+  std::thread executor_thread([executor = executor_.get(), outcome, wake_fd = wake_fd_] {
+    pthread_setname_np(pthread_self(), "plexus-executor");
+    outcome->report = executor->Run();
+    outcome->finished.store(true, std::memory_order_release);
+    const std::uint64_t one = 1;
+    [[maybe_unused]] const ssize_t written = write(wake_fd, &one, sizeof one);
+  });
+  bool grace_given = false;
+  while (!outcome->finished.load(std::memory_order_acquire) &&
+         hung_.load(std::memory_order_acquire) == nullptr) {
+    if (stop_requested_.load() && !grace_given) {
+      watchdog->Shorten(kStopGrace);
+      grace_given = true;
+    }
+    pollfd wake{.fd = wake_fd_, .events = POLLIN, .revents = 0};
+    poll(&wake, 1, -1);
+    std::uint64_t count = 0;
+    [[maybe_unused]] const ssize_t drained = read(wake_fd_, &count, sizeof count);
+  }
+  if (outcome->finished.load(std::memory_order_acquire)) {
+    executor_thread.join();
+    watchdog.reset();
+    return RunReport{.executor = outcome->report};
+  }
+  // The executor thread is stuck in a step: leave it there (host.h).
+  executor_thread.detach();
+  watchdog.reset();
+  abandoned_ = true;
+  any_host_abandoned.store(true);
+  RunReport report;
+  report.hung = hung_.load();
+  report.executor.start_ns = record.run_start_ns.load(std::memory_order_relaxed);
+  report.executor.end_ns = record.graph_time_ns.load(std::memory_order_relaxed);
+  report.executor.faulted = true;
+  report.executor.first_fault = report.hung;
+  for (const auto& instance : instances_) {
+    report.executor.steps += instance->statistics().step_count.load(std::memory_order_relaxed);
+    report.executor.overruns += instance->statistics().overruns.load(std::memory_order_relaxed);
+  }
+  return report;
+}
+
+void Host::Stop() {
+  stop_requested_.store(true);
+  executor_->RequestStop();
+  Wake();
+}
+
+void Host::PublishSafeValuesNow(const ComponentInstance& instance) {
+  if (!bridge_) return;
+  for (const auto& port : instance.component().ports()) {
+    if (port->schema().direction != PortDirection::kOutput) continue;
+    TopicBuffer* topic = PortAccess::Topic(*port);
+    const void* safe = PortAccess::SafeValue(static_cast<const OutputBase&>(*port));
+    if (topic != nullptr && safe != nullptr) bridge_->WriteNow(*topic, safe);
+  }
+}
+
+void Host::OnHungStep(std::size_t component, TimeNs elapsed_ns) {
+  ComponentInstance& instance = *instances_[component];
+  char reason[sizeof FaultReport::reason];
+  std::snprintf(reason, sizeof reason,
+                "did not return within its watchdog time (%.3f s; it had run %.3f s), so the "
+                "host gave up on it",
+                NsToSeconds(watchdogs_ns_[component]), NsToSeconds(elapsed_ns));
+  const StepRecord& record = executor_->step_record();
+  instance.FaultFromWatchdog(record.graph_time_ns.load(std::memory_order_relaxed), reason);
+  PublishSafeValuesNow(instance);
+  if (bridge_ && diagnostics_topic_ != nullptr) {
+    plexus::msg::ComponentDiagnostics sample = DiagnosticsSampleFor(instance, host_name_);
+    FillDiagnostics(instance, budgets_ns_[component],
+                    record.graph_time_ns.load(std::memory_order_relaxed), sample);
+    bridge_->WriteNow(*diagnostics_topic_, &sample);
+  }
+  Logger("host").Error(
+      "%s; safe values written to DDS: %s. Its thread is stuck in that step, so the host stops: "
+      "the other components are deactivated (a second Ctrl-C ends the process at once)",
+      instance.DescribeFault().c_str(),
+      instance.safe_outputs().empty() ? "none (no output declares one)"
+                                      : instance.safe_outputs().c_str());
+  hung_.store(&instance, std::memory_order_release);
+  executor_->RequestStop();
+  Wake();
+}
 
 void Host::Shutdown() {
   if (shut_down_) return;
@@ -191,7 +365,19 @@ void Host::Shutdown() {
   for (std::size_t i = started_; i-- > 0;) instances_[i]->Deactivate();
   // Safe values written by Deactivate() go out over DDS before the participant goes away.
   if (bridge_) {
-    for (const auto& topic : topics_) bridge_->Export(*topic);
+    const ComponentInstance* hung = hung_.load();
+    for (const auto& topic : topics_) {
+      // What a stuck step wrote after its last export must not follow its safe values.
+      bool written_by_hung = false;
+      if (hung != nullptr) {
+        for (const auto& port : hung->component().ports()) {
+          written_by_hung |= port->schema().direction == PortDirection::kOutput &&
+                             PortAccess::Topic(*port) == topic.get();
+        }
+      }
+      if (!written_by_hung) bridge_->Export(*topic);
+    }
+    if (hung != nullptr) PublishSafeValuesNow(*hung);
     // Losses in the bridge's queues are never silent.
     const std::uint64_t received = bridge_->dropped_received();
     const std::uint64_t sent = bridge_->dropped_sent();
@@ -201,6 +387,8 @@ void Host::Shutdown() {
                          static_cast<unsigned long long>(received),
                          static_cast<unsigned long long>(sent));
     }
+    // Reliable readers get the last samples (the safe values) before the process may end.
+    bridge_->Flush();
   }
   for (std::size_t i = started_; i-- > 0;) instances_[i]->Cleanup();
 }

@@ -6,6 +6,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "runtime/shared_object_file.h"
+
 namespace plexus::internal {
 
 namespace fs = std::filesystem;
@@ -92,6 +94,10 @@ Status PluginCatalog::LoadFile(const std::string& path) {
     return fs::equivalent(p.file, path, error);
   });
   if (already_loaded) return Status::Ok();
+  // A truncated file would kill the process with SIGBUS inside dlopen().
+  if (Status whole = CheckSharedObjectFile(path); !whole.ok()) {
+    return Status::Error("cannot load plugin " + whole.message());
+  }
   // RTLD_LOCAL: two plugins may define the same internal symbols without clashing.
   void* raw = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
   if (raw == nullptr) {
@@ -125,8 +131,14 @@ Status PluginCatalog::LoadFile(const std::string& path) {
                          " but this host with " + PLEXUS_COMPILER_ID +
                          "; rebuild it with the host's compiler");
   }
+  // From here on the plugin's own code runs: every call is a boundary.
   PluginRegistrar registrar;
-  descriptor->register_components(registrar);
+  try {
+    descriptor->register_components(registrar);
+  } catch (...) {
+    return Status::Error("plugin " + path + " was refused: registering its components threw " +
+                         DescribeCurrentException());
+  }
 
   LoadedPlugin plugin{.file = path, .name = descriptor->plugin_name,
                       .version = descriptor->plugin_version, .compiler = descriptor->compiler,
@@ -140,8 +152,13 @@ Status PluginCatalog::LoadFile(const std::string& path) {
       return Status::Error("component type \"" + type.name + "\" is defined twice: in " +
                            plugins_[existing->second.plugin].file + " and in " + path);
     }
-    std::unique_ptr<Component> sample = type.create();
-    schemas.push_back(graph::ComponentSchema::Of(*sample, type.description, path));
+    try {
+      std::unique_ptr<Component> sample = type.create();
+      schemas.push_back(graph::ComponentSchema::Of(*sample, type.description, path));
+    } catch (...) {
+      return Status::Error("plugin " + path + " was refused: the constructor of component type \"" +
+                           type.name + "\" threw " + DescribeCurrentException());
+    }
     schemas.back().type_name = type.name;
   }
   const std::size_t plugin_index = plugins_.size();
@@ -168,12 +185,34 @@ const LoadedPlugin* PluginCatalog::PluginOf(std::string_view type_name) const {
   return it == types_.end() ? nullptr : &plugins_[it->second.plugin];
 }
 
-std::unique_ptr<ComponentInstance> PluginCatalog::Create(const std::string& type_name,
-                                                         const std::string& name) const {
+reflect::Result<std::unique_ptr<ComponentInstance>> PluginCatalog::Create(
+    const std::string& type_name, const std::string& name) const {
   const TypeEntry& entry = types_.at(type_name);
   const LoadedPlugin& plugin = plugins_[entry.plugin];
-  return std::make_unique<ComponentInstance>(plugin.library, plugin.types[entry.type].create(),
-                                             name, type_name);
+  std::unique_ptr<Component> component;
+  try {
+    component = plugin.types[entry.type].create();
+  } catch (...) {
+    return Status::Error("component \"" + name + "\" (" + type_name + "): its constructor threw " +
+                         DescribeCurrentException());
+  }
+  return std::make_unique<ComponentInstance>(plugin.library, std::move(component), name,
+                                             type_name);
+}
+
+Status PluginCatalog::CheckParameters(std::string_view type_name,
+                                      const std::vector<ParameterValue>& values) const {
+  const TypeEntry* entry = nullptr;
+  if (const auto found = types_.find(type_name); found != types_.end()) entry = &found->second;
+  if (entry == nullptr) return Status::Ok();  // an unknown type is the validator's to report
+  auto instance = Create(std::string(type_name), "check");
+  if (!instance.ok()) return instance.status();
+  const auto& schemas = entry->schema.parameters;
+  for (std::size_t i = 0; i < schemas.size() && i < values.size(); ++i) {
+    Status set = (*instance)->SetParameter(schemas[i].name, values[i]);
+    if (!set.ok()) return set;
+  }
+  return (*instance)->CheckParameters();
 }
 
 }  // namespace plexus::internal

@@ -23,7 +23,7 @@ class ErasedOutput final : public OutputBase {
   }
 
  private:
-  bool WriteSafeValue() override { return false; }
+  const void* SafeValue() const override { return nullptr; }
 };
 
 namespace {

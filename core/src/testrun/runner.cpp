@@ -384,31 +384,35 @@ bool TestBuild::Run(const RunSettings& settings, Recording& recording) {
                                      .dds = false,
                                      .seed = test_.seed.value_or(graph.seed.value_or(0)),
                                      .output_directory = settings.output_directory};
-  const auto make_instance = [this](const std::string& type, const std::string& name) {
+  const auto make_instance = [this](const std::string& type, const std::string& name)
+      -> reflect::Result<std::unique_ptr<internal::ComponentInstance>> {
     const auto instrument = instruments_.find(name);
     if (instrument == instruments_.end()) return plugins_.Create(type, name);
     return std::make_unique<internal::ComponentInstance>(nullptr, std::move(instrument->second),
                                                          name, type);
   };
-  Status status = Status::Ok();
-  std::unique_ptr<internal::Host> host =
-      internal::Host::Create(graph, *resolved_, make_instance, options, status);
-  if (!host) {
-    Error(test_.graph_where, "the graph could not be built: " + status.message());
+  auto created = internal::Host::Create(graph, *resolved_, make_instance, options);
+  if (!created.ok()) {
+    Error(test_.graph_where, "the graph could not be built: " + created.message());
     return false;
   }
+  std::unique_ptr<internal::Host> host = std::move(*created);
   for (const auto& instance : host->instances()) {
     if (const auto monitor = monitors_.find(instance->name()); monitor != monitors_.end()) {
       monitor->second->Watch(*instance);
     }
   }
-  status = host->Start();
-  if (!status.ok()) {
+  if (Status status = host->Start(); !status.ok()) {
     Error(test_.graph_where, "the run did not start: " + status.message());
     return false;
   }
-  const internal::ExecutorReport report = host->Run();
+  const internal::RunReport run = host->Run();
   host->Shutdown();
+  if (run.hung != nullptr) {
+    Error(test_.graph_where, "the run was given up: " + run.hung->DescribeFault());
+    return false;
+  }
+  const internal::ExecutorReport& report = run.executor;
   // Times since the start of the run, as the test file gives them.
   const TimeNs start = report.start_ns;
   recording.end_ns = report.end_ns - start;

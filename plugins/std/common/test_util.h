@@ -113,6 +113,17 @@ class CapturedLog {
     std::lock_guard lock(mutex_);
     return lines_;
   }
+  // The lines of one source: a component's own, without the host's report of its fault.
+  std::vector<std::string> Lines(const std::string& source) {
+    std::vector<std::string> from_source;
+    for (std::string& line : Lines()) {
+      const std::size_t level_end = line.find(' ');
+      if (line.compare(level_end + 1, source.size() + 1, source + ":") == 0) {
+        from_source.push_back(std::move(line));
+      }
+    }
+    return from_source;
+  }
 
  private:
   std::mutex mutex_;

@@ -117,7 +117,7 @@ TEST_F(FirstOrderPlantTest, ErrorMessagesFaultWhenTimeDoesNotAdvance) {
   EXPECT_EQ(harness_.Step(5'000'000), StepResult::kOk);
   EXPECT_EQ(harness_.Step(5'000'000), StepResult::kError);
   EXPECT_EQ(harness_.State(), "fault");
-  EXPECT_THAT(log.Lines(), ElementsAre("ERROR under_test: time did not advance since the previous "
+  EXPECT_THAT(log.Lines("under_test"), ElementsAre("ERROR under_test: time did not advance since the previous "
                                        "step (dt = 0 ns)"));
 }
 

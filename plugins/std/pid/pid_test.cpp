@@ -309,7 +309,7 @@ TEST_F(PidTest, ErrorMessagesRefuseNegativeOrNonFiniteGainsOnTheInput) {
   harness_.Feed("gains", Gains(1, -0.5, 0));
   test::CapturedLog log;
   EXPECT_EQ(harness_.Step(0), StepResult::kError);
-  EXPECT_THAT(log.Lines(), ElementsAre("ERROR under_test: gains input refused: kp 1, ki -0.5, kd 0 "
+  EXPECT_THAT(log.Lines("under_test"), ElementsAre("ERROR under_test: gains input refused: kp 1, ki -0.5, kd 0 "
                                        "(each must be finite and >= 0)"));
 }
 
@@ -322,7 +322,7 @@ TEST(PidGainsInput, FaultsWhenGainsArriveWhileAScheduleSetsThem) {
   harness.Feed("gains", Gains(1, 1, 0));
   test::CapturedLog log;
   EXPECT_EQ(harness.Step(kPeriodNs), StepResult::kError);
-  EXPECT_THAT(log.Lines(), ElementsAre("ERROR under_test: a sample on the gains input, but schedule "
+  EXPECT_THAT(log.Lines("under_test"), ElementsAre("ERROR under_test: a sample on the gains input, but schedule "
                                        "is fuzzy: one of them must set the gains (unbind gains, or "
                                        "set schedule none)"));
 }
@@ -346,7 +346,7 @@ TEST_F(PidTest, ErrorMessagesFaultOnANonFiniteInput) {
   EXPECT_EQ(harness_.Step(kPeriodNs), StepResult::kError);
   EXPECT_EQ(harness_.State(), "fault");
   EXPECT_EQ(Command(), 0.0);  // the safe value
-  EXPECT_THAT(log.Lines(), ElementsAre("ERROR under_test: input is not finite: reference 1, "
+  EXPECT_THAT(log.Lines("under_test"), ElementsAre("ERROR under_test: input is not finite: reference 1, "
                                        "measurement nan, feedforward 0"));
 }
 
@@ -356,7 +356,7 @@ TEST_F(PidTest, ErrorMessagesFaultWhenTimeDoesNotAdvance) {
   StepAt(0.02, 1.0, 0.0);
   harness_.Feed("measurement", Sample(0.0));
   EXPECT_EQ(harness_.Step(SecondsToNs(0.02)), StepResult::kError);
-  EXPECT_THAT(log.Lines(), ElementsAre(HasSubstr("time did not advance")));
+  EXPECT_THAT(log.Lines("under_test"), ElementsAre(HasSubstr("time did not advance")));
 }
 
 TEST_F(PidTest, LifecycleActivationResetsTheIntegrator) {

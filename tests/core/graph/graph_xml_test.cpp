@@ -164,7 +164,7 @@ TEST(LoadGraphTextTest, ReportsUnknownAttributesWithTheValidOnes) {
   <component name="pid" type="std/Pid" rat="100"/>
 </graph>)"),
               ElementsAre("graph.xml:2: error: unknown attribute \"rat\" on <component>; did you "
-                          "mean \"rate\"? valid attributes: name, type, rate"));
+                          "mean \"rate\"? valid attributes: name, type, rate, budget_ms, watchdog_ms"));
   EXPECT_THAT(
       Errors(R"(<graph nmae="g" colour="red">
   <topic name="t" qos="fast"/>
@@ -180,9 +180,9 @@ TEST(LoadGraphTextTest, ReportsUnknownAttributesWithTheValidOnes) {
                   "graph.xml:1: error: unknown attribute \"colour\" on <graph>; valid attributes: "
                   "name, domain, seed",
                   "graph.xml:2: error: unknown attribute \"qos\" on <topic>; valid attributes: "
-                  "name, reliability, depth, deadline_ms, export",
+                  "name, reliability, depth, deadline_ms, liveliness_ms, export",
                   "graph.xml:3: error: unknown attribute \"affinity\" on <executor>; valid "
-                  "attributes: priority, cpus",
+                  "attributes: priority, cpus, on_fault",
                   "graph.xml:4: error: unknown attribute \"optional\" on <include>; valid "
                   "attributes: file",
                   HasSubstr("graph.xml:4: error: cannot read included file \"x.xml\" (x.xml): "),

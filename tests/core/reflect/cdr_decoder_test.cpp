@@ -56,6 +56,10 @@ plexus::msg::ComponentDiagnostics MakeDiagnostics() {
   diagnostics.last_step_ns(2500);
   diagnostics.max_step_ns(9000);
   diagnostics.overruns(3);
+  diagnostics.budget_ns(10'000'000);
+  diagnostics.over_budget(2);
+  diagnostics.held(true);
+  diagnostics.held_by("measurement (topic plant_output)");
   return diagnostics;
 }
 
@@ -256,7 +260,12 @@ TEST(CdrEncoderTest, GeneratedCodeReadsWhatTheEncoderWrites) {
                               {"state", Text("STATE_ACTIVE")},
                               {"step_count", Uint(1000)},
                               {"last_step_ns", Uint(2500)},
-                              {"max_step_ns", Int(9000)}});
+                              {"max_step_ns", Int(9000)},
+                              {"budget_ns", Uint(10'000'000)},
+                              {"over_budget", Uint(2)},
+                              {"held", Bool(true)},
+                              {"held_by", Text("measurement (topic plant_output)")},
+                              {"fault", Text("")}});
   Result<Bytes> encoded =
       EncodeSample(LinkedType("plexus::msg::ComponentDiagnostics"), diagnostics);
   ASSERT_TRUE(encoded.ok()) << encoded.message();

@@ -66,7 +66,8 @@ void ExpectPlexusMessages(const TypeRegistry& registry) {
   ASSERT_NE(diagnostics, nullptr);
   EXPECT_THAT(MemberNamesOf(*diagnostics),
               ElementsAre("header", "host", "component_name", "component_type", "state",
-                          "step_count", "last_step_ns", "max_step_ns", "overruns"));
+                          "step_count", "last_step_ns", "max_step_ns", "overruns", "budget_ns",
+                          "over_budget", "held", "held_by", "fault"));
   EXPECT_FALSE(diagnostics->members[0].key);
   EXPECT_TRUE(diagnostics->members[1].key);
   EXPECT_TRUE(diagnostics->members[2].key);

@@ -42,47 +42,101 @@ constexpr const char* kLoop = R"(<graph name="loop">
   </component>
 </graph>)";
 
+// Counts the heap allocations of the thread that steps it, from its first step to its latest:
+// the executor's thread, which runs every component of the graph in turn (it steps first in
+// each tick, being first in the file and without inputs).
+class AllocationProbe final : public Component {
+ public:
+  AllocationProbe() { SetPeriodicTrigger(1000.0); }
+  StepResult Step(const StepContext&) override {
+    const std::uint64_t now = plexus::testing::ThreadAllocationCount();
+    if (!started_) first_ = now;
+    started_ = true;
+    latest_ = now;
+    return StepResult::kOk;
+  }
+  bool started() const { return started_; }
+  std::uint64_t allocations() const { return latest_ - first_; }
+
+ private:
+  bool started_ = false;
+  std::uint64_t first_ = 0;
+  std::uint64_t latest_ = 0;
+};
+
+constexpr const char* kProbeType = "test/AllocationProbe";
+
+// The plugins' types and the probe's.
+class WithProbe final : public graph::ComponentCatalog {
+ public:
+  explicit WithProbe(const PluginCatalog& plugins) : plugins_(plugins) {
+    AllocationProbe prototype;
+    schema_ = graph::ComponentSchema::Of(prototype, "counts allocations", "(host_test)");
+    schema_.type_name = kProbeType;
+  }
+  const graph::ComponentSchema* Find(std::string_view type) const override {
+    return type == kProbeType ? &schema_ : plugins_.Find(type);
+  }
+  std::vector<std::string> TypeNames() const override { return plugins_.TypeNames(); }
+
+ private:
+  const PluginCatalog& plugins_;
+  graph::ComponentSchema schema_;
+};
+
 struct BuiltHost {
   PluginCatalog catalog{std::vector<std::string>{PLEXUS_BUILD_PLUGIN_DIR}};
   graph::LoadedGraph loaded;
   graph::ValidationResult validation;
+  AllocationProbe* probe = nullptr;
   std::unique_ptr<Host> host;
 };
 
-std::unique_ptr<BuiltHost> Build(const RunOptions& options) {
+// The loop, with the allocation probe first when `probed`.
+std::unique_ptr<BuiltHost> Build(const RunOptions& options, bool probed = false) {
   auto built = std::make_unique<BuiltHost>();
   built->catalog.LoadAll();
-  built->loaded = graph::LoadGraphText(kLoop, "loop.xml");
+  std::string text = kLoop;
+  if (probed) {
+    text.insert(text.find('\n') + 1,
+                std::string("  <component name=\"probe\" type=\"") + kProbeType + "\"/>\n");
+  }
+  built->loaded = graph::LoadGraphText(text, "loop.xml");
   EXPECT_TRUE(built->loaded.errors.empty());
-  built->validation = graph::ValidateGraph(built->loaded.graph, built->catalog);
+  const WithProbe catalog(built->catalog);
+  built->validation = graph::ValidateGraph(built->loaded.graph, catalog);
   EXPECT_TRUE(built->validation.errors.empty())
       << (built->validation.errors.empty() ? "" : built->validation.errors[0].ToString());
-  Status status = Status::Ok();
-  built->host = Host::Create(built->loaded.graph, *built->validation.graph, built->catalog,
-                             options, status);
-  EXPECT_TRUE(status.ok()) << status.message();
+  const Host::InstanceFactory make_instance = [&](const std::string& type, const std::string& name)
+      -> reflect::Result<std::unique_ptr<ComponentInstance>> {
+    if (type != kProbeType) return built->catalog.Create(type, name);
+    auto probe = std::make_unique<AllocationProbe>();
+    built->probe = probe.get();
+    return std::make_unique<ComponentInstance>(nullptr, std::move(probe), name, type);
+  };
+  auto host = Host::Create(built->loaded.graph, *built->validation.graph, make_instance, options);
+  EXPECT_TRUE(host.ok()) << host.message();
+  built->host = std::move(*host);
   EXPECT_TRUE(built->host->Start().ok());
   return built;
 }
 
 TEST(Host, StepsAllocateNothingAfterActivationInProcess) {
   auto built = Build({.mode = ClockMode::kSimulated, .duration_ns = 20 * kNsPerSecond,
-                      .dds = false});
-  plexus::testing::AllocationScope scope;
-  const ExecutorReport report = built->host->Run();
-  const std::uint64_t allocations = scope.allocations();
-  EXPECT_EQ(report.steps, 20u * (100 + 100 + 1000 + 100 + 100) + 20u);
-  EXPECT_EQ(allocations, 0u);
+                      .dds = false}, /*probed=*/true);
+  const ExecutorReport report = built->host->Run().executor;
+  ASSERT_TRUE(built->probe->started());
+  EXPECT_EQ(built->probe->allocations(), 0u);
+  EXPECT_EQ(report.steps, 20u * (1000 + 100 + 100 + 1000 + 100 + 100) + 20u);
 }
 
 TEST(Host, StepsAndDdsExportAllocateNothingAfterActivation) {
   auto built = Build({.mode = ClockMode::kSimulated, .duration_ns = 20 * kNsPerSecond,
-                      .domain_id = 63, .dds = true});
+                      .domain_id = 63, .dds = true}, /*probed=*/true);
   // Every topic is exported; Fast DDS' write() allocates, so it must not run on this thread.
-  plexus::testing::AllocationScope scope;
   built->host->Run();
-  const std::uint64_t allocations = scope.allocations();
-  EXPECT_EQ(allocations, 0u) << "allocations on the executor thread with DDS export";
+  ASSERT_TRUE(built->probe->started());
+  EXPECT_EQ(built->probe->allocations(), 0u) << "allocations on the executor thread with DDS export";
 }
 
 TEST(Host, PublishesDiagnosticsOncePerSecondOfGraphTime) {

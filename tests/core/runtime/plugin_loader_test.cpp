@@ -146,7 +146,7 @@ TEST(PluginLoader, AnInstanceKeepsItsLibraryLoadedAfterTheCatalogIsGone) {
   {
     PluginCatalog catalog(std::vector<std::string>{PluginDir("test_good")});
     catalog.LoadAll();
-    instance = catalog.Create("test/Constant", "constant");
+    instance = catalog.Create("test/Constant", "constant").value();
   }
   void* handle = dlopen(PluginFile("test_good").c_str(), RTLD_NOW | RTLD_NOLOAD);
   EXPECT_NE(handle, nullptr) << "the plugin was unloaded while its instance lives";

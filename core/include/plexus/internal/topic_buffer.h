@@ -62,6 +62,11 @@ class TopicBuffer {
   // Graph time at which sample `sequence` was written (received, for a topic fed by DDS).
   TimeNs WriteTime(std::uint64_t sequence) const { return write_times_[sequence % depth_]; }
 
+  // For a topic fed by DDS: its writer was lost (liveliness, unmatched) or missed the topic's
+  // deadline, and no sample came since. Set and cleared by the host on the executor thread.
+  bool source_lost() const { return source_lost_; }
+  void set_source_lost(bool lost) { source_lost_ = lost; }
+
  private:
   void* SlotAt(std::uint64_t sequence) {
     return storage_.get() + (sequence % depth_) * stride_;
@@ -75,6 +80,7 @@ class TopicBuffer {
   std::unique_ptr<std::byte[]> storage_;
   std::unique_ptr<TimeNs[]> write_times_;
   std::uint64_t written_ = 0;
+  bool source_lost_ = false;
 };
 
 }  // namespace plexus::internal

@@ -1,0 +1,51 @@
+// The supervisor's DDS side: a participant of its own and, for every exported output of the
+// supervised host that declares a safe value, a writer with the topic's QoS that stays disabled
+// (nothing new shows up among the topic's writers while the host lives) until the host dies.
+// Then Publish() enables them all and writes the safe values, again and again for a while, so
+// that readers that match the new writers late, or read best effort, get them too.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "graph/graph_spec.h"
+#include "plexus/status.h"
+#include "plexus/type_support.h"
+#include "reflect/result.h"
+
+namespace plexus::internal {
+
+struct StandbyTopic {
+  std::string name;
+  const TypeSupport* type = nullptr;
+  graph::QosSpec qos;
+  const void* safe_value = nullptr;  // of `type`; must outlive the StandbyWriters
+};
+
+struct StandbyReport {
+  std::string topic;
+  int readers = 0;            // readers matched when publishing ended
+  bool acknowledged = false;  // reliable: every matched reader acknowledged the safe value
+};
+
+class StandbyWriters {
+ public:
+  static reflect::Result<std::unique_ptr<StandbyWriters>> Create(int domain_id,
+                                                                 const std::string& graph_name,
+                                                                 std::vector<StandbyTopic> topics);
+  ~StandbyWriters();
+  StandbyWriters(const StandbyWriters&) = delete;
+  StandbyWriters& operator=(const StandbyWriters&) = delete;
+
+  // Enables the writers and writes every safe value every 10 ms for `repeat_ns`, then waits
+  // (at most a second) until reliable readers acknowledged it.
+  std::vector<StandbyReport> Publish(TimeNs repeat_ns);
+
+ private:
+  struct Impl;
+  explicit StandbyWriters(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace plexus::internal
