@@ -19,6 +19,14 @@ target_compile_definitions(fault_test PRIVATE
   PLEXUS_THROWING_CONSTRUCTOR_PLUGIN_FILE="$<TARGET_FILE:test_throwing_constructor>")
 add_dependencies(fault_test test_misbehaving test_throwing_constructor plexus_cli plexus_std)
 
+plexus_test(dds_peers_test SOURCES dds_peers_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp")
+target_compile_definitions(dds_peers_test PRIVATE
+  PLEXUS_MISBEHAVING_PLUGIN_FILE="$<TARGET_FILE:test_misbehaving>")
+add_dependencies(dds_peers_test test_misbehaving plexus_cli plexus_std)
+
+plexus_test(sim_time_test SOURCES sim_time_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp")
+add_dependencies(sim_time_test plexus_cli plexus_std)
+
 plexus_test(plexus_cli_test
   SOURCES plexus_cli_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp")
 target_compile_definitions(plexus_cli_test PRIVATE

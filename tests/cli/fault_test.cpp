@@ -321,5 +321,92 @@ TEST(Faults, ASecondCtrlCEndsTheProcessAtOnce) {
   EXPECT_THAT(ended.err, HasSubstr("plexus: second interrupt: exiting at once"));
 }
 
+// A host that runs until a value > 0 arrives on "in", then crashes as `how` says; an echo of
+// "out" that has seen its normal values. The host is `plexus run`'s supervisor process.
+struct CrashingHost {
+  CrashingHost(const TemporaryDirectory& directory, const std::string& how,
+               const std::string& domain, const std::vector<std::string>& extra_arguments = {})
+      : host([&] {
+          std::vector<std::string> argv = {
+              kPlexus, "run",
+              WriteGraph(directory, {{"call", "step"}, {"how", how}, {"when", "on_input"}}),
+              "--domain", domain, "--plugin", kMisbehaving, "--output-dir", directory.str()};
+          argv.insert(argv.end(), extra_arguments.begin(), extra_arguments.end());
+          return argv;
+        }()),
+        echo({kPlexus, "topic", "echo", "out", "--domain", domain, "--field", "value"}),
+        domain_(domain) {}
+
+  // Waits until the echo reads the host, then makes the host crash.
+  ::testing::AssertionResult Crash() {
+    if (!echo.WaitForStdout("---", 60s)) return ::testing::AssertionFailure() << echo.err();
+    const ProcessResult pub = RunProcess({kPlexus, "topic", "pub", "in", "plexus::msg::Scalar",
+                                          "{value: 1}", "--once", "--domain", domain_});
+    if (pub.exit_code != 0) return ::testing::AssertionFailure() << pub.err;
+    return ::testing::AssertionSuccess();
+  }
+
+  ChildProcess host;
+  ChildProcess echo;
+  std::string domain_;
+};
+
+TEST(Faults, TheSupervisorPublishesTheSafeValuesOfAHostThatCrashed) {
+  const struct {
+    const char* how;
+    int signal;
+    const char* domain;
+  } crashes[] = {{"segfault", SIGSEGV, "161"}, {"abort", SIGABRT, "162"}, {"kill", SIGKILL, "163"}};
+  for (const auto& crash : crashes) {
+    SCOPED_TRACE(crash.how);
+    TemporaryDirectory directory;
+    CrashingHost crashing(directory, crash.how, crash.domain);
+    ASSERT_TRUE(crashing.Crash());
+    EXPECT_TRUE(crashing.echo.WaitForStdout("-1.0\n", 30s)) << crashing.echo.out();
+    const ProcessResult ended = crashing.host.Wait(30s);
+    EXPECT_EQ(ended.exit_code, 128 + crash.signal) << ended.err;
+    EXPECT_THAT(ended.err, HasSubstr("died of signal " + std::to_string(crash.signal) + " (" +
+                                     strsignal(crash.signal) +
+                                     ") while component \"bad\" (test/Misbehaving) was in "
+                                     "Step() "));
+    EXPECT_THAT(ended.err, HasSubstr("the supervisor published the declared safe values on DDS, "
+                                     "first "));
+    EXPECT_THAT(ended.err, HasSubstr(" ms after it saw the host die: out (1 reader, "
+                                     "acknowledged)"));
+  }
+}
+
+TEST(Faults, WithoutASupervisorACrashedHostLeavesItsReadersWithTheLastValue) {
+  TemporaryDirectory directory;
+  CrashingHost crashing(directory, "segfault", "164", {"--no-supervisor"});
+  ASSERT_TRUE(crashing.Crash());
+  const ProcessResult ended = crashing.host.Wait(30s);
+  EXPECT_EQ(ended.signal, SIGSEGV);
+  EXPECT_THAT(ended.err, Not(HasSubstr("supervisor")));
+  crashing.echo.Signal(SIGINT);
+  EXPECT_THAT(crashing.echo.Wait(30s).out, Not(HasSubstr("-1.0")));
+}
+
+TEST(Faults, TheSupervisorsStandbyWritersStayOutOfSightWhileTheHostLives) {
+  TemporaryDirectory directory;
+  const std::string domain = "165";
+  ChildProcess host({kPlexus, "run", WriteGraph(directory, {}), "--domain", domain, "--plugin",
+                     kMisbehaving, "--output-dir", directory.str()});
+  ChildProcess echo({kPlexus, "topic", "echo", "out", "--domain", domain, "--field", "value"});
+  ASSERT_TRUE(echo.WaitForStdout("---", 60s)) << echo.err();
+  const ProcessResult info = RunProcess(
+      {kPlexus, "topic", "info", "out", "--domain", domain, "--expect", "writers==1"});
+  EXPECT_EQ(info.exit_code, 0) << info.out << info.err;
+  const ProcessResult nodes = RunProcess({kPlexus, "node", "list", "--domain", domain, "--expect",
+                                          "plexus_hosts==1"});
+  EXPECT_EQ(nodes.exit_code, 0) << nodes.out << nodes.err;
+  EXPECT_THAT(nodes.out, HasSubstr("plexus/faulty/supervisor"));
+  // A host that ends in order has written its safe values itself: the supervisor stays quiet.
+  host.Signal(SIGINT);
+  const ProcessResult ended = host.Wait(30s);
+  EXPECT_EQ(ended.exit_code, 0) << ended.err;
+  EXPECT_THAT(ended.err, Not(HasSubstr("supervisor")));
+}
+
 }  // namespace
 }  // namespace plexus

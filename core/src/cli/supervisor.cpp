@@ -130,22 +130,24 @@ int Supervisor::Supervise(pid_t host) {
                    : WIFSIGNALED(status) ? 128 + WTERMSIG(status)
                                          : 1;
   if (page_->phase.load() == static_cast<int>(HostPhase::kShutDown)) return code;
-  std::string published = "no standby writers";
-  if (standby.ok()) {
-    const std::vector<internal::StandbyReport> reports = (*standby)->Publish(kRepeatSafeValues);
-    published.clear();
-    for (const internal::StandbyReport& report : reports) {
-      published += (published.empty() ? "" : ", ") + report.topic + " (" +
-                   std::to_string(report.readers) + " reader" + (report.readers == 1 ? "" : "s") +
-                   (report.acknowledged ? ", acknowledged" : "") + ")";
-    }
+  if (!standby.ok()) {
+    std::fprintf(stderr, "plexus: %s; there was no supervisor to publish its safe values\n",
+                 DescribeDeath(host, status).c_str());
+    return code;
+  }
+  const internal::StandbyOutcome outcome = (*standby)->Publish(kRepeatSafeValues);
+  std::string published;
+  for (const internal::StandbyReport& report : outcome.topics) {
+    published += (published.empty() ? "" : ", ") + report.topic + " (" +
+                 std::to_string(report.readers) + " reader" + (report.readers == 1 ? "" : "s") +
+                 (report.acknowledged ? ", acknowledged" : "") + ")";
   }
   const double reaction_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - died).count();
+      std::chrono::duration<double, std::milli>(outcome.first_written - died).count();
   std::fprintf(stderr,
-               "plexus: %s; the supervisor published the declared safe values on DDS: %s "
-               "(done %.0f ms after the host died)\n",
-               DescribeDeath(host, status).c_str(), published.c_str(), reaction_ms);
+               "plexus: %s; the supervisor published the declared safe values on DDS, first "
+               "%.1f ms after it saw the host die: %s\n",
+               DescribeDeath(host, status).c_str(), reaction_ms, published.c_str());
   return code;
 }
 

@@ -50,7 +50,9 @@ ParticipantInfo DescribeParticipant(const rtps::ParticipantProxyData& data) {
   const auto identity =
       internal::ParsePlexusIdentity(std::string(user_data.begin(), user_data.end()));
   if (identity.count("plexus") != 0) {
-    info.plexus = true;
+    const auto role = identity.find("role");
+    info.supervisor = role != identity.end() && role->second == internal::kRoleSupervisor;
+    info.plexus = !info.supervisor;
     if (auto it = identity.find("graph"); it != identity.end()) info.graph = it->second;
     if (auto it = identity.find("host"); it != identity.end()) info.host = it->second;
     if (auto it = identity.find("pid"); it != identity.end()) info.pid = std::atoi(it->second.c_str());

@@ -38,6 +38,9 @@ struct ParticipantInfo {
   int pid = 0;          // 0: unknown
   std::string graph;    // the graph a Plexus host runs; empty for other applications
   bool plexus = false;  // a Plexus host
+  // The supervisor of a Plexus host (the `plexus run` process that forked it): its writers
+  // appear only when the host has died, to publish its safe values.
+  bool supervisor = false;
 };
 
 enum class EndpointKind { kWriter, kReader };

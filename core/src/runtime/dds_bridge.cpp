@@ -246,6 +246,10 @@ struct DdsBridge::Impl {
     void on_liveliness_changed(dds::DataReader*,
                                const dds::LivelinessChangedStatus& status) override {
       const std::string peer = impl->peers.Describe(status.last_publication_handle);
+      Logger("dds").Debug("topic \"%s\": liveliness of %s: %d alive (%+d), %d not alive (%+d)",
+                          topic->name().c_str(), peer.c_str(), status.alive_count,
+                          status.alive_count_change, status.not_alive_count,
+                          status.not_alive_count_change);
       if (status.alive_count_change < 0 && status.alive_count == 0) {
         lost.store(true, std::memory_order_release);
         Logger("dds").Warn("topic \"%s\": its writer in %s lost its liveliness (no sign of life "

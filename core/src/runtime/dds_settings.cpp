@@ -134,7 +134,8 @@ std::unique_ptr<dds::TopicDataType> MakeTopicDataType(const TypeSupport& type) {
 
 dds::DomainParticipantQos ParticipantQos(const std::string& graph_name, const char* role) {
   dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
-  qos.name("plexus/" + graph_name);
+  const bool supervisor = std::string(role) == kRoleSupervisor;
+  qos.name("plexus/" + graph_name + (supervisor ? "/supervisor" : ""));
   qos.transport().use_builtin_transports = false;
   qos.transport().user_transports.push_back(
       std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());

@@ -21,7 +21,7 @@ namespace plexus::internal {
 // a plain type lets Fast DDS 2.9 switch on data sharing by itself.
 std::unique_ptr<eprosima::fastdds::dds::TopicDataType> MakeTopicDataType(const TypeSupport& type);
 
-// A participant named "plexus/<graph>" that says who it is in its user data (dds_identity.h,
+// A participant named "plexus/<graph>" ("plexus/<graph>/supervisor") that says who it is in its user data (dds_identity.h,
 // `role` is kRoleHost or kRoleSupervisor), on UDPv4 only: SHM-only readers stalled under
 // overload, and on loopback the default transports were faster at the median but worse at p99.
 eprosima::fastdds::dds::DomainParticipantQos ParticipantQos(const std::string& graph_name,

@@ -77,24 +77,28 @@ reflect::Result<std::unique_ptr<StandbyWriters>> StandbyWriters::Create(
   return std::unique_ptr<StandbyWriters>(new StandbyWriters(std::move(impl)));
 }
 
-std::vector<StandbyReport> StandbyWriters::Publish(TimeNs repeat_ns) {
+StandbyOutcome StandbyWriters::Publish(TimeNs repeat_ns) {
   using Clock = std::chrono::steady_clock;
   for (Impl::Writer& writer : impl_->writers) writer.writer->enable();
+  StandbyOutcome outcome;
   const Clock::time_point repeat_until = Clock::now() + std::chrono::nanoseconds(repeat_ns);
+  bool first = true;
   do {
     for (Impl::Writer& writer : impl_->writers) {
       writer.writer->write(const_cast<void*>(writer.topic.safe_value));
     }
+    if (first) outcome.first_written = Clock::now();
+    first = false;
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   } while (Clock::now() < repeat_until);
   const Clock::time_point ack_deadline = Clock::now() + std::chrono::seconds(1);
-  std::vector<StandbyReport> reports;
+  std::vector<StandbyReport>& reports = outcome.topics;
   for (Impl::Writer& writer : impl_->writers) {
     StandbyReport report{.topic = writer.topic.name};
     dds::PublicationMatchedStatus matched;
     writer.writer->get_publication_matched_status(matched);
     report.readers = matched.current_count;
-    if (writer.topic.qos.reliability == graph::Reliability::kReliable) {
+    if (writer.topic.qos.reliability == graph::Reliability::kReliable && report.readers > 0) {
       const auto left =
           std::chrono::duration_cast<std::chrono::nanoseconds>(ack_deadline - Clock::now());
       report.acknowledged =
@@ -103,7 +107,7 @@ std::vector<StandbyReport> StandbyWriters::Publish(TimeNs repeat_ns) {
     }
     reports.push_back(std::move(report));
   }
-  return reports;
+  return outcome;
 }
 
 }  // namespace plexus::internal

@@ -5,6 +5,7 @@
 // that readers that match the new writers late, or read best effort, get them too.
 #pragma once
 
+#include <chrono>
 #include <memory>
 #include <string>
 #include <vector>
@@ -29,6 +30,11 @@ struct StandbyReport {
   bool acknowledged = false;  // reliable: every matched reader acknowledged the safe value
 };
 
+struct StandbyOutcome {
+  std::chrono::steady_clock::time_point first_written;  // all safe values, the first time
+  std::vector<StandbyReport> topics;
+};
+
 class StandbyWriters {
  public:
   static reflect::Result<std::unique_ptr<StandbyWriters>> Create(int domain_id,
@@ -40,7 +46,7 @@ class StandbyWriters {
 
   // Enables the writers and writes every safe value every 10 ms for `repeat_ns`, then waits
   // (at most a second) until reliable readers acknowledged it.
-  std::vector<StandbyReport> Publish(TimeNs repeat_ns);
+  StandbyOutcome Publish(TimeNs repeat_ns);
 
  private:
   struct Impl;
