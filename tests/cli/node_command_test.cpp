@@ -27,8 +27,9 @@ const std::string kExample = std::string(PLEXUS_SOURCE_DIR) + "/configs/examples
 
 TEST(NodeList, ShowsHostsAndPlainDdsApplicationsWithTheirProcesses) {
   TemporaryDirectory output;
+  // Without a supervisor, the process started here is the host that node list shows.
   ChildProcess host({kPlexus, "run", kExample, "--domain", "80", "--duration", "60",
-                     "--output-dir", output.str()});
+                     "--output-dir", output.str(), "--no-supervisor"});
   ChildProcess peer({kPeer, "publish", "--domain", "80", "--topic", "readings", "--rate", "5", "--count", "1000000"});
   ProcessResult list = RunProcess({kPlexus, "node", "list", "--domain", "80", "--timeout", "20",
                                    "--expect", "participants>=2", "--expect", "plexus_hosts>=1"});

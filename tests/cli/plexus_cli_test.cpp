@@ -156,6 +156,26 @@ TEST(PlexusCli, SetOverridesAParameterFromTheCommandLine) {
   EXPECT_THAT(good.out, HasSubstr("3.5"));
 }
 
+TEST(PlexusCli, CheckRunsEveryCheckAComponentMakesOnItsParameters) {
+  // What configure refuses, check refuses first, with the place (here the command line).
+  const ProcessResult limits =
+      RunProcess({kPlexus, "check", kExample, "--set", "controller.output_min=5", "--set",
+                  "controller.output_max=-5"});
+  EXPECT_EQ(limits.exit_code, 1);
+  EXPECT_THAT(limits.err, HasSubstr("command line: error: component \"controller\" (std/Pid): "
+                                    "output_min (5) must be less than output_max (-5)"));
+  const ProcessResult schedule =
+      RunProcess({kPlexus, "check", kExample, "--set", "controller.schedule=fuzzy"});
+  EXPECT_EQ(schedule.exit_code, 1);
+  EXPECT_THAT(schedule.err, HasSubstr("closed_loop.xml:17: error: component \"controller\" "
+                                      "(std/Pid): schedule_bounds: a gain schedule needs at least "
+                                      "two bounds (one subrange), not 0"));
+  const ProcessResult run = RunProcess({kPlexus, "run", kExample, "--sim", "--duration", "1",
+                                        "--no-dds", "--set", "controller.schedule=fuzzy"});
+  EXPECT_EQ(run.exit_code, 1);
+  EXPECT_THAT(run.err, HasSubstr("nothing was run"));
+}
+
 TEST(PlexusCli, TwoLockstepRunsWriteIdenticalFiles) {
   TemporaryDirectory first;
   TemporaryDirectory second;

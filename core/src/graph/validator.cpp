@@ -231,6 +231,7 @@ class Validator {
   void CheckParameters(Node& node) {
     const ComponentSpec& spec = *node.spec;
     const ComponentSchema& schema = *node.schema;
+    const std::size_t errors_before = errors_.size();
     // The last setting of each name wins (files in order, then --set); earlier ones are not
     // checked, since an override is how one replaces a bad value.
     std::vector<const ParameterSetting*> last_settings;
@@ -274,6 +275,25 @@ class Validator {
       if (!parameter.doc.empty()) message += ": " + parameter.doc;
       Error(spec.where, message + ")");
     }
+    if (errors_.size() == errors_before) CheckComponentsOwnRules(node, last_settings);
+  }
+
+  // The component's own checks of the values (Component::CheckParameters), so that a graph
+  // that checks clean never fails at configure for its parameters. The error points at the line
+  // that set the parameter its message starts with, else at the component.
+  void CheckComponentsOwnRules(const Node& node,
+                               const std::vector<const ParameterSetting*>& settings) {
+    const Status status = catalog_.CheckParameters(node.schema->type_name, node.parameter_values);
+    if (status.ok()) return;
+    const std::string& message = status.message();
+    const std::size_t name_end = message.find_first_not_of(
+        "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_");
+    const std::string first_word = message.substr(0, name_end);
+    SourceLocation where = node.spec->where;
+    for (const ParameterSetting* setting : settings) {
+      if (setting->name == first_word) where = setting->where;
+    }
+    Error(where, Describe(*node.spec) + ": " + message);
   }
 
   void UnknownParameter(const ComponentSpec& spec, const ComponentSchema& schema,

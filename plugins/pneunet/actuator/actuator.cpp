@@ -76,12 +76,19 @@ Actuator::Actuator()
   SetPeriodicTrigger(kDefaultRateHz);
 }
 
+std::optional<std_blocks::PiecewiseLinear> Actuator::MakeSensor(std::string& error) const {
+  return std_blocks::PiecewiseLinear::Create(sensor_angles_, sensor_resistances_, "sensor_angles",
+                                             "sensor_resistances", error);
+}
+
+Status Actuator::CheckParameters() const {
+  std::string error;
+  return MakeSensor(error) ? Status::Ok() : Status::Error(error);
+}
+
 Status Actuator::Configure(const ConfigureContext& context) {
   std::string error;
-  std::vector<double> angles = sensor_angles_;
-  std::vector<double> resistances = sensor_resistances_;
-  sensor_ = std_blocks::PiecewiseLinear::Create(std::move(angles), std::move(resistances),
-                                                "sensor_angles", "sensor_resistances", error);
+  sensor_ = MakeSensor(error);
   if (!sensor_) return Status::Error(error);
   seed_ = context.seed;
   return Status::Ok();

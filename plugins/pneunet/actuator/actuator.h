@@ -25,6 +25,7 @@ class Actuator final : public Component {
 
   Actuator();
 
+  Status CheckParameters() const override;
   Status Configure(const ConfigureContext& context) override;
   Status Activate() override;
   StepResult Step(const StepContext& context) override;
@@ -80,6 +81,10 @@ class Actuator final : public Component {
 
   Plant plant_;
   State state_;
+  // The flex sensor's table the parameters describe, or why there is none (the one reading of
+  // them, for CheckParameters() and Configure()).
+  std::optional<std_blocks::PiecewiseLinear> MakeSensor(std::string& error) const;
+
   std::optional<std_blocks::PiecewiseLinear> sensor_;
   std_blocks::SeededRandom random_;
   std::uint64_t seed_ = 0;

@@ -76,21 +76,31 @@ FlexCalibration::FlexCalibration()
   SetInputTrigger("resistance");
 }
 
-Status FlexCalibration::Configure(const ConfigureContext& context) {
-  std::string error;
+Status FlexCalibration::CheckParameters() const {
   const bool inline_table = !resistances_.empty() || !angles_.empty();
   if (inline_table == !table_file_.empty()) {
-    return Status::Error(inline_table ? "give the table once: resistances and angles, or "
-                                        "table_file, not both"
+    return Status::Error(inline_table ? "table_file: give the table once: resistances and "
+                                        "angles, or table_file, not both"
                                       : "no calibration table: set resistances and angles, or "
                                         "table_file");
   }
-  if (inline_table) {
-    table_ = std_blocks::PiecewiseLinear::Create(resistances_, angles_, "resistances", "angles",
-                                                 error);
-  } else {
+  // A table file is read at configure; an inline table is a parameter.
+  std::string error;
+  if (inline_table &&
+      !std_blocks::PiecewiseLinear::Create(resistances_, angles_, "resistances", "angles", error)) {
+    return Status::Error(error);
+  }
+  return Status::Ok();
+}
+
+Status FlexCalibration::Configure(const ConfigureContext& context) {
+  std::string error;
+  if (!table_file_.empty()) {
     const std::filesystem::path file = std::filesystem::path(context.graph_directory) / table_file_;
     table_ = ReadCalibrationTable(file.lexically_normal().string(), error);
+  } else {
+    table_ = std_blocks::PiecewiseLinear::Create(resistances_, angles_, "resistances", "angles",
+                                                 error);
   }
   if (!table_) return Status::Error(error);
   return Status::Ok();

@@ -20,6 +20,7 @@ class FlexCalibration final : public Component {
  public:
   FlexCalibration();
 
+  Status CheckParameters() const override;
   Status Configure(const ConfigureContext& context) override;
   StepResult Step(const StepContext& context) override;
 

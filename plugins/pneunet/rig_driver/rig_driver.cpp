@@ -105,12 +105,17 @@ RigDriver::RigDriver()
 
 RigDriver::~RigDriver() { StopLink(); }
 
+Status RigDriver::CheckParameters() const {
+  if (device_.empty()) return Status::Error("device is empty: name the board's serial device");
+  speed_t speed{};
+  return std_blocks::ResolveChoice("baud", baud_, kBaudRates, speed);
+}
+
 Status RigDriver::Configure(const ConfigureContext& context) {
   if (context.simulated) {
     return Status::Error("talks to the real rig, which a lockstep (--sim) run cannot wait for; "
                          "simulate the rig with pneunet/Actuator instead");
   }
-  if (device_.empty()) return Status::Error("device is empty: name the board's serial device");
   if (Status status = std_blocks::ResolveChoice("baud", baud_, kBaudRates, speed_); !status.ok()) {
     return status;
   }

@@ -30,6 +30,7 @@ class RigDriver final : public Component {
   RigDriver();
   ~RigDriver() override;
 
+  Status CheckParameters() const override;
   Status Configure(const ConfigureContext& context) override;
   Status Activate() override;
   StepResult Step(const StepContext& context) override;

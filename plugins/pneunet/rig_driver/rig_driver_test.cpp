@@ -125,7 +125,7 @@ TEST_F(RigDriverTest, RefusesLockstepRunsAndAnEmptyDevice) {
   ComponentHarness unnamed(std::make_unique<RigDriver>());
   ASSERT_TRUE(unnamed.Set("device", "").ok());
   EXPECT_THAT(unnamed.Configure().message(),
-              HasSubstr("configure failed: device is empty: name the board's serial device"));
+              HasSubstr("parameters refused: device is empty: name the board's serial device"));
 }
 
 TEST_F(RigDriverTest, StreamsReadingsAsResistancesWithoutFaults) {

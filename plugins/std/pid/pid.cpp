@@ -84,10 +84,11 @@ Pid::Pid()
   SetPeriodicTrigger(kDefaultRateHz);
 }
 
-Status Pid::Configure(const ConfigureContext&) {
-  PidLaw::Options options{.limits = {.min = output_min_, .max = output_max_},
-                          .derivative_filter_time_constant = derivative_filter_time_constant_,
-                          .back_calculation_gain = back_calculation_gain_};
+Status Pid::ReadSettings(Settings& settings) const {
+  settings.options = {.limits = {.min = output_min_, .max = output_max_},
+                      .derivative_filter_time_constant = derivative_filter_time_constant_,
+                      .back_calculation_gain = back_calculation_gain_};
+  PidLaw::Options& options = settings.options;
   if (Status s = RequireLess("output_min", output_min_, "output_max", output_max_); !s.ok()) {
     return s;
   }
@@ -107,13 +108,11 @@ Status Pid::Configure(const ConfigureContext&) {
         "back_calculation (it is " +
         FormatParameterValue(back_calculation_gain_) + ")");
   }
-  if (Status s = ConfigureSchedule(); !s.ok()) return s;
-  law_ = PidLaw(options);
-  return Status::Ok();
+  return ReadSchedule(settings.schedule);
 }
 
-Status Pid::ConfigureSchedule() {
-  gain_schedule_.reset();
+Status Pid::ReadSchedule(std::optional<GainSchedule>& gain_schedule) const {
+  gain_schedule.reset();
   Schedule schedule = Schedule::kNone;
   if (Status s = ResolveChoice("schedule", schedule_, kSchedule, schedule); !s.ok()) return s;
 
@@ -149,11 +148,24 @@ Status Pid::ConfigureSchedule() {
                 .kd = kd_schedule_.empty() ? 0.0 : kd_schedule_[j]};
   }
   Status status = Status::Ok();
-  gain_schedule_ = GainSchedule::Create(schedule == Schedule::kPiecewise
-                                            ? GainSchedule::Interpolation::kPiecewiseConstant
-                                            : GainSchedule::Interpolation::kPiecewiseLinear,
-                                        schedule_bounds_, std::move(gains), status);
+  gain_schedule = GainSchedule::Create(schedule == Schedule::kPiecewise
+                                           ? GainSchedule::Interpolation::kPiecewiseConstant
+                                           : GainSchedule::Interpolation::kPiecewiseLinear,
+                                       schedule_bounds_, std::move(gains), status);
   if (!status.ok()) return Status::Error("schedule_bounds: " + status.message());
+  return Status::Ok();
+}
+
+Status Pid::CheckParameters() const {
+  Settings settings;
+  return ReadSettings(settings);
+}
+
+Status Pid::Configure(const ConfigureContext&) {
+  Settings settings;
+  if (Status s = ReadSettings(settings); !s.ok()) return s;
+  law_ = PidLaw(settings.options);
+  gain_schedule_ = std::move(settings.schedule);
   return Status::Ok();
 }
 

@@ -37,12 +37,20 @@ class Pid final : public Component {
 
   Pid();
 
+  Status CheckParameters() const override;
   Status Configure(const ConfigureContext& context) override;
   Status Activate() override;
   StepResult Step(const StepContext& context) override;
 
  private:
-  Status ConfigureSchedule();
+  // What the parameters make: the law's options and, with a schedule, the gain schedule.
+  struct Settings {
+    PidLaw::Options options;
+    std::optional<GainSchedule> schedule;
+  };
+  // The one reading of the parameters, for CheckParameters() and Configure().
+  Status ReadSettings(Settings& settings) const;
+  Status ReadSchedule(std::optional<GainSchedule>& gain_schedule) const;
 
   const double& kp_;
   const double& ki_;

@@ -74,7 +74,8 @@ CoordinateDescentTuner::CoordinateDescentTuner()
   SetPeriodicTrigger(kDefaultRateHz);
 }
 
-Status CoordinateDescentTuner::Configure(const ConfigureContext& context) {
+Status CoordinateDescentTuner::ReadOptions(std::uint64_t seed,
+                                           CoordinateDescent::Options& options) const {
   const std::size_t n = initial_gains_.empty() ? random_low_.size() : initial_gains_.size();
   for (const auto& [name, values] : {std::pair{"random_low", &random_low_},
                                      std::pair{"random_high", &random_high_},
@@ -85,13 +86,23 @@ Status CoordinateDescentTuner::Configure(const ConfigureContext& context) {
   if (!initial_step_.empty() && initial_step_.size() != n) {
     return Status::Error(Sizes("initial_step", initial_step_.size(), n));
   }
-  options_ = CoordinateDescent::Options{.stop_threshold = stop_threshold_,
-                                        .max_iterations = max_iterations_};
-  CoordinateDescent::Randomize(options_, random_low_, random_high_, random_max_step_,
-                               context.seed);
-  if (!initial_gains_.empty()) options_.initial = initial_gains_;
-  if (!initial_step_.empty()) options_.initial_step = initial_step_;
-  if (Status status = CoordinateDescent::Check(options_); !status.ok()) return status;
+  options = CoordinateDescent::Options{.stop_threshold = stop_threshold_,
+                                       .max_iterations = max_iterations_};
+  CoordinateDescent::Randomize(options, random_low_, random_high_, random_max_step_, seed);
+  if (!initial_gains_.empty()) options.initial = initial_gains_;
+  if (!initial_step_.empty()) options.initial_step = initial_step_;
+  return CoordinateDescent::Check(options);
+}
+
+Status CoordinateDescentTuner::CheckParameters() const {
+  // The random start depends on the run's seed, but whether it is valid does not: the ranges
+  // decide (CoordinateDescent::Randomize draws within them).
+  CoordinateDescent::Options options;
+  return ReadOptions(0, options);
+}
+
+Status CoordinateDescentTuner::Configure(const ConfigureContext& context) {
+  if (Status status = ReadOptions(context.seed, options_); !status.ok()) return status;
   trace_path_ =
       (std::filesystem::path(context.output_directory) / trace_file_).lexically_normal().string();
   return Status::Ok();

@@ -28,12 +28,16 @@ class CoordinateDescentTuner final : public Component {
 
   CoordinateDescentTuner();
 
+  Status CheckParameters() const override;
   Status Configure(const ConfigureContext& context) override;
   Status Activate() override;
   StepResult Step(const StepContext& context) override;
   void Deactivate() override;
 
  private:
+  // The search's options the parameters and `seed` make (the one reading of the parameters,
+  // for CheckParameters() and Configure()).
+  Status ReadOptions(std::uint64_t seed, CoordinateDescent::Options& options) const;
   // Where the experiment in progress is.
   struct Experiment {
     TimeNs start_ns = 0;        // start of its rest

@@ -480,6 +480,71 @@ TEST(ValidateGraphTest, ReportsBadCommandLineValuesAtTheCommandLine) {
                           "test/Source, nearest first: amplitude (real, V), waveform (enum)"));
 }
 
+// The component's own rules: a catalog whose test/Limits needs lower < upper, as a plugin's
+// CheckParameters() would say.
+class LimitsCatalog final : public ComponentCatalog {
+ public:
+  LimitsCatalog() {
+    Limits prototype;
+    internal::ComponentAccess::SetIdentity(prototype, "", "test/Limits");
+    schema_ = ComponentSchema::Of(prototype, "test component", "libtest.so");
+  }
+  const ComponentSchema* Find(std::string_view type_name) const override {
+    return type_name == "test/Limits" ? &schema_ : nullptr;
+  }
+  std::vector<std::string> TypeNames() const override { return {"test/Limits"}; }
+  Status CheckParameters(std::string_view, const std::vector<ParameterValue>& values) const override {
+    const double lower = std::get<double>(values[0]);
+    const double upper = std::get<double>(values[1]);
+    if (lower == upper) return Status::Error("the limits are equal");
+    if (lower > upper) {
+      return Status::Error("upper (" + FormatParameterValue(upper) +
+                           ") must be greater than lower (" + FormatParameterValue(lower) + ")");
+    }
+    return Status::Ok();
+  }
+
+ private:
+  class Limits final : public NoStep {
+   public:
+    Limits() { SetPeriodicTrigger(10.0); }
+
+   private:
+    const double& lower_ = DeclareReal("lower", {.default_value = 0.0});
+    const double& upper_ = DeclareReal("upper", {.default_value = 1.0});
+  };
+  ComponentSchema schema_;
+};
+
+TEST(ValidateGraphTest, RunsTheComponentsOwnParameterChecksAtTheLineThatSetTheParameter) {
+  const LimitsCatalog catalog;
+  const auto check = [&](const std::string& graph, const std::vector<std::string>& overrides) {
+    LoadedGraph loaded = LoadGraphText(graph, "graph.xml");
+    ApplyOverrides(overrides, loaded);
+    return CheckLoaded(std::move(loaded), catalog)->errors;
+  };
+  const std::string graph = R"(<graph>
+  <component name="limits" type="test/Limits">
+    <param name="lower" value="5"/>
+    <param name="upper" value="-5"/>
+  </component>
+</graph>)";
+  EXPECT_THAT(check(graph, {}),
+              ElementsAre("graph.xml:4: error: component \"limits\" (test/Limits): upper (-5) "
+                          "must be greater than lower (5)"));
+  EXPECT_THAT(check(graph, {"limits.upper=6"}), IsEmpty());
+  EXPECT_THAT(check(graph, {"limits.upper=-6"}),
+              ElementsAre("command line: error: component \"limits\" (test/Limits): upper (-6) "
+                          "must be greater than lower (5)"));
+  // A message that names no parameter points at the component.
+  EXPECT_THAT(check(graph, {"limits.upper=5"}),
+              ElementsAre("graph.xml:2: error: component \"limits\" (test/Limits): the limits "
+                          "are equal"));
+  // Values that fail their declared checks are reported as such, without the component's rules.
+  EXPECT_THAT(check(graph, {"limits.upper=high"}),
+              ElementsAre(HasSubstr("parameter \"upper\": ")));
+}
+
 // ---- Triggers and rates ----
 
 TEST(ValidateGraphTest, RefusesARateOnAnInputTriggeredComponent) {
