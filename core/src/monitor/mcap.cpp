@@ -289,6 +289,15 @@ Status ParseStatistics(FieldReader& in, McapStatistics& statistics) {
   return in.status();
 }
 
+// A ChunkIndex record up to where its chunk is, which is all reading needs of it.
+Status ParseChunkIndex(FieldReader& in, ChunkIndex& index) {
+  index.message_start_time = in.Read<std::uint64_t>("message_start_time");
+  index.message_end_time = in.Read<std::uint64_t>("message_end_time");
+  index.chunk_start_offset = in.Read<std::uint64_t>("chunk_start_offset");
+  index.chunk_length = in.Read<std::uint64_t>("chunk_length");
+  return in.status();
+}
+
 // A read-only file descriptor.
 class File {
  public:
@@ -339,15 +348,21 @@ class File {
 // messages, in and out of chunks, and the Schemas and Channels it meets, until DataEnd. Up to
 // `limit` (where the summary starts, or the file ends); when `tolerate_cut` (the file has no
 // Footer), a record that does not fit ends the walk quietly and cut_reason() says where.
+// `chunk_index` (the summary's, by chunk_start_offset; nullptr without a usable summary) says
+// where the chunks are: a record that overlaps one is damage. With `skip_damaged`, damage is
+// skipped up to the next chunk (McapReaderOptions).
 class DataWalker {
  public:
   DataWalker(const File& file, const std::string& name, std::uint64_t limit, bool tolerate_cut,
-             Definitions& definitions)
+             Definitions& definitions, const std::vector<ChunkIndex>* chunk_index,
+             bool skip_damaged)
       : file_(file),
         name_(name),
         limit_(limit),
         tolerate_cut_(tolerate_cut),
         definitions_(definitions),
+        chunk_index_(chunk_index),
+        skip_damaged_(skip_damaged),
         data_crc_(Crc32(0, kMagic)) {}
 
   // Reads the Header, which must be the first record; a file cut inside it has no messages.
@@ -368,11 +383,19 @@ class DataWalker {
   }
 
   reflect::Result<const McapMessage*> Next() {
-    if (!failure_.ok()) return failure_;
-    if (done_) return nullptr;
-    reflect::Result<const McapMessage*> message = Advance();
-    if (!message.ok()) failure_ = message.status();
-    return message;
+    for (;;) {
+      if (!failure_.ok()) return failure_;
+      if (done_) return nullptr;
+      reflect::Result<const McapMessage*> message = Advance();
+      if (message.ok()) return message;
+      // Damage is skipped; a file that cannot be read is not damage.
+      if (skip_damaged_ && !read_failed_) {
+        SkipDamage(message.message());
+        continue;
+      }
+      failure_ = message.status();
+      return message;
+    }
   }
 
   const std::string& profile() const { return profile_; }
@@ -382,12 +405,22 @@ class DataWalker {
   std::uint32_t chunk_count() const { return chunk_count_; }
   std::uint32_t attachment_count() const { return attachment_count_; }
   std::uint32_t metadata_count() const { return metadata_count_; }
+  const std::vector<McapSkipped>& skipped() const { return skipped_; }
 
  private:
   struct Prefix {
     std::uint64_t offset;
     std::uint8_t opcode;
     std::uint64_t length;
+  };
+
+  // The record being read, for skipping it when it is damaged.
+  struct Reading {
+    std::uint64_t offset = 0;          // the record, in or out of a chunk
+    std::optional<std::uint64_t> end;  // where the walk can go on after it, once known
+    bool in_chunk = false;             // a Chunk, or a record inside one
+    bool inner = false;                // inside a chunk (which opened: its CRC checked)
+    std::uint64_t chunk_position = 0;  // inside a chunk: where the record is in its records
   };
 
   std::string Label(const Prefix& prefix) const {
@@ -397,11 +430,15 @@ class DataWalker {
   reflect::Result<const McapMessage*> Advance() {
     for (;;) {
       if (chunk_position_ < chunk_records_.size()) {
+        reading_ = {chunk_records_offset_ + chunk_position_, position_, true, true,
+                    chunk_position_};
         reflect::Result<bool> got_message = ReadChunkRecord();
         if (!got_message.ok()) return got_message.status();
         if (*got_message) return &message_;
         continue;
       }
+      // A chunk index says which records are chunks; without one, the opcode does.
+      reading_ = {position_, std::nullopt, IndexedChunkAt(position_) != nullptr, false, 0};
       std::optional<Prefix> prefix;
       Status status = ReadPrefix(prefix);
       if (!status.ok()) return status;
@@ -409,6 +446,10 @@ class DataWalker {
         done_ = true;
         return nullptr;
       }
+      reading_.end = position_;
+      status = CheckAgainstChunkIndex(*prefix);
+      if (!status.ok()) return status;
+      if (prefix->opcode != kMessageIndex) counting_.reset();
       switch (prefix->opcode) {
         case kDataEnd:
           status = ReadDataEnd(*prefix);
@@ -419,6 +460,8 @@ class DataWalker {
         case kSchema:
         case kChannel:
         case kChunk: {
+          if (prefix->opcode == kMessage) status = CheckMessageOutsideChunks(*prefix);
+          if (!status.ok()) return status;
           status = ReadContent(*prefix);
           if (!status.ok()) return status;
           FieldReader in(content_, prefix->offset + kRecordPrefixSize, Label(*prefix));
@@ -430,6 +473,11 @@ class DataWalker {
           if (*got_message) return &message_;
           break;
         }
+        case kMessageIndex:
+          // Those of a skipped chunk count its messages; others are only hashed.
+          status = counting_ ? CountSkippedMessages(*prefix) : HashSkipped(*prefix);
+          if (!status.ok()) return status;
+          break;
         default:
           // Indexes, attachments, metadata and opcodes of later versions: only hashed (the
           // spec says readers skip unknown records).
@@ -458,13 +506,19 @@ class DataWalker {
                  Bytes(remaining) + ", inside its opcode and length");
     }
     std::array<std::uint8_t, kRecordPrefixSize> bytes;
-    Status status = file_.ReadAt(position_, bytes, name_);
+    Status status = Read(position_, bytes);
     if (!status.ok()) return status;
     Prefix read{position_, bytes[0], LoadLittle(bytes.data() + 1, 8)};
+    if (chunk_index_ == nullptr && read.opcode == kChunk) reading_.in_chunk = true;
     remaining -= kRecordPrefixSize;
     if (read.length > remaining) {
-      return Cut(RecordLabel(read.offset, read.opcode) + " claims " + Bytes(read.length) +
-                 ", but only " + Bytes(remaining) + " remain");
+      std::string why = RecordLabel(read.offset, read.opcode) + " claims " + Bytes(read.length) +
+                        ", but only " + Bytes(remaining) + " remain";
+      // In a cut file, an intact chunk after it shows that this is damage, not the cut.
+      if (skip_damaged_ && tolerate_cut_ && NextChunk(read.offset) < limit_) {
+        return Status::Error(name_ + ": " + why);
+      }
+      return Cut(why);
     }
     crc_before_record_ = data_crc_;
     data_crc_ = Crc32(data_crc_, bytes);
@@ -482,8 +536,15 @@ class DataWalker {
 
   Status ReadContent(const Prefix& prefix) {
     content_.resize(prefix.length);
-    Status status = file_.ReadAt(prefix.offset + kRecordPrefixSize, content_, name_);
+    Status status = Read(prefix.offset + kRecordPrefixSize, content_);
     if (status.ok()) data_crc_ = Crc32(data_crc_, content_);
+    return status;
+  }
+
+  // The file's bytes; a failure is not damage, and is not skipped.
+  Status Read(std::uint64_t offset, std::span<std::uint8_t> out) {
+    Status status = file_.ReadAt(offset, out, name_);
+    if (!status.ok()) read_failed_ = true;
     return status;
   }
 
@@ -492,7 +553,7 @@ class DataWalker {
     for (std::uint64_t done = 0; done < prefix.length;) {
       std::uint64_t size = std::min<std::uint64_t>(block.size(), prefix.length - done);
       std::span<std::uint8_t> bytes(block.data(), size);
-      Status status = file_.ReadAt(prefix.offset + kRecordPrefixSize + done, bytes, name_);
+      Status status = Read(prefix.offset + kRecordPrefixSize + done, bytes);
       if (!status.ok()) return status;
       data_crc_ = Crc32(data_crc_, bytes);
       done += size;
@@ -502,15 +563,19 @@ class DataWalker {
 
   Status ReadDataEnd(const Prefix& prefix) {
     content_.resize(prefix.length);
-    Status status = file_.ReadAt(prefix.offset + kRecordPrefixSize, content_, name_);
+    Status status = Read(prefix.offset + kRecordPrefixSize, content_);
     if (!status.ok()) return status;
     FieldReader in(content_, prefix.offset + kRecordPrefixSize, Label(prefix));
     std::uint32_t expected = in.Read<std::uint32_t>("data_section_crc");
     if (!in.ok()) return in.status();
-    if (expected != 0 && expected != crc_before_record_) {
-      return Status::Error(Label(prefix) + ": data_section_crc is " + Hex(expected, 8) +
-                           ", but the data section before it hashes to " +
-                           Hex(crc_before_record_, 8));
+    // After a skip, the data section's CRC cannot match: it only confirms the damage.
+    if (expected != 0 && skipped_.empty() && expected != crc_before_record_) {
+      Status mismatch =
+          Status::Error(Label(prefix) + ": data_section_crc is " + Hex(expected, 8) +
+                        ", but the data section before it hashes to " + Hex(crc_before_record_, 8));
+      if (!skip_damaged_) return mismatch;
+      // Every chunk's CRC checked: the damage is outside them, and cost no message in them.
+      skipped_.push_back({prefix.offset, 0, false, 0, mismatch.message()});
     }
     return Status::Ok();
   }
@@ -594,11 +659,258 @@ class DataWalker {
     return ReadDefinitionOrMessage(opcode, in, offset);
   }
 
+  // A Message outside the chunks has no CRC of its own: it is given only once the data section
+  // hashes to its data_section_crc, checked ahead at the first one (a damaged opcode can make a
+  // Message of another record).
+  Status CheckMessageOutsideChunks(const Prefix& prefix) {
+    if (!outside_messages_checked_) {
+      outside_messages_checked_ = true;
+      outside_messages_ = CheckDataSectionCrc();
+    }
+    if (outside_messages_.ok()) return Status::Ok();
+    return Status::Error(Label(prefix) +
+                         ": a message outside the chunks, which only the data "
+                         "section's CRC covers, and " +
+                         outside_messages_.message());
+  }
+
+  // Hashes the data section up to its DataEnd record and compares. Without a DataEnd (a cut
+  // file), or with a data_section_crc of 0, there is nothing to compare with.
+  Status CheckDataSectionCrc() {
+    std::uint32_t crc = Crc32(0, kMagic);
+    std::array<std::uint8_t, 1 << 16> block;
+    for (std::uint64_t at = kMagic.size(); limit_ - at >= kRecordPrefixSize;) {
+      std::span<std::uint8_t> prefix(block.data(), kRecordPrefixSize);
+      Status status = Read(at, prefix);
+      if (!status.ok()) return status;
+      const std::uint8_t opcode = prefix[0];
+      const std::uint64_t length = LoadLittle(prefix.data() + 1, 8);
+      // A record that does not fit: the walk says where, when it gets there.
+      if (length > limit_ - at - kRecordPrefixSize) return Status::Ok();
+      if (opcode == kDataEnd && length >= 4) {
+        std::span<std::uint8_t> field(block.data(), 4);
+        status = Read(at + kRecordPrefixSize, field);
+        if (!status.ok()) return status;
+        const auto expected = static_cast<std::uint32_t>(LoadLittle(field.data(), 4));
+        if (expected == 0 || expected == crc) return Status::Ok();
+        return Status::Error("the " + RecordLabel(at, kDataEnd) + " has a data_section_crc of " +
+                             Hex(expected, 8) + ", but the data section hashes to " + Hex(crc, 8));
+      }
+      for (std::uint64_t done = 0; done < kRecordPrefixSize + length;) {
+        std::span<std::uint8_t> bytes(
+            block.data(), std::min<std::uint64_t>(block.size(), kRecordPrefixSize + length - done));
+        status = Read(at + done, bytes);
+        if (!status.ok()) return status;
+        crc = Crc32(crc, bytes);
+        done += bytes.size();
+      }
+      at += kRecordPrefixSize + length;
+    }
+    return Status::Ok();
+  }
+
+  // The chunk the summary's index lists at `offset`, if any.
+  const ChunkIndex* IndexedChunkAt(std::uint64_t offset) const {
+    if (chunk_index_ == nullptr) return nullptr;
+    auto found = std::lower_bound(
+        chunk_index_->begin(), chunk_index_->end(), offset,
+        [](const ChunkIndex& index, std::uint64_t at) { return index.chunk_start_offset < at; });
+    return found != chunk_index_->end() && found->chunk_start_offset == offset ? &*found : nullptr;
+  }
+
+  // A record that the summary's chunk index contradicts: one that overlaps an indexed chunk
+  // without being it (a damaged length led here), or an indexed chunk whose opcode or length the
+  // damage changed.
+  Status CheckAgainstChunkIndex(const Prefix& prefix) const {
+    if (chunk_index_ == nullptr) return Status::Ok();
+    const std::uint64_t end = prefix.offset + kRecordPrefixSize + prefix.length;
+    auto overlapped = std::lower_bound(chunk_index_->begin(), chunk_index_->end(), prefix.offset,
+                                       [](const ChunkIndex& index, std::uint64_t at) {
+                                         return index.chunk_start_offset + index.chunk_length <= at;
+                                       });
+    if (overlapped == chunk_index_->end() || overlapped->chunk_start_offset >= end) {
+      return Status::Ok();
+    }
+    if (overlapped->chunk_start_offset != prefix.offset) {
+      return Status::Error(
+          Label(prefix) + " (" + Bytes(end - prefix.offset) + ") overlaps the chunk at byte " +
+          std::to_string(overlapped->chunk_start_offset) + " that the summary's chunk index lists");
+    }
+    if (prefix.opcode != kChunk || end - prefix.offset != overlapped->chunk_length) {
+      return Status::Error(Label(prefix) + " is " + Bytes(end - prefix.offset) +
+                           ", but the summary's chunk index has a chunk of " +
+                           Bytes(overlapped->chunk_length) + " here");
+    }
+    return Status::Ok();
+  }
+
+  // Where the walk goes on after damage at `offset`: the next chunk after it (from the chunk
+  // index, else the next Chunk record whose length and CRC check), or limit_ when none is left.
+  std::uint64_t NextChunk(std::uint64_t offset) {
+    if (chunk_index_ != nullptr) {
+      auto next = std::upper_bound(
+          chunk_index_->begin(), chunk_index_->end(), offset,
+          [](std::uint64_t at, const ChunkIndex& index) { return at < index.chunk_start_offset; });
+      return next != chunk_index_->end() ? next->chunk_start_offset : limit_;
+    }
+    std::array<std::uint8_t, 1 << 16> block;
+    for (std::uint64_t at = offset + 1; at < limit_;) {
+      std::span<std::uint8_t> bytes(block.data(),
+                                    std::min<std::uint64_t>(block.size(), limit_ - at));
+      if (!file_.ReadAt(at, bytes, name_).ok()) return limit_;
+      for (std::size_t i = 0; i < bytes.size(); ++i) {
+        if (bytes[i] == kChunk && IsIntactChunk(at + i)) return at + i;
+      }
+      at += bytes.size();
+    }
+    return limit_;
+  }
+
+  // Opcode and length; start and end times, uncompressed size and CRC; an empty compression;
+  // the records' length.
+  static constexpr std::uint64_t kChunkHead = kRecordPrefixSize + 8 + 8 + 8 + 4 + 4 + 8;
+
+  struct ChunkHead {
+    std::uint64_t records;  // their size
+    std::uint32_t crc;      // what they should hash to; 0: not computed
+  };
+
+  // The head of the uncompressed Chunk record at `offset` when its sizes agree with each other
+  // and with the file: then its extent can be trusted, even when its CRC does not check.
+  std::optional<ChunkHead> ChunkSizesAgree(std::uint64_t offset) const {
+    std::array<std::uint8_t, kChunkHead> head;
+    if (limit_ - offset < kChunkHead || !file_.ReadAt(offset, head, name_).ok()) {
+      return std::nullopt;
+    }
+    const std::uint64_t length = LoadLittle(head.data() + 1, 8);
+    const std::uint64_t uncompressed_size = LoadLittle(head.data() + 25, 8);
+    const auto crc = static_cast<std::uint32_t>(LoadLittle(head.data() + 33, 4));
+    const std::uint64_t compression_length = LoadLittle(head.data() + 37, 4);
+    const std::uint64_t records = LoadLittle(head.data() + 41, 8);
+    if (head[0] != kChunk || length > limit_ - offset - kRecordPrefixSize ||
+        length != kChunkHead - kRecordPrefixSize + records || compression_length != 0 ||
+        records != uncompressed_size) {
+      return std::nullopt;
+    }
+    return ChunkHead{records, crc};
+  }
+
+  // Whether an uncompressed Chunk record whose sizes agree and whose CRC checks starts at `offset`.
+  bool IsIntactChunk(std::uint64_t offset) const {
+    const std::optional<ChunkHead> head = ChunkSizesAgree(offset);
+    if (!head) return false;
+    std::array<std::uint8_t, 1 << 16> block;
+    std::uint32_t crc = 0;
+    for (std::uint64_t done = 0; done < head->records;) {
+      std::span<std::uint8_t> bytes(block.data(),
+                                    std::min<std::uint64_t>(block.size(), head->records - done));
+      if (!file_.ReadAt(offset + kChunkHead + done, bytes, name_).ok()) return false;
+      crc = Crc32(crc, bytes);
+      done += bytes.size();
+    }
+    return head->crc == 0 || crc == head->crc;
+  }
+
+  // Whether the records from `from` end exactly at `to` (and hold no Message, unless
+  // `messages_allowed`): then the bytes between are records worth reading (message indexes,
+  // definitions), not the rest of a damaged one.
+  bool Chains(std::uint64_t from, std::uint64_t to, bool messages_allowed) const {
+    while (from < to && to - from >= kRecordPrefixSize) {
+      std::array<std::uint8_t, kRecordPrefixSize> bytes;
+      if (!file_.ReadAt(from, bytes, name_).ok()) return false;
+      const std::uint64_t length = LoadLittle(bytes.data() + 1, 8);
+      if (length > to - from - kRecordPrefixSize || (bytes[0] == kMessage && !messages_allowed)) {
+        return false;
+      }
+      from += kRecordPrefixSize + length;
+    }
+    return from == to;
+  }
+
+  // After a damaged record of unknown length at `offset`: the first definition or message index
+  // from which records without messages lead to `next`, the chunk where the walk goes on (a
+  // Channel written between would otherwise be lost, and the messages of every later chunk on
+  // it with it).
+  std::optional<std::uint64_t> FirstRecordLeadingTo(std::uint64_t offset,
+                                                    std::uint64_t next) const {
+    std::array<std::uint8_t, 1 << 16> block;
+    for (std::uint64_t at = offset + 1; at < next;) {
+      std::span<std::uint8_t> bytes(block.data(), std::min<std::uint64_t>(block.size(), next - at));
+      if (!file_.ReadAt(at, bytes, name_).ok()) return std::nullopt;
+      for (std::size_t i = 0; i < bytes.size(); ++i) {
+        const bool candidate =
+            bytes[i] == kSchema || bytes[i] == kChannel || bytes[i] == kMessageIndex;
+        if (candidate && Chains(at + i, next, false)) return at + i;
+      }
+      at += bytes.size();
+    }
+    return std::nullopt;
+  }
+
+  // Skips the damaged record being read (reading_): to its end, when the records from there
+  // lead to the next chunk, else to the first records that do, else to that chunk.
+  void SkipDamage(const std::string& error) {
+    McapSkipped& skipped = skipped_.emplace_back();
+    skipped.offset = reading_.offset;
+    skipped.in_chunk = reading_.in_chunk;
+    skipped.error = error;
+    std::optional<std::uint64_t> end = reading_.end;
+    if (const ChunkIndex* indexed = IndexedChunkAt(reading_.offset)) {
+      end = indexed->chunk_start_offset + indexed->chunk_length;  // whatever its length says
+    }
+    const std::uint64_t next = NextChunk(reading_.offset);
+    std::uint64_t resume = next;
+    if (end && *end <= next && Chains(*end, next, true)) {
+      resume = *end;
+    } else if (auto between = FirstRecordLeadingTo(reading_.offset, next)) {
+      resume = *between;
+    }
+    skipped.bytes = resume - reading_.offset;
+    counting_.reset();
+    // Message indexes before the next chunk are the damaged chunk's, and count its messages;
+    // without a chunk index, only when its sizes agree (else it may be another damaged record).
+    if (reading_.in_chunk &&
+        (chunk_index_ != nullptr || reading_.inner || ChunkSizesAgree(reading_.offset))) {
+      counting_ = skipped_.size() - 1;
+      count_from_ = reading_.chunk_position;
+    }
+    chunk_records_ = {};
+    chunk_position_ = 0;
+    position_ = resume;
+    if (resume >= limit_) done_ = true;
+  }
+
+  // A MessageIndex record after a skipped chunk: its entries at or after count_from_ are
+  // messages skipped. One that cannot be parsed leaves the count unknown.
+  Status CountSkippedMessages(const Prefix& prefix) {
+    Status status = ReadContent(prefix);
+    if (!status.ok()) return status;
+    FieldReader in(content_, prefix.offset + kRecordPrefixSize, Label(prefix));
+    in.Read<std::uint16_t>("channel_id");
+    FieldReader entries = in.ReadMap("records");
+    std::uint64_t count = 0;
+    while (entries.ok() && !entries.AtEnd()) {
+      entries.Read<std::uint64_t>("log_time");
+      if (entries.Read<std::uint64_t>("offset") >= count_from_ && entries.ok()) ++count;
+    }
+    in.Absorb(entries);
+    std::optional<std::uint64_t>& messages = skipped_[*counting_].messages;
+    if (in.ok() && in.AtEnd()) {
+      messages = messages.value_or(0) + count;
+    } else {
+      messages.reset();
+      counting_.reset();
+    }
+    return Status::Ok();
+  }
+
   const File& file_;
   const std::string& name_;
   std::uint64_t limit_;
   bool tolerate_cut_;
   Definitions& definitions_;
+  const std::vector<ChunkIndex>* chunk_index_;
+  bool skip_damaged_;
   std::uint64_t position_ = kMagic.size();
   std::uint32_t data_crc_;               // of everything from the magic up to position_
   std::uint32_t crc_before_record_ = 0;  // data_crc_ before the last record read
@@ -616,6 +928,15 @@ class DataWalker {
   std::uint32_t chunk_count_ = 0;
   std::uint32_t attachment_count_ = 0;
   std::uint32_t metadata_count_ = 0;
+  Reading reading_;
+  bool read_failed_ = false;
+  bool outside_messages_checked_ = false;
+  Status outside_messages_ = Status::Ok();  // whether messages outside chunks can be given
+  std::vector<McapSkipped> skipped_;
+  // While the MessageIndex records after a skipped chunk are read: which entry of skipped_ they
+  // count for, and from where in the chunk's records its messages were skipped.
+  std::optional<std::size_t> counting_;
+  std::uint64_t count_from_ = 0;
 };
 
 }  // namespace
@@ -841,7 +1162,8 @@ reflect::Result<McapWriter> McapWriter::Create(const std::filesystem::path& path
   auto state = std::make_unique<State>();
   state->name = path.string();
   state->options = std::move(options);
-  state->file = std::fopen(path.c_str(), "wb");
+  // "x": fail rather than replace an existing file (C11, glibc).
+  state->file = std::fopen(path.c_str(), state->options.overwrite ? "wb" : "wbx");
   if (state->file == nullptr) {
     return Status::Error("cannot create " + state->name + ": " + std::strerror(errno));
   }
@@ -915,9 +1237,11 @@ reflect::Result<McapSummary> McapWriter::Close() { return state_->Close(); }
 
 struct McapReader::State {
   std::string name;
+  McapReaderOptions options;
   File file;
   Definitions definitions;
   McapStatistics statistics;
+  std::optional<std::vector<ChunkIndex>> chunk_index;  // the summary's, by chunk_start_offset
   bool scanned = false;
   bool truncated = false;
   std::string note;
@@ -945,7 +1269,9 @@ struct McapReader::State {
       return std::nullopt;
     }
     if (!std::equal(kMagic.begin(), kMagic.end(), tail.begin() + kFooterRecordSize)) {
-      why_not = "does not end with the MCAP magic (cut short, or still being written?)";
+      why_not = "does not end with the MCAP magic (the last " + Bytes(kMagic.size()) +
+                ", at byte " + std::to_string(size - kMagic.size()) +
+                "; cut short, or still being written?)";
       return std::nullopt;
     }
     Footer footer;
@@ -990,6 +1316,7 @@ struct McapReader::State {
         footer.summary_start;
     Definitions found;
     std::optional<McapStatistics> found_statistics;
+    std::vector<ChunkIndex> found_chunks;
     for (std::uint64_t at = 0; at < end;) {
       std::uint64_t offset = footer.summary_start + at;
       if (end - at < kRecordPrefixSize) {
@@ -1008,18 +1335,38 @@ struct McapReader::State {
       if (opcode == kSchema) status = ParseSchema(in, found);
       if (opcode == kChannel) status = ParseChannel(in, found);
       if (opcode == kStatistics) status = ParseStatistics(in, found_statistics.emplace());
+      if (opcode == kChunkIndex) status = ParseChunkIndex(in, found_chunks.emplace_back());
       if (!status.ok()) return Status::Error("has a malformed " + status.message());
       at += kRecordPrefixSize + length;
     }
     if (!found_statistics) return Status::Error("has a summary without a Statistics record");
+    // Chunks inside the data section, one after another: what reading relies on.
+    std::sort(found_chunks.begin(), found_chunks.end(), [](const auto& a, const auto& b) {
+      return a.chunk_start_offset < b.chunk_start_offset;
+    });
+    std::uint64_t data_end = footer.summary_start;
+    for (std::size_t i = 0; i < found_chunks.size(); ++i) {
+      const ChunkIndex& chunk = found_chunks[i];
+      const std::uint64_t after_previous =
+          i == 0 ? kMagic.size()
+                 : found_chunks[i - 1].chunk_start_offset + found_chunks[i - 1].chunk_length;
+      if (chunk.chunk_start_offset < after_previous || chunk.chunk_length < kRecordPrefixSize ||
+          chunk.chunk_length > data_end - chunk.chunk_start_offset) {
+        return Status::Error("has a summary whose chunk index puts a chunk of " +
+                             Bytes(chunk.chunk_length) + " at byte " +
+                             std::to_string(chunk.chunk_start_offset) +
+                             ", outside the data section or over another chunk");
+      }
+    }
     definitions = std::move(found);
     statistics = std::move(*found_statistics);
+    chunk_index = std::move(found_chunks);
     return Status::Ok();
   }
 
   // Finds the schemas and channels, and counts the statistics, by reading every record.
   Status Scan(std::uint64_t limit) {
-    DataWalker scan(file, name, limit, truncated, definitions);
+    DataWalker scan(file, name, limit, truncated, definitions, nullptr, options.skip_damaged);
     Status status = scan.ReadHeader();
     if (!status.ok()) return status;
     for (;;) {
@@ -1049,9 +1396,11 @@ struct McapReader::State {
   }
 };
 
-reflect::Result<McapReader> McapReader::Open(const std::filesystem::path& path) {
+reflect::Result<McapReader> McapReader::Open(const std::filesystem::path& path,
+                                             McapReaderOptions options) {
   auto state = std::make_unique<State>();
   state->name = path.string();
+  state->options = options;
   Status status = state->file.Open(path);
   if (!status.ok()) return status;
   std::array<std::uint8_t, kMagic.size()> magic{};
@@ -1083,7 +1432,9 @@ reflect::Result<McapReader> McapReader::Open(const std::filesystem::path& path) 
     status = state->Scan(limit);
     if (!status.ok()) return status;
   }
-  state->walker.emplace(state->file, state->name, limit, state->truncated, state->definitions);
+  state->walker.emplace(state->file, state->name, limit, state->truncated, state->definitions,
+                        state->chunk_index ? &*state->chunk_index : nullptr,
+                        state->options.skip_damaged);
   status = state->walker->ReadHeader();
   if (!status.ok()) return status;
   return McapReader(std::move(state));
@@ -1108,5 +1459,6 @@ bool McapReader::truncated() const { return state_->truncated; }
 const std::string& McapReader::note() const { return state_->note; }
 
 reflect::Result<const McapMessage*> McapReader::Next() { return state_->walker->Next(); }
+const std::vector<McapSkipped>& McapReader::skipped() const { return state_->walker->skipped(); }
 
 }  // namespace plexus::monitor

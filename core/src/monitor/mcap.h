@@ -9,8 +9,12 @@
 // chunks McapReader still reads.
 //
 // McapReader reads the summary when the file has one, or else scans the data section (saying so
-// and why), and then gives the messages in file order. It checks every length and CRC: an error
-// names the file, the byte offset and the record, and malformed input never crashes it.
+// and why), and then gives the messages in file order. It checks every length and CRC, and the
+// records against the summary's chunk index: an error names the file, the byte offset and the
+// record, and malformed input never crashes it. A message it gives is covered by a CRC that
+// checked (its chunk's, or for one outside chunks the data section's, checked ahead), where the
+// file has one. With McapReaderOptions::skip_damaged it skips damaged chunks instead and says
+// what it skipped.
 //
 // Example:
 //   reflect::Result<monitor::McapWriter> writer = monitor::McapWriter::Create("run.mcap");
@@ -35,6 +39,7 @@
 #include <filesystem>
 #include <map>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -87,12 +92,16 @@ struct McapWriterOptions {
   // A chunk is written once its records reach this many bytes (so a chunk may exceed it by one
   // message). Smaller chunks lose less when the recorder is killed; larger ones index cheaper.
   std::uint64_t chunk_size = 1 << 20;
+  // Whether Create replaces an existing file; when false, an existing `path` is an error
+  // ("cannot create run.mcap: File exists") and is left as it was.
+  bool overwrite = true;
 };
 
 class McapWriter {
  public:
-  // Creates (or truncates) `path` and writes the magic and the Header. An error names the path
-  // and the system's reason: "cannot create /x/run.mcap: Permission denied".
+  // Creates (or, with options.overwrite, truncates) `path` and writes the magic and the Header.
+  // An error names the path and the system's reason: "cannot create /x/run.mcap: Permission
+  // denied".
   static reflect::Result<McapWriter> Create(const std::filesystem::path& path,
                                             McapWriterOptions options = {});
 
@@ -142,14 +151,38 @@ struct McapMessage {
   std::uint64_t file_offset = 0;       // where its Message record starts, for error messages
 };
 
+struct McapReaderOptions {
+  // Skip damaged parts of the data section instead of failing on them: a chunk whose CRC, length
+  // or records are wrong, or a malformed record between chunks. Reading goes on with the next
+  // intact chunk, found through the summary's chunk index when the summary is intact, else by
+  // scanning for a Chunk record whose length and CRC check; skipped() says what was skipped.
+  bool skip_damaged = false;
+};
+
+// A damaged part of the data section that McapReader skipped (McapReaderOptions::skip_damaged).
+struct McapSkipped {
+  // Where the skipped bytes start: the damaged record, in or out of a chunk.
+  std::uint64_t offset = 0;
+  // How many were skipped; 0 when the damage cost no message (a wrong data_section_crc where
+  // every chunk's CRC checked).
+  std::uint64_t bytes = 0;
+  bool in_chunk = false;  // the damaged record is a Chunk or inside one
+  // The messages skipped, counted in the chunk's MessageIndex records; nullopt when those could
+  // not be read (the damaged chunk's length was wrong, or the writer wrote none).
+  std::optional<std::uint64_t> messages;
+  std::string error;  // what Next() would have failed with
+};
+
 class McapReader {
  public:
   // Checks the magic at the start and reads the Header. Then, when the file ends with a Footer and
   // the magic and has a summary with a Statistics record whose CRC checks, takes the schemas,
-  // channels and statistics from it. Otherwise it scans the whole data section for them (and
-  // counts the statistics itself), and note() says why. Fails only when the file cannot be read,
-  // does not start like an MCAP file, or its data section is malformed.
-  static reflect::Result<McapReader> Open(const std::filesystem::path& path);
+  // channels, statistics and chunk index from it. Otherwise it scans the whole data section for
+  // them (and counts the statistics itself), and note() says why. Fails only when the file cannot
+  // be read, does not start like an MCAP file, or its data section is malformed (and not
+  // options.skip_damaged).
+  static reflect::Result<McapReader> Open(const std::filesystem::path& path,
+                                          McapReaderOptions options = {});
 
   McapReader(McapReader&&) noexcept;
   McapReader& operator=(McapReader&&) noexcept;
@@ -177,8 +210,12 @@ class McapReader {
   // The next message in file order (log time order, for files McapWriter writes), or nullptr after
   // the last one. Checks each chunk's CRC and, at DataEnd, the data section's CRC (when nonzero);
   // a mismatch, a malformed record or a message on a channel no Channel record defined is an
-  // error, after which Next() keeps returning it.
+  // error, after which Next() keeps returning it; with skip_damaged, such a part is skipped
+  // instead, and only a failure to read the file is an error.
   reflect::Result<const McapMessage*> Next();
+
+  // With McapReaderOptions::skip_damaged: what Next() skipped so far, in file order.
+  const std::vector<McapSkipped>& skipped() const;
 
  private:
   struct State;

@@ -4,11 +4,13 @@
 #include <gtest/gtest.h>
 #include <zlib.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -715,26 +717,254 @@ TEST(McapTest, ReadsDefinitionsInChunksSkipsUnknownRecordsAndScansWithoutSummary
   EXPECT_EQ(ReadAll(reader), (std::vector<WrittenMessage>{{9, 3, 100, 90, {'!'}}}));
 }
 
-// Any single corrupted byte gives messages or an error, never a crash or a hang.
-TEST(McapTest, SurvivesEveryCorruptedByte) {
-  WriteSample("fuzz.mcap", 200);
+// The messages of `written` outside chunk `skipped` of `chunks`, in order.
+std::vector<WrittenMessage> WithoutChunk(const Recording& written,
+                                         const std::vector<ChunkLayout>& chunks,
+                                         std::size_t skipped) {
+  std::size_t first = 0;
+  for (std::size_t i = 0; i < skipped; ++i) first += chunks[i].message_count;
+  std::vector<WrittenMessage> kept = written.messages;
+  kept.erase(kept.begin() + static_cast<std::ptrdiff_t>(first),
+             kept.begin() + static_cast<std::ptrdiff_t>(first + chunks[skipped].message_count));
+  return kept;
+}
+
+McapReader OpenSkipping(const std::filesystem::path& path) {
+  reflect::Result<McapReader> reader = McapReader::Open(path, {.skip_damaged = true});
+  if (!reader.ok()) throw std::runtime_error(reader.message());
+  return std::move(reader).value();
+}
+
+// A damaged chunk (its records, its CRC, its sizes, its length) is skipped and reading goes on
+// with the next one, whether the summary's chunk index says where it is, the summary is damaged
+// too, or there is none (a cut file): then a scan finds the next chunk whose CRC checks.
+TEST(McapTest, SkipDamagedSkipsADamagedChunkAndReadsTheOthers) {
+  const Recording written = WriteSample("skip.mcap", 200);
+  const Bytes good = ReadFileBytes("skip.mcap");
+  const std::vector<ChunkLayout> chunks = CheckStructure(good, written);
+  ASSERT_GT(chunks.size(), 5u);
+  const Record statistics = DataRecords(good, 0x0B).at(0);
+  const Record data_end = DataRecords(good, 0x0F).at(0);
+  enum class Summary { kIntact, kDamaged, kCut };
+  // Where in a chunk: its content starts after the 9-byte opcode and length.
+  struct Damage {
+    const char* what;
+    std::size_t at;  // from the chunk's first byte
+    bool sizes;      // its sizes disagree: without a chunk index, it may not be a chunk at all
+  };
+  constexpr std::size_t kLength = 1 + 3;  // its length, +16 MiB
+  const std::vector<Damage> damages = {{"a byte of its records", 9 + 40 + 7, false},
+                                       {"its uncompressed_crc", 9 + 24, false},
+                                       {"its uncompressed_size", 9 + 16, true},
+                                       {"its records length", 9 + 32, true},
+                                       {"its length", kLength, true},
+                                       {"its opcode", 0, false}};
+  for (Summary summary : {Summary::kIntact, Summary::kDamaged, Summary::kCut}) {
+    for (std::size_t k = 0; k < chunks.size(); ++k) {
+      for (const Damage& damage : damages) {
+        // Without a chunk index an unknown opcode is a record to skip, as the spec says.
+        if (damage.at == 0 && summary != Summary::kIntact) continue;
+        SCOPED_TRACE(std::string(damage.what) + " of chunk " + std::to_string(k) + ", summary " +
+                     std::to_string(static_cast<int>(summary)));
+        Bytes bad = good;
+        bad[chunks[k].offset + damage.at] ^= 0x01;
+        if (summary == Summary::kDamaged) bad[statistics.content] ^= 0xFF;
+        if (summary == Summary::kCut) bad.resize(data_end.offset);
+        WriteFileBytes("bad.mcap", bad);
+
+        const std::string at_chunk = "record at byte " + std::to_string(chunks[k].offset);
+        // Without the option: an error at the chunk (at Open when it has to scan), or, for the
+        // last chunk of a cut file claiming more than is left, the cut.
+        reflect::Result<McapReader> strict = McapReader::Open("bad.mcap");
+        const std::string refused =
+            !strict.ok() ? strict.message() : FirstReadError(*strict) + strict->note();
+        EXPECT_THAT(refused, HasSubstr(at_chunk));
+
+        McapReader reader = OpenSkipping("bad.mcap");
+        EXPECT_EQ(ReadAll(reader), WithoutChunk(written, chunks, k));
+        if (summary == Summary::kCut && damage.at == kLength && k + 1 == chunks.size()) {
+          EXPECT_TRUE(reader.skipped().empty()) << "nothing intact after it: it is the cut";
+          EXPECT_THAT(reader.note(), HasSubstr(at_chunk + " (opcode 0x06 Chunk) claims"));
+          continue;
+        }
+        ASSERT_EQ(reader.skipped().size(), 1u);
+        const McapSkipped& skipped = reader.skipped()[0];
+        EXPECT_EQ(skipped.offset, chunks[k].offset);
+        EXPECT_TRUE(skipped.in_chunk);
+        EXPECT_THAT(skipped.error, HasSubstr("bad.mcap: " + at_chunk));
+        // Up to its message indexes: its end comes from the chunk index, from its own length
+        // when that is intact, or else from the message index records that lead to the next
+        // intact chunk. They count its messages, unless nothing says it is a chunk.
+        EXPECT_EQ(skipped.bytes, chunks[k].end - chunks[k].offset);
+        if (damage.sizes && summary != Summary::kIntact) {
+          EXPECT_EQ(skipped.messages, std::nullopt);
+        } else {
+          EXPECT_EQ(skipped.messages, chunks[k].message_count);
+        }
+      }
+    }
+  }
+}
+
+// A damaged record between chunks (a message index claiming too much) is skipped up to the next
+// chunk; without the option it is an error at that record, before any message after it.
+TEST(McapTest, SkipDamagedSkipsADamagedRecordBetweenChunks) {
+  const Recording written = WriteSample("between.mcap", 200);
+  Bytes bytes = ReadFileBytes("between.mcap");
+  const std::vector<ChunkLayout> chunks = CheckStructure(bytes, written);
+  const std::uint64_t index = chunks[1].message_index_offsets.begin()->second;
+  ASSERT_EQ(bytes[index], 0x07);
+  ASSERT_LT(bytes[index + 1], 0xC0);
+  const std::uint64_t size = 9 + bytes[index + 1];
+  bytes[index + 1] += 0x40;  // its length grows by 64 bytes, into the next chunk
+  WriteFileBytes("between.mcap", bytes);
+
+  McapReader strict = OpenOk("between.mcap");
+  const std::size_t before = chunks[0].message_count + chunks[1].message_count;
+  for (std::size_t i = 0; i < before; ++i) ASSERT_TRUE(strict.Next().ok());
+  EXPECT_THAT(FirstReadError(strict),
+              HasSubstr("between.mcap: record at byte " + std::to_string(index) +
+                        " (opcode 0x07 MessageIndex) (" + std::to_string(bytes[index + 1] + 9) +
+                        " bytes) overlaps the chunk at byte " + std::to_string(chunks[2].offset) +
+                        " that the summary's chunk index lists"));
+
+  McapReader reader = OpenSkipping("between.mcap");
+  EXPECT_EQ(ReadAll(reader), written.messages);
+  ASSERT_EQ(reader.skipped().size(), 1u);
+  EXPECT_EQ(reader.skipped()[0].offset, index);
+  EXPECT_FALSE(reader.skipped()[0].in_chunk);
+  EXPECT_EQ(reader.skipped()[0].bytes, size) << "to the next record, which leads to the chunk";
+}
+
+// Everything a reader gives of a file: what it read, and the first error.
+struct ReadBack {
+  std::map<std::uint16_t, McapSchema> schemas;
+  std::map<std::uint16_t, McapChannel> channels;
+  std::vector<WrittenMessage> messages;
+  std::string error;
+};
+
+ReadBack ReadBackAll(McapReader& reader) {
+  ReadBack read;
+  for (;;) {
+    reflect::Result<const McapMessage*> message = reader.Next();
+    if (!message.ok()) {
+      read.error = message.message();
+      break;
+    }
+    if (*message == nullptr) break;
+    const McapMessage& m = **message;
+    read.messages.push_back({m.channel_id, m.sequence, m.log_time_ns, m.publish_time_ns,
+                             Bytes(m.data.begin(), m.data.end())});
+  }
+  read.schemas = reader.schemas();
+  read.channels = reader.channels();
+  return read;
+}
+
+bool Unchanged(const ReadBack& read, const Recording& written) {
+  if (read.messages != written.messages || read.schemas.size() != written.schemas.size() ||
+      read.channels.size() != written.channels.size()) {
+    return false;
+  }
+  for (const McapSchema& schema : written.schemas) {
+    auto found = read.schemas.find(schema.id);
+    if (found == read.schemas.end() || found->second.name != schema.name ||
+        found->second.encoding != schema.encoding || found->second.data != schema.data) {
+      return false;
+    }
+  }
+  for (const McapChannel& channel : written.channels) {
+    auto found = read.channels.find(channel.id);
+    if (found == read.channels.end() || found->second.schema_id != channel.schema_id ||
+        found->second.topic != channel.topic ||
+        found->second.message_encoding != channel.message_encoding ||
+        found->second.metadata != channel.metadata) {
+      return false;
+    }
+  }
+  return true;
+}
+
+// Every single corrupted byte is detected: Open or Next fails with an error that names the file
+// and a byte offset (and every message given before it is as written: play publishes them), or
+// the reader reads everything unchanged and its note() says what it found wrong and where (a
+// summary that fails its CRC, a Footer or closing magic that is not one: it scans the data
+// section instead). No byte of a file McapWriter writes is outside every check, so there is no
+// byte whose corruption may go unseen: the data section's CRC (in DataEnd) covers the magic,
+// Header, definitions, chunk headers and message indexes, each chunk's CRC its records,
+// summary_crc the summary and the Footer up to itself, and the closing magic is compared.
+// Then, with skip_damaged, the same file gives the written messages less those skipped, and
+// says how many it skipped.
+TEST(McapTest, EveryCorruptedByteIsDetected) {
+  const Recording written = WriteSample("fuzz.mcap", 200);
   const Bytes good = ReadFileBytes("fuzz.mcap");
+  const testing::Matcher<const std::string&> names_the_place =
+      testing::ContainsRegex("^bad\\.mcap: .*byte [0-9]+");
+  std::size_t failed_open = 0, failed_read = 0, noted = 0, skipped_messages = 0;
   for (std::uint8_t pattern : {0xFF, 0x01}) {
     for (std::size_t at = 0; at < good.size(); ++at) {
+      SCOPED_TRACE("byte " + std::to_string(at) + " ^ " + std::to_string(pattern));
       Bytes bad = good;
       bad[at] ^= pattern;
       WriteFileBytes("bad.mcap", bad);
       reflect::Result<McapReader> reader = McapReader::Open("bad.mcap");
       if (!reader.ok()) {
-        EXPECT_THAT(reader.message(), HasSubstr("bad.mcap")) << "at " << at;
+        ++failed_open;
+        if (at < kMagic.size()) {
+          EXPECT_EQ(reader.message(),
+                    "bad.mcap: not an MCAP file (it does not start with the MCAP magic)");
+        } else {
+          EXPECT_THAT(reader.message(), names_the_place);
+        }
+      } else if (const ReadBack read = ReadBackAll(*reader); !read.error.empty()) {
+        ++failed_read;
+        EXPECT_THAT(read.error, names_the_place);
+        EXPECT_TRUE(
+            read.messages.size() <= written.messages.size() &&
+            std::equal(read.messages.begin(), read.messages.end(), written.messages.begin()))
+            << read.messages.size() << " messages before the error, not all as written";
+      } else {
+        ++noted;
+        EXPECT_TRUE(Unchanged(read, written)) << "read without an error, but not as written";
+        EXPECT_THAT(reader->note(), names_the_place) << "read cleanly: the corruption went unseen";
+      }
+
+      reflect::Result<McapReader> skipping = McapReader::Open("bad.mcap", {.skip_damaged = true});
+      if (!skipping.ok()) {
+        // Only the Header and the leading magic are not skippable: without them there is no file.
+        EXPECT_FALSE(reader.ok()) << skipping.message();
         continue;
       }
-      std::string error = FirstReadError(*reader);
-      if (!error.empty()) {
-        EXPECT_THAT(error, HasSubstr("bad.mcap: ")) << "at " << at;
+      const ReadBack kept = ReadBackAll(*skipping);
+      ASSERT_EQ(kept.error, "") << "skip_damaged fails only on a file it cannot read";
+      auto next = written.messages.begin();
+      for (const WrittenMessage& message : kept.messages) {
+        next = std::find(next, written.messages.end(), message);
+        ASSERT_NE(next, written.messages.end()) << "a message not written, or out of order";
+        ++next;
       }
+      const std::size_t lost = written.messages.size() - kept.messages.size();
+      std::optional<std::size_t> counted = 0;
+      for (const McapSkipped& skipped : skipping->skipped()) {
+        EXPECT_THAT(skipped.error, names_the_place);
+        counted = counted && skipped.messages ? std::optional(*counted + *skipped.messages)
+                                              : std::nullopt;
+      }
+      if (lost > 0) {
+        EXPECT_FALSE(skipping->skipped().empty()) << lost << " messages lost unsaid";
+      }
+      if (counted) {
+        EXPECT_EQ(*counted, lost) << "the messages skipped, as counted";
+      }
+      skipped_messages += lost;
     }
   }
+  // Each way is taken (so that none of the checks above is vacuous).
+  EXPECT_GT(failed_open, 0u);
+  EXPECT_GT(failed_read, 0u);
+  EXPECT_GT(noted, 0u);
+  EXPECT_GT(skipped_messages, 0u);
 }
 
 }  // namespace
