@@ -1,12 +1,18 @@
 // plexus record and plexus play, run as users run them, on loopback: recording a live host to
-// MCAP, stopping with SIGINT without losing samples, and a record -> play -> record round trip
-// that compares every sample and its order. DDS domain ids 83-86.
+// MCAP, stopping with SIGINT without losing samples, refusing to replace a file and keeping none
+// when nothing was recorded, and a record -> play -> record round trip that compares every
+// sample and its order. DDS domain ids 83-86, 170-171.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <functional>
 #include <map>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "monitor/mcap.h"
@@ -26,6 +32,7 @@ using testing::TemporaryDirectory;
 
 const std::string kPlexus = std::string(PLEXUS_BINARY_DIR) + "/bin/plexus";
 const std::string kExample = std::string(PLEXUS_SOURCE_DIR) + "/configs/examples/closed_loop.xml";
+const std::string kPeer = PLEXUS_DDS_PEER;
 
 struct RecordedMessage {
   std::uint64_t log_time_ns = 0;
@@ -74,6 +81,29 @@ Recording ReadRecording(const std::string& path) {
   return recording;
 }
 
+// The messages of `topic` in the part of a recording that is on disk while it is being written
+// (its flushed chunks: `plexus record` flushes once a second).
+std::size_t MessagesOnDisk(const std::string& path, const std::string& topic) {
+  auto reader = monitor::McapReader::Open(path);
+  if (!reader.ok()) return 0;
+  std::size_t count = 0;
+  for (;;) {
+    auto next = reader->Next();
+    if (!next.ok() || *next == nullptr) return count;
+    if (reader->channels().at((*next)->channel_id).topic == topic) ++count;
+  }
+}
+
+// Polls `done` until it holds or `timeout` passes; whether it holds.
+bool WaitFor(const std::function<bool()>& done, std::chrono::seconds timeout) {
+  const auto deadline = std::chrono::steady_clock::now() + timeout;
+  while (!done()) {
+    if (std::chrono::steady_clock::now() > deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return true;
+}
+
 TEST(Record, WritesCdrMessagesWithOmgIdlSchemasAndTheWritersQos) {
   TemporaryDirectory output;
   ChildProcess host({kPlexus, "run", kExample, "--domain", "83", "--duration", "60",
@@ -107,7 +137,9 @@ TEST(Record, SigintEndsTheRecordingWithEverySampleReceivedInTheFile) {
   const std::string path = output / "interrupted.mcap";
   ChildProcess record({kPlexus, "record", "-a", "-o", path, "--domain", "84"});
   ASSERT_TRUE(record.WaitForStderr("recording \"setpoint\"", std::chrono::seconds(20)));
-  std::this_thread::sleep_for(std::chrono::seconds(1));  // let samples flow: not a timing check
+  // Samples flow into the file: a flushed chunk holds some, however loaded the machine.
+  ASSERT_TRUE(
+      WaitFor([&] { return MessagesOnDisk(path, "setpoint") >= 20; }, std::chrono::seconds(30)));
   record.Signal(SIGINT);
   ProcessResult ended = record.Wait(std::chrono::seconds(20));
   ASSERT_EQ(ended.exit_code, 0) << ended.err;
@@ -122,6 +154,67 @@ TEST(Record, SigintEndsTheRecordingWithEverySampleReceivedInTheFile) {
   for (std::size_t i = 1; i < setpoints.size(); ++i) {
     ASSERT_EQ(HeaderSeq(setpoints[i].data), HeaderSeq(setpoints[i - 1].data) + 1) << "sample " << i;
   }
+}
+
+TEST(Record, RefusesToReplaceAFileUnlessToldTo) {
+  TemporaryDirectory output;
+  const std::string path = output / "taken.mcap";
+  std::ofstream(path) << "an earlier recording";
+  ProcessResult refused =
+      RunProcess({kPlexus, "record", "setpoint", "-o", path, "--duration", "1", "--domain", "170"});
+  EXPECT_EQ(refused.exit_code, 3);
+  EXPECT_EQ(refused.err, "plexus: " + path +
+                             " already exists; give another -o FILE, or --overwrite to replace "
+                             "it\n");
+  EXPECT_EQ(testing::ReadFile(path), "an earlier recording");
+
+  ChildProcess host({kPlexus, "run", kExample, "--domain", "170", "--duration", "60",
+                     "--output-dir", output.str()});
+  ProcessResult replaced =
+      RunProcess({kPlexus, "record", "setpoint", "-o", path, "--overwrite", "--duration", "1",
+                  "--domain", "170", "--expect", "messages>=1"});
+  ASSERT_EQ(replaced.exit_code, 0) << replaced.err;
+  EXPECT_FALSE(ReadRecording(path).messages.at("setpoint").empty());
+}
+
+// A recording without messages would pass for one (and block the next record to its name):
+// whether no topic matched until --duration or SIGINT, or a matched topic's writer sent nothing.
+TEST(Record, KeepsNoFileWhenNothingWasRecorded) {
+  TemporaryDirectory output;
+  const std::string unmatched = output / "unmatched.mcap";
+  ProcessResult by_duration = RunProcess(
+      {kPlexus, "record", "nothing*", "-o", unmatched, "--duration", "0.5", "--domain", "171"});
+  EXPECT_EQ(by_duration.exit_code, 1);
+  EXPECT_EQ(by_duration.err,
+            "plexus: no topic matching the given names or patterns was recorded, so " + unmatched +
+                " was not kept\n");
+  EXPECT_FALSE(std::filesystem::exists(unmatched));
+
+  const std::string interrupted = output / "interrupted.mcap";
+  ChildProcess record({kPlexus, "record", "nothing*", "-o", interrupted, "--domain", "171"});
+  // The file exists once record handles SIGINT (it installs the handler first).
+  ASSERT_TRUE(
+      WaitFor([&] { return std::filesystem::exists(interrupted); }, std::chrono::seconds(20)));
+  record.Signal(SIGINT);
+  ProcessResult by_signal = record.Wait(std::chrono::seconds(20));
+  EXPECT_EQ(by_signal.exit_code, 1);
+  EXPECT_THAT(by_signal.err, HasSubstr("no topic matching the given names or patterns was "
+                                       "recorded, so " +
+                                       interrupted + " was not kept\n"));
+  EXPECT_FALSE(std::filesystem::exists(interrupted));
+
+  // A writer that sends nothing.
+  ChildProcess silent({kPeer, "publish", "--domain", "171", "--topic", "silent", "--count", "0"});
+  ASSERT_TRUE(silent.WaitForStderr("ready", std::chrono::seconds(20)));
+  const std::string empty = output / "empty.mcap";
+  ProcessResult no_message =
+      RunProcess({kPlexus, "record", "silent", "-o", empty, "--duration", "1", "--idl",
+                  PLEXUS_DDS_PEER_IDL, "--domain", "171", "--timeout", "30"});
+  EXPECT_EQ(no_message.exit_code, 1);
+  EXPECT_THAT(no_message.err, HasSubstr("recording \"silent\" [peer::Reading]\n"));
+  EXPECT_THAT(no_message.err, HasSubstr("plexus: no message arrived on \"silent\", so " + empty +
+                                        " was not kept\n"));
+  EXPECT_FALSE(std::filesystem::exists(empty));
 }
 
 TEST(RecordPlay, ARecordingPlayedBackIsRecordedAgainSampleForSampleInOrder) {

@@ -5,6 +5,7 @@
 #include <time.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <list>
@@ -67,10 +68,12 @@ int RecordCommand(const std::vector<std::string>& argv) {
           "writers'\nQoS in the channel metadata. Topics are chosen by name or shell pattern "
           "('imu/*'), or all\nwith -a, and picked up as their writers appear. SIGINT ends the "
           "recording without losing\nwhat was received; the size and duration are printed at "
-          "the end.",
+          "the end. An existing FILE is refused\nunless --overwrite; a recording without "
+          "messages is not kept (exit code 1).",
       .options = {{"all", "", "record every topic (except the tools' own)", false, 'a'},
                   {"output", "FILE", "the MCAP file (default plexus_<date>_<time>.mcap)", false,
                    'o'},
+                  {"overwrite", "", "replace FILE if it exists (else an existing FILE is refused)"},
                   {"duration", "SECONDS",
                    "stop after this long from the first topic (default: at SIGINT/SIGTERM)"},
                   kReaderReliabilityOption, kReaderDurabilityOption, kDomainOption,
@@ -99,9 +102,18 @@ int RecordCommand(const std::vector<std::string>& argv) {
   auto catalog = LoadTypeCatalog(arguments, settings);
   if (!catalog) return kExitBadArguments;
   const std::string path = arguments.Value("output").value_or(DefaultRecordingName());
-  auto file = monitor::McapWriter::Create(path);
-  if (!file.ok()) return Fail(kExitFailed, file.message());
+  const bool overwrite = arguments.Has("overwrite");
+  std::error_code unknown;  // then Create says why it cannot create the file
+  if (!overwrite && std::filesystem::exists(std::filesystem::symlink_status(path, unknown))) {
+    return Fail(kExitBadArguments,
+                path + " already exists; give another -o FILE, or --overwrite to replace it");
+  }
+  // Before the file exists: a stop signal from then on closes it (or removes it, empty).
   InstallStopSignals();
+  monitor::McapWriterOptions file_options;
+  file_options.overwrite = overwrite;  // without it, a file that appeared since is refused too
+  auto file = monitor::McapWriter::Create(path, file_options);
+  if (!file.ok()) return Fail(kExitFailed, file.message());
   auto view = OpenDomain(settings);
   if (!view) return kExitDdsError;
 
@@ -225,16 +237,32 @@ int RecordCommand(const std::vector<std::string>& argv) {
   auto summary = file->Close();
   if (!summary.ok()) return Fail(kExitFailed, summary.message());
   if (!write_error.ok()) return Fail(kExitFailed, write_error.message());
-  std::printf("recorded %s, %s, %s in %.1f s to %s\n", Plural(recorded.size(), "topic").c_str(),
-              Plural(summary->message_count, "message").c_str(),
-              monitor::FormatBytes(static_cast<double>(summary->bytes_written)).c_str(), seconds,
-              path.c_str());
+  const bool nothing_recorded = summary->message_count == 0;
+  if (!nothing_recorded) {
+    std::printf("recorded %s, %s, %s in %.1f s to %s\n", Plural(recorded.size(), "topic").c_str(),
+                Plural(summary->message_count, "message").c_str(),
+                monitor::FormatBytes(static_cast<double>(summary->bytes_written)).c_str(), seconds,
+                path.c_str());
+  }
   const int expected =
       ReportExpectations(settings, {{"messages", static_cast<double>(summary->message_count)},
                                     {"topics", static_cast<double>(recorded.size())},
                                     {"bytes", static_cast<double>(summary->bytes_written)}});
-  if (recorded.empty()) {
-    return Fail(kExitFailed, "no topic matching the given names or patterns was recorded");
+  if (nothing_recorded) {
+    // A file without messages would pass for a recording, and block the next record to its name.
+    std::error_code not_removed;
+    std::filesystem::remove(path, not_removed);
+    std::string topics;
+    for (const auto& [topic, entry] : recorded) {
+      topics += (topics.empty() ? "\"" : ", \"") + topic + "\"";
+    }
+    const std::string what = recorded.empty()
+                                 ? "no topic matching the given names or patterns was recorded"
+                                 : "no message arrived on " + topics;
+    return Fail(kExitFailed,
+                what + (not_removed ? "; " + path + " holds no message, and cannot be removed: " +
+                                          not_removed.message()
+                                    : ", so " + path + " was not kept"));
   }
   return expected;
 }
