@@ -1,7 +1,7 @@
 // plexus record and plexus play, run as users run them, on loopback: recording a live host to
 // MCAP, stopping with SIGINT without losing samples, refusing to replace a file and keeping none
-// when nothing was recorded, and a record -> play -> record round trip that compares every
-// sample and its order. DDS domain ids 83-86, 170-171.
+// when nothing was recorded, a record -> play -> record round trip that compares every sample
+// and its order, and playing a damaged recording. DDS domain ids 83-86, 170-173.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <signal.h>
@@ -37,6 +37,7 @@ const std::string kPeer = PLEXUS_DDS_PEER;
 struct RecordedMessage {
   std::uint64_t log_time_ns = 0;
   std::vector<std::uint8_t> data;
+  std::uint64_t file_offset = 0;
 };
 
 struct Recording {
@@ -76,7 +77,7 @@ Recording ReadRecording(const std::string& path) {
     if (!next.ok() || *next == nullptr) break;
     const monitor::McapMessage& message = **next;
     recording.messages[reader->channels().at(message.channel_id).topic].push_back(
-        {message.log_time_ns, {message.data.begin(), message.data.end()}});
+        {message.log_time_ns, {message.data.begin(), message.data.end()}, message.file_offset});
   }
   return recording;
 }
@@ -102,6 +103,21 @@ bool WaitFor(const std::function<bool()>& done, std::chrono::seconds timeout) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   return true;
+}
+
+// Where each Chunk record of an MCAP file starts and ends, by walking its records.
+std::vector<std::pair<std::size_t, std::size_t>> Chunks(const std::string& bytes) {
+  std::vector<std::pair<std::size_t, std::size_t>> chunks;
+  for (std::size_t at = 8; at + 9 <= bytes.size() - 8;) {
+    std::uint64_t length = 0;
+    for (int i = 7; i >= 0; --i) {
+      length = (length << 8) | static_cast<std::uint8_t>(bytes[at + 1 + i]);
+    }
+    if (bytes[at] == 0x06) chunks.emplace_back(at, at + 9 + length);
+    if (bytes[at] == 0x0F) break;  // DataEnd
+    at += 9 + length;
+  }
+  return chunks;
 }
 
 TEST(Record, WritesCdrMessagesWithOmgIdlSchemasAndTheWritersQos) {
@@ -266,6 +282,93 @@ TEST(RecordPlay, ARecordingPlayedBackIsRecordedAgainSampleForSampleInOrder) {
               original.channels.at(topic).metadata.at("dds.reliability"));
     EXPECT_EQ(replayed.channels.at(topic).metadata.at("dds.type_name"),
               original.channels.at(topic).metadata.at("dds.type_name"));
+  }
+}
+
+// A recording with a byte flipped inside one chunk: play refuses it, naming the chunk; with
+// --skip-damaged it plays every message of the other chunks and says what it skipped.
+TEST(RecordPlay, SkipDamagedPlaysEveryMessageOfTheIntactChunks) {
+  TemporaryDirectory output;
+  const std::string original = output / "original.mcap";
+  {
+    ChildProcess host({kPlexus, "run", kExample, "--domain", "172", "--duration", "60",
+                       "--output-dir", output.str()});
+    ProcessResult record =
+        RunProcess({kPlexus, "record", "setpoint", "command", "-o", original, "--duration", "4",
+                    "--domain", "172", "--expect", "topics==2"});
+    ASSERT_EQ(record.exit_code, 0) << record.err;
+  }
+  std::string bytes = testing::ReadFile(original);
+  const auto chunks = Chunks(bytes);
+  ASSERT_GE(chunks.size(), 2u) << "one chunk a second";
+  const auto [damaged_at, damaged_end] = chunks[chunks.size() / 2];
+  bytes[(damaged_at + damaged_end) / 2] ^= 0x01;  // inside its records
+  const std::string damaged = output / "damaged.mcap";
+  std::ofstream(damaged, std::ios::binary) << bytes;
+
+  // What play should play: every message outside that chunk.
+  const Recording before = ReadRecording(original);
+  std::map<std::string, std::vector<std::vector<std::uint8_t>>> intact;
+  std::size_t skipped = 0, total = 0;
+  for (const auto& [topic, messages] : before.messages) {
+    for (const RecordedMessage& message : messages) {
+      ++total;
+      if (message.file_offset > damaged_at && message.file_offset < damaged_end) {
+        ++skipped;
+      } else {
+        intact[topic].push_back(message.data);
+      }
+    }
+  }
+  ASSERT_GT(skipped, 0u);
+  const std::string at = "at byte " + std::to_string(damaged_at);
+  const std::string amount =
+      std::to_string(damaged_end - damaged_at) + " bytes, " + std::to_string(skipped) + " messages";
+
+  ProcessResult refused =
+      RunProcess({kPlexus, "play", damaged, "--fast", "--domain", "173", "--timeout", "60"});
+  EXPECT_EQ(refused.exit_code, 1);
+  EXPECT_THAT(refused.err, HasSubstr(damaged + ": record " + at +
+                                     " (opcode 0x06 Chunk): uncompressed_crc is 0x"));
+  EXPECT_THAT(refused.err, HasSubstr(" (--skip-damaged plays the rest)\n"));
+  // Without its closing magic, the file is scanned when opened, and the scan meets the damage.
+  const std::string unsummarized = output / "unsummarized.mcap";
+  bytes.back() ^= 0x01;
+  std::ofstream(unsummarized, std::ios::binary) << bytes;
+  ProcessResult scanned =
+      RunProcess({kPlexus, "play", unsummarized, "--fast", "--domain", "173", "--timeout", "60"});
+  EXPECT_EQ(scanned.exit_code, 1);
+  EXPECT_THAT(scanned.err, HasSubstr(unsummarized + ": record " + at +
+                                     " (opcode 0x06 Chunk): uncompressed_crc is 0x"));
+  EXPECT_THAT(scanned.err, HasSubstr(" (--skip-damaged plays the rest)\n"));
+  ProcessResult scanned_skipping = RunProcess({kPlexus, "play", unsummarized, "--skip-damaged",
+                                               "--fast", "--domain", "173", "--timeout", "60"});
+  EXPECT_EQ(scanned_skipping.exit_code, 0) << scanned_skipping.err;
+  EXPECT_THAT(scanned_skipping.err,
+              HasSubstr("skipped 1 damaged chunk of " + unsummarized + " (" + amount + "):\n"));
+
+  ChildProcess rerecord(
+      {kPlexus, "record", "-a", "-o", output / "replayed.mcap", "--domain", "173"});
+  ProcessResult play = RunProcess({kPlexus, "play", damaged, "--skip-damaged", "--fast",
+                                   "--wait-readers", "1", "--domain", "173", "--timeout", "60"});
+  ASSERT_EQ(play.exit_code, 0) << play.err;
+  EXPECT_THAT(play.out, HasSubstr("played " + std::to_string(total - skipped) +
+                                  " messages on 2 "
+                                  "topics"));
+  EXPECT_THAT(play.err, HasSubstr("plexus: skipped 1 damaged chunk of " + damaged + " (" + amount +
+                                  "):\n  " + at + ", " + amount + ": " + damaged + ": record " +
+                                  at + " (opcode 0x06 Chunk): uncompressed_crc is"));
+  rerecord.Signal(SIGINT);
+  ProcessResult ended = rerecord.Wait(std::chrono::seconds(20));
+  ASSERT_EQ(ended.exit_code, 0) << ended.err;
+
+  const Recording replayed = ReadRecording(output / "replayed.mcap");
+  for (const auto& [topic, expected] : intact) {
+    const auto& got = replayed.messages.at(topic);
+    ASSERT_EQ(got.size(), expected.size()) << topic;
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      ASSERT_EQ(got[i].data, expected[i]) << topic << " sample " << i;
+    }
   }
 }
 

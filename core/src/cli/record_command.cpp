@@ -53,6 +53,38 @@ struct RecordedTopic {
   int incompatible_reported = 0;  // writers refused for their QoS, already reported
 };
 
+// What play adds to an error that --skip-damaged would get past.
+constexpr char kSkipDamagedHint[] = " (--skip-damaged plays the rest)";
+
+// "8212 bytes, 312 messages", or "..., messages unknown".
+std::string SkippedAmount(std::uint64_t bytes, std::optional<std::uint64_t> messages) {
+  return Plural(bytes, "byte") + ", " +
+         (messages ? Plural(*messages, "message") : std::string("messages unknown"));
+}
+
+// What play --skip-damaged skipped, on stderr: the total, then each part with its offset.
+void ReportSkipped(const std::string& path, const std::vector<monitor::McapSkipped>& skipped) {
+  if (skipped.empty()) return;
+  std::uint64_t bytes = 0;
+  std::optional<std::uint64_t> messages = 0;
+  std::size_t chunks = 0;
+  for (const monitor::McapSkipped& part : skipped) {
+    bytes += part.bytes;
+    messages = messages && part.messages ? std::optional(*messages + *part.messages) : std::nullopt;
+    if (part.in_chunk) ++chunks;
+  }
+  std::string what = chunks > 0 ? Plural(chunks, "damaged chunk") : "";
+  if (chunks < skipped.size()) {
+    what += (what.empty() ? "" : " and ") + Plural(skipped.size() - chunks, "damaged record");
+  }
+  std::fprintf(stderr, "plexus: skipped %s of %s (%s):\n", what.c_str(), path.c_str(),
+               SkippedAmount(bytes, messages).c_str());
+  for (const monitor::McapSkipped& part : skipped) {
+    std::fprintf(stderr, "  at byte %llu, %s: %s\n", static_cast<unsigned long long>(part.offset),
+                 SkippedAmount(part.bytes, part.messages).c_str(), part.error.c_str());
+  }
+}
+
 // How long a topic whose writers announce their type waits for it before being recorded
 // without a schema (type discovery takes about 0.1 s here: core/src/monitor/TYPE_DISCOVERY.md).
 constexpr auto kTypeDiscoveryWait = std::chrono::seconds(2);
@@ -281,6 +313,8 @@ int PlayCommand(const std::vector<std::string>& argv) {
                   {"topics", "PATTERN", "play only topics matching PATTERN", true},
                   {"wait-readers", "N",
                    "wait for N matched readers on every topic before playing (default 0)"},
+                  {"skip-damaged", "",
+                   "skip damaged chunks and play the rest, saying what was skipped"},
                   kDomainOption, kTimeoutOption, kExpectOption},
       .metrics = {{"messages", "", "messages played"}},
       .min_positionals = 1,
@@ -307,9 +341,15 @@ int PlayCommand(const std::vector<std::string>& argv) {
     if (!wait_readers) return Fail(kExitBadArguments, error);
   }
   const std::vector<std::string> patterns = arguments.All("topics");
+  const bool skip_damaged = arguments.Has("skip-damaged");
 
-  auto recording = monitor::McapReader::Open(arguments.positionals[0]);
-  if (!recording.ok()) return Fail(kExitFailed, recording.message());
+  auto recording = monitor::McapReader::Open(arguments.positionals[0], {skip_damaged});
+  if (!recording.ok()) {
+    // Damage found while scanning a file without a usable summary: skipping gets past it.
+    const bool skippable =
+        !skip_damaged && monitor::McapReader::Open(arguments.positionals[0], {true}).ok();
+    return Fail(kExitFailed, recording.message() + (skippable ? kSkipDamagedHint : ""));
+  }
   if (!recording->note().empty()) std::fprintf(stderr, "plexus: %s\n", recording->note().c_str());
   InstallStopSignals();
   auto view = OpenDomain(settings);
@@ -391,7 +431,9 @@ int PlayCommand(const std::vector<std::string>& argv) {
   for (;;) {
     if (StopRequested() || Clock::now() >= deadline) break;
     reflect::Result<const monitor::McapMessage*> next = recording->Next();
-    if (!next.ok()) return Fail(kExitFailed, next.message());
+    if (!next.ok()) {
+      return Fail(kExitFailed, next.message() + (skip_damaged ? "" : kSkipDamagedHint));
+    }
     const monitor::McapMessage* message = *next;
     if (message == nullptr) break;
     auto writer = writers.find(message->channel_id);
@@ -426,6 +468,7 @@ int PlayCommand(const std::vector<std::string>& argv) {
   writers.clear();
   std::printf("played %s on %s in %.1f s\n", Plural(played, "message").c_str(),
               Plural(topics, "topic").c_str(), seconds);
+  ReportSkipped(arguments.positionals[0], recording->skipped());
   return ReportExpectations(settings, {{"messages", static_cast<double>(played)}});
 }
 
