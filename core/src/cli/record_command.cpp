@@ -5,6 +5,7 @@
 #include <time.h>
 
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <limits>
 #include <list>
@@ -52,6 +53,38 @@ struct RecordedTopic {
   int incompatible_reported = 0;  // writers refused for their QoS, already reported
 };
 
+// What play adds to an error that --skip-damaged would get past.
+constexpr char kSkipDamagedHint[] = " (--skip-damaged plays the rest)";
+
+// "8212 bytes, 312 messages", or "..., messages unknown".
+std::string SkippedAmount(std::uint64_t bytes, std::optional<std::uint64_t> messages) {
+  return Plural(bytes, "byte") + ", " +
+         (messages ? Plural(*messages, "message") : std::string("messages unknown"));
+}
+
+// What play --skip-damaged skipped, on stderr: the total, then each part with its offset.
+void ReportSkipped(const std::string& path, const std::vector<monitor::McapSkipped>& skipped) {
+  if (skipped.empty()) return;
+  std::uint64_t bytes = 0;
+  std::optional<std::uint64_t> messages = 0;
+  std::size_t chunks = 0;
+  for (const monitor::McapSkipped& part : skipped) {
+    bytes += part.bytes;
+    messages = messages && part.messages ? std::optional(*messages + *part.messages) : std::nullopt;
+    if (part.in_chunk) ++chunks;
+  }
+  std::string what = chunks > 0 ? Plural(chunks, "damaged chunk") : "";
+  if (chunks < skipped.size()) {
+    what += (what.empty() ? "" : " and ") + Plural(skipped.size() - chunks, "damaged record");
+  }
+  std::fprintf(stderr, "plexus: skipped %s of %s (%s):\n", what.c_str(), path.c_str(),
+               SkippedAmount(bytes, messages).c_str());
+  for (const monitor::McapSkipped& part : skipped) {
+    std::fprintf(stderr, "  at byte %llu, %s: %s\n", static_cast<unsigned long long>(part.offset),
+                 SkippedAmount(part.bytes, part.messages).c_str(), part.error.c_str());
+  }
+}
+
 // How long a topic whose writers announce their type waits for it before being recorded
 // without a schema (type discovery takes about 0.1 s here: core/src/monitor/TYPE_DISCOVERY.md).
 constexpr auto kTypeDiscoveryWait = std::chrono::seconds(2);
@@ -67,10 +100,12 @@ int RecordCommand(const std::vector<std::string>& argv) {
           "writers'\nQoS in the channel metadata. Topics are chosen by name or shell pattern "
           "('imu/*'), or all\nwith -a, and picked up as their writers appear. SIGINT ends the "
           "recording without losing\nwhat was received; the size and duration are printed at "
-          "the end.",
+          "the end. An existing FILE is refused\nunless --overwrite; a recording without "
+          "messages is not kept (exit code 1).",
       .options = {{"all", "", "record every topic (except the tools' own)", false, 'a'},
                   {"output", "FILE", "the MCAP file (default plexus_<date>_<time>.mcap)", false,
                    'o'},
+                  {"overwrite", "", "replace FILE if it exists (else an existing FILE is refused)"},
                   {"duration", "SECONDS",
                    "stop after this long from the first topic (default: at SIGINT/SIGTERM)"},
                   kReaderReliabilityOption, kReaderDurabilityOption, kDomainOption,
@@ -99,9 +134,18 @@ int RecordCommand(const std::vector<std::string>& argv) {
   auto catalog = LoadTypeCatalog(arguments, settings);
   if (!catalog) return kExitBadArguments;
   const std::string path = arguments.Value("output").value_or(DefaultRecordingName());
-  auto file = monitor::McapWriter::Create(path);
-  if (!file.ok()) return Fail(kExitFailed, file.message());
+  const bool overwrite = arguments.Has("overwrite");
+  std::error_code unknown;  // then Create says why it cannot create the file
+  if (!overwrite && std::filesystem::exists(std::filesystem::symlink_status(path, unknown))) {
+    return Fail(kExitBadArguments,
+                path + " already exists; give another -o FILE, or --overwrite to replace it");
+  }
+  // Before the file exists: a stop signal from then on closes it (or removes it, empty).
   InstallStopSignals();
+  monitor::McapWriterOptions file_options;
+  file_options.overwrite = overwrite;  // without it, a file that appeared since is refused too
+  auto file = monitor::McapWriter::Create(path, file_options);
+  if (!file.ok()) return Fail(kExitFailed, file.message());
   auto view = OpenDomain(settings);
   if (!view) return kExitDdsError;
 
@@ -225,16 +269,32 @@ int RecordCommand(const std::vector<std::string>& argv) {
   auto summary = file->Close();
   if (!summary.ok()) return Fail(kExitFailed, summary.message());
   if (!write_error.ok()) return Fail(kExitFailed, write_error.message());
-  std::printf("recorded %s, %s, %s in %.1f s to %s\n", Plural(recorded.size(), "topic").c_str(),
-              Plural(summary->message_count, "message").c_str(),
-              monitor::FormatBytes(static_cast<double>(summary->bytes_written)).c_str(), seconds,
-              path.c_str());
+  const bool nothing_recorded = summary->message_count == 0;
+  if (!nothing_recorded) {
+    std::printf("recorded %s, %s, %s in %.1f s to %s\n", Plural(recorded.size(), "topic").c_str(),
+                Plural(summary->message_count, "message").c_str(),
+                monitor::FormatBytes(static_cast<double>(summary->bytes_written)).c_str(), seconds,
+                path.c_str());
+  }
   const int expected =
       ReportExpectations(settings, {{"messages", static_cast<double>(summary->message_count)},
                                     {"topics", static_cast<double>(recorded.size())},
                                     {"bytes", static_cast<double>(summary->bytes_written)}});
-  if (recorded.empty()) {
-    return Fail(kExitFailed, "no topic matching the given names or patterns was recorded");
+  if (nothing_recorded) {
+    // A file without messages would pass for a recording, and block the next record to its name.
+    std::error_code not_removed;
+    std::filesystem::remove(path, not_removed);
+    std::string topics;
+    for (const auto& [topic, entry] : recorded) {
+      topics += (topics.empty() ? "\"" : ", \"") + topic + "\"";
+    }
+    const std::string what = recorded.empty()
+                                 ? "no topic matching the given names or patterns was recorded"
+                                 : "no message arrived on " + topics;
+    return Fail(kExitFailed,
+                what + (not_removed ? "; " + path + " holds no message, and cannot be removed: " +
+                                          not_removed.message()
+                                    : ", so " + path + " was not kept"));
   }
   return expected;
 }
@@ -253,6 +313,8 @@ int PlayCommand(const std::vector<std::string>& argv) {
                   {"topics", "PATTERN", "play only topics matching PATTERN", true},
                   {"wait-readers", "N",
                    "wait for N matched readers on every topic before playing (default 0)"},
+                  {"skip-damaged", "",
+                   "skip damaged chunks and play the rest, saying what was skipped"},
                   kDomainOption, kTimeoutOption, kExpectOption},
       .metrics = {{"messages", "", "messages played"}},
       .min_positionals = 1,
@@ -279,9 +341,15 @@ int PlayCommand(const std::vector<std::string>& argv) {
     if (!wait_readers) return Fail(kExitBadArguments, error);
   }
   const std::vector<std::string> patterns = arguments.All("topics");
+  const bool skip_damaged = arguments.Has("skip-damaged");
 
-  auto recording = monitor::McapReader::Open(arguments.positionals[0]);
-  if (!recording.ok()) return Fail(kExitFailed, recording.message());
+  auto recording = monitor::McapReader::Open(arguments.positionals[0], {skip_damaged});
+  if (!recording.ok()) {
+    // Damage found while scanning a file without a usable summary: skipping gets past it.
+    const bool skippable =
+        !skip_damaged && monitor::McapReader::Open(arguments.positionals[0], {true}).ok();
+    return Fail(kExitFailed, recording.message() + (skippable ? kSkipDamagedHint : ""));
+  }
   if (!recording->note().empty()) std::fprintf(stderr, "plexus: %s\n", recording->note().c_str());
   InstallStopSignals();
   auto view = OpenDomain(settings);
@@ -363,7 +431,9 @@ int PlayCommand(const std::vector<std::string>& argv) {
   for (;;) {
     if (StopRequested() || Clock::now() >= deadline) break;
     reflect::Result<const monitor::McapMessage*> next = recording->Next();
-    if (!next.ok()) return Fail(kExitFailed, next.message());
+    if (!next.ok()) {
+      return Fail(kExitFailed, next.message() + (skip_damaged ? "" : kSkipDamagedHint));
+    }
     const monitor::McapMessage* message = *next;
     if (message == nullptr) break;
     auto writer = writers.find(message->channel_id);
@@ -398,6 +468,7 @@ int PlayCommand(const std::vector<std::string>& argv) {
   writers.clear();
   std::printf("played %s on %s in %.1f s\n", Plural(played, "message").c_str(),
               Plural(topics, "topic").c_str(), seconds);
+  ReportSkipped(arguments.positionals[0], recording->skipped());
   return ReportExpectations(settings, {{"messages", static_cast<double>(played)}});
 }
 
