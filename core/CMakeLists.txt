@@ -1,6 +1,7 @@
 # libplexus is assembled from object libraries, one per layer, so that a layer's tests can link
 # just the layers below it:
-#   plexus_base     component API, parameters, logging, IDL registry (the SDK's implementation)
+#   plexus_base     component API, parameters, logging, IDL registry (the SDK's implementation),
+#                   reading users' text files
 #   plexus_reflect  IDL text -> type layouts, generic CDR decoding (for recording, echo, tests)
 #   plexus_graph    graph XML loading and validation
 #   plexus_runtime  plugin loader, topics, executor and clocks, Fast DDS bridge, host
@@ -26,6 +27,7 @@ plexus_add_idl(plexus_msgs FILES ${PLEXUS_IDL_FILES} PREFIX plexus/msg)
 plexus_layer(plexus_base
   src/component.cpp
   src/parameters.cpp
+  src/text_file.cpp
   src/log.cpp
   src/idl_registry.cpp
   src/topic_buffer.cpp

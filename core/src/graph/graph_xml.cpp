@@ -15,6 +15,7 @@
 #include "graph/text_distance.h"
 #include "graph/xml_reader.h"
 #include "plexus/parameters.h"
+#include "text_file.h"
 
 namespace plexus::graph {
 
@@ -297,7 +298,8 @@ class GraphLoader : private XmlReader {
       return false;
     }
     std::string read_error;
-    const auto text = ReadTextFile(path, read_error);
+    const auto text =
+        internal::ReadTextFile(path, internal::kMaxTextFileBytes, "graph files", read_error);
     if (!text) {
       Error(where,
             "cannot read included file " + Quoted(included) + " (" + path + "): " + read_error);
@@ -363,7 +365,8 @@ std::optional<std::pair<std::string, std::string>> SplitQualifiedParameter(std::
 LoadedGraph LoadGraphFile(const std::string& path) {
   LoadedGraph loaded;
   std::string read_error;
-  const auto text = ReadTextFile(path, read_error);
+  const auto text =
+      internal::ReadTextFile(path, internal::kMaxTextFileBytes, "graph files", read_error);
   if (!text) {
     loaded.graph.file = path;
     loaded.errors.push_back({{path, 0}, "cannot read graph file: " + read_error});

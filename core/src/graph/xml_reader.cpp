@@ -1,8 +1,6 @@
 #include "graph/xml_reader.h"
 
 #include <algorithm>
-#include <cerrno>
-#include <cstdio>
 #include <cstring>
 
 #include "graph/text_distance.h"
@@ -77,27 +75,6 @@ std::string Tag(std::string_view name) { return "<" + std::string(name) + ">"; }
 
 bool IsBlank(const char* text) {
   return text == nullptr || std::strspn(text, " \t\r\n") == std::strlen(text);
-}
-
-std::optional<std::string> ReadTextFile(const std::string& path, std::string& error) {
-  std::FILE* file = std::fopen(path.c_str(), "rb");
-  if (file == nullptr) {
-    error = std::strerror(errno);
-    return std::nullopt;
-  }
-  std::string text;
-  char buffer[8192];
-  std::size_t count;
-  while ((count = std::fread(buffer, 1, sizeof(buffer), file)) > 0) text.append(buffer, count);
-  // fopen succeeds on a directory on Linux; the read is what fails (EISDIR).
-  const bool failed = std::ferror(file) != 0;
-  const int read_errno = errno;
-  std::fclose(file);
-  if (failed) {
-    error = std::strerror(read_errno);
-    return std::nullopt;
-  }
-  return text;
 }
 
 void XmlReader::Error(SourceLocation where, std::string message) {

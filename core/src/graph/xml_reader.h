@@ -1,8 +1,8 @@
-// What every Plexus XML format (graph files, test files) shares: reading the file, malformed XML
-// reported with tinyxml2's line in words a reader understands, and per-element checks that report
-// unknown elements and attributes with the valid ones and a "did you mean", missing or empty
-// required attributes, stray text, and attribute values read with the syntax of parameter values.
-// Every problem becomes a file:line Diagnostic; nothing throws.
+// What every Plexus XML format (graph files, test files) shares: malformed XML reported with
+// tinyxml2's line in words a reader understands, and per-element checks that report unknown
+// elements and attributes with the valid ones and a "did you mean", missing or empty required
+// attributes, stray text, and attribute values read with the syntax of parameter values. Every
+// problem becomes a file:line Diagnostic; nothing throws. (text_file.h reads the files.)
 #pragma once
 
 #include <tinyxml2.h>
@@ -22,8 +22,6 @@ namespace plexus::graph {
 std::string Tag(std::string_view name);
 // Null, empty or whitespace only.
 bool IsBlank(const char* text);
-// Reads a whole file; on failure returns nullopt and sets `error` to the system's reason.
-std::optional<std::string> ReadTextFile(const std::string& path, std::string& error);
 
 // For attributes whose every parsed value is usable.
 inline constexpr auto kNoCheck = [](const auto&) { return std::string(); };

@@ -1,21 +1,19 @@
 #include "monitor/type_catalog.h"
 
-#include <fstream>
-#include <sstream>
-
 #include "plexus/internal/idl_registry.h"
 #include "reflect/idl_parser.h"
+#include "text_file.h"
 
 namespace plexus::monitor {
 
 reflect::Result<TypeCatalog> TypeCatalog::Load(const std::vector<std::string>& idl_files) {
   std::vector<internal::IdlSource> sources = internal::RegisteredIdlSources();
   for (const std::string& path : idl_files) {
-    std::ifstream file(path);
-    if (!file) return Status::Error("cannot read IDL file " + path);
-    std::ostringstream text;
-    text << file.rdbuf();
-    sources.push_back({path, text.str()});
+    std::string error;
+    std::optional<std::string> text =
+        internal::ReadTextFile(path, internal::kMaxTextFileBytes, "IDL files", error);
+    if (!text) return Status::Error("cannot read IDL file " + path + ": " + error);
+    sources.push_back({path, std::move(*text)});
   }
   reflect::IdlParseResult parsed = reflect::ParseIdl(sources);
   if (!parsed.errors.empty()) {

@@ -9,6 +9,7 @@
 #include "graph/graph_xml.h"
 #include "graph/text_distance.h"
 #include "graph/xml_reader.h"
+#include "text_file.h"
 
 namespace plexus::testrun {
 
@@ -322,7 +323,8 @@ class TestLoader : private graph::XmlReader {
     if (!csv_file || !value_column) return;
     const std::string path = Resolve(file, *csv_file);
     std::string read_error;
-    const auto text = graph::ReadTextFile(path, read_error);
+    const auto text =
+        internal::ReadTextFile(path, internal::kMaxDataFileBytes, "CSV files", read_error);
     const SourceLocation where{file, element.GetLineNum()};
     if (!text) {
       Error(where, "cannot read CSV file " + Quoted(*csv_file) + " (" + path + "): " + read_error);
@@ -568,7 +570,8 @@ class TestLoader : private graph::XmlReader {
 LoadedTest LoadTestFile(const std::string& path) {
   LoadedTest loaded;
   std::string read_error;
-  const auto text = graph::ReadTextFile(path, read_error);
+  const auto text =
+      internal::ReadTextFile(path, internal::kMaxTextFileBytes, "test files", read_error);
   if (!text) {
     loaded.test.file = path;
     loaded.errors.push_back({{path, 0}, "cannot read test file: " + read_error});

@@ -454,6 +454,29 @@ TEST(LoadGraphFileTest, ReportsUnreadableFiles) {
                           dir.Path("gone.xml") + "): No such file or directory"));
 }
 
+// A device or an endless pipe would grow memory without bound; text_file.h reads with a limit.
+TEST(LoadGraphFileTest, RefusesDevicesAndFilesAboveTheSizeLimit) {
+  const TempDir dir;
+  EXPECT_THAT(Messages(LoadGraphFile("/dev/zero")),
+              ElementsAre("/dev/zero: error: cannot read graph file: it is a character device, "
+                          "not a file"));
+  const std::string huge = dir.Write("huge.xml", "<graph>");
+  fs::resize_file(huge, (std::size_t{16} << 20) + 1);  // sparse: nothing is written or read
+  EXPECT_THAT(Messages(LoadGraphFile(huge)),
+              ElementsAre(huge + ": error: cannot read graph file: it is larger than the 16 MiB "
+                                 "limit for graph files"));
+  const std::string top = dir.Write("top.xml", R"(<graph>
+  <component name="c" type="t"/>
+  <include file="/dev/zero"/>
+  <include file="huge.xml"/>
+</graph>)");
+  EXPECT_THAT(Messages(LoadGraphFile(top)),
+              ElementsAre(top + ":3: error: cannot read included file \"/dev/zero\" (/dev/zero): "
+                                "it is a character device, not a file",
+                          top + ":4: error: cannot read included file \"huge.xml\" (" + huge +
+                              "): it is larger than the 16 MiB limit for graph files"));
+}
+
 TEST(LoadGraphFileTest, MalformedIncludedFileStopsOnlyThatFile) {
   const TempDir dir;
   const std::string broken = dir.Write("broken.xml", "<graph>\n  <component name=\"x\">\n</graph>");

@@ -35,8 +35,11 @@ TEST(TypeCatalog, ABrokenIdlFileIsRefusedWithItsPlace) {
   auto catalog = TypeCatalog::Load({"broken.idl"});
   ASSERT_FALSE(catalog.ok());
   EXPECT_THAT(catalog.message(), HasSubstr("broken.idl:3:"));
-  EXPECT_THAT(TypeCatalog::Load({"missing.idl"}).message(),
-              HasSubstr("cannot read IDL file missing.idl"));
+  EXPECT_EQ(TypeCatalog::Load({"missing.idl"}).message(),
+            "cannot read IDL file missing.idl: No such file or directory");
+  // --idl /dev/zero used to read until memory ran out.
+  EXPECT_EQ(TypeCatalog::Load({"/dev/zero"}).message(),
+            "cannot read IDL file /dev/zero: it is a character device, not a file");
 }
 
 }  // namespace

@@ -1,0 +1,96 @@
+// Reading users' text files whole: real files, a real device, a real pipe and a real FIFO, each
+// refused or read as the limit says.
+#include "text_file.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <thread>
+
+#include "support/files.h"
+
+namespace plexus::internal {
+namespace {
+
+using ::testing::Optional;
+
+constexpr std::size_t kMiB = std::size_t{1} << 20;
+
+// The reason ReadTextFile gives, or "read N bytes" when it reads the file.
+std::string Read(const std::string& path, std::size_t max_bytes = kMaxTextFileBytes) {
+  std::string error;
+  const auto text = ReadTextFile(path, max_bytes, "graph files", error);
+  return text ? "read " + std::to_string(text->size()) + " bytes" : error;
+}
+
+TEST(ReadTextFile, ReadsARegularFileWhole) {
+  plexus::testing::TemporaryDirectory directory;
+  const std::string text = std::string("<graph/>\r\n\0\xff", 12);
+  std::ofstream(directory / "binary", std::ios::binary) << text;
+  std::string error;
+  EXPECT_THAT(ReadTextFile(directory / "binary", kMaxTextFileBytes, "graph files", error),
+              Optional(text));
+  std::ofstream(directory / "empty");
+  EXPECT_EQ(Read(directory / "empty"), "read 0 bytes");
+}
+
+TEST(ReadTextFile, GivesTheSystemsReasonForMissingFilesAndDirectories) {
+  plexus::testing::TemporaryDirectory directory;
+  EXPECT_EQ(Read(directory / "missing.xml"), "No such file or directory");
+  EXPECT_EQ(Read(directory.str()), "Is a directory");
+}
+
+TEST(ReadTextFile, RefusesDevicesWithoutReadingThem) {
+  // /dev/zero never ends; /dev/null is as much a device, and a graph there is a mistake too.
+  EXPECT_EQ(Read("/dev/zero"), "it is a character device, not a file");
+  EXPECT_EQ(Read("/dev/null"), "it is a character device, not a file");
+}
+
+TEST(ReadTextFile, RefusesARegularFileAboveTheLimitFromItsSize) {
+  plexus::testing::TemporaryDirectory directory;
+  const std::string at_limit = directory / "at_limit.xml";
+  std::ofstream(at_limit).close();
+  std::filesystem::resize_file(at_limit, kMiB);
+  EXPECT_EQ(Read(at_limit, kMiB), "read 1048576 bytes");
+  // Sparse: the size alone refuses it, so even 16 MiB + 1 costs no reading.
+  const std::string above = directory / "above.xml";
+  std::ofstream(above).close();
+  std::filesystem::resize_file(above, kMaxTextFileBytes + 1);
+  EXPECT_EQ(Read(above), "it is larger than the 16 MiB limit for graph files");
+}
+
+// A pipe's size is unknown until it ends; the reader stops one byte after the limit.
+TEST(ReadTextFile, StopsReadingAPipeOneByteBeyondTheLimit) {
+  for (const std::size_t written : {kMiB, kMiB + 1}) {
+    int ends[2];
+    ASSERT_EQ(pipe(ends), 0);
+    std::thread writer([&] {
+      const std::string block(written, 'x');
+      for (std::size_t done = 0; done < written;) {
+        const ssize_t count = write(ends[1], block.data() + done, written - done);
+        ASSERT_GT(count, 0);
+        done += static_cast<std::size_t>(count);
+      }
+      close(ends[1]);
+    });
+    EXPECT_EQ(Read("/proc/self/fd/" + std::to_string(ends[0]), kMiB),
+              written == kMiB ? "read 1048576 bytes"
+                              : "it is larger than the 1 MiB limit for graph files");
+    writer.join();
+    close(ends[0]);
+  }
+}
+
+TEST(ReadTextFile, AFifoWithoutAWriterReadsAsEmptyRatherThanWaiting) {
+  plexus::testing::TemporaryDirectory directory;
+  const std::string fifo = directory / "fifo";
+  ASSERT_EQ(mkfifo(fifo.c_str(), 0600), 0);
+  EXPECT_EQ(Read(fifo), "read 0 bytes");
+}
+
+}  // namespace
+}  // namespace plexus::internal
