@@ -227,6 +227,76 @@ TEST(PlexusCli, RealTimeSchedulingRefusedByTheOsIsAPlainWarning) {
   EXPECT_THAT(refused.out, HasSubstr("ran graph \"realtime\""));
 }
 
+// What `plexus check` passed before and could not run: a rate whose period rounds to 0 ns, a graph
+// with nothing in it, CPUs this machine lacks, and files that never end.
+TEST(PlexusCli, CheckRefusesGraphsThatCannotRun) {
+  TemporaryDirectory directory;
+  const auto check = [&](const std::string& name, const std::string& text) {
+    std::ofstream(directory / name) << text;
+    return RunProcess({kPlexus, "check", directory / name});
+  };
+  ProcessResult result = check("fast.xml", R"(<graph>
+  <component name="source" type="std/SignalSource" rate="3e9"><output port="y" topic="y"/>
+  </component>
+</graph>
+)");
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_EQ(result.err, directory / "fast.xml" +
+                            ":2: error: attribute rate of <component>: rate 3e+09 Hz is out of "
+                            "range [1e-06, 1e+06] Hz (a period from 1 us to 11.6 days)\nplexus: " +
+                            directory / "fast.xml" + ": 1 error, nothing was run\n");
+
+  result = check("empty.xml", "<?xml version=\"1.0\"?>\n<graph name=\"nothing\"/>\n");
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_EQ(result.err, directory / "empty.xml" +
+                            ":2: error: the graph has no components, so a run would do nothing; "
+                            "add a <component>, or an <include> of a file that has some\nplexus: " +
+                            directory / "empty.xml" + ": 1 error, nothing was run\n");
+
+  // Linux has at most 8192 CPUs (NR_CPUS), numbered from 0.
+  result = check("pinned.xml", R"(<graph>
+  <executor cpus="8192"/>
+  <component name="source" type="std/SignalSource"><output port="y" topic="y"/></component>
+</graph>
+)");
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_THAT(result.err, HasSubstr(directory / "pinned.xml" +
+                                    ":2: error: <executor>: CPU 8192 is not available to this "
+                                    "process; it may run on CPUs "));
+
+  result = RunProcess({kPlexus, "check", "/dev/zero"});
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_EQ(result.err,
+            "/dev/zero: error: cannot read graph file: it is a character device, not a file\n"
+            "plexus: /dev/zero: 1 error, nothing was run\n");
+  // A pipe that never ends is read up to the limit, not until memory runs out.
+  result = RunProcess({"/bin/sh", "-c", "yes | exec \"$0\" check /dev/stdin", kPlexus});
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_EQ(result.err,
+            "/dev/stdin: error: cannot read graph file: it is larger than the 16 MiB limit for "
+            "graph files\nplexus: /dev/stdin: 1 error, nothing was run\n");
+  std::ofstream(directory / "top.xml") << R"(<graph>
+  <component name="source" type="std/SignalSource"><output port="y" topic="y"/></component>
+  <include file="/dev/zero"/>
+</graph>
+)";
+  result = RunProcess({kPlexus, "check", directory / "top.xml"});
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_THAT(result.err, HasSubstr(directory / "top.xml" +
+                                    ":3: error: cannot read included file \"/dev/zero\" "
+                                    "(/dev/zero): it is a character device, not a file\n"));
+}
+
+TEST(PlexusCli, PluginsSaysWhichRealParametersAllowInfinity) {
+  const ProcessResult pid = RunProcess({kPlexus, "plugins", "std/Pid"});
+  ASSERT_EQ(pid.exit_code, 0) << pid.err;
+  EXPECT_THAT(pid.out, AllOf(HasSubstr("  output_min\n    type                real\n    default  "
+                                       "           -inf\n    range               any, infinity "
+                                       "allowed\n"),
+                             HasSubstr("  kp\n    type                real\n    default        "
+                                       "     1\n    range               >= 0\n")));
+}
+
 TEST(PlexusCli, TwoProcessesExchangeATopicOverFastDds) {
   TemporaryDirectory output;
   const std::string domain = "62";

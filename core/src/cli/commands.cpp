@@ -236,6 +236,8 @@ std::string DescribeRange(const ParameterSchema& schema) {
   else if (low) text << ">= " << bound(schema.min);
   else if (high) text << "<= " << bound(schema.max);
   else text << "any";
+  // Elsewhere a real value is finite, so this is what a graph needs to know to write "inf".
+  if (schema.allow_infinite) text << ", infinity allowed";
   return text.str();
 }
 

@@ -1,6 +1,11 @@
 #include "graph/graph_spec.h"
 
+#include <sched.h>
+
+#include <algorithm>
+#include <cerrno>
 #include <limits>
+#include <tuple>
 
 #include "plexus/parameters.h"
 
@@ -15,8 +20,10 @@ std::string Diagnostic::ToString() const { return where.ToString() + ": error: "
 
 std::string CheckRate(double rate_hz) {
   // Written so that NaN fails too.
-  if (rate_hz > 0 && rate_hz < std::numeric_limits<double>::infinity()) return "";
-  return "rate " + FormatParameterValue(rate_hz) + " Hz is not a positive finite number";
+  if (rate_hz >= kMinRateHz && rate_hz <= kMaxRateHz) return "";
+  return "rate " + FormatParameterValue(rate_hz) + " Hz is out of range [" +
+         FormatParameterValue(kMinRateHz) + ", " + FormatParameterValue(kMaxRateHz) +
+         "] Hz (a period from 1 us to 11.6 days)";
 }
 
 std::string CheckDomainId(std::int64_t domain_id) {
@@ -34,6 +41,61 @@ std::string CheckPriority(std::int64_t priority) {
 std::string CheckCpu(std::int64_t cpu) {
   if (cpu >= 0 && cpu <= std::numeric_limits<int>::max()) return "";
   return "CPU " + std::to_string(cpu) + " is not a CPU number (>= 0)";
+}
+
+std::vector<int> AvailableCpus() {
+  // The mask must be as large as the kernel's; grow it until sched_getaffinity takes it.
+  for (int count = CPU_SETSIZE; count <= (1 << 20); count *= 2) {
+    cpu_set_t* set = CPU_ALLOC(count);
+    const std::size_t size = CPU_ALLOC_SIZE(count);
+    const bool read = sched_getaffinity(0, size, set) == 0;
+    const int read_errno = errno;
+    std::vector<int> cpus;
+    for (int cpu = 0; read && cpu < count; ++cpu) {
+      if (CPU_ISSET_S(cpu, size, set)) cpus.push_back(cpu);
+    }
+    CPU_FREE(set);
+    if (read) return cpus;
+    if (read_errno != EINVAL) break;
+  }
+  return {};
+}
+
+namespace {
+
+// "0, 1", "0-7, 12": runs of three or more as ranges, as the kernel's CPU lists have them.
+std::string FormatCpus(const std::vector<int>& cpus) {
+  std::string text;
+  for (std::size_t begin = 0; begin < cpus.size();) {
+    std::size_t end = begin + 1;
+    while (end < cpus.size() && cpus[end] == cpus[end - 1] + 1) ++end;
+    const auto add = [&](const std::string& item) { text += (text.empty() ? "" : ", ") + item; };
+    if (end - begin >= 3) {
+      add(std::to_string(cpus[begin]) + "-" + std::to_string(cpus[end - 1]));
+    } else {
+      for (std::size_t i = begin; i < end; ++i) add(std::to_string(cpus[i]));
+    }
+    begin = end;
+  }
+  return text;
+}
+
+}  // namespace
+
+std::string CheckCpusAvailable(const std::vector<int>& cpus, const std::vector<int>& available) {
+  if (available.empty()) return "";
+  std::vector<int> missing;
+  for (const int cpu : cpus) {
+    const bool known = std::binary_search(available.begin(), available.end(), cpu);
+    if (!known && std::find(missing.begin(), missing.end(), cpu) == missing.end()) {
+      missing.push_back(cpu);
+    }
+  }
+  if (missing.empty()) return "";
+  std::sort(missing.begin(), missing.end());
+  return (missing.size() == 1 ? "CPU " : "CPUs ") + FormatCpus(missing) +
+         (missing.size() == 1 ? " is" : " are") +
+         " not available to this process; it may run on CPUs " + FormatCpus(available);
 }
 
 std::string CheckDepth(std::int64_t depth) {

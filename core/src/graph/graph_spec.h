@@ -73,7 +73,8 @@ struct ExecutorSpec {
 
 struct GraphSpec {
   std::string name;
-  std::string file;  // the top-level file
+  std::string file;      // the top-level file
+  SourceLocation where;  // its <graph> element
   std::optional<int> domain_id;
   std::optional<std::uint64_t> seed;
   ExecutorSpec executor;
@@ -86,10 +87,19 @@ struct GraphSpec {
 // returns one sentence saying why the value is unusable, or an empty string.
 inline constexpr int kMaxDomainId = 232;  // the highest the RTPS default port mapping allows
 inline constexpr int kMaxPriority = 99;   // SCHED_FIFO's range is 1..99; 0 keeps SCHED_OTHER
+// Component rates (docs/graph-format.md): periods from 1 us, which the integer-nanosecond period
+// holds to 0.05 %, to 1e6 s (11.6 days), far from the int64 nanosecond clock's 292 years.
+inline constexpr double kMinRateHz = 1e-6;
+inline constexpr double kMaxRateHz = 1e6;
 std::string CheckRate(double rate_hz);
 std::string CheckDomainId(std::int64_t domain_id);
 std::string CheckPriority(std::int64_t priority);
 std::string CheckCpu(std::int64_t cpu);
+// The CPUs this process may run on (sched_getaffinity), ascending; empty when that is unknown.
+std::vector<int> AvailableCpus();
+// Which of `cpus` are not in `available` (empty: unknown, then none are reported), as a sentence
+// naming the available ones; empty when all are.
+std::string CheckCpusAvailable(const std::vector<int>& cpus, const std::vector<int>& available);
 std::string CheckDepth(std::int64_t depth);
 std::string CheckDeadline(TimeNs deadline_ns);
 

@@ -30,7 +30,7 @@ class GraphLoader : private XmlReader {
 
   void LoadTopLevel(const std::string& text, const std::string& file_name) {
     loaded_.graph.file = file_name;
-    include_chain_.push_back({file_name, CanonicalKey(file_name)});
+    include_chain_.push_back({file_name, CanonicalKey(file_name), {}});
     LoadDocument(text, file_name, /*top_level=*/true);
     include_chain_.pop_back();
   }
@@ -39,7 +39,23 @@ class GraphLoader : private XmlReader {
   struct ChainEntry {
     std::string file;  // as reported
     std::string key;   // canonical, to recognize the same file under another spelling
+    SourceLocation included_at;  // the <include> that names it; none for the top-level file
   };
+  // Where a component or topic is defined, with the <include>s that brought it in: a fragment
+  // included twice defines the same names at the same lines, and only the includes tell which.
+  struct Definition {
+    SourceLocation where;
+    std::string includes;  // " (included at top.xml:3 -> mid.xml:2)", outermost first; or empty
+    std::string ToString() const { return where.ToString() + includes; }
+  };
+
+  Definition DefinitionAt(SourceLocation where) const {
+    std::vector<std::string> sites;
+    for (std::size_t i = 1; i < include_chain_.size(); ++i) {
+      sites.push_back(include_chain_[i].included_at.ToString());
+    }
+    return {std::move(where), sites.empty() ? "" : " (included at " + Join(sites, " -> ") + ")"};
+  }
 
   static std::string CanonicalKey(const std::string& path) {
     std::error_code error;
@@ -65,6 +81,7 @@ class GraphLoader : private XmlReader {
     CheckAttributes(root, file, {"name", "domain", "seed"});
     // An included file may name itself, for its readers; the graph's name is the top file's.
     if (top_level) {
+      loaded_.graph.where = {file, root.GetLineNum()};
       if (const char* name = root.Attribute("name")) loaded_.graph.name = name;
       if (const auto domain = Read<std::int64_t>(
               root, file, "domain", {.type = ParameterType::kInteger}, CheckDomainId)) {
@@ -179,12 +196,13 @@ class GraphLoader : private XmlReader {
     }
     if (!name) return;
     topic.name = *name;
+    Definition definition = DefinitionAt(topic.where);
     if (const auto first = topic_locations_.find(topic.name); first != topic_locations_.end()) {
-      Error(topic.where, "topic " + Quoted(topic.name) + " is declared twice; first at " +
-                             first->second.ToString());
+      Error(topic.where, "topic " + Quoted(topic.name) + definition.includes +
+                             " is declared twice; first at " + first->second.ToString());
       return;
     }
-    topic_locations_.emplace(topic.name, topic.where);
+    topic_locations_.emplace(topic.name, std::move(definition));
     loaded_.graph.topics.push_back(std::move(topic));
   }
 
@@ -210,13 +228,14 @@ class GraphLoader : private XmlReader {
     if (!name || !type) return;
     component.name = *name;
     component.type = *type;
+    Definition definition = DefinitionAt(component.where);
     if (const auto first = component_locations_.find(component.name);
         first != component_locations_.end()) {
-      Error(component.where, "duplicate component " + Quoted(component.name) +
+      Error(component.where, "duplicate component " + Quoted(component.name) + definition.includes +
                                  "; first defined at " + first->second.ToString());
       return;
     }
-    component_locations_.emplace(component.name, component.where);
+    component_locations_.emplace(component.name, std::move(definition));
     loaded_.graph.components.push_back(std::move(component));
   }
 
@@ -305,7 +324,7 @@ class GraphLoader : private XmlReader {
             "cannot read included file " + Quoted(included) + " (" + path + "): " + read_error);
       return false;
     }
-    include_chain_.push_back({path, key});
+    include_chain_.push_back({path, key, where});
     const bool read = LoadDocument(*text, path, /*top_level=*/false);
     include_chain_.pop_back();
     return read;
@@ -350,8 +369,8 @@ class GraphLoader : private XmlReader {
   LoadedGraph& loaded_;
   // The files being read, outermost first, to recognize and report a recursive include.
   std::vector<ChainEntry> include_chain_;
-  std::map<std::string, SourceLocation> component_locations_;
-  std::map<std::string, SourceLocation> topic_locations_;
+  std::map<std::string, Definition> component_locations_;
+  std::map<std::string, Definition> topic_locations_;
 };
 
 }  // namespace

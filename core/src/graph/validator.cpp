@@ -36,6 +36,14 @@ std::string Describe(const ComponentSpec& spec) {
   return "component " + Quoted(spec.name) + " (" + spec.type + ")";
 }
 
+// "component type std/Pid (plugin /usr/lib/plexus/plugins/libplexus_std.so)", for the mistakes
+// of a plugin rather than of the graph.
+std::string DescribeType(const ComponentSchema& schema) {
+  std::string description = "component type " + schema.type_name;
+  if (!schema.plugin_file.empty()) description += " (plugin " + schema.plugin_file + ")";
+  return description;
+}
+
 std::string DescribeParameter(const ParameterSchema& parameter) {
   std::string description = parameter.name + " (" + ParameterTypeName(parameter.type);
   if (!parameter.unit.empty() && parameter.unit != "1") description += ", " + parameter.unit;
@@ -65,11 +73,17 @@ bool IsValidTopicName(std::string_view name) {
 
 class Validator {
  public:
-  Validator(const GraphSpec& graph, const ComponentCatalog& catalog)
-      : graph_(graph), catalog_(catalog) {}
+  Validator(const GraphSpec& graph, const ComponentCatalog& catalog,
+            const std::vector<int>& available_cpus)
+      : graph_(graph), catalog_(catalog), available_cpus_(available_cpus) {}
 
   ValidationResult Run() {
     CheckGraphSettings();
+    if (graph_.components.empty()) {
+      Error(GraphLocation(),
+            "the graph has no components, so a run would do nothing; add a "
+            "<component>, or an <include> of a file that has some");
+    }
     CheckTopicDeclarations();
     for (const ComponentSpec& spec : graph_.components) CheckComponent(spec);
     CheckTopics();
@@ -109,21 +123,32 @@ class Validator {
     return nodes_[use.node].spec->name + "." + use.port->name;
   }
 
+  // The <graph> element; its file alone for graphs built in code.
+  SourceLocation GraphLocation() const {
+    return graph_.where.file.empty() ? SourceLocation{graph_.file, 0} : graph_.where;
+  }
+
   void CheckGraphSettings() {
-    const SourceLocation graph_where{graph_.file, 0};
     if (graph_.domain_id) {
       if (std::string problem = CheckDomainId(*graph_.domain_id); !problem.empty()) {
-        Error(graph_where, std::move(problem));
+        Error(GraphLocation(), std::move(problem));
       }
     }
     const ExecutorSpec& executor = graph_.executor;
     if (std::string problem = CheckPriority(executor.priority); !problem.empty()) {
       Error(executor.where, "<executor>: " + problem);
     }
+    bool numbers = true;
     for (const int cpu : executor.cpus) {
       if (std::string problem = CheckCpu(cpu); !problem.empty()) {
         Error(executor.where, "<executor>: " + problem);
+        numbers = false;
       }
+    }
+    // The executor would run unpinned, with only a warning once it had started.
+    if (std::string problem = CheckCpusAvailable(executor.cpus, available_cpus_);
+        numbers && !problem.empty()) {
+      Error(executor.where, "<executor>: " + problem);
     }
   }
 
@@ -220,12 +245,16 @@ class Validator {
       return;
     }
     node.rate_hz = spec.rate_hz.value_or(trigger.rate_hz);
-    if (std::string problem = CheckRate(node.rate_hz); !problem.empty()) {
-      if (!spec.rate_hz) {
-        problem = "component type " + spec.type + " declares no default rate; set rate";
-      }
-      Error(spec.where, Describe(spec) + ": " + problem);
+    std::string problem = CheckRate(node.rate_hz);
+    if (problem.empty()) return;
+    if (!spec.rate_hz) {
+      // SetPeriodicTrigger(0) is no default; any other unusable default is the plugin's mistake.
+      const std::string type = DescribeType(*node.schema);
+      problem = trigger.rate_hz == 0.0
+                    ? type + " declares no default rate; set rate"
+                    : type + " declares an unusable default rate: " + problem + "; set rate";
     }
+    Error(spec.where, Describe(spec) + ": " + problem);
   }
 
   void CheckParameters(Node& node) {
@@ -266,6 +295,16 @@ class Validator {
       const ParameterSchema& parameter = schema.parameters[i];
       if (set[i]) continue;
       if (parameter.default_value) {
+        // A default that its own declaration refuses (an infinity where none is allowed, a value
+        // out of range, an unknown choice) is the plugin's mistake, and would not read back from
+        // what `plexus plugins` prints.
+        const ParsedParameter reread =
+            ParseParameterValue(parameter, FormatParameterValue(*parameter.default_value));
+        if (!reread.value) {
+          Error(spec.where, Describe(spec) + " parameter " + Quoted(parameter.name) +
+                                ": the default that " + DescribeType(*node.schema) +
+                                " declares is unusable: " + reread.error + "; set the parameter");
+        }
         node.parameter_values[i] = *parameter.default_value;
         continue;
       }
@@ -560,6 +599,7 @@ class Validator {
 
   const GraphSpec& graph_;
   const ComponentCatalog& catalog_;
+  const std::vector<int>& available_cpus_;
   std::vector<Diagnostic> errors_;
   std::map<std::string, const TopicSpec*> declared_topics_;
   std::map<std::string, SourceLocation> component_locations_;
@@ -580,8 +620,9 @@ std::string DescribeQos(const QosSpec& qos) {
 
 }  // namespace
 
-ValidationResult ValidateGraph(const GraphSpec& graph, const ComponentCatalog& catalog) {
-  return Validator(graph, catalog).Run();
+ValidationResult ValidateGraph(const GraphSpec& graph, const ComponentCatalog& catalog,
+                               const std::vector<int>& available_cpus) {
+  return Validator(graph, catalog, available_cpus).Run();
 }
 
 std::string DescribeResolvedGraph(const GraphSpec& graph, const ResolvedGraph& resolved) {

@@ -45,8 +45,10 @@ struct ValidationResult {
   std::vector<Diagnostic> errors;
 };
 
-// `graph` must outlive the result (it points into it).
-ValidationResult ValidateGraph(const GraphSpec& graph, const ComponentCatalog& catalog);
+// `graph` must outlive the result (it points into it). `available_cpus` are the CPUs the
+// executor may be pinned to: this process's, unless a test checks a graph for another machine.
+ValidationResult ValidateGraph(const GraphSpec& graph, const ComponentCatalog& catalog,
+                               const std::vector<int>& available_cpus = AvailableCpus());
 
 // Human-readable resolved graph, as `plexus check` prints it.
 std::string DescribeResolvedGraph(const GraphSpec& graph, const ResolvedGraph& resolved);

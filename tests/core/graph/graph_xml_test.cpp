@@ -157,6 +157,7 @@ TEST(LoadGraphTextTest, DefaultsApplyWhenAttributesAreLeftOut) {
   EXPECT_EQ(topic.qos.deadline_ns, 0);
   EXPECT_TRUE(topic.exported);
   EXPECT_FALSE(loaded.graph.components.at(0).rate_hz.has_value());
+  EXPECT_EQ(loaded.graph.where.ToString(), "graph.xml:1");
 }
 
 TEST(LoadGraphTextTest, ReportsUnknownAttributesWithTheValidOnes) {
@@ -270,6 +271,10 @@ TEST(LoadGraphTextTest, ReportsBadNumbersAtTheirAttribute) {
   <component name="c" type="t" rate="-10"/>
   <component name="d" type="t" rate="0"/>
   <component name="e" type="t" rate="fast"/>
+  <component name="f" type="t" rate="3e9"/>
+  <component name="g" type="t" rate="1e12"/>
+  <component name="h" type="t" rate="1e-10"/>
+  <component name="i" type="t" rate="1000001"/>
 </graph>)"),
       ElementsAre(
           "graph.xml:1: error: attribute domain of <graph>: domain 300 is out of range [0, 232]",
@@ -290,12 +295,25 @@ TEST(LoadGraphTextTest, ReportsBadNumbersAtTheirAttribute) {
           "graph.xml:4: error: attribute depth of <topic>: value \"1.5\" is not an integer",
           "graph.xml:4: error: attribute deadline_ms of <topic>: value \"soon\" is not a real "
           "number",
-          "graph.xml:5: error: attribute rate of <component>: rate -10 Hz is not a positive "
-          "finite number",
-          "graph.xml:6: error: attribute rate of <component>: rate 0 Hz is not a positive finite "
-          "number",
+          "graph.xml:5: error: attribute rate of <component>: rate -10 Hz is out of range [1e-06, "
+          "1e+06] Hz (a period from 1 us to 11.6 days)",
+          "graph.xml:6: error: attribute rate of <component>: rate 0 Hz is out of range [1e-06, "
+          "1e+06] Hz (a period from 1 us to 11.6 days)",
           "graph.xml:7: error: attribute rate of <component>: value \"fast\" is not a real "
-          "number"));
+          "number",
+          // A period that rounds to 0 ns would make the component input-triggered, one that
+          // overflows int64 nanoseconds would make it never run.
+          "graph.xml:8: error: attribute rate of <component>: rate 3e+09 Hz is out of range "
+          "[1e-06, 1e+06] Hz (a period from 1 us to 11.6 days)",
+          "graph.xml:9: error: attribute rate of <component>: rate 1e+12 Hz is out of range "
+          "[1e-06, 1e+06] Hz (a period from 1 us to 11.6 days)",
+          "graph.xml:10: error: attribute rate of <component>: rate 1e-10 Hz is out of range "
+          "[1e-06, 1e+06] Hz (a period from 1 us to 11.6 days)",
+          "graph.xml:11: error: attribute rate of <component>: rate 1000001 Hz is out of range "
+          "[1e-06, 1e+06] Hz (a period from 1 us to 11.6 days)"));
+  EXPECT_THAT(Errors(R"(<graph><component name="c" type="t" rate="inf"/></graph>)"),
+              ElementsAre("graph.xml:1: error: attribute rate of <component>: value \"inf\" is "
+                          "not a finite real number"));
   EXPECT_THAT(Errors(R"(<graph domain="-1" seed="18446744073709551616">
   <executor cpus="-2"/><topic name="t" deadline_ms="1e300" depth="99999999999"/></graph>)"),
               ElementsAre(HasSubstr("domain -1 is out of range [0, 232]"),
@@ -311,7 +329,8 @@ TEST(LoadGraphTextTest, AcceptsTheLimitsOfEveryNumber) {
   const LoadedGraph loaded = LoadGraphText(R"(<graph domain="232" seed="18446744073709551615">
   <executor priority="99" cpus="3 5"/>
   <topic name="t" depth="2147483647" deadline_ms="0.5" export="false"/>
-  <component name="c" type="t" rate="0.001"/>
+  <component name="c" type="t" rate="1e-6"/>
+  <component name="d" type="t" rate="1e6"/>
 </graph>)",
                                            "graph.xml");
   ASSERT_THAT(Messages(loaded), IsEmpty());
@@ -322,7 +341,8 @@ TEST(LoadGraphTextTest, AcceptsTheLimitsOfEveryNumber) {
   EXPECT_EQ(loaded.graph.topics[0].qos.depth, 2147483647);
   EXPECT_EQ(loaded.graph.topics[0].qos.deadline_ns, 500'000);
   EXPECT_FALSE(loaded.graph.topics[0].exported);
-  EXPECT_EQ(loaded.graph.components[0].rate_hz, 0.001);
+  EXPECT_EQ(loaded.graph.components[0].rate_hz, 1e-6);
+  EXPECT_EQ(loaded.graph.components[1].rate_hz, 1e6);
 }
 
 TEST(LoadGraphTextTest, ReportsDuplicateComponentsAndTopicsWithBothLocations) {
@@ -423,18 +443,41 @@ TEST(LoadGraphFileTest, ReportsARecursiveIncludeWithItsChain) {
       ElementsAre(self + ":1: error: recursive include of \"self.xml\": " + self + " -> " + self));
 }
 
-TEST(LoadGraphFileTest, IncludingOneFileTwiceDuplicatesItsComponents) {
+TEST(LoadGraphFileTest, IncludingOneFileTwiceNamesBothIncludes) {
   const TempDir dir;
   const std::string part = dir.Write("part.xml", R"(<graph>
+  <topic name="t"/>
   <component name="x" type="t"/>
+</graph>)");
+  dir.Write("middle.xml", R"(<graph>
+
+  <include file="part.xml"/>
 </graph>)");
   const std::string top = dir.Write("top.xml", R"(<graph>
   <include file="part.xml"/>
   <include file="./part.xml"/>
+  <include file="middle.xml"/>
 </graph>)");
+  const std::string middle = dir.Path("middle.xml");
+  // The fragment's lines are the same each time; the includes tell the definitions apart.
   EXPECT_THAT(
       Messages(LoadGraphFile(top)),
-      ElementsAre(part + ":2: error: duplicate component \"x\"; first defined at " + part + ":2"));
+      ElementsAre(part + ":2: error: topic \"t\" (included at " + top +
+                      ":3) is declared twice; first at " + part + ":2 (included at " + top + ":2)",
+                  part + ":3: error: duplicate component \"x\" (included at " + top +
+                      ":3); first defined at " + part + ":3 (included at " + top + ":2)",
+                  part + ":2: error: topic \"t\" (included at " + top + ":4 -> " + middle +
+                      ":3) is declared twice; first at " + part + ":2 (included at " + top + ":2)",
+                  part + ":3: error: duplicate component \"x\" (included at " + top + ":4 -> " +
+                      middle + ":3); first defined at " + part + ":3 (included at " + top + ":2)"));
+  // A name the top-level file defines itself has no include to name.
+  const std::string own = dir.Write("own.xml", R"(<graph>
+  <component name="x" type="t"/>
+  <include file="part.xml"/>
+</graph>)");
+  EXPECT_THAT(Messages(LoadGraphFile(own)),
+              ElementsAre(part + ":3: error: duplicate component \"x\" (included at " + own +
+                          ":3); first defined at " + own + ":2"));
 }
 
 TEST(LoadGraphFileTest, ReportsUnreadableFiles) {
@@ -488,8 +531,8 @@ TEST(LoadGraphFileTest, MalformedIncludedFileStopsOnlyThatFile) {
   EXPECT_THAT(Messages(loaded),
               ElementsAre(broken + ":2: error: malformed XML: an end tag does not match the open "
                                    "element (at <component>)",
-                          top + ":3: error: attribute rate of <component>: rate -1 Hz is not a "
-                                "positive finite number"));
+                          top + ":3: error: attribute rate of <component>: rate -1 Hz is out of "
+                                "range [1e-06, 1e+06] Hz (a period from 1 us to 11.6 days)"));
   EXPECT_THAT(loaded.graph.components, SizeIs(1));
 }
 

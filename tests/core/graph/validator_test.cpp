@@ -3,7 +3,9 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <functional>
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -127,6 +129,35 @@ class Unclocked final : public NoStep {
   Output<msg::Scalar>& out_ = DeclareOutput<msg::Scalar>("out", {});
 };
 
+// A plugin's mistakes: default rates no period can hold.
+class TooFast final : public NoStep {
+ public:
+  TooFast() { SetPeriodicTrigger(1e12); }
+};
+
+class Backwards final : public NoStep {
+ public:
+  Backwards() { SetPeriodicTrigger(-1.0); }
+};
+
+// Defaults that the declarations themselves refuse, beside ones they take.
+class BadDefaults final : public NoStep {
+ public:
+  BadDefaults() { SetPeriodicTrigger(10.0); }
+
+ private:
+  const double& floor_ =
+      DeclareReal("floor", {.default_value = -std::numeric_limits<double>::infinity()});
+  const double& ceiling_ = DeclareReal(
+      "ceiling",
+      {.default_value = std::numeric_limits<double>::infinity(), .allow_infinite = true});
+  const double& gain_ = DeclareReal("gain", {.default_value = 5.0, .min = 0.0, .max = 1.0});
+  const std::vector<double>& weights_ =
+      DeclareRealArray("weights", {.default_value = std::vector<double>{1.0, std::nan("")}});
+  const std::string& mode_ =
+      DeclareEnum("mode", {.choices = {"fast", "slow"}, .default_value = "medium"});
+};
+
 class TestCatalog final : public ComponentCatalog {
  public:
   TestCatalog() {
@@ -142,6 +173,12 @@ class TestCatalog final : public ComponentCatalog {
   }
 
   void Add(ComponentSchema schema) { schemas_[schema.type_name] = std::move(schema); }
+  template <typename ComponentType>
+  void Add(const std::string& type_name) {
+    ComponentType component;
+    internal::ComponentAccess::SetIdentity(component, "", type_name);
+    Add(ComponentSchema::Of(component, "test component", "libtest.so"));
+  }
 
   const ComponentSchema* Find(std::string_view type_name) const override {
     const auto found = schemas_.find(type_name);
@@ -154,13 +191,6 @@ class TestCatalog final : public ComponentCatalog {
   }
 
  private:
-  template <typename ComponentType>
-  void Add(const std::string& type_name) {
-    ComponentType component;
-    internal::ComponentAccess::SetIdentity(component, "", type_name);
-    Add(ComponentSchema::Of(component, "test component", "libtest.so"));
-  }
-
   std::map<std::string, ComponentSchema, std::less<>> schemas_;
 };
 
@@ -175,6 +205,18 @@ const TestCatalog& Catalog() {
   return catalog;
 }
 
+// The test types and the plugin mistakes.
+const TestCatalog& MistakesCatalog() {
+  static const TestCatalog catalog = [] {
+    TestCatalog mistakes;
+    mistakes.Add<TooFast>("test/TooFast");
+    mistakes.Add<Backwards>("test/Backwards");
+    mistakes.Add<BadDefaults>("test/BadDefaults");
+    return mistakes;
+  }();
+  return catalog;
+}
+
 // A loaded graph and its check; the result points into the graph, so they live together.
 struct Checked {
   LoadedGraph loaded;
@@ -182,11 +224,15 @@ struct Checked {
   std::vector<std::string> errors;  // as printed
 };
 
+// The machine the graphs of these tests are checked for, whatever runs them (the fixture pins its
+// executor to CPUs 0 and 1); ExecutorCpusMustBeAvailableOnThisMachine checks against the real one.
+const std::vector<int> kTwoCpus = {0, 1};
+
 std::unique_ptr<Checked> CheckLoaded(LoadedGraph loaded, const ComponentCatalog& catalog) {
   auto checked = std::make_unique<Checked>();
   checked->loaded = std::move(loaded);
   EXPECT_THAT(checked->loaded.errors, IsEmpty()) << checked->loaded.errors.front().ToString();
-  checked->result = ValidateGraph(checked->loaded.graph, catalog);
+  checked->result = ValidateGraph(checked->loaded.graph, catalog, kTwoCpus);
   for (const auto& error : checked->result.errors) checked->errors.push_back(error.ToString());
   EXPECT_EQ(checked->result.graph.has_value(), checked->result.errors.empty());
   return checked;
@@ -201,7 +247,7 @@ std::vector<std::string> Errors(const std::string& xml) { return Check(xml)->err
 
 std::vector<std::string> Errors(const GraphSpec& graph) {
   std::vector<std::string> errors;
-  for (const auto& error : ValidateGraph(graph, Catalog()).errors) {
+  for (const auto& error : ValidateGraph(graph, Catalog(), kTwoCpus).errors) {
     errors.push_back(error.ToString());
   }
   return errors;
@@ -500,10 +546,139 @@ TEST(ValidateGraphTest, RefusesARateOnAnInputTriggeredComponent) {
 TEST(ValidateGraphTest, NeedsARateForAPeriodicComponentWithoutADefault) {
   EXPECT_THAT(Errors(R"(<graph><component name="clock" type="test/Unclocked"/></graph>)"),
               ElementsAre("graph.xml:1: error: component \"clock\" (test/Unclocked): component "
-                          "type test/Unclocked declares no default rate; set rate"));
+                          "type test/Unclocked (plugin libtest.so) declares no default rate; set "
+                          "rate"));
   auto checked = Check(R"(<graph><component name="c" type="test/Unclocked" rate="25"/></graph>)");
   ASSERT_TRUE(checked->result.graph.has_value());
   EXPECT_EQ(checked->result.graph->components[0].rate_hz, 25.0);
+}
+
+TEST(ValidateGraphTest, RefusesUnusableDefaultRatesNamingTheTypeAndPlugin) {
+  EXPECT_THAT(Check(R"(<graph>
+  <component name="fast" type="test/TooFast"/>
+  <component name="back" type="test/Backwards"/>
+</graph>)",
+                    MistakesCatalog())
+                  ->errors,
+              ElementsAre("graph.xml:2: error: component \"fast\" (test/TooFast): component type "
+                          "test/TooFast (plugin libtest.so) declares an unusable default rate: "
+                          "rate 1e+12 Hz is out of range [1e-06, 1e+06] Hz (a period from 1 us "
+                          "to 11.6 days); set rate",
+                          "graph.xml:3: error: component \"back\" (test/Backwards): component "
+                          "type test/Backwards (plugin libtest.so) declares an unusable default "
+                          "rate: rate -1 Hz is out of range [1e-06, 1e+06] Hz (a period from 1 "
+                          "us to 11.6 days); set rate"));
+  // The graph's rate replaces the default, which then does not matter.
+  auto checked = Check(R"(<graph><component name="fast" type="test/TooFast" rate="1e6"/></graph>)",
+                       MistakesCatalog());
+  ASSERT_TRUE(checked->result.graph.has_value());
+  EXPECT_EQ(checked->result.graph->components[0].rate_hz, 1e6);
+}
+
+TEST(ValidateGraphTest, RefusesDefaultsThatTheirOwnDeclarationRefuses) {
+  // floor's default is -inf but floor does not allow infinity: a graph could not write it back.
+  EXPECT_THAT(
+      Check(R"(<graph><component name="b" type="test/BadDefaults"/></graph>)", MistakesCatalog())
+          ->errors,
+      ElementsAre("graph.xml:1: error: component \"b\" (test/BadDefaults) parameter "
+                  "\"floor\": the default that component type test/BadDefaults (plugin "
+                  "libtest.so) declares is unusable: value \"-inf\" is not a finite real "
+                  "number; set the parameter",
+                  "graph.xml:1: error: component \"b\" (test/BadDefaults) parameter "
+                  "\"gain\": the default that component type test/BadDefaults (plugin "
+                  "libtest.so) declares is unusable: value 5 is out of range [0, 1]; set "
+                  "the parameter",
+                  "graph.xml:1: error: component \"b\" (test/BadDefaults) parameter "
+                  "\"weights\": the default that component type test/BadDefaults (plugin "
+                  "libtest.so) declares is unusable: element 2 of real[] \"1, nan\": "
+                  "value \"nan\" is not a finite real number; set the parameter",
+                  "graph.xml:1: error: component \"b\" (test/BadDefaults) parameter "
+                  "\"mode\": the default that component type test/BadDefaults (plugin "
+                  "libtest.so) declares is unusable: value \"medium\" is not one of: "
+                  "fast, slow; set the parameter"));
+  // Set in the graph, they are checked as any value: infinity only where it is allowed.
+  EXPECT_THAT(Check(R"(<graph><component name="b" type="test/BadDefaults">
+  <param name="floor" value="-inf"/>
+  <param name="ceiling" value="-inf"/>
+  <param name="gain" value="nan"/>
+  <param name="weights" value="1 inf"/>
+  <param name="mode" value="slow"/>
+</component></graph>)",
+                    MistakesCatalog())
+                  ->errors,
+              ElementsAre("graph.xml:2: error: component \"b\" (test/BadDefaults) parameter "
+                          "\"floor\": value \"-inf\" is not a finite real number",
+                          "graph.xml:4: error: component \"b\" (test/BadDefaults) parameter "
+                          "\"gain\": value \"nan\" is not a finite real number",
+                          "graph.xml:5: error: component \"b\" (test/BadDefaults) parameter "
+                          "\"weights\": element 2 of real[] \"1 inf\": value \"inf\" is not a "
+                          "finite real number"));
+  auto checked = Check(R"(<graph><component name="b" type="test/BadDefaults">
+  <param name="floor" value="0"/>
+  <param name="gain" value="1"/>
+  <param name="weights" value=""/>
+  <param name="mode" value="fast"/>
+</component></graph>)",
+                       MistakesCatalog());
+  ASSERT_THAT(checked->errors, IsEmpty());
+  // ceiling's default is infinite, as it may be.
+  EXPECT_EQ(checked->result.graph->components[0].parameter_values[1],
+            ParameterValue(std::numeric_limits<double>::infinity()));
+}
+
+// ---- The graph and its executor ----
+
+TEST(ValidateGraphTest, RefusesAGraphWithoutComponentsAtItsGraphElement) {
+  EXPECT_THAT(Errors("<?xml version=\"1.0\"?>\n<!-- nothing yet -->\n<graph name=\"empty\">\n"
+                     "  <topic name=\"t\"/>\n</graph>\n"),
+              ElementsAre("graph.xml:3: error: the graph has no components, so a run would do "
+                          "nothing; add a <component>, or an <include> of a file that has some"));
+  EXPECT_THAT(Errors(GraphSpec{.file = "coded.cpp"}),
+              ElementsAre("coded.cpp: error: the graph has no components, so a run would do "
+                          "nothing; add a <component>, or an <include> of a file that has some"));
+}
+
+TEST(ValidateGraphTest, RefusesExecutorCpusTheMachineDoesNotHave) {
+  const std::string graph = R"(<graph>
+  <executor priority="10" cpus="1 64 0 3 2 64"/>
+  <component name="c" type="test/Unclocked" rate="1"/>
+</graph>)";
+  const LoadedGraph loaded = LoadGraphText(graph, "graph.xml");
+  const auto errors = [&](const std::vector<int>& available) {
+    std::vector<std::string> messages;
+    for (const auto& error : ValidateGraph(loaded.graph, Catalog(), available).errors) {
+      messages.push_back(error.ToString());
+    }
+    return messages;
+  };
+  EXPECT_THAT(errors({0, 1}),
+              ElementsAre("graph.xml:2: error: <executor>: CPUs 2, 3, 64 are not available to "
+                          "this process; it may run on CPUs 0, 1"));
+  EXPECT_THAT(errors({0, 1, 2, 3, 5, 7, 8, 9, 10}),
+              ElementsAre("graph.xml:2: error: <executor>: CPU 64 is not available to this "
+                          "process; it may run on CPUs 0-3, 5, 7-10"));
+  EXPECT_THAT(errors({0, 1, 2, 3, 64}), IsEmpty());
+  // Unknown (sched_getaffinity failed): the executor finds out when it runs.
+  EXPECT_THAT(errors({}), IsEmpty());
+}
+
+TEST(ValidateGraphTest, ExecutorCpusMustBeAvailableOnThisMachine) {
+  const std::vector<int> available = AvailableCpus();
+  ASSERT_THAT(available, Not(IsEmpty()));
+  const std::string missing = std::to_string(available.back() + 1);
+  const LoadedGraph loaded = LoadGraphText(R"(<graph>
+  <executor cpus=")" + std::to_string(available.front()) +
+                                               " " + missing + R"("/>
+  <component name="c" type="test/Unclocked" rate="1"/>
+</graph>)",
+                                           "graph.xml");
+  const ValidationResult result = ValidateGraph(loaded.graph, Catalog());
+  ASSERT_THAT(result.errors, SizeIs(1));
+  EXPECT_THAT(result.errors[0].ToString(),
+              AllOf(HasSubstr("graph.xml:2: error: <executor>: CPU " + missing +
+                              " is not available to this process; it may run on CPUs " +
+                              std::to_string(available.front())),
+                    Not(HasSubstr(", " + missing))));
 }
 
 TEST(ValidateGraphTest, ChecksTheValuesOfGraphsBuiltInCode) {
@@ -527,7 +702,7 @@ TEST(ValidateGraphTest, ChecksTheValuesOfGraphsBuiltInCode) {
                           "coded.cpp:10: error: topic \"t\" is declared twice; first at "
                           "coded.cpp:9",
                           "coded.cpp:7: error: component \"wave\" (test/Source): rate -5 Hz is "
-                          "not a positive finite number",
+                          "out of range [1e-06, 1e+06] Hz (a period from 1 us to 11.6 days)",
                           "coded.cpp:8: error: duplicate component \"wave\"; first defined at "
                           "coded.cpp:7"));
 }
@@ -832,11 +1007,9 @@ TEST(ValidateGraphTest, ReportsEveryProblemAtOnce) {
 }
 
 TEST(ValidateGraphTest, NeverCrashesOnOddGraphsAndSchemas) {
-  EXPECT_THAT(Errors(GraphSpec{}), IsEmpty());
+  EXPECT_THAT(Errors(GraphSpec{}), ElementsAre(HasSubstr("the graph has no components")));
   const ValidationResult empty = ValidateGraph(GraphSpec{}, EmptyCatalog());
-  ASSERT_TRUE(empty.graph.has_value());
-  EXPECT_THAT(empty.graph->components, IsEmpty());
-  EXPECT_THAT(empty.graph->topics, IsEmpty());
+  EXPECT_FALSE(empty.graph.has_value());
 
   // A schema whose ports lack a type and whose trigger names no port: reported, not a crash.
   TestCatalog catalog;
