@@ -468,7 +468,10 @@ TEST_F(RunnerTest, ProblemsNameTheTestFileLineAndTheValidChoices) {
                               kFixtures + "plant.xml; it has no topics",
                           file + ":4: error: topic \"plant_output\" is written by no component "
                                  "and driven by no <drive>, so it has nothing to assert on; no "
-                                 "topic is written"));
+                                 "topic is written",
+                          kFixtures + "plant.xml:3: error: the graph has no components, so a "
+                                      "run would do nothing; add a <component>, or an <include> "
+                                      "of a file that has some"));
   EXPECT_THAT(Errors(Run("<test graph=\"" + kFixtures +
                          "plant.xml\" duration=\"1\">\n"
                          "<set param=\"plant.gain\" value=\"2\"/>\n<remove component=\"plant\"/>\n"
@@ -480,6 +483,41 @@ TEST_F(RunnerTest, ProblemsNameTheTestFileLineAndTheValidChoices) {
                          "<expect_rate topic=\"y\" min_hz=\"1\"/>\n</test>\n")),
               ElementsAre(file + ":1: error: graph file \"" + directory_ / "missing.xml" +
                           "\" does not exist"));
+}
+
+// The test file's mistakes, the test's against its graph and the graph check's, all in one pass
+// and in file and line order: fixing one never reveals another that was there all along.
+TEST_F(RunnerTest, EveryProblemComesInOnePassInFileAndLineOrder) {
+  const std::string file = directory_ / "t.test.xml";
+  EXPECT_THAT(
+      Errors(
+          Run("<test graph=\"" + kFixtures +
+              "plant.xml\" duration=\"1\">\n"
+              "  <drive topic=\"command\" field=\"value\"><value at=\"0\" value=\"1\"/></drive>\n"
+              "  <set param=\"plant.gain\" value=\"abc\"/>\n"
+              "  <expect_rate topic=\"plant_output\" min_hz=\"-1\"/>\n"
+              "  <expect_value topic=\"plant_output\" field=\"vlaue\" at=\"0.5\" equals=\"1\"\n"
+              "                tolerance=\"0\" from=\"0\"/>\n"
+              "</test>\n")),
+      ElementsAre(file + ":3: error: component \"plant\" (std/FirstOrderPlant) parameter "
+                         "\"gain\": value \"abc\" is not a real number",
+                  file + ":4: error: attribute min_hz of <expect_rate>: value -1 is out of range: "
+                         "it must be >= 0",
+                  file + ":5: error: topic \"plant_output\": no field \"vlaue\" in "
+                         "plexus::msg::Scalar; fields: header, value",
+                  file + ":6: error: unknown attribute \"from\" on <expect_value>; valid "
+                         "attributes: topic, field, at, equals, tolerance"));
+  // A graph that does not load stops the checks against it, but comes with the test's mistakes.
+  std::ofstream(directory_ / "graph.xml")
+      << "<graph>\n  <component name=\"plant\" type=\"std/FirstOrderPlant\" rate=\"3e9\"/>\n"
+         "</graph>\n";
+  EXPECT_THAT(Errors(Run("<test graph=\"graph.xml\" duration=\"1\" clock=\"fast\">\n"
+                         "  <expect_rate topic=\"plant_output\" min_hz=\"1\"/>\n</test>\n")),
+              ElementsAre(file + ":1: error: attribute clock of <test>: value \"fast\" is not one "
+                                 "of: lockstep, wall",
+                          directory_ / "graph.xml:2: error: attribute rate of <component>: rate "
+                                       "3e+09 Hz is out of range [1e-06, 1e+06] Hz (a period "
+                                       "from 1 us to 11.6 days)"));
 }
 
 TEST_F(RunnerTest, GraphProblemsAreTheGraphChecksOwn) {

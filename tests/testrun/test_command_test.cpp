@@ -119,6 +119,36 @@ TEST(TestCommand, ErrorsAreNotPasses) {
                                             "plexus test: 2 files, 1 passed, 1 failed\n"));
 }
 
+// Before, the test file's own mistakes came first and the rest only once they were fixed.
+TEST(TestCommand, ABrokenFileGetsEveryProblemInOnePassInLineOrder) {
+  TemporaryDirectory directory;
+  const std::string path = directory / "broken.test.xml";
+  std::ofstream(path) << "<test graph=\"" << kFixtures << "plant.xml\" duration=\"1\">\n"
+                      << "  <drive topic=\"command\" field=\"valeu\" rate=\"2e6\">\n"
+                      << "    <value at=\"0\" value=\"1\"/>\n"
+                      << "  </drive>\n"
+                      << "  <set param=\"plant.time_constant\" value=\"-inf\"/>\n"
+                      << "  <expect_rate topic=\"plant_output\" min_hz=\"1\" to=\"2\"/>\n"
+                      << "</test>\n";
+  const ProcessResult result = RunProcess({kPlexus, "test", path});
+  EXPECT_EQ(result.exit_code, 1);
+  EXPECT_EQ(result.err,
+            path +
+                ":2: error: attribute rate of <drive>: rate 2e+06 Hz is out of range [1e-06, "
+                "1e+06] Hz (a period from 1 us to 11.6 days)\n" +
+                path +
+                ":2: error: <drive topic=\"command\">: no field \"valeu\" in "
+                "plexus::msg::Scalar; fields: header, value\n" +
+                path +
+                ":5: error: component \"plant\" (std/FirstOrderPlant) parameter "
+                "\"time_constant\": value \"-inf\" is not a finite real number\n" +
+                path +
+                ":6: error: attribute to of <expect_rate>: time 2 s is after the end of "
+                "the run (duration 1 s)\nplexus: " +
+                path + ": 4 errors, nothing was run\n");
+  EXPECT_EQ(result.out, path + ": error, not run: 4 problems\n");
+}
+
 TEST(TestCommand, BadArgumentsExitThree) {
   const ProcessResult none = RunProcess({kPlexus, "test"});
   EXPECT_EQ(none.exit_code, 3);

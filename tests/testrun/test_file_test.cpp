@@ -229,10 +229,39 @@ TEST(TestFile, MalformedFilesGetTheGraphLoadersErrors) {
   EXPECT_THAT(ErrorsOf("<test duration=\"0\"/>"),
               ElementsAre("dir/t.test.xml:1: error: <test> is missing required attribute \"graph\"",
                           "dir/t.test.xml:1: error: attribute duration of <test>: duration 0 s is "
-                          "not positive"));
+                          "not positive",
+                          HasSubstr("dir/t.test.xml:1: error: the test has no assertion")));
   EXPECT_THAT(Errors(LoadTestFile("/nonexistent/x.test.xml")),
               ElementsAre("/nonexistent/x.test.xml: error: cannot read test file: No such file or "
                           "directory"));
+  // An endless device would grow memory without bound (text_file.h reads with a limit).
+  EXPECT_THAT(Errors(LoadTestFile("/dev/zero")),
+              ElementsAre("/dev/zero: error: cannot read test file: it is a character device, not "
+                          "a file"));
+}
+
+// Every problem of a file in one pass, in line order, whatever order they are found in.
+TEST(TestFile, ReportsEveryProblemAtOnceInLineOrder) {
+  // The window (from, to) is read before the other attributes, here on an earlier line; a
+  // mistake elsewhere no longer hides that the file has no usable assertion.
+  EXPECT_THAT(ErrorsOf(R"(<test graph="g.xml" duration="2" seed="-1">
+  <remove component="recorder" extra="1"/>
+</test>)"),
+              ElementsAre("dir/t.test.xml:1: error: attribute seed of <test>: seed -1 is negative",
+                          HasSubstr("dir/t.test.xml:1: error: the test has no assertion"),
+                          "dir/t.test.xml:2: error: unknown attribute \"extra\" on <remove>; "
+                          "valid attributes: component"));
+  EXPECT_THAT(ErrorsOf(R"(<test graph="g.xml" duration="2">
+  <expect_settles topic="y" field="value" target="x"
+                  band="-1" within="1"
+                  from="3"/>
+</test>)"),
+              ElementsAre("dir/t.test.xml:2: error: attribute target of <expect_settles>: value "
+                          "\"x\" is not a real number",
+                          "dir/t.test.xml:3: error: attribute band of <expect_settles>: value -1 "
+                          "is out of range: it must be >= 0",
+                          "dir/t.test.xml:4: error: attribute from of <expect_settles>: time 3 s "
+                          "is after the end of the run (duration 2 s)"));
 }
 
 TEST(TestFile, DrivesNeedExactlyOneSourceInTimeOrder) {
@@ -307,15 +336,24 @@ TEST(TestFile, ReadsCsvRowsWithTheirLines) {
   <drive topic="u" field="value"><csv file="none.csv" value_column="u"/></drive>
   <expect_rate topic="y" min_hz="1"/>
 </test>)";
+  // The test file's problems first, then each CSV file's.
   EXPECT_THAT(
       Errors(LoadTestFile(directory / "t.test.xml")),
-      ElementsAre(directory / "input.csv:1: error: no column \"tme\"; did you mean \"time\"? "
+      ElementsAre(directory / "t.test.xml:4: error: cannot read CSV file \"none.csv\" (" +
+                      directory / "none.csv): No such file or directory",
+                  directory / "bad.csv:3: error: column \"u\": \"abc\" is not a finite number",
+                  directory / "input.csv:1: error: no column \"tme\"; did you mean \"time\"? "
                               "columns: time, u, other",
                   directory / "input.csv:1: error: no column \"v\"; did you mean \"u\"? columns: "
-                              "time, u, other",
-                  directory / "bad.csv:3: error: column \"u\": \"abc\" is not a finite number",
-                  directory / "t.test.xml:4: error: cannot read CSV file \"none.csv\" (" +
-                      directory / "none.csv): No such file or directory"));
+                              "time, u, other"));
+
+  std::ofstream(directory / "t.test.xml") << R"(<test graph="g.xml" duration="5">
+  <drive topic="u" field="value"><csv file="/dev/zero" value_column="u"/></drive>
+  <expect_rate topic="y" min_hz="1"/>
+</test>)";
+  EXPECT_THAT(Errors(LoadTestFile(directory / "t.test.xml")),
+              ElementsAre(directory / "t.test.xml:2: error: cannot read CSV file \"/dev/zero\" "
+                                      "(/dev/zero): it is a character device, not a file"));
 }
 
 }  // namespace

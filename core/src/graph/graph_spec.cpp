@@ -18,6 +18,16 @@ std::string SourceLocation::ToString() const {
 
 std::string Diagnostic::ToString() const { return where.ToString() + ": error: " + message; }
 
+void SortByLocation(std::vector<Diagnostic>& diagnostics, const std::string& first_file) {
+  const auto key = [&](const Diagnostic& diagnostic) {
+    const std::string& file = diagnostic.where.file;
+    const int group = file == first_file ? 0 : file == kCommandLine ? 2 : 1;
+    return std::tuple<int, const std::string&, int>(group, file, diagnostic.where.line);
+  };
+  std::stable_sort(diagnostics.begin(), diagnostics.end(),
+                   [&](const Diagnostic& a, const Diagnostic& b) { return key(a) < key(b); });
+}
+
 std::string CheckRate(double rate_hz) {
   // Written so that NaN fails too.
   if (rate_hz >= kMinRateHz && rate_hz <= kMaxRateHz) return "";

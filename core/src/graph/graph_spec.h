@@ -28,6 +28,13 @@ struct Diagnostic {
   std::string ToString() const;
 };
 
+// Where command-line settings (--set) are reported.
+inline constexpr const char* kCommandLine = "command line";
+
+// Orders problems for reading: those in `first_file` first, then the other files by name, then the
+// command line's; by line within a file, and as found within a line.
+void SortByLocation(std::vector<Diagnostic>& diagnostics, const std::string& first_file);
+
 struct ParameterSetting {
   std::string name;
   std::string value;  // as written; parsed against the schema by the validator

@@ -421,7 +421,7 @@ void ApplyOverride(const std::string& component, const std::string& parameter,
 }
 
 void ApplyOverrides(const std::vector<std::string>& overrides, LoadedGraph& loaded) {
-  const SourceLocation where{"command line", 0};
+  const SourceLocation where{kCommandLine, 0};
   for (const std::string& override_text : overrides) {
     const std::size_t equals = override_text.find('=');
     const auto qualified = SplitQualifiedParameter(

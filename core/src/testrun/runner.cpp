@@ -30,7 +30,8 @@ std::vector<std::string> Keys(const auto& map) {
 }
 
 // Builds the graph to run from a test and holds everything the run needs; `errors` collects
-// every problem, each at the test file's line that causes it.
+// every problem, each at the test file's line that causes it, after those it already holds (the
+// test file's own, so that all come in one pass).
 class TestBuild {
  public:
   TestBuild(const TestSpec& test, const internal::PluginCatalog& plugins,
@@ -39,8 +40,10 @@ class TestBuild {
         plugins_(plugins),
         catalog_(plugins),
         idl_(reflect::ParseIdl(internal::RegisteredIdlSources())),
-        errors_(errors) {}
+        errors_(errors),
+        known_errors_(errors.size()) {}
 
+  // Whether the graph can run: false when any problem, of the build or found before, exists.
   bool Build(const RunSettings& settings);
   // Runs the built graph; false (with the reason in errors) when it could not start.
   bool Run(const RunSettings& settings, Recording& recording);
@@ -50,6 +53,7 @@ class TestBuild {
   void Error(const SourceLocation& where, std::string message) {
     errors_.push_back({where, std::move(message)});
   }
+  bool BuildFailed() const { return errors_.size() > known_errors_; }
   void LoadGraph(const RunSettings& settings);
   void LearnTopics();
   void AddDriver(const DriveSpec& drive);
@@ -69,6 +73,7 @@ class TestBuild {
   InstrumentCatalog catalog_;
   reflect::IdlParseResult idl_;  // the types that NumericFields point into
   std::vector<Diagnostic>& errors_;
+  std::size_t known_errors_;  // found before the build
   graph::LoadedGraph loaded_;
   std::optional<graph::ResolvedGraph> resolved_;  // points into loaded_
   std::map<std::string, const TypeSupport*> topic_types_;
@@ -82,7 +87,9 @@ class TestBuild {
 
 bool TestBuild::Build(const RunSettings& settings) {
   LoadGraph(settings);
-  if (!errors_.empty()) return false;
+  // A graph that did not load has lost parts; checking the test against the rest would report
+  // what is missing as well as what is wrong.
+  if (BuildFailed()) return false;
   // Topic types come from the component types: without them, the graph check says what is wrong.
   for (const graph::ComponentSpec& component : loaded_.graph.components) {
     if (plugins_.Find(component.type) == nullptr) {
@@ -110,7 +117,8 @@ bool TestBuild::Build(const RunSettings& settings) {
     assertions_.push_back(std::move(assertion));
   }
   AddProbes();
-  if (!errors_.empty()) return false;
+  // The graph check runs even after the test's own mistakes: it reports the graph's (and those
+  // of the test's <set>s) in the same pass.
   graph::ValidationResult validation = graph::ValidateGraph(loaded_.graph, catalog_);
   errors_.insert(errors_.end(), validation.errors.begin(), validation.errors.end());
   if (!errors_.empty()) return false;
@@ -119,7 +127,9 @@ bool TestBuild::Build(const RunSettings& settings) {
 }
 
 void TestBuild::LoadGraph(const RunSettings& settings) {
-  if (!std::filesystem::is_regular_file(test_.graph_file)) {
+  // Said at the test's line; any other reason a file cannot be read, the loader gives.
+  std::error_code error;
+  if (!std::filesystem::exists(test_.graph_file, error) && !error) {
     Error(test_.graph_where, "graph file " + Quoted(test_.graph_file) + " does not exist");
     return;
   }
@@ -437,11 +447,15 @@ bool TestBuild::Run(const RunSettings& settings, Recording& recording) {
   return true;
 }
 
-}  // namespace
-
-TestOutcome RunTest(const TestSpec& as_written, const internal::PluginCatalog& plugins,
-                    const RunSettings& given_settings) {
-  TestOutcome outcome{.file = as_written.file, .name = as_written.name};
+// Checks the test against its graph and runs it when nothing is wrong. `file_errors` are the test
+// file's own problems: the test is then still checked, so that every problem comes in one pass,
+// in file and line order, but never run.
+TestOutcome CheckAndRun(const TestSpec& as_written, const internal::PluginCatalog& plugins,
+                        const RunSettings& given_settings, std::vector<Diagnostic> file_errors) {
+  TestOutcome outcome{
+      .file = as_written.file, .name = as_written.name, .errors = std::move(file_errors)};
+  // Without a graph (the file's errors say why) there is nothing to check the test against.
+  if (as_written.graph_file.empty() && !outcome.errors.empty()) return outcome;
   const TemporaryDirectory temporary;
   if (!temporary.error().empty()) {
     outcome.errors.push_back({as_written.graph_where, temporary.error()});
@@ -460,7 +474,10 @@ TestOutcome RunTest(const TestSpec& as_written, const internal::PluginCatalog& p
     for (std::string& arg : launch.args) arg = ReplaceTemporaryDirectory(arg, temporary.path());
   }
   TestBuild build(test, plugins, outcome.errors);
-  if (!build.Build(settings)) return outcome;
+  if (!build.Build(settings)) {
+    graph::SortByLocation(outcome.errors, as_written.file);
+    return outcome;
+  }
   // Started once the graph is known to be good, so that a broken test starts nothing.
   LaunchedPrograms programs(
       settings.program_directory.empty() ? ExecutableDirectory() : settings.program_directory,
@@ -478,13 +495,17 @@ TestOutcome RunTest(const TestSpec& as_written, const internal::PluginCatalog& p
   return outcome;
 }
 
+}  // namespace
+
+TestOutcome RunTest(const TestSpec& test, const internal::PluginCatalog& plugins,
+                    const RunSettings& settings) {
+  return CheckAndRun(test, plugins, settings, {});
+}
+
 TestOutcome RunTestFile(const std::string& path, const internal::PluginCatalog& plugins,
                         const RunSettings& settings) {
   LoadedTest loaded = LoadTestFile(path);
-  if (!loaded.errors.empty()) {
-    return {.file = path, .name = loaded.test.name, .errors = std::move(loaded.errors)};
-  }
-  return RunTest(loaded.test, plugins, settings);
+  return CheckAndRun(loaded.test, plugins, settings, std::move(loaded.errors));
 }
 
 bool TestOutcome::passed() const {

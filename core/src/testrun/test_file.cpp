@@ -96,8 +96,8 @@ class TestLoader : private graph::XmlReader {
     test.name = std::filesystem::path(file).filename().string();
     tinyxml2::XMLDocument document;
     const XMLElement* root = ParseRoot(document, text, file, "test", "a test file");
-    if (root == nullptr) return;
-    ReadTest(*root, file);
+    if (root != nullptr) ReadTest(*root, file);
+    graph::SortByLocation(loaded_.errors, file);
   }
 
  private:
@@ -147,6 +147,7 @@ class TestLoader : private graph::XmlReader {
         Read<std::string>(root, file, "clock", clocks, kNoCheck).value_or("lockstep") == "wall";
     std::vector<std::string> assertion_names;
     for (const AssertionKind kind : kAssertionKinds) assertion_names.push_back(AssertionName(kind));
+    bool has_assertion = false;  // even one with mistakes, which is left out of test.assertions
     for (const XMLElement* child : Children(root, file)) {
       const std::string_view name = child->Name();
       if (name == "set") {
@@ -159,6 +160,7 @@ class TestLoader : private graph::XmlReader {
         ReadLaunch(*child, file);
       } else if (const auto kind = std::find(assertion_names.begin(), assertion_names.end(), name);
                  kind != assertion_names.end()) {
+        has_assertion = true;
         ReadAssertion(*child, file, kAssertionKinds[kind - assertion_names.begin()]);
       } else {
         std::vector<std::string> valid = {"set", "remove", "drive", "launch"};
@@ -166,7 +168,7 @@ class TestLoader : private graph::XmlReader {
         UnknownElement(*child, root, file, valid);
       }
     }
-    if (test.assertions.empty() && loaded_.errors.empty()) {
+    if (!has_assertion) {
       Error({file, root.GetLineNum()},
             "the test has no assertion, so it would prove nothing; add "
             "one of " +
@@ -261,16 +263,17 @@ class TestLoader : private graph::XmlReader {
             "<drive> needs exactly one source: <value> elements, one <signal> or one "
             "<csv>; it has " +
                 std::to_string(sources));
-      return;
     }
     for (std::size_t i = 1; i < drive.values.size(); ++i) {
       if (drive.values[i].time_s < drive.values[i - 1].time_s) {
         Error(drive.values[i].where,
               "time " + Format(drive.values[i].time_s) + " s is before the previous value's (" +
                   Format(drive.values[i - 1].time_s) + " s); values must be in time order");
-        return;
+        break;
       }
     }
+    // Kept even with a broken source, so that the runner checks its topic and field in the same
+    // pass (and does not report the topic as driven by nothing); a test with errors never runs.
     if (!topic || !field) return;
     drive.topic = *topic;
     drive.field = *field;
@@ -558,7 +561,7 @@ class TestLoader : private graph::XmlReader {
         break;
     }
     // An assertion with a problem is reported and left out (the "no assertion" error is for
-    // files without other errors).
+    // files without any assertion element).
     if (ok) loaded_.test.assertions.push_back(std::move(assertion));
   }
 

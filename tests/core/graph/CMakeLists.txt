@@ -3,6 +3,8 @@
 set(PLEXUS_GRAPH_TEST_LIBRARIES
   plexus_base plexus_graph plexus_msgs tinyxml2::tinyxml2 fastcdr fastrtps)
 
+plexus_test(graph_spec_test SOURCES graph_spec_test.cpp
+  LIBRARIES ${PLEXUS_GRAPH_TEST_LIBRARIES})
 plexus_test(graph_parameters_test SOURCES parameters_test.cpp
   LIBRARIES ${PLEXUS_GRAPH_TEST_LIBRARIES})
 plexus_test(graph_text_distance_test SOURCES text_distance_test.cpp
