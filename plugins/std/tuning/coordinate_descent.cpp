@@ -106,7 +106,9 @@ void CoordinateDescent::Tell(double error) {
         Accept(error);
         evaluation.accepted = true;
       } else {
-        parameters_[i] += step_[i];
+        // Back to where it was: K[i] itself, not K[i] - dK[i] + dK[i], which rounding can leave a
+        // bit off, so that K* is a K that was measured, to the last bit.
+        parameters_[i] = best_parameters_[i];
         step_[i] *= options_.decrease;
       }
       NextCoordinate();
