@@ -94,6 +94,40 @@ TEST(PidLawTest, ClampingHoldsTheIntegratorWhileSaturatedAndReleasesItOnTheWayBa
   EXPECT_DOUBLE_EQ(pid.Step(-1.0, 0.0, 0.01, gains), 0.9);
 }
 
+TEST(PidLawTest, ClampingHoldsTheIntegratorAtTheLowerLimitToo) {
+  // The mirror image of the test above: the excess below output_min is negative, and so is an
+  // increment that drives the output further down.
+  PidLaw pid({.limits = {.min = -1.0, .max = 1.0}, .anti_windup = AntiWindup::kClamping});
+  const Gains gains{.ki = 10.0};
+  for (int n = 0; n < 100; ++n) {
+    const double command = pid.Step(-1.0, 0.0, 0.01, gains);
+    EXPECT_EQ(command, pid.terms().unsaturated) << "saturated at step " << n;
+    EXPECT_GE(command, -1.0) << "step " << n;
+  }
+  // Ten steps of -0.1 reach the limit; the ninety after them subtract nothing.
+  EXPECT_DOUBLE_EQ(pid.state().integral, -1.0);
+  // An error of the other sign integrates at once: -1 + 10 * 1 * 0.01.
+  EXPECT_DOUBLE_EQ(pid.Step(1.0, 0.0, 0.01, gains), -0.9);
+}
+
+TEST(PidLawTest, BackCalculationPullsTheIntegratorBackUpToTheLowerLimit) {
+  // kt = 10/s, dt = 0.1 s, ki = 1, error -20: I_c = I_{n-1} - 2 and
+  // I_n = I_c - (v_c - min) / 2 with v_c = I_c, min = -1:
+  //   step 1: I_c = -2,   I_1 = -2 - (-2 + 1) / 2 = -1.5
+  //   step 2: I_c = -3.5, I_2 = -3.5 - (-3.5 + 1) / 2 = -2.25
+  // and at equilibrium ki e = kt (v - min): I = min + ki e / kt = -1 - 20 / 10 = -3.
+  PidLaw pid({.limits = {.min = -1.0, .max = 1.0},
+              .anti_windup = AntiWindup::kBackCalculation,
+              .back_calculation_gain = 10.0});
+  const Gains gains{.ki = 1.0};
+  EXPECT_EQ(pid.Step(-20.0, 0.0, 0.1, gains), -1.0);
+  EXPECT_DOUBLE_EQ(pid.state().integral, -1.5);
+  EXPECT_EQ(pid.Step(-20.0, 0.0, 0.1, gains), -1.0);
+  EXPECT_DOUBLE_EQ(pid.state().integral, -2.25);
+  for (int n = 0; n < 100; ++n) pid.Step(-20.0, 0.0, 0.1, gains);
+  EXPECT_NEAR(pid.state().integral, -3.0, 1e-12);
+}
+
 TEST(PidLawTest, NoAntiWindupLetsTheIntegratorGrowPastTheLimit) {
   PidLaw pid({.limits = {.min = -1.0, .max = 1.0}, .anti_windup = AntiWindup::kNone});
   for (int n = 0; n < 100; ++n) EXPECT_LE(pid.Step(1.0, 0.0, 0.01, {.ki = 10.0}), 1.0);
