@@ -77,6 +77,22 @@ TEST(Assertions, SettlingEndsAtTheFirstSampleAfterTheLastOneOutsideTheBand) {
             "never settles into 1 ± 0.05 in [0.01, 0.03] s (last sample 1.2 at 0.03 s)");
 }
 
+TEST(Assertions, ASampleExactlyOnTheSettlingBandsEdgeIsInside) {
+  // |1.5 - 1| and |0.5 - 1| are exactly 0.5 in binary: both samples lie on the band's edges, and
+  // target ± band is a closed interval, so the series has settled from its second sample on.
+  const Recording recording = WithSeries({0.0, 1.5, 0.5, 1.0});
+  AssertionSpec spec = On(AssertionKind::kSettles);
+  spec.target = 1.0;
+  spec.band = 0.5;
+  spec.within_s = 0.01;
+  const AssertionResult result = Evaluate(spec, recording);
+  EXPECT_EQ(result.measured, 0.01);
+  EXPECT_TRUE(result.passed) << result.Describe();
+  // A band a hair narrower leaves both outside: the sample at 20 ms is the last one out.
+  spec.band = std::nextafter(0.5, 0.0);
+  EXPECT_EQ(Evaluate(spec, recording).measured, 0.03);
+}
+
 TEST(Assertions, OvershootIsRelativeToTheStep) {
   AssertionSpec spec = On(AssertionKind::kOvershoot);
   spec.max_percent = 20.0;
