@@ -1,11 +1,13 @@
 // Executor scheduling, in simulated time: order within a tick, multi-rate timing, input
-// triggers, measured dt, faults, stop; and no allocation per step.
+// triggers, measured dt, faults, stop; and no allocation per step. Overruns on the wall clock,
+// where a step that takes longer than its period makes the schedule late.
 #include "runtime/executor.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <pthread.h>
 #include <sched.h>
+#include <time.h>
 
 #include <thread>
 
@@ -96,6 +98,60 @@ class Finishing final : public Component {
  private:
   std::uint64_t finish_at_;
 };
+
+// Periodic: remembers the graph time of each step, and in step `stall_at` busy-waits `stall_ns`
+// on CLOCK_MONOTONIC (the wall-clock executor's clock), as a slow device read would: that step
+// makes the schedule late by several periods, whatever the machine's load.
+class Stalling final : public Component {
+ public:
+  Stalling(double rate_hz, std::uint64_t stall_at, TimeNs stall_ns)
+      : stall_at_(stall_at), stall_ns_(stall_ns) {
+    SetPeriodicTrigger(rate_hz);
+    times.reserve(1000);
+  }
+  StepResult Step(const StepContext& context) override {
+    times.push_back(context.now_ns);
+    if (context.step_index == stall_at_) {
+      const TimeNs until = Monotonic() + stall_ns_;
+      while (Monotonic() < until) {
+      }
+    }
+    return StepResult::kOk;
+  }
+  std::vector<TimeNs> times;
+
+ private:
+  static TimeNs Monotonic() {
+    timespec now;
+    clock_gettime(CLOCK_MONOTONIC, &now);
+    return static_cast<TimeNs>(now.tv_sec) * kNsPerSecond + now.tv_nsec;
+  }
+  std::uint64_t stall_at_;
+  TimeNs stall_ns_;
+};
+
+// What the executor's overrun rule says about a periodic component's steps at `times`: activation
+// k is due at start + k period; the activation that runs in a tick at t is the first one due after
+// the previous step's tick (every activation due by then that did not run was skipped, not run in a
+// burst); and the activations skipped after a step at t are those due in (due of its activation,
+// t]. Returns the overruns those steps make, and fails the test where a step runs an activation
+// that the rule says was skipped (the burst a missing skip causes) or runs one before it is due.
+std::uint64_t ExpectedOverruns(const std::vector<TimeNs>& times, TimeNs start_ns, TimeNs period_ns,
+                               const std::string& component) {
+  std::uint64_t overruns = 0;
+  TimeNs activation = 0;  // the one the step at times[k] runs
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    const TimeNs since_start = times[k] - start_ns;
+    if (k > 0) activation = (times[k - 1] - start_ns) / period_ns + 1;
+    EXPECT_GE(since_start, activation * period_ns)
+        << component << " step " << k << " at " << since_start << " ns ran activation "
+        << activation << " (or a skipped one) before it was due";
+    if (since_start < activation * period_ns) return 0;
+    // Activations activation + 1 ... since_start / period were due by this tick and are skipped.
+    overruns += static_cast<std::uint64_t>(since_start / period_ns - activation);
+  }
+  return overruns;
+}
 
 // The shared rig, with Scalar topics and gtest's checks.
 class Rig : public plexus::testing::ExecutorRig {
@@ -254,6 +310,38 @@ TEST(Executor, AWallClockRunGivesTheThreadBackItsCpuAffinity) {
   ASSERT_EQ(pthread_getaffinity_np(pthread_self(), sizeof after, &after), 0);
   EXPECT_TRUE(CPU_EQUAL(&before, &after)) << "the run pinned this thread to CPU " << first_cpu
                                           << " and left it there";
+}
+
+TEST(Executor, ALateTickSkipsTheMissedActivationsAndCountsThemAsOverruns) {
+  // On the wall clock: "slow" (100 Hz) stalls 35 ms, three and a half periods, in its third step;
+  // "steady" (40 Hz) shares the executor's thread and is made late by the same stall. Each then
+  // skips the activations that came due while it waited, runs the next one on time, and counts
+  // the skipped ones as its overruns; the report counts both components' overruns. What a loaded
+  // machine adds (a preempted thread makes ticks late too) follows the same rule, so the expected
+  // counts come from the step times the components saw, not from a guess about the scheduler.
+  Rig rig;
+  Stalling& slow = rig.Add<Stalling>("slow", 100.0, 2, 35'000'000);
+  Ticker& steady = rig.Add<Ticker>("steady", 40.0);
+  rig.Topic("a");
+  rig.Build(SecondsToNs(0.2), ClockMode::kWall);
+  const ExecutorReport report = rig.executor().Run();
+
+  const std::uint64_t slow_overruns =
+      ExpectedOverruns(slow.times, report.start_ns, 10'000'000, "slow");
+  std::vector<TimeNs> steady_times;
+  for (const StepContext& context : steady.contexts) steady_times.push_back(context.now_ns);
+  const std::uint64_t steady_overruns =
+      ExpectedOverruns(steady_times, report.start_ns, 25'000'000, "steady");
+  // The stall alone makes the step after it at least 35 ms later than the stalled one: the
+  // activations due at +10, +20 and +30 ms passed meanwhile, and the next step runs the first of
+  // them, so at least two are skipped.
+  EXPECT_GE(slow_overruns, 2u);
+  EXPECT_EQ(rig.instance(0).statistics().overruns.load(), slow_overruns);
+  EXPECT_EQ(rig.instance(1).statistics().overruns.load(), steady_overruns);
+  EXPECT_EQ(report.overruns, slow_overruns + steady_overruns);
+  // A skip is no lost step: what ran is exactly what the schedule kept.
+  EXPECT_EQ(report.steps, slow.times.size() + steady.contexts.size());
+  EXPECT_LE(slow.times.size(), 20u - 2u);  // of the 20 activations due in 0.2 s
 }
 
 TEST(Executor, StepsAllocateNothingAfterActivation) {
