@@ -31,10 +31,40 @@ using Command = SimulatedBoard::Command;
 
 // Generous: the board and the driver share two busy cores with other builds and tests.
 constexpr auto kTimeout = 5s;
-// How late past its deadline the safe output may come. Unloaded it comes within about a
-// millisecond; under a load of 5 on two cores a 390 ms delay was seen. The deadline logic is
-// what is tested, not the scheduler: a missing stop would never come at all.
-constexpr auto kDeadlineMargin = 1000ms;
+
+// The deadline tests judge when the driver closes the valve on the test's CLOCK_MONOTONIC
+// (steady_clock), with a stale_deadline D of 0.4 s, from a moment the test knows exactly: just
+// before the last reading left the board, or just before the last step began.
+// - Never early, strictly: the duty 0 may reach the board no sooner than D after that moment.
+//   The driver sees the reading (or the step) after it, and acts after its deadline; no load
+//   can make it act sooner.
+// - Never a deadline late: the driver's own moment of closing, the stamp of the warning its link
+//   thread logs as it closes (taken by that thread as it logs), may come at most kLateness after
+//   the deadline. Load can only add the link thread's wake-up latencies (when the reading
+//   arrives, at the deadline), which unloaded are well under a millisecond; the test's steps
+//   and the board's thread are not in this measure. kLateness is three quarters of D: more than
+//   any wake-up delay seen under load (390 ms end to end at a load of 5 on two cores, board and
+//   steps included), and less than D, so that a deadline twice as long (or four times) fails
+//   however idle the machine: such a driver closes at 2 D at the earliest, past D + kLateness.
+constexpr auto kDeadline = 400ms;
+constexpr const char* kDeadlineParameter = "0.4";
+constexpr auto kLateness = kDeadline * 3 / 4;
+
+// A CLOCK_REALTIME stamp (a log line's) as a time of steady_clock (CLOCK_MONOTONIC): the offset
+// between the two clocks, read now, is the same as when the line was logged but for NTP slewing,
+// at most 0.5 ms per second.
+Clock::time_point SteadyTimeOf(std::int64_t wall_time_ns) {
+  const auto realtime_now = std::chrono::system_clock::now().time_since_epoch();
+  const Clock::time_point steady_now = Clock::now();
+  return steady_now - (realtime_now - std::chrono::nanoseconds(wall_time_ns));
+}
+
+// The resistance the README's divider formula gives, computed here rather than by the driver's
+// rig::AdcToOhms: R = divider_resistor (divider_supply - V) / V, V = (adc + 0.5) / 1024 reference.
+double DividerOhms(std::uint32_t adc, double resistor, double supply, double reference) {
+  const double volts = (adc + 0.5) / 1024.0 * reference;
+  return resistor * (supply - volts) / volts;
+}
 
 std::string Reading(std::uint32_t seq, std::uint32_t adc = 500) {
   return rig::Encode(rig::Reading{.seq = seq, .board_ms = seq * 10, .adc = adc});
@@ -131,8 +161,11 @@ TEST_F(RigDriverTest, RefusesLockstepRunsAndAnEmptyDevice) {
 TEST_F(RigDriverTest, StreamsReadingsAsResistancesWithoutFaults) {
   SimulatedBoard board;
   // A long deadline: the board falls silent before the checks, which must not see it stale.
-  Start(board.slave_path(),
-        {{"divider_resistor", "33000"}, {"baud", "57600"}, {"stale_deadline", "2"}});
+  Start(board.slave_path(), {{"divider_resistor", "33000"},
+                             {"divider_supply", "4.5"},
+                             {"adc_reference", "4.8"},
+                             {"baud", "57600"},
+                             {"stale_deadline", "2"}});
   board.Reset();
   board.set_adc(612);
   board.StartStreaming(10ms);
@@ -154,8 +187,11 @@ TEST_F(RigDriverTest, StreamsReadingsAsResistancesWithoutFaults) {
            {"send_failures", health.send_failures()}}) {
     EXPECT_EQ(count, 0u) << name;
   }
+  // V = 612.5 / 1024 * 4.8 = 2.87109375 V across the resistor, 1.62890625 V across the sensor.
   EXPECT_DOUBLE_EQ(harness_.Latest<Scalar>("resistance").value(),
-                   rig::AdcToOhms(612, {.resistor = 33000.0}));
+                   DividerOhms(612, 33000.0, 4.5, 4.8));
+  EXPECT_NEAR(harness_.Latest<Scalar>("resistance").value(), 33000.0 * 1.62890625 / 2.87109375,
+              1e-9);
   EXPECT_GT(health.frames_sent(), 0u);
   EXPECT_EQ(board.faults_received(), 0u);  // what the host sends parses on the board
 }
@@ -285,33 +321,42 @@ TEST_F(RigDriverTest, ASequenceRestartWithoutAHelloIsAResetToo) {
   EXPECT_EQ(Health().sequence_gaps(), 0u);
 }
 
-TEST_F(RigDriverTest, ASilentBoardGetsDutyZeroWithinTheDeadline) {
+TEST_F(RigDriverTest, ASilentBoardGetsDutyZeroAtTheDeadline) {
   SimulatedBoard board;
-  Start(board.slave_path());
-  board.StartStreaming(10ms);
+  CapturedLog log;
+  Start(board.slave_path(), {{"stale_deadline", kDeadlineParameter}});
   harness_.Feed("duty", Percent(60.0));
-  ASSERT_TRUE(StepUntil([&] { return board.applied_duty_permille() == 600; }));
+  // The test sends the readings itself, so that it knows when the last one left.
+  Clock::time_point last_sent;
+  ASSERT_TRUE(StepUntil([&] {
+    last_sent = Clock::now();
+    board.SendReading(500);
+    return board.applied_duty_permille() == 600;
+  }));
 
-  board.StopStreaming();
-  const Clock::time_point silent = Clock::now();
+  // From here the board is silent.
   std::optional<Command> closed;
   ASSERT_TRUE(StepUntil([&] {
-    closed = board.WaitForCommand(DutyIs(0), 0ms, silent);
+    closed = board.WaitForCommand(DutyIs(0), 0ms, last_sent);
     return closed.has_value();
   }));
-  const double latency_ms =
-      std::chrono::duration<double, std::milli>(closed->received - silent).count();
-  RecordProperty("silence_to_duty_zero_ms", std::to_string(latency_ms));
-  std::printf("board silent -> duty 0 on the wire: %.1f ms (stale_deadline 100 ms)\n", latency_ms);
-  // The last reading may have come up to one stream period (10 ms) before the silence began.
-  EXPECT_GE(latency_ms, 100.0 - 10.0 - 1.0);
-  EXPECT_LE(closed->received - silent, 100ms + kDeadlineMargin);
+  const std::optional<std::int64_t> closing = log.FirstWallTimeOf("no valid reading from");
+  ASSERT_TRUE(closing.has_value());
+  const auto ms = [](Clock::duration d) { return std::chrono::duration<double, std::milli>(d); };
+  const Clock::duration to_decision = SteadyTimeOf(*closing) - last_sent;
+  const Clock::duration to_board = closed->received - last_sent;
+  RecordProperty("last_reading_to_duty_zero_ms", std::to_string(ms(to_board).count()));
+  std::printf(
+      "last reading -> driver closes %.1f ms, duty 0 on the wire %.1f ms (deadline %.0f ms)\n",
+      ms(to_decision).count(), ms(to_board).count(), ms(kDeadline).count());
+  EXPECT_GE(to_board, kDeadline);
+  EXPECT_LE(to_decision, kDeadline + kLateness);
   ASSERT_TRUE(StepUntil([&] { return Health().stale(); }));
   EXPECT_EQ(Health().stale_events(), 1u);
   // It stays closed while the board is silent, whatever the input says.
   harness_.Feed("duty", Percent(80.0));
   Step();
-  EXPECT_FALSE(board.WaitForCommand(DutyIs(800), 200ms, silent).has_value());
+  EXPECT_FALSE(board.WaitForCommand(DutyIs(800), 200ms, last_sent).has_value());
 
   // Fresh readings: the valve follows the input again.
   board.StartStreaming(10ms);
@@ -322,19 +367,23 @@ TEST_F(RigDriverTest, ASilentBoardGetsDutyZeroWithinTheDeadline) {
 TEST_F(RigDriverTest, AComponentThatStopsSteppingGetsTheValveClosed) {
   SimulatedBoard board;
   CapturedLog log;
-  Start(board.slave_path());
+  Start(board.slave_path(), {{"stale_deadline", kDeadlineParameter}});
   board.StartStreaming(10ms);
   harness_.Feed("duty", Percent(60.0));
   ASSERT_TRUE(StepUntil([&] { return board.applied_duty_permille() == 600; }));
-  // The host stops stepping (an executor stuck elsewhere): the readings stay fresh, the command
-  // does not.
+  // The host stops stepping (an executor stuck elsewhere) after one last step: the readings stay
+  // fresh, the command does not.
   const Clock::time_point last_step = Clock::now();
+  ASSERT_EQ(Step(), StepResult::kOk);
   const std::optional<Command> closed = board.WaitForCommand(DutyIs(0), kTimeout, last_step);
   ASSERT_TRUE(closed.has_value());
-  // The deadline (100 ms) on top of the component's period (10 ms).
-  EXPECT_GE(closed->received - last_step, 110ms - 1ms);
-  EXPECT_LE(closed->received - last_step, 110ms + kDeadlineMargin);
-  EXPECT_THAT(log.Lines(), Contains(HasSubstr("not stepped for 0.1 s past its period: valve "
+  const std::optional<std::int64_t> closing = log.FirstWallTimeOf("not stepped for");
+  ASSERT_TRUE(closing.has_value());
+  // The deadline runs from when the next step was due: one period (10 ms) after the last.
+  const Clock::duration allowed = kDeadline + 10ms;
+  EXPECT_GE(closed->received - last_step, allowed);
+  EXPECT_LE(SteadyTimeOf(*closing) - last_step, allowed + kLateness);
+  EXPECT_THAT(log.Lines(), Contains(HasSubstr("not stepped for 0.4 s past its period: valve "
                                               "closed (duty 0) until it steps again")));
   ASSERT_TRUE(StepUntil([&] { return board.applied_duty_permille() == 600; }));
   EXPECT_FALSE(Health().stale());  // the readings were fine throughout
@@ -342,21 +391,30 @@ TEST_F(RigDriverTest, AComponentThatStopsSteppingGetsTheValveClosed) {
 
 TEST_F(RigDriverTest, RepeatedReadingsAreStaleData) {
   SimulatedBoard board;
-  Start(board.slave_path());
+  CapturedLog log;
+  Start(board.slave_path(), {{"stale_deadline", kDeadlineParameter}});
   harness_.Feed("duty", Percent(50.0));
   ASSERT_TRUE(StepUntil([&] { return Connected(); }));
+  const Clock::time_point fresh_sent = Clock::now();
   board.SendRaw(Reading(0) + Reading(1));
-  ASSERT_TRUE(StepUntil([&] { return board.applied_duty_permille() == 500; }));
-  // A board stuck sending one reading: the valve closes at the deadline all the same.
-  const Clock::time_point stuck = Clock::now();
+  std::optional<Command> opened;
+  ASSERT_TRUE(StepUntil([&] {
+    opened = board.WaitForCommand(DutyIs(500), 0ms, fresh_sent);
+    return opened.has_value();
+  }));
+  // A board stuck sending one reading: the valve closes at the deadline all the same. (The
+  // duty 0 looked for comes after the valve opened: until the readings came, it was closed.)
   std::optional<Command> closed;
-  while (!closed && Clock::now() - stuck < kTimeout) {
+  while (!closed && Clock::now() - fresh_sent < kTimeout) {
     board.SendRaw(Reading(1));
     Step();
-    closed = board.WaitForCommand(DutyIs(0), 10ms, stuck);
+    closed = board.WaitForCommand(DutyIs(0), 10ms, opened->received);
   }
   ASSERT_TRUE(closed.has_value());
-  EXPECT_LE(closed->received - stuck, 100ms + kDeadlineMargin);
+  const std::optional<std::int64_t> closing = log.FirstWallTimeOf("no valid reading from");
+  ASSERT_TRUE(closing.has_value());
+  EXPECT_GE(closed->received - fresh_sent, kDeadline);
+  EXPECT_LE(SteadyTimeOf(*closing) - fresh_sent, kDeadline + kLateness);
   ASSERT_TRUE(StepUntil([&] { return Health().stale(); }));
   EXPECT_GT(Health().sequence_gaps(), 0u);
   EXPECT_EQ(harness_.Written("resistance"), 2u);  // old data is not published
@@ -422,8 +480,9 @@ TEST_F(RigDriverTest, StartsWithoutTheBoardAndReconnectsWhenItComesBack) {
   // Unplugged in the middle of a line.
   first->StopStreaming();
   first->SendRaw("$S,77,1");
-  // Nothing to wait for: a partial line is silent until the link goes.
-  std::this_thread::sleep_for(100ms);
+  // A partial line is silent until the link goes; bytes still unread when the board hangs up
+  // would go with the link, so the test waits until the driver has read them.
+  ASSERT_TRUE(first->WaitUntilHostRead(kTimeout));
   first->Hangup();
   std::filesystem::remove(device);
   ASSERT_TRUE(StepUntil([&] { return !Connected(); }));

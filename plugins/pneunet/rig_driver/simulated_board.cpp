@@ -52,6 +52,23 @@ void SimulatedBoard::Hangup() {
   master_fd_ = slave_fd_ = -1;
 }
 
+bool SimulatedBoard::WaitUntilHostRead(std::chrono::milliseconds timeout) const {
+  const Clock::time_point deadline = Clock::now() + timeout;
+  for (;;) {
+    {
+      std::lock_guard lock(mutex_);
+      if (slave_fd_ < 0) return false;
+      // The board's own descriptor of the slave shares the host's input queue. poll() first moves
+      // what the master's write left in the tty's flip buffer into that queue, so a byte written
+      // and not yet read always shows as POLLIN.
+      pollfd unread{.fd = slave_fd_, .events = POLLIN, .revents = 0};
+      if (::poll(&unread, 1, 0) == 0) return true;
+    }
+    if (Clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+}
+
 void SimulatedBoard::Reset(std::uint32_t reset_cause) {
   std::lock_guard lock(mutex_);
   seq_ = 0;

@@ -70,6 +70,9 @@ class SimulatedBoard {
   std::uint32_t adc() const { return adc_; }
   // Closes the PTY's master: the host's reads fail as when a USB cable is pulled.
   void Hangup();
+  // Waits up to `timeout` until the host has read every byte sent so far (true), or gives up
+  // (false): bytes still unread when the master closes are lost with it, as a UART's are.
+  bool WaitUntilHostRead(std::chrono::milliseconds timeout) const;
 
   // ---- Host -> board. ----
   std::vector<Command> Commands() const;

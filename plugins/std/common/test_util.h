@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -103,6 +104,7 @@ class CapturedLog {
       std::lock_guard lock(mutex_);
       lines_.push_back(std::string(LogLevelName(line.level)) + " " + line.source + ": " +
                        line.text);
+      wall_times_ns_.push_back(line.wall_time_ns);
     });
   }
   ~CapturedLog() { internal::LogService::SetSink(nullptr); }
@@ -114,9 +116,21 @@ class CapturedLog {
     return lines_;
   }
 
+  // When the first line containing `text` was logged: its CLOCK_REALTIME stamp, taken by the
+  // thread that logged it as it did (LogLine::wall_time_ns); nullopt when no line has it.
+  std::optional<std::int64_t> FirstWallTimeOf(const std::string& text) {
+    internal::LogService::Flush();
+    std::lock_guard lock(mutex_);
+    for (std::size_t i = 0; i < lines_.size(); ++i) {
+      if (lines_[i].find(text) != std::string::npos) return wall_times_ns_[i];
+    }
+    return std::nullopt;
+  }
+
  private:
   std::mutex mutex_;
   std::vector<std::string> lines_;
+  std::vector<std::int64_t> wall_times_ns_;  // of lines_, one each
 };
 
 // Runs `steps` steps `period` apart from `first_ns`, calling feed(k) before step k outside the
