@@ -4,7 +4,8 @@
 #
 #   plexus_bench       plugin with the instrument components (bench/Ping, bench/Echo, ...); its
 #                      types are prefixed "bench/" since every host of the build tree scans it
-#   plexus_micro_bench Google Benchmark over the executor API (in-process hop, step overhead)
+#   plexus_micro_bench Google Benchmark over the executor API (in-process hop, step overhead) and
+#                      the reflection codec (decoding a sample without its generated type)
 #   raw_pingpong       raw Fast DDS ping-pong with Plexus' QoS, the baseline of the DDS hop
 #   bare_loop          bare clock_nanosleep 1 kHz loop, the baseline of the jitter benchmark
 #   wake_latency       one eventfd/epoll thread wake-up, the floor of a thread hop
@@ -26,8 +27,8 @@ plexus_add_plugin(plexus_bench
   IDL plexus_bench_msgs)
 target_include_directories(plexus_bench PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 
-# In-process benchmarks against the executor's private API.
-add_executable(plexus_micro_bench micro/executor_bench.cpp)
+# In-process benchmarks against the executor's and the reflection codec's private APIs.
+add_executable(plexus_micro_bench micro/executor_bench.cpp micro/cdr_decode_bench.cpp)
 target_link_libraries(plexus_micro_bench PRIVATE plexus plexus_bench_msgs benchmark::benchmark)
 target_include_directories(plexus_micro_bench PRIVATE
   "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_SOURCE_DIR}/core/src" "${CMAKE_SOURCE_DIR}/tests")

@@ -3,7 +3,6 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -551,24 +550,6 @@ TEST(CdrEncoderTest, ValuesThatDoNotFitTheTypeAreErrors) {
   Value repeated = valid;
   std::get<Value::Struct>(repeated.data).push_back({"b", Bool(false)});
   EXPECT_EQ(EncodeSample(type, repeated).message(), "cannot encode S: the value repeats a field");
-}
-
-// Not a benchmark: a guard against decoding becoming orders of magnitude slower. An optimized
-// build takes about 1 us (see the decode_us property), a Debug build with sanitizers about 60.
-TEST(CdrDecoderTest, DecodingASmallSampleTakesMicroseconds) {
-  const Type& type = LinkedType("plexus::msg::ComponentDiagnostics");
-  const Bytes payload = SerializeAsPubSubType(MakeDiagnostics());
-  constexpr int kRounds = 20000;
-  const auto start = std::chrono::steady_clock::now();
-  for (int i = 0; i < kRounds; ++i) {
-    Result<Value> value = DecodeSample(type, payload);
-    ASSERT_TRUE(value.ok());
-  }
-  const double each_us =
-      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count() /
-      kRounds;
-  RecordProperty("decode_us", std::to_string(each_us));
-  EXPECT_LT(each_us, 200.0) << "decoding a " << payload.size() << "-byte sample";
 }
 
 }  // namespace
