@@ -236,9 +236,13 @@ TEST(TopicEcho, SaysWhenAWritersQosDoesNotMatchWhatItWasToldToRead) {
 TEST(TopicHz, MeasuresAPlainFastDdsPublisherWithoutItsType) {
   ChildProcess peer({kPeer, "publish", "--domain", "76", "--topic", "opaque", "--rate", "50", "--count", "1000000",
                      "--no-type-object"});
+  // The rate is 1 / the mean interval between the samples received, i.e. (n - 1) over the span
+  // from the first to the last; the peer publishes on an absolute schedule (a late sample is
+  // followed by the ones due meanwhile), so a loaded machine moves only the ends of that span, by
+  // a few percent of 3 s. +-25 % of 50 Hz leaves room for that and fails a rate off by 1.5 or 2.
   ProcessResult hz = RunProcess({kPlexus, "topic", "hz", "opaque", "--duration", "3", "--domain",
-                                 "76", "--timeout", "30", "--expect", "rate>=25", "--expect",
-                                 "rate<=100", "--expect", "samples>=50"});
+                                 "76", "--timeout", "30", "--expect", "rate>=37.5", "--expect",
+                                 "rate<=62.5", "--expect", "samples>=50"});
   EXPECT_EQ(hz.exit_code, 0) << hz.out << hz.err;
   EXPECT_THAT(hz.out, AllOf(HasSubstr("average rate: "), HasSubstr("std dev")));
   ProcessResult bw = RunProcess({kPlexus, "topic", "bw", "opaque", "--duration", "2", "--domain",
@@ -256,9 +260,11 @@ TEST(TopicDelay, MeasuresFromTheHeaderStampOfAHost) {
   TemporaryDirectory output;
   ChildProcess host = RunExample("77", output);
   // The host's 100 Hz setpoint, plexus::msg::Scalar: 4 bytes of encapsulation and 3 x 8 of data.
-  ProcessResult hz = RunProcess({kPlexus, "topic", "hz", "setpoint", "--duration", "2", "--domain",
-                                 "77", "--timeout", "30", "--expect", "rate>=50", "--expect",
-                                 "rate<=200"});
+  // The host's executor keeps an absolute schedule and skips only activations more than a period
+  // late, so load costs the rate a few percent at most: +-25 % fails a rate off by 1.5 or 2.
+  ProcessResult hz =
+      RunProcess({kPlexus, "topic", "hz", "setpoint", "--duration", "2", "--domain", "77",
+                  "--timeout", "30", "--expect", "rate>=75", "--expect", "rate<=125"});
   EXPECT_EQ(hz.exit_code, 0) << hz.out << hz.err;
   ProcessResult bw = RunProcess({kPlexus, "topic", "bw", "setpoint", "--duration", "1", "--domain",
                                  "77", "--timeout", "30", "--expect", "size_min==28", "--expect",
