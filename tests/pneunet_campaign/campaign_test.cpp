@@ -6,6 +6,8 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <map>
 #include <sstream>
 
 #include "statistics.h"
@@ -83,6 +85,54 @@ std::string ReadFile(const fs::path& path) {
   return text.str();
 }
 
+using CsvRow = std::map<std::string, std::string>;
+
+// The rows of a CSV file with a header row, each by column name. The files read here (tuner
+// traces, recordings of Scalar topics) hold numbers and words only: no quoting.
+std::vector<CsvRow> ReadCsv(const fs::path& path) {
+  std::ifstream in(path);
+  std::vector<CsvRow> rows;
+  std::vector<std::string> columns;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream cells_in(line);
+    for (std::string cell; std::getline(cells_in, cell, ',');) cells.push_back(cell);
+    if (columns.empty()) {
+      columns = cells;
+      continue;
+    }
+    CsvRow row;
+    for (std::size_t i = 0; i < columns.size() && i < cells.size(); ++i) row[columns[i]] = cells[i];
+    rows.push_back(std::move(row));
+  }
+  return rows;
+}
+
+double Number(const CsvRow& row, const std::string& column) {
+  const auto cell = row.find(column);
+  return cell == row.end() ? std::nan("") : std::stod(cell->second);
+}
+
+// Metric (7) computed here from a recorded response rather than by the test runner: the mean of
+// |reference - angle| over the angle samples in [from, to], each against the reference sample
+// received last at or before it (std/CsvRecorder's receive_time_ns is the graph time).
+double MeanAbsoluteError(const fs::path& response, double from_s, double to_s) {
+  const std::vector<CsvRow> angle = ReadCsv(response / "angle.csv");
+  const std::vector<CsvRow> reference = ReadCsv(response / "reference.csv");
+  double sum = 0.0;
+  std::size_t count = 0;
+  std::size_t held = 0;  // reference rows at or before the angle sample
+  for (const CsvRow& sample : angle) {
+    const double t = Number(sample, "receive_time_ns");
+    while (held < reference.size() && Number(reference[held], "receive_time_ns") <= t) ++held;
+    if (t < from_s * 1e9 || t > to_s * 1e9 || held == 0) continue;
+    sum += std::abs(Number(reference[held - 1], "value") - Number(sample, "value"));
+    ++count;
+  }
+  return count > 0 ? sum / static_cast<double>(count) : std::nan("");
+}
+
 TEST_F(CampaignTest, TunesRunsEveryTrialAndWritesItsOutputs) {
   const CampaignOptions options = SmallCampaign("small");
   std::size_t reported = 0;
@@ -98,9 +148,53 @@ TEST_F(CampaignTest, TunesRunsEveryTrialAndWritesItsOutputs) {
   EXPECT_EQ(result.tunings[0].name, "full_range");
   EXPECT_EQ(result.tunings[1].references, "15");
   EXPECT_EQ(result.tunings[3].references, "75");
+  // What the tunings found, as README.md documents them (its gains table, to the digits it
+  // prints; configs/pneunet/tuning.test.xml gives the full range's to four: seed 1 stops with
+  // Kp 0.4498, Ki 1.9665, Kd 0.0009 and M 14.2986). The search and the plant are deterministic,
+  // so these are exact outcomes, not tolerances of a noisy process.
+  struct Documented {
+    double kp, ki, kd;
+  };
+  const Documented documented[] = {
+      {0.45, 1.97, 0.001}, {0.24, 0.61, 0.004}, {0.085, 1.82, 0.041}, {0.36, 1.74, 0.001}};
+  for (std::size_t i = 0; i < result.tunings.size(); ++i) {
+    const TuningRun& run = result.tunings[i];
+    EXPECT_NEAR(run.kp, documented[i].kp, 0.005) << run.name;
+    EXPECT_NEAR(run.ki, documented[i].ki, 0.005) << run.name;
+    EXPECT_NEAR(run.kd, documented[i].kd, 0.0005) << run.name;
+  }
+  EXPECT_NEAR(result.tunings[0].kp, 0.4498, 0.00005);
+  EXPECT_NEAR(result.tunings[0].ki, 1.9665, 0.00005);
+  EXPECT_NEAR(result.tunings[0].kd, 0.0009, 0.00005);
+  // Each trace, read independently of how the campaign took the gains (from the tuner's gains
+  // output at the end of the run): Algorithm 1 accepts a candidate exactly when its error is at
+  // most the best so far, best_error is that running best, and the gains the PID ends with are
+  // those of the last accepted candidate, to the last bit (the trace prints 17 digits).
   for (const TuningRun& run : result.tunings) {
-    EXPECT_GT(run.kp + run.ki, 0.0) << run.name;
-    EXPECT_TRUE(fs::is_regular_file(fs::path(options.output_directory) / run.trace_file));
+    const std::vector<CsvRow> trace = ReadCsv(fs::path(options.output_directory) / run.trace_file);
+    ASSERT_GT(trace.size(), 1u) << run.name;
+    double best = std::numeric_limits<double>::infinity();
+    const CsvRow* best_row = nullptr;
+    for (const CsvRow& row : trace) {
+      const double error = Number(row, "error");
+      const bool accepted = row.at("accepted") == "true";
+      if (best_row != nullptr) {
+        EXPECT_EQ(accepted, error <= best) << run.name << " experiment " << row.at("experiment");
+      }
+      if (accepted || best_row == nullptr) {
+        best = error;
+        best_row = &row;
+      }
+      EXPECT_EQ(Number(row, "best_error"), best)
+          << run.name << " experiment " << row.at("experiment");
+    }
+    EXPECT_EQ(run.kp, Number(*best_row, "kp")) << run.name;
+    EXPECT_EQ(run.ki, Number(*best_row, "ki")) << run.name;
+    EXPECT_EQ(run.kd, Number(*best_row, "kd")) << run.name;
+    EXPECT_LT(best, Number(trace.front(), "error")) << run.name << ": the search improved nothing";
+    if (&run == &result.tunings.front()) {
+      EXPECT_NEAR(best, 14.2986, 0.00005);
+    }
   }
   // Manual gains come from the graphs (Table II); automatic ones from the tunings.
   ASSERT_EQ(result.scenarios.size(), 6u);
@@ -150,7 +244,19 @@ TEST_F(CampaignTest, TunesRunsEveryTrialAndWritesItsOutputs) {
   EXPECT_THAT(table,
               HasSubstr("| Frequency (Hz) | Manual: Ordinary PID | Manual: Piecewise PID |"));
   EXPECT_THAT(table, HasSubstr("\n| 5 |"));
-  // Responses of trial 1 at 5 Hz, for each controller.
+  // Responses of trial 1 at 5 Hz, for each controller: metric (7) recomputed from them is the
+  // trial's error, over the measured window [5, 25] s (a 5 s lead-in, then 20 s).
+  std::size_t recorded = 0;
+  for (const TrialResult& trial : result.trials) {
+    if (trial.response_directory.empty()) continue;
+    ++recorded;
+    EXPECT_EQ(trial.frequency_hz, 5);
+    EXPECT_EQ(trial.trial, 1);
+    EXPECT_NEAR(MeanAbsoluteError(output / trial.response_directory, 5.0, 25.0), trial.error_deg,
+                1e-9)
+        << trial.response_directory;
+  }
+  EXPECT_EQ(recorded, 6u);
   for (const char* name : {"ordinary_manual_5hz", "fuzzy_automatic_5hz"}) {
     EXPECT_TRUE(fs::is_regular_file(output / "responses" / name / "angle.csv")) << name;
     EXPECT_TRUE(fs::is_regular_file(output / "responses" / name / "reference.csv")) << name;
