@@ -31,3 +31,31 @@ foreach(test_file IN LISTS PLEXUS_TEST_FILES)
   add_test(NAME "stack/${name}" COMMAND plexus_cli test "${test_file}")
   set_tests_properties("stack/${name}" PROPERTIES TIMEOUT 120)
 endforeach()
+
+# The same files with a plausible mistake set on the command line: each must fail (an assertion
+# failed, not an error), so that the file's bounds stay tight enough to tell the mistake from the
+# graph (the files' comments derive the bounds). Named stack-must-fail/<file>/<what>.
+function(plexus_stack_must_fail file what)
+  add_test(NAME "stack-must-fail/${file}/${what}"
+           COMMAND plexus_cli test "${CMAKE_SOURCE_DIR}/${file}" ${ARGN})
+  set_tests_properties("stack-must-fail/${file}/${what}" PROPERTIES
+    TIMEOUT 120 PASS_REGULAR_EXPRESSION "assertions, [0-9]+ passed, [1-9][0-9]* failed")
+endfunction()
+set(closed_loop configs/examples/closed_loop.test.xml)
+plexus_stack_must_fail(${closed_loop} no_anti_windup --set controller.anti_windup=none)
+plexus_stack_must_fail(${closed_loop} back_calculation --set controller.anti_windup=back_calculation)
+plexus_stack_must_fail(${closed_loop} twice_kp --set controller.kp=8)
+plexus_stack_must_fail(${closed_loop} kp_plus_10_percent --set controller.kp=4.4)
+plexus_stack_must_fail(${closed_loop} twice_ki --set controller.ki=16)
+plexus_stack_must_fail(${closed_loop} slower_plant --set plant.time_constant=0.55)
+set(tracking configs/pneunet/tracking_comparison.test.xml)
+plexus_stack_must_fail(${tracking} piecewise_as_fuzzy --set controller_piecewise_slow.schedule=fuzzy)
+plexus_stack_must_fail(${tracking} fuzzy_as_piecewise --set controller_fuzzy_slow.schedule=piecewise)
+foreach(stack pid_slow pid_fast)
+  plexus_stack_must_fail(${tracking} twice_kp_${stack} --set controller_${stack}.kp=2)
+endforeach()
+foreach(stack piecewise_slow piecewise_fast fuzzy_slow fuzzy_fast)
+  plexus_stack_must_fail(${tracking} twice_kp_${stack} --set controller_${stack}.kp_schedule=2,2,2)
+endforeach()
+set(step tests/testrun/fixtures/closed_loop_step.test.xml)
+plexus_stack_must_fail(${step} twice_kp --set controller.kp=8)
