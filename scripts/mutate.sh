@@ -190,9 +190,10 @@ tree_before="$(tree_state | sha256sum)"
 
 mkdir -p "$scratch"
 # Everything git would see (tracked, and untracked but not ignored), so that uncommitted work is
-# checked too. A file is copied only when it differs from the copy's (its time kept), so that an
-# unchanged file does not rebuild; files gone from the tree go from the copy too, but for the
-# copy's own build tree.
+# checked too. A file is copied only when it differs from the copy's, and then gets the time of
+# the copying (an older time, the tree's, would leave a newer object of a mutant in place), so
+# that an unchanged file does not rebuild; files gone from the tree go from the copy too, but for
+# the copy's own build tree.
 (cd "$root" && git ls-files --cached --others --exclude-standard -z) >"$work/files"
 python3 - "$root" "$scratch" "$work/files" <<'PY'
 import filecmp, os, shutil, sys
@@ -205,7 +206,7 @@ for name in files:
     if os.path.isfile(target) and filecmp.cmp(source, target, shallow=False):
         continue
     os.makedirs(os.path.dirname(target), exist_ok=True)
-    shutil.copy2(source, target)
+    shutil.copy(source, target)
 for directory, subdirectories, names in os.walk(scratch):
     relative = os.path.relpath(directory, scratch)
     if relative == ".":
@@ -216,10 +217,18 @@ for directory, subdirectories, names in os.walk(scratch):
             os.remove(os.path.join(directory, name))
 PY
 
+# Every file the list mutates is rebuilt once from its original: a run that was killed may have
+# left a mutant's object behind.
+for record in "${selected[@]}"; do
+  [[ -f "$scratch/$(field "$record" file)" ]] && touch "$scratch/$(field "$record" file)"
+done
+
 pristine=""   # the scratch file under mutation, and its saved original
+# Puts the original back with the time of now, not its own: make must rebuild what the mutant
+# built, or the mutant would live on in the objects of the next runs.
 restore() {
   if [[ -n "$pristine" ]]; then
-    cp -p "$pristine.orig" "$pristine"
+    cp "$pristine.orig" "$pristine"
     rm -f "$pristine.orig"
     pristine=""
   fi
