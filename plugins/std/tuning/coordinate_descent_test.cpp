@@ -93,6 +93,19 @@ TEST(CoordinateDescent, BestErrorNeverIncreases) {
   EXPECT_EQ(search.best_error(), search.trace().back().best_error);
 }
 
+TEST(CoordinateDescent, AcceptsAProbeThatTiesTheBest) {
+  // Algorithm 1 accepts M(K) <= best: on a flat metric each coordinate's first probe, K + dK, is
+  // taken and its step grows by 1.2; refusing ties would leave K where it was and shrink the steps.
+  const CoordinateDescent search =
+      Minimize({.initial = {1.0, 2.0}, .initial_step = {0.5, 0.25}, .max_iterations = 1},
+               [](const std::vector<double>&) { return 3.0; });
+  ASSERT_EQ(search.trace().size(), 3u);  // the initial K, then one probe per coordinate
+  for (const auto& evaluation : search.trace()) EXPECT_TRUE(evaluation.accepted);
+  EXPECT_THAT(search.best(), ElementsAre(1.5, 2.25));
+  EXPECT_THAT(search.step(), Pointwise(DoubleNear(1e-15), {0.6, 0.3}));
+  EXPECT_EQ(search.best_error(), 3.0);
+}
+
 TEST(CoordinateDescent, NeverAcceptsAnInfeasibleCandidate) {
   // Non-negative gains: a probe below 0 is told Infeasible() and rejected like a worse error.
   const CoordinateDescent search =
