@@ -2,7 +2,9 @@
 // (gain 1, tau 0.5 s, 1000 Hz) driven by a unit step at t = 0: its discretisation is exact for an
 // input held over each step (plugins/std/first_order_plant/README.md), so the output at step k is
 // y(t_k) = 1 - exp(-t_k / tau) to rounding, and every measure below is computed from that closed
-// form. Each assertion kind passes once and fails once; then the errors a test can have.
+// form. Each assertion kind passes once and fails once; then the errors a test can have. A helper
+// that ends or fails during the run is in launch_test.cpp, where the order of the two is made
+// sure of: a lockstep run may end before a helper it launched has even started.
 #include "testrun/runner.h"
 
 #include <gmock/gmock.h>
@@ -15,7 +17,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <thread>
 #include <numbers>
 
 #include "support/files.h"
@@ -374,27 +375,6 @@ TEST_F(RunnerTest, LaunchedProgramsRunAroundTheGraphInTheirOwnTemporaryDirectory
   EXPECT_EQ(errno, ESRCH);
 }
 
-TEST_F(RunnerTest, WhatAHelperStartedGoesWithItEvenWhenTheHelperEndedFirst) {
-  // The helper starts a background sleep, records its pid and exits at once, successfully.
-  const std::string record = directory_ / "background";
-  const std::string body =
-      "<launch name=\"starter\" program=\"/bin/sh\" args=\"-c 'sleep 60 &amp; echo $! > " +
-      record + "'\"/>\n"
-      "<expect_value topic=\"plant_output\" field=\"value\" at=\"1\" equals=\"" +
-      Number(StepResponse(1.0)) + "\" tolerance=\"1e-12\"/>\n";
-  const AssertionResult result = Only(RunPlant(body));
-  EXPECT_TRUE(result.passed) << result.Describe();
-  std::ifstream in(record);
-  pid_t background = 0;
-  ASSERT_TRUE(in >> background);
-  // Killed with its group when the test ended; reaped by init, so give it a moment to vanish.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
-  while (kill(background, 0) == 0 && std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  EXPECT_EQ(kill(background, 0), -1) << "the helper's background sleep outlived the test";
-}
-
 TEST_F(RunnerTest, LaunchProblemsSayWhatTheProgramDidAndPrinted) {
   const std::string file = directory_ / "t.test.xml";
   const RunSettings settings{.program_directory = directory_.str()};
@@ -410,17 +390,13 @@ TEST_F(RunnerTest, LaunchProblemsSayWhatTheProgramDidAndPrinted) {
                               "<expect_rate topic=\"plant_output\" min_hz=\"1\"/>\n")),
               ElementsAre(file + ":3: error: <launch name=\"sh\">: /bin/sh exited with code 3 "
                                  "before printing \"serving\"; it printed:\nbroken\n"));
+  // The timeout is generous to the shell's first line, which must be printed before it ends.
   EXPECT_THAT(Errors(RunPlant("<launch program=\"/bin/sh\" args=\"-c 'echo starting; sleep 60'\" "
-                              "ready=\"serving\" ready_timeout=\"0.3\"/>\n"
+                              "ready=\"serving\" ready_timeout=\"2\"/>\n"
                               "<expect_rate topic=\"plant_output\" min_hz=\"1\"/>\n")),
               ElementsAre(file + ":3: error: <launch name=\"sh\">: /bin/sh did not print "
-                                 "\"serving\" within 0.3 s (ready_timeout); it printed:\n"
+                                 "\"serving\" within 2 s (ready_timeout); it printed:\n"
                                  "starting\n"));
-  // A helper that fails during the run is an error too, with what it printed.
-  EXPECT_THAT(Errors(RunPlant("<launch program=\"/bin/sh\" args=\"-c 'echo gone; exit 4'\"/>\n"
-                              "<expect_rate topic=\"plant_output\" min_hz=\"1\"/>\n")),
-              ElementsAre(file + ":3: error: <launch name=\"sh\">: /bin/sh exited with code 4 "
-                                 "during the test; it printed:\ngone\n"));
   // {tmp} in a setting is the test's directory.
   const std::vector<std::string> errors =
       Errors(RunPlant("<set param=\"plant.time_constant\" value=\"{tmp}\"/>\n"

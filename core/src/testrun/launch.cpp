@@ -52,7 +52,6 @@ std::string DescribeStatus(int status) {
   return "ended (status " + std::to_string(status) + ")";
 }
 
-// The wait status if `pid` has ended, without waiting.
 // Whether `pid` has exited, without reaping it: until it is reaped its ID cannot be reused, so
 // its process group (what it started) can still be killed safely.
 bool HasExited(pid_t pid) {
@@ -184,17 +183,19 @@ bool LaunchedPrograms::Start(const LaunchSpec& launch, std::vector<Diagnostic>& 
       Clock::now() + std::chrono::duration_cast<Clock::duration>(
                          std::chrono::duration<double>(launch.ready_timeout_s));
   for (;;) {
-    // Checked before the output, so that a program that printed its ready text and then exited
-    // is reported as exited.
+    // Exit checked before the output is read, so that the output of an ended program is all of
+    // it. A program that printed its ready text is ready even if it has ended since (a starter
+    // that leaves a server running): whether it ended well is judged when it is stopped, so the
+    // verdict does not depend on when this loop looked.
     const bool exited = HasExited(pid);
     const std::string output = ReadLog(started.log_path);
+    if (output.find(launch.ready) != std::string::npos) return true;
     if (exited) {
       started.pid = -1;
       const int status = KillGroupAndReap(pid);
       return fail(path + " " + DescribeStatus(status) + " before printing " +
                   Quoted(launch.ready) + "; " + Printed(output));
     }
-    if (output.find(launch.ready) != std::string::npos) return true;
     if (Clock::now() >= deadline) {
       return fail(path + " did not print " + Quoted(launch.ready) + " within " +
                   FormatParameterValue(launch.ready_timeout_s) + " s (ready_timeout); " +
