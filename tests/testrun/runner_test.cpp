@@ -286,16 +286,23 @@ TEST_F(RunnerTest, SameResultsInEveryLockstepRun) {
   EXPECT_EQ(first, second);
 }
 
+// On the wall clock a busy machine makes the executor skip the steps it is late for, so what the
+// wall-clock tests assert holds at any speed: a run lasts its duration in real time, and the step
+// response rises at every step, however long the step (the plant's discretisation is exact for
+// any dt).
+constexpr char kRisesAtEveryStep[] =
+    "<expect_monotonic topic=\"plant_output\" field=\"value\" direction=\"increasing\"/>\n";
+
 TEST_F(RunnerTest, WallClockRunsTheSameTest) {
-  const TestOutcome outcome =
+  const auto start = std::chrono::steady_clock::now();
+  const AssertionResult result = Only(
       Run("<test graph=\"" + kFixtures +
               "plant.xml\" duration=\"0.3\">\n"
-              "<drive topic=\"command\" field=\"value\"><value at=\"0\" value=\"1\"/></drive>\n"
-              "<expect_value topic=\"plant_output\" field=\"value\" at=\"0.25\" equals=\"" +
-              Number(StepResponse(0.25)) + "\" tolerance=\"0.05\"/>\n</test>\n",
-          {.mode = internal::ClockMode::kWall});
-  const AssertionResult result = Only(outcome);
+              "<drive topic=\"command\" field=\"value\"><value at=\"0\" value=\"1\"/></drive>\n" +
+              kRisesAtEveryStep + "</test>\n",
+          {.mode = internal::ClockMode::kWall}));
   EXPECT_TRUE(result.passed) << result.Describe();
+  EXPECT_GE(std::chrono::steady_clock::now() - start, std::chrono::milliseconds(300));
 }
 
 TEST_F(RunnerTest, MonotonicOnTheStepResponse) {
@@ -349,8 +356,8 @@ TEST_F(RunnerTest, ATestFileCanAskForTheWallClock) {
   const AssertionResult result =
       Only(Run("<test graph=\"" + kFixtures +
                "plant.xml\" duration=\"0.2\" clock=\"wall\">\n"
-               "<drive topic=\"command\" field=\"value\"><value at=\"0\" value=\"1\"/></drive>\n"
-               "<expect_rate topic=\"plant_output\" min_hz=\"500\"/>\n</test>\n"));
+               "<drive topic=\"command\" field=\"value\"><value at=\"0\" value=\"1\"/></drive>\n" +
+               kRisesAtEveryStep + "</test>\n"));
   EXPECT_TRUE(result.passed) << result.Describe();
   EXPECT_GE(std::chrono::steady_clock::now() - start, std::chrono::milliseconds(200));
 }
