@@ -4,7 +4,10 @@
 // firmware (PROTOCOL.md): the valve duty the board applies drives the model, the model's flex
 // sensor resistance goes back as readings every 10 ms. Flags inject the faults the driver must
 // survive. --link makes a symbolic link to the device, as udev's /dev/serial/by-id/ ones, so
-// that a graph can name it before the simulator runs; "ready" on stderr says it serves.
+// that a graph can name it before the simulator runs; "ready" on stderr says it serves. The
+// faults' times count from the host's first command (a driver sends one as it connects), so that
+// they fall at the same point of the host's run however long the host took to start; --duration
+// counts from the simulator's start.
 //
 //   pneunet_board_sim [--link PATH] [--duration S] [--seed N] [--divider-resistor OHM]
 //                     [--corrupt-every N] [--silent-at S --silent-for S] [--reset-at S]
@@ -14,10 +17,12 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "plexus/testing/component_harness.h"
 #include "pneunet/actuator/actuator.h"
@@ -117,17 +122,26 @@ int main(int argc, char** argv) {
   const plexus::pneunet::rig::Divider divider{.resistor = options.divider_resistor};
   constexpr auto kPeriod = std::chrono::milliseconds(10);
   const Clock::time_point start = Clock::now();
+  std::optional<Clock::time_point> host_start;  // the host's first command: the faults' clock
   bool reset_done = false;
   for (std::int64_t k = 0;; ++k) {
     const Clock::time_point tick = start + k * kPeriod;
     std::this_thread::sleep_until(tick);
     const double t = std::chrono::duration<double>(tick - start).count();
     if (t >= options.duration) break;
-    if (options.hangup_at && t >= *options.hangup_at) {
+    if (!host_start) {
+      const std::vector<SimulatedBoard::Command> commands = board.Commands();
+      if (!commands.empty()) host_start = commands.front().received;
+    }
+    // The faults' time; before the host's first command none is due.
+    const double host_t = host_start ? std::chrono::duration<double>(tick - *host_start).count()
+                                     : -std::numeric_limits<double>::infinity();
+    const auto due = [&](const std::optional<double>& at) { return at && host_t >= *at; };
+    if (due(options.hangup_at)) {
       board.Hangup();
       break;
     }
-    if (options.reset_at && !reset_done && t >= *options.reset_at) {
+    if (!reset_done && due(options.reset_at)) {
       board.SendRaw("$S,1");  // cut short by the reset, as a real reset mid-line
       board.Reset(0x02);
       reset_done = true;
@@ -140,8 +154,7 @@ int main(int argc, char** argv) {
     const double ohms = actuator.Latest<plexus::msg::Scalar>("resistance").value();
     const std::uint32_t adc = plexus::pneunet::rig::OhmsToAdc(ohms, divider);
 
-    const bool silent = options.silent_at && t >= *options.silent_at &&
-                        t < *options.silent_at + options.silent_for;
+    const bool silent = due(options.silent_at) && host_t < *options.silent_at + options.silent_for;
     if (silent) continue;
     if (options.corrupt_every > 0 && k % options.corrupt_every == options.corrupt_every - 1) {
       board.SendDamagedReading(adc);
