@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
 
 #include "support/files.h"
 #include "support/process.h"
@@ -227,21 +228,63 @@ TEST(PlexusCli, RealTimeSchedulingRefusedByTheOsIsAPlainWarning) {
   EXPECT_THAT(refused.out, HasSubstr("ran graph \"realtime\""));
 }
 
+// The complete rows of a CSV file that is still being written (a row may be cut short at the end).
+std::vector<std::string> CompleteRows(const std::string& path) {
+  std::string text = ReadFile(path);
+  text.erase(text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1);
+  return LinesOf(text);
+}
+
+// The steps column of `component` in a `plexus run` report.
+std::uint64_t StepsInReport(const std::string& report, const std::string& component) {
+  for (const std::string& line : LinesOf(report)) {
+    std::istringstream cells(line);
+    std::string name, type;
+    std::uint64_t steps = 0;
+    if (cells >> name >> type >> steps && name == component) return steps;
+  }
+  return 0;
+}
+
 TEST(PlexusCli, TwoProcessesExchangeATopicOverFastDds) {
   TemporaryDirectory output;
   const std::string domain = "62";
+  // The reader runs until it has everything; the writer starts once the reader is seen on the
+  // domain (with the tool users would take), so that it does not write for nobody.
   ChildProcess reader({kPlexus, "run", kGraphs + "dds_reader.xml", "--domain", domain,
-                       "--duration", "8", "--output-dir", output.str()});
+                       "--output-dir", output.str()});
+  ProcessResult seen = RunProcess({kPlexus, "topic", "info", "signal", "--domain", domain,
+                                   "--timeout", "30", "--expect", "readers>=1"});
+  ASSERT_EQ(seen.exit_code, 0) << seen.out << seen.err;
   ProcessResult writer = RunProcess({kPlexus, "run", kGraphs + "dds_writer.xml", "--domain",
                                      domain, "--duration", "4"});
   ASSERT_EQ(writer.exit_code, 0) << writer.err;
+  // One sample per step; on a busy machine the wall clock's overruns make them fewer than 800.
+  const std::uint64_t written = StepsInReport(writer.out, "source");
+  ASSERT_GT(written, 0u) << writer.out;
+  // The recorder flushes its rows while it runs: wait until the last sample has gone through
+  // the gain and both rows are in the files, then stop the reader as a user would.
+  const auto recorded = [&] {
+    const std::vector<std::string> signal = CompleteRows(output / "signal.csv");
+    return signal.size() > 1 && CellsOf(signal.back()).size() == 4 &&
+           CellsOf(signal.back())[2] == std::to_string(written) &&
+           CompleteRows(output / "scaled.csv").size() == signal.size();
+  };
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (!recorded() && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+  reader.Signal(SIGINT);
   ProcessResult read = reader.Wait(std::chrono::seconds(30));
   ASSERT_EQ(read.exit_code, 0) << read.err;
 
   const auto signal_rows = LinesOf(ReadFile(output / "signal.csv"));
   const auto scaled_rows = LinesOf(ReadFile(output / "scaled.csv"));
-  // 4 s at 200 Hz is 800 samples; discovery takes some of the first second.
-  ASSERT_GT(signal_rows.size(), 400u) << read.err;
+  // Every sample from the first one after the writer matched the reader to the last one written
+  // arrived (samples written before the match are gone: the topic is volatile).
+  ASSERT_GT(signal_rows.size(), 1u) << read.err;
+  ASSERT_EQ(CellsOf(signal_rows.back()).size(), 4u) << signal_rows.back();
+  EXPECT_EQ(std::stoull(CellsOf(signal_rows.back())[2]), written) << read.err;
   ASSERT_EQ(scaled_rows.size(), signal_rows.size());
   // Samples keep the writer's header: seq counts up by one (reliable, nothing lost once
   // matched), and every arrival triggered the gain once, in the same tick.
