@@ -190,13 +190,16 @@ void TypeDiscovery::Configure(eprosima::fastdds::dds::DomainParticipantQos& qos)
 
 void TypeDiscovery::OnParticipantDiscovery(const rtps::ParticipantDiscoveryInfo& info) {
   if (info.status != rtps::ParticipantDiscoveryInfo::DISCOVERED_PARTICIPANT) return;
-  // A TypeLookup server is one that reads requests.
-  if ((info.info.m_availableBuiltinEndpoints &
-       BUILTIN_ENDPOINT_TYPELOOKUP_SERVICE_REQUEST_DATA_READER) == 0) {
-    return;
+  {
+    std::lock_guard lock(mutex_);
+    participants_.insert(info.info.m_guid.guidPrefix);
+    // A TypeLookup server is one that reads requests.
+    if ((info.info.m_availableBuiltinEndpoints &
+         BUILTIN_ENDPOINT_TYPELOOKUP_SERVICE_REQUEST_DATA_READER) != 0) {
+      lookup_servers_.insert(info.info.m_guid.guidPrefix);
+    }
   }
-  std::lock_guard lock(mutex_);
-  lookup_servers_.insert(info.info.m_guid.guidPrefix);
+  changed_.notify_all();
 }
 
 void TypeDiscovery::OnPublisherDiscovery(const rtps::WriterDiscoveryInfo& info) {
@@ -208,18 +211,22 @@ void TypeDiscovery::OnPublisherDiscovery(const rtps::WriterDiscoveryInfo& info) 
     announcement.writer_discovered = true;
     announcement.type_announced |= writer.has_type() || writer.has_type_information();
     announcement.type_object_sent |= writer.has_type();
-    announcement.lookup_server |= lookup_servers_.count(writer.guid().guidPrefix) != 0;
+    announcement.writer_participants.insert(writer.guid().guidPrefix);
   }
   changed_.notify_all();
 }
 
 void TypeDiscovery::OnTypeDiscovery(const types::TypeObject* object,
                                     const types::DynamicType_ptr& type) {
-  // A struct built without some members is left to the TypeLookup service.
-  if (type == nullptr || LostMembers(object, type)) return;
+  if (type == nullptr) return;
   {
     std::lock_guard lock(mutex_);
-    Import(type->get_name(), type);
+    // A struct built without some members is left to the TypeLookup service.
+    if (LostMembers(object, type)) {
+      types_[type->get_name()].members_lost = true;
+    } else {
+      Import(type->get_name(), type);
+    }
   }
   changed_.notify_all();
 }
@@ -291,8 +298,25 @@ void TypeDiscovery::Import(const std::string& type_name, const types::DynamicTyp
 }
 
 bool TypeDiscovery::Settled(const Announcement& announcement) const {
+  // Without a TypeLookup server nothing completes a type that lost members at discovery (2.9
+  // leaves a request to a participant without one unanswered), so that is known at once too.
   return announcement.type != nullptr || !announcement.failure.empty() ||
-         (announcement.writer_discovered && !announcement.type_announced);
+         (announcement.writer_discovered &&
+          (!announcement.type_announced ||
+           (announcement.members_lost && WriterParticipantsKnown(announcement) &&
+            !AnyLookupServer(announcement))));
+}
+
+bool TypeDiscovery::AnyLookupServer(const Announcement& announcement) const {
+  return std::any_of(announcement.writer_participants.begin(),
+                     announcement.writer_participants.end(),
+                     [&](const auto& prefix) { return lookup_servers_.count(prefix) != 0; });
+}
+
+bool TypeDiscovery::WriterParticipantsKnown(const Announcement& announcement) const {
+  return std::all_of(announcement.writer_participants.begin(),
+                     announcement.writer_participants.end(),
+                     [&](const auto& prefix) { return participants_.count(prefix) != 0; });
 }
 
 const reflect::Type* TypeDiscovery::Find(std::string_view type_name) const {
@@ -328,7 +352,7 @@ std::string TypeDiscovery::WhyUnavailable(std::string_view type_name) const {
            " do not share type objects (build them with fastddsgen -typeobject, or " + kGiveIdl +
            ")";
   }
-  if (announcement.writer_discovered && !announcement.lookup_server) {
+  if (announcement.writer_discovered && !AnyLookupServer(announcement)) {
     // A TypeObject that discovery-time typing could not build is one that uses other types.
     return (announcement.type_object_sent
                 ? name + " uses other named types, which Fast DDS 2.9 only gets through the "

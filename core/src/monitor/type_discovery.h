@@ -76,14 +76,14 @@ class TypeDiscovery {
   // Makes the participant a TypeLookup client, so that it can ask for types that need it.
   static void Configure(eprosima::fastdds::dds::DomainParticipantQos& qos);
 
-  // Remembers which participants run a TypeLookup server, for WhyUnavailable.
+  // Remembers which participants run a TypeLookup server, for WaitFor and WhyUnavailable.
   void OnParticipantDiscovery(const eprosima::fastrtps::rtps::ParticipantDiscoveryInfo& info);
   // Remembers each writer's type name and whether it announced its type: a writer without a
   // TypeObject or TypeInformation makes the answer to WhyUnavailable known at once.
   void OnPublisherDiscovery(const eprosima::fastrtps::rtps::WriterDiscoveryInfo& info);
   // Discovery-time typing: converts the type, unless it is known already. A struct that 2.9 built
   // with fewer members than its TypeObject lists (it drops those of types it cannot resolve) is
-  // refused, and left to the TypeLookup service.
+  // refused, and left to the TypeLookup service (unavailable when no publisher runs a server).
   void OnTypeDiscovery(const eprosima::fastrtps::types::TypeObject* object,
                        const eprosima::fastrtps::types::DynamicType_ptr& type);
   // Starts a TypeLookup for the type (register_remote_type) unless it is known or asked for;
@@ -98,8 +98,9 @@ class TypeDiscovery {
   // The type, once discovered and converted, or nullptr. The node lives as long as this object.
   const reflect::Type* Find(std::string_view type_name) const;
   // Find(type_name) once it succeeds, or nullptr at `deadline`. Returns early, with nullptr, as
-  // soon as the type is known to be unavailable: its conversion failed, or every publisher of it
-  // announced no type.
+  // soon as the type is known to be unavailable: its conversion failed, every publisher of it
+  // announced no type, or discovery gave it with members missing and no publisher runs a
+  // TypeLookup server that could give the rest.
   const reflect::Type* WaitFor(std::string_view type_name,
                                std::chrono::steady_clock::time_point deadline);
   // Why Find(type_name) gives nullptr, in one sentence naming the type (empty once it does not):
@@ -122,8 +123,9 @@ class TypeDiscovery {
     bool writer_discovered = false;
     bool type_announced = false;  // some writer sent a TypeObject or TypeInformation
     bool type_object_sent = false;  // ... a TypeObject, which 2.9 failed to build if type is null
+    bool members_lost = false;      // discovery-time typing built it without some members
     bool lookup_requested = false;
-    bool lookup_server = false;  // some writer's participant runs a TypeLookup server
+    std::set<eprosima::fastrtps::rtps::GuidPrefix_t> writer_participants;
     const reflect::Type* type = nullptr;
     std::string failure;  // why conversion or TypeLookup failed; final
   };
@@ -131,13 +133,19 @@ class TypeDiscovery {
   // Converts and stores a DynamicType, or the reason it cannot be; under mutex_.
   void Import(const std::string& type_name,
               const eprosima::fastrtps::types::DynamicType_ptr& type);
-  bool Settled(const Announcement& announcement) const;
+  bool Settled(const Announcement& announcement) const;  // under mutex_
+  // Whether some writer's participant runs a TypeLookup server, and whether every writer's
+  // participant has been discovered (its discovery may be reported after its writers'); under
+  // mutex_.
+  bool AnyLookupServer(const Announcement& announcement) const;
+  bool WriterParticipantsKnown(const Announcement& announcement) const;
 
   mutable std::mutex mutex_;
   std::condition_variable changed_;
   reflect::TypeRegistry registry_;
   std::map<std::string, Announcement, std::less<>> types_;
-  // The participants that run a TypeLookup server.
+  // The participants discovered, and those of them that run a TypeLookup server.
+  std::set<eprosima::fastrtps::rtps::GuidPrefix_t> participants_;
   std::set<eprosima::fastrtps::rtps::GuidPrefix_t> lookup_servers_;
 };
 

@@ -372,14 +372,16 @@ TEST(TypeDiscoveryLive, SaysAtOnceWhenThePublishersShareNoTypeObjects) {
 
 // At discovery time Fast DDS 2.9 builds peer::Tracked without its `position` member (whose type
 // it has no TypeObject of), which TypeDiscovery refuses; and a publisher without a TypeLookup
-// server cannot be asked for the rest.
+// server cannot be asked for the rest, which is known as soon as the publisher is discovered.
 TEST(TypeDiscoveryLive, NestedTypeNeedsATypeLookupServer) {
   testing::ChildProcess peer(Peer({"publish", "--domain", "92", "--topic", "tracks", "--type", "Tracked",
                                    "--rate", "20", "--count", "100000"}));
   ASSERT_TRUE(peer.WaitForStderr("ready", 20s));
   ToolParticipant tool(92);
 
-  EXPECT_EQ(tool.types.WaitFor("peer::Tracked", Clock::now() + 5s), nullptr);
+  const auto deadline = Clock::now() + 30s;
+  EXPECT_EQ(tool.types.WaitFor("peer::Tracked", deadline), nullptr);
+  EXPECT_LT(Clock::now(), deadline - 20s) << "WaitFor should end once the writer is discovered";
   EXPECT_EQ(tool.types.WhyUnavailable("peer::Tracked"),
             "peer::Tracked uses other named types, which Fast DDS 2.9 only gets through the "
             "TypeLookup service, and its publishers run no TypeLookup server "
