@@ -11,6 +11,7 @@
 
 #include <cerrno>
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -48,7 +49,7 @@ bool IsDead(pid_t pid) {
   if (kill(pid, 0) != 0) return errno == ESRCH;
   std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
   std::string skip, state;
-  // Fields: pid (comm) state; a shell's comm has no spaces.
+  // Fields: pid (comm) state; the commands here (sh, sleep) have no spaces in their name.
   return stat >> skip >> skip >> state && state == "Z";
 }
 
