@@ -24,12 +24,15 @@ using Clock = std::chrono::steady_clock;
 
 class BoardSimTest : public ::testing::Test {
  protected:
-  // Starts the simulator with `flags` behind the link `device`, and the driver on that link.
-  void Start(std::vector<std::string> flags) {
+  // Starts the simulator with `flags` behind the link `device`, and the driver on that link at
+  // least `host_late` after the simulator is ready.
+  void Start(std::vector<std::string> flags, std::chrono::milliseconds host_late = 0ms) {
     std::vector<std::string> argv = {PNEUNET_BOARD_SIM, "--link", device_};
     argv.insert(argv.end(), flags.begin(), flags.end());
     board_ = std::make_unique<ChildProcess>(argv);
     ASSERT_TRUE(board_->WaitForStderr("pneunet_board_sim: ready on ", 10s));
+    std::this_thread::sleep_for(host_late);
+    host_started_ = Clock::now();  // before the driver's first command
     ASSERT_TRUE(driver_.Set("device", device_).ok());
     ASSERT_TRUE(driver_.Set("reconnect_interval", "0.05").ok());
     ASSERT_TRUE(driver_.Start().ok());
@@ -55,6 +58,7 @@ class BoardSimTest : public ::testing::Test {
   testing::TemporaryDirectory directory_;
   const std::string device_ = directory_ / "rig";
   const Clock::time_point started_ = Clock::now();
+  Clock::time_point host_started_;
   std::unique_ptr<ChildProcess> board_;
   ComponentHarness driver_{std::make_unique<RigDriver>()};
 };
@@ -87,6 +91,17 @@ TEST_F(BoardSimTest, InjectedFaultsAreCountedAndSurvived) {
   EXPECT_FALSE(health.connected());
   EXPECT_TRUE(health.stale());
   board_->Wait(5s);
+}
+
+TEST_F(BoardSimTest, FaultsCountFromTheHostsFirstCommand) {
+  // The driver connects 0.6 s after the simulator is ready. Counted from the simulator's start,
+  // the silence would have begun before it, and the driver would go stale 0.2 s after reading the
+  // readings the line buffered; counted from its first command, the silence begins 0.5 s after
+  // it, and the stale deadline (0.2 s) runs out after that.
+  Start({"--duration", "30", "--silent-at", "0.5", "--silent-for", "1"}, 600ms);
+  ASSERT_TRUE(StepUntil(0.0, [&] { return Health().stale_events() >= 1; }));
+  EXPECT_GE(Clock::now() - host_started_, 600ms);
+  EXPECT_GT(Health().frames_ok(), 0u);
 }
 
 }  // namespace
