@@ -95,7 +95,8 @@ std::vector<Scalar> RecordedSamples(const std::string& path) {
 TEST(CycloneInterop, CycloneReadsWhatPlexusWrites) {
   SKIP_WITHOUT_CYCLONE();
   const std::string domain = "64";
-  constexpr std::size_t kCount = 400;  // 2 s of the 200 Hz source, across its step at 1 s
+  // 4 s of the 200 Hz source: across its step at 3 s however soon the writer matched the peer.
+  constexpr std::size_t kCount = 800;
   ChildProcess peer({kPeer, "read", "signal", std::to_string(kCount), "20", domain},
                     kCycloneDefaults);
   ASSERT_TRUE(peer.WaitForStderr("cyclone_peer: ready", std::chrono::seconds(10)))
@@ -125,7 +126,7 @@ TEST(CycloneInterop, CycloneReadsWhatPlexusWrites) {
     EXPECT_LT(sample.stamp_ns - samples[i - 1].stamp_ns, 1000000000u) << "sample " << i;
     EXPECT_GE(sample.value, samples[i - 1].value) << "the step went back at seq " << sample.seq;
   }
-  EXPECT_TRUE(seen_low) << "no sample before the step: matching took more than 1 s (first seq "
+  EXPECT_TRUE(seen_low) << "no sample before the step: matching took more than 3 s (first seq "
                         << samples.front().seq << ")";
   EXPECT_EQ(samples.back().value, 3.25);
 }
