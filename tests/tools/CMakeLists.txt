@@ -33,3 +33,9 @@ add_test(NAME recording_check
 set_tests_properties(recording_check PROPERTIES
   SKIP_RETURN_CODE 77 TIMEOUT 180
   ENVIRONMENT "PLEXUS_RECORDING_CHECK_DIR=${CMAKE_BINARY_DIR}/recording_check")
+
+# The report scanner of scripts/sanitize.sh (tools/sanitizers/summarize.py), on report texts.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME sanitizer_summarize
+  COMMAND "${Python3_EXECUTABLE}" "${CMAKE_CURRENT_SOURCE_DIR}/sanitizers/summarize_test.py")
+set_tests_properties(sanitizer_summarize PROPERTIES TIMEOUT 120)
