@@ -339,6 +339,12 @@ int Main(int argc, char** argv) {
   pthread_sigmask(SIG_BLOCK, &signals, nullptr);
   std::setvbuf(stderr, nullptr, _IOLBF, 0);
 
+  // What the generated constructors do too; done first so the writer's discovery data can
+  // carry the TypeObjects. Before the participant exists: Fast DDS 2.9 makes its
+  // TypeObjectFactory singleton here without a lock, and the participant's threads read it
+  // (ThreadSanitizer saw the race when this came after create_participant).
+  registerdds_peerTypes();
+
   dds::DomainParticipantQos participant_qos = dds::PARTICIPANT_QOS_DEFAULT;
   participant_qos.name("dds_peer");
   participant_qos.wire_protocol().builtin.typelookup_config.use_server = options.type_lookup_server;
@@ -350,9 +356,6 @@ int Main(int argc, char** argv) {
     return kDdsError;
   }
 
-  // What the generated constructors do too; done first so the writer's discovery data can
-  // carry the TypeObjects.
-  registerdds_peerTypes();
   dds::TypeSupport type(options.type == "Tracked"
                             ? static_cast<dds::TopicDataType*>(new peer::TrackedPubSubType())
                             : new peer::ReadingPubSubType());
