@@ -23,7 +23,10 @@ REPORT_START = re.compile(
     r"|^\S+:\d+:\d+: runtime error: "  # UBSan
     r"|FATAL: ThreadSanitizer|CHECK failed")  # a sanitizer's own failure
 SUMMARY = re.compile(r"^SUMMARY: (\w+): (.*)$")
-FRAME = re.compile(r"^\s*#\d+ (?:0x[0-9a-f]+ )?(?:in )?(.*?) (/[^\s:]+):(\d+)")
+# A frame with a source line: `#N 0xPC in function path:line` (ASan, UBSan) or `#N function
+# path:line (module+offset)` (TSan); the path is relative to the object's build directory when
+# ccache compiled it (base_dir).
+FRAME = re.compile(r"^\s*#\d+ (?:0x[0-9a-f]+ )?(?:in )?(.*?) ([^\s:()]*/[^\s:()]+):(\d+)")
 # print_suppressions=1: TSan's "ThreadSanitizer: Matched N suppressions (pid=P):" then "COUNT
 # type:template" lines; LSan's "Suppressions used:", a header, then "COUNT BYTES template" lines.
 TSAN_TABLE = re.compile(r"^ThreadSanitizer: Matched \d+ suppressions")
@@ -45,6 +48,13 @@ def project_frame(lines, source_dir, build_dir):
         if not match:
             continue
         function, path, line_number = match.groups()
+        if not os.path.isabs(path):
+            # ../../core/src/x.cpp from build-tsan/core: the source tree's file of that name.
+            while path.startswith(("../", "./")):
+                path = path.split("/", 1)[1]
+            path = os.path.join(source_dir, path)
+            if not os.path.isfile(path):
+                continue
         path = os.path.normpath(path)
         if path.startswith(source_dir + os.sep) and not path.startswith(build_dir + os.sep):
             return f"{os.path.relpath(path, source_dir)}:{line_number} in {function}"

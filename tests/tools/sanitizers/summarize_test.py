@@ -33,6 +33,16 @@ ThreadSanitizer: Matched 2 suppressions (pid=15249):
 1 mutex:eprosima::fastrtps::rtps::StatelessReader::processDataMsg
 """
 
+TSAN_RELATIVE_PATHS = """\
+WARNING: ThreadSanitizer: lock-order-inversion (potential deadlock) (pid=25757)
+  Mutex M896351840654854440 acquired here while holding mutex M880026412264729456 in thread T5:
+    #0 pthread_mutex_lock ../../../../src/libsanitizer/sanitizer_common/sanitizer_common_interceptors.inc:4324 (libtsan.so.2+0x558e1)
+    #1 __gthread_mutex_lock /usr/include/x86_64-linux-gnu/c++/12/bits/gthr-default.h:749 (libplexus.so.1+0x152161)
+    #2 plexus::internal::DdsBridge::Impl::OnDataAvailable(plexus::internal::DdsBridge::Impl::ReaderChannel&, eprosima::fastdds::dds::DataReader*) ../../core/src/runtime/dds_bridge.cpp:336 (libplexus.so.1+0x152161)
+
+SUMMARY: ThreadSanitizer: lock-order-inversion (potential deadlock) /usr/include/x86_64-linux-gnu/c++/12/bits/gthr-default.h:749 in __gthread_mutex_lock
+"""
+
 TSAN_SUPPRESSED_ONLY = """\
 ThreadSanitizer: Matched 1 suppressions (pid=15250):
 2 deadlock:eprosima::fastrtps::rtps::StatefulWriter::matched_reader_add
@@ -125,6 +135,16 @@ class SummarizeTest(unittest.TestCase):
         self.assertIn("reports suppressed: 4", out)
         self.assertIn("3x deadlock:eprosima::fastrtps::rtps::StatefulWriter::matched_reader_add",
                       out)
+
+    def test_a_path_relative_to_the_build_directory_is_found_in_the_source_tree(self):
+        # ccache (base_dir) compiles with paths relative to the object's build directory.
+        os.makedirs(os.path.join(self.source, "core", "src", "runtime"))
+        open(os.path.join(self.source, "core", "src", "runtime", "dds_bridge.cpp"), "w").close()
+        self.write_log("tsan.25757", TSAN_RELATIVE_PATHS)
+        code, out = self.summarize()
+        self.assertEqual(code, 1, out)
+        self.assertIn("at core/src/runtime/dds_bridge.cpp:336 in "
+                      "plexus::internal::DdsBridge::Impl::OnDataAvailable(", out)
 
     def test_only_suppressed_reports_pass(self):
         self.write_log("tsan.15250", TSAN_SUPPRESSED_ONLY)
