@@ -5,8 +5,8 @@
 #
 #   asan  build-asan: AddressSanitizer + UndefinedBehaviorSanitizer (+ LeakSanitizer), everything
 #         (libraries, plugins, tools, tests); the whole suite.
-#   tsan  build-tsan: ThreadSanitizer; the tests of the runtime, the CLI, `plexus test` and the
-#         Cyclone DDS interop (tests/core/runtime, tests/cli, tests/testrun, tests/interop).
+#   tsan  build-tsan: ThreadSanitizer; the tests of the runtime, the CLI and `plexus test`
+#         (tests/core/runtime, tests/cli, tests/testrun).
 #
 # Every process writes its reports to a file of its own (log_path, one per pid) under
 # build-<mode>/sanitizer-logs, so the reports of the `plexus` processes the tests start are kept
@@ -52,7 +52,7 @@ sanitize_env() {
   if [ "$1" = asan ]; then
     export ASAN_OPTIONS="log_path=$log_dir/asan:halt_on_error=1:detect_leaks=1:check_initialization_order=1:detect_stack_use_after_return=1:$(grep -v '^#' "$supp/asan.options" | paste -sd:)"
     export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=1"
-    export UBSAN_OPTIONS="log_path=$log_dir/ubsan:halt_on_error=1:print_stacktrace=1:suppressions=$supp/ubsan.supp"
+    export UBSAN_OPTIONS="log_path=$log_dir/ubsan:halt_on_error=1:print_stacktrace=1"
     export CXXFLAGS="$asan_flags" CFLAGS="$asan_flags" LDFLAGS="$asan_flags"
   else
     export TSAN_OPTIONS="log_path=$log_dir/tsan:halt_on_error=1:second_deadlock_stack=1:print_suppressions=1:suppressions=$supp/tsan.supp"
@@ -63,11 +63,14 @@ sanitize_env() {
 asan_flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined"
 tsan_flags="-fsanitize=thread"
 # The ThreadSanitizer subset: the test directories, and the targets they need (their add_dependencies
-# bring the host, the std plugin, the test plugins, dds_peer and cyclone_peer).
-tsan_test_dirs=(tests/core/runtime tests/cli tests/testrun tests/interop)
+# bring the host, the std plugin, the test plugins and dds_peer). Not tests/interop: it asserts
+# that a reliable 100 Hz stream between wall-clock processes arrives without a gap, which TSan's
+# slowdown breaks on a loaded machine, and Cyclone's side of it is not instrumented anyway; the
+# Plexus side is the one the CLI tests run (docs/testing.md, "Sanitizers").
+tsan_test_dirs=(tests/core/runtime tests/cli tests/testrun)
 tsan_targets=(executor_test plugin_loader_test host_test
   plexus_cli_test topic_command_test node_command_test record_command_test arguments_test
-  test_file_test assertions_test runner_test report_test test_command_test interop_test)
+  test_file_test assertions_test runner_test report_test test_command_test)
 
 status=0
 for m in asan tsan; do
