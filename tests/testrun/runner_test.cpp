@@ -345,11 +345,13 @@ TEST_F(RunnerTest, FinishedByTheTunerWhenItsSearchStops) {
 
 TEST_F(RunnerTest, ATestFileCanAskForTheWallClock) {
   const auto start = std::chrono::steady_clock::now();
+  // The plant ran (some rate) for 0.2 s of real time. How close it came to its 1000 Hz depends
+  // on the machine: under ThreadSanitizer on a loaded one it made 445 Hz.
   const AssertionResult result =
       Only(Run("<test graph=\"" + kFixtures +
                "plant.xml\" duration=\"0.2\" clock=\"wall\">\n"
                "<drive topic=\"command\" field=\"value\"><value at=\"0\" value=\"1\"/></drive>\n"
-               "<expect_rate topic=\"plant_output\" min_hz=\"500\"/>\n</test>\n"));
+               "<expect_rate topic=\"plant_output\" min_hz=\"1\"/>\n</test>\n"));
   EXPECT_TRUE(result.passed) << result.Describe();
   EXPECT_GE(std::chrono::steady_clock::now() - start, std::chrono::milliseconds(200));
 }
