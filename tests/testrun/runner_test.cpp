@@ -353,6 +353,8 @@ TEST_F(RunnerTest, FinishedByTheTunerWhenItsSearchStops) {
 
 TEST_F(RunnerTest, ATestFileCanAskForTheWallClock) {
   const auto start = std::chrono::steady_clock::now();
+  // The plant ran (some rate) for 0.2 s of real time. How close it came to its 1000 Hz depends
+  // on the machine: under ThreadSanitizer on a loaded one it made 445 Hz.
   const AssertionResult result =
       Only(Run("<test graph=\"" + kFixtures +
                "plant.xml\" duration=\"0.2\" clock=\"wall\">\n"
