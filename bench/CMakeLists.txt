@@ -10,6 +10,8 @@
 #   bare_loop          bare clock_nanosleep 1 kHz loop, the baseline of the jitter benchmark
 #   wake_latency       one eventfd/epoll thread wake-up, the floor of a thread hop
 #   raw_soak           raw Fast DDS counterpart of bench/soak.sh
+#   fault_bench        crash-to-safe-value and dead-peer times between real processes (needs the
+#                      test plugin test/Misbehaving, so only with PLEXUS_BUILD_TESTS)
 
 find_package(benchmark REQUIRED)
 
@@ -68,3 +70,10 @@ target_link_libraries(wake_latency PRIVATE Threads::Threads)
 add_executable(raw_soak raw/raw_soak.cpp)
 target_link_libraries(raw_soak PRIVATE raw_bench_types Threads::Threads)
 target_include_directories(raw_soak PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+
+if(TARGET test_misbehaving)
+  add_executable(fault_bench fault/fault_bench.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp")
+  target_link_libraries(fault_bench PRIVATE plexus)
+  target_include_directories(fault_bench PRIVATE "${CMAKE_SOURCE_DIR}/core/src" "${CMAKE_SOURCE_DIR}/tests")
+  add_dependencies(fault_bench test_misbehaving plexus_cli plexus_std)
+endif()

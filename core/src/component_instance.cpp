@@ -205,7 +205,8 @@ Status ComponentInstance::Activate() {
   PortAccess::ForEachInput(*component_, [this](InputBase& input) {
     PortAccess::MarkConsumed(input);
     inputs_.push_back(&input);
-    if (input.schema().required) required_inputs_.push_back(&input);
+    // A recorder (an input of any type) records the rest when one topic goes quiet.
+    if (input.schema().required && !input.schema().any_type) required_inputs_.push_back(&input);
   });
   held_.store(false, std::memory_order_relaxed);
   steps_before_activation_ = statistics_.step_count.load(std::memory_order_relaxed);

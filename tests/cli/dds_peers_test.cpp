@@ -9,8 +9,10 @@
 #include <algorithm>
 #include <chrono>
 #include <memory>
+#include <filesystem>
 #include <fstream>
 #include <string>
+#include <thread>
 
 #include "support/files.h"
 #include "support/process.h"
@@ -65,13 +67,22 @@ std::string Write(const TemporaryDirectory& directory, const std::string& name,
   return path;
 }
 
+// The recorded commands, of complete rows only: the file may still be being written.
 std::vector<double> Commands(const TemporaryDirectory& directory) {
   std::vector<double> values;
-  const std::vector<std::string> lines = LinesOf(ReadFile(directory / "command.csv"));
+  std::string text = ReadFile(directory / "command.csv");
+  text.erase(text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1);
+  const std::vector<std::string> lines = LinesOf(text);
   for (std::size_t i = 1; i < lines.size(); ++i) {
     if (!lines[i].empty()) values.push_back(std::stod(CellsOf(lines[i]).back()));
   }
   return values;
+}
+
+bool HasCommand(const TemporaryDirectory& directory, double value) {
+  if (!std::filesystem::exists(directory / "command.csv")) return false;
+  const std::vector<double> commands = Commands(directory);
+  return std::find(commands.begin(), commands.end(), value) != commands.end();
 }
 
 TEST(DdsPeers, AKilledWriterHoldsItsReadersAtTheirSafeValuesUntilAWriterReturns) {
@@ -89,6 +100,12 @@ TEST(DdsPeers, AKilledWriterHoldsItsReadersAtTheirSafeValuesUntilAWriterReturns)
   ASSERT_TRUE(reader.WaitForStderr("topic \"measurement\": matched a writer of plexus/sensor", 60s))
       << reader.err();
   ASSERT_TRUE(reader.WaitForStderr("1 alive (+1)", 60s)) << reader.err();
+  // And measured: the controller has acted on a sample (the recorder flushes every 100 ms).
+  const auto deadline = std::chrono::steady_clock::now() + 60s;
+  while (!HasCommand(directory, 0.5) && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(10ms);
+  }
+  ASSERT_TRUE(HasCommand(directory, 0.5));
 
   writer->Signal(SIGKILL);
   writer->Wait(30s);

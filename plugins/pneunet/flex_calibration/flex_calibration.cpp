@@ -29,6 +29,20 @@ std::optional<double> ParseCell(const std::string& cell) {
 
 std::optional<std_blocks::PiecewiseLinear> ReadCalibrationTable(const std::string& path,
                                                                 std::string& error) {
+  // A table is a few dozen lines: a device (/dev/zero) or an endless pipe would grow memory
+  // without bound, so only a regular file of sane size is read.
+  constexpr std::uintmax_t kMaxTableBytes = std::uintmax_t{1} << 20;
+  std::error_code status;
+  if (std::filesystem::exists(path, status) && !std::filesystem::is_regular_file(path, status)) {
+    error = "cannot read calibration table " + path + ": it is not a regular file";
+    return std::nullopt;
+  }
+  if (const std::uintmax_t size = std::filesystem::file_size(path, status);
+      !status && size > kMaxTableBytes) {
+    error = "cannot read calibration table " + path + ": it has " + std::to_string(size) +
+            " bytes, more than the 1 MiB a table may have";
+    return std::nullopt;
+  }
   std::ifstream file(path);
   if (!file) {
     error = "cannot read calibration table " + path;

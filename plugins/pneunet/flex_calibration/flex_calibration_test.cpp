@@ -99,6 +99,9 @@ TEST(FlexCalibration, ErrorsNameTheTableAndWhereItIsWrong) {
                         "\"36000,thirty\""));
   EXPECT_THAT(configure({{"table_file", "missing.csv"}}),
               HasSubstr("cannot read calibration table " + kTestData + "/missing.csv"));
+  // A device never ends: it is refused, not read until memory runs out.
+  EXPECT_THAT(configure({{"table_file", "/dev/zero"}}),
+              HasSubstr("cannot read calibration table /dev/zero: it is not a regular file"));
 }
 
 TEST(FlexCalibration, FaultsOnANonFiniteReading) {
