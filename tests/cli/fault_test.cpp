@@ -8,6 +8,7 @@
 #include <signal.h>
 
 #include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -321,6 +322,18 @@ TEST(Faults, ASecondCtrlCEndsTheProcessAtOnce) {
   EXPECT_THAT(ended.err, HasSubstr("plexus: second interrupt: exiting at once"));
 }
 
+// The environment of a process that crashes on purpose: under a sanitizer (scripts/sanitize.sh),
+// its crash handlers would turn the crash this test is about into a report of their own.
+std::vector<std::string> CrashOnPurpose() {
+  std::vector<std::string> environment;
+  for (const char* name : {"ASAN_OPTIONS", "TSAN_OPTIONS", "UBSAN_OPTIONS"}) {
+    const char* options = std::getenv(name);
+    environment.push_back(std::string(name) + "=" + (options != nullptr ? options : "") +
+                          ":handle_segv=0:handle_abort=0");
+  }
+  return environment;
+}
+
 // A host that runs until a value > 0 arrives on "in", then crashes as `how` says; an echo of
 // "out" that has seen its normal values. The host is `plexus run`'s supervisor process.
 struct CrashingHost {
@@ -333,7 +346,8 @@ struct CrashingHost {
               "--domain", domain, "--plugin", kMisbehaving, "--output-dir", directory.str()};
           argv.insert(argv.end(), extra_arguments.begin(), extra_arguments.end());
           return argv;
-        }()),
+        }(),
+             CrashOnPurpose()),
         echo({kPlexus, "topic", "echo", "out", "--domain", domain, "--field", "value"}),
         domain_(domain) {}
 
