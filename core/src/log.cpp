@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <mutex>
+#include <new>
 #include <string>
 #include <thread>
 
@@ -79,14 +80,18 @@ class LogQueue {
     slots_[ticket & (kCapacity - 1)].sequence.store(ticket + 1, std::memory_order_release);
   }
 
-  // Single consumer (guarded by the service's drain mutex).
-  bool Pop(LogLine& out) {
-    Slot& slot = slots_[dequeue_ & (kCapacity - 1)];
-    if (slot.sequence.load(std::memory_order_acquire) != dequeue_ + 1) return false;
-    out = slot.line;
-    slot.sequence.store(dequeue_ + kCapacity, std::memory_order_release);
+  // Single consumer (guarded by the service's drain mutex): the oldest published line, or
+  // nullptr; it stays queued until Release(), so that a process killed while writing it out
+  // leaves it for the supervisor (a line twice rather than none).
+  const LogLine* Front() const {
+    const Slot& slot = slots_[dequeue_ & (kCapacity - 1)];
+    if (slot.sequence.load(std::memory_order_acquire) != dequeue_ + 1) return nullptr;
+    return &slot.line;
+  }
+  void Release() {
+    slots_[dequeue_ & (kCapacity - 1)].sequence.store(dequeue_ + kCapacity,
+                                                      std::memory_order_release);
     ++dequeue_;
-    return true;
   }
 
  private:
@@ -110,7 +115,10 @@ LogLevel LevelFromEnvironment() {
 }
 
 struct State {
-  LogQueue queue;
+  LogQueue own_queue;
+  // The queue in use: own_queue, or one in memory shared with a supervisor process, which
+  // writes out what a crashed process had queued but not yet written.
+  LogQueue* queue = &own_queue;
   std::atomic<LogLevel> minimum{LevelFromEnvironment()};
   std::atomic<std::uint64_t> dropped{0};
   std::uint64_t dropped_reported = 0;
@@ -140,8 +148,10 @@ void WriteOut(State& state, const LogLine& line) {
 
 void Drain(State& state) {
   std::lock_guard lock(state.drain_mutex);
-  LogLine line;
-  while (state.queue.Pop(line)) WriteOut(state, line);
+  while (const LogLine* line = state.queue->Front()) {
+    WriteOut(state, *line);
+    state.queue->Release();
+  }
   const std::uint64_t dropped = state.dropped.load();
   if (dropped != state.dropped_reported) {
     LogLine note;
@@ -182,7 +192,7 @@ void LogService::Enqueue(LogLevel level, const char* source, const char* format,
   State& state = GetState();
   if (level < state.minimum.load(std::memory_order_relaxed)) return;
   std::size_t ticket = 0;
-  LogLine* line = state.queue.Claim(ticket);
+  LogLine* line = state.queue->Claim(ticket);
   if (line == nullptr) {
     state.dropped.fetch_add(1, std::memory_order_relaxed);
     return;
@@ -194,11 +204,30 @@ void LogService::Enqueue(LogLevel level, const char* source, const char* format,
   std::strncpy(line->source, source, sizeof line->source - 1);
   line->source[sizeof line->source - 1] = '\0';
   std::vsnprintf(line->text, sizeof line->text, format, args);
-  state.queue.Publish(ticket);
+  state.queue->Publish(ticket);
   // No notify here (a futex wake is a system call); the log thread polls every few milliseconds.
 }
 
 void LogService::Flush() { Drain(GetState()); }
+
+std::size_t LogService::SharedQueueBytes() { return sizeof(LogQueue); }
+
+void LogService::UseSharedQueue(void* memory) {
+  State& state = GetState();
+  Drain(state);  // what was queued so far goes out first, in order
+  std::lock_guard lock(state.drain_mutex);
+  state.queue = new (memory) LogQueue();
+}
+
+void LogService::DrainSharedQueue(void* memory) {
+  State& state = GetState();
+  LogQueue& queue = *static_cast<LogQueue*>(memory);
+  std::lock_guard lock(state.drain_mutex);
+  while (const LogLine* line = queue.Front()) {
+    WriteOut(state, *line);
+    queue.Release();
+  }
+}
 
 void LogService::Start() {
   State& state = GetState();

@@ -39,6 +39,15 @@ class LogService {
 
   // Queues one line; real-time safe (no allocation, no lock, no system call but the clock).
   static void Enqueue(LogLevel level, const char* source, const char* format, va_list args);
+  // The queue in shared memory (MAP_SHARED) of `SharedQueueBytes()` bytes at `memory`, made
+  // there by this call, so that after this process dies another can write out what it had
+  // queued but not yet written: a crashed component's last words (cli/supervisor.h). Lines
+  // queued before go out first.
+  static std::size_t SharedQueueBytes();
+  static void UseSharedQueue(void* memory);
+  // In the other process, after the one that used the queue at `memory` has died: writes out
+  // what is left in it, as the log thread would have.
+  static void DrainSharedQueue(void* memory);
   // Lines of level warn or above logged on the calling thread are also copied to `capture`,
   // whatever the minimum level; nullptr stops. Real-time safe.
   static void CaptureOnThisThread(LogCapture* capture);

@@ -379,6 +379,9 @@ TEST(Faults, TheSupervisorPublishesTheSafeValuesOfAHostThatCrashed) {
     EXPECT_TRUE(crashing.echo.WaitForStdout("-1.0\n", 30s)) << crashing.echo.out();
     const ProcessResult ended = crashing.host.Wait(30s);
     EXPECT_EQ(ended.exit_code, 128 + crash.signal) << ended.err;
+    // The component's last words, queued just before the crash, are not lost with the process.
+    EXPECT_THAT(ended.err,
+                HasSubstr(std::string("[WARN] [bad] misbehaving now: ") + crash.how + " in step"));
     EXPECT_THAT(ended.err, HasSubstr("died of signal " + std::to_string(crash.signal) + " (" +
                                      strsignal(crash.signal) +
                                      ") while component \"bad\" (test/Misbehaving) was in "

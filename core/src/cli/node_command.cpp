@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 
@@ -124,15 +125,20 @@ int NodeCommand(const std::vector<std::string>& argv) {
   if (!view) return kExitDdsError;
   InstallStopSignals();
   const DomainSnapshot graph = Discover(*view, settings);
-  std::printf("%-28s %-36s %-20s %-12s %7s %7s %7s\n", "NAME", "GUID PREFIX", "VENDOR", "HOST",
-              "PID", "WRITERS", "READERS");
+  // As wide as the longest name ("plexus/<graph>/supervisor" is long), at least 28.
+  int name_width = 28;
+  for (const monitor::ParticipantInfo& participant : graph.participants) {
+    name_width = std::max(name_width, static_cast<int>(participant.name.size()));
+  }
+  std::printf("%-*s %-36s %-20s %-12s %7s %7s %7s\n", name_width, "NAME", "GUID PREFIX", "VENDOR",
+              "HOST", "PID", "WRITERS", "READERS");
   for (const monitor::ParticipantInfo& participant : graph.participants) {
     int writers = 0, readers = 0;
     for (const monitor::EndpointInfo& endpoint : graph.endpoints) {
       if (endpoint.participant_guid_prefix != participant.guid_prefix) continue;
       (endpoint.kind == EndpointKind::kWriter ? writers : readers)++;
     }
-    std::printf("%-28s %-36s %-20s %-12s %7s %7d %7d\n",
+    std::printf("%-*s %-36s %-20s %-12s %7s %7d %7d\n", name_width,
                 participant.name.empty() ? "(unnamed)" : participant.name.c_str(),
                 participant.guid_prefix.c_str(), participant.vendor.c_str(),
                 participant.host.empty() ? "?" : participant.host.c_str(),

@@ -13,6 +13,7 @@
 #include <new>
 
 #include "component_access.h"
+#include "log_service.h"
 
 namespace plexus::cli {
 
@@ -78,6 +79,12 @@ reflect::Result<std::unique_ptr<Supervisor>> Supervisor::Prepare(
                          std::strerror(errno));
   }
   supervisor->page_ = new (page) SupervisedPage();
+  void* log_queue = mmap(nullptr, internal::LogService::SharedQueueBytes(), PROT_READ | PROT_WRITE,
+                         MAP_SHARED | MAP_ANONYMOUS, -1, 0);
+  if (log_queue == MAP_FAILED) {
+    return Status::Error(std::string("cannot map the shared log queue: ") + std::strerror(errno));
+  }
+  supervisor->log_queue_ = log_queue;
   return supervisor;
 }
 
@@ -86,10 +93,13 @@ Supervisor::~Supervisor() {
     page_->~SupervisedPage();
     munmap(page_, sizeof(SupervisedPage));
   }
+  // The log queue stays mapped: this process' own logging may still use it.
 }
 
 int Supervisor::ForkAndSupervise() {
   const pid_t parent = getpid();
+  // The host's log lines pass through memory the supervisor can read after a crash.
+  internal::LogService::UseSharedQueue(log_queue_);
   std::fflush(nullptr);  // nothing buffered is written twice
   const pid_t host = fork();
   if (host < 0) {
@@ -130,6 +140,8 @@ int Supervisor::Supervise(pid_t host) {
                    : WIFSIGNALED(status) ? 128 + WTERMSIG(status)
                                          : 1;
   if (page_->phase.load() == static_cast<int>(HostPhase::kShutDown)) return code;
+  // Its last words first: what it logged but had not written out when it died.
+  internal::LogService::DrainSharedQueue(log_queue_);
   if (!standby.ok()) {
     std::fprintf(stderr, "plexus: %s; there was no supervisor to publish its safe values\n",
                  DescribeDeath(host, status).c_str());

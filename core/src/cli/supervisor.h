@@ -7,8 +7,10 @@
 // SIGINT, SIGTERM and SIGHUP to the host (which runs in a process group of its own, so that a
 // terminal's Ctrl-C reaches it once), holds standby DDS writers for every exported output that
 // declares a safe value (runtime/standby_writers.h), and waits. When the host ends without having
-// written its safe values itself, the supervisor publishes them, says how the host died and which
-// component was stepping, and exits with the host's status (128 + the signal, as a shell says).
+// written its safe values itself, the supervisor writes out the log lines the host queued but
+// never wrote (its log queue is in shared memory too), publishes the safe values, says how the
+// host died and which component was stepping, and exits with the host's status (128 + the
+// signal, as a shell says).
 #pragma once
 
 #include <sys/types.h>
@@ -66,6 +68,8 @@ class Supervisor {
   std::string graph_name_;
   int domain_id_ = 0;
   SupervisedPage* page_ = nullptr;
+  // The host's log queue (LogService::UseSharedQueue), read after a crash.
+  void* log_queue_ = nullptr;
   // The instances whose safe values are published; their components are never configured.
   std::vector<std::unique_ptr<internal::ComponentInstance>> instances_;
   std::vector<internal::StandbyTopic> topics_;
