@@ -451,7 +451,8 @@ class TextParser {
   bool ParseString(const YAML::Node& node, const Type& type, Value& target) {
     if (!ExpectScalar(node, "a " + type.name)) return false;
     const std::string& text = node.Scalar();
-    if (text.find('\0') != std::string::npos) {
+    // A CDR string ends at its NUL; a wstring counts its characters, so it can hold one.
+    if (!type.wide && text.find('\0') != std::string::npos) {
       return Fail("the text has a NUL character, which a CDR string cannot hold");
     }
     const std::size_t characters = type.wide ? CountCharacters(text) : text.size();

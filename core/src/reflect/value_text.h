@@ -36,7 +36,8 @@
 // a list replaces a whole sequence or array (each element starting from its default). Checks:
 // names of fields, sequence bounds and exact array lengths, integer ranges of the IDL type, float
 // range, string bounds (wstring in characters), one character for char / wchar, no NUL in
-// strings. Numbers may be quoted; floats also take .nan, .inf, -.inf, nan, inf, -inf, and
+// strings (wstrings may hold one). Numbers may be quoted; floats also take .nan, .inf, -.inf,
+// nan, inf, -inf, and
 // integers; a float field is rounded to float. Enums take an enumerator's name or value. A
 // string field takes any scalar as text (`{text: 12}` is "12"). An empty text, `{}` or a struct
 // field given as null (`header:` with nothing after it) leaves the default; null for any other

@@ -370,6 +370,15 @@ wide: "ß€"
   EXPECT_EQ(At(*value, "wide"), Text("ß€"));
 }
 
+// CDR writes a wstring as its count of characters, so a NUL among them decodes (and encodes);
+// the text reader takes it too, or `topic pub` could not send what `topic echo` printed.
+TEST(ParseValueText, WideStringsMayHoldNul) {
+  Result<Value> value = ParseValueText(Command(), R"({wide: "a\0"})");
+  ASSERT_TRUE(value.ok()) << value.message();
+  EXPECT_EQ(At(*value, "wide"), Text(std::string("a\0", 2)));
+  ExpectRoundTrips(Command(), *value);
+}
+
 std::string ErrorOf(const Type& type, const std::string& text) {
   Result<Value> value = ParseValueText(type, text);
   EXPECT_FALSE(value.ok()) << text;
