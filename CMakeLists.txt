@@ -11,6 +11,7 @@ endif()
 
 option(PLEXUS_BUILD_TESTS "Build the test suite" ON)
 option(PLEXUS_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(PLEXUS_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; scripts/fuzz.sh)" OFF)
 
 include(GNUInstallDirs)
 find_package(fastcdr REQUIRED)
@@ -23,6 +24,16 @@ find_package(ZLIB REQUIRED)
 # The SDK's options structs are meant for designated initializers that name only what differs
 # from the defaults; g++ 12's -Wextra flags every omitted member of those, so that one is off.
 add_compile_options(-Wall -Wextra -Wpedantic -Wno-missing-field-initializers)
+if(PLEXUS_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "PLEXUS_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  # Every layer gets libFuzzer's coverage instrumentation and the sanitizers, so the fuzz targets
+  # see into the code they call; any undefined behaviour stops the run like a crash.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # The SDK's version is its plugin ABI version, read from plexus/plugin.h so the two cannot differ:
 # it names the CMake package's version and libplexus' soname (docs/sdk.md, "ABI").
@@ -54,6 +65,8 @@ add_subdirectory(tools)
 include(cmake/PlexusInstall.cmake)
 if(PLEXUS_BUILD_TESTS)
   add_subdirectory(tests)
+elseif(PLEXUS_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
 if(PLEXUS_BUILD_BENCHMARKS)
   add_subdirectory(bench)

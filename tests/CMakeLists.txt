@@ -16,6 +16,7 @@ set(PLEXUS_PRIVATE_INCLUDE "${CMAKE_SOURCE_DIR}/core/src")
 
 add_subdirectory(core)
 add_subdirectory(cli)
+add_subdirectory(fuzz)
 add_subdirectory(interop)
 add_subdirectory(pneunet_campaign)
 add_subdirectory(sdk)

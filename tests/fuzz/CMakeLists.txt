@@ -1,0 +1,51 @@
+# Fuzz targets (docs/testing.md, "Fuzzing"): one source per fuzzed entry point, each defining
+# LLVMFuzzerTestOneInput over the real layer code (the object libraries, never copies).
+#   PLEXUS_FUZZ=ON (clang, scripts/fuzz.sh builds build-fuzz): <name>_fuzz, a libFuzzer executable,
+#     and fuzz_seeds, which writes the seeds that are not repository files.
+#   Every build with tests: <name>_fuzz_replay runs the target on each committed input of
+#     corpus/<name> and regressions/<name>, as the ctest test fuzz/<name>, so that an input that
+#     once failed keeps being run.
+# The layers as one static archive, so that each executable links only the objects its entry
+# point needs: the parsers' targets link no runtime (Fast DDS bridge, executor, plugin loader).
+add_library(plexus_fuzz_layers STATIC)
+target_link_libraries(plexus_fuzz_layers PUBLIC plexus_msgs plexus_base plexus_reflect
+                                                plexus_graph plexus_testrun plexus_monitor)
+
+# What every target uses.
+add_library(plexus_fuzz_support OBJECT fuzz_support.cpp)
+target_link_libraries(plexus_fuzz_support PUBLIC plexus_fuzz_layers)
+target_compile_definitions(plexus_fuzz_support PUBLIC PLEXUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+target_include_directories(plexus_fuzz_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
+
+function(plexus_fuzz_target name)
+  cmake_parse_arguments(ARG "" "" "LIBRARIES" ${ARGN})
+  if(PLEXUS_FUZZ)
+    add_executable(${name}_fuzz ${name}_fuzz.cpp)
+    target_link_libraries(${name}_fuzz PRIVATE plexus_fuzz_support ${ARG_LIBRARIES})
+    target_link_options(${name}_fuzz PRIVATE -fsanitize=fuzzer)
+  endif()
+  if(PLEXUS_BUILD_TESTS)
+    add_executable(${name}_fuzz_replay ${name}_fuzz.cpp corpus_main.cpp)
+    target_link_libraries(${name}_fuzz_replay PRIVATE plexus_fuzz_support ${ARG_LIBRARIES})
+    add_test(NAME fuzz/${name}
+             COMMAND ${name}_fuzz_replay "${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}"
+                     "${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name}")
+    set_tests_properties(fuzz/${name} PROPERTIES TIMEOUT 120)
+  endif()
+endfunction()
+
+plexus_fuzz_target(graph_loader)
+plexus_fuzz_target(test_file)
+plexus_fuzz_target(mcap_reader)
+plexus_fuzz_target(cdr_decoder)
+plexus_fuzz_target(idl_parser)
+plexus_fuzz_target(value_text)
+plexus_fuzz_target(rig_protocol LIBRARIES plexus_pneunet_components)
+
+if(PLEXUS_FUZZ)
+  add_executable(fuzz_seeds fuzz_seeds.cpp)
+  target_link_libraries(fuzz_seeds PRIVATE plexus_fuzz_support plexus_pneunet_components)
+  add_custom_target(plexus_fuzz_all DEPENDS fuzz_seeds graph_loader_fuzz test_file_fuzz
+                    mcap_reader_fuzz cdr_decoder_fuzz idl_parser_fuzz value_text_fuzz
+                    rig_protocol_fuzz)
+endif()

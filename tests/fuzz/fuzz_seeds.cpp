@@ -1,0 +1,178 @@
+// Writes the seed inputs that are not files of the repository (scripts/fuzz.sh runs it):
+//   fuzz_seeds DIR
+// creates DIR/<target>/ for the targets whose inputs are binary or carry a type choice in their
+// first bytes: recordings made with the project's own McapWriter (whole, with many chunks, cut
+// short), CDR payloads and YAML/JSON texts of every repository type, and rig protocol streams
+// made with the protocol's encoder. The text formats' seeds (graphs, test files, IDL) are the
+// repository's files, which the script copies.
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "fuzz_support.h"
+#include "monitor/mcap.h"
+#include "pneunet/rig_driver/rig_protocol.h"
+#include "reflect/idl_parser.h"
+#include "reflect/idl_writer.h"
+#include "reflect/value_text.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using plexus::fuzz::Broken;
+using Bytes = std::vector<std::uint8_t>;
+
+void WriteSeed(const fs::path& path, const Bytes& bytes) {
+  fs::create_directories(path.parent_path());
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(reinterpret_cast<const char*>(bytes.data()),
+            static_cast<std::streamsize>(bytes.size()));
+  if (!out) Broken("cannot write " + path.string());
+}
+
+Bytes Concat(std::initializer_list<Bytes> parts) {
+  Bytes all;
+  for (const Bytes& part : parts) all.insert(all.end(), part.begin(), part.end());
+  return all;
+}
+
+Bytes Text(std::string_view text) { return Bytes(text.begin(), text.end()); }
+
+Bytes ReadBytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return Bytes(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+template <typename T>
+T Check(plexus::reflect::Result<T> result) {
+  if (!result.ok()) Broken(result.message());
+  return std::move(result).value();
+}
+
+// Recordings of the repository's types as `plexus record` writes them: schemas as WriteIdl's
+// text, payloads as DDS serialized samples.
+void WriteMcapSeeds(const fs::path& dir) {
+  const auto& repository = plexus::fuzz::Repository();
+  struct Recording {
+    const char* name;
+    std::uint64_t chunk_size;
+    int messages;
+  };
+  for (const Recording& recording :
+       {Recording{"empty", 1 << 20, 0}, Recording{"one_chunk", 1 << 20, 6},
+        Recording{"many_chunks", 96, 12}}) {
+    const fs::path path = dir / (std::string(recording.name) + ".mcap");
+    fs::create_directories(dir);
+    auto writer = Check(plexus::monitor::McapWriter::Create(
+        path, {.profile = "ros2", .chunk_size = recording.chunk_size}));
+    std::vector<std::pair<std::uint16_t, const plexus::reflect::Type*>> channels;
+    for (std::size_t i = 0; i < 3 && recording.messages > 0; ++i) {
+      const plexus::reflect::Type* type = repository.structs[i * 5 % repository.structs.size()];
+      const std::string idl = plexus::reflect::WriteIdl(*type);
+      const std::uint16_t schema = writer.AddSchema(type->name, "omgidl", Text(idl));
+      channels.push_back({writer.AddChannel(schema, "/topic" + std::to_string(i), "cdr",
+                                            {{"offered_qos_profiles", "reliable"}}),
+                          type});
+    }
+    if (recording.messages > 0)
+      channels.push_back({writer.AddChannel(0, "/log", "json", {}), nullptr});
+    for (int i = 0; i < recording.messages; ++i) {
+      const auto& [channel, type] = channels[i % channels.size()];
+      const Bytes payload = type == nullptr
+                                ? Text("{\"i\": " + std::to_string(i) + "}")
+                                : Check(EncodeSample(*type, plexus::reflect::DefaultValue(*type)));
+      const plexus::Status written =
+          writer.WriteMessage(channel, static_cast<std::uint32_t>(i), 1000 + i, 900 + i, payload);
+      if (!written.ok()) Broken(written.message());
+    }
+    Check(writer.Close());
+  }
+  // Cut short, as a recorder killed mid-file leaves it: in a chunk, and in the summary.
+  const Bytes whole = ReadBytes(dir / "many_chunks.mcap");
+  WriteSeed(dir / "cut_in_chunk.mcap", Bytes(whole.begin(), whole.begin() + whole.size() / 3));
+  WriteSeed(dir / "cut_in_summary.mcap", Bytes(whole.begin(), whole.end() - 40));
+}
+
+// For each repository type: its default sample in the three layouts the target decodes, and an
+// IDL file of the repository with a payload for its first struct.
+void WriteCdrSeeds(const fs::path& dir) {
+  const auto& structs = plexus::fuzz::Repository().structs;
+  for (std::size_t i = 0; i < structs.size(); ++i) {
+    const plexus::reflect::Type& type = *structs[i];
+    const plexus::reflect::Value sample = plexus::reflect::DefaultValue(type);
+    const auto choice = static_cast<std::uint8_t>(i);
+    const std::string name = std::to_string(i) + "_" + type.name.substr(type.name.rfind(':') + 1);
+    using plexus::reflect::Endianness;
+    WriteSeed(dir / (name + "_sample"),
+              Concat({{2, choice}, Check(EncodeSample(type, sample, Endianness::kLittle))}));
+    WriteSeed(dir / (name + "_cdr_le"),
+              Concat({{0, choice}, Check(EncodeCdr(type, sample, Endianness::kLittle))}));
+    WriteSeed(dir / (name + "_cdr_be"),
+              Concat({{4, choice}, Check(EncodeCdr(type, sample, Endianness::kBig))}));
+  }
+  for (const auto& source : plexus::fuzz::RepositoryIdlSources()) {
+    const auto parsed =
+        plexus::reflect::ParseIdl({source, plexus::fuzz::RepositoryIdl("common.idl")});
+    const auto own = plexus::fuzz::StructTypes(parsed.registry);
+    if (own.empty()) continue;
+    const Bytes payload = Check(EncodeSample(*own[0], plexus::reflect::DefaultValue(*own[0])));
+    WriteSeed(dir / ("idl_" + source.file), Concat({{3, 0}, Text(source.text), {0}, payload}));
+  }
+}
+
+void WriteValueTextSeeds(const fs::path& dir) {
+  const auto& structs = plexus::fuzz::Repository().structs;
+  for (std::size_t i = 0; i < structs.size(); ++i) {
+    const plexus::reflect::Type& type = *structs[i];
+    const plexus::reflect::Value sample = plexus::reflect::DefaultValue(type);
+    const Bytes choice = {static_cast<std::uint8_t>(i)};
+    const std::string name = std::to_string(i) + "_" + type.name.substr(type.name.rfind(':') + 1);
+    WriteSeed(dir / (name + ".yaml"), Concat({choice, Text(FormatYaml(type, sample))}));
+    WriteSeed(dir / (name + "_flow.yaml"),
+              Concat({choice, Text(FormatYaml(type, sample, {.flow_lists = true}))}));
+    WriteSeed(dir / (name + ".json"), Concat({choice, Text(FormatJson(type, sample))}));
+  }
+}
+
+// Streams as each end receives them: clean, and damaged in the ways PROTOCOL.md describes.
+void WriteRigSeeds(const fs::path& dir) {
+  namespace rig = plexus::pneunet::rig;
+  const std::string hello = rig::Encode(rig::Hello{.firmware = 1, .reset_cause = 2});
+  std::string readings;
+  for (std::uint32_t seq = 0; seq < 4; ++seq) {
+    readings += rig::Encode(rig::Reading{
+        .seq = seq, .board_ms = 20 * seq, .adc = 500 + seq, .duty_permille = 250 * seq});
+  }
+  const std::string commands = rig::Encode(rig::DutyCommand{.seq = 3, .duty_permille = 500}) +
+                               rig::Encode(rig::DutyCommand{.seq = 4, .duty_permille = 1000});
+  const std::uint8_t host = 0x0e;   // receiver host, 8 bytes per Feed()
+  const std::uint8_t board = 0x07;  // receiver board, 4 bytes per Feed()
+  const auto seed = [&](const char* name, std::uint8_t first, const std::string& stream) {
+    WriteSeed(dir / name, Concat({{first}, Text(stream)}));
+  };
+  seed("host_clean", host, hello + readings);
+  seed("host_whole_feed", 0xfe, hello + readings);
+  seed("host_crlf", host, "$S,7,1234,512,250*61\r\n$H,1,2*4B\r\n");
+  seed("host_damaged", host,
+       "noise$S,2,90,500,0*66\n$S,4,40,$S,6,1,2*4A\n$X,1*59\n$S,1,2,3,4\n" + readings);
+  seed("host_long_line", host, "$S," + std::string(80, '9') + "*00\n" + hello);
+  seed("board_clean", board, commands);
+  seed("board_damaged", board, "$D,3,500*42\n$D,3,1001*00\n\r\r$D,x" + commands);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: %s DIR\n", argv[0]);
+    return 2;
+  }
+  const fs::path dir = argv[1];
+  WriteMcapSeeds(dir / "mcap_reader");
+  WriteCdrSeeds(dir / "cdr_decoder");
+  WriteValueTextSeeds(dir / "value_text");
+  WriteRigSeeds(dir / "rig_protocol");
+  return 0;
+}
