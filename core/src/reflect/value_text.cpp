@@ -3,7 +3,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <cfloat>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -493,8 +492,10 @@ class TextParser {
         bool out_of_range = false;
         const std::optional<double> number = ParseReal(text, out_of_range);
         if (!number) return Fail("\"" + text + "\" is not a number (" + type.name + ")");
+        // A float field takes what rounds to a finite float: the shortest text of -FLT_MAX,
+        // which FormatYaml writes, is "-3.4028235e+38", a little beyond it.
         if (out_of_range || (primitive == Primitive::kFloat && std::isfinite(*number) &&
-                             std::fabs(*number) > FLT_MAX)) {
+                             std::isinf(static_cast<float>(*number)))) {
           return Fail(text + " is out of range for " + type.name);
         }
         target.data = primitive == Primitive::kFloat

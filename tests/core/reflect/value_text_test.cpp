@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cfloat>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -377,6 +378,21 @@ TEST(ParseValueText, WideStringsMayHoldNul) {
   ASSERT_TRUE(value.ok()) << value.message();
   EXPECT_EQ(At(*value, "wide"), Text(std::string("a\0", 2)));
   ExpectRoundTrips(Command(), *value);
+}
+
+// FormatYaml writes a float's shortest text, which for the largest floats reads as a double just
+// beyond FLT_MAX; the reader takes every number that rounds to a finite float (below FLT_MAX
+// plus half its ulp, 3.4028235678e38).
+TEST(ParseValueText, FloatFieldsTakeWhatRoundsToAFiniteFloat) {
+  Value value = DefaultValue(Command());
+  At(value, "rows") = List({List({Real(-FLT_MAX), Real(FLT_MAX)})});
+  ExpectRoundTrips(Command(), value);
+  Result<Value> parsed = ParseValueText(Command(), "{rows: [[3.40282356e38]]}");
+  ASSERT_TRUE(parsed.ok()) << parsed.message();
+  EXPECT_EQ(At(*parsed, "rows"), List({List({Real(FLT_MAX)})}));
+  parsed = ParseValueText(Command(), "{rows: [[3.40282357e38]]}");
+  ASSERT_FALSE(parsed.ok());
+  EXPECT_EQ(parsed.message(), "rows[0][0]: 3.40282357e38 is out of range for float");
 }
 
 std::string ErrorOf(const Type& type, const std::string& text) {
