@@ -3,7 +3,6 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
-#include <cfloat>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -451,7 +450,8 @@ class TextParser {
   bool ParseString(const YAML::Node& node, const Type& type, Value& target) {
     if (!ExpectScalar(node, "a " + type.name)) return false;
     const std::string& text = node.Scalar();
-    if (text.find('\0') != std::string::npos) {
+    // A CDR string ends at its NUL; a wstring counts its characters, so it can hold one.
+    if (!type.wide && text.find('\0') != std::string::npos) {
       return Fail("the text has a NUL character, which a CDR string cannot hold");
     }
     const std::size_t characters = type.wide ? CountCharacters(text) : text.size();
@@ -492,8 +492,10 @@ class TextParser {
         bool out_of_range = false;
         const std::optional<double> number = ParseReal(text, out_of_range);
         if (!number) return Fail("\"" + text + "\" is not a number (" + type.name + ")");
+        // A float field takes what rounds to a finite float: the shortest text of -FLT_MAX,
+        // which FormatYaml writes, is "-3.4028235e+38", a little beyond it.
         if (out_of_range || (primitive == Primitive::kFloat && std::isfinite(*number) &&
-                             std::fabs(*number) > FLT_MAX)) {
+                             std::isinf(static_cast<float>(*number)))) {
           return Fail(text + " is out of range for " + type.name);
         }
         target.data = primitive == Primitive::kFloat

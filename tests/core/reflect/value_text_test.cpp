@@ -3,6 +3,7 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cfloat>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -368,6 +369,30 @@ wide: "ß€"
   EXPECT_EQ(At(*value, "on"), Bool(true));
   EXPECT_EQ(At(*value, "letter"), Text("x"));
   EXPECT_EQ(At(*value, "wide"), Text("ß€"));
+}
+
+// CDR writes a wstring as its count of characters, so a NUL among them decodes (and encodes);
+// the text reader takes it too, or `topic pub` could not send what `topic echo` printed.
+TEST(ParseValueText, WideStringsMayHoldNul) {
+  Result<Value> value = ParseValueText(Command(), R"({wide: "a\0"})");
+  ASSERT_TRUE(value.ok()) << value.message();
+  EXPECT_EQ(At(*value, "wide"), Text(std::string("a\0", 2)));
+  ExpectRoundTrips(Command(), *value);
+}
+
+// FormatYaml writes a float's shortest text, which for the largest floats reads as a double just
+// beyond FLT_MAX; the reader takes every number that rounds to a finite float (below FLT_MAX
+// plus half its ulp, 3.4028235678e38).
+TEST(ParseValueText, FloatFieldsTakeWhatRoundsToAFiniteFloat) {
+  Value value = DefaultValue(Command());
+  At(value, "rows") = List({List({Real(-FLT_MAX), Real(FLT_MAX)})});
+  ExpectRoundTrips(Command(), value);
+  Result<Value> parsed = ParseValueText(Command(), "{rows: [[3.40282356e38]]}");
+  ASSERT_TRUE(parsed.ok()) << parsed.message();
+  EXPECT_EQ(At(*parsed, "rows"), List({List({Real(FLT_MAX)})}));
+  parsed = ParseValueText(Command(), "{rows: [[3.40282357e38]]}");
+  ASSERT_FALSE(parsed.ok());
+  EXPECT_EQ(parsed.message(), "rows[0][0]: 3.40282357e38 is out of range for float");
 }
 
 std::string ErrorOf(const Type& type, const std::string& text) {
