@@ -614,6 +614,24 @@ TEST(McapTest, CorruptedLengthsAreErrorsWithTheirByteOffset) {
               HasSubstr("length.mcap: record at byte " + std::to_string(records) +
                         " (opcode 0x05 Message, in the chunk at byte " +
                         std::to_string(first.offset) + ") claims 9000 bytes, but only"));
+
+  // The chunk's last record claiming 9 bytes (its own prefix) more than remain: what it claims
+  // would end past the chunk, so it is refused too.
+  bytes = good;
+  std::fill(bytes.begin() + first.offset + 9 + 24, bytes.begin() + first.offset + 9 + 28, 0);
+  const std::vector<Record> in_chunk = SplitRecords(bytes, records, first.end);
+  ASSERT_FALSE(in_chunk.empty());
+  const Record& last = in_chunk.back();
+  const std::uint64_t claimed = last.end - last.offset;  // its content's length + 9
+  for (int i = 0; i < 8; ++i) bytes[last.offset + 1 + i] = (claimed >> (8 * i)) & 0xff;
+  WriteFileBytes("length.mcap", bytes);
+  reader = OpenOk("length.mcap");
+  EXPECT_THAT(FirstReadError(reader),
+              testing::MatchesRegex("length\\.mcap: record at byte " + std::to_string(last.offset) +
+                                    " \\(opcode 0x[0-9a-f]+ [A-Za-z]+, in the chunk at byte " +
+                                    std::to_string(first.offset) + "\\) claims " +
+                                    std::to_string(claimed) + " bytes, but only " +
+                                    std::to_string(claimed - 9) + " bytes remain in the chunk"));
 }
 
 TEST(McapTest, DataSectionCrcMismatchIsAnErrorAtDataEnd) {
