@@ -411,18 +411,39 @@ TEST(Faults, TheSupervisorsStandbyWritersStayOutOfSightWhileTheHostLives) {
                      kMisbehaving, "--output-dir", directory.str()});
   ChildProcess echo({kPlexus, "topic", "echo", "out", "--domain", domain, "--field", "value"});
   ASSERT_TRUE(echo.WaitForStdout("---", 60s)) << echo.err();
-  const ProcessResult info = RunProcess(
-      {kPlexus, "topic", "info", "out", "--domain", domain, "--expect", "writers==1"});
-  EXPECT_EQ(info.exit_code, 0) << info.out << info.err;
+  // The host, its supervisor and the echo (a slow machine may take seconds to discover them).
   const ProcessResult nodes = RunProcess({kPlexus, "node", "list", "--domain", domain, "--expect",
-                                          "plexus_hosts==1"});
+                                          "participants>=3", "--timeout", "50"});
   EXPECT_EQ(nodes.exit_code, 0) << nodes.out << nodes.err;
   EXPECT_THAT(nodes.out, HasSubstr("plexus/faulty/supervisor"));
+  // No standby writer is announced: one writer (the host's) in a whole discovery window, long
+  // enough for a sanitizer build to discover both processes' endpoints.
+  const ProcessResult info = RunProcess({kPlexus, "topic", "info", "out", "--domain", domain,
+                                         "--expect", "writers==1", "--timeout", "10"});
+  EXPECT_EQ(info.exit_code, 0) << info.out << info.err;
   // A host that ends in order has written its safe values itself: the supervisor stays quiet.
   host.Signal(SIGINT);
   const ProcessResult ended = host.Wait(30s);
   EXPECT_EQ(ended.exit_code, 0) << ended.err;
   EXPECT_THAT(ended.err, Not(HasSubstr("supervisor")));
+}
+
+// Killing the supervisor (kill -9 of the pid the user started) leaves nothing to publish the
+// safe values after a crash, so the host stops in order. Linux sends the host the
+// supervisor-gone signal once per thread of the dying supervisor: it must not count as the
+// second Ctrl-C that exits at once, skipping the shutdown.
+TEST(Faults, AHostWhoseSupervisorIsKilledStopsInOrder) {
+  TemporaryDirectory directory;
+  ChildProcess supervisor({kPlexus, "run", WriteGraph(directory, {}), "--domain", "174", "--plugin",
+                           kMisbehaving, "--output-dir", directory.str()});
+  ASSERT_TRUE(supervisor.WaitForStderr("[bad] lifecycle: activate", 60s)) << supervisor.err();
+  supervisor.Signal(SIGKILL);
+  // The host holds the same output pipes: what Wait reads ends when the host has ended too.
+  const ProcessResult ended = supervisor.Wait(60s);
+  EXPECT_THAT(ended.err, HasSubstr("plexus: the supervisor process ended; stopping the run"));
+  EXPECT_THAT(ended.err, HasSubstr("[bad] lifecycle: deactivate"));
+  EXPECT_THAT(ended.err, HasSubstr("[INFO] [recorder] wrote "));
+  EXPECT_THAT(ended.err, Not(HasSubstr("second interrupt")));
 }
 
 }  // namespace

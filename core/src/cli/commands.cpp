@@ -49,13 +49,25 @@ bool LoadAndCheck(const std::string& path, const ParsedArguments& arguments,
 std::atomic<internal::Host*> signalled_host{nullptr};
 std::atomic<int> stop_signals{0};
 
-// The first SIGINT or SIGTERM stops the run (components are deactivated, safe values written);
-// a second one ends the process at once, whatever the host is doing.
+// The first SIGINT, SIGTERM or SIGHUP stops the run (components are deactivated, safe values
+// written); a second one ends the process at once, whatever the host is doing.
 void OnStopSignal(int) {
   if (stop_signals.fetch_add(1) > 0) {
     constexpr char kMessage[] = "plexus: second interrupt: exiting at once\n";
     [[maybe_unused]] const ssize_t written = write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
     _exit(130);
+  }
+  if (internal::Host* host = signalled_host.load()) host->Stop();
+}
+
+// The supervisor process ended (it was killed: it ends only after the host otherwise): the run
+// stops in order, as on a first Ctrl-C, since nothing would publish the safe values after a
+// crash now. Not counted as an interrupt, since it may come several times (cli/supervisor.h).
+std::atomic<bool> supervisor_gone_said{false};
+void OnSupervisorGone(int) {
+  if (!supervisor_gone_said.exchange(true)) {
+    constexpr char kMessage[] = "plexus: the supervisor process ended; stopping the run\n";
+    [[maybe_unused]] const ssize_t written = write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
   }
   if (internal::Host* host = signalled_host.load()) host->Stop();
 }
@@ -192,8 +204,14 @@ int RunCommand(const std::vector<std::string>& argv) {
   struct sigaction action {};
   action.sa_handler = OnStopSignal;
   sigemptyset(&action.sa_mask);
-  sigaction(SIGINT, &action, nullptr);
-  sigaction(SIGTERM, &action, nullptr);
+  for (int signal : {SIGINT, SIGTERM, SIGHUP}) sigaction(signal, &action, nullptr);
+  if (supervisor) {
+    struct sigaction gone {};
+    gone.sa_handler = OnSupervisorGone;
+    sigemptyset(&gone.sa_mask);
+    sigaction(kSupervisorGoneSignal, &gone, nullptr);
+    if (supervisor->SupervisorGone()) OnSupervisorGone(kSupervisorGoneSignal);
+  }
   if (Status status = host->Start(); !status.ok()) {
     internal::LogService::Stop();
     return Fail(kExitFailed, status.message());

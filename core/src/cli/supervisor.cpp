@@ -97,7 +97,7 @@ Supervisor::~Supervisor() {
 }
 
 int Supervisor::ForkAndSupervise() {
-  const pid_t parent = getpid();
+  supervisor_pid_ = getpid();
   // The host's log lines pass through memory the supervisor can read after a crash.
   internal::LogService::UseSharedQueue(log_queue_);
   std::fflush(nullptr);  // nothing buffered is written twice
@@ -109,10 +109,13 @@ int Supervisor::ForkAndSupervise() {
   }
   if (host == 0) {
     // The host: its own process group, so that a terminal's Ctrl-C comes once, through the
-    // supervisor; and it stops if the supervisor goes.
+    // supervisor; and it stops if the supervisor goes. That signal is not SIGTERM: Linux sends
+    // it again as each of the dying supervisor's threads exits, and a second SIGTERM means
+    // "exit at once". Ignored until the host's handler is in place, which then looks whether
+    // the supervisor is already gone (SupervisorGone()).
     setpgid(0, 0);
-    prctl(PR_SET_PDEATHSIG, SIGTERM);
-    if (getppid() != parent) raise(SIGTERM);
+    signal(kSupervisorGoneSignal, SIG_IGN);
+    prctl(PR_SET_PDEATHSIG, kSupervisorGoneSignal);
     return -1;
   }
   return Supervise(host);

@@ -13,7 +13,9 @@
 // signal, as a shell says).
 #pragma once
 
+#include <signal.h>
 #include <sys/types.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <memory>
@@ -38,6 +40,10 @@ struct SupervisedPage {
   std::atomic<int> phase{static_cast<int>(HostPhase::kStarting)};
 };
 
+// The host gets this signal when its supervisor process ends (PR_SET_PDEATHSIG), maybe more
+// than once: its handler stops the run in order, like a first Ctrl-C.
+constexpr int kSupervisorGoneSignal = SIGUSR2;
+
 class Supervisor {
  public:
   // Before the fork: the safe values of `resolved`'s exported outputs, from instances of the
@@ -58,6 +64,8 @@ class Supervisor {
 
   // The host's side.
   internal::StepRecord* step_record() { return &page_->record; }
+  // The supervisor has ended (the host was re-parented): the host should stop.
+  bool SupervisorGone() const { return getppid() != supervisor_pid_; }
   void SetPhase(HostPhase phase) { page_->phase.store(static_cast<int>(phase)); }
 
  private:
@@ -67,6 +75,7 @@ class Supervisor {
 
   std::string graph_name_;
   int domain_id_ = 0;
+  pid_t supervisor_pid_ = 0;
   SupervisedPage* page_ = nullptr;
   // The host's log queue (LogService::UseSharedQueue), read after a crash.
   void* log_queue_ = nullptr;
