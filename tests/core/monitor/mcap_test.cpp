@@ -15,8 +15,26 @@
 #include <string>
 #include <vector>
 
+#include "support/files.h"
+
 namespace plexus::monitor {
 namespace {
+
+// Each test writes its recordings, by short relative names that its expected messages quote,
+// into a temporary folder of its own.
+class McapTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    directory_.emplace();
+    previous_ = std::filesystem::current_path();
+    std::filesystem::current_path(directory_->str());
+  }
+  void TearDown() override { std::filesystem::current_path(previous_); }
+
+ private:
+  std::optional<plexus::testing::TemporaryDirectory> directory_;
+  std::filesystem::path previous_;
+};
 
 using ::testing::HasSubstr;
 using Bytes = std::vector<std::uint8_t>;
@@ -397,7 +415,7 @@ McapReader OpenOk(const std::filesystem::path& path) {
   return std::move(reader).value();
 }
 
-TEST(McapTest, RoundTripsMessagesSchemasAndChannelsAcrossChunks) {
+TEST_F(McapTest, RoundTripsMessagesSchemasAndChannelsAcrossChunks) {
   Recording written = WriteSample("round_trip.mcap", 200);
   McapReader reader = OpenOk("round_trip.mcap");
   EXPECT_FALSE(reader.scanned());
@@ -437,19 +455,19 @@ TEST(McapTest, RoundTripsMessagesSchemasAndChannelsAcrossChunks) {
   EXPECT_EQ(*after_end, nullptr);
 }
 
-TEST(McapTest, FileFollowsTheSpecRecordByRecord) {
+TEST_F(McapTest, FileFollowsTheSpecRecordByRecord) {
   Recording written = WriteSample("structure.mcap", 200);
   std::vector<ChunkLayout> chunks = CheckStructure(ReadFileBytes("structure.mcap"), written);
   EXPECT_GT(chunks.size(), 5u);
   for (const ChunkLayout& chunk : chunks) EXPECT_GE(chunk.message_count, 1u);
 }
 
-TEST(McapTest, OneMiBChunksByDefault) {
+TEST_F(McapTest, OneMiBChunksByDefault) {
   Recording written = WriteSample("default.mcap", McapWriterOptions{}.chunk_size);
   EXPECT_EQ(CheckStructure(ReadFileBytes("default.mcap"), written).size(), 1u);
 }
 
-TEST(McapTest, EmptyRecordingIsValid) {
+TEST_F(McapTest, EmptyRecordingIsValid) {
   {
     reflect::Result<McapWriter> writer = McapWriter::Create("empty.mcap");
     ASSERT_TRUE(writer.ok()) << writer.message();
@@ -467,7 +485,7 @@ TEST(McapTest, EmptyRecordingIsValid) {
   EXPECT_TRUE(ReadAll(reader).empty());
 }
 
-TEST(McapTest, EmptyRecordingWithAProfileFollowsTheSpec) {
+TEST_F(McapTest, EmptyRecordingWithAProfileFollowsTheSpec) {
   {
     reflect::Result<McapWriter> writer = McapWriter::Create("empty.mcap", {"plexus-test"});
     ASSERT_TRUE(writer.ok()) << writer.message();
@@ -476,7 +494,7 @@ TEST(McapTest, EmptyRecordingWithAProfileFollowsTheSpec) {
   EXPECT_TRUE(CheckStructure(ReadFileBytes("empty.mcap"), Recording{}).empty());
 }
 
-TEST(McapTest, DestroyingAnOpenWriterCompletesTheFile) {
+TEST_F(McapTest, DestroyingAnOpenWriterCompletesTheFile) {
   {
     reflect::Result<McapWriter> writer = McapWriter::Create("unclosed.mcap");
     ASSERT_TRUE(writer.ok());
@@ -488,7 +506,7 @@ TEST(McapTest, DestroyingAnOpenWriterCompletesTheFile) {
   EXPECT_EQ(ReadAll(reader), (std::vector<WrittenMessage>{{1, 0, 5, 5, {1, 2, 3}}}));
 }
 
-TEST(McapTest, AFlushedChunkSurvivesAWriterThatIsKilled) {
+TEST_F(McapTest, AFlushedChunkSurvivesAWriterThatIsKilled) {
   reflect::Result<McapWriter> writer = McapWriter::Create("live.mcap");
   ASSERT_TRUE(writer.ok());
   const std::uint16_t channel = writer->AddChannel(0, "/x", "raw", {});
@@ -507,7 +525,7 @@ TEST(McapTest, AFlushedChunkSurvivesAWriterThatIsKilled) {
   EXPECT_EQ(OpenOk("live.mcap").statistics().chunk_count, 2u);
 }
 
-TEST(McapTest, WriterErrorsNameThePathAndTheReason) {
+TEST_F(McapTest, WriterErrorsNameThePathAndTheReason) {
   reflect::Result<McapWriter> missing = McapWriter::Create("no/such/dir/x.mcap");
   ASSERT_FALSE(missing.ok());
   EXPECT_EQ(missing.message(), "cannot create no/such/dir/x.mcap: No such file or directory");
@@ -521,7 +539,7 @@ TEST(McapTest, WriterErrorsNameThePathAndTheReason) {
 }
 
 // A file cut anywhere (a killed recorder) still gives the messages of its complete chunks.
-TEST(McapTest, TruncatedFileGivesTheMessagesOfItsCompleteChunks) {
+TEST_F(McapTest, TruncatedFileGivesTheMessagesOfItsCompleteChunks) {
   Recording written = WriteSample("whole.mcap", 200);
   Bytes whole = ReadFileBytes("whole.mcap");
   std::vector<ChunkLayout> chunks = CheckStructure(whole, written);
@@ -567,7 +585,7 @@ std::vector<Record> DataRecords(const Bytes& bytes, std::uint8_t opcode) {
   return found;
 }
 
-TEST(McapTest, ChunkCrcMismatchIsAnErrorAtTheChunk) {
+TEST_F(McapTest, ChunkCrcMismatchIsAnErrorAtTheChunk) {
   Recording written = WriteSample("crc.mcap", 200);
   Bytes bytes = ReadFileBytes("crc.mcap");
   std::vector<ChunkLayout> chunks = CheckStructure(bytes, written);
@@ -584,7 +602,7 @@ TEST(McapTest, ChunkCrcMismatchIsAnErrorAtTheChunk) {
   EXPECT_FALSE(reader.Next().ok()) << "the error sticks";
 }
 
-TEST(McapTest, CorruptedLengthsAreErrorsWithTheirByteOffset) {
+TEST_F(McapTest, CorruptedLengthsAreErrorsWithTheirByteOffset) {
   Recording written = WriteSample("length.mcap", 200);
   const Bytes good = ReadFileBytes("length.mcap");
   std::vector<ChunkLayout> chunks = CheckStructure(good, written);
@@ -597,9 +615,9 @@ TEST(McapTest, CorruptedLengthsAreErrorsWithTheirByteOffset) {
   McapReader reader = OpenOk("length.mcap");
   EXPECT_THAT(
       FirstReadError(reader),
-      testing::MatchesRegex("length\\.mcap: record at byte " + std::to_string(second.offset) +
-                            " \\(opcode 0x06 Chunk\\) claims [0-9]+ bytes, but only [0-9]+ "
-                            "bytes remain"));
+      ::testing::MatchesRegex("length\\.mcap: record at byte " + std::to_string(second.offset) +
+                              " \\(opcode 0x06 Chunk\\) claims [0-9]+ bytes, but only [0-9]+ "
+                              "bytes remain"));
 
   // A message inside a chunk claiming 9000 bytes; the chunk CRC zeroed ("not available").
   bytes = good;
@@ -626,15 +644,16 @@ TEST(McapTest, CorruptedLengthsAreErrorsWithTheirByteOffset) {
   for (int i = 0; i < 8; ++i) bytes[last.offset + 1 + i] = (claimed >> (8 * i)) & 0xff;
   WriteFileBytes("length.mcap", bytes);
   reader = OpenOk("length.mcap");
-  EXPECT_THAT(FirstReadError(reader),
-              testing::MatchesRegex("length\\.mcap: record at byte " + std::to_string(last.offset) +
-                                    " \\(opcode 0x[0-9a-f]+ [A-Za-z]+, in the chunk at byte " +
-                                    std::to_string(first.offset) + "\\) claims " +
-                                    std::to_string(claimed) + " bytes, but only " +
-                                    std::to_string(claimed - 9) + " bytes remain in the chunk"));
+  EXPECT_THAT(
+      FirstReadError(reader),
+      ::testing::MatchesRegex("length\\.mcap: record at byte " + std::to_string(last.offset) +
+                              " \\(opcode 0x[0-9a-f]+ [A-Za-z]+, in the chunk at byte " +
+                              std::to_string(first.offset) + "\\) claims " +
+                              std::to_string(claimed) + " bytes, but only " +
+                              std::to_string(claimed - 9) + " bytes remain in the chunk"));
 }
 
-TEST(McapTest, DataSectionCrcMismatchIsAnErrorAtDataEnd) {
+TEST_F(McapTest, DataSectionCrcMismatchIsAnErrorAtDataEnd) {
   Recording written = WriteSample("data_crc.mcap", 200);
   Bytes bytes = ReadFileBytes("data_crc.mcap");
   Record data_end = DataRecords(bytes, 0x0F).at(0);
@@ -646,7 +665,7 @@ TEST(McapTest, DataSectionCrcMismatchIsAnErrorAtDataEnd) {
                         " (opcode 0x0f DataEnd): data_section_crc is 0x"));
 }
 
-TEST(McapTest, SummaryCrcMismatchFallsBackToAScan) {
+TEST_F(McapTest, SummaryCrcMismatchFallsBackToAScan) {
   Recording written = WriteSample("summary_crc.mcap", 200);
   Bytes bytes = ReadFileBytes("summary_crc.mcap");
   Record statistics = DataRecords(bytes, 0x0B).at(0);
@@ -661,7 +680,7 @@ TEST(McapTest, SummaryCrcMismatchFallsBackToAScan) {
   EXPECT_EQ(ReadAll(reader), written.messages);
 }
 
-TEST(McapTest, NotMcapIsAnError) {
+TEST_F(McapTest, NotMcapIsAnError) {
   WriteFileBytes("text.mcap", Bytes(100, 'x'));
   EXPECT_EQ(McapReader::Open("text.mcap").message(),
             "text.mcap: not an MCAP file (it does not start with the MCAP magic)");
@@ -684,7 +703,7 @@ void PutRecord(Bytes& out, std::uint8_t opcode, const Bytes& content) {
 }
 
 // Another writer's choices: definitions inside the chunk, an unknown record, no summary.
-TEST(McapTest, ReadsDefinitionsInChunksSkipsUnknownRecordsAndScansWithoutSummary) {
+TEST_F(McapTest, ReadsDefinitionsInChunksSkipsUnknownRecordsAndScansWithoutSummary) {
   Bytes file = kMagic;
   Bytes content;
   PutText(content, "");
@@ -756,7 +775,7 @@ McapReader OpenSkipping(const std::filesystem::path& path) {
 // A damaged chunk (its records, its CRC, its sizes, its length) is skipped and reading goes on
 // with the next one, whether the summary's chunk index says where it is, the summary is damaged
 // too, or there is none (a cut file): then a scan finds the next chunk whose CRC checks.
-TEST(McapTest, SkipDamagedSkipsADamagedChunkAndReadsTheOthers) {
+TEST_F(McapTest, SkipDamagedSkipsADamagedChunkAndReadsTheOthers) {
   const Recording written = WriteSample("skip.mcap", 200);
   const Bytes good = ReadFileBytes("skip.mcap");
   const std::vector<ChunkLayout> chunks = CheckStructure(good, written);
@@ -826,7 +845,7 @@ TEST(McapTest, SkipDamagedSkipsADamagedChunkAndReadsTheOthers) {
 
 // A damaged record between chunks (a message index claiming too much) is skipped up to the next
 // chunk; without the option it is an error at that record, before any message after it.
-TEST(McapTest, SkipDamagedSkipsADamagedRecordBetweenChunks) {
+TEST_F(McapTest, SkipDamagedSkipsADamagedRecordBetweenChunks) {
   const Recording written = WriteSample("between.mcap", 200);
   Bytes bytes = ReadFileBytes("between.mcap");
   const std::vector<ChunkLayout> chunks = CheckStructure(bytes, written);
@@ -914,11 +933,11 @@ bool Unchanged(const ReadBack& read, const Recording& written) {
 // summary_crc the summary and the Footer up to itself, and the closing magic is compared.
 // Then, with skip_damaged, the same file gives the written messages less those skipped, and
 // says how many it skipped.
-TEST(McapTest, EveryCorruptedByteIsDetected) {
+TEST_F(McapTest, EveryCorruptedByteIsDetected) {
   const Recording written = WriteSample("fuzz.mcap", 200);
   const Bytes good = ReadFileBytes("fuzz.mcap");
-  const testing::Matcher<const std::string&> names_the_place =
-      testing::ContainsRegex("^bad\\.mcap: .*byte [0-9]+");
+  const ::testing::Matcher<const std::string&> names_the_place =
+      ::testing::ContainsRegex("^bad\\.mcap: .*byte [0-9]+");
   std::size_t failed_open = 0, failed_read = 0, noted = 0, skipped_messages = 0;
   for (std::uint8_t pattern : {0xFF, 0x01}) {
     for (std::size_t at = 0; at < good.size(); ++at) {
