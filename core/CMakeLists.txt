@@ -42,7 +42,8 @@ plexus_layer(plexus_reflect
   src/reflect/fields.cpp
   src/reflect/idl_writer.cpp
   src/reflect/value_text.cpp
-  src/reflect/key_hash.cpp)
+  src/reflect/key_hash.cpp
+  src/reflect/utf8.cpp)
 
 plexus_layer(plexus_graph
   src/graph/graph_spec.cpp

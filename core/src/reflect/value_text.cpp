@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "reflect/cdr_decoder.h"
+#include "reflect/utf8.h"
 
 namespace plexus::reflect {
 namespace {
@@ -23,11 +24,6 @@ bool IsFloat(const Type* type) {
 }
 
 bool IsContinuationByte(char c) { return (static_cast<unsigned char>(c) & 0xC0) == 0x80; }
-
-std::size_t CountCharacters(std::string_view utf8) {
-  return static_cast<std::size_t>(
-      std::count_if(utf8.begin(), utf8.end(), [](char c) { return !IsContinuationByte(c); }));
-}
 
 // `text` cut after `length` characters with "..." appended, or as it is when not longer.
 std::string Truncated(const std::string& text, std::size_t length) {
@@ -454,7 +450,10 @@ class TextParser {
     if (!type.wide && text.find('\0') != std::string::npos) {
       return Fail("the text has a NUL character, which a CDR string cannot hold");
     }
-    const std::size_t characters = type.wide ? CountCharacters(text) : text.size();
+    std::size_t characters = text.size();
+    if (type.wide) {
+      if (!WideCharacters(text, characters)) return false;
+    }
     if (type.bound != 0 && characters > type.bound) {
       return Fail(Characters(characters) + " given, the " + type.name + " holds at most " +
                   std::to_string(type.bound));
@@ -479,8 +478,8 @@ class TextParser {
         return true;
       case Primitive::kChar:
       case Primitive::kWChar: {
-        const std::size_t characters =
-            primitive == Primitive::kChar ? text.size() : CountCharacters(text);
+        std::size_t characters = text.size();
+        if (primitive == Primitive::kWChar && !WideCharacters(text, characters)) return false;
         if (characters != 1) {
           return Fail("\"" + text + "\" is not one character (" + type.name + ")");
         }
@@ -518,7 +517,12 @@ class TextParser {
       std::int64_t number = 0;
       parsed = std::from_chars(text.data(), end, number);
       fits = parsed.ec == std::errc() && IntegerFits(type.primitive, number);
-      target.data = number;
+      // "-0" fits an unsigned field, which holds its values as uint64.
+      if (IsSigned(type.primitive)) {
+        target.data = number;
+      } else {
+        target.data = static_cast<std::uint64_t>(number);  // 0, when it is kept
+      }
     } else {
       std::uint64_t number = 0;
       parsed = std::from_chars(text.data(), end, number);
@@ -537,6 +541,19 @@ class TextParser {
       return Fail(shown + " is out of range for " + type.name + " (" +
                   IntegerRange(type.primitive) + ")");
     }
+    return true;
+  }
+
+  // The characters of the text of a wchar or wstring, which must be UTF-8: it travels as
+  // Unicode code points (reflect/utf8.h).
+  bool WideCharacters(std::string_view text, std::size_t& characters) {
+    std::vector<std::uint32_t> code_points;
+    std::size_t bad_offset = 0;
+    if (!DecodeUtf8(text, code_points, &bad_offset)) {
+      return Fail("the text is not UTF-8 from byte " + std::to_string(bad_offset) +
+                  " on, and a wide character is a Unicode character");
+    }
+    characters = code_points.size();
     return true;
   }
 

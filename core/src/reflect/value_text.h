@@ -36,12 +36,12 @@
 // a list replaces a whole sequence or array (each element starting from its default). Checks:
 // names of fields, sequence bounds and exact array lengths, integer ranges of the IDL type, float
 // range, string bounds (wstring in characters), one character for char / wchar, no NUL in
-// strings (wstrings may hold one). Numbers may be quoted; floats also take .nan, .inf, -.inf,
-// nan, inf, -inf, and
-// integers; a float field is rounded to float. Enums take an enumerator's name or value. A
-// string field takes any scalar as text (`{text: 12}` is "12"). An empty text, `{}` or a struct
-// field given as null (`header:` with nothing after it) leaves the default; null for any other
-// field is an error. Errors name the field path and the valid choices:
+// strings (wstrings may hold one), UTF-8 for wchar and wstring (they travel as code points).
+// Numbers may be quoted (`-0` is 0 for an unsigned field too); floats also take .nan, .inf,
+// -.inf, nan, inf, -inf, and integers; a float field is rounded to float. Enums take an
+// enumerator's name or value. A string field takes any scalar as text (`{text: 12}` is "12"). An
+// empty text, `{}` or a struct field given as null (`header:` with nothing after it) leaves the
+// default; null for any other field is an error. Errors name the field path and the valid choices:
 //   no field "vlaue" in plexus::msg::Scalar; fields: header, value
 //   value.x: "abc" is not a number (double)
 //   values: 6 elements given, the array has 5

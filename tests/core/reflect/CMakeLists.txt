@@ -12,5 +12,6 @@ plexus_test(plexus_reflect_test
     idl_writer_test.cpp
     value_text_test.cpp
     key_hash_test.cpp
+    utf8_test.cpp
   LIBRARIES plexus_reflect plexus_base plexus_msgs reflect_test_msgs fastcdr fastrtps
             yaml-cpp)

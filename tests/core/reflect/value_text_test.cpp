@@ -459,6 +459,33 @@ TEST(ParseValueText, IntegersUseTheirWholeRange) {
             "9223372036854775807)");
 }
 
+// Found by the value_text fuzz target: "-0" was kept as a signed 0 in an unsigned field, which
+// then encoded and compared as another value than the 0 it is.
+TEST(ParseValueText, MinusZeroIsTheUnsignedZeroOfAnUnsignedField) {
+  const Type& everything = LinkedType("reflect_test::Everything");
+  Result<Value> value = ParseValueText(everything, "{u64: -0, u16: -0, header: {stamp_ns: -0}}");
+  ASSERT_TRUE(value.ok()) << value.message();
+  EXPECT_EQ(At(*value, "u64"), Uint(0));
+  EXPECT_EQ(At(*value, "u16"), Uint(0));
+  EXPECT_EQ(*value, DefaultValue(everything));
+}
+
+// A wchar or wstring travels as Unicode code points, so its text must be UTF-8; the encoder
+// could not send what the reader took (found by the value_text fuzz target).
+TEST(ParseValueText, WideTextMustBeUtf8) {
+  EXPECT_EQ(ErrorOf(Command(), "{wide: \"a\xff\"}"),
+            "wide: the text is not UTF-8 from byte 1 on, and a wide character is a Unicode "
+            "character");
+  const Type& everything = LinkedType("reflect_test::Everything");
+  EXPECT_EQ(ErrorOf(everything, "{wide_letter: \"\xe0\"}"),
+            "wide_letter: the text is not UTF-8 from byte 0 on, and a wide character is a Unicode "
+            "character");
+  // A narrow string is bytes: any of them but NUL.
+  Result<Value> narrow = ParseValueText(everything, "{text: \"a\xff\"}");
+  ASSERT_TRUE(narrow.ok()) << narrow.message();
+  ExpectRoundTrips(everything, *narrow);
+}
+
 TEST(ParseValueText, SyntaxErrorsGiveLineAndColumn) {
   EXPECT_EQ(ErrorOf(ScalarType(), "{value: 1"),
             "YAML syntax error at line 1, column 1: end of map flow not found");
