@@ -21,6 +21,7 @@ namespace plexus {
 namespace {
 
 using ::testing::AllOf;
+using ::testing::ContainsRegex;
 using ::testing::HasSubstr;
 using ::testing::Not;
 using testing::CellsOf;
@@ -388,8 +389,9 @@ TEST(Faults, TheSupervisorPublishesTheSafeValuesOfAHostThatCrashed) {
                                      "Step() "));
     EXPECT_THAT(ended.err, HasSubstr("the supervisor published the declared safe values on DDS, "
                                      "first "));
-    EXPECT_THAT(ended.err, HasSubstr(" ms after it saw the host die: out (1 reader, "
-                                     "acknowledged)"));
+    // The echo, and any other reader on the domain (the count is the domain's, not the test's).
+    EXPECT_THAT(ended.err, ContainsRegex(" ms after it saw the host die: out \\([1-9][0-9]* "
+                                         "readers?, acknowledged\\)"));
   }
 }
 
