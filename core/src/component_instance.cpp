@@ -232,20 +232,20 @@ StepResult ComponentInstance::Step(const StepContext& context) {
   LogService::CaptureOnThisThread(&capture_);
   StepResult result = StepResult::kError;
   bool threw = false;
+  std::string thrown;  // the fault path may allocate: the exception already did
   try {
     result = component_->Step(context);
   } catch (...) {
-    // The fault path may allocate: the exception already did.
     threw = true;
-    RecordFault(ComponentCall::kStep, true, context.now_ns,
-                ("threw " + DescribeCurrentException()).c_str());
+    thrown = "threw " + DescribeCurrentException();
   }
   LogService::CaptureOnThisThread(nullptr);
-  if (abandoned()) {
-    // The watchdog gave up on this step and the host has shut down without it; this thread may
-    // touch nothing of the graph again.
+  if (step_record_ != nullptr && !step_record_->EndStep()) {
+    // The watchdog gave up on this step first and the host goes on without this thread, which
+    // may touch nothing of the graph (or of the host, which may be freed) again.
     for (;;) pause();
   }
+  if (threw) RecordFault(ComponentCall::kStep, true, context.now_ns, thrown.c_str());
   for (InputBase* input : inputs_) PortAccess::MarkConsumed(*input);
   statistics_.step_count.store(statistics_.step_count.load(std::memory_order_relaxed) + 1,
                                std::memory_order_relaxed);

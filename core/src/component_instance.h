@@ -14,6 +14,7 @@
 #include "log_service.h"
 #include "plexus/component.h"
 #include "plexus/internal/topic_buffer.h"
+#include "runtime/step_record.h"
 
 namespace plexus::internal {
 
@@ -94,7 +95,12 @@ class ComponentInstance {
   // faults the component (the safe values are written and the fault is logged); the result is
   // then kError. The caller times the step (the executor shares one clock read between
   // consecutive steps) and reports it below.
+  //
+  // With WatchSteps(record), the step the executor put into `record` ends there when the call
+  // returns, unless the watchdog gave up on it first (StepRecord::EndStep): then the calling
+  // thread never returns, since the host has gone on without it.
   StepResult Step(const StepContext& context);
+  void WatchSteps(StepRecord* record) { step_record_ = record; }
   void RecordStepDuration(std::uint64_t duration_ns);
   // Steps since the latest activation: StepContext::step_index of the next step.
   std::uint64_t steps_since_activation() const {
@@ -168,6 +174,7 @@ class ComponentInstance {
   std::atomic<bool> has_fault_{false};      // fault_ is written
   FaultReport fault_;
   std::atomic<bool> abandoned_{false};
+  StepRecord* step_record_ = nullptr;
   Logger host_log_{"host"};
 };
 

@@ -31,11 +31,12 @@ Executor::Executor(std::vector<ScheduledComponent> components, ExecutorOptions o
       next_due_(components_.size(), 0),
       activations_(components_.size(), 0),
       previous_step_(components_.size(), -1),
+      budget_reports_(components_.size()),
       options_(std::move(options)),
       transport_(transport),
-      budget_reports_(components_.size()),
       now_ns_(*clock) {
   record_ = options_.step_record != nullptr ? options_.step_record : &own_record_;
+  for (ScheduledComponent& scheduled : components_) scheduled.instance->WatchSteps(record_);
   stop_fd_ = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
   if (options_.mode == ClockMode::kWall) {
     const TimeNs monotonic = ClockNs(CLOCK_MONOTONIC);
@@ -380,8 +381,7 @@ void Executor::RunTick() {
                                 .step_index = instance.steps_since_activation()};
       record_->graph_time_ns.store(now_ns_, std::memory_order_relaxed);
       record_->stepping.store(StepRecord::Pack(last_ticks, i), std::memory_order_release);
-      const StepResult result = instance.Step(context);
-      record_->stepping.store(0, std::memory_order_release);
+      const StepResult result = instance.Step(context);  // it ends the record's step
       const std::uint64_t ticks = cycle_clock_.Now();
       const std::uint64_t duration_ns = cycle_clock_.TicksToNs(ticks - last_ticks);
       instance.RecordStepDuration(duration_ns);

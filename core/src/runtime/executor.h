@@ -112,7 +112,7 @@ class Executor {
   // Async-signal-safe: ends Run() after the current tick.
   void RequestStop();
   bool stop_requested() const { return stop_requested_.load(std::memory_order_relaxed); }
-  const StepRecord& step_record() const { return *record_; }
+  StepRecord& step_record() const { return *record_; }
   const std::vector<ScheduledComponent>& schedule() const { return components_; }
 
   // For the transport, on the thread on which DDS samples arrived, after queueing them: when the

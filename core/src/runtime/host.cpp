@@ -116,7 +116,7 @@ reflect::Result<std::unique_ptr<Host>> Host::Create(const graph::GraphSpec& grap
   auto make_topic = [&](const std::string& name, const TypeSupport& type,
                         const graph::QosSpec& qos) {
     host->topics_.push_back(std::make_unique<TopicBuffer>(
-        name, type, static_cast<std::size_t>(qos.depth), &host->now_ns_));
+        name, type, static_cast<std::size_t>(qos.depth), host->now_ns_.get()));
     return host->topics_.back().get();
   };
   std::map<std::string, std::size_t> instance_index;
@@ -207,7 +207,7 @@ reflect::Result<std::unique_ptr<Host>> Host::Create(const graph::GraphSpec& grap
                                       : FaultPolicy::kContinue,
                       .real_time_factor = options.real_time_factor,
                       .step_record = options.step_record},
-      host->bridge_.get(), &host->now_ns_);
+      host->bridge_.get(), host->now_ns_.get());
   return host;
 }
 
@@ -218,11 +218,12 @@ Host::~Host() {
     LogService::SetSink(nullptr);
   }
   if (abandoned_) {
-    // The stuck step's thread may still use all of it: it is never freed (see host.h).
+    // The stuck step's thread may still use these: they are never freed (see host.h).
     for (auto& instance : instances_) instance.release();
     for (auto& topic : topics_) topic.release();
     bridge_.release();
     executor_.release();
+    now_ns_.release();
     return;
   }
   if (wake_fd_ >= 0) close(wake_fd_);
@@ -270,7 +271,7 @@ RunReport Host::Run() {
     std::atomic<bool> finished{false};
   };
   auto outcome = std::make_shared<Outcome>();
-  const StepRecord& record = executor_->step_record();
+  StepRecord& record = executor_->step_record();
   auto watchdog = std::make_unique<StepWatchdog>(
       record, watchdogs_ns_,
       [this](std::size_t component, TimeNs elapsed) { OnHungStep(component, elapsed); });

@@ -6,8 +6,10 @@
 // watches each step (step_watchdog.h). A step that never returns is given up on: the component
 // is faulted, its safe values go out on DDS from the watchdog's thread, and Run() returns
 // although the executor thread is still inside the step. The host is then abandoned: Shutdown()
-// deactivates every other component, and the host's memory is never freed (the stuck thread may
-// still use it), so the process must end with std::_Exit() rather than a normal exit, whose
+// deactivates every other component, and what the stuck thread may still use (instances,
+// topics, the executor, the DDS bridge, the graph clock) is never freed, though the Host object
+// itself may be; if the step returns after all, its thread stops there for good
+// (StepRecord::EndStep). The process must end with std::_Exit() rather than a normal exit, whose
 // static destructors would wait for Fast DDS threads that may be the stuck ones
 // (AnyHostAbandoned()).
 #pragma once
@@ -94,7 +96,7 @@ class Host {
   const std::vector<std::unique_ptr<ComponentInstance>>& instances() const { return instances_; }
   // The in-process topic named `name`, or nullptr.
   TopicBuffer* FindTopic(const std::string& name) const;
-  const TimeNs* clock() const { return &now_ns_; }
+  const TimeNs* clock() const { return now_ns_.get(); }
   // Each scheduled component's step budget and watchdog time (0: none), in instances() order.
   const std::vector<TimeNs>& budgets_ns() const { return budgets_ns_; }
   const std::vector<TimeNs>& watchdogs_ns() const { return watchdogs_ns_; }
@@ -109,7 +111,9 @@ class Host {
 
   RunOptions options_;
   std::string graph_directory_;
-  TimeNs now_ns_ = 0;  // the graph clock: written by the executor, read by topics
+  // The graph clock: written by the executor, read by topics. Apart from the host, so that an
+  // abandoned host can leave it to the stuck thread (like the instances and topics) and be freed.
+  std::unique_ptr<TimeNs> now_ns_ = std::make_unique<TimeNs>(0);
   // Destruction order matters: the bridge (which reads topics) before the topics, the topics
   // (which refer to types in plugins) before the instances, which keep the plugins loaded.
   std::vector<std::unique_ptr<ComponentInstance>> instances_;

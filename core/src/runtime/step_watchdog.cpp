@@ -9,7 +9,7 @@ namespace {
 constexpr TimeNs kMillisecond = 1'000'000;
 }  // namespace
 
-StepWatchdog::StepWatchdog(const StepRecord& record, std::vector<TimeNs> timeouts_ns,
+StepWatchdog::StepWatchdog(StepRecord& record, std::vector<TimeNs> timeouts_ns,
                            std::function<void(std::size_t, TimeNs)> on_hung)
     : record_(record), timeouts_ns_(std::move(timeouts_ns)), on_hung_(std::move(on_hung)) {
   // A quarter of the shortest watchdog time: a hung step is found at most 25 % late, and the
@@ -54,6 +54,8 @@ void StepWatchdog::Watch() {
     const auto elapsed = static_cast<TimeNs>(
         clock_.TicksToNs(StepRecord::ElapsedTicks(stepping, clock_.Now())));
     if (elapsed < timeout) continue;
+    // A step that returns now, as the watchdog decides, counts as returned.
+    if (!record_.GiveUp(stepping)) continue;
     lock.unlock();
     on_hung_(static_cast<std::size_t>(component), elapsed);
     return;

@@ -20,8 +20,10 @@ class StepWatchdog {
  public:
   // `on_hung(component, elapsed_ns)` runs on the watchdog's thread, once, for the first step
   // found running longer than `timeouts_ns[component]` (the component's index in the schedule
-  // the record refers to); the watchdog then stops watching.
-  StepWatchdog(const StepRecord& record, std::vector<TimeNs> timeouts_ns,
+  // the record refers to), which the watchdog gives up on (StepRecord::GiveUp: a step that
+  // returns at that moment either counts as returned, and is not given up on, or never comes
+  // back); the watchdog then stops watching.
+  StepWatchdog(StepRecord& record, std::vector<TimeNs> timeouts_ns,
                std::function<void(std::size_t, TimeNs)> on_hung);
   ~StepWatchdog();  // stops the thread
   StepWatchdog(const StepWatchdog&) = delete;
@@ -36,7 +38,7 @@ class StepWatchdog {
  private:
   void Watch();
 
-  const StepRecord& record_;
+  StepRecord& record_;
   const std::vector<TimeNs> timeouts_ns_;
   const std::function<void(std::size_t, TimeNs)> on_hung_;
   const CycleClock clock_;

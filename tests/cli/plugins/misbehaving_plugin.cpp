@@ -4,6 +4,7 @@
 // processes. Its output counts its steps; its declared safe value is -1, so a reader can tell a
 // safe value from a normal one.
 #include <signal.h>
+#include <sys/mman.h>
 #include <unistd.h>
 
 #include <atomic>
@@ -91,8 +92,10 @@ class Misbehaving final : public Component {
       return;
     }
     if (how_ == "segfault") {
-      volatile int* nowhere = nullptr;
-      *nowhere = 1;
+      // A store to a page that may not be written: a real SIGSEGV from the kernel, and no
+      // undefined behaviour that UBSan would report instead (as it does for a null pointer).
+      void* page = mmap(nullptr, 4096, PROT_READ, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
+      *static_cast<volatile int*>(page) = 1;
     }
     if (how_ == "abort") std::abort();
     if (how_ == "kill") raise(SIGKILL);

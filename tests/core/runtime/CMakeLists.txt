@@ -34,3 +34,4 @@ plexus_test(host_test
   LIBRARIES plexus)
 target_compile_definitions(host_test PRIVATE PLEXUS_BUILD_PLUGIN_DIR="${PLEXUS_PLUGIN_OUTPUT_DIR}")
 add_dependencies(host_test plexus_std)
+plexus_test(step_record_test SOURCES step_record_test.cpp LIBRARIES plexus)
