@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -52,12 +53,14 @@ std::atomic<int> stop_signals{0};
 // The first SIGINT, SIGTERM or SIGHUP stops the run (components are deactivated, safe values
 // written); a second one ends the process at once, whatever the host is doing.
 void OnStopSignal(int) {
+  const int saved_errno = errno;  // the interrupted code may be about to read it
   if (stop_signals.fetch_add(1) > 0) {
     constexpr char kMessage[] = "plexus: second interrupt: exiting at once\n";
     [[maybe_unused]] const ssize_t written = write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
     _exit(130);
   }
   if (internal::Host* host = signalled_host.load()) host->Stop();
+  errno = saved_errno;
 }
 
 // The supervisor process ended (it was killed: it ends only after the host otherwise): the run
@@ -65,11 +68,13 @@ void OnStopSignal(int) {
 // crash now. Not counted as an interrupt, since it may come several times (cli/supervisor.h).
 std::atomic<bool> supervisor_gone_said{false};
 void OnSupervisorGone(int) {
+  const int saved_errno = errno;
   if (!supervisor_gone_said.exchange(true)) {
     constexpr char kMessage[] = "plexus: the supervisor process ended; stopping the run\n";
     [[maybe_unused]] const ssize_t written = write(STDERR_FILENO, kMessage, sizeof kMessage - 1);
   }
   if (internal::Host* host = signalled_host.load()) host->Stop();
+  errno = saved_errno;
 }
 
 std::string FormatDuration(std::uint64_t ns) {

@@ -22,7 +22,9 @@ namespace {
 std::atomic<pid_t> supervised_host{0};
 
 void ForwardSignal(int signal) {
+  const int saved_errno = errno;
   if (const pid_t host = supervised_host.load(); host > 0) kill(host, signal);
+  errno = saved_errno;
 }
 
 // How long the supervisor keeps writing the safe values: readers that match its writers late, or

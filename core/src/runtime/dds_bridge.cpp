@@ -305,12 +305,32 @@ struct DdsBridge::Impl {
   ~Impl() {
     StopPublisher();
     Flush();
-    if (participant != nullptr) {
-      participant->delete_contained_entities();
-      dds::DomainParticipantFactory::get_instance()->delete_participant(participant);
-    }
+    if (participant != nullptr) DeleteEntities();
     if (wake_fd >= 0) close(wake_fd);
     if (publisher_fd >= 0) close(publisher_fd);
+  }
+
+  // Entity by entity, each with its own delete call (not DomainParticipant::
+  // delete_contained_entities: there Fast DDS 2.9, with statistics on, wrote a change through a
+  // writer whose RTPS endpoint it had already freed; TSan caught it).
+  void DeleteEntities() {
+    if (publisher != nullptr) {
+      for (auto& [buffer, channel] : writers) publisher->delete_datawriter(channel->writer);
+      if (log_writer != nullptr) publisher->delete_datawriter(log_writer);
+      participant->delete_publisher(publisher);
+    }
+    if (subscriber != nullptr) {
+      for (const auto& channel : readers) subscriber->delete_datareader(channel->reader);
+      participant->delete_subscriber(subscriber);
+    }
+    for (const auto& [name, topic] : topics) participant->delete_topic(topic);
+    if (dds::DomainParticipantFactory::get_instance()->delete_participant(participant) !=
+        eprosima::fastrtps::types::ReturnCode_t::RETCODE_OK) {
+      Logger("dds").Warn(
+          "Fast DDS did not delete the host's participant on domain %d: an "
+          "entity of it was left",
+          domain_id);
+    }
   }
 
   void Write(WriterChannel& channel, void* sample) {
