@@ -226,8 +226,19 @@ Status ComponentInstance::Activate() {
   return Status::Ok();
 }
 
+void ComponentInstance::EndWatchedStep() {
+  if (step_record_ != nullptr && !step_record_->EndStep()) {
+    // The watchdog gave up on this step first and the host goes on without this thread, which
+    // may touch nothing of the graph (or of the host, which may be freed) again.
+    for (;;) pause();
+  }
+}
+
 StepResult ComponentInstance::Step(const StepContext& context) {
-  if (state() != LifecycleState::kActive) return StepResult::kError;
+  if (state() != LifecycleState::kActive) {
+    EndWatchedStep();
+    return StepResult::kError;
+  }
   capture_.captured = false;
   LogService::CaptureOnThisThread(&capture_);
   StepResult result = StepResult::kError;
@@ -240,11 +251,7 @@ StepResult ComponentInstance::Step(const StepContext& context) {
     thrown = "threw " + DescribeCurrentException();
   }
   LogService::CaptureOnThisThread(nullptr);
-  if (step_record_ != nullptr && !step_record_->EndStep()) {
-    // The watchdog gave up on this step first and the host goes on without this thread, which
-    // may touch nothing of the graph (or of the host, which may be freed) again.
-    for (;;) pause();
-  }
+  EndWatchedStep();
   if (threw) RecordFault(ComponentCall::kStep, true, context.now_ns, thrown.c_str());
   for (InputBase* input : inputs_) PortAccess::MarkConsumed(*input);
   statistics_.step_count.store(statistics_.step_count.load(std::memory_order_relaxed) + 1,

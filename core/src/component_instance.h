@@ -140,6 +140,8 @@ class ComponentInstance {
   const std::string& safe_outputs() const { return safe_outputs_; }
 
  private:
+  // Ends the step in step_record_ (WatchSteps), or never returns if the watchdog gave up on it.
+  void EndWatchedStep();
   Status Refuse(const char* call, const char* required_state) const;
   // Runs `call_body` with the component's log lines captured; false when it threw: `thrown`
   // then says what ("threw std::runtime_error: ...") and the fault is recorded.
