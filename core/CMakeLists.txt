@@ -57,6 +57,7 @@ plexus_layer(plexus_runtime
   src/runtime/plugin_loader.cpp
   src/runtime/shared_object_file.cpp
   src/runtime/executor.cpp
+  src/runtime/periodic_schedule.cpp
   src/runtime/step_watchdog.cpp
   src/runtime/cycle_clock.cpp
   src/runtime/dds_settings.cpp

@@ -280,24 +280,10 @@ bool Executor::RunReceivedTicks() {
   return true;
 }
 
-TimeNs Executor::DueTime(std::size_t component, std::uint64_t activation) const {
-  const double rate = components_[component].rate_hz;
-  if (rate <= 0) return start_ns_ + static_cast<TimeNs>(activation) * components_[component].period_ns;
-  return start_ns_ + static_cast<TimeNs>(std::llround(static_cast<double>(activation) * 1e9 / rate));
-}
-
-std::uint64_t Executor::FirstActivationAfter(std::size_t component, TimeNs now_ns) const {
-  // An estimate from the rate, then corrected by at most a step or two for DueTime()'s rounding:
-  // a tick that comes hours late costs no more than one that comes a period late.
-  const ScheduledComponent& scheduled = components_[component];
-  const auto elapsed = static_cast<double>(now_ns - start_ns_);
-  const double estimate = scheduled.rate_hz > 0
-                              ? elapsed * scheduled.rate_hz / 1e9
-                              : elapsed / static_cast<double>(scheduled.period_ns);
-  std::uint64_t activation = static_cast<std::uint64_t>(std::max(0.0, std::floor(estimate))) + 1;
-  while (DueTime(component, activation) <= now_ns) ++activation;
-  while (activation > 1 && DueTime(component, activation - 1) > now_ns) --activation;
-  return activation;
+PeriodicSchedule Executor::ScheduleOf(std::size_t component) const {
+  return {.start_ns = start_ns_,
+          .rate_hz = components_[component].rate_hz,
+          .period_ns = components_[component].period_ns};
 }
 
 void Executor::NoteOverBudget(std::size_t component, std::uint64_t duration_ns,
@@ -410,13 +396,13 @@ void Executor::RunTick() {
     // A held or faulted component's safe values, written as it changed state, go out too.
     for (TopicBuffer* topic : scheduled.exported_outputs) transport_->Export(*topic);
     if (!periodic) continue;
-    next_due_[i] = DueTime(i, ++activations_[i]);
+    next_due_[i] = ScheduleOf(i).DueTime(++activations_[i]);
     if (next_due_[i] <= now_ns_) {
       // More than one period late: skip the missed activations rather than run a burst.
-      const std::uint64_t next = FirstActivationAfter(i, now_ns_);
+      const std::uint64_t next = ScheduleOf(i).FirstActivationAfter(now_ns_);
       const std::uint64_t missed = next - activations_[i];
       activations_[i] = next;
-      next_due_[i] = DueTime(i, next);
+      next_due_[i] = ScheduleOf(i).DueTime(next);
       auto& overruns = instance.statistics().overruns;
       overruns.store(overruns.load(std::memory_order_relaxed) + missed, std::memory_order_relaxed);
       report_.overruns += missed;

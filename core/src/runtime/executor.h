@@ -28,6 +28,7 @@
 
 #include "component_instance.h"
 #include "runtime/cycle_clock.h"
+#include "runtime/periodic_schedule.h"
 #include "runtime/step_record.h"
 
 namespace plexus::internal {
@@ -124,9 +125,7 @@ class Executor {
 
  private:
   void RunTick();
-  TimeNs DueTime(std::size_t component, std::uint64_t activation) const;
-  // The first activation of `component` due after `now_ns`.
-  std::uint64_t FirstActivationAfter(std::size_t component, TimeNs now_ns) const;
+  PeriodicSchedule ScheduleOf(std::size_t component) const;
   TimeNs NextTickTime() const;
   bool WaitUntil(TimeNs deadline_ns);  // false when woken for another reason
   TimeNs WallNow() const;
@@ -138,9 +137,7 @@ class Executor {
   void ReportPendingTimingProblems();
 
   std::vector<ScheduledComponent> components_;
-  // Activation k of a periodic component is due at start + round(k * 1e9 / rate): computed from
-  // k, not accumulated, so a rate whose period is no whole number of nanoseconds (30 Hz) does not
-  // drift.
+  // When each periodic component's next activation is due (runtime/periodic_schedule.h).
   std::vector<TimeNs> next_due_;
   std::vector<std::uint64_t> activations_;
   std::vector<TimeNs> previous_step_;  // -1: never stepped

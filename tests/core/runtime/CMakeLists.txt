@@ -35,3 +35,4 @@ plexus_test(host_test
 target_compile_definitions(host_test PRIVATE PLEXUS_BUILD_PLUGIN_DIR="${PLEXUS_PLUGIN_OUTPUT_DIR}")
 add_dependencies(host_test plexus_std)
 plexus_test(step_record_test SOURCES step_record_test.cpp LIBRARIES plexus)
+plexus_test(periodic_schedule_test SOURCES periodic_schedule_test.cpp LIBRARIES plexus)
