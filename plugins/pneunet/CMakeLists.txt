@@ -1,5 +1,5 @@
 # The plexus_pneunet plugin: the PneuNet rig of "Which is the Best PID Variant for Pneumatic Soft
-# Robots?" (../shared seed 003), simulated and real (README.md lists the components). Controllers
+# Robots?" (the PneuNet study), simulated and real (README.md lists the components). Controllers
 # and the tuner's search are generic and live in plugins/std.
 
 # Sources include "pneunet/<component>/<file>.h" and the std helpers "std/common/<file>.h".
