@@ -50,9 +50,13 @@ for ((rep = 1; rep <= reps; ++rep)); do
     "$plexus_bin" run "$graph" --sim --duration "$duration" $dds >"$out/canopen_run.log" 2>&1
     end=$(date +%s%N)
     label="${dds:+no-dds}"
+    # The host's own figure covers the run alone; the process's includes start and shutdown
+    # (participant creation and discovery teardown, about 0.15 s with DDS).
+    run_factor=$(sed -n 's/.*(\([0-9]*\)x real time).*/\1/p' "$out/canopen_run.log")
     awk -v d="$duration" -v ns="$((end - start))" -v label="${label:-dds}" -v rep="$rep" \
-      'BEGIN { printf "canopen_three_drives/%s rep=%d simulated_s=%d wall_s=%.3f real_time_factor=%.0f\n",
-               label, rep, d, ns / 1e9, d / (ns / 1e9) }' | tee -a "$results"
+      -v run_factor="$run_factor" \
+      'BEGIN { printf "canopen_three_drives/%s rep=%d simulated_s=%d wall_s=%.3f real_time_factor=%.0f run_real_time_factor=%s\n",
+               label, rep, d, ns / 1e9, d / (ns / 1e9), run_factor }' | tee -a "$results"
   done
 done
 echo "bench: output in $out"

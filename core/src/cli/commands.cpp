@@ -5,6 +5,7 @@
 
 #include <atomic>
 #include <cerrno>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <ctime>
@@ -247,7 +248,10 @@ int RunCommand(const std::vector<std::string>& argv) {
   }
 
   if (supervisor) supervisor->SetPhase(HostPhase::kRunning);
+  const auto run_started = std::chrono::steady_clock::now();
   const internal::RunReport run = host->Run();
+  const double run_wall_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - run_started).count();
   const internal::ExecutorReport& report = run.executor;
   std::vector<internal::LifecycleState> final_states;  // as the run ended, before shutdown
   for (const auto& instance : host->instances()) final_states.push_back(instance->state());
@@ -257,10 +261,16 @@ int RunCommand(const std::vector<std::string>& argv) {
   internal::LogService::Stop();
 
   const double graph_seconds = NsToSeconds(report.end_ns - report.start_ns);
-  std::printf("ran graph \"%s\" for %.3f s of %s time: %llu ticks, %llu steps, %llu overruns\n",
+  // A lockstep run says how much faster than real time it ran (start and shutdown excluded).
+  char pace[64] = "";
+  if (run_options.mode == internal::ClockMode::kSimulated && run_wall_seconds > 0) {
+    std::snprintf(pace, sizeof pace, " in %.3f s (%.0fx real time)", run_wall_seconds,
+                  graph_seconds / run_wall_seconds);
+  }
+  std::printf("ran graph \"%s\" for %.3f s of %s time%s: %llu ticks, %llu steps, %llu overruns\n",
               graph.name.c_str(), graph_seconds,
               run_options.mode == internal::ClockMode::kSimulated ? "simulated" : "wall-clock",
-              static_cast<unsigned long long>(report.ticks),
+              pace, static_cast<unsigned long long>(report.ticks),
               static_cast<unsigned long long>(report.steps),
               static_cast<unsigned long long>(report.overruns));
   if (report.finished_by != nullptr) {

@@ -205,6 +205,10 @@ struct DdsBridge::Impl {
           channel->topic->name().c_str(), PolicyName(status.last_policy_id),
           channel->topic->name().c_str());
     }
+    void on_publication_matched(dds::DataWriter*,
+                                const dds::PublicationMatchedStatus& status) override {
+      channel->matched_readers.store(status.current_count, std::memory_order_release);
+    }
   };
   struct WriterChannel {
     TopicBuffer* topic = nullptr;
@@ -217,6 +221,8 @@ struct DdsBridge::Impl {
     std::unique_ptr<WriterListener> listener;
     // The topic's deadline passed without a write; cleared (and said) by the next write.
     std::atomic<bool> deadline_missed{false};
+    std::atomic<int> matched_readers{0};
+    std::atomic<std::uint64_t> written{0};  // samples handed to DataWriter::write()
   };
   // Its own listener, so that a callback never looks anything up in a container that a later
   // AddReader() may be changing.
@@ -352,6 +358,7 @@ struct DdsBridge::Impl {
 
   void Write(WriterChannel& channel, void* sample) {
     channel.writer->write(sample);
+    channel.written.fetch_add(1, std::memory_order_relaxed);
     if (channel.deadline_missed.exchange(false)) {
       Logger("dds").Info("topic \"%s\": this host writes again", channel.topic->name().c_str());
     }
@@ -557,7 +564,8 @@ Status DdsBridge::AddWriter(TopicBuffer& topic, const graph::QosSpec& spec, Writ
   channel->listener->channel = channel.get();
   dds::DataWriter* writer = impl_->publisher->create_datawriter(
       dds_topic, qos, channel->listener.get(),
-      dds::StatusMask::offered_deadline_missed() << dds::StatusMask::offered_incompatible_qos());
+      dds::StatusMask::offered_deadline_missed()
+          << dds::StatusMask::offered_incompatible_qos() << dds::StatusMask::publication_matched());
   if (writer == nullptr) {
     return Status::Unavailable("Fast DDS could not create a writer for topic \"" + topic.name() +
                                "\"");
@@ -614,6 +622,15 @@ void DdsBridge::Export(TopicBuffer& topic) {
   if (it == impl_->writers.end()) return;
   Impl::WriterChannel& channel = *it->second;
   if (channel.published == topic.written()) return;
+  // No reader matched: every endpoint is volatile, so a sample written now would reach nobody,
+  // not even a reader that matches later. Skipping it (as eCAL does without subscribers) spares a
+  // lockstep run the copy, the serialization and the history of every sample of every topic. A
+  // topic with a deadline is still written: the deadline promises writes, and a skipped one would
+  // be reported missed.
+  if (channel.deadline_ns == 0 && channel.matched_readers.load(std::memory_order_acquire) == 0) {
+    channel.published = topic.written();
+    return;
+  }
   std::uint64_t next = std::max(channel.published + 1, topic.oldest());
   // Direct only when nothing older waits in the queue (it empties after each write), so samples
   // of one topic never overtake each other.
@@ -674,6 +691,14 @@ std::uint64_t DdsBridge::dropped_received() const {
   std::uint64_t dropped = 0;
   for (const auto& channel : impl_->readers) dropped += channel->queue->dropped();
   return dropped;
+}
+
+std::uint64_t DdsBridge::samples_written() const {
+  std::uint64_t written = 0;
+  for (const auto& [topic, channel] : impl_->writers) {
+    written += channel->written.load(std::memory_order_relaxed);
+  }
+  return written;
 }
 
 std::uint64_t DdsBridge::dropped_sent() const {

@@ -15,7 +15,8 @@
 //   DataWriter::write(), which allocates: the executor thread never calls Fast DDS;
 // - when the executor is idle, the ticks that received samples trigger run on the listener's
 //   thread (Executor::RunReceivedTicks), and what they write is written there directly: a reply
-//   then costs no thread wake-up, as with a raw listener. Ticks never run on two threads at once.
+//   then costs no thread wake-up, as with a raw listener. Ticks never run on two threads at once;
+// - a topic that no reader has matched is not written at all (its samples would reach nobody).
 //
 // Peers. Every reader watches its writers: a writer whose liveliness lease expires, that
 // unmatches, or that misses the topic's deadline makes the topic's source lost (the reading
@@ -89,6 +90,8 @@ class DdsBridge final : public TopicTransport {
   // fell behind.
   std::uint64_t dropped_received() const;
   std::uint64_t dropped_sent() const;
+  // Samples handed to Fast DDS: those of topics without a matched reader are not (Export()).
+  std::uint64_t samples_written() const;
 
  private:
   struct Impl;

@@ -48,3 +48,4 @@ plexus_test(parameter_service_test SOURCES parameter_service_test.cpp
 target_compile_definitions(parameter_service_test PRIVATE
   PLEXUS_BUILD_PLUGIN_DIR="${PLEXUS_PLUGIN_OUTPUT_DIR}")
 add_dependencies(parameter_service_test plexus_std)
+plexus_test(dds_bridge_test SOURCES dds_bridge_test.cpp LIBRARIES plexus_runtime)
