@@ -67,9 +67,12 @@ tsan_flags="-fsanitize=thread"
 # that a reliable 100 Hz stream between wall-clock processes arrives without a gap, which TSan's
 # slowdown breaks on a loaded machine, and Cyclone's side of it is not instrumented anyway; the
 # Plexus side is the one the CLI tests run (docs/testing.md, "Sanitizers").
-tsan_test_dirs=(tests/core/runtime tests/cli tests/testrun)
+tsan_test_dirs=(tests/core/runtime tests/core/can tests/cli tests/testrun)
 tsan_targets=(executor_test plugin_loader_test host_test step_record_test periodic_schedule_test
-  parameter_service_test param_command_test
+  parameter_service_test param_command_test dds_bridge_test
+  # the CAN buses: the shared-memory ring is read and written by several threads and processes
+  can_virtual_bus_test can_candump_bus_test can_candump_format_test can_cannelloni_bus_test
+  can_open_test can_socketcan_bus_test can_url_options_test cannelloni_peer
   plexus_cli_test topic_command_test node_command_test record_command_test play_command_test
   arguments_test component_docs_test interface_command_test json_writer_test
   fault_test dds_peers_test sim_time_test can_command_test canopen_udp_test

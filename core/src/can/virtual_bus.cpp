@@ -148,15 +148,18 @@ class SharedRing {
     const std::uint64_t n = layout_->head.fetch_add(1, std::memory_order_acq_rel);
     Slot& slot = layout_->slots[n % kSlots];
     slot.sequence.store(2 * n + 1, std::memory_order_relaxed);
-    std::atomic_thread_fence(std::memory_order_release);
+    // A seqlock without fences: each payload store is a release, so the odd sequence number is
+    // seen before any of them (and each payload load below an acquire, so the second sequence
+    // read comes after them). On x86 these are plain moves, and ThreadSanitizer, which does not
+    // model fences, sees the order.
     std::uint64_t data = 0;
     std::memcpy(&data, frame.data.data(), sizeof(data));
     const std::uint64_t kind = (frame.extended ? 1u : 0u) | (frame.remote ? 2u : 0u);
-    slot.sender.store(endpoint_, std::memory_order_relaxed);
-    slot.deliver_ns.store(frame.timestamp_ns, std::memory_order_relaxed);
+    slot.sender.store(endpoint_, std::memory_order_release);
+    slot.deliver_ns.store(frame.timestamp_ns, std::memory_order_release);
     slot.header.store(frame.id | kind << 32 | std::uint64_t{frame.dlc} << 40,
-                      std::memory_order_relaxed);
-    slot.data.store(data, std::memory_order_relaxed);
+                      std::memory_order_release);
+    slot.data.store(data, std::memory_order_release);
     slot.sequence.store(2 * n + 2, std::memory_order_release);
   }
 
@@ -184,12 +187,11 @@ class SharedRing {
         ++cursor_;
         continue;
       }
-      const std::uint64_t sender = slot.sender.load(std::memory_order_relaxed);
+      const std::uint64_t sender = slot.sender.load(std::memory_order_acquire);
       Frame frame;
-      frame.timestamp_ns = slot.deliver_ns.load(std::memory_order_relaxed);
-      const std::uint64_t header = slot.header.load(std::memory_order_relaxed);
-      const std::uint64_t data = slot.data.load(std::memory_order_relaxed);
-      std::atomic_thread_fence(std::memory_order_acquire);
+      frame.timestamp_ns = slot.deliver_ns.load(std::memory_order_acquire);
+      const std::uint64_t header = slot.header.load(std::memory_order_acquire);
+      const std::uint64_t data = slot.data.load(std::memory_order_acquire);
       if (before != expected || slot.sequence.load(std::memory_order_relaxed) != expected) {
         ++lost;  // overwritten by a later lap while read
         ++cursor_;
