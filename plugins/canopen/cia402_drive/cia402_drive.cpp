@@ -22,8 +22,16 @@ constexpr std::uint16_t kPositionActualIndex = 0x6064;
 constexpr std::uint16_t kVelocityActualIndex = 0x606C;
 constexpr std::uint16_t kTargetPositionIndex = 0x607A;
 constexpr std::uint16_t kTargetVelocityIndex = 0x60FF;
-// Profile position: bit 4 new set-point, bit 5 change set immediately (CiA 402-2 6.4.1).
+constexpr std::uint16_t kProfileVelocityIndex = 0x6081;
+constexpr std::uint16_t kProfileAccelerationIndex = 0x6083;
+constexpr std::uint16_t kProfileDecelerationIndex = 0x6084;
+// Profile position: controlword bit 4 new set-point, bit 5 change set immediately; statusword
+// bit 12 set-point acknowledge (CiA 402-2 6.4.1, 6.4.2).
 constexpr std::uint16_t kNewSetpointBits = 0x0030;
+constexpr std::uint16_t kSetpointAcknowledge = 0x1000;
+// A target is the drive's from the SYNC after its RPDO, and the TPDO of that SYNC says so: two
+// steps after it went out, the statusword's target reached is about it.
+constexpr int kTargetLatencySteps = 2;
 constexpr std::size_t kFaultTextBytes = 256;
 constexpr std::size_t kRpdo1 = 2;  // pdos_: TPDO1, TPDO2, RPDO1
 
@@ -48,7 +56,58 @@ Status Cia402Drive::CheckParameters() const {
         ") must be greater than heartbeat_producer_ms (" + std::to_string(heartbeat_producer_ms_) +
         "); 2.5 times it is usual");
   }
+  const DriveUnits units = Units();
+  if (mode_ == DriveMode::kProfilePosition) {
+    PLEXUS_RETURN_IF_ERROR(CheckProfileParameter(
+        "profile_velocity", profile_velocity_, kProfileVelocityIndex, units.MaxProfileVelocity()));
+  }
+  if (mode_ == DriveMode::kProfilePosition || mode_ == DriveMode::kProfileVelocity) {
+    PLEXUS_RETURN_IF_ERROR(CheckProfileParameter("profile_acceleration", profile_acceleration_,
+                                                 kProfileAccelerationIndex,
+                                                 units.MaxProfileAcceleration()));
+    PLEXUS_RETURN_IF_ERROR(CheckProfileParameter("profile_deceleration", profile_deceleration_,
+                                                 kProfileDecelerationIndex,
+                                                 units.MaxProfileAcceleration()));
+  }
   return ConfiguredPdos().status();
+}
+
+Status Cia402Drive::CheckProfileParameter(std::string_view name, double value, std::uint16_t index,
+                                          double max) const {
+  const DriveUnits units = Units();
+  const bool velocity = index == kProfileVelocityIndex;
+  const std::uint32_t drive_units =
+      velocity ? units.ProfileVelocityToDrive(value) : units.AccelerationToDrive(value);
+  const char* unit = velocity ? "deg/s" : "deg/s^2";
+  char text[320];
+  const int scale_digits = 6;
+  if (value > max) {
+    std::snprintf(text, sizeof(text),
+                  "%.*s %.*g %s does not fit 0x%04X (UNSIGNED32) in the drive's units: at most "
+                  "%.*g %s with encoder_lines %g, gear_ratio %g, slow_loop_ms %g",
+                  static_cast<int>(name.size()), name.data(), scale_digits, value, unit, index,
+                  scale_digits, max, unit, encoder_lines_, gear_ratio_, slow_loop_ms_);
+    return Status::InvalidArgument(text);
+  }
+  if (drive_units == 0) {
+    const double one_unit = velocity ? units.DegreesPerSecond(1) : units.DegreesPerSecondSquared(1);
+    std::snprintf(text, sizeof(text),
+                  "%.*s %.*g %s is 0 in the drive's units (0x%04X: 1 unit is %.*g %s here), "
+                  "and the drive would not move; at least %.*g %s",
+                  static_cast<int>(name.size()), name.data(), scale_digits, value, unit, index,
+                  scale_digits, one_unit, unit, scale_digits, one_unit / 2, unit);
+    return Status::InvalidArgument(text);
+  }
+  return Status::Ok();
+}
+
+DriveUnits Cia402Drive::Units() const {
+  return DriveUnits({.encoder_lines = encoder_lines_,
+                     .gear_ratio = gear_ratio_,
+                     .slow_loop_s = slow_loop_ms_ * 1e-3,
+                     .velocity = profile_ == DriveProfile::kIpos
+                                     ? VelocityUnit::kIposFixedPoint
+                                     : VelocityUnit::kIncrementsPerSecond});
 }
 
 std::vector<Claim> Cia402Drive::Claims() const {
@@ -108,9 +167,8 @@ Result<std::vector<DrivePdo>> Cia402Drive::ConfiguredPdos() const {
                           .cob_id = pdo->cob_id,
                           .transmission_type = pdo->transmission_type});
   }
-  const bool position_mode = mode_ == DriveMode::kProfilePosition || mode_ == DriveMode::kCsp;
   return MakeDrivePdos(static_cast<NodeId>(node_id_),
-                       position_mode ? DriveObject::kTargetPosition : DriveObject::kTargetVelocity,
+                       PositionMode() ? DriveObject::kTargetPosition : DriveObject::kTargetVelocity,
                        OperationModeName(Mode()), parameters);
 }
 
@@ -129,8 +187,7 @@ OperationMode Cia402Drive::Mode() const {
 }
 
 std::uint16_t Cia402Drive::TargetIndex() const {
-  return mode_ == DriveMode::kProfilePosition || mode_ == DriveMode::kCsp ? kTargetPositionIndex
-                                                                          : kTargetVelocityIndex;
+  return PositionMode() ? kTargetPositionIndex : kTargetVelocityIndex;
 }
 
 Status Cia402Drive::BuildBringUp() {
@@ -181,6 +238,18 @@ Status Cia402Drive::BuildBringUp() {
   const auto option = static_cast<std::uint16_t>(quick_stop_option_);
   add(kWrite, {kQuickStopOptionIndex, 0, option, 2});
   add(kRead, {kQuickStopOptionIndex, 0, option}, Check::kEquals);
+  // The profile, in the modes that use it (its values fit: CheckParameters()).
+  const auto profile = [&](std::uint16_t index, std::uint32_t value) {
+    add(kWrite, {index, 0, value, 4});
+    add(kRead, {index, 0, value}, Check::kEquals);
+  };
+  if (mode_ == DriveMode::kProfilePosition) {
+    profile(kProfileVelocityIndex, units_->ProfileVelocityToDrive(profile_velocity_));
+  }
+  if (mode_ == DriveMode::kProfilePosition || mode_ == DriveMode::kProfileVelocity) {
+    profile(kProfileAccelerationIndex, units_->AccelerationToDrive(profile_acceleration_));
+    profile(kProfileDecelerationIndex, units_->AccelerationToDrive(profile_deceleration_));
+  }
   const auto mode = static_cast<std::uint8_t>(Mode());
   add(kWrite, {kModesOfOperationIndex, 0, mode, 1});
   add(kRead, {kModesOfOperationDisplayIndex, 0, mode}, Check::kEquals);
@@ -189,12 +258,7 @@ Status Cia402Drive::BuildBringUp() {
 
 Status Cia402Drive::Configure(const ConfigureContext&) {
   node_ = static_cast<NodeId>(node_id_);
-  units_.emplace(UnitOptions{.encoder_lines = encoder_lines_,
-                             .gear_ratio = gear_ratio_,
-                             .slow_loop_s = slow_loop_ms_ * 1e-3,
-                             .velocity = profile_ == DriveProfile::kIpos
-                                             ? VelocityUnit::kIposFixedPoint
-                                             : VelocityUnit::kIncrementsPerSecond});
+  units_.emplace(Units());
   emcy_profile_ =
       profile_ == DriveProfile::kIpos ? EmcyProfile::kTechnosoftIpos : EmcyProfile::kCiA301;
   sdo_.emplace(node_, SdoClientOptions{.timeout = sdo_timeout_ms_ * kNsPerMs,
@@ -292,6 +356,7 @@ void Cia402Drive::StartBringUp(TimeNs now) {
   pending_command_.reset();
   controlword_ = 0;
   armed_ = false;
+  ResetSetpoint(0);
   (void)now;
 }
 
@@ -378,12 +443,10 @@ void Cia402Drive::ReadInputs(TimeNs now) {
   if (target_.HasNew()) {
     const double value = target_.Latest().value();
     target_.ForEachNew([](const msg::Scalar&) {});
-    const bool position_mode = mode_ == DriveMode::kProfilePosition || mode_ == DriveMode::kCsp;
-    const std::int32_t units =
-        position_mode ? units_->PositionToDrive(value) : units_->VelocityToDrive(value);
+    // Profile position hands it over when the handshake allows (StepSetpoint).
     if (phase_ == msg::CIA402_PHASE_OPERATING) {
-      if (mode_ == DriveMode::kProfilePosition && units != target_units_) new_setpoint_ = true;
-      target_units_ = units;
+      target_units_ =
+          PositionMode() ? units_->PositionToDrive(value) : units_->VelocityToDrive(value);
     }
   }
   (void)now;
@@ -438,9 +501,11 @@ void Cia402Drive::StepBringUp(TimeNs now) {
             "revision 0x%08X, serial 0x%08X), operational, mode %s",
             node_, device_type_, identity_[0], identity_[1], identity_[2], identity_[3],
             std::string(OperationModeName(Mode())).c_str());
+        // auto_enable is a first rising edge only while enable has said nothing: a false
+        // there (an operator holding the drive) wins.
         if (auto_enable_ && !auto_enable_used_) {
           auto_enable_used_ = true;
-          armed_ = true;
+          if (!enable_.HasValue()) armed_ = true;
         }
       } else if (now >= deadline_) {
         FailBringUp(0x6041, 0, now,
@@ -583,6 +648,7 @@ void Cia402Drive::React(Reason reason, std::uint16_t object, std::uint32_t code,
   reaction_confirmed_ = false;
   escalated_ = false;
   armed_ = false;
+  ResetSetpoint(setpoint_units_);
   if (phase_ != msg::CIA402_PHASE_BRINGING_UP && phase_ != msg::CIA402_PHASE_FAILED) {
     phase_ = msg::CIA402_PHASE_SAFE_STATE;
   }
@@ -687,11 +753,18 @@ void Cia402Drive::StepStateMachine(TimeNs now) {
     if (!pending) pending_command_.reset();
   }
   if (!pending_command_) {
-    if (std::optional<DriveCommand> next = NextCommand(*state, target, quick_stop_option_)) {
+    std::optional<DriveCommand> next = NextCommand(*state, target, quick_stop_option_);
+    // The shortest way from Quick stop active to Switched on is through Operation enabled (16,
+    // then 5), where the drive would follow a target without an enable (and creep to the
+    // whole-increment hold position): by Switch on disabled instead (12, 2, 3).
+    if (next == DriveCommand::kEnableOperation && target != DriveState::kOperationEnabled) {
+      next = DriveCommand::kDisableVoltage;
+    }
+    if (next) {
       // Hold where the drive is while enabling, so that Operation enabled does not jump.
       if (*next == DriveCommand::kEnableOperation) {
-        const bool position_mode = mode_ == DriveMode::kProfilePosition || mode_ == DriveMode::kCsp;
-        target_units_ = position_mode ? static_cast<std::int32_t>(position_increments_) : 0;
+        target_units_ = PositionMode() ? static_cast<std::int32_t>(position_increments_) : 0;
+        ResetSetpoint(target_units_);
       }
       if (*next == DriveCommand::kFaultReset && (controlword_ & 0x0080) != 0) {
         controlword_ &= static_cast<std::uint16_t>(~0x0080);  // the edge needs bit 7 low first
@@ -709,7 +782,63 @@ void Cia402Drive::StepStateMachine(TimeNs now) {
                      : (target == DriveState::kSwitchedOn && *state == DriveState::kSwitchedOn
                             ? msg::CIA402_PHASE_READY
                             : msg::CIA402_PHASE_ENABLING);
+  if (operating && mode_ == DriveMode::kProfilePosition) StepSetpoint(now);
   SendRpdo(now);
+}
+
+void Cia402Drive::StepSetpoint(TimeNs now) {
+  const bool acknowledged = (*statusword_ & kSetpointAcknowledge) != 0;
+  if (setpoint_ != Setpoint::kIdle && now - setpoint_since_ > transition_timeout_ms_ * kNsPerMs) {
+    const bool sent = setpoint_ == Setpoint::kSent;
+    React(msg::CIA402_FAULT_BRING_UP, kStatuswordIndex, *statusword_, now,
+          "node %u: profile position set-point %d (0x607A) %s within %lld ms: statusword "
+          "0x6041 = 0x%04X, bit 12 (set-point acknowledge) %s",
+          node_, setpoint_units_, sent ? "not acknowledged" : "acknowledge not withdrawn",
+          static_cast<long long>(transition_timeout_ms_), *statusword_,
+          sent ? "never set after bit 4 (new set-point)" : "still set after bit 4 was cleared");
+    return;
+  }
+  switch (setpoint_) {
+    case Setpoint::kIdle:
+      // A new set-point only once the drive withdrew its last acknowledge.
+      if (target_units_ != setpoint_units_ && !acknowledged) {
+        setpoint_units_ = target_units_;
+        setpoint_ = Setpoint::kSent;
+        setpoint_since_ = now;
+      }
+      return;
+    case Setpoint::kSent:
+      if (acknowledged) {
+        setpoint_ = Setpoint::kAcknowledged;
+        setpoint_since_ = now;
+      }
+      return;
+    case Setpoint::kAcknowledged:
+      if (!acknowledged) setpoint_ = Setpoint::kIdle;
+      return;
+  }
+}
+
+void Cia402Drive::ResetSetpoint(std::int32_t units) {
+  setpoint_ = Setpoint::kIdle;
+  setpoint_units_ = units;
+}
+
+bool Cia402Drive::TargetReached() const {
+  if (phase_ != msg::CIA402_PHASE_OPERATING || ReactionHolds() || !statusword_ ||
+      (*statusword_ & statusword::kTargetReached) == 0) {
+    return false;
+  }
+  switch (mode_) {
+    case DriveMode::kProfilePosition:  // the acknowledge says the drive has the set-point
+      return setpoint_ == Setpoint::kIdle && setpoint_units_ == target_units_;
+    case DriveMode::kProfileVelocity:
+      return target_age_steps_ >= kTargetLatencySteps;
+    case DriveMode::kCsp:
+    case DriveMode::kCsv:
+      return false;
+  }
+  return false;
 }
 
 void Cia402Drive::ClearReaction() {
@@ -731,14 +860,13 @@ void Cia402Drive::SendRpdo(TimeNs now) {
   std::uint16_t controlword = controlword_;
   const bool operating = phase_ == msg::CIA402_PHASE_OPERATING && !ReactionHolds();
   std::int32_t target = operating ? target_units_ : last_sent_target_;
-  if (!operating && (mode_ == DriveMode::kProfileVelocity || mode_ == DriveMode::kCsv)) target = 0;
-  if (!operating && position_known_ &&
-      (mode_ == DriveMode::kProfilePosition || mode_ == DriveMode::kCsp)) {
+  if (!operating && !PositionMode()) target = 0;
+  if (!operating && position_known_ && PositionMode()) {
     target = static_cast<std::int32_t>(position_increments_);
   }
-  if (mode_ == DriveMode::kProfilePosition && new_setpoint_) {
-    controlword |= kNewSetpointBits;
-    new_setpoint_ = false;
+  if (mode_ == DriveMode::kProfilePosition && operating) {
+    target = setpoint_units_;
+    if (setpoint_ == Setpoint::kSent) controlword |= kNewSetpointBits;
   }
   const DrivePdo& rpdo = pdos_[kRpdo1];
   const std::size_t count = rpdo.config.map.entries().size();
@@ -751,6 +879,8 @@ void Cia402Drive::SendRpdo(TimeNs now) {
   frame.id = rpdo.config.cob_id;
   rpdo.config.map.Pack(std::span(values.data(), count), frame);
   Send(frame, now);
+  if (target != last_sent_target_) target_age_steps_ = 0;
+  if (target_age_steps_ < kTargetLatencySteps) ++target_age_steps_;
   last_sent_target_ = target;
 }
 
@@ -777,6 +907,7 @@ void Cia402Drive::Publish(TimeNs now) {
   status.controlword(controlword_);
   status.mode_display(mode_display_);
   status.feedback_fresh(feedback_fresh_);
+  status.target_reached(TargetReached());
   status_.Write(status);
 }
 

@@ -11,18 +11,35 @@
 // the PDOs of its tpdo1_*, tpdo2_* and rpdo1_* parameters (drive_pdos.h; by default TPDO1 = 0x6041
 // + 0x6061, TPDO2 = 0x6064 + 0x606C, both every SYNC, RPDO1 = 0x6040 + the mode's target, 0x607A or
 // 0x60FF, latched at SYNC), TPDO3/4 invalidated, each written in CiA 301's order (pdo.h) and read
-// back; quick-stop option 0x605A (read back); mode 0x6060, checked in 0x6061; NMT start; then the
+// back; quick-stop option 0x605A (read back); in profile position the profile velocity 0x6081,
+// and in both profile modes the acceleration 0x6083 and deceleration 0x6084 (each read back);
+// mode 0x6060, checked in 0x6061; NMT start; then the
 // CiA 402 state machine to Switched on, each transition checked (cia402.h), and to Operation
 // enabled once enabled. Feedback comes only by TPDO at SYNC, never by SDO polling, decoded by the
 // configured maps.
+//
+// Modes. csp and csv send the target every SYNC (the drive's loops follow it; a trajectory).
+// profile_velocity sends the target velocity every SYNC; the drive ramps to it with 0x6083 and
+// 0x6084. profile_position hands each new target over by CiA 402-2's set-point handshake: the
+// target with controlword bit 4 (new set-point) and bit 5 (change set immediately), bit 4 held
+// until the statusword shows bit 12 (set-point acknowledge), then cleared, and the next target
+// only once bit 12 fell again; the drive runs its trapezoid (0x6081, 0x6083, 0x6084) to it. Bit 5
+// is always set, not a parameter: the target input is one value, the latest command, and a
+// buffered set-point (bit 5 clear) would first finish a move the graph has already replaced.
+// A handshake step not seen within transition_timeout_ms is a fault like a refused transition.
+// `status.target_reached` is statusword bit 10 in the profile modes, once the drive has the
+// latest target (always false in csp and csv, where bit 10 means nothing).
 //
 // Safety: a drive fault (statusword), an EMCY, a lost heartbeat, a bus-off or a stale command
 // sends the drive to its safe state (quick stop with the configured option, by default the one
 // that holds position; voltage disabled when the quick stop is not confirmed within
 // `safe_state_deadline_ms`), said in one log line naming node, object and code, on `faults` and in
 // `status`. A rising edge on `fault_reset` clears it (and verifies the node again after a lost
-// heartbeat, a bus-off or a failed bring-up); Operation enabled again needs a new rising edge on
-// `enable`. After a bus restart the node is verified again, and nothing moves before re-enable.
+// heartbeat, a bus-off or a failed bring-up); the drive goes to Switched on by Switch on disabled,
+// never through Operation enabled (where it would follow a target); Operation enabled again needs
+// a new rising edge on `enable`. `auto_enable` stands for the first rising edge only while the
+// `enable` input has had no sample: once it has one, the input decides. After a bus restart the
+// node is verified again, and nothing moves before re-enable.
 //
 // Example (graph; the master's sync output topic is "neck/sync"):
 //   <component name="yaw" type="canopen/Cia402Drive">
@@ -132,11 +149,21 @@ class Cia402Drive final : public Component {
   void Command(DriveCommand command, TimeNs now);
   // The tag of the present step's transfer: results of an abandoned bring-up never match it.
   std::uint32_t SdoTag() const { return static_cast<std::uint32_t>(bring_up_count_ << 16 | step_); }
+  // Profile position: the next step of the set-point handshake, from the last statusword.
+  void StepSetpoint(TimeNs now);
+  void ResetSetpoint(std::int32_t units);
+  bool TargetReached() const;
+  Status CheckProfileParameter(std::string_view name, double value, std::uint16_t index,
+                               double max) const;
+  DriveUnits Units() const;
   void SendRpdo(TimeNs now);
   void SendNmt(NmtCommand command, TimeNs now);
   void Send(const can::Frame& frame, TimeNs now);
   void Publish(TimeNs now);
   bool ReactionHolds() const { return safe_reason_ != msg::CIA402_FAULT_NONE; }
+  bool PositionMode() const {
+    return mode_ == DriveMode::kProfilePosition || mode_ == DriveMode::kCsp;
+  }
   std::uint16_t TargetIndex() const;
   OperationMode Mode() const;
 
@@ -235,7 +262,27 @@ class Cia402Drive final : public Component {
   const bool& auto_enable_ = DeclareBool(
       "auto_enable", {.default_value = false,
                       .doc = "enable once after the first bring-up, as a rising edge of enable "
-                             "would; never after a safety reaction"});
+                             "would, unless enable has had a sample (then it decides: false "
+                             "holds Switched on); never after a safety reaction"});
+  // The profile (CiA 402-2 6.4, 6.5), at the output shaft, written at bring-up in the profile
+  // modes: 0x6081 in profile_position, 0x6083 and 0x6084 in both. CheckParameters() refuses a
+  // value that does not fit the UNSIGNED32 object in the drive's units, or rounds to 0.
+  const double& profile_velocity_ = DeclareReal(
+      "profile_velocity", {.default_value = 30.0,
+                           .min = 0.0,
+                           .unit = "deg/s",
+                           .doc = "profile_position: the trapezoid's top speed (0x6081)"});
+  const double& profile_acceleration_ =
+      DeclareReal("profile_acceleration", {.default_value = 100.0,
+                                           .min = 0.0,
+                                           .unit = "deg/s^2",
+                                           .doc = "profile modes: the ramp up to speed (0x6083)"});
+  const double& profile_deceleration_ = DeclareReal(
+      "profile_deceleration", {.default_value = 100.0,
+                               .min = 0.0,
+                               .unit = "deg/s^2",
+                               .doc = "profile modes: the ramp down, to a stop at the target "
+                                      "position or to a lower speed (0x6084)"});
   // The PDOs (drive_pdos.h): NAME_map, NAME_cob_id, NAME_transmission_type each. The feedback
   // objects may sit in either TPDO, 64 bits each at most.
   const PdoParameters tpdo1_ =
@@ -306,9 +353,15 @@ class Cia402Drive final : public Component {
   std::optional<DriveCommand> pending_command_;
   DriveState pending_from_ = DriveState::kNotReadyToSwitchOn;
   TimeNs pending_since_ = 0;
-  std::int32_t target_units_ = 0;
+  std::int32_t target_units_ = 0;  // the latest target, in drive units
   std::int32_t last_sent_target_ = 0;
-  bool new_setpoint_ = false;
+  int target_age_steps_ = 0;  // steps since the target sent last changed (saturates)
+  // Profile position's set-point handshake: kSent holds bit 4 until bit 12 shows, kAcknowledged
+  // waits with bit 4 clear for bit 12 to fall; setpoint_units_ is the target handed over.
+  enum class Setpoint : std::uint8_t { kIdle, kSent, kAcknowledged };
+  Setpoint setpoint_ = Setpoint::kIdle;
+  std::int32_t setpoint_units_ = 0;
+  TimeNs setpoint_since_ = 0;
 
   bool armed_ = false;  // an enable edge since the last reaction or verification
   bool auto_enable_used_ = false;

@@ -486,6 +486,272 @@ TEST_F(SafetyTest, BusOffRestartVerifiesAgainAndNothingMovesBeforeReEnable) {
   ASSERT_GE(CycleUntil([&] { return Phase() == msg::CIA402_PHASE_OPERATING; }), 0);
 }
 
+// ---- Profile modes. ----
+
+TEST_F(DriveTest, ProfilePositionWritesTheProfileInDriveUnitsAndReadsItBack) {
+  SetUpBus("pp_profile");
+  ASSERT_TRUE(drive_.Set("mode", "profile_position").ok());
+  ASSERT_TRUE(drive_.Set("profile_velocity", "60").ok());
+  ASSERT_TRUE(drive_.Set("profile_acceleration", "1000").ok());
+  ASSERT_TRUE(drive_.Set("profile_deceleration", "500").ok());
+  Start();
+  BringUp();
+  const DriveUnits units({.encoder_lines = 500, .gear_ratio = 3.7, .slow_loop_s = 0.001});
+  EXPECT_EQ(node_->object(0x6060, 0), 1u);
+  EXPECT_EQ(node_->object(0x6081, 0), 80828u);  // 60 deg/s: 10 rpm at the output, 16.16
+  EXPECT_EQ(node_->object(0x6083, 0), units.AccelerationToDrive(1000.0));
+  EXPECT_EQ(node_->object(0x6084, 0), units.AccelerationToDrive(500.0));
+  EXPECT_EQ(node_->object(0x6084, 0), 674u);  // 500 deg/s^2 = 673.6 units, rounded
+}
+
+TEST_F(DriveTest, ProfileVelocityWritesTheRampsButNotTheProfileVelocity) {
+  SetUpBus("pv_profile");
+  ASSERT_TRUE(drive_.Set("mode", "profile_velocity").ok());
+  ASSERT_TRUE(drive_.Set("profile_acceleration", "200").ok());
+  Start();
+  BringUp();
+  EXPECT_EQ(node_->object(0x6060, 0), 3u);
+  EXPECT_EQ(node_->object(0x6083, 0), 269u);  // 200 deg/s^2 = 269.4 units
+  EXPECT_EQ(node_->object(0x6084, 0), 135u);  // the default 100 deg/s^2
+  EXPECT_FALSE(node_->objects().contains({0x6081, 0})) << "0x6081 is profile position's";
+}
+
+TEST_F(DriveTest, CspWritesNoProfile) {
+  SetUpBus("csp_profile");
+  Start();
+  BringUp();
+  for (std::uint16_t index : {0x6081, 0x6083, 0x6084}) {
+    EXPECT_FALSE(node_->objects().contains({index, 0})) << std::hex << index;
+  }
+}
+
+TEST_F(DriveTest, AProfileValueReadBackOtherwiseFailsTheBringUpNamingNodeObjectAndValue) {
+  SetUpBus("pp_read_back");
+  ASSERT_TRUE(drive_.Set("mode", "profile_position").ok());
+  Start();
+  plexus::testing::CapturedLog log;
+  // A drive that caps the acceleration it is given: the read-back shows it.
+  const TimeNs took = CycleUntil([&] {
+    if (node_->objects().contains({0x6083, 0})) node_->objects()[{0x6083, 0}] = 100;
+    return Phase() == msg::CIA402_PHASE_FAILED || Phase() == msg::CIA402_PHASE_READY;
+  });
+  ASSERT_GE(took, 0);
+  EXPECT_EQ(Phase(), msg::CIA402_PHASE_FAILED);
+  EXPECT_EQ(Status().fault_object(), 0x6083);
+  EXPECT_EQ(Status().fault_code(), 100u);
+  EXPECT_THAT(log.Lines("yaw"),
+              Contains(HasSubstr("node 3: 0x6083:00 reads back as 100, expected 135")));
+}
+
+// Profile position: a new target goes out with bits 4 and 5, bit 4 held until the drive sets
+// bit 12, then cleared; the next target waits for bit 12 to fall.
+TEST_F(DriveTest, ProfilePositionHandsEachTargetOverByTheSetpointHandshake) {
+  SetUpBus("pp_handshake");
+  ASSERT_TRUE(drive_.Set("mode", "profile_position").ok());
+  ASSERT_TRUE(drive_.Set("command_timeout_ms", "0").ok());
+  Start();
+  node_->set_position(740);
+  EnableAndOperate();
+  EXPECT_EQ(node_->last_target(), 740) << "enabled holding where it is";
+  EXPECT_EQ(node_->last_controlword() & 0x0030, 0) << "no set-point before a target";
+
+  node_->set_acknowledge_setpoints(false);
+  Target(90.0);
+  for (int i = 0; i < 5; ++i) {
+    Cycle();
+    if (i == 0) continue;  // the RPDO of the first step reaches the node in the next
+    EXPECT_EQ(node_->last_controlword() & 0x003F, 0x003F) << "bits 4 and 5 held, cycle " << i;
+    EXPECT_EQ(node_->last_target(), 1850);
+  }
+  Target(36.0);  // while the first is not acknowledged: it waits
+  Cycle();
+  Cycle();
+  EXPECT_EQ(node_->last_target(), 1850);
+  node_->set_acknowledge_setpoints(true);
+  ASSERT_GE(CycleUntil([&] { return (node_->last_controlword() & 0x0010) == 0; }), 0);
+  EXPECT_EQ(node_->last_target(), 1850) << "bit 4 falls with the acknowledged target";
+  // Bit 12 falls with bit 4; then the waiting target goes out.
+  ASSERT_GE(CycleUntil([&] { return node_->last_target() == 740; }, SecondsToNs(0.1)), 0);
+  EXPECT_EQ(node_->last_controlword() & 0x0030, 0x0030);
+  ASSERT_GE(CycleUntil([&] { return (node_->last_controlword() & 0x0010) == 0; }), 0);
+  EXPECT_EQ(Status().fault_reason(), msg::CIA402_FAULT_NONE);
+}
+
+TEST_F(DriveTest, AProfilePositionSetpointNeverAcknowledgedIsAFaultNamingBit12) {
+  SetUpBus("pp_no_ack");
+  ASSERT_TRUE(drive_.Set("mode", "profile_position").ok());
+  ASSERT_TRUE(drive_.Set("command_timeout_ms", "0").ok());
+  ASSERT_TRUE(drive_.Set("transition_timeout_ms", "100").ok());
+  Start();
+  EnableAndOperate();
+  node_->set_acknowledge_setpoints(false);
+  plexus::testing::CapturedLog log;
+  Target(10.0);
+  const TimeNs took = CycleUntil([&] { return Status().fault_reason() != msg::CIA402_FAULT_NONE; });
+  ASSERT_GE(took, 0);
+  EXPECT_GT(took, SecondsToNs(0.1));
+  EXPECT_LE(took, SecondsToNs(0.1) + 2 * kCycle);
+  EXPECT_EQ(Status().fault_reason(), msg::CIA402_FAULT_BRING_UP);
+  EXPECT_EQ(Status().fault_object(), 0x6041);
+  EXPECT_THAT(log.Lines("yaw"),
+              Contains(HasSubstr("node 3: profile position set-point 206 (0x607A) not "
+                                 "acknowledged within 100 ms")));
+}
+
+TEST_F(DriveTest, TargetReachedIsBit10OnceTheDriveHasTheLatestTarget) {
+  SetUpBus("pp_reached");
+  ASSERT_TRUE(drive_.Set("mode", "profile_position").ok());
+  ASSERT_TRUE(drive_.Set("command_timeout_ms", "0").ok());
+  Start();
+  EnableAndOperate();
+  node_->set_statusword_bits(0x0400);  // a drive that reports every target reached at once
+  Cycle();
+  Cycle();
+  EXPECT_TRUE(Status().target_reached()) << "at the hold position";
+  Target(45.0);
+  Cycle();
+  EXPECT_FALSE(Status().target_reached()) << "the drive has not got the new target yet";
+  ASSERT_GE(CycleUntil([&] { return Status().target_reached(); }), 0);
+  EXPECT_EQ(node_->last_target(), 925);
+  node_->set_statusword_bits(0);
+  Cycle();
+  Cycle();
+  EXPECT_FALSE(Status().target_reached());
+}
+
+TEST_F(DriveTest, TargetReachedIsFalseInCspWhateverBit10Says) {
+  SetUpBus("csp_reached");
+  Start();
+  EnableAndOperate();
+  node_->set_statusword_bits(0x0400);
+  Cycle();
+  Cycle();
+  EXPECT_FALSE(Status().target_reached());
+}
+
+TEST_F(DriveTest, ProfileVelocityTargetReachedWaitsForTheNewTargetsFeedback) {
+  SetUpBus("pv_reached");
+  ASSERT_TRUE(drive_.Set("mode", "profile_velocity").ok());
+  ASSERT_TRUE(drive_.Set("command_timeout_ms", "0").ok());
+  Start();
+  EnableAndOperate();
+  node_->set_statusword_bits(0x0400);
+  Cycle();
+  Cycle();
+  EXPECT_TRUE(Status().target_reached());
+  Target(60.0);
+  Cycle();
+  EXPECT_FALSE(Status().target_reached()) << "bit 10 of the statusword is about the old target";
+  Cycle();
+  Cycle();
+  EXPECT_TRUE(Status().target_reached());
+  EXPECT_EQ(node_->last_target(), 80828);
+}
+
+TEST(DriveParameters, AProfileValueThatDoesNotFitItsObjectOrRoundsToZeroIsRefused) {
+  ComponentHarness drive(std::make_unique<Cia402Drive>(), "yaw");
+  ASSERT_TRUE(drive.Set("bus", "virtual:profile_params").ok());
+  ASSERT_TRUE(drive.Set("node_id", "3").ok());
+  ASSERT_TRUE(drive.Set("encoder_lines", "500").ok());
+  ASSERT_TRUE(drive.Set("gear_ratio", "3.7").ok());
+  ASSERT_TRUE(drive.Set("mode", "profile_position").ok());
+  ASSERT_TRUE(drive.Set("profile_velocity", "4e6").ok());
+  const auto check = [&] { return drive.component<Cia402Drive>().CheckParameters().message(); };
+  EXPECT_EQ(check(),
+            "profile_velocity 4e+06 deg/s does not fit 0x6081 (UNSIGNED32) in the drive's units: "
+            "at most 3.18824e+06 deg/s with encoder_lines 500, gear_ratio 3.7, slow_loop_ms 1");
+  ASSERT_TRUE(drive.Set("profile_velocity", "30").ok());
+  ASSERT_TRUE(drive.Set("profile_deceleration", "0.0001").ok());
+  EXPECT_EQ(check(),
+            "profile_deceleration 0.0001 deg/s^2 is 0 in the drive's units (0x6084: 1 unit is "
+            "0.742319 deg/s^2 here), and the drive would not move; at least 0.37116 deg/s^2");
+  // Outside the profile modes the values are not used, so not refused.
+  ASSERT_TRUE(drive.Set("mode", "csp").ok());
+  EXPECT_TRUE(drive.component<Cia402Drive>().CheckParameters().ok());
+  ASSERT_TRUE(drive.Set("mode", "profile_velocity").ok());
+  EXPECT_THAT(check(), ::testing::StartsWith("profile_deceleration 0.0001 deg/s^2 is 0"));
+  ASSERT_TRUE(drive.Set("profile_deceleration", "100").ok());
+  ASSERT_TRUE(drive.Set("profile_velocity", "4e6").ok());
+  EXPECT_TRUE(drive.component<Cia402Drive>().CheckParameters().ok())
+      << "profile velocity is profile position's only";
+  EXPECT_FALSE(drive.Set("profile_acceleration", "-1").ok()) << "the declared range";
+}
+
+// ---- auto_enable and the enable input. ----
+
+TEST_F(DriveTest, AutoEnableEnablesOnceWhenTheEnableInputHasSaidNothing) {
+  SetUpBus("auto_enable_alone");
+  ASSERT_TRUE(drive_.Set("auto_enable", "true").ok());
+  Start();
+  ASSERT_GE(CycleUntil([&] { return Phase() == msg::CIA402_PHASE_OPERATING; }), 0);
+  // A later false on enable disables, as always; a rising edge enables again.
+  Enable(false);
+  ASSERT_GE(CycleUntil([&] { return Phase() == msg::CIA402_PHASE_READY; }), 0);
+  Enable(true);
+  ASSERT_GE(CycleUntil([&] { return Phase() == msg::CIA402_PHASE_OPERATING; }), 0);
+}
+
+TEST_F(DriveTest, AnEnableInputHoldingFalseWinsOverAutoEnable) {
+  SetUpBus("auto_enable_held");
+  ASSERT_TRUE(drive_.Set("auto_enable", "true").ok());
+  Start();
+  Enable(false);  // before the bring-up ends: an operator holds the drive
+  BringUp();
+  for (int i = 0; i < 20; ++i) Cycle();
+  EXPECT_EQ(Phase(), msg::CIA402_PHASE_READY);
+  EXPECT_EQ(node_->machine().state(), DriveState::kSwitchedOn);
+  Enable(true);
+  ASSERT_GE(CycleUntil([&] { return Phase() == msg::CIA402_PHASE_OPERATING; }), 0);
+}
+
+// Leaving Quick stop active for Switched on must not pass through Operation enabled (16, then
+// 5): for a cycle the drive would follow a target without an enable.
+TEST_F(SafetyTest, AFaultResetFromQuickStopGoesBySwitchOnDisabledNeverOperationEnabled) {
+  SetUpBus("reset_path");
+  Start();
+  EnableAndOperate();
+  node_->bus().Send(can::Frame::Standard(0x083, {0x11, 0x86, 0x21, 0, 0, 0, 0, 0}), now_ - kCycle);
+  ExpectSafeWithin(SecondsToNs(0.05), msg::CIA402_FAULT_EMCY);
+  ASSERT_EQ(node_->machine().state(), DriveState::kQuickStopActive);
+  FaultReset();
+  bool disabled_on_the_way = false;
+  const TimeNs took = CycleUntil([&] {
+    EXPECT_NE(node_->machine().state(), DriveState::kOperationEnabled);
+    disabled_on_the_way |= node_->machine().state() == DriveState::kSwitchOnDisabled;
+    return Phase() == msg::CIA402_PHASE_READY;
+  });
+  ASSERT_GE(took, 0);
+  EXPECT_TRUE(disabled_on_the_way);
+  EXPECT_EQ(node_->machine().state(), DriveState::kSwitchedOn);
+}
+
+TEST_F(DriveTest, StepAllocatesNothingThroughProfilePositionHandshakes) {
+  SetUpBus("pp_alloc");
+  ASSERT_TRUE(drive_.Set("mode", "profile_position").ok());
+  ASSERT_TRUE(drive_.Set("command_timeout_ms", "0").ok());
+  Start();
+  EnableAndOperate();
+  std::uint64_t allocations = 0;
+  int setpoints = 0;
+  for (int i = 0; i < 200; ++i) {
+    if (i % 10 == 0) Target(i);
+    master_.Step(now_);
+    drive_.SetTime(now_);
+    drive_.Feed(drive().sync(), master_.Latest(master().sync()));
+    {
+      const plexus::testing::AllocationScope scope;
+      drive_.Step(now_);
+      allocations += scope.allocations();
+    }
+    node_->Respond(now_);
+    if (node_->last_controlword() & 0x0010) ++setpoints;
+    now_ += kCycle;
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_GE(setpoints, 20) << "bit 4 high in at least one cycle of each of the 20 handshakes";
+  EXPECT_EQ(Phase(), msg::CIA402_PHASE_OPERATING);
+}
+
 TEST_F(DriveTest, StepAllocatesNothingWhileOperating) {
   SetUpBus("alloc");
   Start();

@@ -69,6 +69,11 @@ class ScriptedNode {
   void set_position(std::int32_t increments) { position_ = increments; }
   void set_velocity(std::int32_t units) { velocity_ = units; }
   void set_beating(bool beating) { beating_ = beating; }
+  // Bits ORed into every statusword sent (target reached 0x0400, ...).
+  void set_statusword_bits(std::uint16_t bits) { statusword_bits_ = bits; }
+  // Statusword bit 12 (set-point acknowledge) follows controlword bit 4 of the last RPDO, as a
+  // profile position drive's handshake does; off: bit 12 never shows.
+  void set_acknowledge_setpoints(bool acknowledge) { acknowledge_setpoints_ = acknowledge; }
   // The next `count` SDO requests go unanswered (a node too busy, a lost frame).
   void IgnoreSdoRequests(int count) { ignore_sdo_ = count; }
   std::uint16_t last_controlword() const { return controlword_; }
@@ -162,7 +167,8 @@ class ScriptedNode {
     for (const PdoMappingEntry& entry : map->entries()) {
       switch (entry.index) {
         case kStatuswordIndex:
-          values.push_back(machine_.statusword() | statusword::kVoltageEnabled);
+          values.push_back(machine_.statusword() | statusword::kVoltageEnabled | statusword_bits_ |
+                           (acknowledge_setpoints_ && (controlword_ & 0x0010) ? 0x1000 : 0));
           break;
         case kModesOfOperationDisplayIndex:
           values.push_back(objects_[{kModesOfOperationDisplayIndex, 0}]);
@@ -226,6 +232,8 @@ class ScriptedNode {
   std::int32_t velocity_ = 0;
   std::uint16_t controlword_ = 0;
   std::int32_t target_ = 0;
+  std::uint16_t statusword_bits_ = 0;
+  bool acknowledge_setpoints_ = true;
   int ignore_sdo_ = 0;
   int sdo_requests_ = 0;
   int rpdos_ = 0;

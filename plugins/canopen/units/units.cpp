@@ -17,6 +17,12 @@ std::int32_t RoundToInt32(double value) {
   return static_cast<std::int32_t>(std::llround(std::fmin(std::fmax(value, kMin), kMax)));
 }
 
+std::uint32_t RoundToUnsigned32(double value) {
+  constexpr double kMax = std::numeric_limits<std::uint32_t>::max();
+  if (!(value == value)) return 0;  // NaN
+  return static_cast<std::uint32_t>(std::llround(std::fmin(std::fmax(value, 0.0), kMax)));
+}
+
 }  // namespace
 
 DriveUnits::DriveUnits(const UnitOptions& options)
@@ -47,6 +53,22 @@ std::int32_t DriveUnits::VelocityToDrive(double degrees_per_second) const {
 
 double DriveUnits::DegreesPerSecondSquared(std::int64_t acceleration) const {
   return static_cast<double>(acceleration) / acceleration_per_deg_s2_;
+}
+
+std::uint32_t DriveUnits::ProfileVelocityToDrive(double degrees_per_second) const {
+  return RoundToUnsigned32(degrees_per_second * velocity_per_deg_s_);
+}
+
+std::uint32_t DriveUnits::AccelerationToDrive(double degrees_per_second_squared) const {
+  return RoundToUnsigned32(degrees_per_second_squared * acceleration_per_deg_s2_);
+}
+
+double DriveUnits::MaxProfileVelocity() const {
+  return std::numeric_limits<std::uint32_t>::max() / velocity_per_deg_s_;
+}
+
+double DriveUnits::MaxProfileAcceleration() const {
+  return std::numeric_limits<std::uint32_t>::max() / acceleration_per_deg_s2_;
 }
 
 }  // namespace plexus::canopen

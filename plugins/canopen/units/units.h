@@ -20,6 +20,7 @@
 //                     .velocity = VelocityUnit::kIposFixedPoint});
 //   units.Degrees(7400) == 360.0;  units.VelocityToDrive(60.0) == 80828 (10 rpm at the output)
 //   units.VelocityToDrive(10 * kDegreesPerSecondPerRpm) == 80828
+//   units.AccelerationToDrive(1000.0) == 1347  (1000 deg/s^2: 0.0206 increments per sample^2)
 #pragma once
 
 #include <cstdint>
@@ -52,6 +53,13 @@ class DriveUnits {
   std::int32_t VelocityToDrive(double degrees_per_second) const;
   // Profile acceleration and deceleration (0x6083, 0x6084) in deg/s^2.
   double DegreesPerSecondSquared(std::int64_t acceleration) const;
+  // Profile velocity (0x6081) and acceleration/deceleration (0x6083, 0x6084), all UNSIGNED32:
+  // rounded to the nearest unit, saturated to 0..0xFFFFFFFF. The Max* values are the largest
+  // that fit, for a configuration check to refuse a parameter before it is saturated.
+  std::uint32_t ProfileVelocityToDrive(double degrees_per_second) const;
+  std::uint32_t AccelerationToDrive(double degrees_per_second_squared) const;
+  double MaxProfileVelocity() const;      // deg/s
+  double MaxProfileAcceleration() const;  // deg/s^2
 
   double increments_per_degree() const { return increments_per_degree_; }
   // Drive velocity units per deg/s.

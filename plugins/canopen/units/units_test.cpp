@@ -48,6 +48,28 @@ TEST(DriveUnits, IposAccelerationIsIncrementsPerSampleSquaredInSixteenDotSixteen
   EXPECT_NEAR(generic.DegreesPerSecondSquared(7400), 360.0, 1e-9);
 }
 
+TEST(DriveUnits, ProfileVelocityAndAccelerationRoundTripInTheirUnsigned32Objects) {
+  const DriveUnits units({.encoder_lines = 500, .gear_ratio = 3.7, .slow_loop_s = 0.001});
+  // 1000 deg/s^2 = 20555.6 increments/s^2 = 0.0205556 increments per sample^2, in 16.16.
+  EXPECT_EQ(units.AccelerationToDrive(1000.0), std::lround(1000 * 7400.0 / 360 * 1e-6 * 65536));
+  EXPECT_NEAR(units.DegreesPerSecondSquared(units.AccelerationToDrive(1000.0)), 1000.0, 1.0);
+  // Profile velocity has the units of 0x60FF, unsigned.
+  EXPECT_EQ(units.ProfileVelocityToDrive(60.0), 80828u);
+  EXPECT_EQ(units.ProfileVelocityToDrive(-60.0), 0u) << "no negative speed limit";
+}
+
+TEST(DriveUnits, ProfileValuesSaturateAtTheLargestThatFitsTheirThirtyTwoBits) {
+  const DriveUnits units({.encoder_lines = 500, .gear_ratio = 3.7, .slow_loop_s = 0.001});
+  EXPECT_EQ(units.ProfileVelocityToDrive(units.MaxProfileVelocity()), 0xFFFFFFFFu);
+  EXPECT_EQ(units.ProfileVelocityToDrive(2 * units.MaxProfileVelocity()), 0xFFFFFFFFu);
+  EXPECT_LT(units.ProfileVelocityToDrive(0.999 * units.MaxProfileVelocity()), 0xFFFFFFFFu);
+  EXPECT_EQ(units.AccelerationToDrive(units.MaxProfileAcceleration()), 0xFFFFFFFFu);
+  EXPECT_LT(units.AccelerationToDrive(0.999 * units.MaxProfileAcceleration()), 0xFFFFFFFFu);
+  // A 2 ms slow loop: the same acceleration is 4 times the units (per sample squared).
+  const DriveUnits slow({.encoder_lines = 500, .gear_ratio = 3.7, .slow_loop_s = 0.002});
+  EXPECT_NEAR(slow.MaxProfileAcceleration(), units.MaxProfileAcceleration() / 4, 1.0);
+}
+
 TEST(DriveUnits, GenericVelocityIsIncrementsPerSecond) {
   const DriveUnits units(
       {.encoder_lines = 500, .gear_ratio = 3.7, .velocity = VelocityUnit::kIncrementsPerSecond});
