@@ -82,6 +82,13 @@ plexus_stack_must_fail(configs/canopen/sdo_retry.test.xml one_retry --set drive1
 plexus_stack_must_fail(configs/canopen/bus_off.test.xml no_restart --set master.restart_after_ms=0)
 plexus_stack_must_fail(configs/canopen/emcy_during_motion.test.xml quick_stop_disables
   --set drive3.quick_stop_option=disable_drive)
+set(canopen_pp configs/canopen/profile_position.test.xml)
+plexus_stack_must_fail(${canopen_pp} slower_profile --set drive1.profile_velocity=18)
+plexus_stack_must_fail(${canopen_pp} half_acceleration --set drive1.profile_acceleration=20)
+plexus_stack_must_fail(${canopen_pp} default_encoder_lines --set drive1.encoder_lines=2000)
+set(canopen_pv configs/canopen/profile_velocity.test.xml)
+plexus_stack_must_fail(${canopen_pv} half_acceleration --set drive1.profile_acceleration=20)
+plexus_stack_must_fail(${canopen_pv} slow_loop_2_ms --set drive1.slow_loop_ms=2)
 # The CANopen graphs without a test file of their own must pass the graph check: the UDP graph
 # (run by tests/cli/canopen_udp_test.cpp) and the hardware graph (no hardware here).
 foreach(graph three_drives_udp neck_hardware)

@@ -7,7 +7,8 @@
      generation counts up and each drive verifies its node from the NMT reset on (phase 1,
      bringing up), then waits in Switched on (phase 3, ready) with its target the actual
      position: auto_enable never acts after a safety reaction. The test enables them at 6 s
-     (a rising edge of canopen_demo/enable, which it holds low until then).
+     (a rising edge of canopen_demo/enable, its first sample: a false before it would also keep
+     auto_enable from enabling the drives after their first bring-up).
      No motion: from 4.4 s (the position loop has closed its following error onto the latched
      target: it decays as e^(-zeta omega_n t), zeta omega_n = a / 2 = 27.4 /s, e^(-11) of the
      0.9 deg lag by then) until the enable at 6 s,
@@ -23,7 +24,6 @@
   <remove component="recorder"/>
   <set param="master.bus" value="virtual:canopen_demo?bus_off_at=4"/>
   <drive topic="canopen_demo/enable" field="value" rate="100">
-    <value at="0" value="0"/>
     <value at="6" value="1"/>
   </drive>
 

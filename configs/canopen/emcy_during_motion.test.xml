@@ -7,17 +7,17 @@
      latched at SYNC, one for the TPDO that reports it; measured 40 ms), and the motor stands
      still on the ramp's end (below 0.01 rpm at the output within 0.3 s; measured 0.13 s) until
      the test resets the fault at 6 s (a rising edge of canopen_demo/fault_reset): the drive then
-     waits in Switched on (phase 3), still again from 6.1 s (leaving Quick stop active, the motor
-     moves 0.01 deg, a fifth of an increment, towards the whole-increment target), until the rising edge of canopen_demo/enable at 6.5 s, and
-     then follows its trajectory again. The test holds enable low, so auto_enable is what
-     enabled the drives after their bring-up; the other two drives never fault.
+     waits in Switched on (phase 3), still from the reset on (it leaves Quick stop active by
+     Switch on disabled, never through Operation enabled), until the rising edge of
+     canopen_demo/enable at 6.5 s, and then follows its trajectory again. That edge is enable's
+     first sample, so auto_enable is what enabled the drives after their bring-up (a false
+     before it would have held them); the other two drives never fault.
      tests/CMakeLists.txt runs it with quick_stop_option = disable_drive (the neck would fall),
      and it must fail. -->
 <test name="canopen_emcy_during_motion" graph="three_drives_sim.xml" duration="8">
   <remove component="recorder"/>
   <set param="sim3.emcy_at" value="5"/>
   <drive topic="canopen_demo/enable" field="value" rate="100">
-    <value at="0" value="0"/>
     <value at="6.5" value="1"/>
   </drive>
   <drive topic="canopen_demo/fault_reset" field="value" rate="100">
@@ -39,7 +39,7 @@
   <expect_value topic="drive3/status" field="fault_reason" at="6.4" equals="0" tolerance="0"/>
   <expect_value topic="drive3/status" field="phase" at="6.4" equals="3" tolerance="0"/>
   <expect_settles topic="sim3/true_velocity_rpm" field="value" target="0" band="0.01" within="0"
-                  from="6.1" to="6.5"/>
+                  from="6" to="6.5"/>
   <expect_settles topic="drive3/status" field="phase" target="4" band="0" within="0.1"
                   from="6.5"/>
   <expect_error topic="sim3/true_position_deg" field="value" reference_topic="drive3/target_deg"

@@ -602,6 +602,9 @@ void SimulatedIpos::ApplyRpdo(const Pdo& pdo, const can::Frame& frame, TimeNs no
   std::array<std::uint64_t, canopen::kMaxPdoMappingEntries> values{};
   const std::span<const canopen::PdoMappingEntry> entries = pdo.map.entries();
   if (!pdo.map.Unpack(frame, std::span(values.data(), entries.size()))) return;
+  // The whole PDO is stored before any write acts: a controlword's new set-point (bit 4) takes
+  // the target position of its own frame, whichever comes first in the map.
+  std::array<bool, canopen::kMaxPdoMappingEntries> stored{};
   for (std::size_t i = 0; i < entries.size(); ++i) {
     const canopen::ObjectEntry* object = dictionary_.Find(entries[i].index, entries[i].subindex);
     if (object == nullptr) continue;
@@ -618,7 +621,10 @@ void SimulatedIpos::ApplyRpdo(const Pdo& pdo, const can::Frame& frame, TimeNs no
       continue;
     }
     Set(entries[i].index, entries[i].subindex, value);
-    OnWritten(entries[i].index, entries[i].subindex, now);
+    stored[i] = true;
+  }
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    if (stored[i]) OnWritten(entries[i].index, entries[i].subindex, now);
   }
 }
 

@@ -448,6 +448,38 @@ TEST(SimulatedIposStateMachineTest, ProfilePositionReachesTheSetPointAndSaysSo) 
   EXPECT_TRUE(StatuswordOf(drive) & canopen::statusword::kTargetReached);
 }
 
+// The master's handshake in one RPDO (RPDO3's default map: 0x6040, then 0x607A): bit 4's rising
+// edge takes the target of its own frame, bit 12 shows while bit 4 is high and falls with it.
+TEST(SimulatedIposStateMachineTest, ANewSetpointTakesTheTargetOfItsOwnRpdo) {
+  SimulatedIpos drive({});
+  TimeNs t = 0;
+  drive.PowerOn(t);
+  drive.Handle(Write8(0x6060, 0, 1), t += kMs);
+  const canopen::DriveUnits& units = drive.units();
+  drive.Handle(Write32(0x6081, 0, units.ProfileVelocityToDrive(60)), t += kMs);
+  drive.Handle(Write32(0x6083, 0, units.AccelerationToDrive(200)), t += kMs);
+  drive.Handle(Write32(0x6084, 0, units.AccelerationToDrive(200)), t += kMs);
+  drive.Handle(Nmt(0x01), t += kMs);
+  for (std::uint16_t word : {0x06, 0x07, 0x0F}) drive.Handle(Controlword(word), t += kMs);
+  ASSERT_EQ(drive.drive_state(), DriveState::kOperationEnabled);
+  const auto rpdo3 = [](std::uint16_t controlword, std::int32_t target) {
+    const auto u = static_cast<std::uint32_t>(target);
+    return Frame::Standard(
+        0x401, {static_cast<std::uint8_t>(controlword), static_cast<std::uint8_t>(controlword >> 8),
+                static_cast<std::uint8_t>(u), static_cast<std::uint8_t>(u >> 8),
+                static_cast<std::uint8_t>(u >> 16), static_cast<std::uint8_t>(u >> 24)});
+  };
+  drive.Handle(rpdo3(0x3F, units.PositionToDrive(30)), t += kMs);  // bits 4 and 5
+  EXPECT_TRUE(StatuswordOf(drive) & 0x1000);
+  drive.Advance(t += 10 * kMs);
+  EXPECT_TRUE(StatuswordOf(drive) & 0x1000) << "held while bit 4 is";
+  drive.Handle(rpdo3(0x0F, units.PositionToDrive(30)), t += kMs);
+  EXPECT_FALSE(StatuswordOf(drive) & 0x1000);
+  drive.Advance(t += 2000 * kMs);
+  EXPECT_NEAR(drive.position_deg(), 30.0, 0.05) << "the set-point of the frame with bit 4";
+  EXPECT_TRUE(StatuswordOf(drive) & canopen::statusword::kTargetReached);
+}
+
 // The actual values live outside the dictionary between two reads: an SDO upload, an
 // event-driven TPDO and dictionary() must all show those of the last slow-loop sample.
 TEST(SimulatedIposPdoTest, SdoAndTpdoReadTheActualValuesOfTheLastSample) {
