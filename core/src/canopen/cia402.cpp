@@ -269,6 +269,9 @@ std::optional<DriveCommand> NextCommand(DriveState current, DriveState target,
       const auto command = static_cast<DriveCommand>(c);
       const std::optional<DriveTransition> transition = CommandedTransition(state, command, option);
       if (!transition || seen[static_cast<std::size_t>(transition->to)]) continue;
+      // Never by way of Operation enabled: there the drive follows its target, so a path through
+      // it (Quick stop active to Switched on by 16 then 5) would move the motor unasked.
+      if (transition->to == S::kOperationEnabled && target != S::kOperationEnabled) continue;
       const auto to = static_cast<std::size_t>(transition->to);
       seen[to] = true;
       first[to] = state == current ? command : first[static_cast<std::size_t>(state)];

@@ -753,13 +753,9 @@ void Cia402Drive::StepStateMachine(TimeNs now) {
     if (!pending) pending_command_.reset();
   }
   if (!pending_command_) {
-    std::optional<DriveCommand> next = NextCommand(*state, target, quick_stop_option_);
-    // The shortest way from Quick stop active to Switched on is through Operation enabled (16,
-    // then 5), where the drive would follow a target without an enable (and creep to the
-    // whole-increment hold position): by Switch on disabled instead (12, 2, 3).
-    if (next == DriveCommand::kEnableOperation && target != DriveState::kOperationEnabled) {
-      next = DriveCommand::kDisableVoltage;
-    }
+    // From Quick stop active to Switched on by Switch on disabled (12, 2, 3), not through
+    // Operation enabled, where the drive would creep to the whole-increment hold position.
+    const std::optional<DriveCommand> next = NextCommand(*state, target, quick_stop_option_);
     if (next) {
       // Hold where the drive is while enabling, so that Operation enabled does not jump.
       if (*next == DriveCommand::kEnableOperation) {

@@ -279,5 +279,27 @@ TEST(Master, FaultResetSendsTheEdge) {
             C::kDisableVoltage);
 }
 
+TEST(Master, NoPathPassesOperationEnabledUnlessItEndsThere) {
+  // Quick stop active to Switched on: 16 then 5 would be shorter, but enables motion on the way.
+  EXPECT_EQ(NextCommand(S::kQuickStopActive, S::kSwitchedOn, kHoldPositionQuickStop),
+            C::kDisableVoltage);
+  EXPECT_EQ(NextCommand(S::kQuickStopActive, S::kOperationEnabled, kHoldPositionQuickStop),
+            C::kEnableOperation);
+  for (int from = 0; from < static_cast<int>(kDriveStateCount); ++from) {
+    for (int to = 0; to < static_cast<int>(kDriveStateCount); ++to) {
+      const auto target = static_cast<S>(to);
+      if (target == S::kOperationEnabled) continue;
+      const std::optional<C> command =
+          NextCommand(static_cast<S>(from), target, kHoldPositionQuickStop);
+      if (!command) continue;
+      const std::optional<DriveTransition> transition =
+          CommandedTransition(static_cast<S>(from), *command, kHoldPositionQuickStop);
+      ASSERT_TRUE(transition.has_value());
+      EXPECT_NE(transition->to, S::kOperationEnabled)
+          << DriveStateName(static_cast<S>(from)) << " to " << DriveStateName(target);
+    }
+  }
+}
+
 }  // namespace
 }  // namespace plexus::canopen

@@ -150,8 +150,9 @@ std::optional<DriveTransition> CommandedTransition(DriveState from, DriveCommand
                                                    QuickStopOption option);
 
 // The command that takes a drive in `current` one transition closer to `target` (the shortest
-// way through the table), or nullopt when `current` is `target` or the drive must move by
-// itself (Not ready to switch on, Fault reaction active).
+// way through the table that passes Operation enabled only to end there), or nullopt when
+// `current` is `target` or the drive must move by itself (Not ready to switch on, Fault reaction
+// active).
 std::optional<DriveCommand> NextCommand(DriveState current, DriveState target,
                                         QuickStopOption option);
 // NextCommand's controlword, built on `previous`: for a fault reset whose previous controlword
