@@ -12,7 +12,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-all_targets=(graph_loader test_file mcap_reader cdr_decoder idl_parser value_text rig_protocol)
+all_targets=(graph_loader test_file mcap_reader cdr_decoder idl_parser value_text rig_protocol
+             candump_line cannelloni canopen_describe sdo_server sdo_client ipos_sim)
 seconds=60
 parallel=1
 out=build-fuzz/run
@@ -38,7 +39,9 @@ done
 
 # Inputs longer than this are not generated: each format's largest useful input, with room.
 declare -A max_len=([graph_loader]=16384 [test_file]=16384 [mcap_reader]=65536
-                    [cdr_decoder]=8192 [idl_parser]=16384 [value_text]=8192 [rig_protocol]=4096)
+                    [cdr_decoder]=8192 [idl_parser]=16384 [value_text]=8192 [rig_protocol]=4096
+                    [candump_line]=8192 [cannelloni]=2048 [canopen_describe]=4096 [sdo_server]=4096
+                    [sdo_client]=4096 [ipos_sim]=2048)
 
 ./scripts/install-deps.sh
 missing=()
@@ -67,6 +70,7 @@ repository_seeds() {
     graph_loader) find configs tests bench examples -name '*.xml' ! -name '*.test.xml' ;;
     test_file) find configs tests -name '*.test.xml' ;;
     idl_parser) find idl tests bench examples plugins -name '*.idl' ;;
+    candump_line) find plugins tests configs -name '*.log' ;;
   esac
 }
 

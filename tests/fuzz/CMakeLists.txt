@@ -16,21 +16,30 @@ target_link_libraries(plexus_fuzz_support PUBLIC plexus_fuzz_layers)
 target_compile_definitions(plexus_fuzz_support PUBLIC PLEXUS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 target_include_directories(plexus_fuzz_support PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 
+# The CAN backends' own headers (core/src/can: candump_format.h, cannelloni_bus.h), as the CAN
+# tests see them.
+set(PLEXUS_FUZZ_CAN_VIEW "${CMAKE_BINARY_DIR}/core/layer_views/plexus_can")
+
 function(plexus_fuzz_target name)
   cmake_parse_arguments(ARG "" "" "LIBRARIES" ${ARGN})
+  set(executables)
   if(PLEXUS_FUZZ)
     add_executable(${name}_fuzz ${name}_fuzz.cpp)
-    target_link_libraries(${name}_fuzz PRIVATE plexus_fuzz_support ${ARG_LIBRARIES})
     target_link_options(${name}_fuzz PRIVATE -fsanitize=fuzzer)
+    list(APPEND executables ${name}_fuzz)
   endif()
   if(PLEXUS_BUILD_TESTS)
     add_executable(${name}_fuzz_replay ${name}_fuzz.cpp corpus_main.cpp)
-    target_link_libraries(${name}_fuzz_replay PRIVATE plexus_fuzz_support ${ARG_LIBRARIES})
+    list(APPEND executables ${name}_fuzz_replay)
     add_test(NAME fuzz/${name}
              COMMAND ${name}_fuzz_replay "${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name}"
                      "${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name}")
     set_tests_properties(fuzz/${name} PROPERTIES TIMEOUT 120)
   endif()
+  foreach(executable IN LISTS executables)
+    target_link_libraries(${executable} PRIVATE plexus_fuzz_support ${ARG_LIBRARIES})
+    target_include_directories(${executable} PRIVATE "${PLEXUS_FUZZ_CAN_VIEW}")
+  endforeach()
 endfunction()
 
 plexus_fuzz_target(graph_loader)
@@ -40,11 +49,20 @@ plexus_fuzz_target(cdr_decoder)
 plexus_fuzz_target(idl_parser)
 plexus_fuzz_target(value_text)
 plexus_fuzz_target(rig_protocol LIBRARIES plexus_pneunet_components)
+plexus_fuzz_target(candump_line LIBRARIES plexus_can)
+plexus_fuzz_target(cannelloni LIBRARIES plexus_can)
+plexus_fuzz_target(canopen_describe LIBRARIES plexus_canopen)
+plexus_fuzz_target(sdo_server LIBRARIES plexus_canopen)
+plexus_fuzz_target(sdo_client LIBRARIES plexus_canopen)
+plexus_fuzz_target(ipos_sim LIBRARIES plexus_canopen_ipos_sim)
 
 if(PLEXUS_FUZZ)
   add_executable(fuzz_seeds fuzz_seeds.cpp)
-  target_link_libraries(fuzz_seeds PRIVATE plexus_fuzz_support plexus_pneunet_components)
+  target_link_libraries(fuzz_seeds PRIVATE plexus_fuzz_support plexus_pneunet_components
+                        plexus_can plexus_canopen)
+  target_include_directories(fuzz_seeds PRIVATE "${PLEXUS_FUZZ_CAN_VIEW}")
   add_custom_target(plexus_fuzz_all DEPENDS fuzz_seeds graph_loader_fuzz test_file_fuzz
                     mcap_reader_fuzz cdr_decoder_fuzz idl_parser_fuzz value_text_fuzz
-                    rig_protocol_fuzz)
+                    rig_protocol_fuzz candump_line_fuzz cannelloni_fuzz canopen_describe_fuzz
+                    sdo_server_fuzz sdo_client_fuzz ipos_sim_fuzz)
 endif()

@@ -3,16 +3,24 @@
 // creates DIR/<target>/ for the targets whose inputs are binary or carry a type choice in their
 // first bytes: recordings made with the project's own McapWriter (whole, with many chunks, cut
 // short), CDR payloads and YAML/JSON texts of every repository type, and rig protocol streams
-// made with the protocol's encoder. The text formats' seeds (graphs, test files, IDL) are the
-// repository's files, which the script copies.
+// made with the protocol's encoder, and the repository's candump logs as the CAN and CANopen
+// targets read frames (frame streams, SDO client operations, cannelloni datagrams). The text
+// formats' seeds (graphs, test files, IDL, candump logs) are the repository's files, which the
+// script copies.
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <string>
 #include <vector>
 
+#include "can/candump_bus.h"
+#include "can/cannelloni_bus.h"
+#include "frame_stream.h"
 #include "fuzz_support.h"
 #include "monitor/mcap.h"
+#include "plexus/canopen/cob_id.h"
+#include "plexus/canopen/sdo.h"
 #include "pneunet/rig_driver/rig_protocol.h"
 #include "reflect/idl_parser.h"
 #include "reflect/idl_writer.h"
@@ -162,6 +170,101 @@ void WriteRigSeeds(const fs::path& dir) {
   seed("board_damaged", board, "$D,3,500*42\n$D,3,1001*00\n\r\r$D,x" + commands);
 }
 
+// The conversations of the CANopen plugin's golden files, each as every CAN target reads it.
+void WriteCanSeeds(const fs::path& dir) {
+  namespace can = plexus::can;
+  namespace cmd = plexus::canopen::sdo_command;
+  const fs::path source = PLEXUS_SOURCE_DIR;
+  std::vector<fs::path> logs;
+  for (const fs::path folder :
+       {source / "plugins/canopen/testdata", source / "plugins/canopen/ipos_sim/testdata"}) {
+    for (const auto& entry : fs::directory_iterator(folder)) {
+      if (entry.path().extension() == ".log") logs.push_back(entry.path());
+    }
+  }
+  std::sort(logs.begin(), logs.end());
+  const std::uint32_t request = plexus::canopen::CobId(plexus::canopen::Service::kSdoRequest, 1);
+  const std::uint32_t response = plexus::canopen::CobId(plexus::canopen::Service::kSdoResponse, 1);
+  for (const fs::path& log : logs) {
+    const std::vector<can::CandumpLine> lines = Check(can::ReadCandumpFile(log.string()));
+    const std::string name =
+        log.parent_path().parent_path().filename().string() + "_" + log.stem().string();
+    Bytes all{0};      // canopen_describe: byte 0 chooses no PDO map
+    Bytes timed;       // sdo_server: 1 ms steps
+    Bytes to_drive;    // ipos_sim: what the master said, 1 ms steps
+    Bytes operations;  // sdo_client
+    plexus::TimeNs last = lines.empty() ? 0 : lines.front().timestamp_ns;
+    plexus::TimeNs last_to_drive = last;
+    for (const can::CandumpLine& line : lines) {
+      const can::Frame& frame = line.frame;
+      plexus::fuzz::AppendStreamFrame(frame, 0, all);
+      plexus::fuzz::AppendStreamFrame(frame, (line.timestamp_ns - last) / 1'000'000, timed);
+      if (line.direction != can::Direction::kReceived) {
+        plexus::fuzz::AppendStreamFrame(frame, (line.timestamp_ns - last_to_drive) / 1'000'000,
+                                        to_drive);
+        last_to_drive = line.timestamp_ns;
+      }
+      if (const plexus::TimeNs ms = (line.timestamp_ns - last) / 1'000'000; ms > 0) {
+        operations.insert(operations.end(),
+                          {3, static_cast<std::uint8_t>(std::min<plexus::TimeNs>(ms, 255))});
+      }
+      last = line.timestamp_ns;
+      if (frame.extended || frame.remote || frame.dlc != 8) continue;
+      const std::uint8_t byte0 = frame.data[0];
+      if (frame.id == response) {
+        operations.push_back(2 | 8 << 4);
+        operations.insert(operations.end(), frame.data.begin(), frame.data.end());
+      } else if (frame.id == request && cmd::Specifier(byte0) == cmd::kInitiateUpload) {
+        operations.insert(operations.end(), {0, frame.data[1], frame.data[2], frame.data[3]});
+      } else if (frame.id == request && cmd::Specifier(byte0) == cmd::kInitiateDownload) {
+        const std::size_t size =
+            byte0 & cmd::kExpeditedBit
+                ? (byte0 & cmd::kSizeBit ? 4 - (byte0 >> 2 & 3) : 4)
+                : std::min<std::size_t>(plexus::canopen::SdoPayload(frame), 255);
+        operations.insert(operations.end(), {1, frame.data[1], frame.data[2], frame.data[3],
+                                             static_cast<std::uint8_t>(size)});
+        for (std::size_t i = 0; i < size; ++i) {
+          operations.push_back(i < 4 ? frame.data[4 + i] : static_cast<std::uint8_t>('a' + i % 26));
+        }
+      }
+    }
+    WriteSeed(dir / "canopen_describe" / name, all);
+    WriteSeed(dir / "sdo_server" / name, timed);
+    WriteSeed(dir / "ipos_sim" / name, to_drive);
+    WriteSeed(dir / "sdo_client" / name, operations);
+
+    // cannelloni: the log's first frames in one datagram, and each of its first frames alone.
+    std::vector<std::uint8_t> buffer(1472);
+    can::cannelloni::DatagramWriter writer(buffer);
+    for (std::size_t i = 0; i < lines.size() && writer.Append(lines[i].frame); ++i) {
+    }
+    const auto datagram = writer.Finish(static_cast<std::uint8_t>(lines.size()));
+    WriteSeed(dir / "cannelloni" / name, Bytes(datagram.begin(), datagram.end()));
+  }
+  // TPDO1 of node 1 mapped as the drive maps it: statusword, position actual.
+  Bytes mapped = {2, 2, 0x41, 0x60, 0, 16, 0x64, 0x60, 0, 32, 0x81, 0x01};
+  can::Frame tpdo = can::Frame::Standard(0x181, {0x37, 0x06, 0x00, 0x10, 0x00, 0x00});
+  plexus::fuzz::AppendStreamFrame(tpdo, 0, mapped);
+  WriteSeed(dir / "canopen_describe" / "mapped_tpdo1", mapped);
+
+  // Frames of each kind the tunnel carries: extended, remote, error, and a CAN FD one.
+  std::vector<std::uint8_t> buffer(1472);
+  can::cannelloni::DatagramWriter writer(buffer);
+  can::Frame extended = can::Frame::Standard(0x1234, {1, 2, 3});
+  extended.extended = true;
+  extended.id = 0x1F334455;
+  can::Frame remote = can::Frame::Standard(0x701, {});
+  remote.remote = true;
+  remote.dlc = 1;
+  can::Frame error = can::Frame::Standard(can::error_class::kController, {0, 0x10});
+  error.error = true;
+  for (const can::Frame& frame : {extended, remote, error}) writer.Append(frame);
+  const auto kinds = writer.Finish(200);
+  WriteSeed(dir / "cannelloni" / "kinds", Bytes(kinds.begin(), kinds.end()));
+  WriteSeed(dir / "cannelloni" / "fd_frame",
+            {2, 0, 9, 0, 1, 0, 0, 1, 0x23, 0x80 | 12, 0x04, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12});
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -174,5 +277,6 @@ int main(int argc, char** argv) {
   WriteCdrSeeds(dir / "cdr_decoder");
   WriteValueTextSeeds(dir / "value_text");
   WriteRigSeeds(dir / "rig_protocol");
+  WriteCanSeeds(dir);
   return 0;
 }

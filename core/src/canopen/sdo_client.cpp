@@ -295,8 +295,9 @@ std::optional<can::Frame> SdoClient::NextFrame(TimeNs now) {
   }
   if (!active_ && outbox_.size() == 0 && !results_.full()) {
     if (std::optional<SdoRequest> request = requests_.Pop()) {
-      active_.emplace();
-      active_->result.request = *request;
+      // Not emplace(): clang 14 (the fuzz build) takes a nested struct with member initializers
+      // as not default-constructible inside its enclosing class.
+      active_ = Transfer{.result = {.request = *request}};
       StartAttempt(now);
     }
   }
