@@ -54,7 +54,7 @@ plexus_fuzz_target(cannelloni LIBRARIES plexus_can)
 plexus_fuzz_target(canopen_describe LIBRARIES plexus_canopen)
 plexus_fuzz_target(sdo_server LIBRARIES plexus_canopen)
 plexus_fuzz_target(sdo_client LIBRARIES plexus_canopen)
-plexus_fuzz_target(ipos_sim LIBRARIES plexus_canopen_ipos_sim)
+plexus_fuzz_target(ipos_sim LIBRARIES plexus_canopen_ipos_sim plexus_can)
 
 if(PLEXUS_FUZZ)
   add_executable(fuzz_seeds fuzz_seeds.cpp)

@@ -6,9 +6,11 @@
 // frame is counted per kind, the last one kept with a text naming the node; the motor's
 // position and velocity stay finite numbers, whatever the dictionary was written with.
 #include <cmath>
+#include <cstdio>
 #include <numeric>
 #include <string>
 
+#include "can/candump_format.h"
 #include "canopen/ipos_sim/simulated_ipos.h"
 #include "frame_stream.h"
 #include "fuzz_support.h"
@@ -24,7 +26,12 @@ constexpr plexus::TimeNs kUnitNs = 1'000'000;
 
 void DrainOutputs(SimulatedIpos& drive) {
   while (std::optional<can::Frame> out = drive.NextOutput()) {
-    if (!out->Valid() || out->error) Broken("the drive sends an invalid frame");
+    if (!out->Valid() || out->error) {
+      char id[16];
+      std::snprintf(id, sizeof id, "0x%X", out->id);
+      Broken("the drive sends an invalid frame: " + can::FormatCansendFrame(*out) + " (id " + id +
+             (out->extended ? ", 29-bit)" : ", 11-bit)"));
+    }
     if (!out->extended && out->id == canopen::CobId(canopen::Service::kSdoResponse, 1) &&
         out->dlc != 8) {
       Broken("the drive sends an SDO response of DLC " + std::to_string(out->dlc));

@@ -250,6 +250,12 @@ std::uint32_t CheckCommunicationWrite(const ObjectDictionary& dictionary, std::u
   if (!current.ok()) return 0;
   const auto old_value = static_cast<std::uint32_t>(*current);
   const auto new_value = static_cast<std::uint32_t>(value);
+  // An 11-bit identifier has bits 11-28 clear (CiA 301 7.5.2.35): a device that took 0x00000FFF
+  // would send frames no controller can.
+  if ((new_value & comm::kExtendedBit) == 0 &&
+      (new_value & can::kMaxExtendedId) > can::kMaxStandardId) {
+    return sdo_abort::kInvalidValue;
+  }
   const bool stays_valid =
       (old_value & comm::kInvalidBit) == 0 && (new_value & comm::kInvalidBit) == 0;
   // A valid PDO's identifier may not change (CiA 301 7.5.2.35): invalidate it first.

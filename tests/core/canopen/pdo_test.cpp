@@ -209,5 +209,14 @@ TEST_F(PdoParameterWrites, FollowTheRulesOfCia301) {
   EXPECT_EQ(Check(0x6064, 0, 5), 0u) << "not a PDO parameter";
 }
 
+// Found by the fuzz target ipos_sim (tests/fuzz/regressions/ipos_sim): the
+// simulated drive took 0x1800:01 = 0x00000FFF and sent TPDOs on an 11-bit id above 0x7FF.
+TEST_F(PdoParameterWrites, AnElevenBitIdentifierAbove7FFIsRefused) {
+  EXPECT_EQ(Check(0x1801, 1, 0x80000FFF), sdo_abort::kInvalidValue) << "bits 11-28 set";
+  EXPECT_EQ(Check(0x1801, 1, 0x80000800), sdo_abort::kInvalidValue);
+  EXPECT_EQ(Check(0x1801, 1, 0x800007FF), 0u) << "the largest 11-bit identifier";
+  EXPECT_EQ(Check(0x1801, 1, 0xA0000FFF), 0u) << "29-bit, with bit 29";
+}
+
 }  // namespace
 }  // namespace plexus::canopen

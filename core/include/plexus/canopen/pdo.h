@@ -170,7 +170,8 @@ Status CheckPdoReadBack(NodeId node, const PdoConfig& config, const SdoWrite& ex
 // code to send, or 0 (also for any other object): mapping entries only while the PDO is invalid
 // and its count is 0 (0x06010000), of objects that exist (0x06020000) and may be mapped in that
 // direction with their length (0x06040041); a count whose entries exceed 64 bits (0x06040042);
-// a valid PDO's identifier not changed (0x06090030); no reserved transmission type (0x06090030).
+// a valid PDO's identifier not changed, an 11-bit identifier not above 0x7FF, no reserved
+// transmission type (each 0x06090030).
 std::uint32_t CheckPdoParameterWrite(const ObjectDictionary& dictionary, std::uint16_t index,
                                      std::uint8_t subindex, const SdoData& data);
 
