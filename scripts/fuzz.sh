@@ -112,7 +112,7 @@ wait
 
 artifacts() { find "$out/artifacts/$target" -name "$1-*" | wc -l; }
 failed=0
-printf '\n%-13s %8s %12s %8s %7s %6s %8s %5s %13s\n' target cpu_s executions exec/s crashes \
+printf '\n%-16s %8s %12s %8s %7s %6s %8s %5s %13s\n' target cpu_s executions exec/s crashes \
   leaks timeouts ooms corpus
 for target in "${targets[@]}"; do
   log="$out/logs/$target.log"
@@ -126,7 +126,7 @@ for target in "${targets[@]}"; do
   ((crashes + leaks + timeouts + ooms == 0)) || failed=1
   files=$(find "$out/corpus/$target" -type f | wc -l)
   kib=$(find "$out/corpus/$target" -type f -printf '%s\n' | awk '{ s += $1 } END { print int(s / 1024) }')
-  printf '%-13s %8.0f %12s %8s %7s %6s %8s %5s %13s\n' "$target" \
+  printf '%-16s %8.0f %12s %8s %7s %6s %8s %5s %13s\n' "$target" \
     "$(awk "BEGIN { print $user + $system }")" "$executions" "${rate:-0}" "$crashes" "$leaks" "$timeouts" \
     "$ooms" "$files (${kib} KiB)"
   if ((save_corpus)) && ((files)); then
