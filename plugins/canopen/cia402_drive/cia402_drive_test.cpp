@@ -51,13 +51,29 @@ class DriveTest : public ::testing::Test {
 
   // One SYNC cycle at `now`: the master, then the drive (triggered by the master's sync), then the
   // scripted node answers what it got.
-  void Cycle() {
-    master_.Step(now_);
+  // One SYNC cycle; what the master's and the drive's steps in it allocated.
+  struct Allocations {
+    std::uint64_t master = 0;
+    std::uint64_t drive = 0;
+  };
+  Allocations Cycle() {
+    Allocations counted;
+    master_.SetTime(now_);
+    {
+      const plexus::testing::AllocationScope scope;
+      master_.Step(now_);
+      counted.master = scope.allocations();
+    }
     drive_.SetTime(now_);
     drive_.Feed(drive().sync(), master_.Latest(master().sync()));
-    drive_.Step(now_);
+    {
+      const plexus::testing::AllocationScope scope;
+      drive_.Step(now_);
+      counted.drive = scope.allocations();
+    }
     node_->Respond(now_);
     now_ += kCycle;
+    return counted;
   }
   // Cycles until `done` or `limit` of graph time; the time it took, or -1.
   template <typename Done>
@@ -735,17 +751,8 @@ TEST_F(DriveTest, StepAllocatesNothingThroughProfilePositionHandshakes) {
   int setpoints = 0;
   for (int i = 0; i < 200; ++i) {
     if (i % 10 == 0) Target(i);
-    master_.Step(now_);
-    drive_.SetTime(now_);
-    drive_.Feed(drive().sync(), master_.Latest(master().sync()));
-    {
-      const plexus::testing::AllocationScope scope;
-      drive_.Step(now_);
-      allocations += scope.allocations();
-    }
-    node_->Respond(now_);
+    allocations += Cycle().drive;
     if (node_->last_controlword() & 0x0010) ++setpoints;
-    now_ += kCycle;
   }
   EXPECT_EQ(allocations, 0u);
   EXPECT_GE(setpoints, 20) << "bit 4 high in at least one cycle of each of the 20 handshakes";
@@ -760,21 +767,9 @@ TEST_F(DriveTest, StepAllocatesNothingWhileOperating) {
   std::uint64_t master_allocations = 0;
   for (int i = 0; i < 200; ++i) {
     Target(0.1 * i);
-    master_.SetTime(now_);
-    {
-      const plexus::testing::AllocationScope scope;
-      master_.Step(now_);
-      master_allocations += scope.allocations();
-    }
-    drive_.SetTime(now_);
-    drive_.Feed(drive().sync(), master_.Latest(master().sync()));
-    {
-      const plexus::testing::AllocationScope scope;
-      drive_.Step(now_);
-      allocations += scope.allocations();
-    }
-    node_->Respond(now_);
-    now_ += kCycle;
+    const Allocations counted = Cycle();
+    master_allocations += counted.master;
+    allocations += counted.drive;
   }
   EXPECT_EQ(master_allocations, 0u);
   EXPECT_EQ(allocations, 0u);

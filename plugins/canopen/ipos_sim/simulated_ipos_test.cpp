@@ -422,18 +422,25 @@ TEST(SimulatedIposStateMachineTest, QuickStopHoldsWithOptionSixAndRampsWithTwo) 
   }
 }
 
+// Powers the drive on in profile position (0x6060 = 1) with the profile's velocity and both
+// ramps (0x6081, 0x6083 = 0x6084) in drive units.
+void EnterProfilePosition(SimulatedIpos& drive, TimeNs& t, std::uint32_t velocity,
+                          std::uint32_t acceleration) {
+  drive.PowerOn(t);
+  drive.Handle(Write8(0x6060, 0, 1), t += kMs);
+  drive.Handle(Write32(0x6081, 0, velocity), t += kMs);
+  drive.Handle(Write32(0x6083, 0, acceleration), t += kMs);
+  drive.Handle(Write32(0x6084, 0, acceleration), t += kMs);
+}
+
 TEST(SimulatedIposStateMachineTest, ProfilePositionReachesTheSetPointAndSaysSo) {
   SimulatedIpos drive({});
   TimeNs t = 0;
-  drive.PowerOn(t);
-  drive.Handle(Write8(0x6060, 0, 1), t += kMs);
   const canopen::DriveUnits& units = drive.units();
-  drive.Handle(Write32(0x6081, 0,
-                       static_cast<std::uint32_t>(
-                           units.VelocityToDrive(20 * canopen::kDegreesPerSecondPerRpm))),
-               t += kMs);
-  drive.Handle(Write32(0x6083, 0, 400), t += kMs);
-  drive.Handle(Write32(0x6084, 0, 400), t += kMs);
+  EnterProfilePosition(
+      drive, t,
+      static_cast<std::uint32_t>(units.VelocityToDrive(20 * canopen::kDegreesPerSecondPerRpm)),
+      400);
   for (std::uint16_t word : {0x06, 0x07, 0x0F}) drive.Handle(Write16(0x6040, 0, word), t += kMs);
   drive.Handle(Write32(0x607A, 0, static_cast<std::uint32_t>(units.PositionToDrive(45))), t += kMs);
   drive.Handle(Write16(0x6040, 0, 0x1F), t += kMs);  // new set-point
@@ -453,12 +460,8 @@ TEST(SimulatedIposStateMachineTest, ProfilePositionReachesTheSetPointAndSaysSo) 
 TEST(SimulatedIposStateMachineTest, ANewSetpointTakesTheTargetOfItsOwnRpdo) {
   SimulatedIpos drive({});
   TimeNs t = 0;
-  drive.PowerOn(t);
-  drive.Handle(Write8(0x6060, 0, 1), t += kMs);
   const canopen::DriveUnits& units = drive.units();
-  drive.Handle(Write32(0x6081, 0, units.ProfileVelocityToDrive(60)), t += kMs);
-  drive.Handle(Write32(0x6083, 0, units.AccelerationToDrive(200)), t += kMs);
-  drive.Handle(Write32(0x6084, 0, units.AccelerationToDrive(200)), t += kMs);
+  EnterProfilePosition(drive, t, units.ProfileVelocityToDrive(60), units.AccelerationToDrive(200));
   drive.Handle(Nmt(0x01), t += kMs);
   for (std::uint16_t word : {0x06, 0x07, 0x0F}) drive.Handle(Controlword(word), t += kMs);
   ASSERT_EQ(drive.drive_state(), DriveState::kOperationEnabled);
