@@ -5,8 +5,8 @@
 #
 #   asan  build-asan: AddressSanitizer + UndefinedBehaviorSanitizer (+ LeakSanitizer), everything
 #         (libraries, plugins, tools, tests); the whole suite.
-#   tsan  build-tsan: ThreadSanitizer; the tests of the runtime, the CLI and `plexus test`
-#         (tests/core/runtime, tests/cli, tests/testrun).
+#   tsan  build-tsan: ThreadSanitizer; the tests of the runtime, the CAN buses, the CLI and
+#         `plexus test` (tests/core/runtime, tests/core/can, tests/cli, tests/testrun).
 #
 # Every process writes its reports to a file of its own (log_path, one per pid) under
 # build-<mode>/sanitizer-logs, so the reports of the `plexus` processes the tests start are kept
