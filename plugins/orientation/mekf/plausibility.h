@@ -6,7 +6,8 @@
 // dip (VQF's addition), against the values at initialisation; (3) gyroscope spikes and
 // saturation; (4) linear acceleration, judged by the angular rate and by the accelerometer's
 // norm against g. Criterion (5) compares two sensors of one finger and belongs to whatever
-// combines them. Thresholds are options; the defaults are the research note's proposals.
+// combines them. Thresholds are options; the defaults are proposals (the paper gives no numbers),
+// VQF's for the field.
 #pragma once
 
 #include <Eigen/Core>

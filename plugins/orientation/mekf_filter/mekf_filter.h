@@ -111,7 +111,7 @@ class MekfComponent final : public EstimatorComponent {
        .max = std::numbers::pi / 2,
        .unit = "rad",
        .doc = "the field's dip, positive below the horizon; used only with measure_dip false"});
-  // Plausibility checks (PlausibilityOptions; the research note's proposals).
+  // Plausibility checks (PlausibilityOptions; proposed thresholds, see plausibility.h).
   const std::int64_t& min_calibration_ = DeclareInteger(
       "min_calibration",
       {.default_value = 2,
