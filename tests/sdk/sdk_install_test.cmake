@@ -3,9 +3,10 @@
 #
 # Installs the build tree to a fresh temporary prefix with `cmake --install`, then works from that
 # prefix only, as a user outside the Plexus tree would:
-#   example     checks that only the public headers were installed and that `plexus plugins`
-#               sees the prefix's plugins only; builds examples/out_of_tree_plugin (an IDL type of
-#               its own) against the prefix and runs its graph with the installed host.
+#   example     checks that only the public headers were installed, that the bash completion
+#               was, and that `plexus plugins` sees the prefix's plugins only; builds
+#               examples/out_of_tree_plugin (an IDL type of its own) against the prefix and runs
+#               its graph with the installed host.
 #   new_plugin  runs the installed `plexus new plugin`, builds the folder as it was written and
 #               runs its ctest: the unit test, and its graph run by the installed host.
 # The temporary directory is unique to this run and removed at the end, pass or fail.
@@ -93,6 +94,18 @@ if(SCENARIO STREQUAL "example")
   endif()
   list(LENGTH installed header_count)
   message(STATUS "installed headers: exactly the ${header_count} public ones")
+
+  # Bash completion where bash-completion loads it on demand, the script of this tree.
+  set(completion "${prefix}/share/bash-completion/completions/plexus")
+  if(NOT EXISTS "${completion}")
+    fail("cmake --install did not install the bash completion at ${completion}")
+  endif()
+  file(SHA256 "${completion}" installed_completion)
+  file(SHA256 "${PLEXUS_SOURCE_DIR}/core/src/cli/plexus-completion.bash" source_completion)
+  if(NOT installed_completion STREQUAL source_completion)
+    fail("${completion} differs from core/src/cli/plexus-completion.bash")
+  endif()
+  message(STATUS "bash completion: installed at share/bash-completion/completions/plexus")
 
   # The installed host loads the prefix's plugins and no others: the build tree's would add
   # plugins (bench) or be refused as duplicates.
