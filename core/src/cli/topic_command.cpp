@@ -275,51 +275,117 @@ Result<const reflect::Type*> ResolveType(const monitor::TypeCatalog& catalog,
            : ". `plexus topic hz`, `bw` and `record` work without the type."));
 }
 
-int TopicEcho(const std::vector<std::string>& argv) {
-  const ToolVerb verb = {
-      .name = "topic echo",
-      .usage = "plexus topic echo TOPIC [options]",
-      .description =
-          "Prints the samples of TOPIC as YAML (or JSON Lines with --json), decoded with the type "
-          "its writers\nname: a Plexus type, one from an --idl file, or one the writers announce "
-          "(type discovery).\nRuns until -n/--once samples, --timeout or SIGINT.",
-      .options = {{"once", "", "print one sample, then exit"},
-                  {"count", "N", "print N samples, then exit", false, 'n'},
-                  {"field", "PATH", "print only this field (header.stamp_ns, values[2], ...)"},
-                  {"json", "", "one JSON object per line instead of YAML"},
-                  {"flow", "", "YAML lists on one line: [1, 2, 3]"},
-                  {"truncate-length", "N", "shorten strings and sequences longer than N"},
-                  kReaderReliabilityOption,
-                  kReaderDurabilityOption,
-                  kDomainOption,
-                  kTimeoutOption,
-                  kExpectOption,
-                  kIdlOption,
-                  kPluginOption},
-      .metrics = {{"samples", "", "samples received"}},
-      .min_positionals = 1,
-      .max_positionals = 1,
-      .positionals_wanted = "one TOPIC",
-      .reads = true};
-  auto invocation = ParseToolArguments(verb, argv);
-  if (!invocation.ok()) return Fail(invocation.status());
-  if (invocation->arguments.help) return kExitOk;
-  const ParsedArguments& arguments = invocation->arguments;
-  const ToolSettings& settings = invocation->settings;
-  std::optional<long long> wanted;
-  if (arguments.Has("once")) wanted = 1;
+struct EchoOptions {
+  std::optional<long long> wanted;   // --once, --count; nullopt: until stopped
+  std::optional<std::string> field;  // --field's path, resolved once the type is known
+  bool json = false;
+  reflect::TextOptions text;  // --flow, --truncate-length
+};
+
+ToolVerb EchoVerb() {
+  return {.name = "topic echo",
+          .usage = "plexus topic echo TOPIC [options]",
+          .description =
+              "Prints the samples of TOPIC as YAML (or JSON Lines with --json), decoded with the "
+              "type its writers\nname: a Plexus type, one from an --idl file, or one the writers "
+              "announce (type discovery).\nRuns until -n/--once samples, --timeout or SIGINT.",
+          .options = {{"once", "", "print one sample, then exit"},
+                      {"count", "N", "print N samples, then exit", false, 'n'},
+                      {"field", "PATH", "print only this field (header.stamp_ns, values[2], ...)"},
+                      {"json", "", "one JSON object per line instead of YAML"},
+                      {"flow", "", "YAML lists on one line: [1, 2, 3]"},
+                      {"truncate-length", "N", "shorten strings and sequences longer than N"},
+                      kReaderReliabilityOption,
+                      kReaderDurabilityOption,
+                      kDomainOption,
+                      kTimeoutOption,
+                      kExpectOption,
+                      kIdlOption,
+                      kPluginOption},
+          .metrics = {{"samples", "", "samples received"}},
+          .min_positionals = 1,
+          .max_positionals = 1,
+          .positionals_wanted = "one TOPIC",
+          .reads = true};
+}
+
+// The options topic echo adds to the common ones; kInvalidArgument naming a bad one.
+Result<EchoOptions> ParseEchoOptions(const ParsedArguments& arguments) {
+  EchoOptions options;
+  if (arguments.Has("once")) options.wanted = 1;
   if (auto text = arguments.Value("count")) {
-    auto parsed = ParseCount("count", *text, 1, 1'000'000'000);
-    if (!parsed.ok()) return Fail(parsed.status());
-    wanted = *parsed;
+    PLEXUS_ASSIGN_OR_RETURN(options.wanted, ParseCount("count", *text, 1, 1'000'000'000));
   }
-  reflect::TextOptions text_options;
-  text_options.flow_lists = arguments.Has("flow");
+  options.field = arguments.Value("field");
+  options.json = arguments.Has("json");
+  options.text.flow_lists = arguments.Has("flow");
   if (auto text = arguments.Value("truncate-length")) {
-    auto length = ParseCount("truncate-length", *text, 1, 1'000'000'000);
-    if (!length.ok()) return Fail(length.status());
-    text_options.truncate_length = static_cast<std::size_t>(*length);
+    PLEXUS_ASSIGN_OR_RETURN(const long long length,
+                            ParseCount("truncate-length", *text, 1, 1'000'000'000));
+    options.text.truncate_length = static_cast<std::size_t>(length);
   }
+  return options;
+}
+
+// Prints the samples the reader's thread hands it, until the wanted number.
+class EchoPrinter {
+ public:
+  EchoPrinter(const EchoOptions& options, const reflect::Type& type,
+              std::optional<reflect::FieldPath> field)
+      : options_(options), type_(type), field_(std::move(field)) {}
+
+  void Print(const monitor::RawSample& sample) {
+    std::lock_guard lock(mutex_);
+    if (DoneLocked()) return;
+    Result<reflect::Value> value = reflect::DecodeSample(type_, sample.payload);
+    if (!value.ok()) {
+      std::fprintf(stderr, "plexus: sample %llu from writer %s: %s\n",
+                   static_cast<unsigned long long>(sample.writer_sequence),
+                   sample.writer_guid.c_str(), value.message().c_str());
+      return;
+    }
+    const reflect::Type* shown_type = &type_;
+    const reflect::Value* shown = &*value;
+    if (field_) {
+      auto selected = reflect::SelectField(*value, *field_);
+      if (!selected.ok()) {
+        std::fprintf(stderr, "plexus: %s\n", selected.message().c_str());
+        return;
+      }
+      shown = *selected;
+      shown_type = field_->type;
+    }
+    const std::string text =
+        options_.json ? reflect::FormatJson(*shown_type, *shown) + "\n"
+                      : reflect::FormatYaml(*shown_type, *shown, options_.text) + "---\n";
+    std::fwrite(text.data(), 1, text.size(), stdout);
+    std::fflush(stdout);
+    ++printed_;
+  }
+
+  bool Done() {
+    std::lock_guard lock(mutex_);
+    return DoneLocked();
+  }
+
+  long long printed() {
+    std::lock_guard lock(mutex_);
+    return printed_;
+  }
+
+ private:
+  bool DoneLocked() const { return options_.wanted && printed_ >= *options_.wanted; }
+
+  const EchoOptions& options_;
+  const reflect::Type& type_;
+  const std::optional<reflect::FieldPath> field_;
+  std::mutex mutex_;
+  long long printed_ = 0;
+};
+
+int RunEcho(const ToolInvocation& invocation, const EchoOptions& options) {
+  const ParsedArguments& arguments = invocation.arguments;
+  const ToolSettings& settings = invocation.settings;
   auto catalog = LoadTypeCatalog(arguments, settings);
   if (!catalog.ok()) return Fail(catalog.status());
   InstallStopSignals();
@@ -329,63 +395,42 @@ int TopicEcho(const std::vector<std::string>& argv) {
   if (!resolved_type.ok()) return Fail(resolved_type.status());
   const reflect::Type* type = *resolved_type;
   std::optional<reflect::FieldPath> field;
-  if (auto path = arguments.Value("field")) {
-    auto resolved = reflect::ResolveFieldPath(*type, *path);
+  if (options.field) {
+    auto resolved = reflect::ResolveFieldPath(*type, *options.field);
     if (!resolved.ok()) return Fail(kExitBadArguments, "--field: " + resolved.message());
     field = std::move(*resolved);
   }
-  const bool json = arguments.Has("json");
 
-  std::mutex mutex;
-  long long printed = 0;
-  auto print = [&](const monitor::RawSample& sample) {
-    std::lock_guard lock(mutex);
-    if (wanted && printed >= *wanted) return;
-    Result<reflect::Value> value = reflect::DecodeSample(*type, sample.payload);
-    if (!value.ok()) {
-      std::fprintf(stderr, "plexus: sample %llu from writer %s: %s\n",
-                   static_cast<unsigned long long>(sample.writer_sequence),
-                   sample.writer_guid.c_str(), value.message().c_str());
-      return;
-    }
-    const reflect::Type* shown_type = type;
-    const reflect::Value* shown = &*value;
-    if (field) {
-      auto selected = reflect::SelectField(*value, *field);
-      if (!selected.ok()) {
-        std::fprintf(stderr, "plexus: %s\n", selected.message().c_str());
-        return;
-      }
-      shown = *selected;
-      shown_type = field->type;
-    }
-    const std::string text = json
-                                 ? reflect::FormatJson(*shown_type, *shown) + "\n"
-                                 : reflect::FormatYaml(*shown_type, *shown, text_options) + "---\n";
-    std::fwrite(text.data(), 1, text.size(), stdout);
-    std::fflush(stdout);
-    ++printed;
-  };
-  auto reader =
-      monitor::RawReader::Create(*subscription->view, subscription->topic, subscription->type_name,
-                                 subscription->keyed, type, subscription->qos, print);
+  EchoPrinter printer(options, *type, std::move(field));
+  auto reader = monitor::RawReader::Create(
+      *subscription->view, subscription->topic, subscription->type_name, subscription->keyed, type,
+      subscription->qos, [&](const monitor::RawSample& sample) { printer.Print(sample); });
   if (!reader.ok()) return Fail(kExitDdsError, reader.message());
   int incompatible_reported = 0;
   WaitUntil(settings.Deadline(), [&] {
     ReportIncompatibleWriters(**reader, subscription->topic, incompatible_reported);
-    std::lock_guard lock(mutex);
-    return wanted && printed >= *wanted;
+    return printer.Done();
   });
   reader->reset();
+  const long long printed = printer.printed();
   std::map<std::string, double> measured = {{"samples", static_cast<double>(printed)}};
   int exit_code = kExitOk;
-  if (wanted && printed < *wanted) {
+  if (options.wanted && printed < *options.wanted) {
     std::fprintf(stderr, "plexus: received %lld of %lld samples of \"%s\" before %s\n", printed,
-                 *wanted, subscription->topic.c_str(), EndOfWait().c_str());
+                 *options.wanted, subscription->topic.c_str(), EndOfWait().c_str());
     exit_code = kExitFailed;
   }
   const int expected = ReportExpectations(settings, measured);
   return exit_code != kExitOk ? exit_code : expected;
+}
+
+int TopicEcho(const std::vector<std::string>& argv) {
+  auto invocation = ParseToolArguments(EchoVerb(), argv);
+  if (!invocation.ok()) return Fail(invocation.status());
+  if (invocation->arguments.help) return kExitOk;
+  auto options = ParseEchoOptions(invocation->arguments);
+  if (!options.ok()) return Fail(options.status());
+  return RunEcho(*invocation, *options);
 }
 
 // topic hz, bw and delay: a window of measurements printed every second, and once at the end.
