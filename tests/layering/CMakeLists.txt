@@ -47,13 +47,14 @@ plexus_layering_probe(sdk_cannot_see_reflect plexus reflect/type.h refused)
 plexus_layering_probe(testing_sees_its_headers plexus_testing plexus/testing/captured_log.h allowed)
 plexus_layering_probe(testing_hides_base_internals plexus_testing log_service.h refused)
 
-# What a plugin's link line carries: libplexus, and libplexus_reflect for SampleText, never Fast
-# DDS (whose headers and libraries stay the runtime's business). Each plugin records libplexus
-# among its needed libraries, so it loads wherever libplexus is found, not only into a process
-# that happens to have loaded it first.
-foreach(binary plexus plexus_reflect plexus_std plexus_pneunet)
+# What a plugin's link line carries: libplexus, libplexus_reflect for SampleText, libplexus_can
+# and libplexus_canopen for a CAN bus, never Fast DDS (whose headers and libraries stay the
+# runtime's business). Each plugin records libplexus among its needed libraries, so it loads
+# wherever libplexus is found, not only into a process that happens to have loaded it first.
+foreach(binary plexus plexus_reflect plexus_can plexus_canopen plexus_std plexus_pneunet
+               plexus_orientation plexus_canopen_plugin)
   set(required "")
-  if(binary MATCHES "^plexus_(std|pneunet)$")
+  if(binary MATCHES "^plexus_(std|pneunet|orientation|canopen_plugin)$")
     set(required "-DREQUIRED=libplexus.so")
   endif()
   add_test(NAME layering/no_fast_dds_needed_by_${binary}
