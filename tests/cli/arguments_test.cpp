@@ -4,6 +4,10 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <optional>
+#include <string>
+
 namespace plexus::cli {
 namespace {
 
@@ -67,6 +71,62 @@ TEST(FormatHelp, ShowsShortAliases) {
   const std::string help = FormatHelp("plexus x", "Does x.", kOptions);
   EXPECT_THAT(help, HasSubstr("  -n, --count N"));
   EXPECT_THAT(help, HasSubstr("  --expect CRITERION"));
+}
+
+// $PLEXUS_DOMAIN set to `value` (unset with nullptr) for one test, then as it was.
+class DomainEnvironment {
+ public:
+  explicit DomainEnvironment(const char* value) {
+    if (const char* saved = std::getenv("PLEXUS_DOMAIN")) saved_ = saved;
+    if (value != nullptr) {
+      setenv("PLEXUS_DOMAIN", value, 1);
+    } else {
+      unsetenv("PLEXUS_DOMAIN");
+    }
+  }
+  ~DomainEnvironment() {
+    if (saved_) {
+      setenv("PLEXUS_DOMAIN", saved_->c_str(), 1);
+    } else {
+      unsetenv("PLEXUS_DOMAIN");
+    }
+  }
+
+ private:
+  std::optional<std::string> saved_;
+};
+
+ParsedArguments WithDomain(const char* domain) {
+  ParsedArguments arguments;
+  if (domain != nullptr) arguments.values["domain"] = {domain};
+  return arguments;
+}
+
+// `plexus run` and the DDS tools resolve the domain by one rule (docs/tools.md).
+TEST(ResolveDomainId, CommandLineThenTheGraphThenTheEnvironmentThenZero) {
+  DomainEnvironment environment("12");
+  EXPECT_EQ(*ResolveDomainId(WithDomain("5"), 9), 5);
+  EXPECT_EQ(*ResolveDomainId(WithDomain(nullptr), 9), 9);
+  EXPECT_EQ(*ResolveDomainId(WithDomain(nullptr)), 12);
+  DomainEnvironment unset(nullptr);
+  EXPECT_EQ(*ResolveDomainId(WithDomain(nullptr)), 0);
+}
+
+TEST(ResolveDomainId, NamesTheBadValueAndWhereItCameFrom) {
+  DomainEnvironment environment("seven");
+  // A domain given elsewhere leaves the environment unread.
+  EXPECT_TRUE(ResolveDomainId(WithDomain("5")).ok());
+  EXPECT_TRUE(ResolveDomainId(WithDomain(nullptr), 9).ok());
+  const auto from_environment = ResolveDomainId(WithDomain(nullptr));
+  EXPECT_EQ(from_environment.code(), StatusCode::kInvalidArgument);
+  EXPECT_EQ(from_environment.message(), "PLEXUS_DOMAIN must be an integer, not \"seven\"");
+  EXPECT_EQ(ResolveDomainId(WithDomain("five")).message(),
+            "--domain needs an integer, not \"five\"");
+  EXPECT_EQ(ResolveDomainId(WithDomain("233")).message(),
+            "DDS domain id 233 is out of range [0, 232]");
+  EXPECT_EQ(ResolveDomainId(WithDomain("-1")).message(),
+            "DDS domain id -1 is out of range [0, 232]");
+  EXPECT_EQ(*ResolveDomainId(WithDomain("232")), 232);
 }
 
 // Scripts depend on these numbers (docs/tools.md, "Common options and exit codes").

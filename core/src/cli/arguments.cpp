@@ -162,4 +162,27 @@ std::optional<long long> ParseInteger(const std::string& text) {
   return value;
 }
 
+Result<int> ResolveDomainId(const ParsedArguments& arguments, std::optional<int> default_domain) {
+  long long domain = default_domain.value_or(0);
+  if (auto text = arguments.Value("domain")) {
+    const std::optional<long long> parsed = ParseInteger(*text);
+    if (!parsed) return Status::InvalidArgument("--domain needs an integer, not \"" + *text + "\"");
+    domain = *parsed;
+  } else if (default_domain) {
+    // The graph's domain wins over the environment, which is then never read.
+  } else if (const char* environment = std::getenv("PLEXUS_DOMAIN")) {
+    const std::optional<long long> parsed = ParseInteger(environment);
+    if (!parsed) {
+      return Status::InvalidArgument(std::string("PLEXUS_DOMAIN must be an integer, not \"") +
+                                     environment + "\"");
+    }
+    domain = *parsed;
+  }
+  if (domain < 0 || domain > 232) {
+    return Status::InvalidArgument("DDS domain id " + std::to_string(domain) +
+                                   " is out of range [0, 232]");
+  }
+  return static_cast<int>(domain);
+}
+
 }  // namespace plexus::cli

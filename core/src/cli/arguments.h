@@ -73,4 +73,9 @@ std::string FormatHelp(const std::string& usage, const std::string& description,
 std::optional<double> ParseDouble(const std::string& text);
 std::optional<long long> ParseInteger(const std::string& text);
 
+// The DDS domain a verb joins: --domain, else `default_domain` (a graph's own), else
+// $PLEXUS_DOMAIN, else 0; kInvalidArgument naming a value that is not an integer in [0, 232].
+Result<int> ResolveDomainId(const ParsedArguments& arguments,
+                            std::optional<int> default_domain = std::nullopt);
+
 }  // namespace plexus::cli

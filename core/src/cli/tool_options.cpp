@@ -6,7 +6,6 @@
 #include <atomic>
 #include <cctype>
 #include <cstdio>
-#include <cstdlib>
 #include <iostream>
 #include <thread>
 
@@ -81,22 +80,7 @@ Result<ToolSettings> ReadToolSettings(const ParsedArguments& arguments, const st
                                       const std::vector<monitor::MetricSpec>& metrics) {
   ToolSettings settings;
   settings.started = std::chrono::steady_clock::now();
-  std::optional<long long> domain = 0;
-  if (auto text = arguments.Value("domain")) {
-    domain = ParseInteger(*text);
-    if (!domain) return Status::InvalidArgument("--domain needs an integer, not \"" + *text + "\"");
-  } else if (const char* environment = std::getenv("PLEXUS_DOMAIN")) {
-    domain = ParseInteger(environment);
-    if (!domain) {
-      return Status::InvalidArgument(std::string("PLEXUS_DOMAIN must be an integer, not \"") +
-                                     environment + "\"");
-    }
-  }
-  if (*domain < 0 || *domain > 232) {
-    return Status::InvalidArgument("DDS domain id " + std::to_string(*domain) +
-                                   " is out of range [0, 232]");
-  }
-  settings.domain_id = static_cast<int>(*domain);
+  PLEXUS_ASSIGN_OR_RETURN(settings.domain_id, ResolveDomainId(arguments));
   if (auto text = arguments.Value("timeout")) {
     PLEXUS_ASSIGN_OR_RETURN(settings.timeout, ParseSeconds("timeout", *text));
   }
