@@ -88,10 +88,8 @@ std::string FormatDuration(std::uint64_t ns) {
   return text;
 }
 
-}  // namespace
-
-int RunCommand(const std::vector<std::string>& argv) {
-  const std::vector<OptionSpec> options = {
+std::vector<OptionSpec> RunOptionSpecs() {
+  return {
       {"sim", "", "lockstep simulated time: one thread, as fast as possible, deterministic"},
       {"rate", "FACTOR",
        "with --sim: pace simulated time at FACTOR times real time (10: ten times faster)"},
@@ -107,103 +105,118 @@ int RunCommand(const std::vector<std::string>& argv) {
       {"no-supervisor", "",
        "no supervisor process: nobody publishes the safe values if this process dies"},
       kPluginOption};
-  auto arguments = ParseArguments(argv, options);
-  if (!arguments.ok()) return Fail(arguments.status());
-  if (arguments->help) {
-    std::cout << FormatHelp("plexus run GRAPH [options]",
-                            "Loads, checks and runs a graph until --duration elapses or the "
-                            "process gets SIGINT or SIGTERM,\nthen deactivates and cleans up "
-                            "every component in reverse order and prints what ran.",
-                            options);
-    return kExitOk;
-  }
-  if (arguments->positionals.size() != 1) {
-    return Fail(kExitBadArguments, "run needs exactly one GRAPH file (see plexus run --help)");
-  }
+}
+
+// The options of `plexus run` that need no graph, checked before any plugin loads;
+// kInvalidArgument naming a bad one.
+Result<internal::RunOptions> ParseRunOptions(const ParsedArguments& arguments) {
   internal::RunOptions run_options;
   run_options.mode =
-      arguments->Has("sim") ? internal::ClockMode::kSimulated : internal::ClockMode::kWall;
-  if (auto duration = arguments->Value("duration")) {
+      arguments.Has("sim") ? internal::ClockMode::kSimulated : internal::ClockMode::kWall;
+  if (auto duration = arguments.Value("duration")) {
     auto seconds = ParseDouble(*duration);
     if (!seconds || *seconds <= 0) {
-      return Fail(kExitBadArguments,
-                  "--duration needs a positive number of seconds, not \"" + *duration + "\"");
+      return Status::InvalidArgument("--duration needs a positive number of seconds, not \"" +
+                                     *duration + "\"");
     }
     run_options.duration_ns = SecondsToNs(*seconds);
   }
-  if (auto rate = arguments->Value("rate")) {
+  if (auto rate = arguments.Value("rate")) {
     auto factor = ParseDouble(*rate);
     if (!factor || !(*factor > 0) || *factor > 1e6) {
-      return Fail(kExitBadArguments,
-                  "--rate needs a real-time factor in (0, 1e6], not \"" + *rate + "\"");
+      return Status::InvalidArgument("--rate needs a real-time factor in (0, 1e6], not \"" + *rate +
+                                     "\"");
     }
     if (run_options.mode != internal::ClockMode::kSimulated) {
-      return Fail(kExitBadArguments,
-                  "--rate paces simulated time and needs --sim; a wall-clock run is real time");
+      return Status::InvalidArgument(
+          "--rate paces simulated time and needs --sim; a wall-clock run is real time");
     }
     run_options.real_time_factor = *factor;
   }
-  run_options.dds = !arguments->Has("no-dds");
-  run_options.statistics = arguments->Has("statistics");
+  run_options.dds = !arguments.Has("no-dds");
+  run_options.statistics = arguments.Has("statistics");
+  return run_options;
+}
 
-  PluginCatalog catalog;
-  if (Status loaded = LoadPlugins(*arguments, catalog); !loaded.ok()) {
-    return Fail(kExitFailed, loaded.message());
+// --seed, else the graph's, else 0; kInvalidArgument for a bad --seed.
+Result<std::uint64_t> ResolveSeed(const ParsedArguments& arguments, const graph::GraphSpec& graph) {
+  auto seed = arguments.Value("seed");
+  if (!seed) return graph.seed.value_or(0);
+  auto value = ParseInteger(*seed);
+  if (!value || *value < 0) {
+    return Status::InvalidArgument("--seed needs a non-negative integer, not \"" + *seed + "\"");
   }
-  CheckedGraph checked;
-  if (!LoadAndCheck(arguments->positionals[0], *arguments, catalog, checked)) return kExitFailed;
+  return static_cast<std::uint64_t>(*value);
+}
+
+// Ctrl-C during a slow start (a device that takes its time to open) ends the run too; so does
+// the supervisor's end, if there is one.
+void InstallRunSignals(internal::Host& host, const Supervisor* supervisor) {
+  signalled_host = &host;
+  struct sigaction action {};
+  action.sa_handler = OnStopSignal;
+  sigemptyset(&action.sa_mask);
+  for (int signal : {SIGINT, SIGTERM, SIGHUP}) sigaction(signal, &action, nullptr);
+  if (supervisor != nullptr) {
+    struct sigaction gone {};
+    gone.sa_handler = OnSupervisorGone;
+    sigemptyset(&gone.sa_mask);
+    sigaction(kSupervisorGoneSignal, &gone, nullptr);
+    if (supervisor->SupervisorGone()) OnSupervisorGone(kSupervisorGoneSignal);
+  }
+}
+
+// What ran, one line per component with the state it ended the run in; every fault named.
+int ReportRun(const graph::GraphSpec& graph, const internal::RunOptions& run_options,
+              const internal::ExecutorReport& report, const internal::Host& host,
+              const std::vector<internal::LifecycleState>& final_states) {
+  const double graph_seconds = NsToSeconds(report.end_ns - report.start_ns);
+  std::printf("ran graph \"%s\" for %.3f s of %s time: %llu ticks, %llu steps, %llu overruns\n",
+              graph.name.c_str(), graph_seconds,
+              run_options.mode == internal::ClockMode::kSimulated ? "simulated" : "wall-clock",
+              static_cast<unsigned long long>(report.ticks),
+              static_cast<unsigned long long>(report.steps),
+              static_cast<unsigned long long>(report.overruns));
+  if (report.finished_by != nullptr) {
+    std::printf("  the run ended when component \"%s\" (%s) finished its work\n",
+                report.finished_by->name().c_str(), report.finished_by->type_name().c_str());
+  }
+  std::printf("  %-24s %-24s %10s %10s %10s %9s %11s  %s\n", "component", "type", "steps", "last",
+              "max", "overruns", "over budget", "state");
+  // Faults of the run and of the shutdown (a Deactivate() that threw) alike.
+  std::vector<const internal::ComponentInstance*> faulted;
+  for (std::size_t i = 0; i < host.instances().size(); ++i) {
+    const auto& instance = host.instances()[i];
+    const auto& statistics = instance->statistics();
+    if (instance->fault() != nullptr) faulted.push_back(instance.get());
+    std::printf("  %-24s %-24s %10llu %10s %10s %9llu %11llu  %s\n", instance->name().c_str(),
+                instance->type_name().c_str(),
+                static_cast<unsigned long long>(statistics.step_count.load()),
+                FormatDuration(statistics.last_step_ns.load()).c_str(),
+                FormatDuration(statistics.max_step_ns.load()).c_str(),
+                static_cast<unsigned long long>(statistics.overruns.load()),
+                static_cast<unsigned long long>(statistics.over_budget.load()),
+                internal::LifecycleStateName(final_states[i]));
+  }
+  // The host names every fault itself: the component's own log may have said nothing.
+  for (const internal::ComponentInstance* instance : faulted) {
+    std::fprintf(stderr, "plexus: %s\n", instance->DescribeFault().c_str());
+  }
+  if (!faulted.empty()) {
+    return Fail(kExitFailed, faulted.size() == 1
+                                 ? "a component faulted"
+                                 : std::to_string(faulted.size()) + " components faulted");
+  }
+  return kExitOk;
+}
+
+// Runs a checked graph to its end: the supervisor, the host's start, run and shutdown.
+int RunGraph(const CheckedGraph& checked, const PluginCatalog& catalog,
+             const ParsedArguments& arguments, internal::RunOptions run_options) {
   const graph::GraphSpec& graph = checked.loaded.graph;
-
-  std::optional<long long> domain;
-  if (auto text = arguments->Value("domain")) {
-    domain = ParseInteger(*text);
-    if (!domain) return Fail(kExitBadArguments, "--domain needs an integer, not \"" + *text + "\"");
-  } else if (graph.domain_id) {
-    domain = *graph.domain_id;
-  } else if (const char* environment = std::getenv("PLEXUS_DOMAIN")) {
-    domain = ParseInteger(environment);
-    if (!domain) {
-      return Fail(kExitBadArguments,
-                  std::string("PLEXUS_DOMAIN must be an integer, not \"") + environment + "\"");
-    }
-  }
-  run_options.domain_id = static_cast<int>(domain.value_or(0));
-  if (run_options.domain_id < 0 || run_options.domain_id > 232) {
-    return Fail(kExitBadArguments, "DDS domain id " + std::to_string(run_options.domain_id) +
-                                       " is out of range [0, 232]");
-  }
-  if (auto seed = arguments->Value("seed")) {
-    auto value = ParseInteger(*seed);
-    if (!value || *value < 0) {
-      return Fail(kExitBadArguments, "--seed needs a non-negative integer, not \"" + *seed + "\"");
-    }
-    run_options.seed = static_cast<std::uint64_t>(*value);
-  } else {
-    run_options.seed = graph.seed.value_or(0);
-  }
-
-  // A run directory nothing was written to is removed at the end: runs without recorders leave
-  // nothing behind.
-  struct RemoveIfEmpty {
-    std::filesystem::path directory;
-    ~RemoveIfEmpty() {
-      std::error_code not_empty;
-      if (!directory.empty()) std::filesystem::remove(directory, not_empty);
-    }
-  } created_directory;
-  if (auto chosen = arguments->Value("output-dir")) {
-    run_options.output_directory = *chosen;
-  } else {
-    auto directory = CreateRunDirectory(arguments->positionals[0], std::time(nullptr));
-    if (!directory.ok()) return Fail(directory.status());
-    created_directory.directory = *directory;
-    run_options.output_directory = directory->string();
-    std::fprintf(stderr, "plexus: output directory %s\n", run_options.output_directory.c_str());
-  }
-
   // With DDS, a supervisor process covers what this one cannot survive (cli/supervisor.h).
   std::unique_ptr<Supervisor> supervisor;
-  if (run_options.dds && !arguments->Has("no-supervisor")) {
+  if (run_options.dds && !arguments.Has("no-supervisor")) {
     auto prepared =
         Supervisor::Prepare(graph, *checked.validation.graph, catalog, run_options.domain_id);
     if (!prepared.ok()) return Fail(kExitFailed, prepared.message());
@@ -228,19 +241,7 @@ int RunCommand(const std::vector<std::string>& argv) {
     return Fail(run_options.dds ? kExitDdsError : kExitFailed, created.message());
   }
   std::unique_ptr<internal::Host> host = std::move(*created);
-  // Ctrl-C during a slow start (a device that takes its time to open) ends it too.
-  signalled_host = host.get();
-  struct sigaction action {};
-  action.sa_handler = OnStopSignal;
-  sigemptyset(&action.sa_mask);
-  for (int signal : {SIGINT, SIGTERM, SIGHUP}) sigaction(signal, &action, nullptr);
-  if (supervisor) {
-    struct sigaction gone {};
-    gone.sa_handler = OnSupervisorGone;
-    sigemptyset(&gone.sa_mask);
-    sigaction(kSupervisorGoneSignal, &gone, nullptr);
-    if (supervisor->SupervisorGone()) OnSupervisorGone(kSupervisorGoneSignal);
-  }
+  InstallRunSignals(*host, supervisor.get());
   if (Status status = host->Start(); !status.ok()) {
     internal::LogService::Stop();
     return Fail(kExitFailed, status.message());
@@ -248,52 +249,68 @@ int RunCommand(const std::vector<std::string>& argv) {
 
   if (supervisor) supervisor->SetPhase(HostPhase::kRunning);
   const internal::RunReport run = host->Run();
-  const internal::ExecutorReport& report = run.executor;
   std::vector<internal::LifecycleState> final_states;  // as the run ended, before shutdown
   for (const auto& instance : host->instances()) final_states.push_back(instance->state());
   if (supervisor) supervisor->SetPhase(HostPhase::kShuttingDown);
   host->Shutdown();
   signalled_host = nullptr;
   internal::LogService::Stop();
+  return ReportRun(graph, run_options, run.executor, *host, final_states);
+}
 
-  const double graph_seconds = NsToSeconds(report.end_ns - report.start_ns);
-  std::printf("ran graph \"%s\" for %.3f s of %s time: %llu ticks, %llu steps, %llu overruns\n",
-              graph.name.c_str(), graph_seconds,
-              run_options.mode == internal::ClockMode::kSimulated ? "simulated" : "wall-clock",
-              static_cast<unsigned long long>(report.ticks),
-              static_cast<unsigned long long>(report.steps),
-              static_cast<unsigned long long>(report.overruns));
-  if (report.finished_by != nullptr) {
-    std::printf("  the run ended when component \"%s\" (%s) finished its work\n",
-                report.finished_by->name().c_str(), report.finished_by->type_name().c_str());
+}  // namespace
+
+int RunCommand(const std::vector<std::string>& argv) {
+  const std::vector<OptionSpec> options = RunOptionSpecs();
+  auto arguments = ParseArguments(argv, options);
+  if (!arguments.ok()) return Fail(arguments.status());
+  if (arguments->help) {
+    std::cout << FormatHelp("plexus run GRAPH [options]",
+                            "Loads, checks and runs a graph until --duration elapses or the "
+                            "process gets SIGINT or SIGTERM,\nthen deactivates and cleans up "
+                            "every component in reverse order and prints what ran.",
+                            options);
+    return kExitOk;
   }
-  std::printf("  %-24s %-24s %10s %10s %10s %9s %11s  %s\n", "component", "type", "steps", "last",
-              "max", "overruns", "over budget", "state");
-  // Faults of the run and of the shutdown (a Deactivate() that threw) alike.
-  std::vector<const internal::ComponentInstance*> faulted;
-  for (std::size_t i = 0; i < host->instances().size(); ++i) {
-    const auto& instance = host->instances()[i];
-    const auto& statistics = instance->statistics();
-    if (instance->fault() != nullptr) faulted.push_back(instance.get());
-    std::printf("  %-24s %-24s %10llu %10s %10s %9llu %11llu  %s\n", instance->name().c_str(),
-                instance->type_name().c_str(),
-                static_cast<unsigned long long>(statistics.step_count.load()),
-                FormatDuration(statistics.last_step_ns.load()).c_str(),
-                FormatDuration(statistics.max_step_ns.load()).c_str(),
-                static_cast<unsigned long long>(statistics.overruns.load()),
-                static_cast<unsigned long long>(statistics.over_budget.load()),
-                internal::LifecycleStateName(final_states[i]));
+  if (arguments->positionals.size() != 1) {
+    return Fail(kExitBadArguments, "run needs exactly one GRAPH file (see plexus run --help)");
   }
-  // The host names every fault itself: the component's own log may have said nothing.
-  for (const internal::ComponentInstance* instance : faulted) {
-    std::fprintf(stderr, "plexus: %s\n", instance->DescribeFault().c_str());
+  auto run_options = ParseRunOptions(*arguments);
+  if (!run_options.ok()) return Fail(run_options.status());
+
+  PluginCatalog catalog;
+  if (Status loaded = LoadPlugins(*arguments, catalog); !loaded.ok()) {
+    return Fail(kExitFailed, loaded.message());
   }
-  if (!faulted.empty()) {
-    return Fail(kExitFailed, faulted.size() == 1
-                                 ? "a component faulted"
-                                 : std::to_string(faulted.size()) + " components faulted");
+  CheckedGraph checked;
+  if (!LoadAndCheck(arguments->positionals[0], *arguments, catalog, checked)) return kExitFailed;
+  const graph::GraphSpec& graph = checked.loaded.graph;
+  auto domain = ResolveDomainId(*arguments, graph.domain_id);
+  if (!domain.ok()) return Fail(domain.status());
+  run_options->domain_id = *domain;
+  auto seed = ResolveSeed(*arguments, graph);
+  if (!seed.ok()) return Fail(seed.status());
+  run_options->seed = *seed;
+
+  // A run directory nothing was written to is removed at the end: runs without recorders leave
+  // nothing behind.
+  struct RemoveIfEmpty {
+    std::filesystem::path directory;
+    ~RemoveIfEmpty() {
+      std::error_code not_empty;
+      if (!directory.empty()) std::filesystem::remove(directory, not_empty);
+    }
+  } created_directory;
+  if (auto chosen = arguments->Value("output-dir")) {
+    run_options->output_directory = *chosen;
+  } else {
+    auto directory = CreateRunDirectory(arguments->positionals[0], std::time(nullptr));
+    if (!directory.ok()) return Fail(directory.status());
+    created_directory.directory = *directory;
+    run_options->output_directory = directory->string();
+    std::fprintf(stderr, "plexus: output directory %s\n", run_options->output_directory.c_str());
   }
-  return kExitOk;
+  return RunGraph(checked, catalog, *arguments, *std::move(run_options));
 }
 
 int CheckCommand(const std::vector<std::string>& argv) {
