@@ -94,11 +94,12 @@ add_library(plexus_reflect SHARED
   src/reflect/idl_writer.cpp
   src/reflect/value_text.cpp
   src/reflect/key_hash.cpp
+  src/reflect/md5.cpp
   src/reflect/utf8.cpp
   src/sample_text.cpp)
 plexus_layer_view(plexus_reflect PUBLIC reflect)
-# Fast DDS privately, for the MD5 of instance key hashes (key_hash.cpp): not on plugins' link lines.
-target_link_libraries(plexus_reflect PUBLIC plexus PRIVATE yaml-cpp fastrtps)
+# No Fast DDS: plugins link this library, and a plugin's process loads Fast DDS only with the host.
+target_link_libraries(plexus_reflect PUBLIC plexus PRIVATE yaml-cpp)
 set_target_properties(plexus_reflect PROPERTIES
   EXPORT_NAME reflect
   LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib"

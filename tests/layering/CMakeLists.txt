@@ -61,5 +61,3 @@ foreach(binary plexus plexus_reflect plexus_can plexus_canopen plexus_std plexus
            COMMAND "${CMAKE_COMMAND}" "-DBINARY=$<TARGET_FILE:${binary}>" ${required}
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/needed_libraries.cmake")
 endforeach()
-# libplexus_reflect needs Fast DDS itself (its MD5), privately: the plugins linking it do not.
-set_tests_properties(layering/no_fast_dds_needed_by_plexus_reflect PROPERTIES WILL_FAIL TRUE)

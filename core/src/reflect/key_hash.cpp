@@ -1,10 +1,9 @@
 #include "reflect/key_hash.h"
 
-#include <fastrtps/utils/md5.h>
-
 #include <algorithm>
 
 #include "reflect/cdr_decoder.h"
+#include "reflect/md5.h"
 
 namespace plexus::reflect {
 
@@ -87,16 +86,9 @@ Result<std::array<std::uint8_t, 16>> KeyHash(const Type& type, const Value& samp
   }
   Result<std::vector<std::uint8_t>> bytes = EncodeCdr(key_type, key, Endianness::kBig);
   if (!bytes.ok()) return bytes.status();
+  if (force_md5 || MaxSize(key_type, 0) > 16) return Md5(*bytes);
   std::array<std::uint8_t, 16> hash{};
-  if (force_md5 || MaxSize(key_type, 0) > 16) {
-    MD5 md5;
-    md5.init();
-    md5.update(bytes->data(), static_cast<unsigned int>(bytes->size()));
-    md5.finalize();
-    std::copy(md5.digest, md5.digest + 16, hash.begin());
-  } else {
-    std::copy(bytes->begin(), bytes->end(), hash.begin());
-  }
+  std::copy(bytes->begin(), bytes->end(), hash.begin());
   return hash;
 }
 

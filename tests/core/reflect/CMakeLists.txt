@@ -12,6 +12,7 @@ plexus_test(plexus_reflect_test
     idl_writer_test.cpp
     value_text_test.cpp
     key_hash_test.cpp
+    md5_test.cpp
     utf8_test.cpp
   LIBRARIES plexus_reflect reflect_test_msgs
-            fastrtps)  # key_hash_test compares with Fast DDS' own key hashes
+            fastrtps)  # key_hash_test and md5_test compare with Fast DDS' own key hashes and MD5
