@@ -61,3 +61,10 @@ foreach(binary plexus plexus_reflect plexus_can plexus_canopen plexus_std plexus
            COMMAND "${CMAKE_COMMAND}" "-DBINARY=$<TARGET_FILE:${binary}>" ${required}
                    -P "${CMAKE_CURRENT_SOURCE_DIR}/needed_libraries.cmake")
 endforeach()
+# The control: the host executable does need Fast DDS, and the check says so (by its message, so
+# that a check failing for another reason fails this test).
+add_test(NAME layering/fast_dds_needed_by_the_host
+         COMMAND "${CMAKE_COMMAND}" "-DBINARY=$<TARGET_FILE:plexus_cli>"
+                 -P "${CMAKE_CURRENT_SOURCE_DIR}/needed_libraries.cmake")
+set_tests_properties(layering/fast_dds_needed_by_the_host PROPERTIES
+  PASS_REGULAR_EXPRESSION "needs Fast DDS \\(libfastrtps\\)")
