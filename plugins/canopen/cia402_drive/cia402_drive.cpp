@@ -302,6 +302,7 @@ StepResult Cia402Drive::Step(const StepContext& context) {
   const TimeNs now = context.now_ns;
   sync_.ForEachNew([](const msg::CanopenSync&) {});
   feedback_fresh_ = false;
+  malformed_logged_ = false;
   if (!link_->bus_open()) {
     if (phase_ != msg::CIA402_PHASE_WAITING_FOR_BUS) {
       log().Error("node %u: bus %s closed", node_, bus_url_.c_str());
@@ -366,14 +367,16 @@ void Cia402Drive::Handle(const can::Frame& frame, TimeNs now) {
     sdo_->Handle(frame, now);
   } else if (frame.id == CobId(Service::kEmcy, node_)) {
     const Result<Emcy> emcy = DecodeEmcy(frame);
-    if (!emcy.ok() || emcy->error_code == kEmcyNoError) return;
+    if (!emcy.ok()) return CountMalformed(frame, emcy.status().message());
+    if (emcy->error_code == kEmcyNoError) return;
     if (phase_ == msg::CIA402_PHASE_BRINGING_UP && bring_up_ <= BringUp::kWaitBootUp) return;
     const std::string text = EmcyText(*emcy, emcy_profile_);  // a fault: may allocate
     React(msg::CIA402_FAULT_EMCY, kEmcyCobIdIndex, emcy->error_code, now, "%s", text.c_str());
   } else if (frame.id == CobId(Service::kHeartbeat, node_)) {
     // The master's consumer watches the beat; the drive looks for a boot-up (a reset node).
     const Result<Heartbeat> heartbeat = DecodeHeartbeat(frame);
-    if (!heartbeat.ok() || heartbeat->state != NmtState::kBootUp) return;
+    if (!heartbeat.ok()) return CountMalformed(frame, heartbeat.status().message());
+    if (heartbeat->state != NmtState::kBootUp) return;
     if (phase_ == msg::CIA402_PHASE_BRINGING_UP && bring_up_ == BringUp::kWaitBootUp) {
       boot_up_seen_ = true;
     } else if (phase_ != msg::CIA402_PHASE_BRINGING_UP) {
@@ -391,10 +394,25 @@ void Cia402Drive::Handle(const can::Frame& frame, TimeNs now) {
   }
 }
 
+void Cia402Drive::CountMalformed(const can::Frame& frame, std::string_view why) {
+  ++malformed_frames_;
+  // One line a step: a node that sends nothing but bad frames must not flood the log.
+  if (malformed_logged_) return;
+  malformed_logged_ = true;
+  log().Warn("node %u: malformed frame on COB-ID 0x%03X ignored: %.*s (%llu malformed in all)",
+             node_, frame.id, static_cast<int>(why.size()), why.data(),
+             static_cast<unsigned long long>(malformed_frames_));
+}
+
 void Cia402Drive::HandleTpdo(const DrivePdo& pdo, const can::Frame& frame, TimeNs now) {
   const std::size_t count = pdo.config.map.entries().size();
   std::array<std::uint64_t, kMaxPdoMappingEntries> values;
-  if (!pdo.config.map.Unpack(frame, std::span(values.data(), count))) return;
+  if (!pdo.config.map.Unpack(frame, std::span(values.data(), count))) {
+    char why[96];
+    std::snprintf(why, sizeof(why), "%s of %u bytes, its map has %zu", pdo.name.c_str(),
+                  static_cast<unsigned>(frame.dlc), pdo.config.map.bytes());
+    return CountMalformed(frame, why);
+  }
   std::optional<std::int64_t> velocity;
   bool position = false;
   for (std::size_t i = 0; i < count; ++i) {
@@ -904,6 +922,7 @@ void Cia402Drive::Publish(TimeNs now) {
   status.mode_display(mode_display_);
   status.feedback_fresh(feedback_fresh_);
   status.target_reached(TargetReached());
+  status.malformed_frames(malformed_frames_);
   status_.Write(status);
 }
 

@@ -41,6 +41,10 @@
 // `enable` input has had no sample: once it has one, the input decides. After a bus restart the
 // node is verified again, and nothing moves before re-enable.
 //
+// Malformed frames: an EMCY, heartbeat or TPDO of the node that does not decode (wrong DLC, a
+// remote frame, a TPDO shorter than its map) changes nothing, counts in `status.malformed_frames`
+// and is logged with its COB-ID and what is wrong (one line a step at most).
+//
 // Example (graph; the master's sync output topic is "neck/sync"):
 //   <component name="yaw" type="canopen/Cia402Drive">
 //     <param name="bus" value="virtual:neck"/>
@@ -136,6 +140,8 @@ class Cia402Drive final : public Component {
   void StartBringUp(TimeNs now);
   void Handle(const can::Frame& frame, TimeNs now);
   void HandleTpdo(const DrivePdo& pdo, const can::Frame& frame, TimeNs now);
+  // A frame on one of the node's COB-IDs that does not decode: counted in status, logged.
+  void CountMalformed(const can::Frame& frame, std::string_view why);
   void ReadInputs(TimeNs now);
   void StepBringUp(TimeNs now);
   void HandleSdoResult(const SdoResult& result, TimeNs now);
@@ -348,6 +354,8 @@ class Cia402Drive final : public Component {
   std::uint8_t mode_display_ = 0;
   std::int64_t position_increments_ = 0;
   bool feedback_fresh_ = false;
+  std::uint64_t malformed_frames_ = 0;  // EMCY, heartbeat and TPDO frames that did not decode
+  bool malformed_logged_ = false;       // this step
   bool position_known_ = false;
   std::uint16_t controlword_ = 0;  // the state bits (0-3, 7) the drive was last sent
   std::optional<DriveCommand> pending_command_;

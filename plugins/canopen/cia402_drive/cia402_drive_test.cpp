@@ -390,6 +390,45 @@ TEST_F(SafetyTest, AnEmcyQuickStopsHoldingPositionThenFaultResetAndReEnable) {
   ASSERT_GE(CycleUntil([&] { return Phase() == msg::CIA402_PHASE_OPERATING; }), 0);
 }
 
+TEST_F(SafetyTest, MalformedFramesOfTheNodeAreCountedLoggedAndChangeNothing) {
+  SetUpBus("malformed");
+  Start();
+  EnableAndOperate();
+  plexus::testing::CapturedLog log;
+  // A fresh target every cycle, so that only the malformed frames could make the drive react.
+  const auto cycle = [&] {
+    Target(0.0);
+    Cycle();
+  };
+  const struct {
+    can::Frame frame;
+    std::string logged;
+  } kCases[] = {
+      {can::Frame::Standard(0x083, {0x10, 0x43, 0x08}),
+       "node 3: malformed frame on COB-ID 0x083 ignored: EMCY of node 3 has DLC 3, expected 8"},
+      {can::Frame::Standard(0x703, {0x05, 0x00}),
+       "node 3: malformed frame on COB-ID 0x703 ignored: heartbeat of node 3 has DLC 2, "
+       "expected 1"},
+      {can::Frame::Standard(0x183, {0x37}),
+       "node 3: malformed frame on COB-ID 0x183 ignored: tpdo1 of 1 bytes, its map has 3"},
+  };
+  std::uint64_t count = 0;
+  for (const auto& test : kCases) {
+    SCOPED_TRACE(test.logged);
+    node_->bus().Send(test.frame, now_);
+    for (int i = 0; i < 3 && Status().malformed_frames() == count; ++i) cycle();
+    EXPECT_EQ(Status().malformed_frames(), ++count);
+    EXPECT_THAT(log.Lines("yaw"),
+                Contains(AllOf(HasSubstr(test.logged),
+                               HasSubstr("(" + std::to_string(count) + " malformed in all)"))));
+  }
+  // None of them was an EMCY, a boot-up or feedback: the drive goes on operating.
+  for (int i = 0; i < 10; ++i) cycle();
+  EXPECT_EQ(Phase(), msg::CIA402_PHASE_OPERATING) << Status().fault_text();
+  EXPECT_EQ(Status().fault_reason(), msg::CIA402_FAULT_NONE);
+  EXPECT_EQ(Status().malformed_frames(), count);
+}
+
 TEST_F(SafetyTest, ADriveFaultIsSaidWithTheStatusword) {
   SetUpBus("drive_fault");
   Start();
