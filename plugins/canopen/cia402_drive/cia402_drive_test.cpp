@@ -12,6 +12,8 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "canopen/master/master.h"
 #include "canopen/testing/scripted_node.h"
@@ -275,16 +277,36 @@ TEST(DriveParameters, ClaimsTheNodeAndEveryCobIdItUses) {
 }
 
 TEST_F(DriveTest, SdoTimeoutThenRetry) {
-  SetUpBus("sdo_retry");
+  const plexus::testing::TemporaryDirectory directory;
+  const std::string recording = directory / "sdo_retry.log";
+  SetUpBus("sdo_retry", "?record=" + recording);
   ASSERT_TRUE(drive_.Set("sdo_timeout_ms", "30").ok());
   Start();
   Cycle();                      // NMT reset
   node_->IgnoreSdoRequests(1);  // the first request (0x1000) goes unanswered
-  plexus::testing::CapturedLog log;
   BringUp();
-  // The client aborted the timed-out attempt (0x05040000) and asked again.
   EXPECT_EQ(node_->object(0x1017, 0), 100u);
   EXPECT_EQ(Status().fault_reason(), msg::CIA402_FAULT_NONE);
+  master_.Deactivate();
+  master_.Cleanup();  // closes the bus: the recording is complete
+  // The client aborted the timed-out attempt (0x05040000) no sooner than the timeout after it,
+  // then asked again: the upload of 0x1000, its abort, the upload once more, in that order.
+  const std::string kUpload = "603#4000100000000000";
+  const std::string kTimeoutAbort = "603#8000100000000405";
+  std::vector<std::pair<double, std::string>> transfers;
+  for (const std::string& line : plexus::testing::LinesOf(plexus::testing::ReadFile(recording))) {
+    for (const std::string& frame : {kUpload, kTimeoutAbort}) {
+      if (line.find(" " + frame + " ") != std::string::npos) {
+        transfers.emplace_back(std::stod(line.substr(1, line.find(')') - 1)), frame);
+      }
+    }
+  }
+  ASSERT_EQ(transfers.size(), 3u);
+  EXPECT_EQ(transfers[0].second, kUpload);
+  EXPECT_EQ(transfers[1].second, kTimeoutAbort);
+  EXPECT_EQ(transfers[2].second, kUpload);
+  EXPECT_GE(transfers[1].first - transfers[0].first, 0.030 - 1e-9);
+  EXPECT_LE(transfers[1].first - transfers[0].first, 0.030 + 0.010 + 1e-9) << "one SYNC late";
 }
 
 // The node beats only once 0x1017 is written: two lost answers before it (2 x the 100 ms SDO
@@ -371,16 +393,15 @@ TEST_F(SafetyTest, AnEmcyQuickStopsHoldingPositionThenFaultResetAndReEnable) {
   EnableAndOperate();
   plexus::testing::CapturedLog log;
   node_->bus().Send(can::Frame::Standard(0x083, {0x11, 0x86, 0x21, 0, 0, 0, 0, 0}), now_ - kCycle);
-  const TimeNs at = now_;
   ExpectSafeWithin(SecondsToNs(0.05), msg::CIA402_FAULT_EMCY);
-  (void)at;
   EXPECT_EQ(node_->machine().state(), DriveState::kQuickStopActive);
   EXPECT_EQ(Status().fault_code(), 0x8611u);
   EXPECT_THAT(log.Lines("yaw"),
               Contains(AllOf(HasSubstr("node 3 EMCY 0x8611"), HasSubstr("0x6040 = 0x0002"),
                              HasSubstr("option 6"))));
-  // Holding: the target sent is where the drive is.
+  // Quick stop (bits 0-3 = 0b0010); option 6 is the one that holds position once stopped.
   EXPECT_EQ(node_->last_controlword() & 0x0F, 0x02);
+  EXPECT_EQ(node_->object(0x605A, 0), 6u);
   FaultReset();
   ASSERT_GE(CycleUntil([&] { return Phase() == msg::CIA402_PHASE_READY; }), 0);
   EXPECT_EQ(node_->machine().state(), DriveState::kSwitchedOn);  // not enabled by the reset
@@ -484,13 +505,13 @@ TEST_F(SafetyTest, HeartbeatLossIsDetectedWithinOneAndAHalfConsumerTimes) {
   EnableAndOperate();
   plexus::testing::CapturedLog log;
   node_->set_beating(false);
-  const TimeNs silent_from = now_;
   const TimeNs took = CycleUntil(
       [&] { return Status().fault_reason() == msg::CIA402_FAULT_HEARTBEAT; }, SecondsToNs(1));
   ASSERT_GE(took, 0);
-  // The last heartbeat came at most one producer period (100 ms) before silent_from.
+  // The last heartbeat came at most one producer period (100 ms) before the silence: detected
+  // within 1.5 consumer times (250 ms) of it whatever its phase, and not before a consumer time.
   EXPECT_LE(took + SecondsToNs(0.1), SecondsToNs(0.25 * 1.5)) << "detected after " << took;
-  (void)silent_from;
+  EXPECT_GE(took, SecondsToNs(0.25 - 0.1)) << "detected after " << took;
   EXPECT_THAT(log.Lines("can_master"), Contains(HasSubstr("node 3: no heartbeat for")));
   EXPECT_THAT(log.Lines("yaw"), Contains(HasSubstr("0x6040 = 0x0002")));
   const msg::CanopenBusHealth& health = master_.Latest(master().health());
