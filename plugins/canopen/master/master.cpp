@@ -108,7 +108,13 @@ void Master::Dispatch(const can::Frame& frame, TimeNs now) {
   if (frame.error || frame.extended || frame.remote) return;  // the bus counts error frames
   NodeLink* link = network_->Route(frame.id);
   if (link == nullptr) {
-    ++unrouted_frames_;
+    // Said once: another master's nodes or LSS would otherwise fill the log every cycle.
+    if (unrouted_frames_++ == 0) {
+      log().Warn(
+          "bus %s: a frame on COB-ID 0x%03X (DLC %u) is for no node of this master; it and any "
+          "others like it are dropped and counted in health.unrouted_frames",
+          bus_->url().c_str(), frame.id, static_cast<unsigned>(frame.dlc));
+    }
     return;
   }
   if (frame.id == CobId(Service::kHeartbeat, link->node())) link->consumer().Handle(frame, now);

@@ -5,7 +5,7 @@
 // on that bus attach to the same canopen::Network (network.h). Each step, at its rate, which is
 // the SYNC rate, it
 //   1. drains the bus and hands every frame to its node's inbox by COB-ID (TPDOs, SDO responses,
-//      EMCY, heartbeats); frames for no attached node are counted, not kept;
+//      EMCY, heartbeats); frames for no attached node are counted, not kept, the first one logged;
 //   2. consumes the nodes' heartbeats: a node silent for its consumer time, or never heard from
 //      for a consumer time since it was armed, is a fault, logged once per loss and shown on its
 //      link, so that its drive goes to its safe state;

@@ -17,6 +17,7 @@ namespace {
 
 using plexus::testing::ComponentHarness;
 using ::testing::Contains;
+using ::testing::ElementsAre;
 using ::testing::HasSubstr;
 
 constexpr TimeNs kCycle = 10'000'000;
@@ -30,6 +31,7 @@ TEST(Master, SendsSyncEveryStepAndRoutesFramesToTheirNode) {
   NodeLink* link = *network->Attach(2, "drive", {});
   Master& master = harness.component<Master>();
 
+  plexus::testing::CapturedLog log;
   harness.Step(0);
   EXPECT_EQ(node->Receive(0)->id, 0x080u);
   node->Send(can::Frame::Standard(0x182, {1, 2}), 0);  // TPDO1 of node 2
@@ -39,6 +41,9 @@ TEST(Master, SendsSyncEveryStepAndRoutesFramesToTheirNode) {
   EXPECT_EQ(link->Pop()->id, 0x182u);
   EXPECT_FALSE(link->Pop().has_value());
   EXPECT_EQ(harness.Latest(master.health()).unrouted_frames(), 2u);
+  EXPECT_THAT(log.Lines("can_master"),
+              ElementsAre(HasSubstr("bus virtual:master_route: a frame on COB-ID 0x585 (DLC 1) "
+                                    "is for no node of this master")));
   EXPECT_EQ(harness.Latest(master.sync()).count(), 2u);
   EXPECT_TRUE(harness.Latest(master.sync()).sent());
   network->Detach(2);
