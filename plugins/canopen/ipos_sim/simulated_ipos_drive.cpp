@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <limits>
+#include <string>
 
 #include "canopen/network/network.h"
 #include "plexus/can/open.h"
@@ -172,14 +173,11 @@ StepResult SimulatedIposDrive::Step(const StepContext& context) {
 void SimulatedIposDrive::ReportNewErrors() {
   const SimulatedIposCounters& counters = drive_->counters();
   if (counters.FrameErrors() != errors_reported_ && drive_->last_error()) {
-    const FrameErrorRecord& error = *drive_->last_error();
-    const std::string_view kind = FrameErrorName(error.kind);
-    log().Warn(
-        "node %d: %.*s on COB-ID 0x%03X, DLC %u, byte %d, object 0x%04X:%u, abort 0x%08X "
-        "(%llu malformed frames in all)",
-        static_cast<int>(node_), static_cast<int>(kind.size()), kind.data(), error.cob_id,
-        error.dlc, error.byte, error.index, error.subindex, error.sdo_abort,
-        static_cast<unsigned long long>(counters.FrameErrors()));
+    // Only a malformed frame pays for its text; it leaves out what the frame did not name.
+    const std::string text =
+        FrameErrorText(static_cast<canopen::NodeId>(node_), *drive_->last_error());
+    log().Warn("%s (%llu malformed frames in all)", text.c_str(),
+               static_cast<unsigned long long>(counters.FrameErrors()));
     errors_reported_ = counters.FrameErrors();
   }
   if (counters.output_overflows != overflows_reported_) {

@@ -3,6 +3,7 @@
 // faults from its parameters, a bad URL, and no allocation in Step().
 #include "canopen/ipos_sim/simulated_ipos_drive.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <memory>
@@ -11,13 +12,17 @@
 #include "plexus/can/open.h"
 #include "plexus/canopen/sdo.h"
 #include "plexus/testing/allocation_counter.h"
+#include "plexus/testing/captured_log.h"
 #include "plexus/testing/component_harness.h"
 
 namespace plexus::ipos_sim {
 namespace {
 
 using can::Frame;
+using ::testing::AllOf;
 using testing::ComponentHarness;
+using ::testing::ElementsAre;
+using ::testing::HasSubstr;
 
 constexpr TimeNs kMs = 1'000'000;
 
@@ -82,6 +87,24 @@ TEST_F(SimulatedIposDriveTest, MovesInCyclicSynchronousVelocityAndReportsTheTrue
   // One second at `rpm`, less the lag's 1/a seconds of it.
   EXPECT_NEAR(Position() - before, 6 * rpm * (1.0 - 1.0 / 54.89), 0.05);
   EXPECT_NEAR(harness_.Latest<msg::Scalar>("velocity").value(), rpm, 1e-6);
+}
+
+TEST_F(SimulatedIposDriveTest, MalformedFramesAreLoggedNamingNodeCobIdAndObject) {
+  Start();
+  RunUntil(0);
+  plexus::testing::CapturedLog log;
+  Frame short_request = canopen::EncodeSdoFrame(0x603, 0x40, 0x1000, 0, 0);
+  short_request.dlc = 7;
+  Send(short_request);
+  RunUntil(now_);
+  Send(canopen::EncodeSdoFrame(0x603, 0xE0, 0x1000, 0, 0));  // command specifier 7
+  RunUntil(now_);
+  EXPECT_THAT(log.Lines(),
+              ElementsAre(AllOf(HasSubstr("node 3: wrong DLC on COB-ID 0x603 (SDO request)"),
+                                HasSubstr("DLC 7, byte 7 (1 malformed frames in all)")),
+                          AllOf(HasSubstr("node 3: SDO protocol error on COB-ID 0x603"),
+                                HasSubstr("object 0x1000:0, abort 0x05040001"),
+                                HasSubstr("(2 malformed frames in all)"))));
 }
 
 TEST_F(SimulatedIposDriveTest, InjectsItsFaultsFromTheFirstStep) {
