@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdio>
 #include <fstream>
 
 #include "plexus/can/open.h"
@@ -146,6 +147,28 @@ TEST(RecordingBus, ARecordingReplaysAndRecordsAgainUnchanged) {
     }
   }
   EXPECT_EQ(testing::ReadFile(second), testing::ReadFile(first));
+}
+
+TEST(CandumpBus, ReplaySendAndReceiveAllocateNothing) {
+  testing::TemporaryDirectory directory;
+  std::string log;
+  for (int ms = 0; ms < 1000; ++ms) {
+    char line[64];
+    std::snprintf(line, sizeof(line), "(0000000000.%06d) can0 181#%04X\n", ms * 1000, ms);
+    log += line;
+  }
+  log += "(0000000001.000000) can0 20000004#0020000000000000\n";  // error-passive: filtered in too
+  Write(directory / "in.log", log);
+  auto bus = Open("candump:" + directory / "in.log");
+  std::uint64_t received = 0;
+  testing::AllocationScope scope;
+  for (TimeNs step = 0; step <= 1000; ++step) {
+    EXPECT_EQ(bus->Send(Frame::Standard(0x601, {0x40}), step * kMs), SendResult::kQueued);
+    while (bus->Receive(step * kMs)) ++received;
+  }
+  EXPECT_EQ(scope.allocations(), 0u);
+  EXPECT_EQ(received, 1001u);
+  EXPECT_EQ(bus->state(), BusState::kErrorPassive);
 }
 
 TEST(RecordingBus, SendAndReceiveAllocateNothing) {
