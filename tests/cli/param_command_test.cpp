@@ -42,11 +42,13 @@ ChildProcess RunExample(const TemporaryDirectory& output, const std::string& dom
   return ChildProcess(argv);
 }
 
-ProcessResult Param(const std::vector<std::string>& arguments, const std::string& domain) {
+// `timeout_s`: how long the verb waits for its answer (it ends as soon as the answer comes).
+ProcessResult Param(const std::vector<std::string>& arguments, const std::string& domain,
+                    const std::string& timeout_s = "30") {
   std::vector<std::string> argv = {kPlexus, "param"};
   argv.insert(argv.end(), arguments.begin(), arguments.end());
   for (const std::string& option :
-       {std::string("--domain"), domain, std::string("--timeout"), std::string("30")}) {
+       {std::string("--domain"), domain, std::string("--timeout"), timeout_s}) {
     argv.push_back(option);
   }
   return RunProcess(argv);
@@ -158,8 +160,10 @@ TEST(Param, ALockstepChangeLandsAtTheGraphTimeAskedForAndIsRecorded) {
   ASSERT_TRUE(
       record.WaitForStderr("recording \"plexus/parameter_events\"", std::chrono::seconds(30)))
       << record.err();
+  // Answered when the run reaches 30 s of graph time: 15 s away at twice real time, but a loaded
+  // machine (or ThreadSanitizer) may not keep that pace, so the answer may take longer.
   const ProcessResult set =
-      Param({"set", kNode + "/reference.offset", "0.25", "--at", "30"}, "113");
+      Param({"set", kNode + "/reference.offset", "0.25", "--at", "30"}, "113", "120");
   ASSERT_EQ(set.exit_code, 0) << set.err;
   EXPECT_THAT(set.out, HasSubstr("reference.offset set to 0.25 (was 0) at 30.000 s into the run"));
   ASSERT_TRUE(WaitFor([&] { return !RecordedEvents(path).empty(); }, std::chrono::seconds(30)));
