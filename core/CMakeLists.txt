@@ -99,7 +99,7 @@ add_library(plexus_reflect SHARED
   src/sample_text.cpp)
 plexus_layer_view(plexus_reflect PUBLIC reflect)
 # No Fast DDS: plugins link this library, and a plugin's process loads Fast DDS only with the host.
-target_link_libraries(plexus_reflect PUBLIC plexus PRIVATE yaml-cpp)
+target_link_libraries(plexus_reflect PUBLIC plexus PRIVATE yaml-cpp md)
 set_target_properties(plexus_reflect PROPERTIES
   EXPORT_NAME reflect
   LIBRARY_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/lib"

@@ -7,6 +7,7 @@ packages=(
   libtinyxml2-dev libeigen3-dev libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev  # YAML values of `plexus topic pub` and `topic echo`
   zlib1g-dev  # CRC-32 of MCAP recordings (`plexus record`)
+  libmd-dev  # MD5 of DDS key hashes (libplexus_reflect)
   graphviz  # `plexus graph` renders SVG with dot when it is installed (tested where it is)
   cyclonedds-dev cyclonedds-tools  # the interoperability test peer (tests/interop)
   python3  # bench/summarize.py

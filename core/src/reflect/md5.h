@@ -1,8 +1,8 @@
 // File: reflect/md5.h
 //
 // MD5 (RFC 1321) of a byte string: what a DDS key hash is for a key longer than 16 bytes
-// (reflect/key_hash.h). Written here rather than taken from Fast DDS' fastrtps/utils/md5.h, so
-// that libplexus_reflect, which plugins link, does not load Fast DDS for four functions. Not for
+// (reflect/key_hash.h). From libmd rather than Fast DDS' fastrtps/utils/md5.h, so that
+// libplexus_reflect, which plugins link, does not load Fast DDS for four functions. Not for
 // anything that needs a secure hash.
 //
 // Example:
