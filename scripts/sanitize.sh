@@ -103,12 +103,18 @@ for m in asan tsan; do
     cmake --build "$build_dir" -j"$jobs" --target "${tsan_targets[@]}"
   fi
   built=$(date +%s)
+  preload=()
+  if [ "$m" = tsan ]; then
+    # TSan does not see locks taken by pthread_mutex_clocklock without it (the file says why).
+    gcc -shared -fPIC -O1 -o "$build_dir/libtsan_clocklock.so" "$supp/tsan_clocklock.c"
+    preload=(env "LD_PRELOAD=$source_dir/$build_dir/libtsan_clocklock.so")
+  fi
   test_dirs=("$build_dir")
   [ "$m" = tsan ] && test_dirs=("${tsan_test_dirs[@]/#/$build_dir/}")
   ctest_log="$build_dir/sanitizer-ctest.log"
   : >"$ctest_log"
   for dir in "${test_dirs[@]}"; do
-    ctest --test-dir "$dir" --output-on-failure -j"$jobs" --timeout 600 "${extra_ctest_args[@]}" \
+    "${preload[@]}" ctest --test-dir "$dir" --output-on-failure -j"$jobs" --timeout 600 "${extra_ctest_args[@]}" \
       2>&1 | tee -a "$ctest_log" || true
   done
   finished=$(date +%s)

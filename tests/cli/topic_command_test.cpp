@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <chrono>
 #include <string>
+#include <thread>
 
 #include "support/files.h"
 #include "support/process.h"
@@ -177,10 +179,17 @@ TEST(TopicPub, FeedsAGraphThatReadsTheTopic) {
                                   "{value: 0.5}", "--rate", "50", "--times", "20", "--wait-readers",
                                   "1", "--domain", "69", "--timeout", "30"});
   ASSERT_EQ(pub.exit_code, 0) << pub.err;
+  // The graph's gain (x10) ran on what was published. The pub ends once its samples are
+  // acknowledged, which can be before the host has stepped on them (slowly, under TSan), and the
+  // recorder flushes every 100 ms: wait for the row, then stop the host.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (testing::ReadFile(output / "scaled.csv").find(",5\n") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
   host.Signal(SIGINT);
   ProcessResult ran = host.Wait(std::chrono::seconds(30));
   ASSERT_EQ(ran.exit_code, 0) << ran.err;
-  // The graph's gain (x10) ran on what was published.
   EXPECT_THAT(testing::ReadFile(output / "scaled.csv"), HasSubstr(",5\n"));
 }
 

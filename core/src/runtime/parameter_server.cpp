@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <deque>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -15,6 +16,7 @@
 #include <fastdds/dds/subscriber/Subscriber.hpp>
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
+#include <mutex>
 #include <thread>
 
 #include "component_access.h"
@@ -129,6 +131,11 @@ struct ParameterServer::Impl final : public dds::DataReaderListener {
   dds::DataWriter* events = nullptr;
   dds::DataWriter* description_writer = nullptr;
   std::uint64_t event_seq = 0;
+  // Requests taken by the listener, for the server's thread. The listener takes them itself, on
+  // Fast DDS' receive thread: a take from a thread of ours raced (ThreadSanitizer) with that
+  // thread releasing the sample's payload.
+  std::mutex pending_mutex;
+  std::deque<msg::ParameterRequest> pending;
   int wake_fd = -1;
   std::atomic<bool> stopping{false};
   std::thread thread;
@@ -158,7 +165,18 @@ struct ParameterServer::Impl final : public dds::DataReaderListener {
     [[maybe_unused]] const ssize_t written = write(wake_fd, &one, sizeof one);
   }
 
-  void on_data_available(dds::DataReader*) override { Wake(); }
+  void on_data_available(dds::DataReader* reader) override {
+    msg::ParameterRequest request;
+    dds::SampleInfo info;
+    bool taken = false;
+    while (reader->take_next_sample(&request, &info) == ReturnCode_t::RETCODE_OK) {
+      if (!info.valid_data) continue;
+      std::lock_guard lock(pending_mutex);
+      pending.push_back(std::move(request));
+      taken = true;
+    }
+    if (taken) Wake();
+  }
 
   template <typename Message>
   Result<dds::Topic*> TopicFor(const char* name) {
@@ -181,12 +199,14 @@ struct ParameterServer::Impl final : public dds::DataReaderListener {
 
   void Loop() {
     pthread_setname_np(pthread_self(), "plexus-params");
-    msg::ParameterRequest request;
-    dds::SampleInfo info;
+    std::deque<msg::ParameterRequest> taken;
     while (!stopping.load()) {
-      while (requests->take_next_sample(&request, &info) == ReturnCode_t::RETCODE_OK) {
-        if (info.valid_data) Answer(request);
+      {
+        std::lock_guard lock(pending_mutex);
+        taken.swap(pending);
       }
+      for (const msg::ParameterRequest& request : taken) Answer(request);
+      taken.clear();
       pollfd wake{.fd = wake_fd, .events = POLLIN, .revents = 0};
       poll(&wake, 1, -1);
       std::uint64_t count = 0;
