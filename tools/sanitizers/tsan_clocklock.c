@@ -24,7 +24,6 @@ int pthread_mutex_clocklock(pthread_mutex_t* mutex, clockid_t clock,
                       (deadline->tv_nsec - now_on_clock.tv_nsec);
   if (left_ns < 0) left_ns = 0;
   const long long real_ns = now_real.tv_sec * kNsPerS + now_real.tv_nsec + left_ns;
-  const struct timespec real_deadline = {.tv_sec = real_ns / kNsPerS,
-                                         .tv_nsec = real_ns % kNsPerS};
+  const struct timespec real_deadline = {.tv_sec = real_ns / kNsPerS, .tv_nsec = real_ns % kNsPerS};
   return pthread_mutex_timedlock(mutex, &real_deadline);
 }
