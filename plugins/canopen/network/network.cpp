@@ -41,9 +41,12 @@ can::SendResult NodeLink::Send(const can::Frame& frame, TimeNs now) {
 namespace {
 
 std::mutex registry_mutex;
+// An object, not a pointer to a heap one: the host unloads the plugin once its components are
+// gone, and a heap map whose only pointer was in the unloaded library is a leak (LeakSanitizer).
+// Every Network belongs to a component, so none is left when the library's statics go.
 std::map<std::string, std::weak_ptr<Network>, std::less<>>& Registry() {
-  static auto* registry = new std::map<std::string, std::weak_ptr<Network>, std::less<>>();
-  return *registry;
+  static std::map<std::string, std::weak_ptr<Network>, std::less<>> registry;
+  return registry;
 }
 
 }  // namespace
