@@ -383,15 +383,29 @@ class EchoPrinter {
   long long printed_ = 0;
 };
 
-int RunEcho(const ToolInvocation& invocation, const EchoOptions& options) {
-  const ParsedArguments& arguments = invocation.arguments;
-  const ToolSettings& settings = invocation.settings;
-  auto catalog = LoadTypeCatalog(arguments, settings);
-  if (!catalog.ok()) return Fail(catalog.status());
+// What echo, hz, bw and delay start with: the type catalog, the stop signals (so that Ctrl-C
+// ends the wait for writers), then the subscription.
+struct Reading {
+  monitor::TypeCatalog catalog;
+  Subscription subscription;
+};
+Result<Reading> StartReading(const ToolInvocation& invocation) {
+  PLEXUS_ASSIGN_OR_RETURN(monitor::TypeCatalog catalog,
+                          LoadTypeCatalog(invocation.arguments, invocation.settings));
   InstallStopSignals();
-  auto subscription = Subscribe(arguments, settings, arguments.positionals[0]);
-  if (!subscription.ok()) return Fail(subscription.status());
-  auto resolved_type = ResolveType(*catalog, *subscription, settings);
+  PLEXUS_ASSIGN_OR_RETURN(
+      Subscription subscription,
+      Subscribe(invocation.arguments, invocation.settings, invocation.arguments.positionals[0]));
+  return Reading{std::move(catalog), std::move(subscription)};
+}
+
+int RunEcho(const ToolInvocation& invocation, const EchoOptions& options) {
+  const ToolSettings& settings = invocation.settings;
+  auto reading = StartReading(invocation);
+  if (!reading.ok()) return Fail(reading.status());
+  const monitor::TypeCatalog& catalog = reading->catalog;
+  Subscription& subscription = reading->subscription;
+  auto resolved_type = ResolveType(catalog, subscription, settings);
   if (!resolved_type.ok()) return Fail(resolved_type.status());
   const reflect::Type* type = *resolved_type;
   std::optional<reflect::FieldPath> field;
@@ -403,12 +417,12 @@ int RunEcho(const ToolInvocation& invocation, const EchoOptions& options) {
 
   EchoPrinter printer(options, *type, std::move(field));
   auto reader = monitor::RawReader::Create(
-      *subscription->view, subscription->topic, subscription->type_name, subscription->keyed, type,
-      subscription->qos, [&](const monitor::RawSample& sample) { printer.Print(sample); });
+      *subscription.view, subscription.topic, subscription.type_name, subscription.keyed, type,
+      subscription.qos, [&](const monitor::RawSample& sample) { printer.Print(sample); });
   if (!reader.ok()) return Fail(kExitDdsError, reader.message());
   int incompatible_reported = 0;
   WaitUntil(settings.Deadline(), [&] {
-    ReportIncompatibleWriters(**reader, subscription->topic, incompatible_reported);
+    ReportIncompatibleWriters(**reader, subscription.topic, incompatible_reported);
     return printer.Done();
   });
   reader->reset();
@@ -417,7 +431,7 @@ int RunEcho(const ToolInvocation& invocation, const EchoOptions& options) {
   int exit_code = kExitOk;
   if (options.wanted && printed < *options.wanted) {
     std::fprintf(stderr, "plexus: received %lld of %lld samples of \"%s\" before %s\n", printed,
-                 *options.wanted, subscription->topic.c_str(), EndOfWait().c_str());
+                 *options.wanted, subscription.topic.c_str(), EndOfWait().c_str());
     exit_code = kExitFailed;
   }
   const int expected = ReportExpectations(settings, measured);
@@ -575,24 +589,22 @@ class MeasureWindow {
 };
 
 int RunMeasure(const ToolInvocation& invocation, const MeasureOptions& options) {
-  const ParsedArguments& arguments = invocation.arguments;
   const ToolSettings& settings = invocation.settings;
-  auto catalog = LoadTypeCatalog(arguments, settings);
-  if (!catalog.ok()) return Fail(catalog.status());
-  InstallStopSignals();
-  auto subscription = Subscribe(arguments, settings, arguments.positionals[0]);
-  if (!subscription.ok()) return Fail(subscription.status());
+  auto reading = StartReading(invocation);
+  if (!reading.ok()) return Fail(reading.status());
+  const monitor::TypeCatalog& catalog = reading->catalog;
+  Subscription& subscription = reading->subscription;
 
   // The type is needed by delay, for the stamp (types with a Plexus header carry it; others use
   // the DDS stamp), and to read a keyed topic at all (its instance keys).
   const bool delay = options.measure == Measure::kDelay;
   std::optional<reflect::FieldPath> stamp_field;
   const reflect::Type* type = nullptr;
-  if (delay || subscription->keyed) {
-    auto resolved = ResolveType(*catalog, *subscription, settings);
+  if (delay || subscription.keyed) {
+    auto resolved = ResolveType(catalog, subscription, settings);
     if (resolved.ok()) {
       type = *resolved;
-    } else if (subscription->keyed) {
+    } else if (subscription.keyed) {
       return Fail(resolved.status());
     }
   }
@@ -602,16 +614,16 @@ int RunMeasure(const ToolInvocation& invocation, const MeasureOptions& options) 
       std::fprintf(stderr,
                    "plexus: %s has no header.stamp_ns (unsigned long long); measuring from the "
                    "writer's DDS source timestamp instead\n",
-                   subscription->type_name.c_str());
+                   subscription.type_name.c_str());
     }
   }
   MeasureWindow window(options, type, std::move(stamp_field));
   // Measured from now on: what writers kept for late joiners would arrive as one burst and skew
   // every statistic of the window (hence no --durability here).
-  subscription->qos.durability = monitor::Durability::kVolatile;
+  subscription.qos.durability = monitor::Durability::kVolatile;
   auto reader = monitor::RawReader::Create(
-      *subscription->view, subscription->topic, subscription->type_name, subscription->keyed, type,
-      subscription->qos, [&](const monitor::RawSample& sample) { window.Add(sample); });
+      *subscription.view, subscription.topic, subscription.type_name, subscription.keyed, type,
+      subscription.qos, [&](const monitor::RawSample& sample) { window.Add(sample); });
   if (!reader.ok()) return Fail(kExitDdsError, reader.message());
 
   // --duration counts from the first sample, so that discovery and matching (up to a few
@@ -627,7 +639,7 @@ int RunMeasure(const ToolInvocation& invocation, const MeasureOptions& options) 
   while (Clock::now() < end() && !StopRequested()) {
     const auto next = std::min(end(), Clock::now() + std::chrono::seconds(1));
     const bool running = WaitUntil(next, [&] {
-      ReportIncompatibleWriters(**reader, subscription->topic, incompatible_reported);
+      ReportIncompatibleWriters(**reader, subscription.topic, incompatible_reported);
       return Clock::now() >= end();
     });
     if (!running) break;
