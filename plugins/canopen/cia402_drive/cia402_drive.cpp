@@ -58,23 +58,23 @@ Status Cia402Drive::CheckParameters() const {
   }
   const DriveUnits units = Units();
   if (mode_ == DriveMode::kProfilePosition) {
-    PLEXUS_RETURN_IF_ERROR(CheckProfileParameter(
-        "profile_velocity", profile_velocity_, kProfileVelocityIndex, units.MaxProfileVelocity()));
+    PLEXUS_RETURN_IF_ERROR(CheckProfileParameter(units, "profile_velocity", profile_velocity_,
+                                                 kProfileVelocityIndex,
+                                                 units.MaxProfileVelocity()));
   }
   if (mode_ == DriveMode::kProfilePosition || mode_ == DriveMode::kProfileVelocity) {
-    PLEXUS_RETURN_IF_ERROR(CheckProfileParameter("profile_acceleration", profile_acceleration_,
-                                                 kProfileAccelerationIndex,
+    PLEXUS_RETURN_IF_ERROR(CheckProfileParameter(units, "profile_acceleration",
+                                                 profile_acceleration_, kProfileAccelerationIndex,
                                                  units.MaxProfileAcceleration()));
-    PLEXUS_RETURN_IF_ERROR(CheckProfileParameter("profile_deceleration", profile_deceleration_,
-                                                 kProfileDecelerationIndex,
+    PLEXUS_RETURN_IF_ERROR(CheckProfileParameter(units, "profile_deceleration",
+                                                 profile_deceleration_, kProfileDecelerationIndex,
                                                  units.MaxProfileAcceleration()));
   }
   return ConfiguredPdos().status();
 }
 
-Status Cia402Drive::CheckProfileParameter(std::string_view name, double value, std::uint16_t index,
-                                          double max) const {
-  const DriveUnits units = Units();
+Status Cia402Drive::CheckProfileParameter(const DriveUnits& units, std::string_view name,
+                                          double value, std::uint16_t index, double max) const {
   const bool velocity = index == kProfileVelocityIndex;
   const std::uint32_t drive_units =
       velocity ? units.ProfileVelocityToDrive(value) : units.AccelerationToDrive(value);

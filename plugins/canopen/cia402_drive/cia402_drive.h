@@ -159,8 +159,8 @@ class Cia402Drive final : public Component {
   void StepSetpoint(TimeNs now);
   void ResetSetpoint(std::int32_t units);
   bool TargetReached() const;
-  Status CheckProfileParameter(std::string_view name, double value, std::uint16_t index,
-                               double max) const;
+  Status CheckProfileParameter(const DriveUnits& units, std::string_view name, double value,
+                               std::uint16_t index, double max) const;
   DriveUnits Units() const;
   void SendRpdo(TimeNs now);
   void SendNmt(NmtCommand command, TimeNs now);

@@ -17,9 +17,9 @@ std::int32_t RoundToInt32(double value) {
   return static_cast<std::int32_t>(std::llround(std::fmin(std::fmax(value, kMin), kMax)));
 }
 
+// NaN becomes 0: fmax returns its other argument.
 std::uint32_t RoundToUnsigned32(double value) {
   constexpr double kMax = std::numeric_limits<std::uint32_t>::max();
-  if (!(value == value)) return 0;  // NaN
   return static_cast<std::uint32_t>(std::llround(std::fmin(std::fmax(value, 0.0), kMax)));
 }
 
