@@ -38,7 +38,12 @@ Qos ServiceQos(Qos qos, bool durable, int depth) {
   qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = depth;
   qos.data_sharing().off();
-  qos.endpoint().history_memory_policy = rtps::DYNAMIC_RESERVE_MEMORY_MODE;
+  // Payloads of their real size (the types' bound is megabytes of unbounded strings), kept in the
+  // pool once released. DYNAMIC_RESERVE frees them instead, and the last release of a received
+  // sample can be the receive thread's, after a take on another thread: ordered only by the
+  // payload's reference count, an atomic inside uninstrumented Fast DDS, so ThreadSanitizer
+  // reported the free as racing with the take's deserialization.
+  qos.endpoint().history_memory_policy = rtps::DYNAMIC_REUSABLE_MEMORY_MODE;
   return qos;
 }
 
