@@ -458,6 +458,7 @@ void Cia402Drive::ReadInputs(TimeNs now) {
     if (flag.value() && !fault_reset_level_) fault_reset_requested_ = true;
     fault_reset_level_ = flag.value();
   });
+  quick_stop_.ForEachNew([&](const msg::Flag& flag) { quick_stop_level_ = flag.value(); });
   if (target_.HasNew()) {
     const double value = target_.Latest().value();
     target_.ForEachNew([](const msg::Scalar&) {});
@@ -637,6 +638,12 @@ void Cia402Drive::WatchSafety(TimeNs now) {
             std::string(DriveStateName(*state)).c_str());
       return;
     }
+  }
+  // Checked again after a fault reset: a reset while the input is still true is undone at once.
+  if (quick_stop_level_ && safe_reason_ == msg::CIA402_FAULT_NONE) {
+    React(msg::CIA402_FAULT_QUICK_STOP_INPUT, 0, 0, now,
+          "node %u: quick stop requested on input quick_stop", node_);
+    return;
   }
   if (phase_ == msg::CIA402_PHASE_OPERATING && command_timeout_ms_ > 0 && target_.connected() &&
       safe_reason_ == msg::CIA402_FAULT_NONE) {

@@ -34,12 +34,14 @@
 // sends the drive to its safe state (quick stop with the configured option, by default the one
 // that holds position; voltage disabled when the quick stop is not confirmed within
 // `safe_state_deadline_ms`), said in one log line naming node, object and code, on `faults` and in
-// `status`. A rising edge on `fault_reset` clears it (and verifies the node again after a lost
-// heartbeat, a bus-off or a failed bring-up); the drive goes to Switched on by Switch on disabled,
-// never through Operation enabled (where it would follow a target); Operation enabled again needs
-// a new rising edge on `enable`. `auto_enable` stands for the first rising edge only while the
-// `enable` input has had no sample: once it has one, the input decides. After a bus restart the
-// node is verified again, and nothing moves before re-enable.
+// `status`. So does a true `quick_stop` input (another drive's fault or a lost sensor, raised by
+// an interlock such as std/Watchdog), which holds the safe state for as long as it stays true. A
+// rising edge on `fault_reset` clears it (and verifies the node again after a lost heartbeat, a
+// bus-off or a failed bring-up); the drive goes to Switched on by Switch on disabled, never through
+// Operation enabled (where it would follow a target); Operation enabled again needs a new rising
+// edge on `enable`. `auto_enable` stands for the first rising edge only while the `enable` input
+// has had no sample: once it has one, the input decides. After a bus restart the node is verified
+// again, and nothing moves before re-enable.
 //
 // Malformed frames: an EMCY, heartbeat or TPDO of the node that does not decode (wrong DLC, a
 // remote frame, a TPDO shorter than its map) changes nothing, counts in `status.malformed_frames`
@@ -97,6 +99,7 @@ class Cia402Drive final : public Component {
   const Input<msg::Scalar>& target() const { return target_; }
   const Input<msg::Flag>& enable() const { return enable_; }
   const Input<msg::Flag>& fault_reset() const { return fault_reset_; }
+  const Input<msg::Flag>& quick_stop() const { return quick_stop_; }
   const Output<msg::Scalar>& position() const { return position_; }
   const Output<msg::Scalar>& velocity() const { return velocity_; }
   const Output<msg::Cia402Status>& status() const { return status_; }
@@ -317,6 +320,10 @@ class Cia402Drive final : public Component {
       {.doc = "a rising edge enables operation; false disables (Switched on)", .required = false});
   Input<msg::Flag>& fault_reset_ = DeclareInput<msg::Flag>(
       "fault_reset", {.doc = "a rising edge resets a fault or safety reaction", .required = false});
+  Input<msg::Flag>& quick_stop_ = DeclareInput<msg::Flag>(
+      "quick_stop", {.doc = "true sends the drive to its safe state and holds it there (a fault "
+                            "reset takes effect once it is false): an interlock's output",
+                     .required = false});
   Output<msg::Scalar>& position_ = DeclareOutput<msg::Scalar>(
       "position", {.doc = "output-shaft position (deg), from TPDO2 at each SYNC"});
   Output<msg::Scalar>& velocity_ = DeclareOutput<msg::Scalar>(
@@ -375,6 +382,7 @@ class Cia402Drive final : public Component {
   bool auto_enable_used_ = false;
   bool enable_level_ = false;
   bool fault_reset_level_ = false;
+  bool quick_stop_level_ = false;
   bool fault_reset_requested_ = false;
   TimeNs operating_since_ = 0;
 

@@ -497,6 +497,38 @@ TEST_F(SafetyTest, AStaleCommandQuickStops) {
   EXPECT_EQ(node_->machine().state(), DriveState::kQuickStopActive);
 }
 
+TEST_F(SafetyTest, TheQuickStopInputHoldsTheSafeStateUntilItIsFalseAndAFaultResetFollows) {
+  SetUpBus("quick_stop_input");
+  Start();
+  EnableAndOperate();
+  plexus::testing::CapturedLog log;
+  const auto quick_stop = [&](bool value) {
+    msg::Flag flag;
+    flag.value(value);
+    drive_.SetTime(now_);
+    drive_.Feed(drive().quick_stop(), flag);
+  };
+  quick_stop(false);  // a false level changes nothing
+  for (int i = 0; i < 5; ++i) Cycle();
+  ASSERT_EQ(Phase(), msg::CIA402_PHASE_OPERATING);
+  quick_stop(true);
+  ExpectSafeWithin(SecondsToNs(0.05), msg::CIA402_FAULT_QUICK_STOP_INPUT);
+  EXPECT_EQ(node_->machine().state(), DriveState::kQuickStopActive);
+  EXPECT_THAT(log.Lines("yaw"),
+              Contains(HasSubstr("node 3: quick stop requested on input quick_stop")));
+  // A reset while the input is still true is undone at once: the drive never leaves safety.
+  FaultReset();
+  for (int i = 0; i < 20; ++i) {
+    Cycle();
+    ASSERT_NE(node_->machine().state(), DriveState::kOperationEnabled);
+  }
+  EXPECT_EQ(Status().fault_reason(), msg::CIA402_FAULT_QUICK_STOP_INPUT);
+  quick_stop(false);
+  FaultReset();
+  ASSERT_GE(CycleUntil([&] { return Phase() == msg::CIA402_PHASE_READY; }), 0);
+  EXPECT_EQ(node_->machine().state(), DriveState::kSwitchedOn);  // enabling again is the operator's
+}
+
 TEST_F(SafetyTest, AQuickStopNotConfirmedInTimeDisablesVoltage) {
   SetUpBus("late");
   Start();
