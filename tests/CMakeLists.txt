@@ -82,6 +82,8 @@ plexus_stack_must_fail(configs/canopen/sdo_retry.test.xml one_retry --set drive1
 plexus_stack_must_fail(configs/canopen/bus_off.test.xml no_restart --set master.restart_after_ms=0)
 plexus_stack_must_fail(configs/canopen/emcy_during_motion.test.xml quick_stop_disables
   --set drive3.quick_stop_option=disable_drive)
+plexus_stack_must_fail(configs/canopen/interlock.test.xml drive1_coasts
+  --set drive1.quick_stop_option=disable_drive)
 set(canopen_pp configs/canopen/profile_position.test.xml)
 plexus_stack_must_fail(${canopen_pp} slower_profile --set drive1.profile_velocity=18)
 plexus_stack_must_fail(${canopen_pp} half_acceleration --set drive1.profile_acceleration=20)

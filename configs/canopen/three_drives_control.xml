@@ -15,7 +15,9 @@
      position, and then take the trajectory where it is by then (1.8 deg from 0 for drive 1 at
      0.67 s, the lockstep bring-up time).
      canopen_demo/enable and canopen_demo/fault_reset have no writer here: rising edges from a
-     test's <drive> or from outside over DDS re-enable the drives and reset faults. -->
+     test's <drive> or from outside over DDS re-enable the drives and reset faults. Nor has
+     canopen_demo/quick_stop, which three_drives_interlocked.xml gives to an interlock: true
+     quick-stops all three. -->
 <graph name="canopen_three_drives_control">
   <!-- One master per bus; the drives name the same bus and find it in the process. -->
   <component name="master" type="canopen/Master" rate="100">
@@ -45,6 +47,7 @@
     <input port="target" topic="drive1/target_deg"/>
     <input port="enable" topic="canopen_demo/enable"/>
     <input port="fault_reset" topic="canopen_demo/fault_reset"/>
+    <input port="quick_stop" topic="canopen_demo/quick_stop"/>
     <output port="position" topic="drive1/position_deg"/>
     <output port="velocity" topic="drive1/velocity_deg_s"/>
     <output port="status" topic="drive1/status"/>
@@ -71,6 +74,7 @@
     <input port="target" topic="drive2/target_deg"/>
     <input port="enable" topic="canopen_demo/enable"/>
     <input port="fault_reset" topic="canopen_demo/fault_reset"/>
+    <input port="quick_stop" topic="canopen_demo/quick_stop"/>
     <output port="position" topic="drive2/position_deg"/>
     <output port="velocity" topic="drive2/velocity_deg_s"/>
     <output port="status" topic="drive2/status"/>
@@ -97,6 +101,7 @@
     <input port="target" topic="drive3/target_deg"/>
     <input port="enable" topic="canopen_demo/enable"/>
     <input port="fault_reset" topic="canopen_demo/fault_reset"/>
+    <input port="quick_stop" topic="canopen_demo/quick_stop"/>
     <output port="position" topic="drive3/position_deg"/>
     <output port="velocity" topic="drive3/velocity_deg_s"/>
     <output port="status" topic="drive3/status"/>

@@ -24,7 +24,8 @@ add_library(plexus_std_components STATIC
   gain/gain.cpp
   pid/pid.cpp
   signal_source/signal_source.cpp
-  tuning/coordinate_descent_tuner.cpp)
+  tuning/coordinate_descent_tuner.cpp
+  watchdog/watchdog.cpp)
 # Only the SDK's headers: the symbols come from libplexus, linked by the plugin and the tests.
 target_include_directories(plexus_std_components PUBLIC
   "${PLEXUS_STD_INCLUDE_DIR}"
@@ -57,6 +58,7 @@ if(PLEXUS_BUILD_TESTS)
   target_link_libraries(plexus_std_common_test PRIVATE plexus_base_internal)
   plexus_std_test(plexus_std_signal_source_test SOURCES signal_source/signal_source_test.cpp)
   plexus_std_test(plexus_std_gain_test SOURCES gain/gain_test.cpp)
+  plexus_std_test(plexus_std_watchdog_test SOURCES watchdog/watchdog_test.cpp)
   plexus_std_test(plexus_std_first_order_plant_test
     SOURCES first_order_plant/first_order_plant_test.cpp)
   plexus_std_test(plexus_std_pid_test

@@ -8,6 +8,7 @@
 #include "std/pid/pid.h"
 #include "std/signal_source/signal_source.h"
 #include "std/tuning/coordinate_descent_tuner.h"
+#include "std/watchdog/watchdog.h"
 
 PLEXUS_PLUGIN("plexus_std", "0.1.0") {
   using namespace plexus::std_blocks;
@@ -24,4 +25,6 @@ PLEXUS_PLUGIN("plexus_std", "0.1.0") {
       "Tunes a PID's gains on the running graph by coordinate descent (PneuNet Algorithm 1)");
   plugin.Add<CsvRecorder>("std/CsvRecorder",
                           "Records topics of any type to CSV, one file per topic, nothing lost");
+  plugin.Add<Watchdog>("std/Watchdog",
+                       "Interlock: trips on a silent topic or on any sample of a fault topic");
 }

@@ -31,7 +31,7 @@ inline msg::Scalar Sample(double value) {
 struct ExpectedPort {
   std::string name;
   PortDirection direction = PortDirection::kInput;
-  std::string type = kScalar;
+  std::string type = kScalar;  // "" for a port of any type
   bool required = true;
   bool direct_feedthrough = true;
   bool has_safe_value = false;
@@ -46,7 +46,8 @@ inline void ExpectPorts(const Component& component, const std::vector<ExpectedPo
     SCOPED_TRACE("port " + want.name);
     EXPECT_EQ(port.name, want.name);
     EXPECT_EQ(port.direction, want.direction);
-    EXPECT_EQ(port.type->name, want.type);
+    // Ports of any type (AnyInputs) have no type: "" in `expected`.
+    EXPECT_EQ(port.type != nullptr ? std::string(port.type->name) : std::string(), want.type);
     if (want.direction == PortDirection::kInput) {
       EXPECT_EQ(port.required, want.required);
       EXPECT_EQ(port.direct_feedthrough, want.direct_feedthrough);
