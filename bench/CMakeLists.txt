@@ -7,6 +7,8 @@
 #   plexus_micro_bench Google Benchmark over the executor API (in-process hop, step overhead), the
 #                      reflection codec (decoding a sample without its generated type) and the
 #                      orientation estimators (one 9D update each)
+#   control_bench      Google Benchmark of one control step: std/FractionalPi's law with each
+#                      discretisation against std/Pid's integer-order PI, in the same loop
 #   raw_pingpong       raw Fast DDS ping-pong with Plexus' QoS, the baseline of the DDS hop
 #   bare_loop          bare clock_nanosleep 1 kHz loop, the baseline of the jitter benchmark
 #   wake_latency       one eventfd/epoll thread wake-up, the floor of a thread hop
@@ -41,6 +43,9 @@ set(broad_excerpt
 target_compile_definitions(plexus_micro_bench PRIVATE PLEXUS_BROAD_EXCERPT="${broad_excerpt}")
 target_include_directories(plexus_micro_bench PRIVATE
   "${CMAKE_CURRENT_SOURCE_DIR}" "${CMAKE_SOURCE_DIR}/tests")
+
+add_executable(control_bench micro/fractional_pi_bench.cpp)
+target_link_libraries(control_bench PRIVATE plexus_std_fractional_pi benchmark::benchmark)
 
 # The raw baseline uses fastddsgen's own PubSubType for the same IDL, without any Plexus code:
 # its own generation, since plexus_add_idl compiles only the type classes.

@@ -1,2 +1,3 @@
 add_subdirectory(pneunet_campaign)
 add_subdirectory(broad_benchmark)
+add_subdirectory(loop_check)

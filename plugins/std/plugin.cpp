@@ -4,8 +4,10 @@
 #include "std/csv_recorder/csv_recorder.h"
 #include "std/delay/delay.h"
 #include "std/first_order_plant/first_order_plant.h"
+#include "std/fractional_pi/fractional_pi.h"
 #include "std/gain/gain.h"
 #include "std/pid/pid.h"
+#include "std/rls_identification/rls_first_order.h"
 #include "std/signal_source/signal_source.h"
 #include "std/tuning/coordinate_descent_tuner.h"
 
@@ -18,6 +20,12 @@ PLEXUS_PLUGIN("plexus_std", "0.1.0") {
                               "First-order lag tau dy/dt = gain u - y, exact discretization");
   plugin.Add<Pid>("std/Pid",
                   "PID with limits, anti-windup, filtered derivative, feedforward, gain schedules");
+  plugin.Add<FractionalPi>(
+      "std/FractionalPi",
+      "Fractional-order PI kp + ki s^-lambda: Grünwald-Letnikov or Oustaloup, limits, anti-windup");
+  plugin.Add<RlsFirstOrder>(
+      "std/RlsFirstOrder",
+      "On-line RLS identification of a first-order plant's gain and time constant");
   plugin.Add<Delay>("std/Delay", "One-step delay z^-1 that breaks feedback loops");
   plugin.Add<CoordinateDescentTuner>(
       "std/CoordinateDescentTuner",

@@ -20,7 +20,8 @@ double PidLaw::Step(double reference, double measurement, double dt, const Gains
   terms_.derivative = gains.kd * FilteredDerivative(signal, dt);
   terms_.feedforward = feedforward;
   const double rest_of_output = terms_.proportional + terms_.derivative + feedforward;
-  state_.integral = LimitedIntegral(state_.integral + gains.ki * error * dt, rest_of_output, dt);
+  state_.integral = LimitedIntegral(options_, state_.integral,
+                                    state_.integral + gains.ki * error * dt, rest_of_output, dt);
   terms_.integral = state_.integral;
   terms_.unsaturated = rest_of_output + state_.integral;
   terms_.command = std::clamp(terms_.unsaturated, options_.limits.min, options_.limits.max);
@@ -37,25 +38,26 @@ double PidLaw::FilteredDerivative(double signal, double dt) {
   return state_.derivative;
 }
 
-double PidLaw::LimitedIntegral(double candidate, double rest_of_output, double dt) const {
+double PidLaw::LimitedIntegral(const Options& options, double previous, double candidate,
+                               double rest_of_output, double dt) {
   const double unsaturated = rest_of_output + candidate;
-  const Limits& limits = options_.limits;
+  const Limits& limits = options.limits;
   // How far the output would lie beyond the limit it crosses; 0 inside the limits.
   const double excess = unsaturated > limits.max   ? unsaturated - limits.max
                         : unsaturated < limits.min ? unsaturated - limits.min
                                                    : 0.0;
   if (excess == 0.0) return candidate;
-  switch (options_.anti_windup) {
+  switch (options.anti_windup) {
     case AntiWindup::kNone:
       return candidate;
     case AntiWindup::kClamping:
       // Integrating deeper into the limit is what winds up; integrating back out is allowed.
-      return (candidate - state_.integral) * excess > 0.0 ? state_.integral : candidate;
+      return (candidate - previous) * excess > 0.0 ? previous : candidate;
     case AntiWindup::kBackCalculation: {
       // Backward Euler of dI/dt = ki e + kt (u - v) with v = rest + I solved for I_n in closed
       // form: stable for any kt dt, where the explicit update overshoots the limit once
       // kt dt > 1 and diverges beyond 2.
-      const double tracking = options_.back_calculation_gain * dt;
+      const double tracking = options.back_calculation_gain * dt;
       return candidate - tracking / (1.0 + tracking) * excess;
     }
   }

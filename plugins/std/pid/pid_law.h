@@ -103,10 +103,15 @@ class PidLaw {
   const State& state() const { return state_; }
   const Terms& terms() const { return terms_; }
 
+  // The anti-windup of options.anti_windup, for any law with an integral term (std/FractionalPi
+  // too): the integral term after a step, from `previous` (the term before it), `candidate` (the
+  // term after it without anti-windup) and `rest_of_output` (the unsaturated output without the
+  // integral term). Uses options.limits, anti_windup and back_calculation_gain only.
+  static double LimitedIntegral(const Options& options, double previous, double candidate,
+                                double rest_of_output, double dt);
+
  private:
   double FilteredDerivative(double signal, double dt);
-  // The integral term after this step, given the candidate without anti-windup.
-  double LimitedIntegral(double candidate, double rest_of_output, double dt) const;
 
   Options options_;
   State state_;
