@@ -8,6 +8,10 @@
 // the negated estimate of the gyroscope's bias. The field's earth direction is taken from the
 // measurement as in Madgwick's compensation, b = [sqrt(hx^2 + hy^2), 0, hz]. One Euler step and
 // normalisation per sample. Derived in North-West-Up, reported in East-North-Up.
+//
+// MahonyVariant::kSparkFun* reproduce SparkFun's MPU-9250 library (MahonyQuaternionUpdate), the
+// soft-neck paper's filter, for comparison with the paper's results; README.md ("Madgwick and
+// Mahony") says what differs.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -15,6 +19,20 @@
 #include "orientation/estimation/estimator.h"
 
 namespace plexus::orientation {
+
+enum class MahonyVariant {
+  // The Euler step of dq/dt = 1/2 q (0, w) as published.
+  kStandard,
+  // SparkFun's step: the scalar part first, then the vector part with the new scalar.
+  kSparkFun,
+  // The soft-neck lab's sketch: kSparkFun with the gyroscope read as zero, so the filter only
+  // pulls towards the accelerometer's and magnetometer's pose, at rate kp.
+  kSparkFunZeroGyro,
+};
+
+// SparkFun's library gains (compile-time macros there): Kp = 2 * 5, Ki = 0.
+inline constexpr double kSparkFunKp = 10.0;
+inline constexpr double kSparkFunKi = 0.0;
 
 struct MahonyOptions {
   // Proportional gain, rad/s per unit of direction error. BROAD's best common value: 0.74.
@@ -24,6 +42,7 @@ struct MahonyOptions {
   double ki = 0.0012;
   // 9D: the magnetometer corrects the heading. 6D: the heading comes from the gyroscope alone.
   bool use_magnetometer = true;
+  MahonyVariant variant = MahonyVariant::kStandard;
 };
 
 class MahonyFilter final : public OrientationEstimator {
@@ -32,7 +51,8 @@ class MahonyFilter final : public OrientationEstimator {
 
   // Also clears the bias estimate.
   void Initialize(const ImuSample& sample) override;
-  // A sample without a finite gyroscope leaves the estimate as it is; without a usable
+  // A sample without a finite gyroscope leaves the estimate as it is (kSparkFunZeroGyro never
+  // reads it); without a usable
   // accelerometer (zero or not finite) the gyroscope alone, less the bias estimate, advances it;
   // without a usable magnetometer (or has_mag false) gravity alone corrects it.
   void Update(const ImuSample& sample, double dt_s) override;
