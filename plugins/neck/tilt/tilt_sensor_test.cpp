@@ -24,8 +24,8 @@
 namespace plexus::neck {
 namespace {
 
-using ::testing::HasSubstr;
 using std_blocks::test::ExpectedParameter;
+using ::testing::HasSubstr;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr std::uint64_t kPeriodNs = 10'000'000;  // 100 Hz
@@ -74,33 +74,31 @@ class TiltSensorTest : public ::testing::Test {
 };
 
 TEST_F(TiltSensorTest, DeclaresWhatTheReadmeLists) {
-  std_blocks::test::ExpectParameters(
-      sensor(),
-      {
-          {.name = "calibration_samples",
-           .type = ParameterType::kInteger,
-           .default_value = std::int64_t{500},
-           .min = 1,
-           .max = 1'000'000},
-          {.name = "formula",
-           .type = ParameterType::kEnum,
-           .default_value = std::string("tip_axis"),
-           .choices = {"tip_axis", "paper"}},
-          {.name = "sensor_x_azimuth_deg",
-           .default_value = 0.0,
-           .min = -360.0,
-           .max = 360.0,
-           .unit = "deg"},
-          {.name = "orientation_min_inclination_deg",
-           .default_value = 0.5,
-           .min = 0.0,
-           .max = 90.0,
-           .unit = "deg"},
-          {.name = "while_calibrating",
-           .type = ParameterType::kEnum,
-           .default_value = std::string("zero"),
-           .choices = {"zero", "silent"}},
-      });
+  std_blocks::test::ExpectParameters(sensor(), {
+                                                   {.name = "calibration_samples",
+                                                    .type = ParameterType::kInteger,
+                                                    .default_value = std::int64_t{500},
+                                                    .min = 1,
+                                                    .max = 1'000'000},
+                                                   {.name = "formula",
+                                                    .type = ParameterType::kEnum,
+                                                    .default_value = std::string("tip_axis"),
+                                                    .choices = {"tip_axis", "paper"}},
+                                                   {.name = "sensor_x_azimuth_deg",
+                                                    .default_value = 0.0,
+                                                    .min = -360.0,
+                                                    .max = 360.0,
+                                                    .unit = "deg"},
+                                                   {.name = "orientation_min_inclination_deg",
+                                                    .default_value = 0.5,
+                                                    .min = 0.0,
+                                                    .max = 90.0,
+                                                    .unit = "deg"},
+                                                   {.name = "while_calibrating",
+                                                    .type = ParameterType::kEnum,
+                                                    .default_value = std::string("zero"),
+                                                    .choices = {"zero", "silent"}},
+                                               });
   EXPECT_EQ(sensor().trigger().input, "estimate");
 }
 
@@ -270,8 +268,8 @@ TEST_F(TiltSensorTest, StepAllocatesNothing) {
 }
 
 // The neck behind orientation/Mahony: calibrated straight for 5 s, bent to (alpha, beta) along a
-// smoothstep path of 2 s, held `hold_s`; the IMU noise-free but for a constant gyroscope bias, a sensor 3 deg
-// off on the platform, the field 18 uT north and 45 uT down.
+// smoothstep path of 2 s, held `hold_s`; the IMU noise-free but for a constant gyroscope bias, a
+// sensor 3 deg off on the platform, the field 18 uT north and 45 uT down.
 struct EndToEnd {
   double inclination_deg;
   double orientation_deg;

@@ -117,7 +117,8 @@ TEST(Tilt, TheMountingIsRemovedAsARotation) {
   const Eigen::Quaterniond tilted = About(4.0 * kDeg, {1.0, 2.0, 0.0});
   const double twist = 70.0 * kDeg;
   for (const auto& [mounting, azimuth] :
-       {std::pair{tilted, 0.0}, std::pair{About(twist, Eigen::Vector3d::UnitZ()) * tilted, twist}}) {
+       {std::pair{tilted, 0.0},
+        std::pair{About(twist, Eigen::Vector3d::UnitZ()) * tilted, twist}}) {
     const PitchRoll offset = PitchRollOf(UpOf(0.0, 0.0, mounting));
     const TipAxisConversion convert(offset, azimuth);
     EXPECT_NEAR(convert(UpOf(0.0, 0.0, mounting)).inclination_rad, 0.0, 1e-12);
@@ -164,8 +165,7 @@ TEST(Tilt, ThePapersOffsetSubtractionLeavesAMountingError) {
   for (int beta_deg = 0; beta_deg < 360; beta_deg += 15) {
     const NeckAngles angles =
         PaperConversion(PitchRollOf(UpOf(25.0 * kDeg, beta_deg * kDeg, tilted)), offset, 0.0);
-    worst_inclination =
-        std::max(worst_inclination, std::abs(angles.inclination_rad - 25.0 * kDeg));
+    worst_inclination = std::max(worst_inclination, std::abs(angles.inclination_rad - 25.0 * kDeg));
   }
   EXPECT_GT(worst_inclination, 0.1 * kDeg);
   EXPECT_LT(worst_inclination, 4.0 * kDeg);
