@@ -120,10 +120,11 @@ Status KinematicsComponent::CheckParameters() const {
   // The straight neck must be inside, or nothing is.
   const CableTriple straight = CableLengths(geometry(), {});
   if (straight[0] < min_cable_length_ || straight[0] > max_cable_length_) {
-    return Status::InvalidArgument(
-        "min_cable_length (" + FormatParameterValue(min_cable_length_) + ") and max_cable_length (" +
-        FormatParameterValue(max_cable_length_) + ") must include the straight neck's cable length (" +
-        FormatParameterValue(straight[0]) + " m)");
+    return Status::InvalidArgument("min_cable_length (" + FormatParameterValue(min_cable_length_) +
+                                   ") and max_cable_length (" +
+                                   FormatParameterValue(max_cable_length_) +
+                                   ") must include the straight neck's cable length (" +
+                                   FormatParameterValue(straight[0]) + " m)");
   }
   return Status::Ok();
 }
@@ -183,8 +184,9 @@ StepResult InverseKinematics::Step(const StepContext& context) {
         Bend::FromAngles(inclination * kRadiansPerDegree, orientation * kRadiansPerDegree);
     const CableTriple lengths = CableLengths(geometry(), bend);
     if (!std::isfinite(inclination) || !std::isfinite(orientation)) {
-      std::snprintf(reason, sizeof reason, "target inclination %g deg, orientation %g deg is not finite",
-                    inclination, orientation);
+      std::snprintf(reason, sizeof reason,
+                    "target inclination %g deg, orientation %g deg is not finite", inclination,
+                    orientation);
       valid = false;
     } else if (inclination < 0.0) {
       std::snprintf(reason, sizeof reason,
@@ -199,9 +201,10 @@ StepResult InverseKinematics::Step(const StepContext& context) {
       held_ = MotorAnglesOf(geometry(), lengths);
       refusals_.Clear();
     } else if (refusals_.Due(context.now_ns)) {
-      log().Warn("%s; holding the last valid motor targets (%llu more refused steps since the last "
-                 "line)",
-                 reason, static_cast<unsigned long long>(refusals_.skipped()));
+      log().Warn(
+          "%s; holding the last valid motor targets (%llu more refused steps since the last "
+          "line)",
+          reason, static_cast<unsigned long long>(refusals_.skipped()));
     }
   }
   motor1_.Write(ScalarOf(held_[0]));

@@ -53,9 +53,9 @@ TEST_F(KinematicsTest, InverseThenForwardGivesTheTargetBack) {
       Through(inclination, orientation, k++);
       EXPECT_NEAR(forward_.Latest<Scalar>("inclination").value(), inclination, 1e-6);
       if (inclination > 0) {
-        EXPECT_NEAR(std::remainder(forward_.Latest<Scalar>("orientation").value() - orientation,
-                                   360.0),
-                    0.0, 1e-6);
+        EXPECT_NEAR(
+            std::remainder(forward_.Latest<Scalar>("orientation").value() - orientation, 360.0),
+            0.0, 1e-6);
       }
       EXPECT_TRUE(inverse_.Latest<Flag>("in_workspace").value());
       EXPECT_TRUE(forward_.Latest<Flag>("in_workspace").value());
@@ -113,10 +113,8 @@ TEST(KinematicsLimits, InverseRefusesACableBeyondItsLimit) {
   inverse.Feed("orientation", Sample(120.0));
   ASSERT_EQ(inverse.Step(0), StepResult::kOk);
   EXPECT_FALSE(inverse.Latest<Flag>("in_workspace").value());
-  EXPECT_THAT(log.Lines("under_test"),
-              Contains(HasSubstr("cable 2 length 0.08")));
-  EXPECT_THAT(log.Lines("under_test"),
-              Contains(HasSubstr("is below min_cable_length 0.09 m")));
+  EXPECT_THAT(log.Lines("under_test"), Contains(HasSubstr("cable 2 length 0.08")));
+  EXPECT_THAT(log.Lines("under_test"), Contains(HasSubstr("is below min_cable_length 0.09 m")));
 }
 
 TEST(KinematicsLimits, ForwardRefusesMotorAnglesBeyondTheWorkspace) {
@@ -130,8 +128,7 @@ TEST(KinematicsLimits, ForwardRefusesMotorAnglesBeyondTheWorkspace) {
   ASSERT_EQ(forward.Step(0), StepResult::kOk);
   EXPECT_FALSE(forward.Latest<Flag>("in_workspace").value());
   EXPECT_EQ(forward.Latest<Scalar>("inclination").value(), 0.0);
-  EXPECT_THAT(log.Lines("under_test"),
-              Contains(HasSubstr("cable 1 length 0.05637 m")));
+  EXPECT_THAT(log.Lines("under_test"), Contains(HasSubstr("cable 1 length 0.05637 m")));
 }
 
 TEST(KinematicsParameters, RefuseLimitsThatLeaveNoWorkspace) {
@@ -149,9 +146,11 @@ TEST(KinematicsParameters, RefuseLimitsThatLeaveNoWorkspace) {
 }
 
 TEST_F(KinematicsTest, StepsAllocateNothing) {
-  Through(10.0, 10.0, 0);
+  // The process's first log line sets up the log queue's thread state: not the step's doing.
+  Through(45.0, 10.0, 0);
+  Through(10.0, 10.0, 1);
   std::uint64_t allocations = 0;
-  for (int k = 1; k < 1000; ++k) {
+  for (int k = 2; k < 1000; ++k) {
     inverse_.Feed("inclination", Sample(20.0 + 25.0 * std::sin(0.01 * k)));  // refused above 40
     inverse_.Feed("orientation", Sample(0.7 * k));
     {

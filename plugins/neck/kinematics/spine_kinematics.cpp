@@ -74,7 +74,8 @@ CableTriple MotorAnglesOf(const SpineGeometry& geometry, const CableTriple& leng
 CableTriple CableLengthsOf(const SpineGeometry& geometry, const CableTriple& motor_angles) {
   const double metres_per_degree = std::numbers::pi * geometry.winch_radius / 180.0;
   CableTriple lengths;
-  for (int i = 0; i < 3; ++i) lengths[i] = geometry.rest_length - motor_angles[i] * metres_per_degree;
+  for (int i = 0; i < 3; ++i)
+    lengths[i] = geometry.rest_length - motor_angles[i] * metres_per_degree;
   return lengths;
 }
 
@@ -84,8 +85,8 @@ ForwardSolution SolveForward(const SpineGeometry& geometry, const CableTriple& l
   const double radius = 0.5 * (geometry.base_radius + geometry.platform_radius);
   Eigen::Vector2d q = Eigen::Vector2d::Zero();
   for (int i = 0; i < 3; ++i) {
-    q -= lengths[i] * Eigen::Vector2d(std::cos(CableAngle(geometry, i)),
-                                      std::sin(CableAngle(geometry, i)));
+    q -= lengths[i] *
+         Eigen::Vector2d(std::cos(CableAngle(geometry, i)), std::sin(CableAngle(geometry, i)));
   }
   q *= 2.0 / (3.0 * radius);
 

@@ -20,26 +20,26 @@ namespace plexus::neck {
 using CableTriple = std::array<double, 3>;
 
 struct SpineGeometry {
-  double base_radius = 0.04;         // m, radius of the base anchors A_i
-  double platform_radius = 0.04;     // m, radius of the platform anchors B_i
-  double spine_length = 0.1;         // m, arc length of the spine's centre line
-  double rest_length = 0.1;          // m, cable length at motor angle 0
-  double winch_radius = 0.01;        // m
-  double first_cable_angle = 0.0;    // rad, cable 1 from the base x axis; 2 and 3 at +120, +240
+  double base_radius = 0.04;       // m, radius of the base anchors A_i
+  double platform_radius = 0.04;   // m, radius of the platform anchors B_i
+  double spine_length = 0.1;       // m, arc length of the spine's centre line
+  double rest_length = 0.1;        // m, cable length at motor angle 0
+  double winch_radius = 0.01;      // m
+  double first_cable_angle = 0.0;  // rad, cable 1 from the base x axis; 2 and 3 at +120, +240
 };
 
 // A bend vector q = alpha (cos beta, sin beta), rad.
 struct Bend {
   double x = 0.0;
   double y = 0.0;
-  double inclination() const;        // rad, >= 0
-  double orientation() const;        // rad, [0, 2 pi); 0 at zero tilt
+  double inclination() const;  // rad, >= 0
+  double orientation() const;  // rad, [0, 2 pi); 0 at zero tilt
   static Bend FromAngles(double inclination, double orientation);
 };
 
 struct SpinePose {
-  Eigen::Vector3d position;          // of the platform centre o in the base frame, m
-  Eigen::Matrix3d rotation;          // platform to base
+  Eigen::Vector3d position;  // of the platform centre o in the base frame, m
+  Eigen::Matrix3d rotation;  // platform to base
 };
 
 // The platform's pose for a spine of arc length `length` bent by `bend`.
@@ -53,7 +53,7 @@ CableTriple CableLengthsOf(const SpineGeometry& geometry, const CableTriple& mot
 
 struct ForwardSolution {
   Bend bend;
-  double residual = 0.0;             // m, root mean square of the three length residuals
+  double residual = 0.0;  // m, root mean square of the three length residuals
   int iterations = 0;
   bool converged = false;
 };

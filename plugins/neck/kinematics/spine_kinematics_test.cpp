@@ -14,9 +14,7 @@ namespace {
 constexpr double kDeg = std::numbers::pi / 180.0;
 
 // The difference of two orientations in degrees, wrapped into (-180, 180].
-double AngleDifference(double a, double b) {
-  return std::remainder(a - b, 360.0);
-}
+double AngleDifference(double a, double b) { return std::remainder(a - b, 360.0); }
 
 TEST(SpineKinematics, ZeroTiltGivesEqualCablesAtTheRestLengthAndZeroMotorAngles) {
   const SpineGeometry geometry;
@@ -24,8 +22,7 @@ TEST(SpineKinematics, ZeroTiltGivesEqualCablesAtTheRestLengthAndZeroMotorAngles)
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(lengths[i], 0.1, 1e-15) << i;
   for (double angle : MotorAnglesOf(geometry, lengths)) EXPECT_NEAR(angle, 0.0, 1e-12);
   // Unequal radii: still three equal cables, each the hypotenuse of height and radius difference.
-  const CableTriple slanted =
-      CableLengths({.base_radius = 0.05, .platform_radius = 0.03}, Bend{});
+  const CableTriple slanted = CableLengths({.base_radius = 0.05, .platform_radius = 0.03}, Bend{});
   for (double length : slanted) EXPECT_NEAR(length, std::hypot(0.1, 0.02), 1e-15);
 }
 
@@ -95,26 +92,25 @@ TEST(SpineKinematics, WinchFormulaIsTheLabsBothWays) {
 // Inverse then forward, over the default workspace (inclination 0-40 deg, every orientation)
 // and over an asymmetric geometry, within 1e-6 deg.
 TEST(SpineKinematics, ForwardInvertsInverseOverTheWorkspaceWithin1e6Degrees) {
-  for (const SpineGeometry& geometry :
-       {SpineGeometry{}, SpineGeometry{.base_radius = 0.05,
-                                      .platform_radius = 0.035,
-                                      .spine_length = 0.09,
-                                      .first_cable_angle = 30 * kDeg}}) {
+  for (const SpineGeometry& geometry : {SpineGeometry{}, SpineGeometry{.base_radius = 0.05,
+                                                         .platform_radius = 0.035,
+                                                         .spine_length = 0.09,
+                                                         .first_cable_angle = 30 * kDeg}}) {
     double worst_inclination = 0, worst_orientation = 0;
     int most_iterations = 0;
     for (double alpha = 0.0; alpha <= 40.0; alpha += 2.5) {
       for (double beta = 0.0; beta < 360.0; beta += 15.0) {
-        const CableTriple angles =
-            MotorAnglesOf(geometry, CableLengths(geometry, Bend::FromAngles(alpha * kDeg, beta * kDeg)));
+        const CableTriple angles = MotorAnglesOf(
+            geometry, CableLengths(geometry, Bend::FromAngles(alpha * kDeg, beta * kDeg)));
         const ForwardSolution solution = SolveForward(geometry, CableLengthsOf(geometry, angles));
         EXPECT_TRUE(solution.converged) << alpha << " " << beta;
         EXPECT_LT(solution.residual, 1e-12);
-        worst_inclination = std::max(
-            worst_inclination, std::abs(solution.bend.inclination() / kDeg - alpha));
+        worst_inclination =
+            std::max(worst_inclination, std::abs(solution.bend.inclination() / kDeg - alpha));
         if (alpha > 0) {
-          worst_orientation = std::max(
-              worst_orientation,
-              std::abs(AngleDifference(solution.bend.orientation() / kDeg, beta)));
+          worst_orientation =
+              std::max(worst_orientation,
+                       std::abs(AngleDifference(solution.bend.orientation() / kDeg, beta)));
         }
         most_iterations = std::max(most_iterations, solution.iterations);
       }

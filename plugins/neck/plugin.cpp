@@ -1,0 +1,18 @@
+// The plexus_neck plugin: every component type of plugins/neck, registered in one place.
+#include "plexus/plugin.h"
+
+#include "neck/kinematics/kinematics_components.h"
+#include "neck/simulated_neck/simulated_neck.h"
+
+PLEXUS_PLUGIN("plexus_neck", "0.1.0") {
+  using namespace plexus::neck;
+  plugin.Add<InverseKinematics>(
+      "neck/InverseKinematics",
+      "soft neck: inclination and orientation to the three motor angles (eq. 1, spring spine)");
+  plugin.Add<ForwardKinematics>(
+      "neck/ForwardKinematics",
+      "soft neck: three motor angles to inclination and orientation (eq. 1, Gauss-Newton)");
+  plugin.Add<SimulatedNeck>(
+      "neck/SimulatedNeck",
+      "simulated soft neck: elastic cables, bending spring, payload, MPU-9250 at the tip");
+}
