@@ -312,9 +312,13 @@ class Cia402Drive final : public Component {
   // ---- Ports. ----
   Input<msg::CanopenSync>& sync_ = DeclareInput<msg::CanopenSync>(
       "sync", {.doc = "the master's sync output: one step per SYNC cycle, after the master"});
+  // Not feedthrough: the position and velocity a step writes come from the TPDOs of the
+  // previous SYNC, the target goes out in the RPDO; so a loop closed around the drive (a host-side
+  // position controller) needs no delay block.
   Input<msg::Scalar>& target_ = DeclareInput<msg::Scalar>(
       "target", {.doc = "deg (position modes) or deg/s (velocity modes) at the output shaft",
-                 .required = false});
+                 .required = false,
+                 .direct_feedthrough = false});
   Input<msg::Flag>& enable_ = DeclareInput<msg::Flag>(
       "enable",
       {.doc = "a rising edge enables operation; false disables (Switched on)", .required = false});

@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "orientation/estimator_component/message_conversion.h"
@@ -184,6 +185,19 @@ SimulatedNeck::SimulatedNeck()
                          .min = 0,
                          .doc = "added to the run's seed for the IMU noise: two necks of one "
                                 "graph differ"})),
+      imu_silent_at_(DeclareReal("imu_silent_at",
+                                 {.default_value = std::numeric_limits<double>::infinity(),
+                                  .min = 0.0,
+                                  .allow_infinite = true,
+                                  .unit = "s",
+                                  .doc = "the IMU stops sending at this time after the first step "
+                                         "(a cut cable, a hung board); inf: never"})),
+      imu_silent_for_(DeclareReal("imu_silent_for",
+                                  {.default_value = std::numeric_limits<double>::infinity(),
+                                   .min = 0.0,
+                                   .allow_infinite = true,
+                                   .unit = "s",
+                                   .doc = "how long it stays silent; inf: for good"})),
       max_substep_(DeclareReal("max_substep",
                                {.default_value = 2.5e-4,
                                 .min = 1e-6,
@@ -372,6 +386,7 @@ StepResult SimulatedNeck::Step(const StepContext& context) {
     Integrate(NsToSeconds(context.dt_ns), loaded);
   } else {
     started_ = true;
+    started_at_ = context.now_ns;
     next_imu_ns_ = context.now_ns;
     next_magnetometer_ns_ = context.now_ns;
   }
@@ -382,7 +397,10 @@ StepResult SimulatedNeck::Step(const StepContext& context) {
   orientation_.Write(ScalarOf(bend.orientation() / kRadiansPerDegree));
   if (context.now_ns >= next_imu_ns_) {
     const bool magnetometer_due = context.now_ns >= next_magnetometer_ns_;
-    WriteImu(loaded, magnetometer_due);
+    const double elapsed = NsToSeconds(context.now_ns - started_at_);
+    const bool silent =
+        elapsed >= imu_silent_at_ && elapsed - imu_silent_at_ < imu_silent_for_;
+    if (!silent) WriteImu(loaded, magnetometer_due);
     while (next_imu_ns_ <= context.now_ns) next_imu_ns_ += SecondsToNs(1.0 / imu_rate_);
     while (magnetometer_due && next_magnetometer_ns_ <= context.now_ns) {
       next_magnetometer_ns_ += SecondsToNs(1.0 / magnetometer_rate_);

@@ -81,6 +81,8 @@ class SimulatedNeck final : public NeckGeometryComponent {
   const std::vector<double>& earth_field_;
   const double& base_heading_;
   const std::int64_t& noise_seed_;
+  const double& imu_silent_at_;
+  const double& imu_silent_for_;
   const double& max_substep_;
   Input<msg::Scalar>& motor1_;
   Input<msg::Scalar>& motor2_;
@@ -104,6 +106,7 @@ class SimulatedNeck final : public NeckGeometryComponent {
   TimeNs next_imu_ns_ = 0;
   TimeNs next_magnetometer_ns_ = 0;
   bool started_ = false;
+  TimeNs started_at_ = 0;
   std_blocks::SeededRandom random_;
 };
 

@@ -248,6 +248,24 @@ TEST(SimulatedNeck, ImuComesAtItsRateAndTheMagnetometerAtItsOwn) {
   EXPECT_EQ(fresh_fields, 100);          // 100 Hz
 }
 
+TEST(SimulatedNeck, TheImuFallsSilentForTheTimeAskedAndTheRestGoesOn) {
+  ComponentHarness neck(std::make_unique<SimulatedNeck>());
+  ASSERT_TRUE(neck.Set("imu_silent_at", "0.3").ok());
+  ASSERT_TRUE(neck.Set("imu_silent_for", "0.2").ok());
+  ASSERT_TRUE(neck.Start({.simulated = true}).ok());
+  std::uint64_t before = 0;
+  std::uint64_t during = 0;
+  for (int k = 0; k < 1000; ++k) {
+    neck.Step(k * kPeriod);
+    if (k == 299) before = neck.Written("imu");
+    if (k == 499) during = neck.Written("imu") - before;
+  }
+  EXPECT_EQ(before, 60u);  // 200 Hz over [0, 0.3) s
+  EXPECT_EQ(during, 0u);   // silent over [0.3, 0.5) s
+  EXPECT_EQ(neck.Written("imu"), 160u);  // and back for the last 0.5 s
+  EXPECT_EQ(neck.Written("inclination"), 1000u);
+}
+
 TEST(SimulatedNeck, RefusesASpringThatTheHeaviestPayloadWouldClose) {
   ComponentHarness neck(std::make_unique<SimulatedNeck>());
   ASSERT_TRUE(neck.Set("spine_length", "0.04").ok());
