@@ -14,6 +14,7 @@ if(PLEXUS_BUILD_TESTS)
   endfunction()
 endif()
 
+add_subdirectory(common)
 add_subdirectory(std)
 add_subdirectory(pneunet)
 add_subdirectory(orientation)

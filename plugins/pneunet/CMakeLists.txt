@@ -9,12 +9,11 @@ add_library(plexus_pneunet_components STATIC
   actuator/actuator.cpp
   flex_calibration/flex_calibration.cpp
   rig_driver/rig_driver.cpp
-  rig_driver/rig_protocol.cpp
-  rig_driver/serial_port.cpp)
+  rig_driver/rig_protocol.cpp)
 target_include_directories(plexus_pneunet_components PUBLIC "${PLEXUS_PLUGINS_INCLUDE_DIR}")
 # libplexus after the archive on the plugin's link line: with the toolchain's --as-needed, a
 # libplexus named only before it would be dropped from the plugin's needed libraries.
-target_link_libraries(plexus_pneunet_components PUBLIC plexus Threads::Threads)
+target_link_libraries(plexus_pneunet_components PUBLIC plexus_common_serial plexus Threads::Threads)
 add_dependencies(plexus_pneunet_components plexus_msgs)
 set_target_properties(plexus_pneunet_components PROPERTIES
   POSITION_INDEPENDENT_CODE ON
@@ -38,8 +37,6 @@ if(PLEXUS_BUILD_TESTS)
   target_link_libraries(plexus_pneunet_simulated_board PUBLIC plexus_pneunet_components)
   plexus_component_test(plexus_pneunet_rig_protocol_test
     SOURCES rig_driver/rig_protocol_test.cpp LIBRARIES plexus_pneunet_components)
-  plexus_component_test(plexus_pneunet_serial_port_test
-    SOURCES rig_driver/serial_port_test.cpp LIBRARIES plexus_pneunet_simulated_board)
   plexus_component_test(plexus_pneunet_rig_driver_test
     SOURCES rig_driver/rig_driver_test.cpp LIBRARIES plexus_pneunet_simulated_board)
   # The board with pneunet/Actuator's model behind it, as a program: for graphs run without the rig.
@@ -57,5 +54,6 @@ if(PLEXUS_BUILD_TESTS)
   add_dependencies(plexus_pneunet_board_sim_test pneunet_board_sim)
   # The Arduino sketch, built for the host against a fake Arduino API.
   plexus_component_test(plexus_pneunet_firmware_test
-    SOURCES rig_driver/firmware/pneunet_rig_test.cpp LIBRARIES plexus_pneunet_components)
+    SOURCES rig_driver/firmware/pneunet_rig_test.cpp
+    LIBRARIES plexus_pneunet_components plexus_common_fake_arduino)
 endif()

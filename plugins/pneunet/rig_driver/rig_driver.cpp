@@ -65,7 +65,7 @@ RigDriver::RigDriver()
                             {.default_value = "/dev/ttyACM0",
                              .doc = "the board's serial device (a /dev/serial/by-id/ link survives "
                                     "replugging); need not exist yet"})),
-      baud_(DeclareEnum<speed_t>("baud", {.choices = kBaudRates,
+      baud_(DeclareEnum<speed_t>("baud", {.choices = serial::kBaudRates,
                                           .default_value = B115200,
                                           .doc = "serial speed, as the firmware's SERIAL_BAUD"})),
       divider_resistor_(DeclareReal("divider_resistor",

@@ -15,11 +15,11 @@
 #include <string>
 #include <thread>
 
+#include "common/serial/serial_port.h"
 #include "plexus/component.h"
 #include "plexus/msg/diagnostics.h"
 #include "plexus/msg/signals.h"
 #include "pneunet/rig_driver/rig_protocol.h"
-#include "pneunet/rig_driver/serial_port.h"
 
 namespace plexus::pneunet {
 
@@ -52,7 +52,7 @@ class RigDriver final : public Component {
   };
   // What the link thread alone owns while it runs.
   struct Link {
-    SerialPort port;
+    serial::SerialPort port;
     rig::LineFramer framer{rig::Receiver::kHost};
     rig::SequenceTracker sequence;
     std::vector<rig::StreamEvent> events;

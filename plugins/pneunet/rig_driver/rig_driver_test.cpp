@@ -134,7 +134,7 @@ TEST(RigDriverTopology, DeclaresItsPortsAndParameters) {
        {.name = "applied_duty", .direction = PortDirection::kOutput},
        {.name = "health", .direction = PortDirection::kOutput, .type = "plexus::msg::LinkHealth"}});
   std::vector<std::string> bauds;
-  for (const auto& choice : kBaudRates) bauds.emplace_back(choice.name);
+  for (const auto& choice : serial::kBaudRates) bauds.emplace_back(choice.name);
   std_blocks::test::ExpectParameters(
       driver,
       {{.name = "device", .type = ParameterType::kString, .default_value = "/dev/ttyACM0"},

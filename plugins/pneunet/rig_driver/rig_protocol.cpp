@@ -267,22 +267,6 @@ void LineFramer::ReportTruncated(const std::string& reason, std::vector<StreamEv
   state_ = State::kBetweenLines;
 }
 
-SequenceTracker::Result SequenceTracker::Observe(std::uint32_t seq) {
-  if (!previous_) {
-    previous_ = seq;
-    return {Verdict::kFirst};
-  }
-  const std::uint32_t previous = *previous_;
-  const std::uint32_t expected = previous + 1;  // wraps at 2^32, as the board's counter
-  previous_ = seq;
-  if (seq == expected) return {Verdict::kNext, previous};
-  if (seq == previous) return {Verdict::kRepeated, previous};
-  if (seq == 0) return {Verdict::kRestarted, previous};
-  const std::uint32_t ahead = seq - expected;
-  if (ahead < (1u << 31)) return {Verdict::kSkipped, previous, ahead};
-  return {Verdict::kBackwards, previous};
-}
-
 double AdcToOhms(std::uint32_t adc, const Divider& divider) {
   const double code = static_cast<double>(std::min(adc, kAdcMax));
   const double pin = (code + 0.5) / 1024.0 * divider.reference;

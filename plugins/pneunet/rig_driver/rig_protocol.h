@@ -23,6 +23,8 @@
 #include <variant>
 #include <vector>
 
+#include "common/serial/sequence_tracker.h"
+
 namespace plexus::pneunet::rig {
 
 // Longest line, from '$' to the last checksum digit (the terminator "\n" or "\r\n" not counted).
@@ -122,31 +124,8 @@ class LineFramer {
   std::uint64_t garbage_bytes_ = 0;
 };
 
-// Checks that readings follow on from each other.
-class SequenceTracker {
- public:
-  enum class Verdict {
-    kFirst,      // the first reading after a connect or a hello
-    kNext,       // seq is one more than the previous one
-    kSkipped,    // seq jumped ahead: `missed` readings were lost
-    kRestarted,  // seq went back to 0: the board reset and its hello was lost
-    kBackwards,  // seq went back elsewhere
-    kRepeated,   // the same seq again: old data
-  };
-  struct Result {
-    Verdict verdict = Verdict::kFirst;
-    std::uint32_t previous = 0;  // the seq before this one (but for kFirst)
-    std::uint32_t missed = 0;    // kSkipped: how many readings were lost
-    bool operator==(const Result&) const = default;
-  };
-
-  Result Observe(std::uint32_t seq);
-  // After a hello or a reconnect: the next reading starts a new count.
-  void Restart() { previous_.reset(); }
-
- private:
-  std::optional<std::uint32_t> previous_;
-};
+// Checks that readings follow on from each other (their seq wraps at 2^32).
+using SequenceTracker = serial::SequenceTracker<std::uint32_t>;
 
 // The flex sensor's voltage divider: the sensor from `supply` to the ADC pin, `resistor` from
 // the pin to ground, the ADC converting against `reference` (ADC = V_pin 1024 / V_ref, as the

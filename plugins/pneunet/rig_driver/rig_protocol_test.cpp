@@ -196,30 +196,6 @@ TEST(RigProtocol, EveryByteIsInOneFrameOrOneFault) {
   EXPECT_EQ(events.size(), 8u);
 }
 
-TEST(SequenceTracker, JudgesEachReadingAgainstThePreviousOne) {
-  using Verdict = SequenceTracker::Verdict;
-  using Result = SequenceTracker::Result;
-  SequenceTracker tracker;
-  EXPECT_EQ(tracker.Observe(5), (Result{Verdict::kFirst}));
-  EXPECT_EQ(tracker.Observe(6), (Result{Verdict::kNext, 5}));
-  EXPECT_EQ(tracker.Observe(10), (Result{Verdict::kSkipped, 6, 3}));
-  EXPECT_EQ(tracker.Observe(10), (Result{Verdict::kRepeated, 10}));
-  EXPECT_EQ(tracker.Observe(4), (Result{Verdict::kBackwards, 10}));
-  EXPECT_EQ(tracker.Observe(0), (Result{Verdict::kRestarted, 4}));
-  tracker.Restart();
-  EXPECT_EQ(tracker.Observe(0), (Result{Verdict::kFirst}));
-}
-
-TEST(SequenceTracker, FollowsTheBoardsCounterAcrossItsWrap) {
-  using Verdict = SequenceTracker::Verdict;
-  SequenceTracker tracker;
-  tracker.Observe(UINT32_MAX - 1);
-  EXPECT_EQ(tracker.Observe(UINT32_MAX).verdict, Verdict::kNext);
-  EXPECT_EQ(tracker.Observe(0).verdict, Verdict::kNext);  // not a restart
-  tracker.Observe(UINT32_MAX);
-  EXPECT_EQ(tracker.Observe(2).missed, 2u);
-}
-
 TEST(Divider, ConvertsTheMiddleOfEachCodeToTheSensorsResistance) {
   const Divider divider{.resistor = 47000.0, .supply = 5.0, .reference = 5.0};
   // Half the supply (code 512 spans 2.5 ... 2.5049 V): the sensor equals the resistor.

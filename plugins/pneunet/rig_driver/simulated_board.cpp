@@ -1,43 +1,13 @@
 #include "pneunet/rig_driver/simulated_board.h"
 
-#include <fcntl.h>
 #include <poll.h>
-#include <stdlib.h>
-#include <termios.h>
 #include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
-#include <cstring>
-#include <stdexcept>
 
 namespace plexus::pneunet {
 
-namespace {
-
-[[noreturn]] void Fail(const char* step) {
-  throw std::runtime_error(std::string("simulated board: ") + step + ": " + std::strerror(errno));
-}
-
-}  // namespace
-
 SimulatedBoard::SimulatedBoard(std::chrono::milliseconds watchdog) : watchdog_(watchdog) {
-  master_fd_ = ::posix_openpt(O_RDWR | O_NOCTTY | O_CLOEXEC);
-  if (master_fd_ < 0) Fail("posix_openpt");
-  if (::grantpt(master_fd_) != 0) Fail("grantpt");
-  if (::unlockpt(master_fd_) != 0) Fail("unlockpt");
-  char name[128];
-  if (::ptsname_r(master_fd_, name, sizeof name) != 0) Fail("ptsname_r");
-  slave_path_ = name;
-  slave_fd_ = ::open(name, O_RDWR | O_NOCTTY | O_CLOEXEC);
-  if (slave_fd_ < 0) Fail("opening the slave");
-  // A USB serial line has no echo and no line editing; a PTY starts with both. The host's driver
-  // sets the slave raw itself; this only keeps the board from hearing its own lines before then.
-  termios settings{};
-  if (::tcgetattr(slave_fd_, &settings) != 0) Fail("tcgetattr");
-  ::cfmakeraw(&settings);
-  if (::tcsetattr(slave_fd_, TCSANOW, &settings) != 0) Fail("tcsetattr");
-  if (::fcntl(master_fd_, F_SETFL, O_NONBLOCK) != 0) Fail("fcntl");
   thread_ = std::thread([this] { Run(); });
 }
 
@@ -46,27 +16,7 @@ SimulatedBoard::~SimulatedBoard() { Hangup(); }
 void SimulatedBoard::Hangup() {
   stop_ = true;
   if (thread_.joinable()) thread_.join();
-  std::lock_guard lock(mutex_);
-  if (master_fd_ >= 0) ::close(master_fd_);
-  if (slave_fd_ >= 0) ::close(slave_fd_);
-  master_fd_ = slave_fd_ = -1;
-}
-
-bool SimulatedBoard::WaitUntilHostRead(std::chrono::milliseconds timeout) const {
-  const Clock::time_point deadline = Clock::now() + timeout;
-  for (;;) {
-    {
-      std::lock_guard lock(mutex_);
-      if (slave_fd_ < 0) return false;
-      // The board's own descriptor of the slave shares the host's input queue. poll() first moves
-      // what the master's write left in the tty's flip buffer into that queue, so a byte written
-      // and not yet read always shows as POLLIN.
-      pollfd unread{.fd = slave_fd_, .events = POLLIN, .revents = 0};
-      if (::poll(&unread, 1, 0) == 0) return true;
-    }
-    if (Clock::now() >= deadline) return false;
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
+  pty_.Close();
 }
 
 void SimulatedBoard::Reset(std::uint32_t reset_cause) {
@@ -75,7 +25,8 @@ void SimulatedBoard::Reset(std::uint32_t reset_cause) {
   started_ = Clock::now();
   last_command_.reset();
   commanded_permille_ = 0;
-  SendLine(rig::Encode(rig::Hello{.firmware = rig::kProtocolVersion, .reset_cause = reset_cause}));
+  pty_.Write(
+      rig::Encode(rig::Hello{.firmware = rig::kProtocolVersion, .reset_cause = reset_cause}));
 }
 
 void SimulatedBoard::SendReading(std::uint32_t adc) { SendReadingLine(adc, false); }
@@ -95,17 +46,12 @@ void SimulatedBoard::SendReadingLine(std::uint32_t adc, bool damaged) {
     char& digit = line[line.size() - 2];  // the checksum's last: another hex digit, now wrong
     digit = digit == '0' ? '1' : '0';
   }
-  SendLine(line);
+  pty_.Write(line);
 }
 
 void SimulatedBoard::SendRaw(std::string_view bytes) {
   std::lock_guard lock(mutex_);
-  SendLine(std::string(bytes));
-}
-
-void SimulatedBoard::SendLine(const std::string& line) {
-  // A full buffer (nobody reading) loses the bytes, as a UART's does.
-  if (master_fd_ >= 0) (void)!::write(master_fd_, line.data(), line.size());
+  pty_.Write(bytes);
 }
 
 void SimulatedBoard::StartStreaming(std::chrono::milliseconds period) {
@@ -165,11 +111,11 @@ void SimulatedBoard::Run() {
     if (period_ms > 0) {
       wait = std::min(wait, std::chrono::ceil<std::chrono::milliseconds>(next_reading - now));
     }
-    pollfd input{.fd = master_fd_, .events = POLLIN, .revents = 0};
+    pollfd input{.fd = pty_.master_fd(), .events = POLLIN, .revents = 0};
     ::poll(&input, 1, static_cast<int>(wait.count()));
     if ((input.revents & POLLIN) == 0) continue;
     char buffer[256];
-    const ssize_t count = ::read(master_fd_, buffer, sizeof buffer);
+    const ssize_t count = ::read(pty_.master_fd(), buffer, sizeof buffer);
     if (count <= 0) continue;
     now = Clock::now();
     events.clear();

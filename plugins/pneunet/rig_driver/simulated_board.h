@@ -27,6 +27,7 @@
 #include <thread>
 #include <vector>
 
+#include "common/serial/pseudo_terminal.h"
 #include "pneunet/rig_driver/rig_protocol.h"
 
 namespace plexus::pneunet {
@@ -51,7 +52,7 @@ class SimulatedBoard {
   SimulatedBoard& operator=(const SimulatedBoard&) = delete;
 
   // The serial device the host opens (/dev/pts/N).
-  const std::string& slave_path() const { return slave_path_; }
+  const std::string& slave_path() const { return pty_.slave_path(); }
 
   // ---- Board -> host. ----
   // As after a reset: the sequence starts again at 0, the valve is closed, then the hello.
@@ -72,7 +73,9 @@ class SimulatedBoard {
   void Hangup();
   // Waits up to `timeout` until the host has read every byte sent so far (true), or gives up
   // (false): bytes still unread when the master closes are lost with it, as a UART's are.
-  bool WaitUntilHostRead(std::chrono::milliseconds timeout) const;
+  bool WaitUntilHostRead(std::chrono::milliseconds timeout) const {
+    return pty_.WaitUntilHostRead(timeout);
+  }
 
   // ---- Host -> board. ----
   std::vector<Command> Commands() const;
@@ -89,13 +92,10 @@ class SimulatedBoard {
  private:
   void Run();
   void SendReadingLine(std::uint32_t adc, bool damaged);
-  void SendLine(const std::string& line);                  // with mutex_ held
   std::uint32_t AppliedDuty(Clock::time_point now) const;  // with mutex_ held
 
   std::chrono::milliseconds watchdog_;
-  int master_fd_ = -1;
-  int slave_fd_ = -1;  // held open, so that the master does not hang up between host connections
-  std::string slave_path_;
+  serial::PseudoTerminal pty_{"simulated board"};
 
   mutable std::mutex mutex_;
   mutable std::condition_variable command_arrived_;

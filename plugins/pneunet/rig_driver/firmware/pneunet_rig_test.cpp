@@ -1,7 +1,7 @@
-// pneunet_rig.ino built for the host against a few lines of fake Arduino, so that the sketch's
-// framing is checked against rig_protocol's on the same bytes: the board must accept exactly the
-// commands the host's own framer accepts, and the host must read everything the board sends. Its
-// watchdog and its 30 Hz PWM run on a fake clock.
+// pneunet_rig.ino built for the host against the fake Arduino API (common/arduino), so that the
+// sketch's framing is checked against rig_protocol's on the same bytes: the board must accept
+// exactly the commands the host's own framer accepts, and the host must read everything the board
+// sends. Its watchdog and its 30 Hz PWM run on a fake clock.
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -10,42 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "common/arduino/fake_arduino.h"
 #include "pneunet/rig_driver/rig_protocol.h"
-
-// ---- The Arduino API as far as the sketch uses it. ----
-namespace fake_arduino {
-unsigned long now_us = 0;
-std::string received;  // host -> board, not yet read
-std::string sent;      // board -> host
-int adc = 0;
-int valve = 0;
-}  // namespace fake_arduino
-
-constexpr std::uint8_t A0 = 54;
-constexpr std::uint8_t LOW = 0, HIGH = 1, OUTPUT = 1;
-std::uint8_t MCUSR = 0;
-unsigned long millis() { return fake_arduino::now_us / 1000; }
-unsigned long micros() { return fake_arduino::now_us; }
-void pinMode(std::uint8_t, std::uint8_t) {}
-void digitalWrite(std::uint8_t, std::uint8_t value) { fake_arduino::valve = value; }
-int analogRead(std::uint8_t) { return fake_arduino::adc; }
-struct FakeSerial {
-  void begin(unsigned long) {}
-  int available() const { return static_cast<int>(fake_arduino::received.size()); }
-  int read() {
-    const char c = fake_arduino::received.front();
-    fake_arduino::received.erase(0, 1);
-    return static_cast<unsigned char>(c);
-  }
-  std::size_t write(char c) {
-    fake_arduino::sent += c;
-    return 1;
-  }
-  std::size_t write(const char* text) {
-    fake_arduino::sent += text;
-    return std::strlen(text);
-  }
-} Serial;
 
 namespace sketch {
 #include "pneunet/rig_driver/firmware/pneunet_rig/pneunet_rig.ino"
@@ -57,10 +23,8 @@ namespace {
 class PneunetRigFirmware : public ::testing::Test {
  protected:
   void SetUp() override {
-    fake_arduino::now_us = 1000;
-    fake_arduino::received.clear();
-    fake_arduino::sent.clear();
-    fake_arduino::valve = -1;
+    fake_arduino::Reset();
+    fake_arduino::digital[sketch::VALVE_PIN] = -1;
     sketch::lineLength = 0;
     sketch::inLine = false;
     sketch::commandSeen = false;
@@ -93,7 +57,7 @@ class PneunetRigFirmware : public ::testing::Test {
 };
 
 TEST_F(PneunetRigFirmware, SaysHelloThenStreamsAReadingEveryTenMilliseconds) {
-  fake_arduino::adc = 700;
+  fake_arduino::analog[A0] = 700;
   RunFor(100);
   const std::vector<StreamEvent> events = HostReads();
   ASSERT_EQ(events.size(), 11u);
@@ -174,10 +138,10 @@ TEST(PneunetRigFirmwareCases, ChecksumsAreRightWhereTheyShouldBe) {
 TEST_F(PneunetRigFirmware, TheWatchdogClosesTheValveWhenCommandsStop) {
   AfterReceiving(Encode(DutyCommand{.seq = 1, .duty_permille = 1000}));
   RunFor(400);
-  EXPECT_EQ(fake_arduino::valve, HIGH);
+  EXPECT_EQ(fake_arduino::digital[sketch::VALVE_PIN], HIGH);
   RunFor(100);  // 500 ms without a command; the watchdog fires just after
   RunFor(1);
-  EXPECT_EQ(fake_arduino::valve, LOW);
+  EXPECT_EQ(fake_arduino::digital[sketch::VALVE_PIN], LOW);
   EXPECT_EQ(sketch::appliedPermille(), 0u);
   HostReads();
   RunFor(20);
@@ -187,7 +151,7 @@ TEST_F(PneunetRigFirmware, TheWatchdogClosesTheValveWhenCommandsStop) {
   // Commands again: the valve follows them again.
   AfterReceiving(Encode(DutyCommand{.seq = 2, .duty_permille = 1000}));
   RunFor(40);
-  EXPECT_EQ(fake_arduino::valve, HIGH);
+  EXPECT_EQ(fake_arduino::digital[sketch::VALVE_PIN], HIGH);
 }
 
 TEST_F(PneunetRigFirmware, OpensTheValveForTheDutyFractionOfEachThirtiethOfASecond) {
@@ -200,7 +164,7 @@ TEST_F(PneunetRigFirmware, OpensTheValveForTheDutyFractionOfEachThirtiethOfASeco
       fake_arduino::now_us += 100;
       sketch::loop();
       if (block > 0) {  // the first period started before the command
-        open_samples += fake_arduino::valve == HIGH;
+        open_samples += fake_arduino::digital[sketch::VALVE_PIN] == HIGH;
         ++samples;
       }
     }

@@ -1,4 +1,4 @@
-// File: pneunet/rig_driver/serial_port.h
+// File: common/serial/serial_port.h
 //
 // A serial device opened the way a driver's I/O thread needs it: raw 8N1 bytes (no echo, no line
 // editing, no CR/LF translation, no flow control), non-blocking, never the controlling terminal,
@@ -21,7 +21,7 @@
 #include "plexus/parameters.h"
 #include "plexus/status.h"
 
-namespace plexus::pneunet {
+namespace plexus::serial {
 
 // The baud rates a driver can offer as an enum parameter (names as the graph writes them).
 inline const std::vector<EnumChoice<speed_t>> kBaudRates{
@@ -48,4 +48,4 @@ class SerialPort {
   int fd_ = -1;
 };
 
-}  // namespace plexus::pneunet
+}  // namespace plexus::serial

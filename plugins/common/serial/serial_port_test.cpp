@@ -1,4 +1,4 @@
-#include "pneunet/rig_driver/serial_port.h"
+#include "common/serial/serial_port.h"
 
 #include <fcntl.h>
 #include <gmock/gmock.h>
@@ -6,15 +6,15 @@
 #include <sys/ioctl.h>
 #include <unistd.h>
 
-#include "pneunet/rig_driver/simulated_board.h"
+#include "common/serial/pseudo_terminal.h"
 
-namespace plexus::pneunet {
+namespace plexus::serial {
 namespace {
 
 using ::testing::HasSubstr;
 
 TEST(SerialPort, SetsTheDeviceRawAtTheChosenSpeed) {
-  SimulatedBoard board;
+  PseudoTerminal board("serial port test");
   // Undo what the board did, so the port has to do it all: a PTY starts cooked, with echo.
   int cooked_fd = ::open(board.slave_path().c_str(), O_RDWR | O_NOCTTY);
   ASSERT_GE(cooked_fd, 0);
@@ -46,7 +46,7 @@ TEST(SerialPort, SetsTheDeviceRawAtTheChosenSpeed) {
 }
 
 TEST(SerialPort, KeepsOthersOffTheDeviceWhileOpen) {
-  SimulatedBoard board;
+  PseudoTerminal board("serial port test");
   SerialPort port;
   const Status opened = port.Open(board.slave_path(), B115200);
   ASSERT_TRUE(opened.ok()) << opened.message();
@@ -72,4 +72,4 @@ TEST(SerialPort, SaysWhichDeviceCouldNotBeOpenedAndWhy) {
 }
 
 }  // namespace
-}  // namespace plexus::pneunet
+}  // namespace plexus::serial

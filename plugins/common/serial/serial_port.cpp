@@ -1,4 +1,4 @@
-#include "pneunet/rig_driver/serial_port.h"
+#include "common/serial/serial_port.h"
 
 #include <fcntl.h>
 #include <sys/ioctl.h>
@@ -7,7 +7,7 @@
 #include <cerrno>
 #include <cstring>
 
-namespace plexus::pneunet {
+namespace plexus::serial {
 
 Status SerialPort::Open(const std::string& device, speed_t speed) {
   Close();
@@ -42,4 +42,4 @@ void SerialPort::Close() {
   fd_ = -1;
 }
 
-}  // namespace plexus::pneunet
+}  // namespace plexus::serial

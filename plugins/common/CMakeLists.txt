@@ -1,0 +1,29 @@
+# Code that more than one plugin's drivers use; no plugin of its own.
+#   plexus_common_serial: serial devices (serial/: SerialPort, the baud choices, SequenceTracker,
+#     and PseudoTerminal, a PTY that plays a USB serial board for tests and simulators).
+#   plexus_common_fake_arduino: the Arduino API on the host, for tests of the sketches
+#     (arduino/fake_arduino.h).
+
+# Sources include "common/<folder>/<file>.h".
+cmake_path(GET CMAKE_CURRENT_SOURCE_DIR PARENT_PATH PLEXUS_PLUGINS_INCLUDE_DIR)
+
+add_library(plexus_common_serial STATIC serial/serial_port.cpp serial/pseudo_terminal.cpp)
+target_include_directories(plexus_common_serial PUBLIC "${PLEXUS_PLUGINS_INCLUDE_DIR}")
+target_link_libraries(plexus_common_serial PUBLIC plexus)
+add_dependencies(plexus_common_serial plexus_msgs)
+set_target_properties(plexus_common_serial PROPERTIES
+  POSITION_INDEPENDENT_CODE ON
+  CXX_VISIBILITY_PRESET hidden)
+
+add_library(plexus_common_fake_arduino INTERFACE)
+target_include_directories(plexus_common_fake_arduino INTERFACE
+  "${PLEXUS_PLUGINS_INCLUDE_DIR}" "${CMAKE_CURRENT_SOURCE_DIR}/arduino/include")
+
+if(PLEXUS_BUILD_TESTS)
+  plexus_component_test(plexus_common_serial_port_test
+    SOURCES serial/serial_port_test.cpp LIBRARIES plexus_common_serial)
+  plexus_component_test(plexus_common_pseudo_terminal_test
+    SOURCES serial/pseudo_terminal_test.cpp LIBRARIES plexus_common_serial)
+  plexus_component_test(plexus_common_sequence_tracker_test
+    SOURCES serial/sequence_tracker_test.cpp LIBRARIES plexus_common_serial)
+endif()
