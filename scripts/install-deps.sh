@@ -13,6 +13,7 @@ packages=(
   python3  # bench/summarize.py
   clang-format  # scripts/check-format.sh, which CI runs
   python3-matplotlib  # the PneuNet plots (scripts/run-example.sh, scripts/pneunet-campaign.sh)
+  arduino-core-avr arduino-mk gcc-avr avr-libc  # the sketches, for their boards (scripts/build-firmware.sh)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -161,9 +161,11 @@ struct FakeSerial {
 };
 inline FakeSerial Serial;
 
+// Each transfer takes its time on the bus (9 bits a byte, address included, at the clock set):
+// a sketch that polls a sensor sees time pass while it polls, as on the board.
 struct FakeWire {
   void begin() {}
-  void setClock(unsigned long) {}
+  void setClock(unsigned long hz) { clock_hz_ = hz; }
   void beginTransmission(std::uint8_t address) {
     address_ = address;
     outgoing_.clear();
@@ -174,6 +176,7 @@ struct FakeWire {
   }
   // 0 on success, 2 when no device answers at the address (as the AVR core's).
   std::uint8_t endTransmission(bool = true) {
+    Spend(outgoing_.size() + 1);
     fake_arduino::RegisterDevice* device = Device(address_);
     if (device == nullptr) return 2;
     device->Write(reinterpret_cast<const std::uint8_t*>(outgoing_.data()), outgoing_.size());
@@ -181,6 +184,7 @@ struct FakeWire {
   }
   std::uint8_t requestFrom(std::uint8_t address, std::uint8_t count) {
     incoming_.clear();
+    Spend(count + 1u);
     fake_arduino::RegisterDevice* device = Device(address);
     if (device == nullptr) return 0;
     for (std::uint8_t i = 0; i < count; ++i)
@@ -200,6 +204,13 @@ struct FakeWire {
     const auto found = fake_arduino::i2c_devices.find(address);
     return found == fake_arduino::i2c_devices.end() ? nullptr : found->second;
   }
+  void Spend(std::size_t bytes) {
+    nanoseconds_ += bytes * 9 * 1'000'000'000ull / clock_hz_;
+    fake_arduino::now_us += nanoseconds_ / 1000;
+    nanoseconds_ %= 1000;
+  }
+  unsigned long clock_hz_ = 100000;  // the AVR core's default
+  unsigned long long nanoseconds_ = 0;
   std::uint8_t address_ = 0;
   std::string outgoing_;
   std::string incoming_;

@@ -14,51 +14,14 @@ namespace plexus::pneunet {
 
 namespace {
 
-constexpr int kFaultLinesPerSecond = 10;
+using serial::LinkCounters;
 
 std::chrono::steady_clock::duration Seconds(double seconds) {
   return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
       std::chrono::duration<double>(seconds));
 }
 
-unsigned long long Count(const std::atomic<std::uint64_t>& counter) {
-  return counter.load(std::memory_order_relaxed);
-}
-
-void Increment(std::atomic<std::uint64_t>& counter, std::uint64_t by = 1) {
-  counter.store(counter.load(std::memory_order_relaxed) + by, std::memory_order_relaxed);
-}
-
 }  // namespace
-
-void RigDriver::Counters::Reset() {
-  connected = false;
-  stale = true;
-  for (std::atomic<std::uint64_t>* counter :
-       {&frames_ok, &frames_sent, &send_failures, &bad_checksum, &malformed, &truncated,
-        &bytes_discarded, &sequence_gaps, &frames_missed, &device_resets, &connects, &disconnects,
-        &stale_events}) {
-    counter->store(0);
-  }
-}
-
-void RigDriver::Counters::CopyTo(msg::LinkHealth& health) const {
-  health.connected(connected.load(std::memory_order_relaxed));
-  health.stale(stale.load(std::memory_order_relaxed));
-  health.frames_ok(Count(frames_ok));
-  health.frames_sent(Count(frames_sent));
-  health.send_failures(Count(send_failures));
-  health.bad_checksum(Count(bad_checksum));
-  health.malformed(Count(malformed));
-  health.truncated(Count(truncated));
-  health.bytes_discarded(Count(bytes_discarded));
-  health.sequence_gaps(Count(sequence_gaps));
-  health.frames_missed(Count(frames_missed));
-  health.device_resets(Count(device_resets));
-  health.connects(Count(connects));
-  health.disconnects(Count(disconnects));
-  health.stale_events(Count(stale_events));
-}
 
 RigDriver::RigDriver()
     : device_(DeclareString("device",
@@ -271,7 +234,7 @@ void RigDriver::Connect(Link& link, Clock::time_point now) {
   link.connected_at = now;
   link.sequence.Restart();
   link.next_command = now;  // duty 0 right away: nothing is fresh yet
-  Increment(counters_.connects);
+  LinkCounters::Increment(counters_.connects);
   counters_.connected = true;
   log().Info("connected to %s at %s baud", device_.c_str(), ChoiceName(baud_).c_str());
 }
@@ -281,7 +244,7 @@ void RigDriver::Disconnect(Link& link, const std::string& why, Clock::time_point
   link.framer.Restart(link.events);
   for (const rig::StreamEvent& event : link.events) Handle(link, event, now);
   link.port.Close();
-  Increment(counters_.disconnects);
+  LinkCounters::Increment(counters_.disconnects);
   counters_.connected = false;
   log().Warn("lost %s (%s): the board's watchdog closes the valve; trying again every %g s",
              device_.c_str(), why.c_str(), reconnect_interval_);
@@ -317,26 +280,26 @@ void RigDriver::Handle(Link& link, const rig::StreamEvent& event, Clock::time_po
       case rig::FaultKind::kGarbage:
         break;  // counted in bytes only
       case rig::FaultKind::kTruncated:
-        Increment(counters_.truncated);
+        LinkCounters::Increment(counters_.truncated);
         break;
       case rig::FaultKind::kBadChecksum:
-        Increment(counters_.bad_checksum);
+        LinkCounters::Increment(counters_.bad_checksum);
         break;
       case rig::FaultKind::kMalformed:
-        Increment(counters_.malformed);
+        LinkCounters::Increment(counters_.malformed);
         break;
     }
-    Increment(counters_.bytes_discarded, fault->bytes);
+    LinkCounters::Increment(counters_.bytes_discarded, fault->bytes);
     LogFault(link, now, "%s %s", device_.c_str(), fault->message.c_str());
     return;
   }
   const rig::ReceivedFrame& received = std::get<rig::ReceivedFrame>(event);
-  Increment(counters_.frames_ok);
+  LinkCounters::Increment(counters_.frames_ok);
   if (const auto* reading = std::get_if<rig::Reading>(&received.frame)) {
     HandleReading(link, *reading, received.offset, now);
   } else if (const auto* hello = std::get_if<rig::Hello>(&received.frame)) {
     if (link.frame_seen) {
-      Increment(counters_.device_resets);
+      LinkCounters::Increment(counters_.device_resets);
       LogFault(link, now, "%s byte %llu: the board reset (reset cause 0x%02X)", device_.c_str(),
                static_cast<unsigned long long>(received.offset), hello->reset_cause);
     } else {
@@ -367,26 +330,26 @@ void RigDriver::HandleReading(Link& link, const rig::Reading& reading, std::uint
     case Verdict::kNext:
       break;
     case Verdict::kSkipped:
-      Increment(counters_.sequence_gaps);
-      Increment(counters_.frames_missed, order.missed);
+      LinkCounters::Increment(counters_.sequence_gaps);
+      LinkCounters::Increment(counters_.frames_missed, order.missed);
       LogFault(link, now, "%s byte %llu: reading %u follows reading %u (%u missing)",
                device_.c_str(), at, reading.seq, order.previous, order.missed);
       break;
     case Verdict::kRestarted:
-      Increment(counters_.device_resets);
+      LinkCounters::Increment(counters_.device_resets);
       LogFault(link, now,
                "%s byte %llu: reading 0 follows reading %u without a hello: the board "
                "reset",
                device_.c_str(), at, order.previous);
       break;
     case Verdict::kBackwards:
-      Increment(counters_.sequence_gaps);
+      LinkCounters::Increment(counters_.sequence_gaps);
       LogFault(link, now, "%s byte %llu: reading %u follows reading %u", device_.c_str(), at,
                reading.seq, order.previous);
       break;
     case Verdict::kRepeated:
       // Old data: neither published nor fresh, so a board stuck repeating itself closes the valve.
-      Increment(counters_.sequence_gaps);
+      LinkCounters::Increment(counters_.sequence_gaps);
       LogFault(link, now, "%s byte %llu: reading %u repeated; ignored as old data", device_.c_str(),
                at, reading.seq);
       return;
@@ -416,10 +379,10 @@ void RigDriver::SendDuty(Link& link, std::uint32_t permille, Clock::time_point n
       rig::Encode(rig::DutyCommand{.seq = link.command_seq++, .duty_permille = permille});
   const ssize_t written = ::write(link.port.fd(), line.data(), line.size());
   if (written == static_cast<ssize_t>(line.size())) {
-    Increment(counters_.frames_sent);
+    LinkCounters::Increment(counters_.frames_sent);
     return;
   }
-  Increment(counters_.send_failures);
+  LinkCounters::Increment(counters_.send_failures);
   if (written < 0) {
     LogFault(link, now, "%s: cannot send a duty command: %s", device_.c_str(),
              std::strerror(errno));
@@ -472,17 +435,13 @@ void RigDriver::SetStale(Link& link, bool stale, Clock::time_point now) {
     log().Info("readings from %s are fresh: the valve follows the duty input", device_.c_str());
     return;
   }
-  Increment(counters_.stale_events);
+  LinkCounters::Increment(counters_.stale_events);
   if (link.port.is_open()) SendDuty(link, 0, now);  // now, not at the next command
 }
 
 void RigDriver::LogFault(Link& link, Clock::time_point now, const char* format, ...) {
   ReportSuppressedFaults(link, now);
-  if (link.logged >= kFaultLinesPerSecond) {
-    ++link.suppressed;
-    return;
-  }
-  ++link.logged;
+  if (!link.fault_log.Admit(now)) return;
   va_list args;
   va_start(args, format);
   log().Log(LogLevel::kWarn, format, args);
@@ -490,14 +449,10 @@ void RigDriver::LogFault(Link& link, Clock::time_point now, const char* format, 
 }
 
 void RigDriver::ReportSuppressedFaults(Link& link, Clock::time_point now) {
-  if (now - link.log_window < std::chrono::seconds(1)) return;
-  if (link.suppressed > 0) {
+  if (const std::uint64_t left_out = link.fault_log.Rollover(now); left_out > 0) {
     log().Warn("%llu more faults on %s in the last second were not logged (health counts them all)",
-               static_cast<unsigned long long>(link.suppressed), device_.c_str());
+               static_cast<unsigned long long>(left_out), device_.c_str());
   }
-  link.log_window = now;
-  link.logged = 0;
-  link.suppressed = 0;
 }
 
 }  // namespace plexus::pneunet

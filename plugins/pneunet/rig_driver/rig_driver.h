@@ -15,6 +15,7 @@
 #include <string>
 #include <thread>
 
+#include "common/serial/link_health.h"
 #include "common/serial/serial_port.h"
 #include "plexus/component.h"
 #include "plexus/msg/diagnostics.h"
@@ -39,17 +40,6 @@ class RigDriver final : public Component {
  private:
   using Clock = std::chrono::steady_clock;
 
-  // Written by the link thread, read by Step(): every field has that one writer.
-  struct Counters {
-    std::atomic<bool> connected{false};
-    std::atomic<bool> stale{true};
-    std::atomic<std::uint64_t> frames_ok{0}, frames_sent{0}, send_failures{0}, bad_checksum{0},
-        malformed{0}, truncated{0}, bytes_discarded{0}, sequence_gaps{0}, frames_missed{0},
-        device_resets{0}, connects{0}, disconnects{0}, stale_events{0};
-
-    void Reset();
-    void CopyTo(msg::LinkHealth& health) const;
-  };
   // What the link thread alone owns while it runs.
   struct Link {
     serial::SerialPort port;
@@ -75,10 +65,7 @@ class RigDriver final : public Component {
     Clock::time_point next_connect{};
     std::uint32_t command_seq = 0;
     std::string last_open_error;
-    // Fault lines logged in the current second, and those left out.
-    Clock::time_point log_window{};
-    int logged = 0;
-    std::uint64_t suppressed = 0;
+    serial::FaultLogLimiter fault_log;
   };
   static constexpr std::size_t kReadingQueueSize = 256;  // 2.5 s of the board's readings
 
@@ -133,7 +120,7 @@ class RigDriver final : public Component {
   alignas(64) std::atomic<std::uint64_t> readings_head_{0};  // next to take (Step)
   alignas(64) std::atomic<std::uint64_t> readings_tail_{0};  // next to fill (link thread)
   std::atomic<std::uint64_t> readings_overflowed_{0};
-  Counters counters_;
+  serial::LinkCounters counters_;
 
   int stop_fd_ = -1;  // an eventfd that wakes the link thread to stop
   std::thread link_thread_;

@@ -1,6 +1,7 @@
 // pneunet_rig: firmware of the PneuNet rig's Arduino Mega 2560, the board side of
 // pneunet/RigDriver. ../../PROTOCOL.md is the specification; this sketch and rig_protocol.cpp
 // implement it and must agree byte for byte (frame layout, checksum, line limit, field ranges).
+// build-firmware: mega/atmega2560
 //
 // What it does, every pass of loop():
 //   - reads the flex sensor every SAMPLE_PERIOD_MS and sends  $S,<seq>,<board_ms>,<adc>,<duty>*HH
@@ -15,7 +16,8 @@
 // the MOSFET's gate on VALVE_PIN with a 10 kOhm pull-down, so that the valve stays closed while
 // the board resets or is being flashed.
 //
-// Build: Arduino IDE or arduino-cli, board "Arduino Mega or Mega 2560"; no libraries.
+// Build: scripts/build-firmware.sh, or the Arduino IDE / arduino-cli with board "Arduino Mega or
+// Mega 2560"; no libraries.
 
 const unsigned long SERIAL_BAUD = 115200;    // the driver's baud parameter
 const uint8_t SENSOR_PIN = A0;
