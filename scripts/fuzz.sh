@@ -13,7 +13,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 all_targets=(graph_loader test_file mcap_reader cdr_decoder idl_parser value_text rig_protocol
-             candump_line cannelloni canopen_describe sdo_server sdo_client ipos_sim)
+             candump_line cannelloni canopen_describe sdo_server sdo_client ipos_sim imu_protocol)
 seconds=60
 parallel=1
 out=build-fuzz/run
@@ -41,7 +41,7 @@ done
 declare -A max_len=([graph_loader]=16384 [test_file]=16384 [mcap_reader]=65536
                     [cdr_decoder]=8192 [idl_parser]=16384 [value_text]=8192 [rig_protocol]=4096
                     [candump_line]=8192 [cannelloni]=2048 [canopen_describe]=4096 [sdo_server]=4096
-                    [sdo_client]=4096 [ipos_sim]=2048)
+                    [sdo_client]=4096 [ipos_sim]=2048 [imu_protocol]=4096)
 
 ./scripts/install-deps.sh
 missing=()

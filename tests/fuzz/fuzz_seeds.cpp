@@ -19,6 +19,7 @@
 #include "frame_stream.h"
 #include "fuzz_support.h"
 #include "monitor/mcap.h"
+#include "neck/imu_link/imu_protocol.h"
 #include "plexus/canopen/cob_id.h"
 #include "plexus/canopen/sdo.h"
 #include "pneunet/rig_driver/rig_protocol.h"
@@ -170,6 +171,44 @@ void WriteRigSeeds(const fs::path& dir) {
   seed("board_damaged", board, "$D,3,500*42\n$D,3,1001*00\n\r\r$D,x" + commands);
 }
 
+// The neck IMU's streams as each end receives them: legacy, binary, the switch, damage.
+void WriteImuSeeds(const fs::path& dir) {
+  namespace imu = plexus::neck::imu;
+  const std::string info = imu::Encode(imu::Frame{.message = imu::Info{.firmware = 1,
+                                                                       .mpu_who_am_i = 0x71,
+                                                                       .mag_who_am_i = 0x48,
+                                                                       .mag_asa = {176, 177, 165},
+                                                                       .output_rate_hz = 200,
+                                                                       .mag_rate_hz = 100,
+                                                                       .stream_rate_hz = 200,
+                                                                       .reset_cause = 2}});
+  std::string samples;
+  for (std::uint16_t seq = 1; seq < 5; ++seq) {
+    samples += imu::Encode(
+        imu::Frame{.seq = seq,
+                   .device_us = 5000u * seq,
+                   .message = imu::Sample{.accel = {static_cast<std::int16_t>(seq), -2, 16384},
+                                          .mag = {0, 167, 247},
+                                          .status = static_cast<std::uint8_t>(seq % 2)}});
+  }
+  const std::string legacy = "123
+      i12 .34,
+                    o123 .45 i - 0.50,
+                    o359 .99 ";
+                    const std::string to_board =
+                        "ii" + imu::EncodeSwitchToBinary(200, 0) +
+                        imu::Encode(imu::Frame{.seq = 1, .message = imu::Legacy{}});
+  const auto seed = [&](const char* name, std::uint8_t first, const std::string& stream) {
+    WriteSeed(dir / name, Concat({{first}, Text(stream)}));
+  };
+  seed("host_legacy", 0x1c, legacy);  // host, 8 bytes per Feed()
+  seed("host_binary", 0x1c, std::string(1, '\0') + info + samples);
+  seed("host_switch", 0xfc, legacy + std::string(1, '\0') + info + samples);
+  seed("host_gaps", 0x1e, samples.substr(0, 20) + "123\n" + samples);  // gaps after each Feed()
+  seed("host_damaged", 0x1c, "noise\n" + samples.substr(3) + "inan,o1\n" + samples);
+  seed("board_requests", 0x0d, to_board);  // board, 4 bytes per Feed()
+}
+
 // The conversations of the CANopen plugin's golden files, each as every CAN target reads it.
 void WriteCanSeeds(const fs::path& dir) {
   namespace can = plexus::can;
@@ -277,6 +316,7 @@ int main(int argc, char** argv) {
   WriteCdrSeeds(dir / "cdr_decoder");
   WriteValueTextSeeds(dir / "value_text");
   WriteRigSeeds(dir / "rig_protocol");
+  WriteImuSeeds(dir / "imu_protocol");
   WriteCanSeeds(dir);
   return 0;
 }
