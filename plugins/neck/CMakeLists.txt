@@ -9,11 +9,12 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # plugins/ directory.
 cmake_path(GET CMAKE_CURRENT_SOURCE_DIR PARENT_PATH PLEXUS_NECK_INCLUDE_DIR)
 
+add_subdirectory(imu_link)
 add_subdirectory(kinematics)
 add_subdirectory(simulated_neck)
 add_subdirectory(tilt)
 
 plexus_add_plugin(plexus_neck
   SOURCES plugin.cpp
-  LIBRARIES plexus_neck_simulated_neck plexus_neck_kinematics plexus_neck_tilt
+  LIBRARIES plexus_neck_imu_link plexus_neck_simulated_neck plexus_neck_kinematics plexus_neck_tilt
   INSTALL)
