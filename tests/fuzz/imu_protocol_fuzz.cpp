@@ -99,8 +99,7 @@ void CheckFrame(imu::Receiver receiver, const imu::Frame& frame) {
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   if (size < 1) return -1;
-  const imu::Receiver receiver =
-      (data[0] & 1) != 0 ? imu::Receiver::kBoard : imu::Receiver::kHost;
+  const imu::Receiver receiver = (data[0] & 1) != 0 ? imu::Receiver::kBoard : imu::Receiver::kHost;
   const bool gaps = (data[0] & 2) != 0;
   const std::size_t chunk = (data[0] >> 2) + 1u;
   const std::string_view stream = plexus::fuzz::AsText(data + 1, size - 1);
@@ -111,7 +110,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     Broken("the events depend on how the stream is cut into Feed() calls");
   }
   for (const imu::StreamEvent& event : events) {
-    if (const auto* frame = std::get_if<imu::ReceivedFrame>(&event)) CheckFrame(receiver, frame->frame);
+    if (const auto* frame = std::get_if<imu::ReceivedFrame>(&event))
+      CheckFrame(receiver, frame->frame);
   }
   return 0;
 }

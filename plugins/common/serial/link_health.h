@@ -39,8 +39,8 @@ struct LinkCounters {
     stale = true;
     for (std::atomic<std::uint64_t>* counter :
          {&frames_ok, &frames_sent, &send_failures, &bad_checksum, &malformed, &truncated,
-          &bytes_discarded, &sequence_gaps, &frames_missed, &device_resets, &connects,
-          &disconnects, &stale_events}) {
+          &bytes_discarded, &sequence_gaps, &frames_missed, &device_resets, &connects, &disconnects,
+          &stale_events}) {
       counter->store(0);
     }
   }

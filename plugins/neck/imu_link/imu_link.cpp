@@ -36,10 +36,10 @@ msg::Axes3 ToAxes(const std::array<double, 3>& v) {
 }  // namespace
 
 ImuLink::ImuLink()
-    : device_(DeclareString("device",
-                            {.default_value = "/dev/ttyACM0",
-                             .doc = "the Arduino's serial device (a /dev/serial/by-id/ link "
-                                    "survives replugging); need not exist yet"})),
+    : device_(
+          DeclareString("device", {.default_value = "/dev/ttyACM0",
+                                   .doc = "the Arduino's serial device (a /dev/serial/by-id/ link "
+                                          "survives replugging); need not exist yet"})),
       baud_(DeclareEnum<speed_t>(
           "baud", {.choices = serial::kBaudRates,
                    .default_value = B115200,
@@ -84,13 +84,13 @@ ImuLink::ImuLink()
                              .unit = "s",
                              .doc = "how long to wait after connecting for the banner (the board "
                                     "resets and calibrates, about 6 s) before talking anyway"})),
-      stale_deadline_(DeclareReal(
-          "stale_deadline", {.default_value = 0.1,
-                             .min = 0.005,
-                             .max = 10.0,
-                             .unit = "s",
-                             .doc = "without valid data for this long the outputs are stale: "
-                                    "nothing is written and health.stale is set"})),
+      stale_deadline_(DeclareReal("stale_deadline",
+                                  {.default_value = 0.1,
+                                   .min = 0.005,
+                                   .max = 10.0,
+                                   .unit = "s",
+                                   .doc = "without valid data for this long the outputs are stale: "
+                                          "nothing is written and health.stale is set"})),
       reconnect_interval_(DeclareReal(
           "reconnect_interval",
           {.default_value = 0.5,
@@ -416,8 +416,8 @@ void ImuLink::HandleFrame(Link& link, const imu::ReceivedFrame& received, Clock:
     case Verdict::kSkipped:
       LinkCounters::Increment(counters_.sequence_gaps);
       LinkCounters::Increment(counters_.frames_missed, order.missed);
-      LogFault(link, now, "%s byte %llu: sample %u follows sample %u (%u missing)",
-               device_.c_str(), at, received.frame.seq, order.previous, order.missed);
+      LogFault(link, now, "%s byte %llu: sample %u follows sample %u (%u missing)", device_.c_str(),
+               at, received.frame.seq, order.previous, order.missed);
       break;
     case Verdict::kRestarted:
       LinkCounters::Increment(counters_.device_resets);
@@ -432,13 +432,13 @@ void ImuLink::HandleFrame(Link& link, const imu::ReceivedFrame& received, Clock:
       break;
     case Verdict::kRepeated:
       LinkCounters::Increment(counters_.sequence_gaps);
-      LogFault(link, now, "%s byte %llu: sample %u repeated; ignored as old data",
-               device_.c_str(), at, received.frame.seq);
+      LogFault(link, now, "%s byte %llu: sample %u repeated; ignored as old data", device_.c_str(),
+               at, received.frame.seq);
       return;
   }
   const std::int64_t taken = link.device_clock.ToHost(received.frame.device_us, Nanoseconds(now));
-  Publish(link,
-          Reading{.sample = imu::ToSi(*sample, link.mag_asa, mag_axes_), .host_ns = taken}, now);
+  Publish(link, Reading{.sample = imu::ToSi(*sample, link.mag_asa, mag_axes_), .host_ns = taken},
+          now);
 }
 
 ImuLink::Clock::time_point ImuLink::Talk(Link& link, Clock::time_point now) {
@@ -481,8 +481,7 @@ ImuLink::Clock::time_point ImuLink::Talk(Link& link, Clock::time_point now) {
   return link.next_hello;
 }
 
-bool ImuLink::Send(Link& link, const std::string& bytes, const char* what,
-                   Clock::time_point now) {
+bool ImuLink::Send(Link& link, const std::string& bytes, const char* what, Clock::time_point now) {
   const ssize_t written = ::write(link.port.fd(), bytes.data(), bytes.size());
   if (written == static_cast<ssize_t>(bytes.size())) {
     LinkCounters::Increment(counters_.frames_sent);

@@ -62,10 +62,10 @@ class ImuLink final : public Component {
     std::vector<imu::StreamEvent> events;
     Clock::time_point connected_at{};
     Clock::time_point last_byte{};
-    bool banner_seen = false;        // on this connection
-    bool banner_wait_over = false;   // seen, or banner_timeout passed without it
-    bool data_seen = false;          // a reading or sample came on this connection
-    bool info_seen = false;          // binary: the board answered HELLO on this connection
+    bool banner_seen = false;       // on this connection
+    bool banner_wait_over = false;  // seen, or banner_timeout passed without it
+    bool data_seen = false;         // a reading or sample came on this connection
+    bool info_seen = false;         // binary: the board answered HELLO on this connection
     std::array<std::uint8_t, 3> mag_asa{128, 128, 128};
     bool request_outstanding = false;  // legacy: an 'i' without its reply yet
     Clock::time_point reply_due{};

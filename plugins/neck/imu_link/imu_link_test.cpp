@@ -197,8 +197,8 @@ TEST_F(ImuLinkTest, TheLabsMagnetometerMappingKeepsZ) {
   Start(board.slave_path(), {{"mag_axes", "sparkfun_legacy"}});
   board.Boot();
   ASSERT_TRUE(StepUntil([&] { return Samples() >= 1; }));
-  EXPECT_NEAR(harness_.Latest<ImuSample>("imu").magnetic_field().z(),
-              247 * 0.15 * (1 + 37 / 256.0), 1e-12);
+  EXPECT_NEAR(harness_.Latest<ImuSample>("imu").magnetic_field().z(), 247 * 0.15 * (1 + 37 / 256.0),
+              1e-12);
 }
 
 TEST_F(ImuLinkTest, SamplesAreStampedWhenTheBoardTookThemFiveMillisecondsApart) {
@@ -266,7 +266,8 @@ TEST_F(ImuLinkTest, CountsEveryFaultOnTheHealthTopicAndKeepsTheGoodSamples) {
   board.Silence();
   ASSERT_TRUE(StepUntil([&] { return Samples() == board.samples_sent() - 2; }));
   const std::vector<std::string> lines = log.Lines();
-  EXPECT_THAT(lines, Contains(HasSubstr("bytes outside any frame or line: \"\\xFF\\xFEnoise\\n\"")));
+  EXPECT_THAT(lines,
+              Contains(HasSubstr("bytes outside any frame or line: \"\\xFF\\xFEnoise\\n\"")));
   EXPECT_THAT(lines, Contains(HasSubstr(": bad checksum in frame 10 03 00")));
   EXPECT_THAT(lines, Contains(HasSubstr("cut short (the link went quiet)")));
   EXPECT_THAT(lines, Contains(HasSubstr("(3 missing)")));
@@ -287,8 +288,8 @@ TEST_F(ImuLinkTest, AResetMidStreamIsCountedAndTheStreamResumes) {
   ASSERT_TRUE(StepUntil([&] { return Health().device_resets() == 1; }));
   const std::uint64_t before = Samples();
   ASSERT_TRUE(StepUntil([&] { return Samples() >= before + 50 && !Health().stale(); }));
-  EXPECT_GE(board.hellos_received(), 2u);  // the driver switched the new boot to binary again
-  EXPECT_GE(Health().stale_events(), 1u);  // 200 ms of calibration is past the 0.1 s deadline
+  EXPECT_GE(board.hellos_received(), 2u);   // the driver switched the new boot to binary again
+  EXPECT_GE(Health().stale_events(), 1u);   // 200 ms of calibration is past the 0.1 s deadline
   EXPECT_EQ(Health().sequence_gaps(), 0u);  // the new boot's counter restarts with its INFO
   EXPECT_THAT(log.Lines(), Contains(HasSubstr("the board reset (its banner again)")));
 }

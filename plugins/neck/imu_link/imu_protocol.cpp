@@ -228,9 +228,7 @@ void StreamReceiver::Feed(std::string_view bytes, std::vector<StreamEvent>& even
   }
 }
 
-void StreamReceiver::Gap(std::vector<StreamEvent>& events) {
-  Cut("the link went quiet", events);
-}
+void StreamReceiver::Gap(std::vector<StreamEvent>& events) { Cut("the link went quiet", events); }
 
 void StreamReceiver::Restart(std::vector<StreamEvent>& events) {
   Cut("the link was lost", events);
@@ -294,8 +292,8 @@ void StreamReceiver::EndLine(std::vector<StreamEvent>& events) {
     parsed = number(reading.orientation) && rest.empty();
   }
   if (!parsed) {
-    Fault(FaultKind::kMalformed,
-          Quote(pending_) + " is not a reply i<inclination>,o<orientation>", events);
+    Fault(FaultKind::kMalformed, Quote(pending_) + " is not a reply i<inclination>,o<orientation>",
+          events);
     return;
   }
   if (!std::isfinite(reading.inclination) || !std::isfinite(reading.orientation)) {
@@ -323,8 +321,8 @@ void StreamReceiver::EndFrame(std::vector<StreamEvent>& events) {
   const std::string_view raw = *decoded;
   if (raw.size() < kHeaderSize + kCrcSize) {
     Fault(FaultKind::kMalformed,
-          "frame " + Hex(raw) + " of " + std::to_string(raw.size()) + " bytes; a header and CRC take " +
-              std::to_string(kHeaderSize + kCrcSize),
+          "frame " + Hex(raw) + " of " + std::to_string(raw.size()) +
+              " bytes; a header and CRC take " + std::to_string(kHeaderSize + kCrcSize),
           events);
     return;
   }

@@ -65,14 +65,14 @@ struct Hello {
 
 // Board -> host, the answer to HELLO.
 struct Info {
-  std::uint16_t firmware = 0;              // the sketch's FIRMWARE_VERSION
-  std::uint8_t mpu_who_am_i = 0;           // MPU-9250 WHO_AM_I (0x75): 0x71
-  std::uint8_t mag_who_am_i = 0;           // AK8963 WIA (0x00): 0x48
-  std::array<std::uint8_t, 3> mag_asa{};   // AK8963 sensitivity adjustment ASAX..ASAZ (fuse ROM)
-  std::uint16_t output_rate_hz = 0;        // accelerometer/gyroscope output data rate: 200
-  std::uint8_t mag_rate_hz = 0;            // magnetometer continuous mode: 100 (or 8)
-  std::uint16_t stream_rate_hz = 0;        // SAMPLEs sent per second now
-  std::uint8_t reset_cause = 0;            // the AVR's MCUSR at boot (1 power-on, 2 external)
+  std::uint16_t firmware = 0;             // the sketch's FIRMWARE_VERSION
+  std::uint8_t mpu_who_am_i = 0;          // MPU-9250 WHO_AM_I (0x75): 0x71
+  std::uint8_t mag_who_am_i = 0;          // AK8963 WIA (0x00): 0x48
+  std::array<std::uint8_t, 3> mag_asa{};  // AK8963 sensitivity adjustment ASAX..ASAZ (fuse ROM)
+  std::uint16_t output_rate_hz = 0;       // accelerometer/gyroscope output data rate: 200
+  std::uint8_t mag_rate_hz = 0;           // magnetometer continuous mode: 100 (or 8)
+  std::uint16_t stream_rate_hz = 0;       // SAMPLEs sent per second now
+  std::uint8_t reset_cause = 0;           // the AVR's MCUSR at boot (1 power-on, 2 external)
   bool operator==(const Info&) const = default;
 };
 
@@ -104,9 +104,9 @@ struct Legacy {
 using Message = std::variant<Hello, Info, Sample, Legacy>;
 
 struct Frame {
-  std::uint8_t flags = 0;      // reserved, 0
-  std::uint16_t seq = 0;       // per direction, from 0 at each switch to binary; wraps
-  std::uint32_t device_us = 0; // the sender's micros() when it made the frame (the host sends 0)
+  std::uint8_t flags = 0;       // reserved, 0
+  std::uint16_t seq = 0;        // per direction, from 0 at each switch to binary; wraps
+  std::uint32_t device_us = 0;  // the sender's micros() when it made the frame (the host sends 0)
   Message message;
   bool operator==(const Frame&) const = default;
 };
@@ -223,8 +223,8 @@ class StreamReceiver {
 
 // How the AK8963's axes map to the MPU-9250's accelerometer/gyroscope axes.
 enum class MagAxes {
-  kBodyFrame,      // (my, mx, -mz): the datasheet's axes; the right-handed body frame
-  kSparkfunLegacy, // (my, mx, mz): what the SparkFun example and the lab's sketch pass
+  kBodyFrame,       // (my, mx, -mz): the datasheet's axes; the right-handed body frame
+  kSparkfunLegacy,  // (my, mx, mz): what the SparkFun example and the lab's sketch pass
 };
 
 // One sample in SI units in the accelerometer/gyroscope frame.
@@ -255,8 +255,8 @@ class DeviceClock {
   bool started_ = false;
   std::uint32_t last_us_ = 0;
   std::int64_t unwrapped_us_ = 0;
-  std::int64_t offset_ns_ = 0;       // host ns minus device ns, the smallest seen (with drift)
-  std::int64_t offset_at_us_ = 0;    // the device time it was last lowered or grown at
+  std::int64_t offset_ns_ = 0;     // host ns minus device ns, the smallest seen (with drift)
+  std::int64_t offset_at_us_ = 0;  // the device time it was last lowered or grown at
 };
 
 }  // namespace plexus::neck::imu

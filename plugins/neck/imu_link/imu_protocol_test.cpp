@@ -67,26 +67,25 @@ TEST(Encode, LaysOutASampleAsProtocolMdSays) {
   EXPECT_EQ(wire.back(), '\0');
   EXPECT_EQ(wire.find('\0'), wire.size() - 1);
   const std::string raw = Bytes({0x10, 0x03, 0x00, 0x02, 0x01, 0x0D, 0x0C, 0x0B, 0x0A,  //
-                                 0x64, 0x00, 0x38, 0xFF, 0x00, 0x40,                     // accel
-                                 0xFF, 0xFF, 0x00, 0x00, 0xFF, 0x7F,                     // gyro
-                                 0x00, 0x80, 0x00, 0x01, 0x00, 0x00,                     // mag
+                                 0x64, 0x00, 0x38, 0xFF, 0x00, 0x40,                    // accel
+                                 0xFF, 0xFF, 0x00, 0x00, 0xFF, 0x7F,                    // gyro
+                                 0x00, 0x80, 0x00, 0x01, 0x00, 0x00,                    // mag
                                  0x10, 0x01});
   EXPECT_EQ(wire, Wire(raw));
 }
 
 TEST(StreamReceiver, ReadsBackEveryMessageThatEncodes) {
-  const std::vector<Frame> to_host = {
-      {.seq = 7, .device_us = 123456, .message = ExampleSample()},
-      {.seq = 65535,
-       .device_us = 0xFFFFFFFF,
-       .message = Info{.firmware = 3,
-                       .mpu_who_am_i = 0x71,
-                       .mag_who_am_i = 0x48,
-                       .mag_asa = {176, 177, 165},
-                       .output_rate_hz = 200,
-                       .mag_rate_hz = 100,
-                       .stream_rate_hz = 200,
-                       .reset_cause = 2}}};
+  const std::vector<Frame> to_host = {{.seq = 7, .device_us = 123456, .message = ExampleSample()},
+                                      {.seq = 65535,
+                                       .device_us = 0xFFFFFFFF,
+                                       .message = Info{.firmware = 3,
+                                                       .mpu_who_am_i = 0x71,
+                                                       .mag_who_am_i = 0x48,
+                                                       .mag_asa = {176, 177, 165},
+                                                       .output_rate_hz = 200,
+                                                       .mag_rate_hz = 100,
+                                                       .stream_rate_hz = 200,
+                                                       .reset_cause = 2}}};
   std::string stream;
   for (const Frame& frame : to_host) stream += Encode(frame);
   const std::vector<StreamEvent> events = Receive(Receiver::kHost, stream);
@@ -95,7 +94,8 @@ TEST(StreamReceiver, ReadsBackEveryMessageThatEncodes) {
   EXPECT_EQ(std::get<ReceivedFrame>(events[1]).frame, to_host[1]);
   EXPECT_EQ(std::get<ReceivedFrame>(events[1]).offset, Encode(to_host[0]).size());
 
-  const std::string to_board = EncodeSwitchToBinary(200, 0) + Encode(Frame{.seq = 1, .message = Legacy{}});
+  const std::string to_board =
+      EncodeSwitchToBinary(200, 0) + Encode(Frame{.seq = 1, .message = Legacy{}});
   const std::vector<StreamEvent> board = Receive(Receiver::kBoard, to_board);
   ASSERT_EQ(board.size(), 2u);
   EXPECT_EQ(std::get<ReceivedFrame>(board[0]).frame, (Frame{.message = Hello{.rate_hz = 200}}));
@@ -108,8 +108,9 @@ TEST(StreamReceiver, ReadsTheLegacyBannerAndReplies) {
       Receive(Receiver::kHost, "123\ni12.34,o123.45\ni-0.50,o359.99\r\n7.25,90.00\n");
   ASSERT_EQ(events.size(), 4u);
   EXPECT_EQ(std::get<ReceivedBanner>(events[0]).offset, 0u);
-  EXPECT_EQ(std::get<ReceivedReading>(events[1]),
-            (ReceivedReading{.offset = 4, .reading = {.inclination = 12.34, .orientation = 123.45}}));
+  EXPECT_EQ(
+      std::get<ReceivedReading>(events[1]),
+      (ReceivedReading{.offset = 4, .reading = {.inclination = 12.34, .orientation = 123.45}}));
   EXPECT_EQ(std::get<ReceivedReading>(events[2]).reading,
             (LegacyReading{.inclination = -0.5, .orientation = 359.99}));
   // Without the letters, as the lab's host strips them anyway.
@@ -119,8 +120,8 @@ TEST(StreamReceiver, ReadsTheLegacyBannerAndReplies) {
 }
 
 TEST(StreamReceiver, NamesEachDamagedLineByItsOffset) {
-  const std::string stream = "i1.00,o2.00\nnoise\ni1.00;o2.00\ninan,o1.00\n" +
-                             std::string(40, 'x') + "\ni3.00,o4";
+  const std::string stream =
+      "i1.00,o2.00\nnoise\ni1.00;o2.00\ninan,o1.00\n" + std::string(40, 'x') + "\ni3.00,o4";
   const std::vector<StreamEvent> events = Receive(Receiver::kHost, stream, true);
   ASSERT_EQ(events.size(), 6u);
   EXPECT_EQ(FaultAt(events, 1), (StreamFault{.kind = FaultKind::kGarbage,
@@ -153,8 +154,8 @@ TEST(StreamReceiver, CountsEachDamagedFrameAndKeepsTheNextOne) {
   const std::string not_cobs = Bytes({0x09, 0x10, 0x00});
   const std::string tiny = Wire(Bytes({0x10}));
   // A newer minor version's longer SAMPLE: the known fields are read, the tail ignored.
-  const std::string longer_raw = Bytes({0x11, 0x03, 0x00, 0x01, 0x00, 0, 0, 0, 0}) +
-                                 std::string(20, '\x01') + Bytes({9, 9});
+  const std::string longer_raw =
+      Bytes({0x11, 0x03, 0x00, 0x01, 0x00, 0, 0, 0, 0}) + std::string(20, '\x01') + Bytes({9, 9});
   const std::string stream = bad_crc + unknown + version_2 + short_sample + hello + not_cobs +
                              tiny + Wire(longer_raw) + Encode(good);
   const std::vector<StreamEvent> events = Receive(Receiver::kHost, stream);
@@ -266,7 +267,8 @@ TEST(DeviceClock, FollowsABoardClockThatRunsSlow) {
   std::int64_t worst = 0;
   for (std::int64_t k = 0; k < 20000; ++k) {  // 100 s at 200 Hz
     const std::int64_t made_ns = 1'000'000'000 + k * 5'015'000;
-    const std::int64_t stamp = clock.ToHost(static_cast<std::uint32_t>(k * 5000), made_ns + 2'000'000);
+    const std::int64_t stamp =
+        clock.ToHost(static_cast<std::uint32_t>(k * 5000), made_ns + 2'000'000);
     worst = std::max(worst, std::abs(stamp - made_ns));
   }
   EXPECT_LT(worst, 2'100'000);  // within the arrival delay, not drifting away

@@ -77,24 +77,37 @@ plexus::Result<Options> Parse(int argc, char** argv) {
     const double value = std::strtod(argv[++i], &end);
     const bool signed_ok = flag == "--inclination" || flag == "--orientation";
     if (*end != '\0' || !std::isfinite(value) || (value < 0 && !signed_ok)) {
-      return plexus::Status::InvalidArgument(flag + " takes a number" +
-                                             (signed_ok ? "" : " >= 0") + ", not \"" + argv[i] +
-                                             "\"");
+      return plexus::Status::InvalidArgument(flag + " takes a number" + (signed_ok ? "" : " >= 0") +
+                                             ", not \"" + argv[i] + "\"");
     }
-    if (flag == "--duration") options.duration = value;
-    else if (flag == "--seed") options.seed = static_cast<std::uint64_t>(value);
-    else if (flag == "--boot-delay") options.boot_delay = value;
-    else if (flag == "--inclination") options.inclination = value;
-    else if (flag == "--orientation") options.orientation = value;
-    else if (flag == "--sweep-period") options.sweep_period = value;
-    else if (flag == "--accel-noise") options.accel_noise = value;
-    else if (flag == "--gyro-noise") options.gyro_noise = value;
-    else if (flag == "--mag-noise") options.mag_noise = value;
-    else if (flag == "--corrupt-every") options.corrupt_every = static_cast<int>(value);
-    else if (flag == "--silent-at") options.silent_at = value;
-    else if (flag == "--silent-for") options.silent_for = value;
-    else if (flag == "--reset-at") options.reset_at = value;
-    else if (flag == "--hangup-at") options.hangup_at = value;
+    if (flag == "--duration")
+      options.duration = value;
+    else if (flag == "--seed")
+      options.seed = static_cast<std::uint64_t>(value);
+    else if (flag == "--boot-delay")
+      options.boot_delay = value;
+    else if (flag == "--inclination")
+      options.inclination = value;
+    else if (flag == "--orientation")
+      options.orientation = value;
+    else if (flag == "--sweep-period")
+      options.sweep_period = value;
+    else if (flag == "--accel-noise")
+      options.accel_noise = value;
+    else if (flag == "--gyro-noise")
+      options.gyro_noise = value;
+    else if (flag == "--mag-noise")
+      options.mag_noise = value;
+    else if (flag == "--corrupt-every")
+      options.corrupt_every = static_cast<int>(value);
+    else if (flag == "--silent-at")
+      options.silent_at = value;
+    else if (flag == "--silent-for")
+      options.silent_for = value;
+    else if (flag == "--reset-at")
+      options.reset_at = value;
+    else if (flag == "--hangup-at")
+      options.hangup_at = value;
     else
       return plexus::Status::InvalidArgument(
           "unknown flag " + flag +
@@ -177,7 +190,8 @@ int main(int argc, char** argv) {
     Matrix derivative{};
     for (int i = 0; i < 3; ++i) {
       for (int j = 0; j < 3; ++j) {
-        for (int k = 0; k < 3; ++k) derivative[i][j] += r[k][i] * (after[k][j] - before[k][j]) / (2 * h);
+        for (int k = 0; k < 3; ++k)
+          derivative[i][j] += r[k][i] * (after[k][j] - before[k][j]) / (2 * h);
       }
     }
     const Vector rate = {derivative[2][1], derivative[0][2], derivative[1][0]};
@@ -199,8 +213,9 @@ int main(int argc, char** argv) {
   board.set_angles_source([&](double t) {
     const double orientation =
         options.orientation + (options.sweep_period > 0 ? 360.0 * t / options.sweep_period : 0.0);
-    return imu::LegacyReading{.inclination = options.inclination,
-                              .orientation = std::fmod(std::fmod(orientation, 360.0) + 360.0, 360.0)};
+    return imu::LegacyReading{
+        .inclination = options.inclination,
+        .orientation = std::fmod(std::fmod(orientation, 360.0) + 360.0, 360.0)};
   });
   board.DamageEvery(options.corrupt_every);
   board.Boot(std::chrono::milliseconds(std::lround(options.boot_delay * 1000)));

@@ -94,8 +94,8 @@ bool SimulatedImu::WaitFor(const std::function<bool()>& done,
   std::unique_lock lock(mutex_);
   while (!done()) {
     if (Clock::now() >= deadline) return false;
-    changed_.wait_for(lock, std::min<Clock::duration>(std::chrono::milliseconds(10),
-                                                      deadline - Clock::now()));
+    changed_.wait_for(
+        lock, std::min<Clock::duration>(std::chrono::milliseconds(10), deadline - Clock::now()));
   }
   return true;
 }
@@ -120,11 +120,9 @@ void SimulatedImu::SendSample(Clock::time_point taken) {
     ++tx_seq_;
     return;
   }
-  std::string wire =
-      imu::Encode(imu::Frame{.seq = tx_seq_++, .device_us = DeviceMicros(taken), .message = sample},
-                  damage_next_ || (damage_every_ > 0 && ++since_damaged_ % damage_every_ == 0)
-                      ? 0x0100
-                      : 0);
+  std::string wire = imu::Encode(
+      imu::Frame{.seq = tx_seq_++, .device_us = DeviceMicros(taken), .message = sample},
+      damage_next_ || (damage_every_ > 0 && ++since_damaged_ % damage_every_ == 0) ? 0x0100 : 0);
   damage_next_ = false;
   if (cut_next_ > 0) {
     wire.resize(std::min(cut_next_, wire.size() - 1));

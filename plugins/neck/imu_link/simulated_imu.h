@@ -92,7 +92,7 @@ class SimulatedImu {
  private:
   void Run();
   void Handle(const imu::StreamEvent& event, Clock::time_point now);
-  void SendSample(Clock::time_point taken);  // with mutex_ held
+  void SendSample(Clock::time_point taken);                              // with mutex_ held
   void SendFrame(const imu::Message& message, std::uint32_t device_us);  // with mutex_ held
   std::uint32_t DeviceMicros(Clock::time_point now) const;
   double SecondsSinceBoot(Clock::time_point now) const;

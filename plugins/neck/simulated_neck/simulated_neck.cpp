@@ -35,17 +35,20 @@ double ArcGravityFactor(double angle) {
   return (std::sin(angle) - angle * std::cos(angle)) / (angle * angle * angle);
 }
 
-double Sinc(double angle) { return angle < 1e-4 ? 1.0 - angle * angle / 6.0 : std::sin(angle) / angle; }
+double Sinc(double angle) {
+  return angle < 1e-4 ? 1.0 - angle * angle / 6.0 : std::sin(angle) / angle;
+}
 
 }  // namespace
 
 SimulatedNeck::SimulatedNeck()
-    : payload_(DeclareReal("payload", {.default_value = 500.0,
-                                       .min = 0.0,
-                                       .max = 1000.0,
-                                       .unit = "g",
-                                       .runtime_changeable = true,
-                                       .doc = "mass placed on the platform (the paper's 0-1000 g)"})),
+    : payload_(
+          DeclareReal("payload", {.default_value = 500.0,
+                                  .min = 0.0,
+                                  .max = 1000.0,
+                                  .unit = "g",
+                                  .runtime_changeable = true,
+                                  .doc = "mass placed on the platform (the paper's 0-1000 g)"})),
       platform_mass_(DeclareReal(
           "platform_mass", {.default_value = 0.05,
                             .min = 0.0,
@@ -75,22 +78,21 @@ SimulatedNeck::SimulatedNeck()
                                                    .max = 0.2,
                                                    .unit = "m",
                                                    .doc = "spring helix diameter D (Table 1)"})),
-      active_coils_(DeclareReal("active_coils", {.default_value = 12.0,
-                                                 .min = 1.0,
-                                                 .max = 200.0,
-                                                 .doc = "active coils N_a (Table 1)"})),
-      elastic_modulus_(DeclareReal("elastic_modulus",
-                                   {.default_value = 200.0,
-                                    .min = 1.0,
-                                    .max = 1000.0,
-                                    .unit = "GPa",
-                                    .doc = "E of the spring wire (Table 1, A228 steel)"})),
-      shear_modulus_(DeclareReal("shear_modulus",
-                                 {.default_value = 80.0,
-                                  .min = 1.0,
-                                  .max = 1000.0,
-                                  .unit = "GPa",
-                                  .doc = "G of the spring wire (Table 1, A228 steel)"})),
+      active_coils_(DeclareReal(
+          "active_coils",
+          {.default_value = 12.0, .min = 1.0, .max = 200.0, .doc = "active coils N_a (Table 1)"})),
+      elastic_modulus_(
+          DeclareReal("elastic_modulus", {.default_value = 200.0,
+                                          .min = 1.0,
+                                          .max = 1000.0,
+                                          .unit = "GPa",
+                                          .doc = "E of the spring wire (Table 1, A228 steel)"})),
+      shear_modulus_(
+          DeclareReal("shear_modulus", {.default_value = 80.0,
+                                        .min = 1.0,
+                                        .max = 1000.0,
+                                        .unit = "GPa",
+                                        .doc = "G of the spring wire (Table 1, A228 steel)"})),
       cable_stiffness_(DeclareReal(
           "cable_stiffness",
           {.default_value = 98.0,
@@ -117,18 +119,18 @@ SimulatedNeck::SimulatedNeck()
                                          .max = 1000.0,
                                          .unit = "Hz",
                                          .doc = "accelerometer and gyroscope output rate"})),
-      magnetometer_rate_(DeclareReal("magnetometer_rate",
-                                     {.default_value = 100.0,
-                                      .min = 1.0,
-                                      .max = 1000.0,
-                                      .unit = "Hz",
-                                      .doc = "magnetometer (AK8963) output rate"})),
-      imu_height_(DeclareReal(
-          "imu_height", {.default_value = 0.01,
-                         .min = 0.0,
-                         .max = 0.2,
-                         .unit = "m",
-                         .doc = "height of the IMU above the platform centre, on its axis"})),
+      magnetometer_rate_(
+          DeclareReal("magnetometer_rate", {.default_value = 100.0,
+                                            .min = 1.0,
+                                            .max = 1000.0,
+                                            .unit = "Hz",
+                                            .doc = "magnetometer (AK8963) output rate"})),
+      imu_height_(DeclareReal("imu_height",
+                              {.default_value = 0.01,
+                               .min = 0.0,
+                               .max = 0.2,
+                               .unit = "m",
+                               .doc = "height of the IMU above the platform centre, on its axis"})),
       gyro_noise_density_(DeclareReal(
           "gyro_noise_density", {.default_value = 0.01,
                                  .min = 0.0,
@@ -139,12 +141,12 @@ SimulatedNeck::SimulatedNeck()
                                   .min = 0.0,
                                   .unit = "ug/sqrt(Hz)",
                                   .doc = "accelerometer noise density (MPU-9250 datasheet)"})),
-      noise_bandwidth_(DeclareReal(
-          "noise_bandwidth", {.default_value = 41.0,
-                              .min = 1.0,
-                              .max = 1000.0,
-                              .unit = "Hz",
-                              .doc = "low-pass bandwidth of both (the lab's DLPF setting)"})),
+      noise_bandwidth_(DeclareReal("noise_bandwidth",
+                                   {.default_value = 41.0,
+                                    .min = 1.0,
+                                    .max = 1000.0,
+                                    .unit = "Hz",
+                                    .doc = "low-pass bandwidth of both (the lab's DLPF setting)"})),
       gyro_bias_(DeclareRealArray(
           "gyro_bias",
           {.default_value = std::vector<double>{0.3, -0.2, 0.1},
@@ -154,11 +156,11 @@ SimulatedNeck::SimulatedNeck()
            .max_size = 3,
            .unit = "deg/s",
            .doc = "gyroscope zero-rate offset left after start-up calibration, x y z"})),
-      magnetometer_noise_(DeclareReal("magnetometer_noise",
-                                      {.default_value = 0.3,
-                                       .min = 0.0,
-                                       .unit = "uT",
-                                       .doc = "standard deviation of each field axis"})),
+      magnetometer_noise_(
+          DeclareReal("magnetometer_noise", {.default_value = 0.3,
+                                             .min = 0.0,
+                                             .unit = "uT",
+                                             .doc = "standard deviation of each field axis"})),
       hard_iron_(DeclareRealArray(
           "hard_iron",
           {.default_value = std::vector<double>{63.323, 4.953, -45.166},
@@ -168,18 +170,17 @@ SimulatedNeck::SimulatedNeck()
            .doc = "hard-iron offset added to the field, x y z of the sensor frame (the paper's "
                   "calibrated magnetometer biases, sec. 5.2)"})),
       earth_field_(DeclareRealArray(
-          "earth_field",
-          {.default_value = std::vector<double>{0.28, 25.5, -36.5},
-           .min_size = 3,
-           .max_size = 3,
-           .unit = "uT",
-           .doc = "Earth's magnetic field, East-North-Up (about Madrid's)"})),
-      base_heading_(DeclareReal(
-          "base_heading", {.default_value = 0.0,
-                           .min = -180.0,
-                           .max = 180.0,
-                           .unit = "deg",
-                           .doc = "angle of the base x axis from East, counter-clockwise"})),
+          "earth_field", {.default_value = std::vector<double>{0.28, 25.5, -36.5},
+                          .min_size = 3,
+                          .max_size = 3,
+                          .unit = "uT",
+                          .doc = "Earth's magnetic field, East-North-Up (about Madrid's)"})),
+      base_heading_(DeclareReal("base_heading",
+                                {.default_value = 0.0,
+                                 .min = -180.0,
+                                 .max = 180.0,
+                                 .unit = "deg",
+                                 .doc = "angle of the base x axis from East, counter-clockwise"})),
       noise_seed_(DeclareInteger(
           "noise_seed", {.default_value = 0,
                          .min = 0,
@@ -192,12 +193,12 @@ SimulatedNeck::SimulatedNeck()
                                   .unit = "s",
                                   .doc = "the IMU stops sending at this time after the first step "
                                          "(a cut cable, a hung board); inf: never"})),
-      imu_silent_for_(DeclareReal("imu_silent_for",
-                                  {.default_value = std::numeric_limits<double>::infinity(),
-                                   .min = 0.0,
-                                   .allow_infinite = true,
-                                   .unit = "s",
-                                   .doc = "how long it stays silent; inf: for good"})),
+      imu_silent_for_(
+          DeclareReal("imu_silent_for", {.default_value = std::numeric_limits<double>::infinity(),
+                                         .min = 0.0,
+                                         .allow_infinite = true,
+                                         .unit = "s",
+                                         .doc = "how long it stays silent; inf: for good"})),
       max_substep_(DeclareReal("max_substep",
                                {.default_value = 2.5e-4,
                                 .min = 1e-6,
@@ -231,13 +232,14 @@ Status SimulatedNeck::CheckParameters() const {
   }
   // The heaviest payload must leave the spring longer than its solid height (N_a + 2) d.
   const double solid = (active_coils_ + 2.0) * wire_diameter_;
-  const double compressed = geometry().spine_length - (1.0 + platform_mass_) * kGravity /
-                                                          SpringOf().axial_stiffness;
+  const double compressed =
+      geometry().spine_length - (1.0 + platform_mass_) * kGravity / SpringOf().axial_stiffness;
   if (compressed <= solid) {
     return Status::InvalidArgument(
         "spine_length (" + FormatParameterValue(geometry().spine_length) +
         " m) is too short for this spring: 1000 g of payload would compress it to its solid "
-        "height (" + FormatParameterValue(solid) + " m)");
+        "height (" +
+        FormatParameterValue(solid) + " m)");
   }
   return Status::Ok();
 }
@@ -264,8 +266,8 @@ Status SimulatedNeck::Configure(const ConfigureContext& context) {
   axial_stiffness_ = spring.axial_stiffness;
   // Three cables at the platform radius r, at 120 deg: a bend error dq stretches cable i by
   // r dq . e_i, so their energy is (3/2) k r^2 |dq|^2 / 2.
-  cable_bending_stiffness_ = 1.5 * cable_stiffness_ * geometry_.platform_radius *
-                             geometry_.platform_radius;
+  cable_bending_stiffness_ =
+      1.5 * cable_stiffness_ * geometry_.platform_radius * geometry_.platform_radius;
   run_seed_ = context.seed + static_cast<std::uint64_t>(noise_seed_);
   return Status::Ok();
 }
@@ -286,8 +288,7 @@ SimulatedNeck::Loaded SimulatedNeck::LoadedBy(double payload_g) const {
   loaded.length = geometry_.spine_length - loaded.mass * kGravity / axial_stiffness_;
   // Small-bend kinetic energy: the mass moves L/2 + h per radian of bend and turns with it.
   const double arm = loaded.length / 2.0 + payload_height_;
-  loaded.inertia =
-      loaded.mass * (arm * arm + payload_gyration_radius_ * payload_gyration_radius_);
+  loaded.inertia = loaded.mass * (arm * arm + payload_gyration_radius_ * payload_gyration_radius_);
   return loaded;
 }
 
@@ -334,8 +335,8 @@ void SimulatedNeck::WriteImu(const Loaded& loaded, bool magnetometer_due) {
           (2.0 * kEpsilon);
   const Eigen::Matrix3d platform = rotation(q_);
   const Eigen::Matrix3d turning =
-      platform.transpose() *
-      (rotation(q_ + kEpsilon * rate_) - rotation(q_ - kEpsilon * rate_)) / (2.0 * kEpsilon);
+      platform.transpose() * (rotation(q_ + kEpsilon * rate_) - rotation(q_ - kEpsilon * rate_)) /
+      (2.0 * kEpsilon);
   const Eigen::Vector3d angular_velocity(0.5 * (turning(2, 1) - turning(1, 2)),
                                          0.5 * (turning(0, 2) - turning(2, 0)),
                                          0.5 * (turning(1, 0) - turning(0, 1)));
@@ -344,8 +345,7 @@ void SimulatedNeck::WriteImu(const Loaded& loaded, bool magnetometer_due) {
           .toRotationMatrix();
   const Eigen::Matrix3d earth_to_sensor = (base_to_earth * platform).transpose();
 
-  const double gyro_sigma =
-      gyro_noise_density_ * kRadiansPerDegree * std::sqrt(noise_bandwidth_);
+  const double gyro_sigma = gyro_noise_density_ * kRadiansPerDegree * std::sqrt(noise_bandwidth_);
   const double accel_sigma = accel_noise_density_ * 1e-6 * kGravity * std::sqrt(noise_bandwidth_);
   const auto noise = [&](double sigma) {
     const double x = random_.Normal(), y = random_.Normal(), z = random_.Normal();
@@ -359,8 +359,7 @@ void SimulatedNeck::WriteImu(const Loaded& loaded, bool magnetometer_due) {
       earth_to_sensor * (base_to_earth * acceleration_base + Eigen::Vector3d(0, 0, kGravity)) +
       noise(accel_sigma)));
   sample.magnetic_field(orientation::ToMessage(earth_to_sensor * VectorOf(earth_field_) +
-                                               VectorOf(hard_iron_) +
-                                               noise(magnetometer_noise_)));
+                                               VectorOf(hard_iron_) + noise(magnetometer_noise_)));
   sample.magnetic_field_new(magnetometer_due);
   // The MPU-9250 reports no calibration status.
   sample.calibration().gyroscope(255);
@@ -398,8 +397,7 @@ StepResult SimulatedNeck::Step(const StepContext& context) {
   if (context.now_ns >= next_imu_ns_) {
     const bool magnetometer_due = context.now_ns >= next_magnetometer_ns_;
     const double elapsed = NsToSeconds(context.now_ns - started_at_);
-    const bool silent =
-        elapsed >= imu_silent_at_ && elapsed - imu_silent_at_ < imu_silent_for_;
+    const bool silent = elapsed >= imu_silent_at_ && elapsed - imu_silent_at_ < imu_silent_for_;
     if (!silent) WriteImu(loaded, magnetometer_due);
     while (next_imu_ns_ <= context.now_ns) next_imu_ns_ += SecondsToNs(1.0 / imu_rate_);
     while (magnetometer_due && next_magnetometer_ns_ <= context.now_ns) {

@@ -41,9 +41,9 @@ class SimulatedNeck final : public NeckGeometryComponent {
  private:
   // What the payload, which may change at run time, makes of the mechanics.
   struct Loaded {
-    double mass = 0;         // kg, payload and platform
-    double length = 0;       // m, spine compressed by their weight
-    double inertia = 0;      // kg m^2, about the bend
+    double mass = 0;     // kg, payload and platform
+    double length = 0;   // m, spine compressed by their weight
+    double inertia = 0;  // kg m^2, about the bend
   };
   Loaded LoadedBy(double payload_g) const;
   struct Spring {
@@ -93,8 +93,8 @@ class SimulatedNeck final : public NeckGeometryComponent {
 
   // From the parameters, at Configure().
   SpineGeometry geometry_;
-  double spring_stiffness_ = 0;   // N m/rad
-  double axial_stiffness_ = 0;    // N/m
+  double spring_stiffness_ = 0;         // N m/rad
+  double axial_stiffness_ = 0;          // N/m
   double cable_bending_stiffness_ = 0;  // N m/rad
   std::uint64_t run_seed_ = 0;
 

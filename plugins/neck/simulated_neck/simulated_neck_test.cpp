@@ -92,7 +92,10 @@ FirstOrder FitStep(const std::vector<double>& response, double amplitude) {
   const double ratio = (std::sqrt(5.0) - 1.0) / 2.0;
   for (int i = 0; i < 100; ++i) {
     const double a = hi - ratio * (hi - lo), b = lo + ratio * (hi - lo);
-    if (fit(a).second < fit(b).second) hi = b; else lo = a;
+    if (fit(a).second < fit(b).second)
+      hi = b;
+    else
+      lo = a;
   }
   const double tau = 0.5 * (lo + hi);
   return {fit(tau).first, tau};
@@ -192,8 +195,8 @@ TEST(SimulatedNeck, ImuAtRestSeesGravityTheFieldAndTheBias) {
   EXPECT_NEAR(imu.angular_velocity().y(), -0.2 * kDeg, 1e-6);
   EXPECT_NEAR(imu.angular_velocity().z(), 0.1 * kDeg, 1e-6);
   // Earth's field turned into the platform frame: its norm is kept.
-  const double norm = std::hypot(imu.magnetic_field().x(), imu.magnetic_field().y(),
-                                 imu.magnetic_field().z());
+  const double norm =
+      std::hypot(imu.magnetic_field().x(), imu.magnetic_field().y(), imu.magnetic_field().z());
   EXPECT_NEAR(norm, std::hypot(0.28, 25.5, 36.5), 1e-9);
   EXPECT_EQ(imu.calibration().system(), 255);
 }
@@ -230,7 +233,8 @@ TEST(SimulatedNeck, ImuNoiseHasTheDatasheetSpreadAndTheSeedReproducesIt) {
   double squares = 0;
   for (double value : a) squares += value * value;
   // 0.01 deg/s/sqrt(Hz) over 41 Hz.
-  EXPECT_NEAR(std::sqrt(squares / a.size()), 0.01 * kDeg * std::sqrt(41.0), 0.03 * 0.01 * kDeg * 6.4);
+  EXPECT_NEAR(std::sqrt(squares / a.size()), 0.01 * kDeg * std::sqrt(41.0),
+              0.03 * 0.01 * kDeg * 6.4);
 }
 
 TEST(SimulatedNeck, ImuComesAtItsRateAndTheMagnetometerAtItsOwn) {
@@ -240,7 +244,8 @@ TEST(SimulatedNeck, ImuComesAtItsRateAndTheMagnetometerAtItsOwn) {
   for (int k = 0; k < 1000; ++k) {
     neck.Step(k * kPeriod);
     if (neck.Written("imu") > 0 && neck.Latest<ImuSample>("imu").magnetic_field_new() &&
-        neck.Latest<ImuSample>("imu").header().stamp_ns() == static_cast<std::uint64_t>(k * kPeriod)) {
+        neck.Latest<ImuSample>("imu").header().stamp_ns() ==
+            static_cast<std::uint64_t>(k * kPeriod)) {
       ++fresh_fields;
     }
   }
@@ -260,8 +265,8 @@ TEST(SimulatedNeck, TheImuFallsSilentForTheTimeAskedAndTheRestGoesOn) {
     if (k == 299) before = neck.Written("imu");
     if (k == 499) during = neck.Written("imu") - before;
   }
-  EXPECT_EQ(before, 60u);  // 200 Hz over [0, 0.3) s
-  EXPECT_EQ(during, 0u);   // silent over [0.3, 0.5) s
+  EXPECT_EQ(before, 60u);                // 200 Hz over [0, 0.3) s
+  EXPECT_EQ(during, 0u);                 // silent over [0.3, 0.5) s
   EXPECT_EQ(neck.Written("imu"), 160u);  // and back for the last 0.5 s
   EXPECT_EQ(neck.Written("inclination"), 1000u);
 }
@@ -290,8 +295,8 @@ TEST(SimulatedNeck, StepsAllocateNothing) {
   ComponentHarness neck(std::make_unique<SimulatedNeck>());
   ASSERT_TRUE(neck.Start({.simulated = true}).ok());
   neck.Step(0);
-  const std::uint64_t allocations = std_blocks::test::AllocationsInSteps(
-      neck, 5000, kPeriod, kPeriod, [&](int k) {
+  const std::uint64_t allocations =
+      std_blocks::test::AllocationsInSteps(neck, 5000, kPeriod, kPeriod, [&](int k) {
         neck.Feed("motor1", Sample(40.0 * std::sin(0.003 * k)));
         neck.Feed("motor2", Sample(-20.0 * std::sin(0.003 * k)));
         neck.Feed("motor3", Sample(-20.0 * std::sin(0.003 * k)));

@@ -94,8 +94,7 @@ StepResult Watchdog::Step(const StepContext& context) {
   reset_.ForEachNew([&](const msg::Flag& flag) {
     if (flag.value() && !reset_level_ && is_tripped_) {
       if (silent != nullptr) {
-        log().Warn("reset refused: %s (input alive) is still silent",
-                   silent->topic_name().c_str());
+        log().Warn("reset refused: %s (input alive) is still silent", silent->topic_name().c_str());
       } else {
         is_tripped_ = false;
         log().Info("reset: every alive topic is fresh");

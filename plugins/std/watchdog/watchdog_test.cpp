@@ -60,10 +60,9 @@ TEST_F(WatchdogTest, TopologyMatchesReadme) {
                       .direction = PortDirection::kOutput,
                       .type = "plexus::msg::Flag",
                       .has_safe_value = true}});
-  test::ExpectParameters(watchdog, {{.name = "timeout", .default_value = 0.1, .min = 1e-6,
-                                     .unit = "s"},
-                                    {.name = "startup_grace", .default_value = 0.0, .min = 0.0,
-                                     .unit = "s"}});
+  test::ExpectParameters(
+      watchdog, {{.name = "timeout", .default_value = 0.1, .min = 1e-6, .unit = "s"},
+                 {.name = "startup_grace", .default_value = 0.0, .min = 0.0, .unit = "s"}});
 }
 
 TEST_F(WatchdogTest, ASilentAliveTopicTripsOnceItsTimeoutHasPassedAndNamesIt) {
@@ -110,7 +109,7 @@ TEST_F(WatchdogTest, AResetClearsOnlyOnARisingEdgeWithEveryAliveTopicFresh) {
   EXPECT_TRUE(StepAt(k, /*imu=*/false));  // still silent: refused
   EXPECT_THAT(log.Lines("interlock"),
               Contains(HasSubstr("reset refused: imu/inclination (input alive) is still silent")));
-  EXPECT_TRUE(StepAt(++k));   // fresh, but the reset input is still true: no new edge
+  EXPECT_TRUE(StepAt(++k));  // fresh, but the reset input is still true: no new edge
   Reset(++k, false);
   EXPECT_TRUE(StepAt(k));
   Reset(++k, true);
