@@ -89,6 +89,7 @@ plexus_stack_must_fail(configs/canopen/emcy_during_motion.test.xml quick_stop_di
 plexus_stack_must_fail(configs/canopen/interlock.test.xml drive1_coasts
   --set drive1.quick_stop_option=disable_drive)
 plexus_stack_must_fail(configs/neck/open_loop.test.xml no_payload --set plant.payload=0)
+plexus_stack_must_fail(configs/neck/open_loop.test.xml motor_ki_7 --set motor_loop1.ki=7)
 plexus_stack_must_fail(configs/neck/closed_loop.test.xml proportional_only
   --set inclination_loop.ki=0)
 plexus_stack_must_fail(configs/neck/imu_silent.test.xml slow_interlock --set interlock.timeout=0.5)
