@@ -191,13 +191,9 @@ void WriteImuSeeds(const fs::path& dir) {
                                           .mag = {0, 167, 247},
                                           .status = static_cast<std::uint8_t>(seq % 2)}});
   }
-  const std::string legacy = "123
-      i12 .34,
-                    o123 .45 i - 0.50,
-                    o359 .99 ";
-                    const std::string to_board =
-                        "ii" + imu::EncodeSwitchToBinary(200, 0) +
-                        imu::Encode(imu::Frame{.seq = 1, .message = imu::Legacy{}});
+  const std::string legacy = "123\ni12.34,o123.45\ni-0.50,o359.99\n";
+  const std::string to_board = "ii" + imu::EncodeSwitchToBinary(200, 0) +
+                               imu::Encode(imu::Frame{.seq = 1, .message = imu::Legacy{}});
   const auto seed = [&](const char* name, std::uint8_t first, const std::string& stream) {
     WriteSeed(dir / name, Concat({{first}, Text(stream)}));
   };
@@ -215,7 +211,7 @@ void WriteCanSeeds(const fs::path& dir) {
   namespace cmd = plexus::canopen::sdo_command;
   const fs::path source = PLEXUS_SOURCE_DIR;
   std::vector<fs::path> logs;
-  for (const fs::path folder :
+  for (const fs::path& folder :
        {source / "plugins/canopen/testdata", source / "plugins/canopen/ipos_sim/testdata"}) {
     for (const auto& entry : fs::directory_iterator(folder)) {
       if (entry.path().extension() == ".log") logs.push_back(entry.path());
