@@ -1,15 +1,17 @@
 # Code that more than one plugin's drivers use; no plugin of its own.
 #   plexus_common_serial: serial devices (serial/: SerialPort, the baud choices, SequenceTracker,
-#     and PseudoTerminal, a PTY that plays a USB serial board for tests and simulators).
+#     LinkCounters, SerialLink, the link thread a board's driver runs, ReadingQueue, and
+#     PseudoTerminal, a PTY that plays a USB serial board for tests and simulators).
 #   plexus_common_fake_arduino: the Arduino API on the host, for tests of the sketches
 #     (arduino/fake_arduino.h).
 
 # Sources include "common/<folder>/<file>.h".
 cmake_path(GET CMAKE_CURRENT_SOURCE_DIR PARENT_PATH PLEXUS_PLUGINS_INCLUDE_DIR)
 
-add_library(plexus_common_serial STATIC serial/serial_port.cpp serial/pseudo_terminal.cpp)
+add_library(plexus_common_serial STATIC
+  serial/serial_port.cpp serial/serial_link.cpp serial/pseudo_terminal.cpp)
 target_include_directories(plexus_common_serial PUBLIC "${PLEXUS_PLUGINS_INCLUDE_DIR}")
-target_link_libraries(plexus_common_serial PUBLIC plexus)
+target_link_libraries(plexus_common_serial PUBLIC plexus Threads::Threads)
 add_dependencies(plexus_common_serial plexus_msgs)
 set_target_properties(plexus_common_serial PROPERTIES
   POSITION_INDEPENDENT_CODE ON

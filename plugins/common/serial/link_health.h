@@ -8,6 +8,7 @@
 // Example:
 //   LinkCounters counters;                       // a member of the driver
 //   LinkCounters::Increment(counters.truncated);  // link thread
+//   counters.CountFault(stream_fault);            // link thread: a receiver's StreamFault
 //   msg::LinkHealth health;
 //   counters.CopyTo(health);                     // Step()
 //   health_.Write(health);
@@ -31,6 +32,27 @@ struct LinkCounters {
   // One writer: a load and a store, not a read-modify-write.
   static void Increment(std::atomic<std::uint64_t>& counter, std::uint64_t by = 1) {
     counter.store(counter.load(std::memory_order_relaxed) + by, std::memory_order_relaxed);
+  }
+
+  // A protocol receiver's StreamFault: its kind's counter and the bytes it discarded. Each
+  // protocol has its own FaultKind (what is garbage or malformed is its own), with these four.
+  template <typename StreamFault>
+  void CountFault(const StreamFault& fault) {
+    using Kind = decltype(fault.kind);
+    switch (fault.kind) {
+      case Kind::kGarbage:
+        break;  // counted in bytes only
+      case Kind::kTruncated:
+        Increment(truncated);
+        break;
+      case Kind::kBadChecksum:
+        Increment(bad_checksum);
+        break;
+      case Kind::kMalformed:
+        Increment(malformed);
+        break;
+    }
+    Increment(bytes_discarded, fault.bytes);
   }
 
   // Disconnected, stale, every count 0 (before the link thread starts).

@@ -3,23 +3,21 @@
 // neck/ImuLink: the soft neck's MPU-9250 on an Arduino over a serial line (PROTOCOL.md). In
 // legacy mode it polls the paper's firmware with 'i' and publishes its inclination and
 // orientation; in binary mode it switches the board to the framed stream and publishes raw
-// 9-axis samples in SI units. A link thread does the I/O; Step() only drains a queue. README.md
-// gives the threads, the timing rules and the failure modes.
+// 9-axis samples in SI units. A link thread (serial::SerialLink) does the I/O; Step() only drains a
+// queue. README.md gives the threads, the timing rules and the failure modes.
 #pragma once
 
 #include <termios.h>
 
 #include <array>
-#include <atomic>
-#include <chrono>
 #include <cstdint>
 #include <string>
-#include <thread>
+#include <string_view>
 #include <vector>
 
-#include "common/serial/link_health.h"
+#include "common/serial/reading_queue.h"
 #include "common/serial/sequence_tracker.h"
-#include "common/serial/serial_port.h"
+#include "common/serial/serial_link.h"
 #include "neck/imu_link/imu_protocol.h"
 #include "plexus/component.h"
 #include "plexus/msg/diagnostics.h"
@@ -28,7 +26,7 @@
 
 namespace plexus::neck {
 
-class ImuLink final : public Component {
+class ImuLink final : public Component, private serial::SerialLink::Protocol {
  public:
   static constexpr double kDefaultRateHz = 200.0;
 
@@ -44,7 +42,7 @@ class ImuLink final : public Component {
   void Deactivate() override;
 
  private:
-  using Clock = std::chrono::steady_clock;
+  using Clock = serial::SerialLink::Clock;
 
   // A reading on its way from the link thread to Step().
   struct Reading {
@@ -53,9 +51,8 @@ class ImuLink final : public Component {
     imu::SiSample sample;       // binary
     std::int64_t host_ns = 0;   // steady clock: when the board took it (binary) or replied
   };
-  // What the link thread alone owns while it runs.
+  // The conversation with the board: the link thread's alone while it runs.
   struct Link {
-    serial::SerialPort port;
     imu::StreamReceiver receiver{imu::Receiver::kHost};
     serial::SequenceTracker<std::uint16_t> sequence;
     imu::DeviceClock device_clock;
@@ -73,29 +70,24 @@ class ImuLink final : public Component {
     Clock::time_point next_hello{};
     std::uint16_t tx_seq = 0;
     Clock::time_point fresh_until{};
-    Clock::time_point next_connect{};
-    std::string last_open_error;
-    serial::FaultLogLimiter fault_log;
   };
-  static constexpr std::size_t kQueueSize = 512;  // 2.5 s of the 200 Hz stream
 
-  void LinkLoop();
-  bool WaitForStop(Clock::duration timeout);
-  void Connect(Link& link, Clock::time_point now);
-  void Disconnect(Link& link, const std::string& why, Clock::time_point now);
-  bool Receive(Link& link);
-  void Handle(Link& link, const imu::StreamEvent& event, Clock::time_point now);
-  void HandleBanner(Link& link, std::uint64_t offset, Clock::time_point now);
-  void HandleFrame(Link& link, const imu::ReceivedFrame& received, Clock::time_point now);
+  // serial::SerialLink::Protocol.
+  void Connected(Clock::time_point now) override;
+  void Received(std::string_view bytes, Clock::time_point now) override;
+  void Lost(Clock::time_point now) override;
+  Clock::time_point Serve(Clock::time_point now) override;
+  void Stopping(Clock::time_point now) override;
+
+  // Handles the receiver's events in link_.events.
+  void HandleEvents(Clock::time_point now);
+  void Handle(const imu::StreamEvent& event, Clock::time_point now);
+  void HandleBanner(std::uint64_t offset, Clock::time_point now);
+  void HandleFrame(const imu::ReceivedFrame& received, Clock::time_point now);
   // Sends what is due (a poll, a HELLO) and returns when something is due next.
-  Clock::time_point Talk(Link& link, Clock::time_point now);
-  bool Send(Link& link, const std::string& bytes, const char* what, Clock::time_point now);
-  void Publish(Link& link, const Reading& reading, Clock::time_point now);
-  void CheckFreshness(const Link& link, Clock::time_point now);
-  void LogFault(Link& link, Clock::time_point now, const char* format, ...)
-      __attribute__((format(printf, 4, 5)));
-  void ReportSuppressedFaults(Link& link, Clock::time_point now);
-  void StopLink();
+  Clock::time_point Talk(Clock::time_point now);
+  void Publish(const Reading& reading, Clock::time_point now);
+  void CheckFreshness(Clock::time_point now);
 
   const std::string& device_;
   const speed_t& baud_;
@@ -116,15 +108,10 @@ class ImuLink final : public Component {
   Clock::duration reply_timeout_{};
   Clock::duration quiet_gap_{};
 
-  // Link thread -> Step(): readings, single producer, single consumer.
-  std::array<Reading, kQueueSize> queue_{};
-  alignas(64) std::atomic<std::uint64_t> queue_head_{0};  // next to take (Step)
-  alignas(64) std::atomic<std::uint64_t> queue_tail_{0};  // next to fill (link thread)
-  std::atomic<std::uint64_t> queue_overflowed_{0};
-  serial::LinkCounters counters_;
-
-  int stop_fd_ = -1;  // an eventfd that wakes the link thread to stop
-  std::thread link_thread_;
+  Link link_;
+  // Link thread -> Step(); 512: 2.5 s of the 200 Hz stream.
+  serial::ReadingQueue<Reading, 512> queue_;
+  serial::SerialLink serial_{log(), *this};
 };
 
 }  // namespace plexus::neck

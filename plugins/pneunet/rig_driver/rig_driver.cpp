@@ -1,20 +1,11 @@
 #include "pneunet/rig_driver/rig_driver.h"
 
-#include <poll.h>
-#include <sys/eventfd.h>
-#include <unistd.h>
-
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdarg>
-#include <cstring>
 
 namespace plexus::pneunet {
 
 namespace {
-
-using serial::LinkCounters;
 
 std::chrono::steady_clock::duration Seconds(double seconds) {
   return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
@@ -81,7 +72,7 @@ RigDriver::RigDriver()
   SetPeriodicTrigger(kDefaultRateHz);
 }
 
-RigDriver::~RigDriver() { StopLink(); }
+RigDriver::~RigDriver() { serial_.Stop(); }
 
 Status RigDriver::CheckParameters() const {
   if (device_.empty()) return Status::Error("device is empty: name the board's serial device");
@@ -96,22 +87,22 @@ Status RigDriver::Configure(const ConfigureContext& context) {
   }
   divider_ = rig::Divider{
       .resistor = divider_resistor_, .supply = divider_supply_, .reference = adc_reference_};
+  command_period_ = Seconds(1.0 / command_rate_);
   // The device is not opened here: a rig is often started before the board is plugged in, and
   // the link thread connects whenever it appears (README.md).
   return Status::Ok();
 }
 
 Status RigDriver::Activate() {
-  counters_.Reset();
   commanded_permille_ = 0;
   steps_ = 0;
-  readings_head_ = 0;
-  readings_tail_ = 0;
-  readings_overflowed_ = 0;
-  stop_fd_ = ::eventfd(0, EFD_CLOEXEC | EFD_NONBLOCK);
-  if (stop_fd_ < 0) return Status::Error(std::string("eventfd failed: ") + std::strerror(errno));
-  link_thread_ = std::thread([this] { LinkLoop(); });
-  return Status::Ok();
+  link_ = Link{};
+  readings_.Reset();
+  return serial_.Start({.device = device_,
+                        .baud = baud_,
+                        .baud_name = ChoiceName(baud_),
+                        .reconnect_interval = reconnect_interval_,
+                        .lost_note = "the board's watchdog closes the valve"});
 }
 
 StepResult RigDriver::Step(const StepContext& context) {
@@ -129,330 +120,171 @@ StepResult RigDriver::Step(const StepContext& context) {
                               std::memory_order_relaxed);
   }
 
-  std::uint64_t head = readings_head_.load(std::memory_order_relaxed);
-  const std::uint64_t tail = readings_tail_.load(std::memory_order_acquire);
   msg::Scalar sample;
-  for (; head != tail; ++head) {
-    const rig::Reading& reading = readings_[head % kReadingQueueSize];
+  readings_.Drain([&](const rig::Reading& reading) {
     sample.value(rig::AdcToOhms(reading.adc, divider_));
     resistance_.Write(sample);
     sample.value(reading.duty_permille * 100.0 / rig::kDutyFullScale);
     applied_duty_.Write(sample);
-  }
-  readings_head_.store(head, std::memory_order_release);
+  });
 
   msg::LinkHealth health;
-  counters_.CopyTo(health);
+  serial_.counters().CopyTo(health);
   health_.Write(health);
   return StepResult::kOk;
 }
 
-void RigDriver::Deactivate() { StopLink(); }
+void RigDriver::Deactivate() { serial_.Stop(); }
 
-void RigDriver::StopLink() {
-  if (link_thread_.joinable()) {
-    const std::uint64_t one = 1;
-    (void)!::write(stop_fd_, &one, sizeof one);
-    link_thread_.join();
+// ---- The link thread: the protocol's side of serial_. ----
+
+void RigDriver::Connected(Clock::time_point now) {
+  link_.frame_seen = false;
+  link_.reading_seen = false;
+  link_.silence_reported = false;
+  link_.connected_at = now;
+  link_.sequence.Restart();
+  link_.next_command = now;  // duty 0 right away: nothing is fresh yet
+}
+
+void RigDriver::Received(std::string_view bytes, Clock::time_point now) {
+  link_.events.clear();
+  link_.framer.Feed(bytes, link_.events);
+  HandleEvents(now);
+}
+
+void RigDriver::Lost(Clock::time_point now) {
+  link_.events.clear();
+  link_.framer.Restart(link_.events);
+  HandleEvents(now);
+}
+
+RigDriver::Clock::time_point RigDriver::Serve(Clock::time_point now) {
+  CheckFreshness(now);
+  CheckStepping(now);
+  if (now >= link_.next_command) {
+    SendDuty(DutyToSend(), now);
+    link_.next_command += command_period_;
+    if (link_.next_command <= now) link_.next_command = now + command_period_;  // fell behind
   }
-  if (stop_fd_ >= 0) ::close(stop_fd_);
-  stop_fd_ = -1;
+  Clock::time_point wake = link_.next_command;
+  if (!serial_.stale()) wake = std::min(wake, link_.fresh_until);
+  if (link_.steps_seen > 0 && !link_.step_stalled) wake = std::min(wake, link_.stepping_until);
+  return wake;
 }
 
-// ---- The link thread. ----
+// Close the valve before letting go of the board.
+void RigDriver::Stopping(Clock::time_point now) { SendDuty(0, now); }
 
-void RigDriver::LinkLoop() {
-  Link link;
-  const Clock::duration command_period = Seconds(1.0 / command_rate_);
-  for (;;) {
-    Clock::time_point now = Clock::now();
-    ReportSuppressedFaults(link, now);
-    if (!link.port.is_open()) {
-      if (now < link.next_connect) {
-        if (WaitForStop(link.next_connect - now)) break;
-        continue;
-      }
-      Connect(link, now);
-      if (!link.port.is_open()) continue;
-    }
-    CheckFreshness(link, now);
-    CheckStepping(link, now);
-    if (now >= link.next_command) {
-      SendDuty(link, DutyToSend(link), now);
-      link.next_command += command_period;
-      if (link.next_command <= now) link.next_command = now + command_period;  // fell behind
-    }
-    Clock::time_point wake = link.next_command;
-    if (!counters_.stale.load(std::memory_order_relaxed)) wake = std::min(wake, link.fresh_until);
-    if (link.steps_seen > 0 && !link.step_stalled) wake = std::min(wake, link.stepping_until);
-    const auto wait = std::chrono::duration_cast<std::chrono::nanoseconds>(
-        std::max(wake - now, Clock::duration::zero()));
-    const timespec timeout{.tv_sec = static_cast<time_t>(wait.count() / 1'000'000'000),
-                           .tv_nsec = static_cast<long>(wait.count() % 1'000'000'000)};
-    pollfd fds[2] = {{.fd = link.port.fd(), .events = POLLIN, .revents = 0},
-                     {.fd = stop_fd_, .events = POLLIN, .revents = 0}};
-    if (::ppoll(fds, 2, &timeout, nullptr) < 0 && errno != EINTR) {
-      Disconnect(link, std::string("poll failed: ") + std::strerror(errno), Clock::now());
-      continue;
-    }
-    if (fds[1].revents != 0) break;
-    if (fds[0].revents == 0) continue;
-    if (!Receive(link)) continue;
-    if ((fds[0].revents & (POLLHUP | POLLERR | POLLNVAL)) != 0) {
-      Disconnect(link, "the device hung up", Clock::now());
-    }
-  }
-  // Stopping: close the valve before letting go of the board.
-  if (link.port.is_open()) {
-    SendDuty(link, 0, Clock::now());
-    link.port.Close();
-  }
-  counters_.connected = false;
+void RigDriver::HandleEvents(Clock::time_point now) {
+  for (const rig::StreamEvent& event : link_.events) Handle(event, now);
 }
 
-bool RigDriver::WaitForStop(Clock::duration timeout) {
-  pollfd stop{.fd = stop_fd_, .events = POLLIN, .revents = 0};
-  const int milliseconds =
-      static_cast<int>(std::chrono::ceil<std::chrono::milliseconds>(timeout).count());
-  return ::poll(&stop, 1, milliseconds) > 0;
-}
-
-void RigDriver::Connect(Link& link, Clock::time_point now) {
-  link.next_connect = now + Seconds(reconnect_interval_);
-  if (Status opened = link.port.Open(device_, baud_); !opened.ok()) {
-    // Once per distinct reason, not once per attempt; health.connected says the rest.
-    if (opened.message() != link.last_open_error) {
-      log().Warn("%s; trying again every %g s", opened.message().c_str(), reconnect_interval_);
-      link.last_open_error = opened.message();
-    }
-    return;
-  }
-  link.last_open_error.clear();
-  link.frame_seen = false;
-  link.reading_seen = false;
-  link.silence_reported = false;
-  link.connected_at = now;
-  link.sequence.Restart();
-  link.next_command = now;  // duty 0 right away: nothing is fresh yet
-  LinkCounters::Increment(counters_.connects);
-  counters_.connected = true;
-  log().Info("connected to %s at %s baud", device_.c_str(), ChoiceName(baud_).c_str());
-}
-
-void RigDriver::Disconnect(Link& link, const std::string& why, Clock::time_point now) {
-  link.events.clear();
-  link.framer.Restart(link.events);
-  for (const rig::StreamEvent& event : link.events) Handle(link, event, now);
-  link.port.Close();
-  LinkCounters::Increment(counters_.disconnects);
-  counters_.connected = false;
-  log().Warn("lost %s (%s): the board's watchdog closes the valve; trying again every %g s",
-             device_.c_str(), why.c_str(), reconnect_interval_);
-  SetStale(link, true, now);
-}
-
-bool RigDriver::Receive(Link& link) {
-  char buffer[512];
-  for (;;) {
-    const ssize_t count = ::read(link.port.fd(), buffer, sizeof buffer);
-    const Clock::time_point now = Clock::now();
-    if (count > 0) {
-      link.events.clear();
-      link.framer.Feed({buffer, static_cast<std::size_t>(count)}, link.events);
-      for (const rig::StreamEvent& event : link.events) Handle(link, event, now);
-      if (static_cast<std::size_t>(count) < sizeof buffer) return true;
-    } else if (count == 0) {
-      Disconnect(link, "end of file", now);
-      return false;
-    } else if (errno == EAGAIN || errno == EWOULDBLOCK) {
-      return true;
-    } else if (errno != EINTR) {
-      // EIO is how a tty says its other end (a USB adapter, a PTY's master) went away.
-      Disconnect(link, std::string("read failed: ") + std::strerror(errno), now);
-      return false;
-    }
-  }
-}
-
-void RigDriver::Handle(Link& link, const rig::StreamEvent& event, Clock::time_point now) {
+void RigDriver::Handle(const rig::StreamEvent& event, Clock::time_point now) {
   if (const auto* fault = std::get_if<rig::StreamFault>(&event)) {
-    switch (fault->kind) {
-      case rig::FaultKind::kGarbage:
-        break;  // counted in bytes only
-      case rig::FaultKind::kTruncated:
-        LinkCounters::Increment(counters_.truncated);
-        break;
-      case rig::FaultKind::kBadChecksum:
-        LinkCounters::Increment(counters_.bad_checksum);
-        break;
-      case rig::FaultKind::kMalformed:
-        LinkCounters::Increment(counters_.malformed);
-        break;
-    }
-    LinkCounters::Increment(counters_.bytes_discarded, fault->bytes);
-    LogFault(link, now, "%s %s", device_.c_str(), fault->message.c_str());
+    serial_.Fault(*fault, now);
     return;
   }
   const rig::ReceivedFrame& received = std::get<rig::ReceivedFrame>(event);
-  LinkCounters::Increment(counters_.frames_ok);
+  serial::LinkCounters::Increment(serial_.counters().frames_ok);
   if (const auto* reading = std::get_if<rig::Reading>(&received.frame)) {
-    HandleReading(link, *reading, received.offset, now);
+    HandleReading(*reading, received.offset, now);
   } else if (const auto* hello = std::get_if<rig::Hello>(&received.frame)) {
-    if (link.frame_seen) {
-      LinkCounters::Increment(counters_.device_resets);
-      LogFault(link, now, "%s byte %llu: the board reset (reset cause 0x%02X)", device_.c_str(),
-               static_cast<unsigned long long>(received.offset), hello->reset_cause);
+    if (link_.frame_seen) {
+      serial::LinkCounters::Increment(serial_.counters().device_resets);
+      serial_.LogFault(now, "%s byte %llu: the board reset (reset cause 0x%02X)", device_.c_str(),
+                       static_cast<unsigned long long>(received.offset), hello->reset_cause);
     } else {
       log().Info("board on %s started: protocol %u, reset cause 0x%02X", device_.c_str(),
                  hello->firmware, hello->reset_cause);
     }
-    link.wrong_protocol = hello->firmware != rig::kProtocolVersion;
-    if (link.wrong_protocol) {
+    link_.wrong_protocol = hello->firmware != rig::kProtocolVersion;
+    if (link_.wrong_protocol) {
       log().Error(
           "the board on %s speaks protocol %u, this driver %u: its readings are ignored "
           "and the valve stays closed; flash plugins/pneunet/rig_driver/firmware/"
           "pneunet_rig",
           device_.c_str(), hello->firmware, rig::kProtocolVersion);
     }
-    link.sequence.Restart();
+    link_.sequence.Restart();
   }
-  link.frame_seen = true;
+  link_.frame_seen = true;
 }
 
-void RigDriver::HandleReading(Link& link, const rig::Reading& reading, std::uint64_t offset,
+void RigDriver::HandleReading(const rig::Reading& reading, std::uint64_t offset,
                               Clock::time_point now) {
-  if (link.wrong_protocol) return;
-  const auto at = static_cast<unsigned long long>(offset);
-  using Verdict = rig::SequenceTracker::Verdict;
-  const rig::SequenceTracker::Result order = link.sequence.Observe(reading.seq);
-  switch (order.verdict) {
-    case Verdict::kFirst:
-    case Verdict::kNext:
-      break;
-    case Verdict::kSkipped:
-      LinkCounters::Increment(counters_.sequence_gaps);
-      LinkCounters::Increment(counters_.frames_missed, order.missed);
-      LogFault(link, now, "%s byte %llu: reading %u follows reading %u (%u missing)",
-               device_.c_str(), at, reading.seq, order.previous, order.missed);
-      break;
-    case Verdict::kRestarted:
-      LinkCounters::Increment(counters_.device_resets);
-      LogFault(link, now,
-               "%s byte %llu: reading 0 follows reading %u without a hello: the board "
-               "reset",
-               device_.c_str(), at, order.previous);
-      break;
-    case Verdict::kBackwards:
-      LinkCounters::Increment(counters_.sequence_gaps);
-      LogFault(link, now, "%s byte %llu: reading %u follows reading %u", device_.c_str(), at,
-               reading.seq, order.previous);
-      break;
-    case Verdict::kRepeated:
-      // Old data: neither published nor fresh, so a board stuck repeating itself closes the valve.
-      LinkCounters::Increment(counters_.sequence_gaps);
-      LogFault(link, now, "%s byte %llu: reading %u repeated; ignored as old data", device_.c_str(),
-               at, reading.seq);
-      return;
+  if (link_.wrong_protocol) return;
+  // Old data (a repeated reading) is neither published nor fresh, so a board stuck repeating
+  // itself closes the valve.
+  if (!serial_.Sequence(link_.sequence.Observe(reading.seq), reading.seq, offset, "reading",
+                        " without a hello: the board reset", now)) {
+    return;
   }
-  const std::uint64_t tail = readings_tail_.load(std::memory_order_relaxed);
-  if (tail - readings_head_.load(std::memory_order_acquire) < kReadingQueueSize) {
-    readings_[tail % kReadingQueueSize] = reading;
-    readings_tail_.store(tail + 1, std::memory_order_release);
-  } else if (readings_overflowed_.fetch_add(1, std::memory_order_relaxed) == 0) {
+  if (!readings_.Push(reading) && readings_.dropped() == 1) {
     log().Error(
         "readings queue full: the component has not stepped for %zu readings; dropping "
         "new ones",
-        kReadingQueueSize);
+        readings_.kCapacity);
   }
-  link.reading_seen = true;
-  link.fresh_until = now + Seconds(stale_deadline_);
-  SetStale(link, false, now);
+  link_.reading_seen = true;
+  link_.fresh_until = now + Seconds(stale_deadline_);
+  SetStale(false, now);
 }
 
-std::uint32_t RigDriver::DutyToSend(const Link& link) const {
-  if (counters_.stale.load(std::memory_order_relaxed) || link.step_stalled) return 0;
+std::uint32_t RigDriver::DutyToSend() const {
+  if (serial_.stale() || link_.step_stalled) return 0;
   return commanded_permille_.load(std::memory_order_relaxed);
 }
 
-void RigDriver::SendDuty(Link& link, std::uint32_t permille, Clock::time_point now) {
-  const std::string line =
-      rig::Encode(rig::DutyCommand{.seq = link.command_seq++, .duty_permille = permille});
-  const ssize_t written = ::write(link.port.fd(), line.data(), line.size());
-  if (written == static_cast<ssize_t>(line.size())) {
-    LinkCounters::Increment(counters_.frames_sent);
-    return;
-  }
-  LinkCounters::Increment(counters_.send_failures);
-  if (written < 0) {
-    LogFault(link, now, "%s: cannot send a duty command: %s", device_.c_str(),
-             std::strerror(errno));
-  } else {
-    LogFault(link, now, "%s: sent %zd of the %zu bytes of a duty command", device_.c_str(), written,
-             line.size());
-  }
+void RigDriver::SendDuty(std::uint32_t permille, Clock::time_point now) {
+  serial_.Send(rig::Encode(rig::DutyCommand{.seq = link_.command_seq++, .duty_permille = permille}),
+               "duty command", now);
 }
 
-void RigDriver::CheckFreshness(Link& link, Clock::time_point now) {
-  if (!link.reading_seen && !link.silence_reported &&
-      now - link.connected_at >= Seconds(stale_deadline_)) {
+void RigDriver::CheckFreshness(Clock::time_point now) {
+  if (!link_.reading_seen && !link_.silence_reported &&
+      now - link_.connected_at >= Seconds(stale_deadline_)) {
     // A board that never speaks: no firmware, another program on it, or another baud rate.
     log().Warn(
         "no reading from %s since connecting %g s ago (is pneunet_rig flashed, at %s "
         "baud?); the valve stays closed",
         device_.c_str(), stale_deadline_, ChoiceName(baud_).c_str());
-    link.silence_reported = true;
+    link_.silence_reported = true;
   }
-  if (counters_.stale.load(std::memory_order_relaxed) || now < link.fresh_until) return;
+  if (serial_.stale() || now < link_.fresh_until) return;
   log().Warn("no valid reading from %s for %g s: valve closed (duty 0) until readings return",
              device_.c_str(), stale_deadline_);
-  SetStale(link, true, now);
+  SetStale(true, now);
 }
 
-void RigDriver::CheckStepping(Link& link, Clock::time_point now) {
+void RigDriver::CheckStepping(Clock::time_point now) {
   const std::uint64_t steps = steps_.load(std::memory_order_acquire);
-  if (steps != link.steps_seen) {
-    link.steps_seen = steps;
+  if (steps != link_.steps_seen) {
+    link_.steps_seen = steps;
     // The next step is due a period later; the deadline applies on top of that.
-    link.stepping_until = now + Seconds(stale_deadline_) +
-                          std::chrono::nanoseconds(step_period_ns_.load(std::memory_order_relaxed));
-    if (link.step_stalled) {
+    link_.stepping_until =
+        now + Seconds(stale_deadline_) +
+        std::chrono::nanoseconds(step_period_ns_.load(std::memory_order_relaxed));
+    if (link_.step_stalled) {
       log().Info("stepping again: the valve follows the duty input");
-      link.step_stalled = false;
+      link_.step_stalled = false;
     }
     return;
   }
-  if (steps == 0 || link.step_stalled || now < link.stepping_until) return;
+  if (steps == 0 || link_.step_stalled || now < link_.stepping_until) return;
   log().Warn("not stepped for %g s past its period: valve closed (duty 0) until it steps again",
              stale_deadline_);
-  link.step_stalled = true;
-  if (link.port.is_open()) SendDuty(link, 0, now);
+  link_.step_stalled = true;
+  SendDuty(0, now);
 }
 
-void RigDriver::SetStale(Link& link, bool stale, Clock::time_point now) {
-  if (counters_.stale.load(std::memory_order_relaxed) == stale) return;
-  counters_.stale = stale;
+void RigDriver::SetStale(bool stale, Clock::time_point now) {
+  if (!serial_.SetStale(stale)) return;
   if (!stale) {
     log().Info("readings from %s are fresh: the valve follows the duty input", device_.c_str());
     return;
   }
-  LinkCounters::Increment(counters_.stale_events);
-  if (link.port.is_open()) SendDuty(link, 0, now);  // now, not at the next command
-}
-
-void RigDriver::LogFault(Link& link, Clock::time_point now, const char* format, ...) {
-  ReportSuppressedFaults(link, now);
-  if (!link.fault_log.Admit(now)) return;
-  va_list args;
-  va_start(args, format);
-  log().Log(LogLevel::kWarn, format, args);
-  va_end(args);
-}
-
-void RigDriver::ReportSuppressedFaults(Link& link, Clock::time_point now) {
-  if (const std::uint64_t left_out = link.fault_log.Rollover(now); left_out > 0) {
-    log().Warn("%llu more faults on %s in the last second were not logged (health counts them all)",
-               static_cast<unsigned long long>(left_out), device_.c_str());
-  }
+  SendDuty(0, now);  // now, not at the next command
 }
 
 }  // namespace plexus::pneunet
