@@ -26,6 +26,10 @@ if(PLEXUS_BUILD_TESTS)
     SOURCES serial/serial_port_test.cpp LIBRARIES plexus_common_serial)
   plexus_component_test(plexus_common_pseudo_terminal_test
     SOURCES serial/pseudo_terminal_test.cpp LIBRARIES plexus_common_serial)
+  plexus_component_test(plexus_common_serial_link_test
+    SOURCES serial/serial_link_test.cpp LIBRARIES plexus_common_serial)
+  plexus_component_test(plexus_common_reading_queue_test
+    SOURCES serial/reading_queue_test.cpp LIBRARIES plexus_common_serial)
   plexus_component_test(plexus_common_sequence_tracker_test
     SOURCES serial/sequence_tracker_test.cpp LIBRARIES plexus_common_serial)
 endif()
