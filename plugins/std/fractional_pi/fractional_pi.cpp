@@ -1,10 +1,10 @@
 #include "std/fractional_pi/fractional_pi.h"
 
 #include <cmath>
-#include <limits>
 #include <numbers>
 
 #include "std/common/checks.h"
+#include "std/pid/controller_parameters.h"
 
 namespace plexus::std_blocks {
 
@@ -51,27 +51,11 @@ FractionalPi::FractionalPi()
                               .min = 0,
                               .max = 50,
                               .doc = "oustaloup: N, the filter has 2N + 1 first-order sections"})),
-      output_min_(
-          DeclareReal("output_min", {.default_value = -std::numeric_limits<double>::infinity(),
-                                     .allow_infinite = true,
-                                     .doc = "lower limit of command; unbounded by default"})),
-      output_max_(
-          DeclareReal("output_max", {.default_value = std::numeric_limits<double>::infinity(),
-                                     .allow_infinite = true,
-                                     .doc = "upper limit of command; unbounded by default"})),
-      anti_windup_(DeclareEnum<PidLaw::AntiWindup>(
-          "anti_windup", {.choices = {{"clamping", PidLaw::AntiWindup::kClamping},
-                                      {"back_calculation", PidLaw::AntiWindup::kBackCalculation},
-                                      {"none", PidLaw::AntiWindup::kNone}},
-                          .default_value = PidLaw::AntiWindup::kClamping,
-                          .doc = "how the integrator is kept from winding up while the "
-                                 "command saturates"})),
-      back_calculation_gain_(DeclareReal(
-          "back_calculation_gain",
-          {.default_value = 1.0,
-           .min = 0.0,
-           .unit = "1/s",
-           .doc = "rate at which back_calculation pulls the integrator back to the limit"})),
+      output_min_(DeclareReal("output_min", controller::OutputMin())),
+      output_max_(DeclareReal("output_max", controller::OutputMax())),
+      anti_windup_(DeclareEnum<PidLaw::AntiWindup>("anti_windup", controller::AntiWindup())),
+      back_calculation_gain_(
+          DeclareReal("back_calculation_gain", controller::BackCalculationGain())),
       bumpless_start_(DeclareBool(
           "bumpless_start",
           {.default_value = true,
@@ -104,14 +88,10 @@ Status FractionalPi::ReadOptions(FractionalPiLaw::Options& options) const {
                          "): 0 is no integral at all, 2 a double integrator the PI cannot "
                          "stabilise with a positive phase margin");
   }
-  if (Status s = RequireLess("output_min", output_min_, "output_max", output_max_); !s.ok()) {
+  if (Status s = controller::CheckSaturation(output_min_, output_max_, anti_windup_,
+                                             back_calculation_gain_);
+      !s.ok()) {
     return s;
-  }
-  if (anti_windup_ == PidLaw::AntiWindup::kBackCalculation && !(back_calculation_gain_ > 0.0)) {
-    return Status::Error(
-        "back_calculation_gain must be greater than 0 when anti_windup is "
-        "back_calculation (it is " +
-        FormatParameterValue(back_calculation_gain_) + ")");
   }
   if (discretisation_ == FractionalPiLaw::Discretisation::kOustaloup) {
     if (!(oustaloup_low_frequency_ > 0.0)) {
@@ -146,21 +126,10 @@ Status FractionalPi::Activate() {
 }
 
 StepResult FractionalPi::Step(const StepContext& context) {
-  if (!reference_.HasValue() || !measurement_.HasValue()) {
-    // Nothing to control against yet: hold the actuator at the safe command (value 0).
-    command_.Write(msg::Scalar{});
-    return StepResult::kOk;
-  }
-  const double reference = reference_.Latest().value();
-  const double measurement = measurement_.Latest().value();
-  const double feedforward = feedforward_.HasValue() ? feedforward_.Latest().value() : 0.0;
-  // One NaN would stay in the integrator and the fractional memory for the rest of the run.
-  if (!std::isfinite(reference) || !std::isfinite(measurement) || !std::isfinite(feedforward)) {
-    log().Error("input is not finite: reference %g, measurement %g, feedforward %g", reference,
-                measurement, feedforward);
-    return StepResult::kError;
-  }
-  if (!CheckTimeAdvanced(log(), context)) return StepResult::kError;
+  StepResult result;
+  const std::optional<controller::LoopInputs> in = controller::ReadLoopInputs(
+      log(), context, reference_, measurement_, feedforward_, command_, result);
+  if (!in) return result;
   if (period_ns_ != context.period_ns) {
     // The period is the graph's rate, known from the first step on; discretising at it is
     // arithmetic on what Configure allocated.
@@ -177,7 +146,8 @@ StepResult FractionalPi::Step(const StepContext& context) {
     period_ns_ = context.period_ns;
   }
   msg::Scalar command;
-  command.value(law_->Step(reference, measurement, NsToSeconds(context.dt_ns), feedforward));
+  command.value(
+      law_->Step(in->reference, in->measurement, NsToSeconds(context.dt_ns), in->feedforward));
   command_.Write(command);
   return StepResult::kOk;
 }

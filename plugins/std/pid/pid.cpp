@@ -1,10 +1,10 @@
 #include "std/pid/pid.h"
 
 #include <cmath>
-#include <limits>
 #include <utility>
 
 #include "std/common/checks.h"
+#include "std/pid/controller_parameters.h"
 
 namespace plexus::std_blocks {
 
@@ -20,14 +20,8 @@ Pid::Pid()
                              .min = 0.0,
                              .unit = "s",
                              .doc = "derivative gain, command per unit of error rate"})),
-      output_min_(
-          DeclareReal("output_min", {.default_value = -std::numeric_limits<double>::infinity(),
-                                     .allow_infinite = true,
-                                     .doc = "lower limit of command; unbounded by default"})),
-      output_max_(
-          DeclareReal("output_max", {.default_value = std::numeric_limits<double>::infinity(),
-                                     .allow_infinite = true,
-                                     .doc = "upper limit of command; unbounded by default"})),
+      output_min_(DeclareReal("output_min", controller::OutputMin())),
+      output_max_(DeclareReal("output_max", controller::OutputMax())),
       derivative_on_(DeclareEnum<PidLaw::DerivativeOn>(
           "derivative_on", {.choices = {{"error", PidLaw::DerivativeOn::kError},
                                         {"measurement", PidLaw::DerivativeOn::kMeasurement}},
@@ -40,19 +34,9 @@ Pid::Pid()
                        .min = 0.0,
                        .unit = "s",
                        .doc = "time constant of the derivative's low-pass filter; 0: unfiltered"})),
-      anti_windup_(DeclareEnum<PidLaw::AntiWindup>(
-          "anti_windup", {.choices = {{"clamping", PidLaw::AntiWindup::kClamping},
-                                      {"back_calculation", PidLaw::AntiWindup::kBackCalculation},
-                                      {"none", PidLaw::AntiWindup::kNone}},
-                          .default_value = PidLaw::AntiWindup::kClamping,
-                          .doc = "how the integrator is kept from winding up while the "
-                                 "command saturates"})),
-      back_calculation_gain_(DeclareReal(
-          "back_calculation_gain",
-          {.default_value = 1.0,
-           .min = 0.0,
-           .unit = "1/s",
-           .doc = "rate at which back_calculation pulls the integrator back to the limit"})),
+      anti_windup_(DeclareEnum<PidLaw::AntiWindup>("anti_windup", controller::AntiWindup())),
+      back_calculation_gain_(
+          DeclareReal("back_calculation_gain", controller::BackCalculationGain())),
       schedule_(DeclareEnum<Schedule>(
           "schedule", {.choices = {{"none", Schedule::kNone},
                                    {"piecewise", Schedule::kPiecewise},
@@ -95,14 +79,10 @@ Status Pid::ReadSettings(Settings& settings) const {
                       .derivative_filter_time_constant = derivative_filter_time_constant_,
                       .anti_windup = anti_windup_,
                       .back_calculation_gain = back_calculation_gain_};
-  if (Status s = RequireLess("output_min", output_min_, "output_max", output_max_); !s.ok()) {
+  if (Status s = controller::CheckSaturation(output_min_, output_max_, anti_windup_,
+                                             back_calculation_gain_);
+      !s.ok()) {
     return s;
-  }
-  if (anti_windup_ == PidLaw::AntiWindup::kBackCalculation && !(back_calculation_gain_ > 0.0)) {
-    return Status::Error(
-        "back_calculation_gain must be greater than 0 when anti_windup is "
-        "back_calculation (it is " +
-        FormatParameterValue(back_calculation_gain_) + ")");
   }
   return ReadSchedule(settings.schedule);
 }
@@ -195,24 +175,14 @@ StepResult Pid::Step(const StepContext& context) {
     }
     gains_ = next;
   }
-  if (!reference_.HasValue() || !measurement_.HasValue()) {
-    // Nothing to control against yet: hold the actuator at the safe command (value 0).
-    command_.Write(msg::Scalar{});
-    return StepResult::kOk;
-  }
-  const double reference = reference_.Latest().value();
-  const double measurement = measurement_.Latest().value();
-  const double feedforward = feedforward_.HasValue() ? feedforward_.Latest().value() : 0.0;
-  // One NaN would stay in the integrator for the rest of the run.
-  if (!std::isfinite(reference) || !std::isfinite(measurement) || !std::isfinite(feedforward)) {
-    log().Error("input is not finite: reference %g, measurement %g, feedforward %g", reference,
-                measurement, feedforward);
-    return StepResult::kError;
-  }
-  if (!CheckTimeAdvanced(log(), context)) return StepResult::kError;
+  StepResult result;
+  const std::optional<controller::LoopInputs> in = controller::ReadLoopInputs(
+      log(), context, reference_, measurement_, feedforward_, command_, result);
+  if (!in) return result;
   msg::Scalar command;
-  const PidLaw::Gains gains = gain_schedule_ ? gain_schedule_->At(reference) : gains_;
-  command.value(law_.Step(reference, measurement, NsToSeconds(context.dt_ns), gains, feedforward));
+  const PidLaw::Gains gains = gain_schedule_ ? gain_schedule_->At(in->reference) : gains_;
+  command.value(law_.Step(in->reference, in->measurement, NsToSeconds(context.dt_ns), gains,
+                          in->feedforward));
   command_.Write(command);
   return StepResult::kOk;
 }
