@@ -4,13 +4,9 @@
 // malformed frame and ends cleanly on SIGTERM. The ports are free ones the kernel picked, so the
 // test runs beside anything else; the assertions are a `plexus test` file (clock="wall") written
 // into a temporary directory, which sets the graph's bus URLs to those ports.
-#include <arpa/inet.h>
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
-#include <netinet/in.h>
 #include <signal.h>
-#include <sys/socket.h>
-#include <unistd.h>
 
 #include <chrono>
 #include <fstream>
@@ -19,11 +15,13 @@
 
 #include "support/files.h"
 #include "support/process.h"
+#include "support/udp_ports.h"
 
 namespace plexus {
 namespace {
 
 using testing::ChildProcess;
+using testing::FreeUdpPorts;
 using ::testing::HasSubstr;
 using ::testing::Not;
 using testing::ProcessResult;
@@ -33,27 +31,6 @@ using testing::TemporaryDirectory;
 const std::string kPlexus = std::string(PLEXUS_BINARY_DIR) + "/bin/plexus";
 const std::string kIposSim = std::string(PLEXUS_BINARY_DIR) + "/bin/plexus_ipos_sim";
 const std::string kGraph = std::string(PLEXUS_SOURCE_DIR) + "/configs/canopen/three_drives_udp.xml";
-
-// Two UDP ports free on loopback: each bound to port 0 so the kernel picks it, both sockets held
-// until both are known, so the two differ. Closed before the processes bind them (a window in
-// which another program could take one: then a process says so and the test fails with it).
-std::pair<int, int> FreeUdpPorts() {
-  int sockets[2];
-  int ports[2];
-  for (int i = 0; i < 2; ++i) {
-    sockets[i] = socket(AF_INET, SOCK_DGRAM, 0);
-    EXPECT_GE(sockets[i], 0);
-    sockaddr_in address{};
-    address.sin_family = AF_INET;
-    address.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    EXPECT_EQ(bind(sockets[i], reinterpret_cast<sockaddr*>(&address), sizeof(address)), 0);
-    socklen_t length = sizeof(address);
-    EXPECT_EQ(getsockname(sockets[i], reinterpret_cast<sockaddr*>(&address), &length), 0);
-    ports[i] = ntohs(address.sin_port);
-  }
-  for (const int fd : sockets) close(fd);
-  return {ports[0], ports[1]};
-}
 
 std::string Tunnel(int remote_port) {
   return "cannelloni:udp://127.0.0.1:" + std::to_string(remote_port);

@@ -1,7 +1,10 @@
 #include "canopen/ipos_sim/simulated_ipos_drive.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <string>
 
 #include "canopen/network/network.h"
@@ -20,6 +23,49 @@ RealParameter Time(const char* doc, double default_value = kNever) {
 }
 
 }  // namespace
+
+// The simulators of one process on one bus URL share one endpoint, as plexus_ipos_sim's nodes do:
+// a cannelloni tunnel can listen on its UDP port only once (a second endpoint fails with "address
+// already in use"), and one interface serves every node behind it. Whichever member steps first
+// in a tick receives for all of them. Ticks run one at a time (the host's executor), so stepping
+// takes no lock; the registry's lock is taken in Configure and Cleanup only.
+class SimulatedIposDrive::SharedEndpoint {
+ public:
+  explicit SharedEndpoint(std::unique_ptr<can::Bus> bus) : bus_(std::move(bus)) {}
+
+  static Result<std::shared_ptr<SharedEndpoint>> Join(const std::string& url,
+                                                      SimulatedIposDrive* member) {
+    const std::lock_guard lock(mutex_);
+    std::shared_ptr<SharedEndpoint> endpoint = endpoints_[url].lock();
+    if (endpoint == nullptr) {
+      Result<std::unique_ptr<can::Bus>> bus = can::OpenBus(url);
+      if (!bus.ok()) return Status(bus.code(), "bus: " + bus.message());
+      endpoint = std::make_shared<SharedEndpoint>(*std::move(bus));
+      endpoints_[url] = endpoint;
+    }
+    endpoint->members_.push_back(member);
+    return endpoint;
+  }
+  void Leave(SimulatedIposDrive* member) {
+    const std::lock_guard lock(mutex_);
+    members_.erase(std::remove(members_.begin(), members_.end(), member), members_.end());
+  }
+
+  can::Bus& bus() { return *bus_; }
+  // Every frame received by `now`, to every member.
+  void Receive(TimeNs now) {
+    while (std::optional<can::Frame> frame = bus_->Receive(now)) {
+      for (SimulatedIposDrive* member : members_) member->Deliver(*frame, now);
+    }
+  }
+
+ private:
+  static inline std::mutex mutex_;
+  static inline std::map<std::string, std::weak_ptr<SharedEndpoint>> endpoints_;
+
+  std::unique_ptr<can::Bus> bus_;
+  std::vector<SimulatedIposDrive*> members_;
+};
 
 SimulatedIposDrive::SimulatedIposDrive()
     : bus_url_(DeclareString("bus", {.default_value = "virtual:neck",
@@ -109,9 +155,7 @@ std::vector<Claim> SimulatedIposDrive::Claims() const {
 }
 
 Status SimulatedIposDrive::Configure(const ConfigureContext&) {
-  Result<std::unique_ptr<can::Bus>> bus = can::OpenBus(bus_url_);
-  if (!bus.ok()) return Status(bus.code(), "bus: " + bus.message());
-  bus_ = *std::move(bus);
+  PLEXUS_ASSIGN_OR_RETURN(endpoint_, SharedEndpoint::Join(bus_url_, this));
   return Status::Ok();
 }
 
@@ -144,21 +188,31 @@ Status SimulatedIposDrive::ScheduleFaults(TimeNs origin) {
   return Status::Ok();
 }
 
+void SimulatedIposDrive::PowerOnOnce(TimeNs now) {
+  if (powered_) return;
+  // Faults count from the power-on, so that a wall-clock run means the same as a lockstep one.
+  // At most four injections wait: ScheduleFaults cannot fail on its slots.
+  (void)ScheduleFaults(now);
+  drive_->PowerOn(now);
+  powered_ = true;
+}
+
+void SimulatedIposDrive::Deliver(const can::Frame& frame, TimeNs now) {
+  if (drive_ == nullptr) return;  // not activated: a powered-off drive hears nothing
+  PowerOnOnce(now);
+  drive_->Handle(frame, now);
+}
+
 StepResult SimulatedIposDrive::Step(const StepContext& context) {
   const TimeNs now = context.now_ns;
-  if (!powered_) {
-    // Faults count from the first step, so that a wall-clock run means the same as a lockstep
-    // one. At most four injections wait: ScheduleFaults cannot fail on its slots.
-    (void)ScheduleFaults(now);
-    drive_->PowerOn(now);
-    powered_ = true;
-  }
-  while (std::optional<can::Frame> frame = bus_->Receive(now)) drive_->Handle(*frame, now);
+  PowerOnOnce(now);
+  endpoint_->Receive(now);
   drive_->Advance(now);
+  can::Bus& bus = endpoint_->bus();
   while (std::optional<can::Frame> frame = drive_->NextOutput()) {
-    if (bus_->Send(*frame, now) != can::SendResult::kQueued && send_failures_++ == 0) {
+    if (bus.Send(*frame, now) != can::SendResult::kQueued && send_failures_++ == 0) {
       log().Warn("node %d: the bus refused a frame (COB-ID 0x%03X): %s; counting the rest",
-                 static_cast<int>(node_), frame->id, can::BusStateName(bus_->state()));
+                 static_cast<int>(node_), frame->id, can::BusStateName(bus.state()));
     }
   }
   ReportNewErrors();
@@ -189,7 +243,8 @@ void SimulatedIposDrive::ReportNewErrors() {
 
 void SimulatedIposDrive::Cleanup() {
   drive_.reset();
-  bus_.reset();
+  if (endpoint_ != nullptr) endpoint_->Leave(this);
+  endpoint_.reset();
 }
 
 }  // namespace plexus::ipos_sim

@@ -1,7 +1,8 @@
 // File: canopen/ipos_sim/simulated_ipos_drive.h
 //
 // canopen/SimulatedIposDrive: a simulated Technosoft iPOS4808 drive (simulated_ipos.h) on a CAN
-// bus a graph names by URL. It opens its own endpoint (plexus/can/open.h), steps periodically
+// bus a graph names by URL. It opens an endpoint (plexus/can/open.h; the simulators of one process
+// on one URL share it, as plexus_ipos_sim's nodes do), steps periodically
 // (by default at its slow-loop rate; any rate works, since the drive catches up on the samples
 // due), processes the frames that arrived by the step's graph time and sends what the drive
 // answers. In lockstep on `virtual:NAME` it runs in the same graph as the CANopen master,
@@ -48,8 +49,14 @@ class SimulatedIposDrive final : public Component {
   const SimulatedIpos* drive() const { return drive_.get(); }
 
  private:
+  class SharedEndpoint;  // simulated_ipos_drive.cpp
+
   SimulatedIposConfig DriveConfig() const;
   Status ScheduleFaults(TimeNs origin);
+  // Powers the drive on at the first step or the first frame for it, whichever comes first.
+  void PowerOnOnce(TimeNs now);
+  // A frame the shared endpoint received, for this drive once it is activated.
+  void Deliver(const can::Frame& frame, TimeNs now);
   void ReportNewErrors();
 
   const std::string& bus_url_;
@@ -72,7 +79,7 @@ class SimulatedIposDrive final : public Component {
   Output<msg::Scalar>& position_;
   Output<msg::Scalar>& velocity_;
 
-  std::unique_ptr<can::Bus> bus_;
+  std::shared_ptr<SharedEndpoint> endpoint_;
   std::unique_ptr<SimulatedIpos> drive_;
   bool powered_ = false;
   std::uint64_t errors_reported_ = 0;

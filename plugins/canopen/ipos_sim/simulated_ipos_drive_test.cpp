@@ -1,12 +1,15 @@
 // canopen/SimulatedIposDrive through the SDK's harness, in lockstep with a master endpoint on the
 // same virtual bus: boot-up, an SDO answer, motion shown on the true-position output, injected
-// faults from its parameters, a bad URL, and no allocation in Step().
+// faults from its parameters, a bad URL, and no allocation in Step(); two simulators sharing one
+// cannelloni tunnel's port.
 #include "canopen/ipos_sim/simulated_ipos_drive.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <memory>
+#include <thread>
 #include <vector>
 
 #include "plexus/can/open.h"
@@ -14,6 +17,7 @@
 #include "plexus/testing/allocation_counter.h"
 #include "plexus/testing/captured_log.h"
 #include "plexus/testing/component_harness.h"
+#include "support/udp_ports.h"
 
 namespace plexus::ipos_sim {
 namespace {
@@ -158,6 +162,51 @@ TEST_F(SimulatedIposDriveTest, StepAllocatesNothing) {
     }
   }
   EXPECT_EQ(scope.allocations(), 0u);
+}
+
+// Two simulators on one cannelloni URL, as a plant graph behind a tunnel has them: the tunnel can
+// listen on its UDP port only once, so they share one endpoint (a second one would fail with
+// "address already in use"), and each still answers the peer for its own node. On the wall
+// clock (a real socket): waits for each answer, at most 10 s.
+TEST(SimulatedIposDriveSharedEndpoint, TwoNodesOnOneTunnelEachAnswerForTheirNode) {
+  const auto [peer_port, drives_port] = testing::FreeUdpPorts();
+  const auto tunnel = [](int remote, int local) {
+    return "cannelloni:udp://127.0.0.1:" + std::to_string(remote) +
+           "?local=" + std::to_string(local);
+  };
+  ComponentHarness one(std::make_unique<SimulatedIposDrive>());
+  ComponentHarness two(std::make_unique<SimulatedIposDrive>());
+  for (auto [harness, node] : {std::pair{&one, "1"}, std::pair{&two, "2"}}) {
+    ASSERT_TRUE(harness->Set("bus", tunnel(peer_port, drives_port)).ok());
+    ASSERT_TRUE(harness->Set("node", node).ok());
+    const Status started = harness->Start();
+    ASSERT_TRUE(started.ok()) << started.message();
+  }
+  auto peer = can::OpenBus(tunnel(drives_port, peer_port));
+  ASSERT_TRUE(peer.ok()) << peer.message();
+
+  TimeNs now = 0;
+  // Steps both until the peer has received `expected`, or 10 s have passed.
+  const auto wait_for = [&](const Frame& expected) {
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+    while (std::chrono::steady_clock::now() < give_up) {
+      now += kMs;
+      EXPECT_EQ(one.Step(now), StepResult::kOk);
+      EXPECT_EQ(two.Step(now), StepResult::kOk);
+      while (std::optional<Frame> frame = (*peer)->Receive(now)) {
+        if (*frame == expected) return true;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+    return false;
+  };
+  EXPECT_TRUE(wait_for(Frame::Standard(0x702, {0x00})));  // node 2's boot-up
+  for (const std::uint32_t node : {1u, 2u}) {
+    ASSERT_EQ((*peer)->Send(canopen::EncodeSdoFrame(0x600 + node, 0x40, 0x1018, 4, 0), now),
+              can::SendResult::kQueued);
+    EXPECT_TRUE(wait_for(canopen::EncodeSdoFrame(0x580 + node, 0x43, 0x1018, 4, node)))
+        << "node " << node << "'s serial number";
+  }
 }
 
 }  // namespace
