@@ -88,6 +88,12 @@ add_dependencies(can_command_test plexus_cli)
 plexus_test(canopen_udp_test
   SOURCES canopen_udp_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp")
 add_dependencies(canopen_udp_test plexus_cli plexus_std plexus_canopen_plugin plexus_ipos_sim)
+# configs/neck/closed_loop_udp.xml against configs/neck/plant_udp.xml: two processes, the
+# cannelloni tunnel between them and the inclination over DDS.
+plexus_test(neck_udp_test
+  SOURCES neck_udp_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp")
+add_dependencies(neck_udp_test plexus_cli plexus_std plexus_canopen_plugin plexus_neck
+  plexus_orientation)
 # plexus check on the CANopen graphs of testdata/canopen/: claims and PDO parameters.
 plexus_test(canopen_check_test
   SOURCES canopen_check_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp")
