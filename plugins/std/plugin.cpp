@@ -15,7 +15,7 @@
 PLEXUS_PLUGIN("plexus_std", "0.1.0") {
   using namespace plexus::std_blocks;
   plugin.Add<SignalSource>("std/SignalSource",
-                           "Deterministic step, sine, square or linear chirp signal");
+                           "Deterministic step, ramp, sine, square or linear chirp signal");
   plugin.Add<Gain>("std/Gain", "y = clamp(gain * u + bias, output_min, output_max)");
   plugin.Add<FirstOrderPlant>("std/FirstOrderPlant",
                               "First-order lag tau dy/dt = gain u - y, exact discretization");

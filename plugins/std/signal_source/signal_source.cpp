@@ -7,6 +7,7 @@ namespace plexus::std_blocks {
 
 SignalSource::SignalSource()
     : waveform_(DeclareEnum<Waveform>("waveform", {.choices = {{"step", Waveform::kStep},
+                                                               {"ramp", Waveform::kRamp},
                                                                {"sine", Waveform::kSine},
                                                                {"square", Waveform::kSquare},
                                                                {"chirp", Waveform::kChirp}},
@@ -14,12 +15,13 @@ SignalSource::SignalSource()
                                                    .doc = "shape of the signal"})),
       amplitude_(DeclareReal("amplitude", {.default_value = 1.0,
                                            .runtime_changeable = true,
-                                           .doc = "height of the step; peak deviation from "
-                                                  "offset of sine, square and chirp"})),
+                                           .doc = "height of the step and the ramp; peak "
+                                                  "deviation from offset of sine, square and "
+                                                  "chirp"})),
       offset_(DeclareReal("offset", {.default_value = 0.0,
                                      .runtime_changeable = true,
-                                     .doc = "value before the step; centre of sine, square and "
-                                            "chirp"})),
+                                     .doc = "value before the step and the ramp; centre of "
+                                            "sine, square and chirp"})),
       frequency_(DeclareReal("frequency", {.default_value = 1.0,
                                            .min = 0.0,
                                            .unit = "Hz",
@@ -31,7 +33,8 @@ SignalSource::SignalSource()
       start_time_(DeclareReal("start_time", {.default_value = 0.0,
                                              .min = 0.0,
                                              .unit = "s",
-                                             .doc = "time of the step after the first step"})),
+                                             .doc = "time of the step, start of the ramp, after "
+                                                    "the first step"})),
       chirp_end_frequency_(
           DeclareReal("chirp_end_frequency", {.default_value = 10.0,
                                               .min = 0.0,
@@ -44,12 +47,19 @@ SignalSource::SignalSource()
                                          .unit = "s",
                                          .doc = "time the chirp takes to sweep from frequency to "
                                                 "chirp_end_frequency"})),
+      ramp_duration_(
+          DeclareReal("ramp_duration", {.default_value = 1.0,
+                                        .min = 1e-9,
+                                        .unit = "s",
+                                        .doc = "time the ramp takes to rise from offset to offset "
+                                               "+ amplitude"})),
       y_(DeclareOutput<msg::Scalar>("y", {.doc = "the signal"})) {
   SetPeriodicTrigger(kDefaultRateHz);
 }
 
 Status SignalSource::Configure(const ConfigureContext&) {
   step_time_ns_ = SecondsToNs(start_time_);
+  ramp_end_ns_ = SecondsToNs(start_time_ + ramp_duration_);
   return Status::Ok();
 }
 
@@ -83,6 +93,10 @@ double SignalSource::ValueAt(TimeNs elapsed_ns) const {
   switch (waveform_) {
     case Waveform::kStep:
       return elapsed_ns < step_time_ns_ ? offset_ : offset_ + amplitude_;
+    case Waveform::kRamp:
+      if (elapsed_ns <= step_time_ns_) return offset_;
+      if (elapsed_ns >= ramp_end_ns_) return offset_ + amplitude_;
+      return offset_ + amplitude_ * NsToSeconds(elapsed_ns - step_time_ns_) / ramp_duration_;
     case Waveform::kSine:
     case Waveform::kChirp:
       return offset_ + amplitude_ * std::sin(kTwoPi * CyclesAt(t) + phase_);

@@ -41,14 +41,15 @@ TEST_F(SignalSourceTest, TopologyMatchesReadme) {
       source, {{.name = "waveform",
                 .type = ParameterType::kEnum,
                 .default_value = std::string("step"),
-                .choices = {"step", "sine", "square", "chirp"}},
+                .choices = {"step", "ramp", "sine", "square", "chirp"}},
                {.name = "amplitude", .default_value = 1.0},
                {.name = "offset", .default_value = 0.0},
                {.name = "frequency", .default_value = 1.0, .min = 0.0, .unit = "Hz"},
                {.name = "phase", .default_value = 0.0, .unit = "rad"},
                {.name = "start_time", .default_value = 0.0, .min = 0.0, .unit = "s"},
                {.name = "chirp_end_frequency", .default_value = 10.0, .min = 0.0, .unit = "Hz"},
-               {.name = "chirp_duration", .default_value = 10.0, .min = 1e-9, .unit = "s"}});
+               {.name = "chirp_duration", .default_value = 10.0, .min = 1e-9, .unit = "s"},
+               {.name = "ramp_duration", .default_value = 1.0, .min = 1e-9, .unit = "s"}});
 }
 
 TEST_F(SignalSourceTest, BehaviourStepSwitchesAtStartTime) {
@@ -56,6 +57,30 @@ TEST_F(SignalSourceTest, BehaviourStepSwitchesAtStartTime) {
   for (int k = 0; k < 5; ++k) EXPECT_EQ(At(k * 0.01), 0.5) << "step " << k;
   EXPECT_EQ(At(0.05), 2.5);
   EXPECT_EQ(At(3.0), 2.5);
+}
+
+// Fig. 14 of the soft-neck paper: 0 to 10 deg in 10 s, here from 2 s on top of an offset of 1.
+TEST_F(SignalSourceTest, BehaviourRampRisesLinearlyFromStartTimeOverItsDurationThenHolds) {
+  Start({{"waveform", "ramp"},
+         {"offset", "1"},
+         {"amplitude", "10"},
+         {"start_time", "2"},
+         {"ramp_duration", "10"}});
+  EXPECT_EQ(At(0.0), 1.0);
+  EXPECT_EQ(At(2.0), 1.0);  // the rise starts at start_time: continuous there
+  for (int k = 1; k < 1000; ++k) {
+    const double t = 2.0 + k * 0.01;
+    EXPECT_NEAR(At(t), 1.0 + (t - 2.0), 1e-12) << "t = " << t;  // slope amplitude / duration
+  }
+  EXPECT_EQ(At(12.0), 11.0);  // continuous at the end, then held
+  EXPECT_EQ(At(50.0), 11.0);
+}
+
+TEST_F(SignalSourceTest, BehaviourRampFallsForANegativeAmplitude) {
+  Start({{"waveform", "ramp"}, {"amplitude", "-4"}, {"ramp_duration", "2"}});
+  EXPECT_EQ(At(0.0), 0.0);
+  EXPECT_NEAR(At(0.5), -1.0, 1e-12);
+  EXPECT_EQ(At(2.5), -4.0);
 }
 
 TEST_F(SignalSourceTest, BehaviourSineHasAmplitudeOffsetFrequencyAndPhase) {
@@ -136,7 +161,7 @@ TEST_F(SignalSourceTest, ErrorMessagesNameTheParameterAndTheValidChoicesOrRange)
   const Status waveform = harness_.Set("waveform", "triangle");
   ASSERT_FALSE(waveform.ok());
   EXPECT_THAT(waveform.message(), HasSubstr("waveform"));
-  for (const char* choice : {"step", "sine", "square", "chirp"}) {
+  for (const char* choice : {"step", "ramp", "sine", "square", "chirp"}) {
     EXPECT_THAT(waveform.message(), HasSubstr(choice));
   }
   const Status frequency = harness_.Set("frequency", "-1");
@@ -145,10 +170,13 @@ TEST_F(SignalSourceTest, ErrorMessagesNameTheParameterAndTheValidChoicesOrRange)
   const Status duration = harness_.Set("chirp_duration", "0");
   ASSERT_FALSE(duration.ok());
   EXPECT_THAT(duration.message(), HasSubstr("chirp_duration"));
+  const Status ramp = harness_.Set("ramp_duration", "0");
+  ASSERT_FALSE(ramp.ok());
+  EXPECT_THAT(ramp.message(), HasSubstr("ramp_duration"));
 }
 
 TEST_F(SignalSourceTest, RealTimeStepsDoNotAllocate) {
-  for (const char* waveform : {"step", "sine", "square", "chirp"}) {
+  for (const char* waveform : {"step", "ramp", "sine", "square", "chirp"}) {
     SCOPED_TRACE(waveform);
     ComponentHarness harness(std::make_unique<SignalSource>());
     ASSERT_TRUE(harness.Set("waveform", waveform).ok());
