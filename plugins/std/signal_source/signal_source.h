@@ -1,8 +1,8 @@
 // File: std/signal_source/signal_source.h
 //
-// std/SignalSource: a deterministic test signal (step, ramp, sine, square or linear chirp) on output "y",
-// a function of the time since the component's first step after activation. README.md gives the
-// equations, parameters and units.
+// std/SignalSource: a deterministic test signal (step, ramp, sine, square or linear chirp) on
+// output "y", a function of the time since the component's first step after activation. README.md
+// gives the equations, parameters and units.
 #pragma once
 
 #include <optional>
