@@ -1,3 +1,5 @@
+add_subdirectory(campaign_common)
 add_subdirectory(pneunet_campaign)
+add_subdirectory(neck_campaign)
 add_subdirectory(broad_benchmark)
 add_subdirectory(loop_check)

@@ -2,7 +2,7 @@
 # campaign so that tests/pneunet_campaign runs it in small; the executable lands in <build>/bin.
 add_library(pneunet_campaign_lib STATIC campaign.cpp statistics.cpp)
 # It drives the test runner and the host, the layers below the CLI (core/CMakeLists.txt).
-target_link_libraries(pneunet_campaign_lib PUBLIC plexus_testrun Threads::Threads)
+target_link_libraries(pneunet_campaign_lib PUBLIC plexus_campaign_common)
 target_include_directories(pneunet_campaign_lib PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 # The trials load these plugins' components.
 add_dependencies(pneunet_campaign_lib plexus_std plexus_pneunet)

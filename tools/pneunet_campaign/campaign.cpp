@@ -1,21 +1,16 @@
 #include "campaign.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
-#include <exception>
 #include <filesystem>
-#include <fstream>
 #include <iterator>
 #include <limits>
-#include <mutex>
 #include <sstream>
 #include <stdexcept>
-#include <thread>
 
-#include "graph/graph_xml.h"
+#include "runs.h"
 #include "statistics.h"
 #include "testrun/assertions.h"
 #include "testrun/runner.h"
@@ -24,6 +19,9 @@ namespace plexus::pneunet_campaign {
 
 namespace {
 
+using campaign::DescribeErrors;
+using campaign::ForEachInParallel;
+using campaign::SecondsSince;
 using testrun::FormatNumber;
 namespace fs = std::filesystem;
 
@@ -32,37 +30,10 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // tuning.xml's own bound is 1 + 2 n N = 601 experiments of 23 s (full range), 13 823 s.
 constexpr double kTuningBackstopS = 100'000.0;
 
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
-
 std::string Join(const std::vector<double>& values, const char* separator) {
   std::string text;
   for (const double value : values) text += (text.empty() ? "" : separator) + FormatNumber(value);
   return text;
-}
-
-std::string DescribeErrors(const std::vector<testrun::Diagnostic>& errors) {
-  std::string text;
-  for (const auto& error : errors) text += "\n  " + error.ToString();
-  return text;
-}
-
-// The value of `component.parameter` as the graph file writes it (its last setting).
-std::string GraphParameter(const std::string& graph_file, const std::string& component,
-                           const std::string& parameter) {
-  const graph::LoadedGraph loaded = graph::LoadGraphFile(graph_file);
-  if (!loaded.errors.empty()) {
-    throw std::runtime_error("cannot load " + graph_file + DescribeErrors(loaded.errors));
-  }
-  for (const graph::ComponentSpec& spec : loaded.graph.components) {
-    if (spec.name != component) continue;
-    for (auto setting = spec.parameters.rbegin(); setting != spec.parameters.rend(); ++setting) {
-      if (setting->name == parameter) return setting->value;
-    }
-  }
-  throw std::runtime_error(graph_file + " sets no " + component + "." + parameter +
-                           " (the campaign reads the manual gains and the subranges from it)");
 }
 
 std::vector<double> ParseList(const std::string& text, const std::string& what) {
@@ -90,7 +61,8 @@ Gains ManualGains(const CampaignOptions& options, Variant variant) {
   const std::string suffix = variant == Variant::kOrdinary ? "" : "_schedule";
   const auto read = [&](const char* gain) {
     const std::string parameter = gain + suffix;
-    return ParseList(GraphParameter(graph, "controller", parameter), graph + ": " + parameter);
+    return ParseList(campaign::GraphParameter(graph, "controller", parameter),
+                     graph + ": " + parameter);
   };
   return {.kp = read("kp"), .ki = read("ki"), .kd = read("kd")};
 }
@@ -101,8 +73,9 @@ std::vector<double> SubrangeReferences(const CampaignOptions& options) {
   std::vector<double> bounds;
   for (const Variant variant : {Variant::kPiecewise, Variant::kFuzzy}) {
     const std::string graph = GraphPath(options, GraphFileOf(variant));
-    const std::vector<double> these = ParseList(
-        GraphParameter(graph, "controller", "schedule_bounds"), graph + ": schedule_bounds");
+    const std::vector<double> these =
+        ParseList(campaign::GraphParameter(graph, "controller", "schedule_bounds"),
+                  graph + ": schedule_bounds");
     if (!bounds.empty() && these != bounds) {
       throw std::runtime_error("the piecewise and fuzzy graphs have different schedule_bounds (" +
                                Join(bounds, ", ") + " and " + Join(these, ", ") + ")");
@@ -114,36 +87,6 @@ std::vector<double> SubrangeReferences(const CampaignOptions& options) {
     midpoints.push_back((bounds[i] + bounds[i + 1]) / 2);
   }
   return midpoints;
-}
-
-// Runs work(i) for every i in [0, count) on `jobs` threads, reporting each finished item; stops
-// handing out work at the first failure and rethrows it once every thread has stopped.
-void ForEachInParallel(std::size_t count, int jobs, const std::string& stage,
-                       const Progress& progress, const std::function<void(std::size_t)>& work) {
-  std::atomic<std::size_t> next{0};
-  std::mutex mutex;  // guards done, failure and the progress callback
-  std::size_t done = 0;
-  std::exception_ptr failure;
-  const auto worker = [&] {
-    for (std::size_t i = next++; i < count; i = next++) {
-      try {
-        work(i);
-      } catch (...) {
-        const std::lock_guard lock(mutex);
-        if (!failure) failure = std::current_exception();
-        next = count;
-        return;
-      }
-      const std::lock_guard lock(mutex);
-      ++done;
-      if (progress) progress(stage, done, count);
-    }
-  };
-  std::vector<std::thread> threads;
-  for (int j = 1; j < std::max(1, jobs); ++j) threads.emplace_back(worker);
-  worker();
-  for (std::thread& thread : threads) thread.join();
-  if (failure) std::rethrow_exception(failure);
 }
 
 void RunTuning(const internal::PluginCatalog& plugins, const CampaignOptions& options,
@@ -441,11 +384,7 @@ std::string FormatTable(const CampaignResult& result, const CampaignOptions& opt
 
 void WriteOutputs(const CampaignResult& result, const CampaignOptions& options) {
   const auto write = [&](const std::string& file, const std::string& text) {
-    const std::string path = (fs::path(options.output_directory) / file).string();
-    std::ofstream out(path);
-    out << text;
-    out.close();
-    if (!out) throw std::runtime_error("cannot write " + path);
+    campaign::WriteFile(options.output_directory, file, text);
   };
   std::ostringstream results;
   results

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "runs.h"
 #include "runtime/plugin_loader.h"
 
 namespace plexus::pneunet_campaign {
@@ -92,7 +93,7 @@ struct CampaignResult {
 };
 
 // Called after each finished run, one call at a time: "tuning" or "trials", done of total.
-using Progress = std::function<void(const std::string& stage, std::size_t done, std::size_t total)>;
+using Progress = campaign::Progress;
 
 // Runs the four tunings, then every trial, on options.jobs threads. Throws std::runtime_error
 // with the reason (a graph that does not load, a run that fails) naming the run.

@@ -30,11 +30,8 @@ std::optional<std::vector<double>> ParseNumbers(const std::string& text) {
   return values;
 }
 
-// One line per tenth of a stage, and its end: readable in a terminal and in a log file alike.
 void ReportProgress(const std::string& stage, std::size_t done, std::size_t total) {
-  if (done * 10 / total != (done - 1) * 10 / total || done == total) {
-    std::fprintf(stderr, "pneunet_campaign: %s %zu/%zu\n", stage.c_str(), done, total);
-  }
+  plexus::campaign::PrintProgress("pneunet_campaign", stage, done, total);
 }
 
 int Run(int argc, char** argv) {
