@@ -67,9 +67,9 @@ const Run& Find(const CampaignResult& result, Experiment experiment, double payl
 TEST_F(NeckCampaignTest, RunsEveryExperimentOnTwoWorkersAndWritesItsOutputs) {
   const CampaignOptions options = SmallCampaign("small");
   std::size_t reported = 0;
-  const CampaignResult result = RunCampaign(
-      *plugins_, options,
-      [&](const std::string&, std::size_t done, std::size_t) { reported = done; });
+  const CampaignResult result =
+      RunCampaign(*plugins_, options,
+                  [&](const std::string&, std::size_t done, std::size_t) { reported = done; });
   // Closed loop, identification and open loop per payload, and the motor step.
   ASSERT_EQ(result.runs.size(), 7u);
   EXPECT_EQ(reported, 7u);

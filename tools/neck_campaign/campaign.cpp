@@ -94,8 +94,8 @@ const char* GraphOf(Experiment experiment) {
 }
 
 std::string RunName(const Run& run) {
-  std::string name = std::string(ExperimentName(run.experiment)) + "_" +
-                     FormatNumber(run.payload_g) + "g";
+  std::string name =
+      std::string(ExperimentName(run.experiment)) + "_" + FormatNumber(run.payload_g) + "g";
   if (run.experiment == Experiment::kClosedLoop) {
     name += "_" + FormatNumber(run.orientation_deg) + "deg";
   }
@@ -154,10 +154,9 @@ void RunOne(const internal::PluginCatalog& plugins, const CampaignOptions& optio
     case Experiment::kOpenLoop:
     case Experiment::kClosedLoop: {
       test.duration_s = run.duration_s;
-      test.assertions = {ValueAt("neck/inclination", end),
-                         ValueAt("neck/kinematic_inclination", end),
-                         ValueAt("neck/orientation", end),
-                         ValueAt("neck/kinematic_orientation", end)};
+      test.assertions = {
+          ValueAt("neck/inclination", end), ValueAt("neck/kinematic_inclination", end),
+          ValueAt("neck/orientation", end), ValueAt("neck/kinematic_orientation", end)};
       if (run.experiment == Experiment::kClosedLoop) {
         run.target = GraphNumber(graph, "inclination_target", "amplitude");
         for (AssertionSpec& spec : StepMeasures("neck/inclination", step_at, run.target,
@@ -311,8 +310,9 @@ CampaignResult RunCampaign(const internal::PluginCatalog& plugins, const Campaig
     result.runs.push_back({.experiment = Experiment::kIdentification,
                            .payload_g = payload,
                            .duration_s = ramp_end_s});
-    result.runs.push_back(
-        {.experiment = Experiment::kOpenLoop, .payload_g = payload, .duration_s = options.open_loop_s});
+    result.runs.push_back({.experiment = Experiment::kOpenLoop,
+                           .payload_g = payload,
+                           .duration_s = options.open_loop_s});
   }
   result.runs.push_back({.experiment = Experiment::kMotorStep,
                          .payload_g = options.motor_payload_g,
@@ -420,9 +420,9 @@ void WriteOutputs(const CampaignResult& result, const CampaignOptions& options) 
             << number(run.target) << "," << number(run.overshoot_percent) << ","
             << number(run.settling_s) << "," << number(run.steady_state_error_deg) << ","
             << number(run.inclination_deg) << "," << number(run.kinematic_inclination_deg) << ","
-            << number(run.orientation_measured_deg) << ","
-            << number(run.kinematic_orientation_deg) << "," << number(run.gain) << ","
-            << number(run.time_constant_s) << "," << run.recording << "\n";
+            << number(run.orientation_measured_deg) << "," << number(run.kinematic_orientation_deg)
+            << "," << number(run.gain) << "," << number(run.time_constant_s) << "," << run.recording
+            << "\n";
   }
   campaign::WriteFile(options.output_directory, "results.csv", results.str());
   campaign::WriteFile(options.output_directory, "table.md", FormatTable(result, options));

@@ -18,11 +18,11 @@ struct CampaignOptions {
   std::string output_directory;
   std::vector<double> payloads_g = {0, 200, 400, 500, 600, 800, 1000};
   std::vector<double> orientations_deg = {0, 45, 90};  // section 7.3's three targets
-  double motor_payload_g = 500;   // the motor step's run (eq. 17's nominal payload)
-  double open_loop_s = 10;        // section 6's runs
-  double step_s = 40;             // section 7.3's: long enough for the s^-0.9 tail
-  double settling_band = 0.02;    // of the step, around the target
-  int jobs = 2;                   // worker threads
+  double motor_payload_g = 500;  // the motor step's run (eq. 17's nominal payload)
+  double open_loop_s = 10;       // section 6's runs
+  double step_s = 40;            // section 7.3's: long enough for the s^-0.9 tail
+  double settling_band = 0.02;   // of the step, around the target
+  int jobs = 2;                  // worker threads
 };
 
 enum class Experiment { kMotorStep, kOpenLoop, kIdentification, kClosedLoop };
@@ -37,10 +37,10 @@ struct Run {
   double payload_g = 0;
   double orientation_deg = 0;
   double duration_s = 0;
-  std::string recording;  // relative to the output directory
+  std::string recording;         // relative to the output directory
   double target = kNotMeasured;  // motor step: motor 1's target (deg); closed loop: 15 deg
   double overshoot_percent = kNotMeasured;
-  double settling_s = kNotMeasured;  // into target +- band of the step, from the step
+  double settling_s = kNotMeasured;              // into target +- band of the step, from the step
   double steady_state_error_deg = kNotMeasured;  // target - measured at the end
   double inclination_deg = kNotMeasured;         // the IMU's, at the end
   double kinematic_inclination_deg = kNotMeasured;
