@@ -1,6 +1,7 @@
 #include "neck/kinematics/spine_kinematics.h"
 
 #include <Eigen/Dense>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -24,6 +25,70 @@ ArcFactors ArcFactorsOf(double angle) {
 double CableAngle(const SpineGeometry& geometry, int i) {
   return geometry.first_cable_angle + i * kTwoPi / 3.0;
 }
+
+// v(a) = (1 - cos a) / a^2 and its slope over the angle, v'(a) / a, from the half angle t = a/2:
+// v = sinc(t)^2 / 2 has no cancellation, v'(a) / a = sinc(t) (t cos t - sin t) / (4 t^3) (its
+// series -1/12 + t^2 / 120 near 0, where the difference loses digits).
+struct Versine {
+  double value;
+  double slope;
+};
+Versine VersineOf(double angle) {
+  const double t = 0.5 * angle, t2 = t * t;
+  if (t < 5e-3) {
+    const double sinc = 1.0 - t2 / 6.0 + t2 * t2 / 120.0;
+    return {0.5 * sinc * sinc, sinc * (-1.0 / 12.0 + t2 / 120.0)};
+  }
+  const double sin_t = std::sin(t), cos_t = std::cos(t);
+  const double sinc = sin_t / t;
+  return {0.5 * sinc * sinc, sinc * (t * cos_t - sin_t) / (4.0 * t2 * t)};
+}
+
+// Eq. 1 on the arc in closed form. With e_i the cable's direction, d_i = q . e_i, the platform
+// radius r_p, delta = r_p - r_b and m_i = L - r_p d_i, the vector P + R B_i - A_i of PoseOf is
+// (v m_i q + delta e_i, m_i sin(a) / a), and since (v a)^2 + (sin(a) / a)^2 = 2 v:
+//   L_i^2 = 2 v m_i (m_i + delta d_i) + delta^2
+// (for equal radii the chord 2 m_i sin(a/2) / a of an arc of radius m_i / a). One sine and cosine
+// for all three cables and, analytically, their Jacobian.
+class Cables {
+ public:
+  explicit Cables(const SpineGeometry& geometry)
+      : length_(geometry.spine_length),
+        platform_radius_(geometry.platform_radius),
+        delta_(geometry.platform_radius - geometry.base_radius) {
+    for (int i = 0; i < 3; ++i) {
+      directions_[i] = {std::cos(CableAngle(geometry, i)), std::sin(CableAngle(geometry, i))};
+    }
+  }
+
+  const Eigen::Vector2d& direction(int i) const { return directions_[i]; }
+
+  // The lengths at bend q and, unless null, their derivatives by q.
+  Eigen::Vector3d LengthsAt(const Eigen::Vector2d& q,
+                            Eigen::Matrix<double, 3, 2>* jacobian = nullptr) const {
+    const Versine v = VersineOf(q.norm());
+    Eigen::Vector3d lengths;
+    for (int i = 0; i < 3; ++i) {
+      const double d = q.dot(directions_[i]);
+      const double m = length_ - platform_radius_ * d;
+      const double moment = m * (m + delta_ * d);
+      lengths[i] = std::sqrt(2.0 * v.value * moment + delta_ * delta_);
+      if (jacobian != nullptr) {
+        // d(L^2)/dq / (2 L): v' q / a from the angle, v d(moment)/dd e_i from the projection.
+        const double along = delta_ * m - platform_radius_ * (2.0 * m + delta_ * d);
+        jacobian->row(i) =
+            ((v.slope * moment) * q + (v.value * along) * directions_[i]).transpose() / lengths[i];
+      }
+    }
+    return lengths;
+  }
+
+ private:
+  std::array<Eigen::Vector2d, 3> directions_;
+  double length_;
+  double platform_radius_;
+  double delta_;
+};
 
 }  // namespace
 
@@ -52,16 +117,8 @@ SpinePose PoseOf(Bend bend, double length) {
 }
 
 CableTriple CableLengths(const SpineGeometry& geometry, Bend bend) {
-  const SpinePose pose = PoseOf(bend, geometry.spine_length);
-  CableTriple lengths;
-  for (int i = 0; i < 3; ++i) {
-    const Eigen::Vector3d direction(std::cos(CableAngle(geometry, i)),
-                                    std::sin(CableAngle(geometry, i)), 0.0);
-    lengths[i] = (pose.position + pose.rotation * (geometry.platform_radius * direction) -
-                  geometry.base_radius * direction)
-                     .norm();
-  }
-  return lengths;
+  const Eigen::Vector3d lengths = Cables(geometry).LengthsAt({bend.x, bend.y});
+  return {lengths[0], lengths[1], lengths[2]};
 }
 
 CableTriple MotorAnglesOf(const SpineGeometry& geometry, const CableTriple& lengths) {
@@ -82,40 +139,44 @@ CableTriple CableLengthsOf(const SpineGeometry& geometry, const CableTriple& mot
 ForwardSolution SolveForward(const SpineGeometry& geometry, const CableTriple& lengths) {
   // Start: for a small bend a cable at angle phi_i and mean radius r shortens by
   // r alpha cos(beta - phi_i), so sum_i L_i (cos phi_i, sin phi_i) = -(3 r / 2) q.
+  const Cables cables(geometry);
   const double radius = 0.5 * (geometry.base_radius + geometry.platform_radius);
   Eigen::Vector2d q = Eigen::Vector2d::Zero();
-  for (int i = 0; i < 3; ++i) {
-    q -= lengths[i] *
-         Eigen::Vector2d(std::cos(CableAngle(geometry, i)), std::sin(CableAngle(geometry, i)));
-  }
+  for (int i = 0; i < 3; ++i) q -= lengths[i] * cables.direction(i);
   q *= 2.0 / (3.0 * radius);
+  return SolveForward(geometry, lengths, {q.x(), q.y()});
+}
 
-  const auto residuals = [&](const Eigen::Vector2d& at) {
-    const CableTriple model = CableLengths(geometry, {at.x(), at.y()});
-    return Eigen::Vector3d(model[0] - lengths[0], model[1] - lengths[1], model[2] - lengths[2]);
-  };
+ForwardSolution SolveForward(const SpineGeometry& geometry, const CableTriple& lengths,
+                             Bend start) {
+  const Cables cables(geometry);
+  const Eigen::Vector3d measured(lengths[0], lengths[1], lengths[2]);
+  Eigen::Vector2d q(start.x, start.y);
   ForwardSolution solution;
-  constexpr double kDifference = 1e-7;  // rad; central differences, error ~1e-14 relative
   constexpr double kConverged = 1e-13;  // rad
   for (int k = 0; k < kMaxForwardIterations; ++k) {
     Eigen::Matrix<double, 3, 2> jacobian;
-    for (int j = 0; j < 2; ++j) {
-      Eigen::Vector2d step = Eigen::Vector2d::Zero();
-      step[j] = kDifference;
-      jacobian.col(j) = (residuals(q + step) - residuals(q - step)) / (2.0 * kDifference);
-    }
-    const Eigen::Vector2d delta =
-        (jacobian.transpose() * jacobian).ldlt().solve(-jacobian.transpose() * residuals(q));
+    const Eigen::Vector3d residuals = cables.LengthsAt(q, &jacobian) - measured;
+    // The 2x2 normal equations by Cramer's rule; a singular Jacobian gives a non-finite step.
+    const Eigen::Matrix2d normal = jacobian.transpose() * jacobian;
+    const Eigen::Vector2d gradient = -jacobian.transpose() * residuals;
+    const double determinant = normal(0, 0) * normal(1, 1) - normal(0, 1) * normal(1, 0);
+    const Eigen::Vector2d delta(
+        (normal(1, 1) * gradient[0] - normal(0, 1) * gradient[1]) / determinant,
+        (normal(0, 0) * gradient[1] - normal(1, 0) * gradient[0]) / determinant);
     q += delta;
     solution.iterations = k + 1;
     if (!delta.allFinite()) break;
     if (delta.norm() < kConverged) {
       solution.converged = true;
-      break;
+      solution.bend = {q.x(), q.y()};
+      // At the new q to first order, exact for a step this small.
+      solution.residual = std::sqrt((residuals + jacobian * delta).squaredNorm() / 3.0);
+      return solution;
     }
   }
   solution.bend = {q.x(), q.y()};
-  solution.residual = std::sqrt(residuals(q).squaredNorm() / 3.0);
+  solution.residual = std::sqrt((cables.LengthsAt(q) - measured).squaredNorm() / 3.0);
   return solution;
 }
 

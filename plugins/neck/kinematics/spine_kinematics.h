@@ -59,9 +59,12 @@ struct ForwardSolution {
 };
 
 // The bend whose cable lengths fit `lengths` best (least squares: three lengths, two unknowns),
-// by Gauss-Newton from the closed form of the arc's small-angle approximation. At most
-// kMaxForwardIterations iterations.
+// by Gauss-Newton (eq. 1's analytic Jacobian) from the closed form of the arc's small-angle
+// approximation. At most kMaxForwardIterations iterations.
 inline constexpr int kMaxForwardIterations = 20;
 ForwardSolution SolveForward(const SpineGeometry& geometry, const CableTriple& lengths);
+// The same from `start`: the previous solution, when the lengths moved little since, is a start
+// one or two iterations from the fit.
+ForwardSolution SolveForward(const SpineGeometry& geometry, const CableTriple& lengths, Bend start);
 
 }  // namespace plexus::neck

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
@@ -48,6 +49,34 @@ TEST(SpineKinematics, PoseIsAnArcEndTurnedByEulerZyzWithoutTwist) {
               static_cast<double>(length * (1 - std::cos(tiny_alpha)) / tiny_alpha), 1e-15);
   EXPECT_NEAR(tiny.position.z(), static_cast<double>(length * std::sin(tiny_alpha) / tiny_alpha),
               1e-17);
+}
+
+// Eq. 1's closed form against its definition, |P + R B_i - A_i| from the pose, over the
+// workspace, near zero (the series) and with unequal radii, to rounding.
+TEST(SpineKinematics, CableLengthsAreTheAnchorDistancesThroughThePose) {
+  for (const SpineGeometry& geometry : {SpineGeometry{}, SpineGeometry{.base_radius = 0.05,
+                                                         .platform_radius = 0.035,
+                                                         .spine_length = 0.09,
+                                                         .first_cable_angle = 30 * kDeg}}) {
+    double worst = 0;
+    for (double alpha : {0.0, 1e-6, 0.5e-2, 1.01e-2, 0.3, 2.5, 10.0, 25.0, 40.0}) {
+      for (double beta = 0.0; beta < 360.0; beta += 15.0) {
+        const Bend bend = Bend::FromAngles(alpha * kDeg, beta * kDeg);
+        const SpinePose pose = PoseOf(bend, geometry.spine_length);
+        const CableTriple lengths = CableLengths(geometry, bend);
+        for (int i = 0; i < 3; ++i) {
+          const double phi = geometry.first_cable_angle + i * 2 * std::numbers::pi / 3;
+          const Eigen::Vector3d direction(std::cos(phi), std::sin(phi), 0.0);
+          const double expected =
+              (pose.position + pose.rotation * (geometry.platform_radius * direction) -
+               geometry.base_radius * direction)
+                  .norm();
+          worst = std::max(worst, std::abs(lengths[i] - expected));
+        }
+      }
+    }
+    EXPECT_LT(worst, 1e-15);  // rounding: ten units in the last place of 0.1 m
+  }
 }
 
 TEST(SpineKinematics, TiltingTowardACableShortensItAndLengthensTheOthers) {
@@ -121,6 +150,30 @@ TEST(SpineKinematics, ForwardInvertsInverseOverTheWorkspaceWithin1e6Degrees) {
   }
 }
 
+// Warm started from the previous solution along a motion at the simulated neck's 1 kHz (here
+// 50 deg/s of bend, faster than the neck moves), each solve takes at most 3 iterations and
+// lands where the cold start does.
+TEST(SpineKinematics, ForwardFromThePreviousSolutionTakesAFewIterations) {
+  const SpineGeometry geometry;
+  Bend previous;
+  int most_iterations = 0;
+  double worst = 0;
+  for (int k = 0; k <= 800; ++k) {
+    const double t = k * 1e-3;
+    const Bend bend = Bend::FromAngles(50 * kDeg * t, 90 * kDeg * t);
+    const CableTriple lengths = CableLengths(geometry, bend);
+    const ForwardSolution warm = SolveForward(geometry, lengths, previous);
+    const ForwardSolution cold = SolveForward(geometry, lengths);
+    EXPECT_TRUE(warm.converged) << t;
+    most_iterations = std::max(most_iterations, warm.iterations);
+    worst =
+        std::max({worst, std::abs(warm.bend.x - cold.bend.x), std::abs(warm.bend.y - cold.bend.y)});
+    previous = warm.bend;
+  }
+  EXPECT_LE(most_iterations, 3);
+  EXPECT_LT(worst, 1e-13);
+}
+
 TEST(SpineKinematics, ForwardFitsInconsistentLengthsInTheLeastSquaresSense) {
   // All three cables 2 mm shorter than the straight neck: no bend explains it; the best fit is
   // the straight neck, with a residual of about 2 mm.
@@ -136,6 +189,7 @@ TEST(SpineKinematics, ForwardAndInverseAllocateNothing) {
   for (int k = 0; k < 100; ++k) {
     const CableTriple lengths = CableLengths(geometry, Bend::FromAngles(0.3, 0.1 * k));
     sum += SolveForward(geometry, lengths).bend.x;
+    sum += SolveForward(geometry, lengths, Bend{}).bend.y;
   }
   EXPECT_EQ(scope.allocations(), 0u);
   EXPECT_TRUE(std::isfinite(sum));

@@ -28,15 +28,18 @@ Eigen::Vector3d VectorOf(const std::vector<double>& values) {
   return {values[0], values[1], values[2]};
 }
 
-// (sin a - a cos a) / a^3: the gravity moment of a constant-curvature arc per radian of bend
-// is m g L times it (the derivative of the tip's height L sin(a) / a, over a).
-double ArcGravityFactor(double angle) {
-  if (angle < 1e-3) return 1.0 / 3.0 - angle * angle / 30.0;
-  return (std::sin(angle) - angle * std::cos(angle)) / (angle * angle * angle);
-}
-
-double Sinc(double angle) {
-  return angle < 1e-4 ? 1.0 - angle * angle / 6.0 : std::sin(angle) / angle;
+// The payload's gravity moment per radian of bend, over m g: L f(a) + h sin(a)/a, with
+// f(a) = (sin a - a cos a) / a^3 (the derivative of the tip's height L sin(a) / a, over a) and
+// the series of both quotients near 0, from one sine and cosine.
+double GravityArm(double angle, double length, double height) {
+  if (angle < 1e-4) {
+    const double a2 = angle * angle;
+    return length * (1.0 / 3.0 - a2 / 30.0) + height * (1.0 - a2 / 6.0);
+  }
+  const double sin_a = std::sin(angle), cos_a = std::cos(angle);
+  const double arc = angle < 1e-3 ? 1.0 / 3.0 - angle * angle / 30.0
+                                  : (sin_a - angle * cos_a) / (angle * angle * angle);
+  return length * arc + height * sin_a / angle;
 }
 
 }  // namespace
@@ -297,8 +300,7 @@ Eigen::Vector2d SimulatedNeck::Acceleration(const Eigen::Vector2d& q, const Eige
   const double alpha = q.norm();
   const Eigen::Vector2d kinematic(kinematic_.x, kinematic_.y);
   // The payload's weight: minus the gradient of m g (L sin(a)/a + h cos(a)), along q.
-  const double gravity = loaded.mass * kGravity *
-                         (loaded.length * ArcGravityFactor(alpha) + payload_height_ * Sinc(alpha));
+  const double gravity = loaded.mass * kGravity * GravityArm(alpha, loaded.length, payload_height_);
   const double damping = damping_ * (1.0 + alpha / (friction_angle_ * kRadiansPerDegree));
   const Eigen::Vector2d moment = cable_bending_stiffness_ * (kinematic - q) -
                                  spring_stiffness_ * q + gravity * q - damping * qd;
@@ -389,7 +391,8 @@ StepResult SimulatedNeck::Step(const StepContext& context) {
     next_imu_ns_ = context.now_ns;
     next_magnetometer_ns_ = context.now_ns;
   }
-  kinematic_ = SolveForward(geometry_, CableLengthsOf(geometry_, angles)).bend;
+  // From the previous step's bend, which the motors moved little from in one step.
+  kinematic_ = SolveForward(geometry_, CableLengthsOf(geometry_, angles), kinematic_).bend;
 
   const Bend bend{q_.x(), q_.y()};
   inclination_.Write(ScalarOf(bend.inclination() / kRadiansPerDegree));
