@@ -22,10 +22,6 @@ ArcFactors ArcFactorsOf(double angle) {
   return {std::sin(angle) / angle, (1.0 - std::cos(angle)) / a2};
 }
 
-double CableAngle(const SpineGeometry& geometry, int i) {
-  return geometry.first_cable_angle + i * kTwoPi / 3.0;
-}
-
 // v(a) = (1 - cos a) / a^2 and its slope over the angle, v'(a) / a, from the half angle t = a/2:
 // v = sinc(t)^2 / 2 has no cancellation, v'(a) / a = sinc(t) (t cos t - sin t) / (4 t^3) (its
 // series -1/12 + t^2 / 120 near 0, where the difference loses digits).
@@ -56,8 +52,13 @@ class Cables {
       : length_(geometry.spine_length),
         platform_radius_(geometry.platform_radius),
         delta_(geometry.platform_radius - geometry.base_radius) {
-    for (int i = 0; i < 3; ++i) {
-      directions_[i] = {std::cos(CableAngle(geometry, i)), std::sin(CableAngle(geometry, i))};
+    // Cable 1's direction, then turned by 120 and 240 deg: one sine and cosine (a solve at 1 kHz
+    // builds this every time).
+    directions_[0] = {std::cos(geometry.first_cable_angle), std::sin(geometry.first_cable_angle)};
+    const double c = -0.5, s = std::sqrt(3.0) / 2.0;  // cos and sin of 120 deg
+    for (int i = 1; i < 3; ++i) {
+      const Eigen::Vector2d& e = directions_[i - 1];
+      directions_[i] = {c * e.x() - s * e.y(), s * e.x() + c * e.y()};
     }
   }
 
