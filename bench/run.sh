@@ -19,7 +19,8 @@
 #        BENCH_OUT                   output directory (default: a new /tmp/plexus_bench.*)
 #
 # Items: (a) in-process hop and (d) executor step overhead: Google Benchmark over the executor
-# API (bench/micro/executor_bench.cpp). (b) DDS ping-pong between two `plexus` processes,
+# API (bench/micro/executor_bench.cpp). The cost of one control step, std/FractionalPi's
+# discretisations against std/Pid's law (control_bench, bench/micro/fractional_pi_bench.cpp). (b) DDS ping-pong between two `plexus` processes,
 # (c) raw Fast DDS with Plexus' QoS and UDPv4 only, (c') the same with default transports
 # (bench/raw/raw_pingpong.cpp). (e) simulated-time speed of configs/examples/closed_loop.xml,
 # with and without its recorder. (g) the PneuNet campaign, Table III's 1050 trials with 1 and 2
@@ -55,6 +56,11 @@ echo "bench: (a) in-process hop, (d) executor step overhead"
   --benchmark_enable_random_interleaving=true --benchmark_min_time=0.5 \
   --benchmark_out="$out/micro.json" --benchmark_out_format=json \
   --benchmark_display_aggregates_only=true >"$out/micro.txt" 2>&1
+
+# ---- control step: FractionalPi against Pid (ten repetitions each, set in the benchmark) ----
+echo "bench: control step, std/FractionalPi's discretisations against std/Pid's law"
+"$bench_bin/control_bench" --benchmark_enable_random_interleaving=true \
+  --benchmark_out="$out/control.json" --benchmark_out_format=json >"$out/control.txt" 2>&1
 
 # ---- (b), (c), (c'): ping-pong, cases interleaved ----
 # Both sides ignore the first $warmup pongs, whenever discovery lets them come, and measure the

@@ -3,12 +3,12 @@
 
    python3 bench/summarize.py OUT_DIR [SECTION...]
 
-SECTION is micro, pingpong, sim, campaign or jitter (default: all, in that order).
+SECTION is micro, control, pingpong, sim, campaign or jitter (default: all, in that order).
 
 Reads OUT_DIR/results.txt (one "<label> key=value ..." line per measurement, repetitions in the
-order they ran), OUT_DIR/micro.json (Google Benchmark) and OUT_DIR/machine.txt. Every figure is
-the median over repetitions; a ratio is the ratio of those medians, followed by the per-repetition
-ratios of neighbouring runs in brackets.
+order they ran), OUT_DIR/micro.json and OUT_DIR/control.json (Google Benchmark) and
+OUT_DIR/machine.txt. Every figure is the median over repetitions; a ratio is the ratio of those
+medians, followed by the per-repetition ratios of neighbouring runs in brackets.
 """
 import json
 import statistics
@@ -210,6 +210,21 @@ def jitter_section(results):
     return lines
 
 
+def control_section(path):
+    try:
+        data = json.load(open(path))
+    except (OSError, ValueError):
+        return ["(no control.json: control_bench failed; see control.txt)"]
+    lines = ["### Control step: std/FractionalPi against std/Pid's law (control_bench)", "",
+             "| benchmark | CPU ns per step (median) | wall ns per step (median) | repetitions |",
+             "|---|---|---|---|"]
+    for b in data["benchmarks"]:
+        if b.get("aggregate_name") == "median":
+            lines.append(f"| {b['run_name']} | {fmt(b['cpu_time'])} | {fmt(b['real_time'])} | "
+                         f"{b.get('repetitions', '')} |")
+    return lines
+
+
 def main():
     out = sys.argv[1]
     results = load_results(f"{out}/results.txt")
@@ -219,6 +234,7 @@ def main():
         machine = "unknown"
     lines = ["## Benchmark report", "", machine, ""]
     sections = {"micro": lambda: micro_section(f"{out}/micro.json"),
+                "control": lambda: control_section(f"{out}/control.json"),
                 "pingpong": lambda: pingpong_section(results),
                 "sim": lambda: sim_section(results),
                 "campaign": lambda: campaign_section(results),
