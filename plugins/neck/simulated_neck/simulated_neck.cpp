@@ -36,10 +36,10 @@ double GravityArm(double angle, double length, double height) {
     const double a2 = angle * angle;
     return length * (1.0 / 3.0 - a2 / 30.0) + height * (1.0 - a2 / 6.0);
   }
-  const double sin_a = std::sin(angle), cos_a = std::cos(angle);
+  const double sin_a = std::sin(angle), cos_a = std::cos(angle), inverse = 1.0 / angle;
   const double arc = angle < 1e-3 ? 1.0 / 3.0 - angle * angle / 30.0
-                                  : (sin_a - angle * cos_a) / (angle * angle * angle);
-  return length * arc + height * sin_a / angle;
+                                  : (sin_a - angle * cos_a) * (inverse * inverse * inverse);
+  return length * arc + height * sin_a * inverse;
 }
 
 }  // namespace
@@ -271,6 +271,7 @@ Status SimulatedNeck::Configure(const ConfigureContext& context) {
   // r dq . e_i, so their energy is (3/2) k r^2 |dq|^2 / 2.
   cable_bending_stiffness_ =
       1.5 * cable_stiffness_ * geometry_.platform_radius * geometry_.platform_radius;
+  damping_slope_ = damping_ / (friction_angle_ * kRadiansPerDegree);
   run_seed_ = context.seed + static_cast<std::uint64_t>(noise_seed_);
   return Status::Ok();
 }
@@ -291,7 +292,8 @@ SimulatedNeck::Loaded SimulatedNeck::LoadedBy(double payload_g) const {
   loaded.length = geometry_.spine_length - loaded.mass * kGravity / axial_stiffness_;
   // Small-bend kinetic energy: the mass moves L/2 + h per radian of bend and turns with it.
   const double arm = loaded.length / 2.0 + payload_height_;
-  loaded.inertia = loaded.mass * (arm * arm + payload_gyration_radius_ * payload_gyration_radius_);
+  loaded.inverse_inertia =
+      1.0 / (loaded.mass * (arm * arm + payload_gyration_radius_ * payload_gyration_radius_));
   return loaded;
 }
 
@@ -301,10 +303,10 @@ Eigen::Vector2d SimulatedNeck::Acceleration(const Eigen::Vector2d& q, const Eige
   const Eigen::Vector2d kinematic(kinematic_.x, kinematic_.y);
   // The payload's weight: minus the gradient of m g (L sin(a)/a + h cos(a)), along q.
   const double gravity = loaded.mass * kGravity * GravityArm(alpha, loaded.length, payload_height_);
-  const double damping = damping_ * (1.0 + alpha / (friction_angle_ * kRadiansPerDegree));
+  const double damping = damping_ + damping_slope_ * alpha;
   const Eigen::Vector2d moment = cable_bending_stiffness_ * (kinematic - q) -
                                  spring_stiffness_ * q + gravity * q - damping * qd;
-  return moment / loaded.inertia;
+  return loaded.inverse_inertia * moment;
 }
 
 void SimulatedNeck::Integrate(double seconds, const Loaded& loaded) {

@@ -41,9 +41,9 @@ class SimulatedNeck final : public NeckGeometryComponent {
  private:
   // What the payload, which may change at run time, makes of the mechanics.
   struct Loaded {
-    double mass = 0;     // kg, payload and platform
-    double length = 0;   // m, spine compressed by their weight
-    double inertia = 0;  // kg m^2, about the bend
+    double mass = 0;             // kg, payload and platform
+    double length = 0;           // m, spine compressed by their weight
+    double inverse_inertia = 0;  // 1 / (kg m^2), about the bend: a product in every substep
   };
   Loaded LoadedBy(double payload_g) const;
   struct Spring {
@@ -96,6 +96,7 @@ class SimulatedNeck final : public NeckGeometryComponent {
   double spring_stiffness_ = 0;         // N m/rad
   double axial_stiffness_ = 0;          // N/m
   double cable_bending_stiffness_ = 0;  // N m/rad
+  double damping_slope_ = 0;            // N m s/rad^2, the coil friction's growth with the bend
   std::uint64_t run_seed_ = 0;
 
   // State of a run.
