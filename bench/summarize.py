@@ -218,7 +218,7 @@ def control_section(path):
     lines = ["### Control step: std/FractionalPi against std/Pid's law (control_bench)", "",
              "| benchmark | CPU ns per step (median) | wall ns per step (median) | repetitions |",
              "|---|---|---|---|"]
-    for b in data["benchmarks"]:
+    for b in sorted(data["benchmarks"], key=lambda b: b["run_name"]):
         if b.get("aggregate_name") == "median":
             lines.append(f"| {b['run_name']} | {fmt(b['cpu_time'])} | {fmt(b['real_time'])} | "
                          f"{b.get('repetitions', '')} |")
