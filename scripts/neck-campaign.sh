@@ -8,30 +8,5 @@
 #   scripts/neck-campaign.sh [--payloads 0,500,1000] [--output-dir out/neck_campaign] [--help] ...
 set -euo pipefail
 cd "$(dirname "$0")/.."
-./scripts/install-deps.sh
-build_dir="${PLEXUS_BUILD_DIR:-build}"
-# Debian's interpreter, which has python3-matplotlib, whatever else (pyenv, a venv) is first on PATH.
-python=/usr/bin/python3
-cmake -S . -B "$build_dir" >/dev/null
-cmake --build "$build_dir" -j"$(nproc)" --target neck_campaign >/dev/null
-campaign="$build_dir/bin/neck_campaign"
-
-# The plots and the table need to know where the campaign writes: --output-dir is taken out of
-# the arguments and passed on once.
-output_dir=out/neck_campaign
-passed=()
-while (($#)); do
-  case "$1" in
-    --help | -h) exec "$campaign" --help ;;
-    --output-dir) output_dir="${2:?--output-dir needs a directory}"; shift ;;
-    --output-dir=*) output_dir="${1#--output-dir=}" ;;
-    *) passed+=("$1") ;;
-  esac
-  shift
-done
-start=$(date +%s.%N)
-"$campaign" --output-dir "$output_dir" "${passed[@]}"
-echo "plots:"
-"$python" tools/neck_campaign/plots.py "$output_dir" | sed 's/^/  /'
-printf 'campaign and plots: %.1f s\n\n' "$(echo "$(date +%s.%N) - $start" | bc)"
-cat "$output_dir/table.md"
+source scripts/lib/campaign.sh
+run_campaign neck_campaign out/neck_campaign tools/neck_campaign/plots.py -- "$@"

@@ -7,29 +7,5 @@
 #   scripts/pneunet-campaign.sh [--trials 25] [--output-dir out/pneunet_campaign] [--help] ...
 set -euo pipefail
 cd "$(dirname "$0")/.."
-./scripts/install-deps.sh
-build_dir="${PLEXUS_BUILD_DIR:-build}"
-# Debian's interpreter, which has python3-matplotlib, whatever else (pyenv, a venv) is first on PATH.
-python=/usr/bin/python3
-cmake -S . -B "$build_dir" >/dev/null
-cmake --build "$build_dir" -j"$(nproc)" --target pneunet_campaign >/dev/null
-campaign="$build_dir/bin/pneunet_campaign"
-
-# The plots and the table need to know where the campaign writes: --output-dir is taken out of
-# the arguments and passed on once.
-output_dir=out/pneunet_campaign
-passed=()
-while (($#)); do
-  case "$1" in
-    --help | -h) exec "$campaign" --help ;;
-    --output-dir) output_dir="${2:?--output-dir needs a directory}"; shift ;;
-    --output-dir=*) output_dir="${1#--output-dir=}" ;;
-    *) passed+=("$1") ;;
-  esac
-  shift
-done
-"$campaign" --output-dir "$output_dir" "${passed[@]}"
-echo "plots:"
-"$python" tools/pneunet_campaign/plots.py campaign "$output_dir" | sed 's/^/  /'
-echo
-cat "$output_dir/table.md"
+source scripts/lib/campaign.sh
+run_campaign pneunet_campaign out/pneunet_campaign tools/pneunet_campaign/plots.py campaign -- "$@"

@@ -62,9 +62,10 @@ TEST(Param, ListShowsValuesTypesRangesAndWhatCanChange) {
   EXPECT_THAT(list.out, HasSubstr(kNode + " (pid "));
   EXPECT_THAT(list.out, MatchesRegex("(.|\n)*\n  reference.amplitude +real +1 +any +yes\n(.|\n)*"));
   EXPECT_THAT(list.out, MatchesRegex("(.|\n)*\n  controller.kp +real +4 +>= 0 +no\n(.|\n)*"));
-  EXPECT_THAT(list.out,
-              MatchesRegex("(.|\n)*\n  reference.waveform +enum +square +step \\| sine \\| square "
-                           "\\| chirp +no\n(.|\n)*"));
+  EXPECT_THAT(
+      list.out,
+      MatchesRegex("(.|\n)*\n  reference.waveform +enum +square +step \\| ramp \\| sine \\| square "
+                   "\\| chirp +no\n(.|\n)*"));
 
   const ProcessResult get = Param({"get", kNode + "/controller.kp"}, "110");
   ASSERT_EQ(get.exit_code, 0) << get.err;
