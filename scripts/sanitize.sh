@@ -76,10 +76,10 @@ tsan_targets=(executor_test plugin_loader_test host_test step_record_test period
   plexus_cli_test topic_command_test node_command_test record_command_test play_command_test
   arguments_test component_docs_test interface_command_test json_writer_test
   fault_test dds_peers_test sim_time_test can_command_test canopen_udp_test
-  canopen_check_test
+  canopen_check_test neck_udp_test
   test_file_test assertions_test runner_test report_test test_command_test launch_test
   # plugin_readmes_match_plexus_plugins describes these plugins' types too
-  plexus_pneunet plexus_orientation plexus_canopen_plugin plexus_ipos_sim)
+  plexus_pneunet plexus_orientation plexus_canopen_plugin plexus_ipos_sim plexus_neck)
 
 status=0
 for m in asan tsan; do
