@@ -18,7 +18,7 @@ inline constexpr std::size_t kDofCount = 12;
 
 // Sensor ids 0 ... 10: the palm, then the phalanges finger by finger, base to tip.
 inline constexpr std::array<std::string_view, kSensorCount> kSensorNames = {
-    "palm",        "thumb_base",   "thumb_lower", "index_lower", "index_upper", "middle_lower",
+    "palm",         "thumb_base", "thumb_lower", "index_lower",  "index_upper", "middle_lower",
     "middle_upper", "ring_lower", "ring_upper",  "little_lower", "little_upper"};
 
 enum class JointAxis { kZ, kY };  // the DOF's rotation axis in its parent segment's frame
