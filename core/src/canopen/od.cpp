@@ -220,7 +220,12 @@ Result<std::int64_t> ObjectDictionary::Get(std::uint16_t index, std::uint8_t sub
     return Status::InvalidArgument(ObjectText(index, subindex) + " (" + entry->spec.name +
                                    ") is a string, not a number");
   }
-  return NumberFromBytes(entry->value.bytes(), IsSignedType(entry->spec.type));
+  return NumberOf(*entry);
+}
+
+std::int64_t ObjectDictionary::NumberOf(const ObjectEntry& entry) {
+  if (IsString(entry.spec.type)) return 0;
+  return NumberFromBytes(entry.value.bytes(), IsSignedType(entry.spec.type));
 }
 
 }  // namespace plexus::canopen

@@ -140,6 +140,15 @@ SimulatedIpos::SimulatedIpos(const SimulatedIposConfig& config)
       sdo_server_(config.node, &dictionary_, config.sdo_timeout_ns),
       heartbeat_(config.node, 0) {
   BuildDictionary();
+  objects_ = {.target_position = EntryOf(kTargetPositionIndex),
+              .target_velocity = EntryOf(kTargetVelocityIndex),
+              .profile_velocity = EntryOf(kProfileVelocityIndex),
+              .profile_acceleration = EntryOf(kProfileAccelerationIndex),
+              .profile_deceleration = EntryOf(kProfileDecelerationIndex),
+              .quick_stop_deceleration = EntryOf(kQuickStopDecelerationIndex),
+              .following_error_window = EntryOf(kFollowingErrorWindowIndex),
+              .following_error_timeout = EntryOf(kFollowingErrorTimeoutIndex),
+              .position_window = EntryOf(kPositionWindowIndex)};
 }
 
 void SimulatedIpos::BuildDictionary() {
@@ -326,6 +335,13 @@ std::int64_t SimulatedIpos::Get(std::uint16_t index, std::uint8_t subindex) cons
   return value.ok() ? *value : 0;
 }
 
+const canopen::ObjectEntry* SimulatedIpos::EntryOf(std::uint16_t index) const {
+  const canopen::ObjectEntry* entry = dictionary_.Find(index, 0);
+  if (entry == nullptr)
+    throw std::logic_error("simulated iPOS dictionary lacks an object it reads");
+  return entry;
+}
+
 void SimulatedIpos::Set(std::uint16_t index, std::uint8_t subindex, std::int64_t value) {
   (void)dictionary_.Set(index, subindex, value);  // every caller names an object it added
 }
@@ -343,6 +359,7 @@ Status SimulatedIpos::AddInjection(const Injection& injection) {
   for (Injection& slot : injections_) {
     if (slot.kind == Injection::Kind::kNone) {
       slot = injection;
+      next_injection_at_ = std::min(next_injection_at_, injection.at);
       return Status::Ok();
     }
   }
@@ -367,8 +384,14 @@ Status SimulatedIpos::InjectDroppedSdoResponses(TimeNs at, int count) {
 }
 
 void SimulatedIpos::RunInjections(TimeNs now) {
+  if (now < next_injection_at_) return;
+  next_injection_at_ = kForever;
   for (Injection& injection : injections_) {
-    if (injection.kind == Injection::Kind::kNone || now < injection.at) continue;
+    if (injection.kind == Injection::Kind::kNone) continue;
+    if (now < injection.at) {
+      next_injection_at_ = std::min(next_injection_at_, injection.at);
+      continue;
+    }
     switch (injection.kind) {
       case Injection::Kind::kDriveFault:
         fault_cause_until_ = now + injection.duration;
@@ -762,7 +785,7 @@ void SimulatedIpos::OnControlword(std::uint16_t controlword, TimeNs /*now*/) {
   if (mode_ == 1 && state_machine_.state() == DriveState::kOperationEnabled &&
       before == DriveState::kOperationEnabled && (controlword & kNewSetpoint) &&
       !(previous & kNewSetpoint)) {
-    const double target = units_.Degrees(Get(kTargetPositionIndex));
+    const double target = units_.Degrees(Value(objects_.target_position));
     pp_target_deg_ = (controlword & kRelative) ? pp_target_deg_ + target : target;
     setpoint_acknowledged_ = true;
   }
@@ -792,12 +815,12 @@ void SimulatedIpos::Advance(TimeNs now) {
   }
 }
 
-double SimulatedIpos::DegreesPerSecond(std::uint16_t index) const {
-  return units_.DegreesPerSecond(Get(index));
+double SimulatedIpos::DegreesPerSecond(const canopen::ObjectEntry* entry) const {
+  return units_.DegreesPerSecond(Value(entry));
 }
 
-double SimulatedIpos::DegreesPerSecondSquared(std::uint16_t index) const {
-  return units_.DegreesPerSecondSquared(Get(index));
+double SimulatedIpos::DegreesPerSecondSquared(const canopen::ObjectEntry* entry) const {
+  return units_.DegreesPerSecondSquared(Value(entry));
 }
 
 double SimulatedIpos::ModeCommandRpm() {
@@ -805,11 +828,11 @@ double SimulatedIpos::ModeCommandRpm() {
   const double gain_rpm_per_deg = config_.position_gain_per_s / 6.0;
   switch (mode_) {
     case 3: {  // profile velocity: the target through the acceleration/deceleration ramps
-      const double target = DegreesPerSecond(kTargetVelocityIndex) / kDegreesPerSecondPerRpm;
+      const double target = DegreesPerSecond(objects_.target_velocity) / kDegreesPerSecondPerRpm;
       const bool speeding_up =
           std::abs(target) > std::abs(pv_demand_rpm_) && Sign(target) * Sign(pv_demand_rpm_) >= 0;
-      const double ramp_deg_s2 = DegreesPerSecondSquared(speeding_up ? kProfileAccelerationIndex
-                                                                     : kProfileDecelerationIndex);
+      const double ramp_deg_s2 = DegreesPerSecondSquared(
+          speeding_up ? objects_.profile_acceleration : objects_.profile_deceleration);
       const double step_rpm = ramp_deg_s2 / 6.0 * period_s;  // 0: no ramp
       const double gap = target - pv_demand_rpm_;
       pv_demand_rpm_ = step_rpm <= 0 || std::abs(gap) <= step_rpm
@@ -818,15 +841,15 @@ double SimulatedIpos::ModeCommandRpm() {
       return pv_demand_rpm_;
     }
     case 9:  // cyclic synchronous velocity: the target as it is
-      return DegreesPerSecond(kTargetVelocityIndex) / kDegreesPerSecondPerRpm;
+      return DegreesPerSecond(objects_.target_velocity) / kDegreesPerSecondPerRpm;
     case 8: {  // cyclic synchronous position: the position loop on the target
-      demand_deg_ = units_.Degrees(Get(kTargetPositionIndex));
+      demand_deg_ = units_.Degrees(Value(objects_.target_position));
       return gain_rpm_per_deg * (demand_deg_ - motor_.position_deg());
     }
     case 1: {  // profile position: a trapezoid to the set-point, followed by the position loop
-      const double max_speed = DegreesPerSecond(kProfileVelocityIndex);
-      const double acceleration = DegreesPerSecondSquared(kProfileAccelerationIndex);
-      const double deceleration = DegreesPerSecondSquared(kProfileDecelerationIndex);
+      const double max_speed = DegreesPerSecond(objects_.profile_velocity);
+      const double acceleration = DegreesPerSecondSquared(objects_.profile_acceleration);
+      const double deceleration = DegreesPerSecondSquared(objects_.profile_deceleration);
       const double remaining = pp_target_deg_ - demand_deg_;
       const double direction = Sign(remaining);
       const double speed = std::abs(demand_deg_s_);
@@ -864,8 +887,8 @@ double SimulatedIpos::QuickStopCommandRpm(TimeNs /*now*/) {
   const bool quick_stop_ramp = option == QuickStopOption::kQuickStopRampThenDisable ||
                                option == QuickStopOption::kQuickStopRampAndHold;
   double ramp_deg_s2 = 0;  // current or voltage limit: as fast as the velocity loop can
-  if (profile_ramp) ramp_deg_s2 = DegreesPerSecondSquared(kProfileDecelerationIndex);
-  if (quick_stop_ramp) ramp_deg_s2 = DegreesPerSecondSquared(kQuickStopDecelerationIndex);
+  if (profile_ramp) ramp_deg_s2 = DegreesPerSecondSquared(objects_.profile_deceleration);
+  if (quick_stop_ramp) ramp_deg_s2 = DegreesPerSecondSquared(objects_.quick_stop_deceleration);
   const double step_rpm = ramp_deg_s2 / 6.0 * units_.options().slow_loop_s;
   if (quick_stop_rpm_ != 0) {
     quick_stop_rpm_ = step_rpm <= 0 || std::abs(quick_stop_rpm_) <= step_rpm
@@ -916,7 +939,7 @@ void SimulatedIpos::SlowLoopSample(TimeNs now) {
 
 void SimulatedIpos::MonitorFollowingError(TimeNs now) {
   const bool position_mode = mode_ == 1 || mode_ == 8;
-  const std::int64_t window = Get(kFollowingErrorWindowIndex);
+  const std::int64_t window = Value(objects_.following_error_window);
   const double error_counts = static_cast<double>(following_error_actual_);
   following_error_ = false;
   if (!position_mode || state_machine_.state() != DriveState::kOperationEnabled ||
@@ -926,7 +949,7 @@ void SimulatedIpos::MonitorFollowingError(TimeNs now) {
   }
   following_error_ = true;
   if (!following_error_since_) following_error_since_ = now;
-  if (now - *following_error_since_ >= Get(kFollowingErrorTimeoutIndex) * 1'000'000) {
+  if (now - *following_error_since_ >= Value(objects_.following_error_timeout) * 1'000'000) {
     fault_cause_until_ = now;  // gone once the power stage is off
     RaiseFault(kFollowingErrorEmcy);
   }
@@ -987,12 +1010,12 @@ void SimulatedIpos::UpdateStatusword() {
     if (mode_ == 1) {
       const double error = std::abs(pp_target_deg_ - motor_.position_deg());
       if (demand_deg_ == pp_target_deg_ &&
-          units_.PositionToDrive(error) <= Get(kPositionWindowIndex)) {
+          units_.PositionToDrive(error) <= Value(objects_.position_window)) {
         word |= sw::kTargetReached;
       }
       if (setpoint_acknowledged_) word |= kSetpointAcknowledge;
     } else if (mode_ == 3) {
-      const double target = DegreesPerSecond(kTargetVelocityIndex) / kDegreesPerSecondPerRpm;
+      const double target = DegreesPerSecond(objects_.target_velocity) / kDegreesPerSecondPerRpm;
       if (pv_demand_rpm_ == target) word |= sw::kTargetReached;
     }
     if (following_error_) word |= sw::kFollowingError;

@@ -25,6 +25,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -235,8 +236,14 @@ class SimulatedIpos {
 
   std::int64_t Get(std::uint16_t index, std::uint8_t subindex = 0) const;
   void Set(std::uint16_t index, std::uint8_t subindex, std::int64_t value);
-  double DegreesPerSecond(std::uint16_t index) const;
-  double DegreesPerSecondSquared(std::uint16_t index) const;
+  // The entry of an object the slow loop reads every sample (SlowLoopObjects), its value, and
+  // that value in output-shaft units.
+  const canopen::ObjectEntry* EntryOf(std::uint16_t index) const;
+  static std::int64_t Value(const canopen::ObjectEntry* entry) {
+    return canopen::ObjectDictionary::NumberOf(*entry);
+  }
+  double DegreesPerSecond(const canopen::ObjectEntry* entry) const;
+  double DegreesPerSecondSquared(const canopen::ObjectEntry* entry) const;
 
   SimulatedIposConfig config_;
   canopen::DriveUnits units_;
@@ -252,6 +259,21 @@ class SimulatedIpos {
 
   std::array<Pdo, 4> rpdos_;
   std::array<Pdo, 4> tpdos_;
+
+  // The objects the slow loop reads every sample, found once after BuildDictionary(): a lookup
+  // by index per read was a fifth of a simulated drive's cost.
+  struct SlowLoopObjects {
+    const canopen::ObjectEntry* target_position;
+    const canopen::ObjectEntry* target_velocity;
+    const canopen::ObjectEntry* profile_velocity;
+    const canopen::ObjectEntry* profile_acceleration;
+    const canopen::ObjectEntry* profile_deceleration;
+    const canopen::ObjectEntry* quick_stop_deceleration;
+    const canopen::ObjectEntry* following_error_window;
+    const canopen::ObjectEntry* following_error_timeout;
+    const canopen::ObjectEntry* position_window;
+  };
+  SlowLoopObjects objects_{};
 
   // The values every slow-loop sample updates (0x6041, 0x6064, 0x606C, 0x60F4), kept here: a
   // dictionary write is a lookup by index, four per sample, and an SDO upload is rare (a TPDO
@@ -276,6 +298,8 @@ class SimulatedIpos {
   TimeNs fault_cause_until_ = 0;
 
   std::array<Injection, 16> injections_{};
+  // The earliest waiting injection's time (max: none): the slow loop scans them only from then.
+  TimeNs next_injection_at_ = std::numeric_limits<TimeNs>::max();
   TimeNs silent_from_ = 0;
   TimeNs silent_until_ = 0;
   int sdo_responses_to_drop_ = 0;

@@ -98,6 +98,10 @@ class ObjectDictionary {
   Status Set(std::uint16_t index, std::uint8_t subindex, std::int64_t value);
   // The value, sign-extended for signed types. NotFound naming index:subindex.
   Result<std::int64_t> Get(std::uint16_t index, std::uint8_t subindex) const;
+  // The value of a number entry Find() gave, without the lookup: for a device's per-cycle reads
+  // of entries it found once (an entry stays where it is while the dictionary lives). A string
+  // entry reads as 0.
+  static std::int64_t NumberOf(const ObjectEntry& entry);
 
   std::size_t size() const { return entries_.size(); }
   const std::map<std::uint32_t, ObjectEntry>& entries() const { return entries_; }
