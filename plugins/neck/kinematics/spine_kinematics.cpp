@@ -148,14 +148,18 @@ ForwardSolution SolveForward(const SpineGeometry& geometry, const CableTriple& l
   return SolveForward(geometry, lengths, {q.x(), q.y()});
 }
 
-ForwardSolution SolveForward(const SpineGeometry& geometry, const CableTriple& lengths,
-                             Bend start) {
+namespace {
+
+// Gauss-Newton on the three lengths from `start`, at most `max_iterations` steps. The residual
+// of a solve that did not converge costs one more evaluation of the lengths: only if asked.
+ForwardSolution GaussNewton(const SpineGeometry& geometry, const CableTriple& lengths, Bend start,
+                            int max_iterations, bool with_residual) {
   const Cables cables(geometry);
   const Eigen::Vector3d measured(lengths[0], lengths[1], lengths[2]);
   Eigen::Vector2d q(start.x, start.y);
   ForwardSolution solution;
   constexpr double kConverged = 1e-13;  // rad
-  for (int k = 0; k < kMaxForwardIterations; ++k) {
+  for (int k = 0; k < max_iterations; ++k) {
     Eigen::Matrix<double, 3, 2> jacobian;
     const Eigen::Vector3d residuals = cables.LengthsAt(q, &jacobian) - measured;
     // The 2x2 normal equations by Cramer's rule; a singular Jacobian gives a non-finite step.
@@ -177,8 +181,21 @@ ForwardSolution SolveForward(const SpineGeometry& geometry, const CableTriple& l
     }
   }
   solution.bend = {q.x(), q.y()};
-  solution.residual = std::sqrt((cables.LengthsAt(q) - measured).squaredNorm() / 3.0);
+  if (with_residual) {
+    solution.residual = std::sqrt((cables.LengthsAt(q) - measured).squaredNorm() / 3.0);
+  }
   return solution;
+}
+
+}  // namespace
+
+ForwardSolution SolveForward(const SpineGeometry& geometry, const CableTriple& lengths,
+                             Bend start) {
+  return GaussNewton(geometry, lengths, start, kMaxForwardIterations, true);
+}
+
+Bend FollowForward(const SpineGeometry& geometry, const CableTriple& lengths, Bend previous) {
+  return GaussNewton(geometry, lengths, previous, 1, false).bend;
 }
 
 }  // namespace plexus::neck

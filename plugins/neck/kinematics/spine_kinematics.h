@@ -66,5 +66,10 @@ ForwardSolution SolveForward(const SpineGeometry& geometry, const CableTriple& l
 // The same from `start`: the previous solution, when the lengths moved little since, is a start
 // one or two iterations from the fit.
 ForwardSolution SolveForward(const SpineGeometry& geometry, const CableTriple& lengths, Bend start);
+// One Gauss-Newton iteration from `previous`, the bend of the lengths a step ago: for a plant
+// that follows the lengths every step. Its error is about the square of the bend's change per
+// step, times 0.016 (spine_kinematics_test.cpp: 2.9e-7 rad for 4.2e-3 rad per step), and
+// shrinks the same way at every following step; a third of the converged solve's cost.
+Bend FollowForward(const SpineGeometry& geometry, const CableTriple& lengths, Bend previous);
 
 }  // namespace plexus::neck

@@ -174,6 +174,33 @@ TEST(SpineKinematics, ForwardFromThePreviousSolutionTakesAFewIterations) {
   EXPECT_LT(worst, 1e-13);
 }
 
+TEST(SpineKinematics, FollowingForwardOneIterationAStepStaysWithinTheSquareOfTheMotion) {
+  // A sweep at 1 kHz leaning up to 40 deg and turning at 6 rad/s: the bend changes by up to
+  // 4.2e-3 rad per step (cables at about 0.17 m/s, the motors at 160 rpm through the 10 mm
+  // winch). One iteration from the last step's bend
+  // stays within 2.9e-7 rad of the converged solve: 0.016 times the square of the motion.
+  const SpineGeometry geometry;
+  Bend followed;
+  double worst = 0, largest_motion = 0;
+  Bend last;
+  for (int k = 0; k <= 800; ++k) {
+    const double t = k * 1e-3;
+    const Bend bend = Bend::FromAngles(0.7 * std::sin(4 * t), 6 * t);
+    const CableTriple lengths = CableLengths(geometry, bend);
+    if (k > 0) {
+      followed = FollowForward(geometry, lengths, followed);
+      largest_motion = std::max(largest_motion, std::hypot(bend.x - last.x, bend.y - last.y));
+    } else {
+      followed = SolveForward(geometry, lengths).bend;
+    }
+    last = bend;
+    const Bend converged = SolveForward(geometry, lengths, followed).bend;
+    worst = std::max(worst, std::hypot(followed.x - converged.x, followed.y - converged.y));
+  }
+  EXPECT_GT(largest_motion, 2e-3);
+  EXPECT_LT(worst, 0.05 * largest_motion * largest_motion);
+}
+
 TEST(SpineKinematics, ForwardFitsInconsistentLengthsInTheLeastSquaresSense) {
   // All three cables 2 mm shorter than the straight neck: no bend explains it; the best fit is
   // the straight neck, with a residual of about 2 mm.

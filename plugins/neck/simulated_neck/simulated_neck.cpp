@@ -282,6 +282,7 @@ Status SimulatedNeck::Activate() {
   rate_.setZero();
   acceleration_.setZero();
   kinematic_ = {};
+  kinematic_followed_ = false;
   started_ = false;
   return Status::Ok();
 }
@@ -322,25 +323,23 @@ void SimulatedNeck::Integrate(double seconds, const Loaded& loaded) {
 
 void SimulatedNeck::WriteImu(const Loaded& loaded, bool magnetometer_due) {
   // The IMU's pose in the base frame as a function of the bend, differentiated along the motion
-  // (central differences over +-epsilon of the bend's rate and acceleration).
-  const Eigen::Vector3d offset(0.0, 0.0, imu_height_);
-  const auto position = [&](const Eigen::Vector2d& q) {
-    const SpinePose pose = PoseOf({q.x(), q.y()}, loaded.length);
-    return Eigen::Vector3d(pose.position + pose.rotation * offset);
-  };
-  const auto rotation = [&](const Eigen::Vector2d& q) {
-    return PoseOf({q.x(), q.y()}, loaded.length).rotation;
-  };
+  // (central differences over +-epsilon of the bend's rate and acceleration): five poses.
   constexpr double kEpsilon = 1e-4;  // s
+  const auto pose = [&](const Eigen::Vector2d& q) { return PoseOf({q.x(), q.y()}, loaded.length); };
+  const SpinePose now = pose(q_), ahead = pose(q_ + kEpsilon * rate_),
+                  behind = pose(q_ - kEpsilon * rate_),
+                  ahead_accelerating = pose(q_ + kEpsilon * acceleration_),
+                  behind_accelerating = pose(q_ - kEpsilon * acceleration_);
+  const Eigen::Vector3d offset(0.0, 0.0, imu_height_);
+  const auto position = [&](const SpinePose& at) {
+    return Eigen::Vector3d(at.position + at.rotation * offset);
+  };
   const Eigen::Vector3d acceleration_base =
-      (position(q_ + kEpsilon * rate_) - 2.0 * position(q_) + position(q_ - kEpsilon * rate_)) /
-          (kEpsilon * kEpsilon) +
-      (position(q_ + kEpsilon * acceleration_) - position(q_ - kEpsilon * acceleration_)) /
-          (2.0 * kEpsilon);
-  const Eigen::Matrix3d platform = rotation(q_);
+      (position(ahead) - 2.0 * position(now) + position(behind)) / (kEpsilon * kEpsilon) +
+      (position(ahead_accelerating) - position(behind_accelerating)) / (2.0 * kEpsilon);
+  const Eigen::Matrix3d& platform = now.rotation;
   const Eigen::Matrix3d turning =
-      platform.transpose() * (rotation(q_ + kEpsilon * rate_) - rotation(q_ - kEpsilon * rate_)) /
-      (2.0 * kEpsilon);
+      platform.transpose() * (ahead.rotation - behind.rotation) / (2.0 * kEpsilon);
   const Eigen::Vector3d angular_velocity(0.5 * (turning(2, 1) - turning(1, 2)),
                                          0.5 * (turning(0, 2) - turning(2, 0)),
                                          0.5 * (turning(1, 0) - turning(0, 1)));
@@ -393,8 +392,13 @@ StepResult SimulatedNeck::Step(const StepContext& context) {
     next_imu_ns_ = context.now_ns;
     next_magnetometer_ns_ = context.now_ns;
   }
-  // From the previous step's bend, which the motors moved little from in one step.
-  kinematic_ = SolveForward(geometry_, CableLengthsOf(geometry_, angles), kinematic_).bend;
+  // One iteration from the previous step's bend, which the motors moved little from in one step
+  // (FollowForward: within 0.016 times the square of the motion of the converged fit); the first
+  // step solves from the small-angle closed form.
+  const CableTriple lengths = CableLengthsOf(geometry_, angles);
+  kinematic_ = kinematic_followed_ ? FollowForward(geometry_, lengths, kinematic_)
+                                   : SolveForward(geometry_, lengths).bend;
+  kinematic_followed_ = true;
 
   const Bend bend{q_.x(), q_.y()};
   inclination_.Write(ScalarOf(bend.inclination() / kRadiansPerDegree));

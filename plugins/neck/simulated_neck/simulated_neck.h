@@ -104,6 +104,7 @@ class SimulatedNeck final : public NeckGeometryComponent {
   Eigen::Vector2d rate_ = Eigen::Vector2d::Zero();
   Eigen::Vector2d acceleration_ = Eigen::Vector2d::Zero();
   Bend kinematic_;
+  bool kinematic_followed_ = false;  // kinematic_ holds a step's fit to follow from
   TimeNs next_imu_ns_ = 0;
   TimeNs next_magnetometer_ns_ = 0;
   bool started_ = false;
