@@ -180,7 +180,10 @@ void LogService::SetSink(std::function<void(const LogLine&)> sink) {
 }
 
 namespace {
-thread_local LogCapture* thread_capture = nullptr;
+// Set and cleared around every component call (twice a step): the initial-exec model reads it
+// at a fixed offset from the thread pointer instead of through __tls_get_addr. libplexus is
+// always a load-time dependency (of the host, the tests and the plugins it loads).
+[[gnu::tls_model("initial-exec")]] thread_local LogCapture* thread_capture = nullptr;
 }  // namespace
 
 void LogService::CaptureOnThisThread(LogCapture* capture) { thread_capture = capture; }

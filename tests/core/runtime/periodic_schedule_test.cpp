@@ -12,6 +12,23 @@ TEST(PeriodicSchedule, ARateWhosePeriodIsNoWholeNumberOfNanosecondsDoesNotDrift)
   EXPECT_EQ(schedule.DueTime(30'000), 1'000 + 1'000'000'000'000);
 }
 
+// The executor gives both, the period rounded to nanoseconds: when it is exact the due times are
+// its multiples (an integer product), the same as the rate's, however long the run.
+TEST(PeriodicSchedule, ARateWhosePeriodIsAWholeNumberOfNanosecondsRunsOnThatPeriod) {
+  for (const double rate : {1000.0, 40.0, 200.0, 1.0}) {
+    const auto period = static_cast<TimeNs>(1e9 / rate);
+    const PeriodicSchedule exact{.start_ns = 7, .rate_hz = rate, .period_ns = period};
+    const PeriodicSchedule by_rate{.start_ns = 7, .rate_hz = rate};
+    for (const std::uint64_t k : {1ull, 2ull, 999ull, 123'456ull, 5'000'000ull}) {
+      EXPECT_EQ(exact.DueTime(k), 7 + static_cast<TimeNs>(k) * period) << rate << " Hz, " << k;
+      EXPECT_EQ(exact.DueTime(k), by_rate.DueTime(k)) << rate << " Hz, " << k;
+    }
+  }
+  // A period rounded from a rate without a whole one is not used: the rate keeps it in step.
+  const PeriodicSchedule rounded{.start_ns = 0, .rate_hz = 30.0, .period_ns = 33'333'333};
+  EXPECT_EQ(rounded.DueTime(30'000), 1'000'000'000'000);
+}
+
 TEST(PeriodicSchedule, APeriodInNanosecondsWithoutARate) {
   const PeriodicSchedule schedule{.start_ns = 5, .period_ns = 10};
   EXPECT_EQ(schedule.DueTime(3), 35);
