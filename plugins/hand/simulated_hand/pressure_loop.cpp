@@ -1,0 +1,16 @@
+#include "hand/simulated_hand/pressure_loop.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace plexus::hand {
+
+void PressureLoop::Advance(double setpoint_pa, double seconds) {
+  const double target = std::clamp(setpoint_pa, 0.0, parameters_.max_pa);
+  const double lagged =
+      (target - pressure_pa_) * (1.0 - std::exp(-seconds / parameters_.time_constant_s));
+  const double limit = parameters_.max_rate_pa_s * seconds;
+  pressure_pa_ += std::clamp(lagged, -limit, limit);
+}
+
+}  // namespace plexus::hand
