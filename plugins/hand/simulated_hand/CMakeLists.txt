@@ -10,3 +10,17 @@ if(PLEXUS_BUILD_TESTS)
   plexus_component_test(plexus_hand_hand_model_test
     SOURCES hand_model_test.cpp LIBRARIES plexus_hand_simulated_hand_model)
 endif()
+
+add_library(plexus_hand_simulated_hand STATIC simulated_hand.cpp)
+# The IMU message conversions are the orientation plugin's (one place for them).
+target_link_libraries(plexus_hand_simulated_hand PUBLIC
+  plexus_hand_simulated_hand_model plexus_orientation_components plexus)
+add_dependencies(plexus_hand_simulated_hand plexus_msgs)
+set_target_properties(plexus_hand_simulated_hand PROPERTIES
+  POSITION_INDEPENDENT_CODE ON
+  CXX_VISIBILITY_PRESET hidden)
+
+if(PLEXUS_BUILD_TESTS)
+  plexus_component_test(plexus_hand_simulated_hand_test
+    SOURCES simulated_hand_test.cpp LIBRARIES plexus_hand_simulated_hand)
+endif()
