@@ -95,6 +95,8 @@ plexus_stack_must_fail(configs/neck/closed_loop.test.xml proportional_only
   --set inclination_loop.ki=0)
 plexus_stack_must_fail(configs/neck/imu_silent.test.xml slow_interlock --set interlock.timeout=0.5)
 plexus_stack_must_fail(configs/neck/identification.test.xml no_payload --set plant.payload=0)
+plexus_stack_must_fail(configs/hand/simulated_hand.test.xml one_bar
+  --set middle_upper_setpoint.amplitude=100000)
 set(canopen_pp configs/canopen/profile_position.test.xml)
 plexus_stack_must_fail(${canopen_pp} slower_profile --set drive1.profile_velocity=18)
 plexus_stack_must_fail(${canopen_pp} half_acceleration --set drive1.profile_acceleration=20)
