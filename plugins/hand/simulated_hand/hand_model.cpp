@@ -26,17 +26,17 @@ struct Link {
 const std::array<Link, kDofCount>& Links() {
   static const std::array<Link, kDofCount> links = {{
       {kPalm, {0.020, 0.035, 0.0}, 60.0, 0.030},  // thumb_swivel: thumb_base
-      {0, {0.030, 0.0, 0.0}, 0.0, 0.035},          // thumb_lower
-      {1, {0.035, 0.0, 0.0}, 0.0, 0.030},          // thumb_upper (no sensor)
-      {kPalm, {0.090, 0.025, 0.0}, 0.0, 0.0},      // index_swivel
-      {3, {0.0, 0.0, 0.0}, 0.0, 0.045},            // index_lower
-      {4, {0.045, 0.0, 0.0}, 0.0, 0.035},          // index_upper
-      {kPalm, {0.095, 0.005, 0.0}, 0.0, 0.048},    // middle_lower
-      {6, {0.048, 0.0, 0.0}, 0.0, 0.038},          // middle_upper
-      {kPalm, {0.090, -0.015, 0.0}, 0.0, 0.045},   // ring_lower
-      {8, {0.045, 0.0, 0.0}, 0.0, 0.035},          // ring_upper
-      {kPalm, {0.080, -0.035, 0.0}, 0.0, 0.038},   // little_lower
-      {10, {0.038, 0.0, 0.0}, 0.0, 0.030},         // little_upper
+      {0, {0.030, 0.0, 0.0}, 0.0, 0.035},         // thumb_lower
+      {1, {0.035, 0.0, 0.0}, 0.0, 0.030},         // thumb_upper (no sensor)
+      {kPalm, {0.090, 0.025, 0.0}, 0.0, 0.0},     // index_swivel
+      {3, {0.0, 0.0, 0.0}, 0.0, 0.045},           // index_lower
+      {4, {0.045, 0.0, 0.0}, 0.0, 0.035},         // index_upper
+      {kPalm, {0.095, 0.005, 0.0}, 0.0, 0.048},   // middle_lower
+      {6, {0.048, 0.0, 0.0}, 0.0, 0.038},         // middle_upper
+      {kPalm, {0.090, -0.015, 0.0}, 0.0, 0.045},  // ring_lower
+      {8, {0.045, 0.0, 0.0}, 0.0, 0.035},         // ring_upper
+      {kPalm, {0.080, -0.035, 0.0}, 0.0, 0.038},  // little_lower
+      {10, {0.038, 0.0, 0.0}, 0.0, 0.030},        // little_upper
   }};
   return links;
 }
@@ -48,8 +48,17 @@ struct Mount {
   double yaw_deg;
 };
 constexpr std::array<Mount, kSensorCount> kMounts = {{
-    {kPalm, 90.0}, {0, 0.0}, {1, 0.0}, {4, 0.0}, {5, 0.0}, {6, 0.0},
-    {7, 0.0},      {8, 0.0}, {9, 0.0}, {10, 0.0}, {11, 0.0},
+    {kPalm, 90.0},
+    {0, 0.0},
+    {1, 0.0},
+    {4, 0.0},
+    {5, 0.0},
+    {6, 0.0},
+    {7, 0.0},
+    {8, 0.0},
+    {9, 0.0},
+    {10, 0.0},
+    {11, 0.0},
 }};
 constexpr double kSensorHeight = 0.005;  // m
 
@@ -62,12 +71,33 @@ Eigen::Vector3d AxisOf(std::size_t dof) {
 }
 
 // Whether DOF `dof`'s joint moves frame `frame`: it is that frame or on its way to the palm.
-bool Moves(std::size_t dof, int frame) {
+bool WalkMoves(std::size_t dof, int frame) {
   for (int f = frame; f != kPalm; f = Links()[f].previous) {
     if (f == static_cast<int>(dof)) return true;
   }
   return false;
 }
+
+// The same as a table, and each link's constant rotation, computed once: the substeps use both.
+struct ChainTables {
+  std::array<std::array<bool, kDofCount>, kDofCount> moves;  // [dof][frame]
+  std::array<Eigen::Matrix3d, kDofCount> mounting;
+};
+
+const ChainTables& Tables() {
+  static const ChainTables tables = [] {
+    ChainTables t;
+    for (std::size_t dof = 0; dof < kDofCount; ++dof) {
+      for (std::size_t f = 0; f < kDofCount; ++f)
+        t.moves[dof][f] = WalkMoves(dof, static_cast<int>(f));
+      t.mounting[dof] = Yaw(Links()[dof].yaw_deg * kDeg);
+    }
+    return t;
+  }();
+  return tables;
+}
+
+bool Moves(std::size_t dof, std::size_t frame) { return Tables().moves[dof][frame]; }
 
 Eigen::Vector3d SensorOffset(int frame) {
   const double length = frame == kPalm ? 0.0 : Links()[frame].length;
@@ -101,17 +131,12 @@ std::array<DofParameters, kDofCount> DefaultDofParameters() {
   // the lower, a gain for th_ss(1 bar) = 30 deg, stops at +-0.6 rad.
   const DofParameters upper{};
   const DofParameters lower{.stiffness = 0.06, .stiffening = 6e-7, .gain = 1.89e-6};
-  const DofParameters swivel{.stiffness = 0.05,
-                             .stiffening = 5e-7,
-                             .gain = 5.2e-7,
-                             .min_angle = -0.6,
-                             .max_angle = 0.6};
+  const DofParameters swivel{
+      .stiffness = 0.05, .stiffening = 5e-7, .gain = 5.2e-7, .min_angle = -0.6, .max_angle = 0.6};
   std::array<DofParameters, kDofCount> dofs;
   for (std::size_t dof = 0; dof < kDofCount; ++dof) {
     const std::string_view name = kDofs[dof].name;
-    dofs[dof] = kDofs[dof].axis == JointAxis::kZ ? swivel
-                : name.ends_with("lower")         ? lower
-                                                  : upper;
+    dofs[dof] = kDofs[dof].axis == JointAxis::kZ ? swivel : name.ends_with("lower") ? lower : upper;
   }
   return dofs;
 }
@@ -128,7 +153,7 @@ HandModel::HandModel(const HandParameters& parameters)
     double inertia = 0;
     for (std::size_t f = 0; f < kDofCount; ++f) {
       const double length = Links()[f].length;
-      if (length == 0.0 || !Moves(dof, static_cast<int>(f))) continue;
+      if (length == 0.0 || !Moves(dof, f)) continue;
       const Eigen::Vector3d centre = frames_[f].origin + frames_[f].rotation.col(0) * length / 2;
       const Eigen::Vector3d arm = centre - frames_[dof].origin;
       const double r = (arm - arm.dot(frames_[dof].axis) * frames_[dof].axis).norm();
@@ -156,7 +181,7 @@ void HandModel::ComputeFrames(const DofArray& angles, Frames& frames) const {
     const Eigen::Matrix3d& parent = link.previous == kPalm ? palm_ : frames[link.previous].rotation;
     const Eigen::Vector3d parent_origin =
         link.previous == kPalm ? Eigen::Vector3d::Zero() : frames[link.previous].origin;
-    const Eigen::Matrix3d joint = parent * Yaw(link.yaw_deg * kDeg);
+    const Eigen::Matrix3d joint = parent * Tables().mounting[dof];
     frames[dof].axis = joint * AxisOf(dof);
     frames[dof].origin = parent_origin + parent * link.offset;
     frames[dof].rotation = joint * Eigen::AngleAxisd(angles[dof], AxisOf(dof)).toRotationMatrix();
@@ -171,7 +196,7 @@ DofArray HandModel::GravityTorques(const Frames& frames) const {
     if (length == 0.0) continue;
     const Eigen::Vector3d centre = frames[f].origin + frames[f].rotation.col(0) * length / 2;
     for (std::size_t dof = 0; dof < kDofCount; ++dof) {
-      if (!Moves(dof, static_cast<int>(f))) continue;
+      if (!Moves(dof, f)) continue;
       torque[dof] += frames[dof].axis.dot((centre - frames[dof].origin).cross(weight));
     }
   }

@@ -25,14 +25,14 @@ enum class Placement { kPalmDown, kUpright, kOnEdge };
 Eigen::Matrix3d PalmOrientation(Placement placement);
 
 struct DofParameters {
-  double stiffness = 0.02;         // k0, N m/rad
-  double stiffening = 2e-7;        // k1, N m/(rad Pa)
-  double gain = 6.3e-7;            // a, N m/Pa
-  double rest_angle = 0.0;         // th0, rad
-  double damping_ratio = 0.5;      // zeta at p = 0: d = 2 zeta sqrt(k0 J)
-  double min_angle = -0.2;         // rad, extension stop
-  double max_angle = 1.75;         // rad, flexion stop
-  double hysteresis_torque = 5e-4; // N m, the play element's slip torque
+  double stiffness = 0.02;          // k0, N m/rad
+  double stiffening = 2e-7;         // k1, N m/(rad Pa)
+  double gain = 6.3e-7;             // a, N m/Pa
+  double rest_angle = 0.0;          // th0, rad
+  double damping_ratio = 0.5;       // zeta at p = 0: d = 2 zeta sqrt(k0 J)
+  double min_angle = -0.2;          // rad, extension stop
+  double max_angle = 1.75;          // rad, flexion stop
+  double hysteresis_torque = 5e-4;  // N m, the play element's slip torque
 };
 
 // Defaults per DOF: swivels, lower phalanges (carrying the upper), upper phalanges.
@@ -40,10 +40,10 @@ std::array<DofParameters, kDofCount> DefaultDofParameters();
 
 struct HandParameters {
   std::array<DofParameters, kDofCount> dofs = DefaultDofParameters();
-  double segment_mass = 0.015;     // kg, each phalanx
-  double stop_stiffness = 2.0;     // N m/rad, the hard stops' spring
-  double stop_damping = 5e-3;      // N m s/rad, their damper, acting only in contact
-  double max_substep = 2.5e-4;     // s, the longest integration step
+  double segment_mass = 0.015;  // kg, each phalanx
+  double stop_stiffness = 2.0;  // N m/rad, the hard stops' spring
+  double stop_damping = 5e-3;   // N m s/rad, their damper, acting only in contact
+  double max_substep = 2.5e-4;  // s, the longest integration step
   PressureLoopParameters pressure;
   Placement placement = Placement::kPalmDown;
 };

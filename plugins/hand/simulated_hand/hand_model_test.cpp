@@ -19,7 +19,8 @@ DofArray Uniform(double value) {
 }
 
 void Settle(HandModel& hand, const DofArray& setpoints, double seconds) {
-  for (int k = 0; k < static_cast<int>(seconds * 1000); ++k) hand.Advance(setpoints, kNoTorque, 1e-3);
+  for (int k = 0; k < static_cast<int>(seconds * 1000); ++k)
+    hand.Advance(setpoints, kNoTorque, 1e-3);
 }
 
 // Without hysteresis the equilibrium is exactly a p + tau_g(th) = k(p) (th - th0).
@@ -33,7 +34,8 @@ TEST(HandModel, SteadyStateIsTheBellowsEquationWithGravity) {
     const DofParameters& d = parameters.dofs[dof];
     const double p = hand.pressures()[dof];
     EXPECT_NEAR(p, 6e4, 1e-6);
-    const double expected = d.rest_angle + (d.gain * p + gravity[dof]) / (d.stiffness + d.stiffening * p);
+    const double expected =
+        d.rest_angle + (d.gain * p + gravity[dof]) / (d.stiffness + d.stiffening * p);
     EXPECT_NEAR(hand.angles()[dof], expected, 1e-6) << kDofs[dof].name;
     EXPECT_NEAR(hand.rates()[dof], 0.0, 1e-6);
   }
@@ -82,7 +84,8 @@ TEST(HandModel, StaticSpecificForceIsGravityInTheSensorFrame) {
     Settle(hand, Uniform(8e4), 4.0);
     for (std::size_t id = 0; id < kSensorCount; ++id) {
       const SensorMotion motion = hand.Sensor(id);
-      const Eigen::Vector3d expected = motion.orientation.transpose() * Eigen::Vector3d(0, 0, kGravity);
+      const Eigen::Vector3d expected =
+          motion.orientation.transpose() * Eigen::Vector3d(0, 0, kGravity);
       EXPECT_LT((motion.specific_force - expected).norm(), 1e-4) << kSensorNames[id];
       EXPECT_LT(motion.angular_velocity.norm(), 1e-4) << kSensorNames[id];
     }
@@ -133,7 +136,10 @@ TEST(HandModel, MotionMatchesFiniteDifferencesOfThePose) {
     largest_force = std::max(largest_force, (m[1].specific_force).norm());
     EXPECT_LT((rate - m[1].angular_velocity).norm(), 1e-3 * (1 + m[1].angular_velocity.norm()))
         << kSensorNames[id];
-    EXPECT_LT((force - m[1].specific_force).norm(), 2e-2 * (1 + (force - m[1].orientation.transpose() * Eigen::Vector3d(0, 0, kGravity)).norm()))
+    EXPECT_LT(
+        (force - m[1].specific_force).norm(),
+        2e-2 *
+            (1 + (force - m[1].orientation.transpose() * Eigen::Vector3d(0, 0, kGravity)).norm()))
         << kSensorNames[id];
   }
   // The motion is fast enough for the test to mean something.
@@ -163,7 +169,8 @@ TEST(HandModel, ExternalTorqueOpposesTheBend) {
   }
   const DofParameters d = DefaultDofParameters()[kMiddleUpper];
   const double k = d.stiffness + d.stiffening * 1e5;
-  EXPECT_NEAR(free.angles()[kMiddleUpper] - blocked.angles()[kMiddleUpper], 0.01 / k, 0.3 * 0.01 / k);
+  EXPECT_NEAR(free.angles()[kMiddleUpper] - blocked.angles()[kMiddleUpper], 0.01 / k,
+              0.3 * 0.01 / k);
 }
 
 }  // namespace

@@ -25,7 +25,8 @@ std::vector<double> DefaultsOf(double DofParameters::*field) {
 template <std::size_t N>
 std::vector<EnumChoice<int>> NoneOr(const std::array<std::string_view, N>& names) {
   std::vector<EnumChoice<int>> choices{{"none", SimulatedHand::kNone}};
-  for (std::size_t i = 0; i < N; ++i) choices.push_back({std::string(names[i]), static_cast<int>(i)});
+  for (std::size_t i = 0; i < N; ++i)
+    choices.push_back({std::string(names[i]), static_cast<int>(i)});
   return choices;
 }
 
@@ -60,47 +61,46 @@ SimulatedHand::SimulatedHand()
                                "fingers up, on the little finger's edge"})),
       stiffness_(DeclareRealArray(
           "stiffness", PerDof(&DofParameters::stiffness, "N m/rad", "k0 per DOF, layout order"))),
-      stiffening_(DeclareRealArray("stiffening",
-                                   PerDof(&DofParameters::stiffening, "N m/(rad Pa)",
-                                          "k1 per DOF: k(p) = k0 + k1 p"))),
+      stiffening_(DeclareRealArray("stiffening", PerDof(&DofParameters::stiffening, "N m/(rad Pa)",
+                                                        "k1 per DOF: k(p) = k0 + k1 p"))),
       gain_(DeclareRealArray("pressure_gain", PerDof(&DofParameters::gain, "N m/Pa",
                                                      "a per DOF: the chamber's torque per Pa"))),
-      damping_ratio_(DeclareReal("damping_ratio", {.default_value = 0.5,
-                                                   .min = 0.0,
-                                                   .max = 10.0,
-                                                   .doc = "zeta of every DOF at p = 0"})),
-      hysteresis_torque_(DeclareReal(
-          "hysteresis_torque", {.default_value = 5e-4,
-                                .min = 0.0,
-                                .max = 1.0,
-                                .unit = "N m",
-                                .doc = "slip torque of each DOF's play element (0: none)"})),
+      damping_ratio_(DeclareReal(
+          "damping_ratio",
+          {.default_value = 0.5, .min = 0.0, .max = 10.0, .doc = "zeta of every DOF at p = 0"})),
+      hysteresis_torque_(DeclareReal("hysteresis_torque",
+                                     {.default_value = 5e-4,
+                                      .min = 0.0,
+                                      .max = 1.0,
+                                      .unit = "N m",
+                                      .doc = "slip torque of each DOF's play element (0: none)"})),
       segment_mass_(DeclareReal("segment_mass", {.default_value = 0.015,
                                                  .min = 1e-4,
                                                  .max = 1.0,
                                                  .unit = "kg",
                                                  .doc = "mass of each phalanx"})),
-      pressure_time_constant_(DeclareReal(
-          "pressure_time_constant", {.default_value = 0.03,
-                                     .min = 1e-4,
-                                     .max = 10.0,
-                                     .unit = "s",
-                                     .doc = "lag of the valve terminal's pressure loop"})),
+      pressure_time_constant_(DeclareReal("pressure_time_constant",
+                                          {.default_value = 0.03,
+                                           .min = 1e-4,
+                                           .max = 10.0,
+                                           .unit = "s",
+                                           .doc = "lag of the valve terminal's pressure loop"})),
       pressure_rate_limit_(
           DeclareReal("pressure_rate_limit", {.default_value = 4e6,
                                               .min = 1.0,
                                               .unit = "Pa/s",
                                               .doc = "fastest pressure change the valves allow"})),
-      max_pressure_(DeclareReal("max_pressure", {.default_value = 2e5,
-                                                 .min = 0.0,
-                                                 .max = 6e5,
-                                                 .unit = "Pa",
-                                                 .doc = "setpoints are clamped to [0, this], gauge"})),
-      pressure_noise_(DeclareReal("pressure_noise",
-                                  {.default_value = 200.0,
-                                   .min = 0.0,
-                                   .unit = "Pa",
-                                   .doc = "standard deviation of each measured pressure"})),
+      max_pressure_(
+          DeclareReal("max_pressure", {.default_value = 2e5,
+                                       .min = 0.0,
+                                       .max = 6e5,
+                                       .unit = "Pa",
+                                       .doc = "setpoints are clamped to [0, this], gauge"})),
+      pressure_noise_(
+          DeclareReal("pressure_noise", {.default_value = 200.0,
+                                         .min = 0.0,
+                                         .unit = "Pa",
+                                         .doc = "standard deviation of each measured pressure"})),
       imu_rate_(DeclareReal("imu_rate", {.default_value = 100.0,
                                          .min = 1.0,
                                          .max = 1000.0,
@@ -114,11 +114,11 @@ SimulatedHand::SimulatedHand()
                                                .min = 0.0,
                                                .unit = "m/s^2",
                                                .doc = "standard deviation per axis and sample"})),
-      magnetometer_noise_(DeclareReal("magnetometer_noise",
-                                      {.default_value = 0.3,
-                                       .min = 0.0,
-                                       .unit = "uT",
-                                       .doc = "standard deviation per axis and sample"})),
+      magnetometer_noise_(
+          DeclareReal("magnetometer_noise", {.default_value = 0.3,
+                                             .min = 0.0,
+                                             .unit = "uT",
+                                             .doc = "standard deviation per axis and sample"})),
       gyro_bias_(DeclareReal("gyro_bias", {.default_value = 0.002,
                                            .min = 0.0,
                                            .unit = "rad/s",
@@ -138,16 +138,16 @@ SimulatedHand::SimulatedHand()
                                .max = 90.0,
                                .unit = "deg",
                                .doc = "its inclination below the horizon, north (Stuttgart)"})),
-      disturbance_sensor_(DeclareEnum<int>(
-          "disturbance_sensor", {.choices = NoneOr(kSensorNames),
-                                 .default_value = kNone,
-                                 .doc = "the sensor a magnetic disturbance is near"})),
-      disturbance_field_(DeclareRealArray(
-          "disturbance_field", {.default_value = std::vector<double>{20.0, 0.0, 0.0},
-                                .min_size = 3,
-                                .max_size = 3,
-                                .unit = "uT",
-                                .doc = "uniform field added there, East-North-Up"})),
+      disturbance_sensor_(DeclareEnum<int>("disturbance_sensor",
+                                           {.choices = NoneOr(kSensorNames),
+                                            .default_value = kNone,
+                                            .doc = "the sensor a magnetic disturbance is near"})),
+      disturbance_field_(DeclareRealArray("disturbance_field",
+                                          {.default_value = std::vector<double>{20.0, 0.0, 0.0},
+                                           .min_size = 3,
+                                           .max_size = 3,
+                                           .unit = "uT",
+                                           .doc = "uniform field added there, East-North-Up"})),
       disturbance_start_(DeclareReal("disturbance_start", {.default_value = kInfinity,
                                                            .min = 0.0,
                                                            .allow_infinite = true,
@@ -180,18 +180,18 @@ SimulatedHand::SimulatedHand()
                                                                 .allow_infinite = true,
                                                                 .unit = "s",
                                                                 .doc = "how long it lasts"})),
-      noise_seed_(DeclareInteger("noise_seed", {.default_value = 0,
-                                                .min = 0,
-                                                .doc = "added to the run's seed for the noise"})),
+      noise_seed_(DeclareInteger(
+          "noise_seed",
+          {.default_value = 0, .min = 0, .doc = "added to the run's seed for the noise"})),
       max_substep_(DeclareReal("max_substep", {.default_value = 2.5e-4,
                                                .min = 1e-6,
                                                .max = 0.01,
                                                .unit = "s",
                                                .doc = "longest integration step"})),
-      setpoints_(DeclareInput<msg::ChamberPressures>(
-          "setpoints", {.doc = "chamber pressure setpoints, Pa gauge",
-                        .required = false,
-                        .direct_feedthrough = false})),
+      setpoints_(DeclareInput<msg::ChamberPressures>("setpoints",
+                                                     {.doc = "chamber pressure setpoints, Pa gauge",
+                                                      .required = false,
+                                                      .direct_feedthrough = false})),
       pressures_(DeclareOutput<msg::ChamberPressures>(
           "pressures", {.doc = "measured chamber pressures, Pa gauge, with noise"})),
       joint_angles_(DeclareOutput<msg::HandJointAngles>(
@@ -287,10 +287,10 @@ void SimulatedHand::WriteSensors(double elapsed_s, bool imu_due) {
       field += Eigen::Vector3d(disturbance_field_[0], disturbance_field_[1], disturbance_field_[2]);
     }
     msg::ImuSample sample;
-    sample.angular_velocity(orientation::ToMessage(motion.angular_velocity + gyro_bias_of_[id] +
-                                                   noise(gyro_noise_)));
-    sample.specific_force(orientation::ToMessage(motion.specific_force + accel_bias_of_[id] +
-                                                 noise(accel_noise_)));
+    sample.angular_velocity(
+        orientation::ToMessage(motion.angular_velocity + gyro_bias_of_[id] + noise(gyro_noise_)));
+    sample.specific_force(
+        orientation::ToMessage(motion.specific_force + accel_bias_of_[id] + noise(accel_noise_)));
     sample.magnetic_field(orientation::ToMessage(motion.orientation.transpose() * field +
                                                  noise(magnetometer_noise_)));
     sample.magnetic_field_new(true);

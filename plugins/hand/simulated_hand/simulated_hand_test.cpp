@@ -118,10 +118,9 @@ TEST(SimulatedHand, StepsAllocateNothing) {
   ASSERT_TRUE(hand.Set("external_torque_start", "0.3").ok());
   ASSERT_TRUE(hand.Start({.simulated = true}).ok());
   hand.Step(0);
-  const std::uint64_t allocations =
-      std_blocks::test::AllocationsInSteps(hand, 1000, kPeriod, kPeriod, [&](int k) {
-        hand.Feed("setpoints", Pressures(1e5 + 5e4 * std::sin(0.01 * k)));
-      });
+  const std::uint64_t allocations = std_blocks::test::AllocationsInSteps(
+      hand, 1000, kPeriod, kPeriod,
+      [&](int k) { hand.Feed("setpoints", Pressures(1e5 + 5e4 * std::sin(0.01 * k))); });
   EXPECT_EQ(allocations, 0u);
 }
 
