@@ -75,6 +75,44 @@ TEST(HandModel, GravitySagDependsOnThePlacement) {
   EXPECT_GT(down.angles()[kIndexLower], 0.1);
   EXPECT_LT(down.angles()[kIndexLower], 0.4);
   EXPECT_NEAR(upright.angles()[kIndexLower], 0.0, 0.01);
+  // On its edge, gravity pulls the index sideways, away from the thumb: a negative swivel.
+  HandModel edge({.placement = Placement::kOnEdge});
+  Settle(edge, Uniform(0.0), 2.0);
+  EXPECT_LT(edge.angles()[3], -0.005);
+  EXPECT_NEAR(edge.angles()[kIndexLower], 0.0, 0.01);
+}
+
+// The layout's parent and child sensors see each bend as a rotation about the parent's y by the
+// joint's angle (the boards mounted as the README says: the palm's turned 90 deg about z).
+TEST(HandModel, ParentAndChildSensorsDifferByTheJointRotation) {
+  HandModel hand({.placement = Placement::kOnEdge});
+  DofArray setpoints;
+  for (std::size_t dof = 0; dof < kDofCount; ++dof) setpoints[dof] = 2e4 + 1e4 * dof;
+  Settle(hand, setpoints, 3.0);
+  const Eigen::Matrix3d palm_board =
+      Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  int checked = 0;
+  for (std::size_t dof = 0; dof < kDofCount; ++dof) {
+    const Dof& layout = kDofs[dof];
+    if (!layout.parent_sensor || layout.axis != JointAxis::kY || dof == kIndexLower) continue;
+    Eigen::Matrix3d parent = hand.Sensor(*layout.parent_sensor).orientation;
+    if (*layout.parent_sensor == 0) parent = parent * palm_board.transpose();
+    const Eigen::Matrix3d relative =
+        parent.transpose() * hand.Sensor(*layout.child_sensor).orientation;
+    const Eigen::Matrix3d expected =
+        Eigen::AngleAxisd(hand.angles()[dof], Eigen::Vector3d::UnitY()).toRotationMatrix();
+    EXPECT_LT((relative - expected).norm(), 1e-12) << layout.name;
+    ++checked;
+  }
+  EXPECT_EQ(checked, 8);
+  // The index: swivel about the palm's z, then the bend about the turned y.
+  const Eigen::Matrix3d relative =
+      (hand.Sensor(0).orientation * palm_board.transpose()).transpose() *
+      hand.Sensor(3).orientation;
+  const Eigen::Matrix3d expected =
+      Eigen::AngleAxisd(hand.angles()[3], Eigen::Vector3d::UnitZ()).toRotationMatrix() *
+      Eigen::AngleAxisd(hand.angles()[kIndexLower], Eigen::Vector3d::UnitY()).toRotationMatrix();
+  EXPECT_LT((relative - expected).norm(), 1e-12);
 }
 
 // At rest every sensor measures R^{sn} (0, 0, g) and no rotation.

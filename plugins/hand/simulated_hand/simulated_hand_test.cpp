@@ -3,9 +3,11 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <Eigen/Geometry>
 #include <cmath>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "plexus/testing/component_harness.h"
 #include "std/common/test_util.h"
@@ -94,6 +96,59 @@ TEST(SimulatedHand, MagneticDisturbanceReachesOneSensorFromItsStart) {
   }
   EXPECT_GT(std::abs(norm("imu_ring_lower") - 48.0), 1.0);
   EXPECT_NEAR(norm("imu_ring_upper"), 48.0, 1e-9);
+}
+
+Eigen::Vector3d VectorOf(const msg::Axes3& a) { return {a.x(), a.y(), a.z()}; }
+
+// At rest the IMU measures what its truth port says, plus a bias constant in time: gravity in
+// the true sensor frame, the field with its norm and dip, and no rotation; the noise has the
+// standard deviation asked for.
+TEST(SimulatedHand, ImuAtRestIsTheTruthPlusBiasAndNoise) {
+  ComponentHarness harness(std::make_unique<SimulatedHand>());
+  ASSERT_TRUE(harness.Set("placement", "on_edge").ok());
+  ASSERT_TRUE(harness.Set("gyro_noise", "0.01").ok());
+  ASSERT_TRUE(harness.Start({.simulated = true, .seed = 3}).ok());
+  for (int k = 0; k <= 2000; ++k) ASSERT_EQ(harness.Step(k * kPeriod), StepResult::kOk);
+  // From 2 s, averaged over 4 s at 100 Hz: mean (the bias) and spread of each measurement.
+  constexpr int kSamples = 400;
+  Eigen::Vector3d gyro_sum = Eigen::Vector3d::Zero(), force_sum = Eigen::Vector3d::Zero();
+  double gyro_square = 0;
+  Eigen::Matrix3d truth;
+  for (int k = 2001; k <= 2000 + 10 * kSamples; ++k) {
+    ASSERT_EQ(harness.Step(k * kPeriod), StepResult::kOk);
+    if (k % 10 != 0) continue;
+    const auto& imu = harness.Latest<msg::ImuSample>("imu_little_upper");
+    gyro_sum += VectorOf(imu.angular_velocity());
+    gyro_square += VectorOf(imu.angular_velocity()).squaredNorm();
+    force_sum += VectorOf(imu.specific_force());
+    const auto& q = harness.Latest<msg::OrientationEstimate>("truth_little_upper").orientation();
+    truth = Eigen::Quaterniond(q.w(), q.x(), q.y(), q.z()).toRotationMatrix();
+    EXPECT_TRUE(
+        std::isnan(harness.Latest<msg::OrientationEstimate>("truth_little_upper").covariance()[0]));
+  }
+  const Eigen::Vector3d gyro_mean = gyro_sum / kSamples;
+  const Eigen::Vector3d expected_force = truth.transpose() * Eigen::Vector3d(0, 0, kGravity);
+  // Bias draws of 0.002 rad/s and 0.02 m/s^2 per axis; the means' noise is 0.01/sqrt(400).
+  EXPECT_LT(gyro_mean.norm(), 0.002 * 4 + 0.002);
+  EXPECT_LT((force_sum / kSamples - expected_force).norm(), 0.02 * 4 + 0.002);
+  const double spread = std::sqrt(gyro_square / kSamples / 3 - gyro_mean.squaredNorm() / 3);
+  EXPECT_NEAR(spread, 0.01, 0.001);
+}
+
+TEST(SimulatedHand, TheSeedChangesTheNoiseAndNothingElse) {
+  const auto run = [](std::uint64_t seed) {
+    ComponentHarness harness(std::make_unique<SimulatedHand>());
+    EXPECT_TRUE(harness.Start({.simulated = true, .seed = seed}).ok());
+    for (int k = 0; k <= 100; ++k) {
+      harness.Feed("setpoints", Pressures(7e4));
+      EXPECT_EQ(harness.Step(k * kPeriod), StepResult::kOk);
+    }
+    return std::pair{harness.Latest<msg::ImuSample>("imu_index_upper").angular_velocity().x(),
+                     harness.Latest<msg::HandJointAngles>("joint_angles").rad()[5]};
+  };
+  EXPECT_EQ(run(1), run(1));
+  EXPECT_NE(run(1).first, run(2).first);
+  EXPECT_EQ(run(1).second, run(2).second);
 }
 
 TEST(SimulatedHand, RefusesAnUnknownSensorListingTheChoices) {
