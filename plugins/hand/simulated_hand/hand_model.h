@@ -43,7 +43,7 @@ struct HandParameters {
   double segment_mass = 0.015;  // kg, each phalanx
   double stop_stiffness = 2.0;  // N m/rad, the hard stops' spring
   double stop_damping = 5e-3;   // N m s/rad, their damper, acting only in contact
-  double max_substep = 2.5e-4;  // s, the longest integration step
+  double max_substep = 5e-4;    // s, the longest integration step
   PressureLoopParameters pressure;
   Placement placement = Placement::kPalmDown;
 };

@@ -183,7 +183,7 @@ SimulatedHand::SimulatedHand()
       noise_seed_(DeclareInteger(
           "noise_seed",
           {.default_value = 0, .min = 0, .doc = "added to the run's seed for the noise"})),
-      max_substep_(DeclareReal("max_substep", {.default_value = 2.5e-4,
+      max_substep_(DeclareReal("max_substep", {.default_value = 5e-4,
                                                .min = 1e-6,
                                                .max = 0.01,
                                                .unit = "s",
