@@ -4,7 +4,7 @@
      gravity and the hysteresis: the phalanx's weight about its joint is at most m g L/2 =
      0.015 * 9.80665 * 0.019 = 2.8e-3 N m, the play element's slip torque 5e-4 N m; over k(p) =
      0.03 N m/rad they shift the angle by at most 0.093 and 0.017 rad: asserted within 0.11 rad.
-     Measured: 1.075 rad at 3.9 s. Before the step the angle is the gravity sag alone, flexion
+     Measured: 1.074 rad at 3.9 s. Before the step the angle is the gravity sag alone, flexion
      palm down, between 0 and m g L/2 / k0 = 0.14 rad (measured 0.119). The IMUs at 100 Hz and
      the truth at 1 kHz. tests/CMakeLists.txt runs it with a 1 bar step (th_ss 1.575 rad),
      and it must fail. -->

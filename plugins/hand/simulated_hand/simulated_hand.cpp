@@ -261,7 +261,7 @@ Status SimulatedHand::Activate() {
   return Status::Ok();
 }
 
-void SimulatedHand::WriteSensors(double elapsed_s, bool imu_due) {
+void SimulatedHand::WriteSensors(TimeNs now_ns, double elapsed_s, bool imu_due) {
   msg::ChamberPressures measured;
   const DofArray pressures = model_.pressures();
   for (std::size_t dof = 0; dof < kDofCount; ++dof) {
@@ -287,6 +287,8 @@ void SimulatedHand::WriteSensors(double elapsed_s, bool imu_due) {
       field += Eigen::Vector3d(disturbance_field_[0], disturbance_field_[1], disturbance_field_[2]);
     }
     msg::ImuSample sample;
+    // Stamped alike, so that an estimate and its truth pair by stamp.
+    sample.header().stamp_ns(static_cast<std::uint64_t>(now_ns));
     sample.angular_velocity(
         orientation::ToMessage(motion.angular_velocity + gyro_bias_of_[id] + noise(gyro_noise_)));
     sample.specific_force(
@@ -300,8 +302,8 @@ void SimulatedHand::WriteSensors(double elapsed_s, bool imu_due) {
     sample.calibration().magnetometer(3);
     sample.calibration().system(3);
     imu_[id]->Write(sample);
-    truth_[id]->Write(
-        orientation::MakeEstimate(0, Eigen::Quaterniond(motion.orientation), std::nullopt));
+    truth_[id]->Write(orientation::MakeEstimate(
+        static_cast<std::uint64_t>(now_ns), Eigen::Quaterniond(motion.orientation), std::nullopt));
   }
 }
 
@@ -334,7 +336,7 @@ StepResult SimulatedHand::Step(const StepContext& context) {
     next_imu_ns_ = context.now_ns;
   }
   const bool imu_due = context.now_ns >= next_imu_ns_;
-  WriteSensors(NsToSeconds(context.now_ns - started_at_), imu_due);
+  WriteSensors(context.now_ns, NsToSeconds(context.now_ns - started_at_), imu_due);
   while (next_imu_ns_ <= context.now_ns) next_imu_ns_ += SecondsToNs(1.0 / imu_rate_);
   return StepResult::kOk;
 }

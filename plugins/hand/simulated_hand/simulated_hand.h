@@ -42,7 +42,7 @@ class SimulatedHand final : public Component {
   StepResult Step(const StepContext& context) override;
 
  private:
-  void WriteSensors(double elapsed_s, bool imu_due);
+  void WriteSensors(TimeNs now_ns, double elapsed_s, bool imu_due);
 
   const Placement& placement_;
   const std::vector<double>& stiffness_;
