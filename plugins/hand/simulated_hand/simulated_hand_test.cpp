@@ -151,6 +151,26 @@ TEST(SimulatedHand, TheSeedChangesTheNoiseAndNothingElse) {
   EXPECT_EQ(run(1).second, run(2).second);
 }
 
+// The blocked finger: the external torque holds the phalanx back during its window only.
+TEST(SimulatedHand, ExternalTorqueActsDuringItsWindow) {
+  ComponentHarness harness(std::make_unique<SimulatedHand>());
+  ASSERT_TRUE(harness.Set("external_torque_dof", "middle_upper").ok());
+  ASSERT_TRUE(harness.Set("external_torque_start", "1").ok());
+  ASSERT_TRUE(harness.Set("external_torque_duration", "1").ok());
+  ASSERT_TRUE(harness.Start({.simulated = true}).ok());
+  const auto angle = [&] { return harness.Latest<msg::HandJointAngles>("joint_angles").rad()[7]; };
+  double before = 0, during = 0;
+  for (int k = 0; k <= 3000; ++k) {
+    harness.Feed("setpoints", Pressures(1e5));
+    ASSERT_EQ(harness.Step(k * kPeriod), StepResult::kOk);
+    if (k == 990) before = angle();
+    if (k == 1990) during = angle();
+  }
+  // -0.02 N m over k(1 bar) = 0.04 N m/rad: 0.5 rad back, less what gravity adds as it drops.
+  EXPECT_GT(before - during, 0.3);
+  EXPECT_NEAR(angle(), before, 0.03);  // back within the hysteresis band
+}
+
 TEST(SimulatedHand, RefusesAnUnknownSensorListingTheChoices) {
   ComponentHarness harness(std::make_unique<SimulatedHand>());
   const Status status = harness.Set("disturbance_sensor", "thumb_upper");
