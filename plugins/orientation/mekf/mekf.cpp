@@ -104,6 +104,18 @@ void Mekf::TimeUpdate(const Eigen::Vector3d& rate_rad_s, const Eigen::Matrix3d& 
 }
 
 void Mekf::Update(const ImuSample& sample, double dt_s) {
+  UpdateJudged(sample, dt_s, Judge(sample), std::nullopt);
+}
+
+SampleVerdicts Mekf::Judge(const ImuSample& sample) {
+  const Verdict gyr = plausibility_.CheckGyroscope(sample.gyr_rad_s, sample.calibration.gyroscope);
+  return {.gyroscope = gyr,
+          .accelerometer = plausibility_.CheckAccelerometer(sample.acc_m_s2, sample.gyr_rad_s,
+                                                            sample.calibration.accelerometer)};
+}
+
+void Mekf::UpdateJudged(const ImuSample& sample, double dt_s, const SampleVerdicts& verdicts,
+                        const std::optional<RateSubstitute>& substitute) {
   ++diagnostics_.updates;
   if (mean_samples_left_ > 0) {
     AddToInitialMean(sample);
@@ -113,8 +125,9 @@ void Mekf::Update(const ImuSample& sample, double dt_s) {
     }
   }
 
-  const Verdict gyr = plausibility_.CheckGyroscope(sample.gyr_rad_s, sample.calibration.gyroscope);
+  const Verdict gyr = verdicts.gyroscope;
   Record(Sensor::kGyroscope, gyr);
+  diagnostics_.rate_substituted = false;
   Interval interval = Interval::kIntegrated;
   if (!(dt_s > 0.0) || !std::isfinite(dt_s)) {
     interval = Interval::kInvalid;
@@ -124,6 +137,11 @@ void Mekf::Update(const ImuSample& sample, double dt_s) {
         options_.initial_std_rad * options_.initial_std_rad * Eigen::Matrix3d::Identity();
   } else if (gyr == Verdict::kUsed) {
     TimeUpdate(sample.gyr_rad_s, options_.gyr_noise_rad_s.cwiseAbs2().asDiagonal(), dt_s);
+  } else if (substitute) {
+    diagnostics_.rate_substituted = true;
+    ++diagnostics_.substituted_rates;
+    TimeUpdate(substitute->rate_rad_s,
+               substitute->std_rad_s * substitute->std_rad_s * Eigen::Matrix3d::Identity(), dt_s);
   } else {
     const double variance = options_.rejected_gyr_std_rad_s * options_.rejected_gyr_std_rad_s;
     TimeUpdate(Eigen::Vector3d::Zero(), variance * Eigen::Matrix3d::Identity(), dt_s);
@@ -133,8 +151,7 @@ void Mekf::Update(const ImuSample& sample, double dt_s) {
 
   const Eigen::Matrix3d earth_to_sensor = q_ned_sensor_.conjugate().toRotationMatrix();
   const Eigen::Vector3d up_sensor = -(earth_to_sensor * kDownNed);
-  const Verdict acc = plausibility_.CheckAccelerometer(sample.acc_m_s2, sample.gyr_rad_s,
-                                                       sample.calibration.accelerometer);
+  const Verdict acc = verdicts.accelerometer;
   Record(Sensor::kAccelerometer, acc);
   const bool had_field_reference = plausibility_.HasFieldReference();
   const Verdict mag = plausibility_.CheckMagnetometer(sample.mag, HasMag(sample), up_sensor,

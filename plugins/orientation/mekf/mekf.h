@@ -23,6 +23,7 @@
 #include <cstdint>
 #include <limits>
 #include <numbers>
+#include <optional>
 
 #include "orientation/estimation/estimator.h"
 #include "orientation/mekf/plausibility.h"
@@ -79,6 +80,19 @@ enum class Interval : std::uint8_t {
 };
 inline constexpr std::size_t kIntervalCount = 3;
 
+// Criteria (1)-(4)'s verdicts on one sample's gyroscope and accelerometer (Mekf::Judge).
+struct SampleVerdicts {
+  Verdict gyroscope = Verdict::kUsed;
+  Verdict accelerometer = Verdict::kUsed;
+};
+
+// The rate a filter of several sensors integrates for a sensor whose gyroscope was rejected
+// (finger_mekf.h): another sensor's, in this sensor's frame, known to std_rad_s per axis.
+struct RateSubstitute {
+  Eigen::Vector3d rate_rad_s = Eigen::Vector3d::Zero();
+  double std_rad_s = 0.0;
+};
+
 // Which measurements the last update used and why it rejected the others, and how often each
 // verdict came since Initialize. Plain data, for a diagnostics message.
 struct MekfDiagnostics {
@@ -92,6 +106,9 @@ struct MekfDiagnostics {
   // Updates in which a calibration status refused at least one measurement (criterion (1) is
   // the one criterion that judges every sensor).
   std::uint64_t uncalibrated_updates = 0;
+  // Whether the last time update integrated a RateSubstitute, and in how many updates one was.
+  bool rate_substituted = false;
+  std::uint64_t substituted_rates = 0;
 
   Verdict VerdictOf(Sensor sensor) const { return verdicts[static_cast<std::size_t>(sensor)]; }
   std::uint64_t Count(Sensor sensor, Verdict verdict) const {
@@ -113,6 +130,16 @@ class Mekf final : public OrientationEstimator {
   void Initialize(const ImuSample& sample) override;
   void Update(const ImuSample& sample, double dt_s) override;
   Eigen::Quaterniond Orientation() const override;
+
+  // Update in two halves, for a filter that judges several sensors together (finger_mekf.h):
+  // Judge gives criteria (1)-(4)'s verdicts on the gyroscope and the accelerometer, remembering
+  // the rate for the next spike check as Update does; UpdateJudged is the rest of Update with
+  // those verdicts, as a criterion across sensors may have changed them. A rejected gyroscope's
+  // interval integrates `substitute` when given, else a zero rate known to
+  // rejected_gyr_std_rad_s (the paper). Update(s, dt) is UpdateJudged(s, dt, Judge(s), {}).
+  SampleVerdicts Judge(const ImuSample& sample);
+  void UpdateJudged(const ImuSample& sample, double dt_s, const SampleVerdicts& verdicts,
+                    const std::optional<RateSubstitute>& substitute);
 
   // The covariance of the orientation error (rad^2), as a rotation vector in the earth frame
   // (East-North-Up), applied on the left.

@@ -6,8 +6,8 @@
 // dip (VQF's addition), against the values at initialisation; (3) gyroscope spikes and
 // saturation; (4) linear acceleration, judged by the angular rate and by the accelerometer's
 // norm against g. Criterion (5) compares two sensors of one finger and belongs to whatever
-// combines them. Thresholds are options; the defaults are proposals (the paper gives no numbers),
-// VQF's for the field.
+// combines them (finger_mekf/finger_mekf.h), which records it here as kNeighbourNorm. Thresholds
+// are options; the defaults are proposals (the paper gives no numbers), VQF's for the field.
 #pragma once
 
 #include <Eigen/Core>
@@ -33,8 +33,9 @@ enum class Verdict : std::uint8_t {
   kSpike,             // (3) a jump from the previous gyroscope sample
   kRotating,          // (4) turning too fast for the accelerometer to show gravity alone
   kAccelerationNorm,  // (4) accelerometer norm too far from g
+  kNeighbourNorm,     // (5) accelerometer norm too far from the adjacent phalanx's
 };
-inline constexpr std::size_t kVerdictCount = 12;
+inline constexpr std::size_t kVerdictCount = 13;
 
 struct PlausibilityOptions {
   // (1) the least CALIB_STAT value a measurement may have; an unknown status
