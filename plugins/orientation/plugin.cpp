@@ -3,6 +3,7 @@
 #include "plexus/plugin.h"
 
 #include "orientation/bias_aware_filter/bias_aware_filter.h"
+#include "orientation/finger_mekf_filter/finger_mekf_filter.h"
 #include "orientation/imu_csv_source/imu_csv_source.h"
 #include "orientation/joint_angle/joint_angle.h"
 #include "orientation/madgwick_filter/madgwick_filter.h"
@@ -16,6 +17,10 @@ PLEXUS_PLUGIN("plexus_orientation", "0.1.0") {
       "orientation/BiasAware",
       "The project's own estimator: gyroscope bias at rest and in motion, magnetic disturbance "
       "rejection");
+  plugin.Add<FingerMekfComponent>(
+      "orientation/FingerMekf",
+      "One finger of the hand paper: palm, lower and upper phalanx in one MEKF, with criterion 5 "
+      "and the gyroscope rule across the phalanges");
   plugin.Add<ImuCsvSource>("orientation/ImuCsvSource",
                            "Replays an IMU recording (BROAD's CSV layout) one row per step");
   plugin.Add<JointAngleComponent>(

@@ -55,7 +55,10 @@ std::optional<Eigen::Matrix3d> MekfComponent::Covariance() const {
 }
 
 void MekfComponent::FillDiagnostics(msg::OrientationDiagnostics& diagnostics) const {
-  const MekfDiagnostics& mekf = mekf_->Diagnostics();
+  FillMekfDiagnostics(mekf_->Diagnostics(), diagnostics);
+}
+
+void FillMekfDiagnostics(const MekfDiagnostics& mekf, msg::OrientationDiagnostics& diagnostics) {
   const Verdict gyr = mekf.VerdictOf(Sensor::kGyroscope);
   const Verdict acc = mekf.VerdictOf(Sensor::kAccelerometer);
   const Verdict mag = mekf.VerdictOf(Sensor::kMagnetometer);

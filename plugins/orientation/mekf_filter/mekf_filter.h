@@ -19,6 +19,11 @@
 
 namespace plexus::orientation {
 
+// The verdicts of a MEKF's last update and their counts as the diagnostics message has them
+// (README.md, "Components"), everything but the header; allocates nothing. orientation/FingerMekf
+// reports each segment's alike.
+void FillMekfDiagnostics(const MekfDiagnostics& mekf, msg::OrientationDiagnostics& diagnostics);
+
 class MekfComponent final : public EstimatorComponent {
  public:
   MekfComponent() : EstimatorComponent({.diagnostics = true}) {}

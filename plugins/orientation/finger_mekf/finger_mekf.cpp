@@ -1,0 +1,57 @@
+#include "orientation/finger_mekf/finger_mekf.h"
+
+#include <cmath>
+#include <optional>
+
+namespace plexus::orientation {
+
+FingerMekf::FingerMekf(const FingerMekfOptions& options)
+    : options_(options), filters_{Mekf(options.mekf), Mekf(options.mekf), Mekf(options.mekf)} {}
+
+void FingerMekf::Initialize(const FingerSamples& samples) {
+  for (std::size_t s = 0; s < kSegmentCount; ++s) filters_[s].Initialize(samples[s]);
+}
+
+void CheckNeighbourNorm(const Eigen::Vector3d& lower_acc, const Eigen::Vector3d& upper_acc,
+                        double gravity, double max_difference, Verdict& lower, Verdict& upper) {
+  const double lower_norm = lower_acc.stableNorm();
+  const double upper_norm = upper_acc.stableNorm();
+  // Written so that NaN fails: a norm that is not finite compares nothing.
+  if (!(std::isfinite(lower_norm) && std::isfinite(upper_norm) && lower_norm > 0.0 &&
+        upper_norm > 0.0 && std::abs(lower_norm - upper_norm) > max_difference)) {
+    return;
+  }
+  Verdict& further =
+      std::abs(lower_norm - gravity) > std::abs(upper_norm - gravity) ? lower : upper;
+  if (further == Verdict::kUsed) further = Verdict::kNeighbourNorm;
+}
+
+void FingerMekf::Update(const FingerSamples& samples, double dt_s) {
+  std::array<SampleVerdicts, kSegmentCount> verdicts;
+  for (std::size_t s = 0; s < kSegmentCount; ++s) verdicts[s] = filters_[s].Judge(samples[s]);
+
+  constexpr auto kLower = static_cast<std::size_t>(Segment::kLower);
+  constexpr auto kUpper = static_cast<std::size_t>(Segment::kUpper);
+  CheckNeighbourNorm(samples[kLower].acc_m_s2, samples[kUpper].acc_m_s2,
+                     options_.mekf.plausibility.gravity_m_s2,
+                     options_.max_neighbour_acc_norm_difference_m_s2,
+                     verdicts[kLower].accelerometer, verdicts[kUpper].accelerometer);
+
+  // The gyroscope rule, from the orientations before this update: w_self = R_self^T R_other
+  // w_other, the other phalanx's rate as this one would read it if the joint did not move.
+  std::array<std::optional<RateSubstitute>, kSegmentCount> substitutes;
+  for (const auto [self, other] : {std::array{kLower, kUpper}, std::array{kUpper, kLower}}) {
+    if (verdicts[self].gyroscope == Verdict::kUsed || verdicts[other].gyroscope != Verdict::kUsed) {
+      continue;
+    }
+    const Eigen::Quaterniond self_from_other =
+        filters_[self].Orientation().conjugate() * filters_[other].Orientation();
+    substitutes[self] = RateSubstitute{.rate_rad_s = self_from_other * samples[other].gyr_rad_s,
+                                       .std_rad_s = options_.substituted_gyr_std_rad_s};
+  }
+  for (std::size_t s = 0; s < kSegmentCount; ++s) {
+    filters_[s].UpdateJudged(samples[s], dt_s, verdicts[s], substitutes[s]);
+  }
+}
+
+}  // namespace plexus::orientation

@@ -1,0 +1,67 @@
+// File: orientation/finger_mekf/finger_mekf.h
+//
+// The hand paper's filter of one finger: the palm h, the lower phalanx f1 and the upper phalanx
+// f2 (for the thumb: the palm, its base and its lower phalanx) in one MEKF with block-diagonal
+// dynamics. The paper adds no measurement that couples the blocks, so its 9-state filter is
+// exactly three 3-state MEKFs (mekf.h) on their own sensors; what joins them is the plausibility
+// logic across the two phalanges:
+//   - criterion (5): the accelerometers' norms of the two phalanges differ by more than a
+//     threshold: the one whose norm is further from g is not used (Verdict::kNeighbourNorm);
+//   - the gyroscope rule: a phalanx whose gyroscope criteria (1)-(3) reject integrates the other
+//     phalanx's accepted rate, turned into its own frame by the estimated relative orientation;
+//     both rejected: a zero rate (Mekf's own rule).
+// The palm takes part in neither (it is no phalanx), so every finger's palm block gives the same
+// estimate from the same samples. README.md, "FingerMekf", says why these choices.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "orientation/estimation/imu_sample.h"
+#include "orientation/mekf/mekf.h"
+
+namespace plexus::orientation {
+
+// The segments of one finger's filter, in the order of every array here.
+enum class Segment : std::uint8_t { kPalm, kLower, kUpper };
+inline constexpr std::size_t kSegmentCount = 3;
+
+struct FingerMekfOptions {
+  // Each segment's filter (the same options for all three).
+  MekfOptions mekf;
+  // (5) | |y_a,lower| - |y_a,upper| | above this rejects the accelerometer further from g.
+  double max_neighbour_acc_norm_difference_m_s2 = 0.5;
+  // The standard deviation per axis of a rate taken from the other phalanx: it misses the rate
+  // of the joint between them (1 rad/s: a finger closing in about 1.5 s).
+  double substituted_gyr_std_rad_s = 1.0;
+};
+
+using FingerSamples = std::array<ImuSample, kSegmentCount>;
+
+class FingerMekf {
+ public:
+  explicit FingerMekf(const FingerMekfOptions& options = {});
+
+  // Starts every segment over from its own sample (QUEST or TRIAD, as mekf options say).
+  void Initialize(const FingerSamples& samples);
+  // Advances every segment by dt_s, the interval that ended with `samples` (taken together).
+  void Update(const FingerSamples& samples, double dt_s);
+
+  const Mekf& Filter(Segment segment) const { return filters_[static_cast<std::size_t>(segment)]; }
+  const FingerMekfOptions& options() const { return options_; }
+
+ private:
+  Mekf& Of(Segment segment) { return filters_[static_cast<std::size_t>(segment)]; }
+
+  FingerMekfOptions options_;
+  std::array<Mekf, kSegmentCount> filters_;
+};
+
+// Criterion (5) on the two phalanges' verdicts: when both accelerometers have a norm and those
+// differ by more than `max_difference`, the one still used whose norm is further from `gravity`
+// becomes kNeighbourNorm.
+void CheckNeighbourNorm(const Eigen::Vector3d& lower_acc, const Eigen::Vector3d& upper_acc,
+                        double gravity, double max_difference, Verdict& lower, Verdict& upper);
+
+}  // namespace plexus::orientation

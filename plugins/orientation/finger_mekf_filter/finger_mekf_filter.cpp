@@ -1,0 +1,208 @@
+#include "orientation/finger_mekf_filter/finger_mekf_filter.h"
+
+#include <string>
+
+#include "orientation/estimator_component/message_conversion.h"
+#include "orientation/mekf_filter/mekf_filter.h"
+
+namespace plexus::orientation {
+
+namespace {
+
+constexpr std::array<const char*, kSegmentCount> kSegmentNames = {"palm", "lower", "upper"};
+
+}  // namespace
+
+FingerMekfComponent::FingerMekfComponent()
+    : gyr_noise_rad_s_(DeclareRealArray(
+          "gyr_noise_rad_s",
+          {.default_value = std::vector<double>{0.05, 0.05, 0.05},
+           .min = 0.0,
+           .min_size = 3,
+           .max_size = 3,
+           .unit = "rad/s",
+           .doc = "standard deviation of the angular rate about the sensor's x, y, z axes, noise "
+                  "and the unestimated bias together (every segment)"})),
+      acc_noise_m_s2_(DeclareReal(
+          "acc_noise_m_s2", {.default_value = 0.5,
+                             .min = 1e-6,
+                             .unit = "m/s^2",
+                             .doc = "standard deviation of the specific force per axis, linear "
+                                    "acceleration included"})),
+      mag_noise_(DeclareReal("mag_noise", {.default_value = 0.05,
+                                           .min = 1e-6,
+                                           .doc = "standard deviation of the normalised field "
+                                                  "per axis"})),
+      use_magnetometer_(DeclareBool(
+          "use_magnetometer", {.default_value = true,
+                               .doc = "9D: the magnetometer sets and corrects the heading; 6D "
+                                      "(false): heading 0 at the start, then the gyroscope's"})),
+      magnetometer_heading_only_(DeclareBool(
+          "magnetometer_heading_only",
+          {.default_value = false,
+           .doc = "the field corrects the heading alone (false: the paper's update, all three "
+                  "angles)"})),
+      initialization_samples_(DeclareInteger(
+          "initialization_samples",
+          {.default_value = 1,
+           .min = 1,
+           .max = 100000,
+           .doc = "start from the mean of this many samples, which must be at rest"})),
+      min_calibration_(DeclareInteger(
+          "min_calibration",
+          {.default_value = 2,
+           .min = 0,
+           .max = 3,
+           .doc = "(1) least calibration status (0..3) a measurement may have; unknown (255) "
+                  "passes"})),
+      max_rate_for_acc_rad_s_(DeclareReal(
+          "max_rate_for_acc_rad_s",
+          {.default_value = 1.0,
+           .min = 0.0,
+           .allow_infinite = true,
+           .unit = "rad/s",
+           .doc = "(4) above this rate the accelerometer is not used; inf turns the check off"})),
+      max_acc_norm_deviation_m_s2_(DeclareReal(
+          "max_acc_norm_deviation_m_s2",
+          {.default_value = 0.5,
+           .min = 0.0,
+           .allow_infinite = true,
+           .unit = "m/s^2",
+           .doc = "(4) largest deviation of the specific force's norm from 9.81; inf turns the "
+                  "check off"})),
+      max_neighbour_acc_norm_difference_m_s2_(DeclareReal(
+          "max_neighbour_acc_norm_difference_m_s2",
+          {.default_value = 0.5,
+           .min = 0.0,
+           .allow_infinite = true,
+           .unit = "m/s^2",
+           .doc = "(5) largest difference of the two phalanges' specific force norms; beyond it "
+                  "the one further from g is not used; inf turns the check off"})),
+      substituted_gyr_std_rad_s_(DeclareReal(
+          "substituted_gyr_std_rad_s",
+          {.default_value = 1.0,
+           .min = 0.0,
+           .unit = "rad/s",
+           .doc = "standard deviation per axis of the other phalanx's rate taken for a rejected "
+                  "gyroscope (the joint's rate it misses)"})),
+      max_gap_s_(DeclareReal(
+          "max_gap_s", {.default_value = 0.1,
+                        .min = 1e-6,
+                        .unit = "s",
+                        .doc = "longest interval between two updates' stamps that is integrated; "
+                               "a longer one, or a stamp that goes back, starts the filter over"})),
+      checks_(DeclareOutput<msg::FingerChecks>(
+          "checks", {.doc = "what criterion (5) and the gyroscope rule decided per segment, "
+                            "stamped as the estimates"})) {
+  for (std::size_t s = 0; s < kSegmentCount; ++s) {
+    const std::string name = kSegmentNames[s];
+    imu_[s] = &DeclareInput<msg::ImuSample>(
+        "imu_" + name, {.doc = "the " + name +
+                               " segment's IMU samples, sensor frame; an update "
+                               "takes the three inputs' samples of one stamp"});
+    estimate_[s] = &DeclareOutput<msg::OrientationEstimate>(
+        "estimate_" + name, {.doc = "its sensor-to-earth orientation, East-North-Up, with the "
+                                    "covariance, stamped with the samples' stamp"});
+    diagnostics_[s] = &DeclareOutput<msg::OrientationDiagnostics>(
+        "diagnostics_" + name, {.doc = "which of its sensors the update used and why any was "
+                                       "refused (criteria 1-4), stamped as the estimate"});
+  }
+  // The upper phalanx's sample is the last of a finger a hub or the simulated hand writes.
+  SetInputTrigger(*imu_[static_cast<std::size_t>(Segment::kUpper)]);
+}
+
+Status FingerMekfComponent::Configure(const ConfigureContext&) {
+  MekfOptions mekf{
+      .gyr_noise_rad_s = {gyr_noise_rad_s_[0], gyr_noise_rad_s_[1], gyr_noise_rad_s_[2]},
+      .acc_noise_m_s2 = acc_noise_m_s2_,
+      .mag_noise = mag_noise_,
+      .use_magnetometer = use_magnetometer_,
+      .magnetometer_heading_only = magnetometer_heading_only_,
+      .initialization_samples = static_cast<int>(initialization_samples_)};
+  mekf.plausibility.min_calibration = static_cast<std::uint8_t>(min_calibration_);
+  mekf.plausibility.max_rate_for_acc_rad_s = max_rate_for_acc_rad_s_;
+  mekf.plausibility.max_acc_norm_deviation_m_s2 = max_acc_norm_deviation_m_s2_;
+  finger_.emplace(FingerMekfOptions{
+      .mekf = mekf,
+      .max_neighbour_acc_norm_difference_m_s2 = max_neighbour_acc_norm_difference_m_s2_,
+      .substituted_gyr_std_rad_s = substituted_gyr_std_rad_s_});
+  max_gap_ns_ = static_cast<std::uint64_t>(SecondsToNs(max_gap_s_));
+  return Status::Ok();
+}
+
+Status FingerMekfComponent::Activate() {
+  started_ = false;
+  unmatched_stamps_ = 0;
+  discontinuities_ = 0;
+  return Status::Ok();
+}
+
+bool FingerMekfComponent::Start(const FingerSamples& samples) {
+  // As orientation/Mekf: without a direction of gravity the start would be an unflagged guess.
+  for (const ImuSample& sample : samples) {
+    if (!sample.acc_m_s2.allFinite() || !(sample.acc_m_s2.squaredNorm() > 0.0)) return false;
+  }
+  finger_->Initialize(samples);
+  zero_rates_ = {};
+  return true;
+}
+
+StepResult FingerMekfComponent::Step(const StepContext&) {
+  for (const Input<msg::ImuSample>* imu : imu_) {
+    if (!imu->HasValue()) return StepResult::kOk;
+  }
+  const std::uint64_t stamp_ns = imu_[0]->Latest().header().stamp_ns();
+  for (const Input<msg::ImuSample>* imu : imu_) {
+    if (imu->Latest().header().stamp_ns() != stamp_ns) {
+      ++unmatched_stamps_;
+      return StepResult::kOk;
+    }
+  }
+  if (started_ && stamp_ns == previous_stamp_ns_) return StepResult::kOk;
+  FingerSamples samples;
+  for (std::size_t s = 0; s < kSegmentCount; ++s) samples[s] = FromMessage(imu_[s]->Latest());
+  if (started_ && (stamp_ns < previous_stamp_ns_ || stamp_ns - previous_stamp_ns_ > max_gap_ns_)) {
+    ++discontinuities_;
+    started_ = false;
+  }
+  if (!started_) {
+    started_ = Start(samples);
+  } else {
+    finger_->Update(samples, NsToSeconds(static_cast<TimeNs>(stamp_ns - previous_stamp_ns_)));
+  }
+  if (!started_) return StepResult::kOk;
+  previous_stamp_ns_ = stamp_ns;
+  Publish(stamp_ns);
+  return StepResult::kOk;
+}
+
+void FingerMekfComponent::Publish(std::uint64_t stamp_ns) {
+  msg::FingerChecks checks;
+  checks.header().stamp_ns(stamp_ns);
+  for (std::size_t s = 0; s < kSegmentCount; ++s) {
+    const Mekf& filter = finger_->Filter(static_cast<Segment>(s));
+    estimate_[s]->Write(
+        MakeEstimate(stamp_ns, filter.Orientation(), filter.OrientationCovariance()));
+    const MekfDiagnostics& mekf = filter.Diagnostics();
+    msg::OrientationDiagnostics diagnostics;
+    FillMekfDiagnostics(mekf, diagnostics);
+    diagnostics.header().stamp_ns(stamp_ns);
+    diagnostics_[s]->Write(diagnostics);
+    // The start runs no update: nothing was judged.
+    const bool updated = mekf.updates > 0;
+    const bool zero_rate = updated && mekf.VerdictOf(Sensor::kGyroscope) != Verdict::kUsed &&
+                           mekf.interval == Interval::kIntegrated && !mekf.rate_substituted;
+    if (zero_rate) ++zero_rates_[s];
+    checks.neighbour_norm_rejected()[s] =
+        updated && mekf.VerdictOf(Sensor::kAccelerometer) == Verdict::kNeighbourNorm;
+    checks.neighbour_norm_rejections()[s] =
+        mekf.Count(Sensor::kAccelerometer, Verdict::kNeighbourNorm);
+    checks.rate_substituted()[s] = updated && mekf.rate_substituted;
+    checks.rate_substitutions()[s] = mekf.substituted_rates;
+    checks.zero_rate()[s] = zero_rate;
+    checks.zero_rates()[s] = zero_rates_[s];
+  }
+  checks_.Write(checks);
+}
+
+}  // namespace plexus::orientation

@@ -1,0 +1,109 @@
+#include "orientation/finger_mekf_filter/finger_mekf_filter.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <vector>
+
+#include "orientation/estimation/rotation.h"
+#include "orientation/estimator_component/estimator_test_support.h"
+#include "orientation/estimator_component/message_conversion.h"
+#include "plexus/testing/component_harness.h"
+#include "std/common/test_util.h"
+
+namespace plexus::orientation {
+namespace {
+
+constexpr std::size_t kLower = static_cast<std::size_t>(Segment::kLower);
+
+// Three segments of one finger: the shared turning motion, each segment's samples turned by a
+// bend of its own about y, so that the three orientations differ; the lower phalanx's gyroscope
+// uncalibrated from sample 100 to 149, for the gyroscope rule.
+std::array<std::vector<msg::ImuSample>, kSegmentCount> FingerSamplesOf(int count) {
+  const std::vector<msg::ImuSample> turning = test::TurningSamples(count);
+  std::array<std::vector<msg::ImuSample>, kSegmentCount> samples;
+  for (std::size_t s = 0; s < kSegmentCount; ++s) {
+    const Eigen::Quaterniond bend(
+        Eigen::AngleAxisd(0.5 * static_cast<double>(s), Eigen::Vector3d::UnitY()));
+    for (int k = 0; k < count; ++k) {
+      msg::ImuSample sample = turning[k];
+      // A sensor turned by `bend` on the same body reads every vector turned back by it.
+      sample.angular_velocity(ToMessage(bend.conjugate() * FromMessage(sample.angular_velocity())));
+      sample.specific_force(ToMessage(bend.conjugate() * FromMessage(sample.specific_force())));
+      sample.magnetic_field(ToMessage(bend.conjugate() * FromMessage(sample.magnetic_field())));
+      if (s == kLower && k >= 100 && k < 150) sample.calibration().gyroscope(0);
+      samples[s].push_back(sample);
+    }
+  }
+  return samples;
+}
+
+class FingerMekfComponentTest : public ::testing::Test {
+ protected:
+  FingerMekfComponent& component() { return harness_.component<FingerMekfComponent>(); }
+
+  void Feed(int k) {
+    for (std::size_t s = 0; s < kSegmentCount; ++s) {
+      harness_.Feed(component().imu(static_cast<Segment>(s)), samples_[s][k]);
+    }
+  }
+  TimeNs StampOf(int k) const { return static_cast<TimeNs>(samples_[0][k].header().stamp_ns()); }
+
+  testing::ComponentHarness harness_{std::make_unique<FingerMekfComponent>()};
+  const std::array<std::vector<msg::ImuSample>, kSegmentCount> samples_ = FingerSamplesOf(300);
+};
+
+TEST_F(FingerMekfComponentTest, PublishesWhatTheFilterGivesAndTheChecksCounts) {
+  ASSERT_TRUE(harness_.Set("substituted_gyr_std_rad_s", "0.5").ok());
+  ASSERT_TRUE(harness_.Start().ok());
+  FingerMekf finger(FingerMekfOptions{.substituted_gyr_std_rad_s = 0.5});
+  for (int k = 0; k < 300; ++k) {
+    Feed(k);
+    ASSERT_EQ(harness_.Step(StampOf(k)), StepResult::kOk);
+    FingerSamples samples;
+    for (std::size_t s = 0; s < kSegmentCount; ++s) samples[s] = FromMessage(samples_[s][k]);
+    if (k == 0) {
+      finger.Initialize(samples);
+    } else {
+      finger.Update(samples, 0.01);
+    }
+    for (std::size_t s = 0; s < kSegmentCount; ++s) {
+      const auto segment = static_cast<Segment>(s);
+      ASSERT_EQ(harness_.Written(component().estimate(segment)), static_cast<std::size_t>(k + 1));
+      ASSERT_LT(
+          AngleBetween(FromMessage(harness_.Latest(component().estimate(segment)).orientation()),
+                       finger.Filter(segment).Orientation()),
+          1e-12)
+          << "sample " << k << " segment " << s;
+      EXPECT_EQ(harness_.Latest(component().diagnostics(segment)).header().stamp_ns(),
+                samples_[s][k].header().stamp_ns());
+    }
+  }
+  const msg::FingerChecks& checks = harness_.Latest(component().checks());
+  EXPECT_EQ(checks.rate_substitutions()[kLower], 50u);
+  EXPECT_EQ(checks.rate_substitutions()[0], 0u);
+  EXPECT_EQ(harness_.Latest(component().diagnostics(Segment::kLower)).calibration().rejections(),
+            50u);
+}
+
+TEST_F(FingerMekfComponentTest, WaitsForThreeSamplesOfOneStamp) {
+  ASSERT_TRUE(harness_.Start().ok());
+  harness_.Feed(component().imu(Segment::kPalm), samples_[0][0]);
+  harness_.Feed(component().imu(Segment::kLower), samples_[1][0]);
+  harness_.Feed(component().imu(Segment::kUpper), samples_[2][1]);  // one period later
+  ASSERT_EQ(harness_.Step(StampOf(1)), StepResult::kOk);
+  EXPECT_EQ(harness_.Written(component().estimate(Segment::kUpper)), 0u);
+  EXPECT_EQ(component().unmatched_stamps(), 1u);
+}
+
+TEST_F(FingerMekfComponentTest, StepsWithoutAllocating) {
+  ASSERT_TRUE(harness_.Start().ok());
+  EXPECT_EQ(std_blocks::test::AllocationsInSteps(harness_, 300, 0, test::kPeriodNs,
+                                                 [&](int k) { Feed(k); }),
+            0u);
+  EXPECT_EQ(harness_.Latest(component().checks()).rate_substitutions()[kLower], 50u);
+}
+
+}  // namespace
+}  // namespace plexus::orientation
