@@ -17,8 +17,9 @@ if(PLEXUS_BUILD_TESTS)
 endif()
 
 add_subdirectory(simulated_hand)
+add_subdirectory(joint_angles)
 
 plexus_add_plugin(plexus_hand
   SOURCES plugin.cpp
-  LIBRARIES plexus_hand_simulated_hand
+  LIBRARIES plexus_hand_simulated_hand plexus_hand_joint_angles
   INSTALL)

@@ -1,0 +1,109 @@
+#include "hand/joint_angles/joint_angles.h"
+
+#include <optional>
+#include <string>
+
+#include "orientation/estimator_component/message_conversion.h"
+
+namespace plexus::hand {
+
+namespace {
+
+std::optional<Eigen::Quaterniond> Mounting(const std::vector<double>& wxyz) {
+  return orientation::UnitOrNothing(Eigen::Quaterniond(wxyz[0], wxyz[1], wxyz[2], wxyz[3]));
+}
+
+}  // namespace
+
+JointAngles::JointAngles()
+    : zero_angles_rad_(DeclareRealArray(
+          "zero_angles_rad",
+          {.default_value = std::vector<double>(kDofCount, 0.0),
+           .min_size = kDofCount,
+           .max_size = kDofCount,
+           .unit = "rad",
+           .doc = "each DOF's angle (layout order) in the hand's zero pose, subtracted; for the "
+                  "simulated hand 1.0471975511965976 (60 deg) on thumb_swivel, 0 elsewhere"})),
+      joint_angles_(DeclareOutput<msg::HandJointAngles>(
+          "joint_angles",
+          {.doc = "the twelve joint angles, rad, layout order, NaN for thumb_upper; stamped with "
+                  "the estimates' stamp"})) {
+  for (std::size_t id = 0; id < kSensorCount; ++id) {
+    const std::string name(kSensorNames[id]);
+    mountings_[id] = &DeclareRealArray(
+        "mounting_" + name,
+        {.default_value = std::vector<double>{1.0, 0.0, 0.0, 0.0},
+         .min_size = 4,
+         .max_size = 4,
+         .doc = "unit quaternion w, x, y, z from the " + name +
+                " segment's frame to its board's (q_sensor_segment); identity when their axes "
+                "agree"});
+    estimates_[id] = &DeclareInput<msg::OrientationEstimate>(
+        "estimate_" + name, {.doc = "the " + name +
+                                    " sensor's orientation, sensor to earth; "
+                                    "the eleven newest of one stamp give the angles"});
+  }
+  // The palm's estimate comes from one of the five finger filters; data-dependency order runs
+  // this component after all of them in the tick.
+  SetInputTrigger(*estimates_[0]);
+}
+
+Status JointAngles::CheckParameters() const {
+  for (std::size_t id = 0; id < kSensorCount; ++id) {
+    if (!Mounting(*mountings_[id])) {
+      return Status::InvalidArgument("mounting_" + std::string(kSensorNames[id]) +
+                                     ": not a unit quaternion (w, x, y, z)");
+    }
+  }
+  return Status::Ok();
+}
+
+Status JointAngles::Configure(const ConfigureContext&) {
+  PLEXUS_RETURN_IF_ERROR(CheckParameters());
+  for (std::size_t id = 0; id < kSensorCount; ++id) {
+    calibration_.sensor_to_segment[id] = *Mounting(*mountings_[id]);
+  }
+  for (std::size_t dof = 0; dof < kDofCount; ++dof) {
+    calibration_.zero_angle_rad[dof] = zero_angles_rad_[dof];
+  }
+  return Status::Ok();
+}
+
+Status JointAngles::Activate() {
+  unmatched_stamps_ = 0;
+  invalid_estimates_ = 0;
+  return Status::Ok();
+}
+
+StepResult JointAngles::Step(const StepContext&) {
+  for (const Input<msg::OrientationEstimate>* estimate : estimates_) {
+    if (!estimate->HasValue()) return StepResult::kOk;
+  }
+  const std::uint64_t stamp_ns = estimates_[0]->Latest().header().stamp_ns();
+  std::array<Eigen::Quaterniond, kSensorCount> q_earth_sensor;
+  for (std::size_t id = 0; id < kSensorCount; ++id) {
+    const msg::OrientationEstimate& estimate = estimates_[id]->Latest();
+    if (estimate.header().stamp_ns() != stamp_ns) {
+      ++unmatched_stamps_;
+      return StepResult::kOk;
+    }
+    const std::optional<Eigen::Quaterniond> q =
+        orientation::UnitOrNothing(orientation::FromMessage(estimate.orientation()));
+    if (!q) {
+      if (invalid_estimates_++ == 0) {
+        log().Warn("estimate_%s: not a unit quaternion, no angles (later ones are counted)",
+                   std::string(kSensorNames[id]).c_str());
+      }
+      return StepResult::kOk;
+    }
+    q_earth_sensor[id] = *q;
+  }
+  const std::array<double, kDofCount> angles = JointAnglesFrom(q_earth_sensor, calibration_);
+  msg::HandJointAngles message;
+  message.header().stamp_ns(stamp_ns);
+  for (std::size_t dof = 0; dof < kDofCount; ++dof) message.rad()[dof] = angles[dof];
+  joint_angles_.Write(message);
+  return StepResult::kOk;
+}
+
+}  // namespace plexus::hand

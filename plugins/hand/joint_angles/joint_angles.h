@@ -1,0 +1,50 @@
+// File: hand/joint_angles/joint_angles.h
+//
+// hand/JointAngles: the eleven sensors' orientation estimates in (orientation/FingerMekf's, or
+// any estimator's), the twelve joint angles out as one HandJointAngles (hand_joint_angles.h),
+// NaN for the upper thumb phalanx, which has no sensor. The mounting of each board on its
+// segment and each DOF's zero-pose angle are parameters. README.md lists them and why.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "hand/joint_angles/hand_joint_angles.h"
+#include "plexus/component.h"
+#include "plexus/msg/hand.h"
+#include "plexus/msg/orientation.h"
+
+namespace plexus::hand {
+
+class JointAngles final : public Component {
+ public:
+  JointAngles();
+
+  Status CheckParameters() const override;
+  Status Configure(const ConfigureContext& context) override;
+  Status Activate() override;
+  StepResult Step(const StepContext& context) override;
+
+  const Input<msg::OrientationEstimate>& estimate(std::size_t sensor) const {
+    return *estimates_[sensor];
+  }
+  const Output<msg::HandJointAngles>& joint_angles() const { return joint_angles_; }
+
+  // Since activation: steps whose eleven newest estimates did not share a stamp, and steps with
+  // an estimate that was not a unit quaternion; neither gives angles.
+  std::uint64_t unmatched_stamps() const { return unmatched_stamps_; }
+  std::uint64_t invalid_estimates() const { return invalid_estimates_; }
+
+ private:
+  std::array<const std::vector<double>*, kSensorCount> mountings_{};
+  const std::vector<double>& zero_angles_rad_;
+  std::array<Input<msg::OrientationEstimate>*, kSensorCount> estimates_{};
+  Output<msg::HandJointAngles>& joint_angles_;
+
+  JointAngleCalibration calibration_;
+  std::uint64_t unmatched_stamps_ = 0;
+  std::uint64_t invalid_estimates_ = 0;
+};
+
+}  // namespace plexus::hand

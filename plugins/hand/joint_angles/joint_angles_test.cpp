@@ -1,0 +1,105 @@
+#include "hand/joint_angles/joint_angles.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+
+#include "orientation/estimator_component/message_conversion.h"
+#include "plexus/testing/component_harness.h"
+#include "std/common/test_util.h"
+
+namespace plexus::hand {
+namespace {
+
+using testing::ComponentHarness;
+
+constexpr TimeNs kPeriod = 10'000'000;
+
+msg::OrientationEstimate EstimateAt(const Eigen::Quaterniond& q, TimeNs stamp_ns) {
+  return orientation::MakeEstimate(static_cast<std::uint64_t>(stamp_ns), q, std::nullopt);
+}
+
+// The eleven sensors with the index swivelled by `swivel` and its upper phalanx bent by `bend`,
+// every other sensor at the palm's (identity) orientation.
+void FeedPose(ComponentHarness& harness, double swivel, double bend, TimeNs stamp_ns) {
+  auto& component = harness.component<JointAngles>();
+  const Eigen::Quaterniond index(Eigen::AngleAxisd(swivel, Eigen::Vector3d::UnitZ()));
+  for (std::size_t id = 0; id < kSensorCount; ++id) {
+    Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+    if (kSensorNames[id] == "index_lower") q = index;
+    if (kSensorNames[id] == "index_upper") {
+      q = index * Eigen::AngleAxisd(bend, Eigen::Vector3d::UnitY());
+    }
+    harness.Feed(component.estimate(id), EstimateAt(q, stamp_ns));
+  }
+}
+
+TEST(JointAngles, WritesTheTwelveAnglesOfTheEstimates) {
+  ComponentHarness harness(std::make_unique<JointAngles>());
+  // A zero pose with the little finger's upper joint at 0.1 rad: subtracted.
+  ASSERT_TRUE(harness.Set("zero_angles_rad", "[0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0.1]").ok());
+  ASSERT_TRUE(harness.Start().ok());
+  FeedPose(harness, 0.3, 0.9, kPeriod);
+  ASSERT_EQ(harness.Step(kPeriod), StepResult::kOk);
+  const msg::HandJointAngles& angles =
+      harness.Latest(harness.component<JointAngles>().joint_angles());
+  EXPECT_EQ(angles.header().stamp_ns(), static_cast<std::uint64_t>(kPeriod));
+  EXPECT_NEAR(angles.rad()[3], 0.3, 1e-12);    // index_swivel
+  EXPECT_NEAR(angles.rad()[4], 0.0, 1e-12);    // index_lower
+  EXPECT_NEAR(angles.rad()[5], 0.9, 1e-12);    // index_upper
+  EXPECT_NEAR(angles.rad()[11], -0.1, 1e-12);  // little_upper, minus its zero
+  EXPECT_TRUE(std::isnan(angles.rad()[2]));    // thumb_upper: no sensor
+}
+
+TEST(JointAngles, TheMountingTurnsASensorIntoItsSegment) {
+  ComponentHarness harness(std::make_unique<JointAngles>());
+  // The index's upper board turned 90 deg about z on its phalanx: its estimate is turned so,
+  // and the mounting undoes it.
+  ASSERT_TRUE(
+      harness.Set("mounting_index_upper", "[0.7071067811865476, 0, 0, 0.7071067811865476]").ok());
+  ASSERT_TRUE(harness.Start().ok());
+  auto& component = harness.component<JointAngles>();
+  for (std::size_t id = 0; id < kSensorCount; ++id) {
+    Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+    if (kSensorNames[id] == "index_upper") {
+      q = Eigen::AngleAxisd(0.7, Eigen::Vector3d::UnitY()) *
+          Eigen::AngleAxisd(-std::numbers::pi / 2, Eigen::Vector3d::UnitZ());
+    }
+    harness.Feed(component.estimate(id), EstimateAt(q, kPeriod));
+  }
+  ASSERT_EQ(harness.Step(kPeriod), StepResult::kOk);
+  EXPECT_NEAR(harness.Latest(component.joint_angles()).rad()[5], 0.7, 1e-12);
+}
+
+TEST(JointAngles, EstimatesOfDifferentStampsGiveNoAngles) {
+  ComponentHarness harness(std::make_unique<JointAngles>());
+  ASSERT_TRUE(harness.Start().ok());
+  auto& component = harness.component<JointAngles>();
+  FeedPose(harness, 0.0, 0.0, kPeriod);
+  harness.Feed(component.estimate(7), EstimateAt(Eigen::Quaterniond::Identity(), 2 * kPeriod));
+  ASSERT_EQ(harness.Step(2 * kPeriod), StepResult::kOk);
+  EXPECT_EQ(harness.Written(component.joint_angles()), 0u);
+  EXPECT_EQ(component.unmatched_stamps(), 1u);
+}
+
+TEST(JointAngles, RefusesAMountingThatIsNoRotation) {
+  ComponentHarness harness(std::make_unique<JointAngles>());
+  ASSERT_TRUE(harness.Set("mounting_ring_lower", "[0, 0, 0, 0]").ok());
+  const Status status = harness.Start();
+  EXPECT_FALSE(status.ok());
+  EXPECT_NE(status.message().find("mounting_ring_lower"), std::string::npos) << status.message();
+}
+
+TEST(JointAngles, StepsWithoutAllocating) {
+  ComponentHarness harness(std::make_unique<JointAngles>());
+  ASSERT_TRUE(harness.Start().ok());
+  EXPECT_EQ(std_blocks::test::AllocationsInSteps(
+                harness, 100, kPeriod, kPeriod,
+                [&](int k) { FeedPose(harness, 0.01 * k, 0.02 * k, (k + 1) * kPeriod); }),
+            0u);
+  EXPECT_EQ(harness.Written(harness.component<JointAngles>().joint_angles()), 100u);
+}
+
+}  // namespace
+}  // namespace plexus::hand
