@@ -55,6 +55,29 @@ FingerMekfComponent::FingerMekfComponent()
            .max = 3,
            .doc = "(1) least calibration status (0..3) a measurement may have; unknown (255) "
                   "passes"})),
+      max_field_norm_deviation_(DeclareReal(
+          "max_field_norm_deviation",
+          {.default_value = 0.10,
+           .min = 0.0,
+           .allow_infinite = true,
+           .doc = "(2) largest relative deviation of the field's norm from its initial one; inf "
+                  "turns the check off"})),
+      max_field_dip_deviation_rad_(DeclareReal(
+          "max_field_dip_deviation_rad",
+          {.default_value = 10.0 * std::numbers::pi / 180.0,
+           .min = 0.0,
+           .allow_infinite = true,
+           .unit = "rad",
+           .doc = "(2) largest deviation of the field's dip from its initial one; inf turns the "
+                  "check off"})),
+      max_gyr_jump_rad_s_(DeclareReal(
+          "max_gyr_jump_rad_s",
+          {.default_value = 5.0,
+           .min = 0.0,
+           .allow_infinite = true,
+           .unit = "rad/s",
+           .doc = "(3) a larger change of the rate from one sample to the next is a spike; inf "
+                  "turns the check off"})),
       max_rate_for_acc_rad_s_(DeclareReal(
           "max_rate_for_acc_rad_s",
           {.default_value = 1.0,
@@ -120,6 +143,9 @@ Status FingerMekfComponent::Configure(const ConfigureContext&) {
       .magnetometer_heading_only = magnetometer_heading_only_,
       .initialization_samples = static_cast<int>(initialization_samples_)};
   mekf.plausibility.min_calibration = static_cast<std::uint8_t>(min_calibration_);
+  mekf.plausibility.max_field_norm_deviation = max_field_norm_deviation_;
+  mekf.plausibility.max_field_dip_deviation_rad = max_field_dip_deviation_rad_;
+  mekf.plausibility.max_gyr_jump_rad_s = max_gyr_jump_rad_s_;
   mekf.plausibility.max_rate_for_acc_rad_s = max_rate_for_acc_rad_s_;
   mekf.plausibility.max_acc_norm_deviation_m_s2 = max_acc_norm_deviation_m_s2_;
   finger_.emplace(FingerMekfOptions{

@@ -55,6 +55,9 @@ class FingerMekfComponent final : public Component {
   const bool& magnetometer_heading_only_;
   const std::int64_t& initialization_samples_;
   const std::int64_t& min_calibration_;
+  const double& max_field_norm_deviation_;
+  const double& max_field_dip_deviation_rad_;
+  const double& max_gyr_jump_rad_s_;
   const double& max_rate_for_acc_rad_s_;
   const double& max_acc_norm_deviation_m_s2_;
   const double& max_neighbour_acc_norm_difference_m_s2_;
