@@ -175,6 +175,55 @@ TEST(Mekf, AConstantRotationIntegratesExactly) {
       mekf.OrientationCovariance().isApprox((p0 + growth) * Eigen::Matrix3d::Identity(), 1e-12));
 }
 
+TEST(Mekf, UpdateIsJudgeThenUpdateJudged) {
+  // The two halves give exactly what Update gives, verdicts and counts included, on samples that
+  // turn, spike and accelerate.
+  Mekf whole, halves;
+  whole.Initialize(SampleAt(kTilted, 0));
+  halves.Initialize(SampleAt(kTilted, 0));
+  for (int step = 1; step <= 200; ++step) {
+    ImuSample sample = SampleAt(kTilted, step, Eigen::Vector3d(0.2, -0.1, 0.3));
+    if (step % 50 == 0) sample.gyr_rad_s.x() += 8.0;  // (3) a spike
+    if (step % 30 == 0) sample.acc_m_s2 *= 1.2;       // (4) an acceleration
+    whole.Update(sample, kDt);
+    halves.UpdateJudged(sample, kDt, halves.Judge(sample), std::nullopt);
+    ASSERT_EQ(whole.Orientation().coeffs(), halves.Orientation().coeffs()) << step;
+  }
+  EXPECT_EQ(whole.Diagnostics().counts, halves.Diagnostics().counts);
+  EXPECT_GT(whole.Diagnostics().Count(Sensor::kGyroscope, Verdict::kSpike), 0u);
+  EXPECT_GT(whole.Diagnostics().Count(Sensor::kAccelerometer, Verdict::kAccelerationNorm), 0u);
+}
+
+TEST(Mekf, ARejectedGyroscopeIntegratesASubstituteWithItsNoise) {
+  const Eigen::Vector3d rate(0.3, -0.5, 0.8);
+  MekfOptions options;
+  Mekf mekf(options);
+  mekf.Initialize(SampleAt(kTilted));
+  ImuSample uncalibrated;
+  uncalibrated.gyr_rad_s = Eigen::Vector3d(9.0, 9.0, 9.0);  // refused for its status alone
+  uncalibrated.calibration.gyroscope = 0;
+  uncalibrated.acc_m_s2.setConstant(NAN);  // nothing to correct with
+  const int steps = 100;
+  for (int step = 0; step < steps; ++step) {
+    const SampleVerdicts verdicts = mekf.Judge(uncalibrated);
+    ASSERT_EQ(verdicts.gyroscope, Verdict::kUncalibrated);
+    mekf.UpdateJudged(uncalibrated, kDt, verdicts,
+                      RateSubstitute{.rate_rad_s = rate, .std_rad_s = 0.4});
+  }
+  // The substitute's rate, not the refused one, and its variance, not rejected_gyr_std_rad_s'.
+  const Eigen::Quaterniond expected = kTilted * QuaternionFromRotationVector(steps * kDt * rate);
+  EXPECT_LT(AngleBetween(mekf.Orientation(), expected), 1e-12);
+  const double p0 = options.initial_std_rad * options.initial_std_rad;
+  EXPECT_TRUE(mekf.OrientationCovariance().isApprox(
+      (p0 + steps * kDt * kDt * 0.4 * 0.4) * Eigen::Matrix3d::Identity(), 1e-12));
+  EXPECT_TRUE(mekf.Diagnostics().rate_substituted);
+  EXPECT_EQ(mekf.Diagnostics().substituted_rates, static_cast<std::uint64_t>(steps));
+  // Without one, the paper's zero rate.
+  mekf.Update(uncalibrated, kDt);
+  EXPECT_FALSE(mekf.Diagnostics().rate_substituted);
+  EXPECT_LT(AngleBetween(mekf.Orientation(), expected), 1e-12);
+}
+
 TEST(Mekf, AnisotropicGyroscopeNoiseEntersTheEarthFrameThroughTheOrientation) {
   MekfOptions options;
   options.gyr_noise_rad_s = Eigen::Vector3d(0.5, 0.0, 0.0);  // noise about sensor x only
