@@ -43,8 +43,9 @@ JointAngles::JointAngles()
                                     " sensor's orientation, sensor to earth; "
                                     "the eleven newest of one stamp give the angles"});
   }
-  // The palm's estimate comes from one of the five finger filters; data-dependency order runs
-  // this component after all of them in the tick.
+  // The palm's estimate comes from one of the five finger filters; in one graph the
+  // data-dependency order runs this component after all of them in the tick, and over DDS
+  // estimates that come after the palm's are paired at its next one.
   SetInputTrigger(*estimates_[0]);
 }
 
@@ -70,40 +71,39 @@ Status JointAngles::Configure(const ConfigureContext&) {
 }
 
 Status JointAngles::Activate() {
-  unmatched_stamps_ = 0;
+  matcher_.Clear();
   invalid_estimates_ = 0;
   return Status::Ok();
 }
 
 StepResult JointAngles::Step(const StepContext&) {
-  for (const Input<msg::OrientationEstimate>* estimate : estimates_) {
-    if (!estimate->HasValue()) return StepResult::kOk;
+  for (std::size_t id = 0; id < kSensorCount; ++id) {
+    estimates_[id]->ForEachNew(
+        [this, id](const msg::OrientationEstimate& estimate) { matcher_.Push(id, estimate); });
   }
-  const std::uint64_t stamp_ns = estimates_[0]->Latest().header().stamp_ns();
+  while (matcher_.Pop(matched_)) Process(matched_);
+  return StepResult::kOk;
+}
+
+void JointAngles::Process(const std::array<msg::OrientationEstimate, kSensorCount>& estimates) {
   std::array<Eigen::Quaterniond, kSensorCount> q_earth_sensor;
   for (std::size_t id = 0; id < kSensorCount; ++id) {
-    const msg::OrientationEstimate& estimate = estimates_[id]->Latest();
-    if (estimate.header().stamp_ns() != stamp_ns) {
-      ++unmatched_stamps_;
-      return StepResult::kOk;
-    }
     const std::optional<Eigen::Quaterniond> q =
-        orientation::UnitOrNothing(orientation::FromMessage(estimate.orientation()));
+        orientation::UnitOrNothing(orientation::FromMessage(estimates[id].orientation()));
     if (!q) {
       if (invalid_estimates_++ == 0) {
-        log().Warn("estimate_%s: not a unit quaternion, no angles (later ones are counted)",
-                   std::string(kSensorNames[id]).c_str());
+        log().Warn("estimate_%.*s: not a unit quaternion, no angles (later ones are counted)",
+                   static_cast<int>(kSensorNames[id].size()), kSensorNames[id].data());
       }
-      return StepResult::kOk;
+      return;
     }
     q_earth_sensor[id] = *q;
   }
   const std::array<double, kDofCount> angles = JointAnglesFrom(q_earth_sensor, calibration_);
   msg::HandJointAngles message;
-  message.header().stamp_ns(stamp_ns);
+  message.header().stamp_ns(estimates[0].header().stamp_ns());
   for (std::size_t dof = 0; dof < kDofCount; ++dof) message.rad()[dof] = angles[dof];
   joint_angles_.Write(message);
-  return StepResult::kOk;
 }
 
 }  // namespace plexus::hand

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "hand/joint_angles/hand_joint_angles.h"
+#include "orientation/estimator_component/stamp_matcher.h"
 #include "plexus/component.h"
 #include "plexus/msg/hand.h"
 #include "plexus/msg/orientation.h"
@@ -31,19 +32,22 @@ class JointAngles final : public Component {
   }
   const Output<msg::HandJointAngles>& joint_angles() const { return joint_angles_; }
 
-  // Since activation: steps whose eleven newest estimates did not share a stamp, and steps with
-  // an estimate that was not a unit quaternion; neither gives angles.
-  std::uint64_t unmatched_stamps() const { return unmatched_stamps_; }
+  // Since activation: estimates that found no partners of their stamp (stamp_matcher.h), and
+  // stamps with an estimate that was not a unit quaternion; neither gives angles.
+  std::uint64_t unmatched_estimates() const { return matcher_.dropped(); }
   std::uint64_t invalid_estimates() const { return invalid_estimates_; }
 
  private:
+  void Process(const std::array<msg::OrientationEstimate, kSensorCount>& estimates);
+
   std::array<const std::vector<double>*, kSensorCount> mountings_{};
   const std::vector<double>& zero_angles_rad_;
   std::array<Input<msg::OrientationEstimate>*, kSensorCount> estimates_{};
   Output<msg::HandJointAngles>& joint_angles_;
 
   JointAngleCalibration calibration_;
-  std::uint64_t unmatched_stamps_ = 0;
+  orientation::StampMatcher<msg::OrientationEstimate, kSensorCount> matcher_;
+  std::array<msg::OrientationEstimate, kSensorCount> matched_{};
   std::uint64_t invalid_estimates_ = 0;
 };
 

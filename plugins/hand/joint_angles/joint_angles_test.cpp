@@ -72,15 +72,25 @@ TEST(JointAngles, TheMountingTurnsASensorIntoItsSegment) {
   EXPECT_NEAR(harness.Latest(component.joint_angles()).rad()[5], 0.7, 1e-12);
 }
 
-TEST(JointAngles, EstimatesOfDifferentStampsGiveNoAngles) {
+TEST(JointAngles, AnglesComeOnlyFromElevenEstimatesOfOneStamp) {
   ComponentHarness harness(std::make_unique<JointAngles>());
   ASSERT_TRUE(harness.Start().ok());
   auto& component = harness.component<JointAngles>();
-  FeedPose(harness, 0.0, 0.0, kPeriod);
+  // Ten of the first stamp, then the ring's lower phalanx's of the second: nothing complete.
+  for (std::size_t id = 0; id < kSensorCount; ++id) {
+    if (id == 7) continue;
+    harness.Feed(component.estimate(id), EstimateAt(Eigen::Quaterniond::Identity(), kPeriod));
+  }
   harness.Feed(component.estimate(7), EstimateAt(Eigen::Quaterniond::Identity(), 2 * kPeriod));
   ASSERT_EQ(harness.Step(2 * kPeriod), StepResult::kOk);
   EXPECT_EQ(harness.Written(component.joint_angles()), 0u);
-  EXPECT_EQ(component.unmatched_stamps(), 1u);
+  // The second stamp complete: its angles; the ten of the first can pair with nothing now.
+  FeedPose(harness, 0.2, 0.0, 2 * kPeriod);
+  ASSERT_EQ(harness.Step(2 * kPeriod), StepResult::kOk);
+  ASSERT_EQ(harness.Written(component.joint_angles()), 1u);
+  EXPECT_EQ(harness.Latest(component.joint_angles()).header().stamp_ns(),
+            static_cast<std::uint64_t>(2 * kPeriod));
+  EXPECT_EQ(component.unmatched_estimates(), 10u);
 }
 
 TEST(JointAngles, RefusesAMountingThatIsNoRotation) {

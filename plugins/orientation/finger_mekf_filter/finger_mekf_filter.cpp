@@ -130,7 +130,8 @@ FingerMekfComponent::FingerMekfComponent()
         "diagnostics_" + name, {.doc = "which of its sensors the update used and why any was "
                                        "refused (criteria 1-4), stamped as the estimate"});
   }
-  // The upper phalanx's sample is the last of a finger a hub or the simulated hand writes.
+  // The upper phalanx's sample is the last of a finger a hub or the simulated hand writes; others
+  // that come after it (over DDS) are paired at the next one.
   SetInputTrigger(*imu_[static_cast<std::size_t>(Segment::kUpper)]);
 }
 
@@ -158,7 +159,7 @@ Status FingerMekfComponent::Configure(const ConfigureContext&) {
 
 Status FingerMekfComponent::Activate() {
   started_ = false;
-  unmatched_stamps_ = 0;
+  matcher_.Clear();
   discontinuities_ = 0;
   return Status::Ok();
 }
@@ -174,19 +175,18 @@ bool FingerMekfComponent::Start(const FingerSamples& samples) {
 }
 
 StepResult FingerMekfComponent::Step(const StepContext&) {
-  for (const Input<msg::ImuSample>* imu : imu_) {
-    if (!imu->HasValue()) return StepResult::kOk;
+  for (std::size_t s = 0; s < kSegmentCount; ++s) {
+    imu_[s]->ForEachNew([this, s](const msg::ImuSample& sample) { matcher_.Push(s, sample); });
   }
-  const std::uint64_t stamp_ns = imu_[0]->Latest().header().stamp_ns();
-  for (const Input<msg::ImuSample>* imu : imu_) {
-    if (imu->Latest().header().stamp_ns() != stamp_ns) {
-      ++unmatched_stamps_;
-      return StepResult::kOk;
-    }
-  }
-  if (started_ && stamp_ns == previous_stamp_ns_) return StepResult::kOk;
+  while (matcher_.Pop(matched_)) Process(matched_);
+  return StepResult::kOk;
+}
+
+void FingerMekfComponent::Process(const std::array<msg::ImuSample, kSegmentCount>& messages) {
+  const std::uint64_t stamp_ns = messages[0].header().stamp_ns();
+  if (started_ && stamp_ns == previous_stamp_ns_) return;
   FingerSamples samples;
-  for (std::size_t s = 0; s < kSegmentCount; ++s) samples[s] = FromMessage(imu_[s]->Latest());
+  for (std::size_t s = 0; s < kSegmentCount; ++s) samples[s] = FromMessage(messages[s]);
   if (started_ && (stamp_ns < previous_stamp_ns_ || stamp_ns - previous_stamp_ns_ > max_gap_ns_)) {
     ++discontinuities_;
     started_ = false;
@@ -196,10 +196,9 @@ StepResult FingerMekfComponent::Step(const StepContext&) {
   } else {
     finger_->Update(samples, NsToSeconds(static_cast<TimeNs>(stamp_ns - previous_stamp_ns_)));
   }
-  if (!started_) return StepResult::kOk;
+  if (!started_) return;
   previous_stamp_ns_ = stamp_ns;
   Publish(stamp_ns);
-  return StepResult::kOk;
 }
 
 void FingerMekfComponent::Publish(std::uint64_t stamp_ns) {

@@ -3,7 +3,8 @@
 // orientation/FingerMekf: one finger of the hand paper (finger_mekf/finger_mekf.h): the palm's,
 // the lower phalanx's and the upper phalanx's IMU samples in, each segment's orientation and
 // plausibility diagnostics out, and what the checks across the two phalanges decided. The three
-// samples of an update are those with one stamp (a hub reads a finger's sensors together).
+// samples of an update are those with one stamp (a hub reads a finger's sensors together),
+// paired by stamp_matcher.h whatever order and ticks they come in.
 // README.md ("FingerMekf") lists its parameters and the choices.
 #pragma once
 
@@ -13,6 +14,7 @@
 #include <optional>
 #include <vector>
 
+#include "orientation/estimator_component/stamp_matcher.h"
 #include "orientation/finger_mekf/finger_mekf.h"
 #include "plexus/component.h"
 #include "plexus/msg/hand.h"
@@ -39,13 +41,14 @@ class FingerMekfComponent final : public Component {
   }
   const Output<msg::FingerChecks>& checks() const { return checks_; }
 
-  // Since activation: steps whose three newest samples did not share a stamp, and
+  // Since activation: samples that found no partners of their stamp (stamp_matcher.h), and
   // discontinuities (a stamp that went back or a gap over max_gap_s: the filter starts over).
-  std::uint64_t unmatched_stamps() const { return unmatched_stamps_; }
+  std::uint64_t unmatched_samples() const { return matcher_.dropped(); }
   std::uint64_t discontinuities() const { return discontinuities_; }
 
  private:
   bool Start(const FingerSamples& samples);
+  void Process(const std::array<msg::ImuSample, kSegmentCount>& messages);
   void Publish(std::uint64_t stamp_ns);
 
   const std::vector<double>& gyr_noise_rad_s_;
@@ -68,12 +71,13 @@ class FingerMekfComponent final : public Component {
   std::array<Output<msg::OrientationDiagnostics>*, kSegmentCount> diagnostics_{};
   Output<msg::FingerChecks>& checks_;
 
+  StampMatcher<msg::ImuSample, kSegmentCount> matcher_;
+  std::array<msg::ImuSample, kSegmentCount> matched_{};
   std::optional<FingerMekf> finger_;
   std::uint64_t max_gap_ns_ = 0;
   bool started_ = false;
   std::uint64_t previous_stamp_ns_ = 0;
   std::array<std::uint64_t, kSegmentCount> zero_rates_{};
-  std::uint64_t unmatched_stamps_ = 0;
   std::uint64_t discontinuities_ = 0;
 };
 

@@ -87,14 +87,34 @@ TEST_F(FingerMekfComponentTest, PublishesWhatTheFilterGivesAndTheChecksCounts) {
             50u);
 }
 
-TEST_F(FingerMekfComponentTest, WaitsForThreeSamplesOfOneStamp) {
+TEST_F(FingerMekfComponentTest, PairsTheSamplesOfOneStampWheneverTheyCome) {
   ASSERT_TRUE(harness_.Start().ok());
-  harness_.Feed(component().imu(Segment::kPalm), samples_[0][0]);
-  harness_.Feed(component().imu(Segment::kLower), samples_[1][0]);
-  harness_.Feed(component().imu(Segment::kUpper), samples_[2][1]);  // one period later
+  const FingerMekfComponent& finger = component();
+  // The upper phalanx's first sample comes alone; the others' first ones with its second.
+  harness_.Feed(finger.imu(Segment::kUpper), samples_[2][0]);
+  ASSERT_EQ(harness_.Step(StampOf(0)), StepResult::kOk);
+  EXPECT_EQ(harness_.Written(finger.estimate(Segment::kUpper)), 0u);
+  harness_.Feed(finger.imu(Segment::kPalm), samples_[0][0]);
+  harness_.Feed(finger.imu(Segment::kLower), samples_[1][0]);
+  harness_.Feed(finger.imu(Segment::kUpper), samples_[2][1]);
   ASSERT_EQ(harness_.Step(StampOf(1)), StepResult::kOk);
-  EXPECT_EQ(harness_.Written(component().estimate(Segment::kUpper)), 0u);
-  EXPECT_EQ(component().unmatched_stamps(), 1u);
+  ASSERT_EQ(harness_.Written(finger.estimate(Segment::kUpper)), 1u);
+  EXPECT_EQ(harness_.Latest(finger.estimate(Segment::kUpper)).header().stamp_ns(),
+            samples_[0][0].header().stamp_ns());
+  // The palm's and the lower's second ones complete the second stamp; a palm sample whose stamp
+  // no other input gives is dropped once a later one is complete.
+  harness_.Feed(finger.imu(Segment::kPalm), samples_[0][1]);
+  harness_.Feed(finger.imu(Segment::kLower), samples_[1][1]);
+  ASSERT_EQ(harness_.Step(StampOf(1)), StepResult::kOk);
+  EXPECT_EQ(harness_.Written(finger.estimate(Segment::kUpper)), 2u);
+  harness_.Feed(finger.imu(Segment::kPalm), samples_[0][2]);
+  ASSERT_EQ(harness_.Step(StampOf(2)), StepResult::kOk);
+  harness_.Feed(finger.imu(Segment::kPalm), samples_[0][3]);
+  harness_.Feed(finger.imu(Segment::kLower), samples_[1][3]);
+  harness_.Feed(finger.imu(Segment::kUpper), samples_[2][3]);
+  ASSERT_EQ(harness_.Step(StampOf(3)), StepResult::kOk);
+  EXPECT_EQ(harness_.Written(finger.estimate(Segment::kUpper)), 3u);
+  EXPECT_EQ(finger.unmatched_samples(), 1u);
 }
 
 TEST_F(FingerMekfComponentTest, StepsWithoutAllocating) {

@@ -1,0 +1,82 @@
+#include "orientation/estimator_component/stamp_matcher.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+
+#include "plexus/msg/orientation.h"
+#include "plexus/testing/allocation_counter.h"
+
+namespace plexus::orientation {
+namespace {
+
+msg::ImuSample At(std::uint64_t stamp_ns, double rate = 0.0) {
+  msg::ImuSample sample;
+  sample.header().stamp_ns(stamp_ns);
+  sample.angular_velocity().x(rate);
+  return sample;
+}
+
+using Matcher = StampMatcher<msg::ImuSample, 3, 4>;
+
+TEST(StampMatcher, PairsSamplesOfOneStampInWhateverOrderTheyCome) {
+  Matcher matcher;
+  std::array<msg::ImuSample, 3> matched;
+  matcher.Push(2, At(10, 2.0));
+  EXPECT_FALSE(matcher.Pop(matched));
+  matcher.Push(0, At(10, 0.5));
+  matcher.Push(2, At(20, 2.5));
+  EXPECT_FALSE(matcher.Pop(matched));
+  matcher.Push(1, At(10, 1.0));
+  ASSERT_TRUE(matcher.Pop(matched));
+  EXPECT_EQ(matched[0].angular_velocity().x(), 0.5);
+  EXPECT_EQ(matched[1].angular_velocity().x(), 1.0);
+  EXPECT_EQ(matched[2].angular_velocity().x(), 2.0);
+  EXPECT_FALSE(matcher.Pop(matched));  // 20 waits for inputs 0 and 1
+  matcher.Push(0, At(20));
+  matcher.Push(1, At(20));
+  ASSERT_TRUE(matcher.Pop(matched));
+  EXPECT_EQ(matched[2].angular_velocity().x(), 2.5);
+  EXPECT_EQ(matcher.dropped(), 0u);
+}
+
+TEST(StampMatcher, OlderSamplesGoOnceALaterStampIsComplete) {
+  Matcher matcher;
+  std::array<msg::ImuSample, 3> matched;
+  matcher.Push(0, At(10));  // never completed: inputs 1 and 2 lost theirs
+  matcher.Push(0, At(20));
+  matcher.Push(1, At(20));
+  matcher.Push(2, At(20));
+  ASSERT_TRUE(matcher.Pop(matched));
+  EXPECT_EQ(matched[1].header().stamp_ns(), 20u);
+  EXPECT_EQ(matcher.dropped(), 1u);
+  EXPECT_FALSE(matcher.Pop(matched));
+}
+
+TEST(StampMatcher, AFullHistoryDropsItsOldest) {
+  Matcher matcher;
+  std::array<msg::ImuSample, 3> matched;
+  for (std::uint64_t k = 1; k <= 5; ++k) matcher.Push(0, At(10 * k));  // 10 pushed out
+  matcher.Push(1, At(10));
+  matcher.Push(2, At(10));
+  EXPECT_FALSE(matcher.Pop(matched));
+  EXPECT_EQ(matcher.dropped(), 1u);
+  matcher.Clear();
+  EXPECT_EQ(matcher.dropped(), 0u);
+  matcher.Push(1, At(10));
+  EXPECT_FALSE(matcher.Pop(matched));  // cleared: input 0 holds nothing
+}
+
+TEST(StampMatcher, AllocatesNothing) {
+  Matcher matcher;
+  std::array<msg::ImuSample, 3> matched;
+  const plexus::testing::AllocationScope scope;
+  for (std::uint64_t k = 1; k <= 100; ++k) {
+    for (std::size_t input = 0; input < 3; ++input) matcher.Push(input, At(k));
+    ASSERT_TRUE(matcher.Pop(matched));
+  }
+  EXPECT_EQ(scope.allocations(), 0u);
+}
+
+}  // namespace
+}  // namespace plexus::orientation
