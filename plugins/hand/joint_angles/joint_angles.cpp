@@ -24,10 +24,18 @@ JointAngles::JointAngles()
            .unit = "rad",
            .doc = "each DOF's angle (layout order) in the hand's zero pose, subtracted; for the "
                   "simulated hand 1.0471975511965976 (60 deg) on thumb_swivel, 0 elsewhere"})),
+      max_stamp_skew_s_(DeclareReal(
+          "max_stamp_skew_s",
+          {.default_value = 0.005,
+           .min = 0.0,
+           .unit = "s",
+           .doc = "estimates whose stamps are at most this far from the palm's give one set of "
+                  "angles (a hub stamps each sensor with its own read time); 0.005: half the "
+                  "period at 100 Hz"})),
       joint_angles_(DeclareOutput<msg::HandJointAngles>(
           "joint_angles",
           {.doc = "the twelve joint angles, rad, layout order, NaN for thumb_upper; stamped with "
-                  "the estimates' stamp"})) {
+                  "the palm estimate's stamp"})) {
   for (std::size_t id = 0; id < kSensorCount; ++id) {
     const std::string name(kSensorNames[id]);
     mountings_[id] = &DeclareRealArray(
@@ -67,6 +75,7 @@ Status JointAngles::Configure(const ConfigureContext&) {
   for (std::size_t dof = 0; dof < kDofCount; ++dof) {
     calibration_.zero_angle_rad[dof] = zero_angles_rad_[dof];
   }
+  matcher_.SetTolerance(static_cast<std::uint64_t>(SecondsToNs(max_stamp_skew_s_)));
   return Status::Ok();
 }
 

@@ -4,7 +4,9 @@
 // each per update (orientation/FingerMekf: a finger's three IMUs; hand/JointAngles: eleven
 // estimates). In one graph the inputs of a tick come together; over DDS each topic's sample may
 // arrive in a tick of its own and in any order, so each input's newest few samples are kept until
-// every input has one of the same stamp. Fixed storage: nothing allocates.
+// every input has one of the same instant: a stamp within a tolerance of input 0's (a hub reads
+// its sensors one after the other and stamps each with its own read time). Fixed storage:
+// nothing allocates.
 #pragma once
 
 #include <array>
@@ -16,6 +18,9 @@ namespace plexus::orientation {
 template <typename Message, std::size_t kInputs, std::size_t kHistory = 4>
 class StampMatcher {
  public:
+  // Samples pair when their stamps are at most this far from input 0's (0: equal stamps only).
+  void SetTolerance(std::uint64_t tolerance_ns) { tolerance_ns_ = tolerance_ns; }
+
   void Clear() {
     counts_ = {};
     dropped_ = 0;
@@ -32,9 +37,10 @@ class StampMatcher {
     kept[count++] = message;
   }
 
-  // The oldest stamp every input holds a sample of: those samples into `matched` (input order),
-  // true. Each input's samples older than it go (dropped): nothing can pair them any more once a
-  // later stamp is complete. False when no stamp is complete yet.
+  // The oldest of input 0's samples that every other input holds one near (the oldest such
+  // one): those samples into `matched` (input order), true. Each input's samples older than its
+  // match go (dropped): nothing can pair them any more once a later instant is complete. False
+  // when no instant is complete yet.
   bool Pop(std::array<Message, kInputs>& matched) {
     for (std::size_t k = 0; k < counts_[0]; ++k) {
       const std::uint64_t stamp = kept_[0][k].header().stamp_ns();
@@ -59,9 +65,11 @@ class StampMatcher {
   std::uint64_t dropped() const { return dropped_; }
 
  private:
+  // The oldest sample of `input` within the tolerance of `stamp`.
   bool Find(std::size_t input, std::uint64_t stamp, std::size_t& at) const {
     for (std::size_t k = 0; k < counts_[input]; ++k) {
-      if (kept_[input][k].header().stamp_ns() == stamp) {
+      const std::uint64_t other = kept_[input][k].header().stamp_ns();
+      if ((other > stamp ? other - stamp : stamp - other) <= tolerance_ns_) {
         at = k;
         return true;
       }
@@ -78,6 +86,7 @@ class StampMatcher {
   std::array<std::array<Message, kHistory>, kInputs> kept_{};
   std::array<std::size_t, kInputs> counts_{};
   std::uint64_t dropped_ = 0;
+  std::uint64_t tolerance_ns_ = 0;
 };
 
 }  // namespace plexus::orientation

@@ -67,6 +67,27 @@ TEST(StampMatcher, AFullHistoryDropsItsOldest) {
   EXPECT_FALSE(matcher.Pop(matched));  // cleared: input 0 holds nothing
 }
 
+TEST(StampMatcher, StampsWithinTheToleranceAreOneInstant) {
+  // A hub that reads its sensors 1 ms apart, every 10 ms; a tolerance of 5 ms.
+  Matcher matcher;
+  matcher.SetTolerance(5);
+  std::array<msg::ImuSample, 3> matched;
+  for (std::uint64_t frame = 0; frame < 2; ++frame) {
+    for (std::size_t input = 0; input < 3; ++input) matcher.Push(input, At(10 * frame + input));
+  }
+  ASSERT_TRUE(matcher.Pop(matched));
+  EXPECT_EQ(matched[0].header().stamp_ns(), 0u);
+  EXPECT_EQ(matched[2].header().stamp_ns(), 2u);
+  ASSERT_TRUE(matcher.Pop(matched));
+  EXPECT_EQ(matched[1].header().stamp_ns(), 11u);
+  EXPECT_EQ(matcher.dropped(), 0u);
+  // 6 from input 0's stamp is another instant.
+  matcher.Push(0, At(30));
+  matcher.Push(1, At(36));
+  matcher.Push(2, At(30));
+  EXPECT_FALSE(matcher.Pop(matched));
+}
+
 TEST(StampMatcher, AllocatesNothing) {
   Matcher matcher;
   std::array<msg::ImuSample, 3> matched;

@@ -114,9 +114,17 @@ FingerMekfComponent::FingerMekfComponent()
                         .unit = "s",
                         .doc = "longest interval between two updates' stamps that is integrated; "
                                "a longer one, or a stamp that goes back, starts the filter over"})),
+      max_stamp_skew_s_(DeclareReal(
+          "max_stamp_skew_s",
+          {.default_value = 0.005,
+           .min = 0.0,
+           .unit = "s",
+           .doc = "samples of the three inputs whose stamps are at most this far from the palm's "
+                  "make one update (a hub stamps each sensor with its own read time); 0.005: "
+                  "half the period at 100 Hz"})),
       checks_(DeclareOutput<msg::FingerChecks>(
           "checks", {.doc = "what criterion (5) and the gyroscope rule decided per segment, "
-                            "stamped as the estimates"})) {
+                            "stamped with the palm sample's stamp"})) {
   for (std::size_t s = 0; s < kSegmentCount; ++s) {
     const std::string name = kSegmentNames[s];
     imu_[s] = &DeclareInput<msg::ImuSample>(
@@ -125,7 +133,7 @@ FingerMekfComponent::FingerMekfComponent()
                                "takes the three inputs' samples of one stamp"});
     estimate_[s] = &DeclareOutput<msg::OrientationEstimate>(
         "estimate_" + name, {.doc = "its sensor-to-earth orientation, East-North-Up, with the "
-                                    "covariance, stamped with the samples' stamp"});
+                                    "covariance, stamped with its own sample's stamp"});
     diagnostics_[s] = &DeclareOutput<msg::OrientationDiagnostics>(
         "diagnostics_" + name, {.doc = "which of its sensors the update used and why any was "
                                        "refused (criteria 1-4), stamped as the estimate"});
@@ -154,6 +162,7 @@ Status FingerMekfComponent::Configure(const ConfigureContext&) {
       .max_neighbour_acc_norm_difference_m_s2 = max_neighbour_acc_norm_difference_m_s2_,
       .substituted_gyr_std_rad_s = substituted_gyr_std_rad_s_});
   max_gap_ns_ = static_cast<std::uint64_t>(SecondsToNs(max_gap_s_));
+  matcher_.SetTolerance(static_cast<std::uint64_t>(SecondsToNs(max_stamp_skew_s_)));
   return Status::Ok();
 }
 
@@ -183,6 +192,8 @@ StepResult FingerMekfComponent::Step(const StepContext&) {
 }
 
 void FingerMekfComponent::Process(const std::array<msg::ImuSample, kSegmentCount>& messages) {
+  // The palm's stamp times the update: each sensor's interval is its own only up to the hub's
+  // read jitter.
   const std::uint64_t stamp_ns = messages[0].header().stamp_ns();
   if (started_ && stamp_ns == previous_stamp_ns_) return;
   FingerSamples samples;
@@ -198,13 +209,15 @@ void FingerMekfComponent::Process(const std::array<msg::ImuSample, kSegmentCount
   }
   if (!started_) return;
   previous_stamp_ns_ = stamp_ns;
-  Publish(stamp_ns);
+  Publish(messages);
 }
 
-void FingerMekfComponent::Publish(std::uint64_t stamp_ns) {
+void FingerMekfComponent::Publish(const std::array<msg::ImuSample, kSegmentCount>& messages) {
   msg::FingerChecks checks;
-  checks.header().stamp_ns(stamp_ns);
+  checks.header().stamp_ns(messages[0].header().stamp_ns());
   for (std::size_t s = 0; s < kSegmentCount; ++s) {
+    // Each estimate carries the stamp of its own sample.
+    const std::uint64_t stamp_ns = messages[s].header().stamp_ns();
     const Mekf& filter = finger_->Filter(static_cast<Segment>(s));
     estimate_[s]->Write(
         MakeEstimate(stamp_ns, filter.Orientation(), filter.OrientationCovariance()));

@@ -49,7 +49,7 @@ class FingerMekfComponent final : public Component {
  private:
   bool Start(const FingerSamples& samples);
   void Process(const std::array<msg::ImuSample, kSegmentCount>& messages);
-  void Publish(std::uint64_t stamp_ns);
+  void Publish(const std::array<msg::ImuSample, kSegmentCount>& messages);
 
   const std::vector<double>& gyr_noise_rad_s_;
   const double& acc_noise_m_s2_;
@@ -66,6 +66,7 @@ class FingerMekfComponent final : public Component {
   const double& max_neighbour_acc_norm_difference_m_s2_;
   const double& substituted_gyr_std_rad_s_;
   const double& max_gap_s_;
+  const double& max_stamp_skew_s_;
   std::array<Input<msg::ImuSample>*, kSegmentCount> imu_{};
   std::array<Output<msg::OrientationEstimate>*, kSegmentCount> estimate_{};
   std::array<Output<msg::OrientationDiagnostics>*, kSegmentCount> diagnostics_{};

@@ -117,6 +117,37 @@ TEST_F(FingerMekfComponentTest, PairsTheSamplesOfOneStampWheneverTheyCome) {
   EXPECT_EQ(finger.unmatched_samples(), 1u);
 }
 
+TEST_F(FingerMekfComponentTest, SamplesReadAMillisecondApartAreOneUpdate) {
+  // A hub stamps each sensor with its own read time: the lower 1 ms and the upper 2 ms after the
+  // palm. Within max_stamp_skew_s (5 ms) they make one update; each estimate keeps its stamp.
+  ASSERT_TRUE(harness_.Start().ok());
+  const FingerMekfComponent& finger = component();
+  for (int k = 0; k < 3; ++k) {
+    for (std::size_t s = 0; s < kSegmentCount; ++s) {
+      msg::ImuSample sample = samples_[s][k];
+      sample.header().stamp_ns(sample.header().stamp_ns() + 1'000'000 * s);
+      harness_.Feed(finger.imu(static_cast<Segment>(s)), sample);
+    }
+    ASSERT_EQ(harness_.Step(StampOf(k)), StepResult::kOk);
+  }
+  EXPECT_EQ(harness_.Written(finger.estimate(Segment::kPalm)), 3u);
+  EXPECT_EQ(harness_.Latest(finger.estimate(Segment::kUpper)).header().stamp_ns(),
+            samples_[2][2].header().stamp_ns() + 2'000'000);
+  EXPECT_EQ(finger.unmatched_samples(), 0u);
+  // With max_stamp_skew_s below the skew, nothing pairs.
+  testing::ComponentHarness strict(std::make_unique<FingerMekfComponent>());
+  ASSERT_TRUE(strict.Set("max_stamp_skew_s", "0.0015").ok());
+  ASSERT_TRUE(strict.Start().ok());
+  auto& strict_finger = strict.component<FingerMekfComponent>();
+  for (std::size_t s = 0; s < kSegmentCount; ++s) {
+    msg::ImuSample sample = samples_[s][0];
+    sample.header().stamp_ns(sample.header().stamp_ns() + 1'000'000 * s);
+    strict.Feed(strict_finger.imu(static_cast<Segment>(s)), sample);
+  }
+  ASSERT_EQ(strict.Step(StampOf(0)), StepResult::kOk);
+  EXPECT_EQ(strict.Written(strict_finger.estimate(Segment::kPalm)), 0u);
+}
+
 TEST_F(FingerMekfComponentTest, StepsWithoutAllocating) {
   ASSERT_TRUE(harness_.Start().ok());
   EXPECT_EQ(std_blocks::test::AllocationsInSteps(harness_, 300, 0, test::kPeriodNs,
