@@ -1,5 +1,6 @@
 #include "hand/joint_angles/joint_angles.h"
 
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -53,7 +54,7 @@ JointAngles::JointAngles()
   }
   // The palm's estimate comes from one of the five finger filters; in one graph the
   // data-dependency order runs this component after all of them in the tick, and over DDS
-  // estimates that come after the palm's are paired at its next one.
+  // estimates that come after the palm's are paired at its next one (or are missing from it).
   SetInputTrigger(*estimates_[0]);
 }
 
@@ -90,13 +91,19 @@ StepResult JointAngles::Step(const StepContext&) {
     estimates_[id]->ForEachNew(
         [this, id](const msg::OrientationEstimate& estimate) { matcher_.Push(id, estimate); });
   }
-  while (matcher_.Pop(matched_)) Process(matched_);
+  while (matcher_.Pop(matched_, present_)) Process(matched_, present_);
   return StepResult::kOk;
 }
 
-void JointAngles::Process(const std::array<msg::OrientationEstimate, kSensorCount>& estimates) {
+void JointAngles::Process(const std::array<msg::OrientationEstimate, kSensorCount>& estimates,
+                          const std::array<bool, kSensorCount>& present) {
   std::array<Eigen::Quaterniond, kSensorCount> q_earth_sensor;
   for (std::size_t id = 0; id < kSensorCount; ++id) {
+    if (!present[id]) {
+      // NaN makes every angle of the sensor's DOF NaN, and no other.
+      q_earth_sensor[id].coeffs().setConstant(std::numeric_limits<double>::quiet_NaN());
+      continue;
+    }
     const std::optional<Eigen::Quaterniond> q =
         orientation::UnitOrNothing(orientation::FromMessage(estimates[id].orientation()));
     if (!q) {

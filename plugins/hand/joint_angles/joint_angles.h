@@ -35,10 +35,13 @@ class JointAngles final : public Component {
   // Since activation: estimates that found no partners of their stamp (stamp_matcher.h), and
   // stamps with an estimate that was not a unit quaternion; neither gives angles.
   std::uint64_t unmatched_estimates() const { return matcher_.dropped(); }
+  // Since activation: estimates missing from a set of angles (their DOF are NaN in it).
+  std::uint64_t missing_estimates() const { return matcher_.missing(); }
   std::uint64_t invalid_estimates() const { return invalid_estimates_; }
 
  private:
-  void Process(const std::array<msg::OrientationEstimate, kSensorCount>& estimates);
+  void Process(const std::array<msg::OrientationEstimate, kSensorCount>& estimates,
+               const std::array<bool, kSensorCount>& present);
 
   std::array<const std::vector<double>*, kSensorCount> mountings_{};
   const std::vector<double>& zero_angles_rad_;
@@ -49,6 +52,7 @@ class JointAngles final : public Component {
   JointAngleCalibration calibration_;
   orientation::StampMatcher<msg::OrientationEstimate, kSensorCount> matcher_;
   std::array<msg::OrientationEstimate, kSensorCount> matched_{};
+  std::array<bool, kSensorCount> present_{};
   std::uint64_t invalid_estimates_ = 0;
 };
 

@@ -76,7 +76,8 @@ TEST(JointAngles, AnglesComeOnlyFromElevenEstimatesOfOneStamp) {
   ComponentHarness harness(std::make_unique<JointAngles>());
   ASSERT_TRUE(harness.Start().ok());
   auto& component = harness.component<JointAngles>();
-  // Ten of the first stamp, then the ring's lower phalanx's of the second: nothing complete.
+  // Ten of the first stamp, then the ring's lower phalanx's of the second: nothing complete,
+  // and the ring's lower estimate of the first stamp may still come.
   for (std::size_t id = 0; id < kSensorCount; ++id) {
     if (id == 7) continue;
     harness.Feed(component.estimate(id), EstimateAt(Eigen::Quaterniond::Identity(), kPeriod));
@@ -84,13 +85,38 @@ TEST(JointAngles, AnglesComeOnlyFromElevenEstimatesOfOneStamp) {
   harness.Feed(component.estimate(7), EstimateAt(Eigen::Quaterniond::Identity(), 2 * kPeriod));
   ASSERT_EQ(harness.Step(2 * kPeriod), StepResult::kOk);
   EXPECT_EQ(harness.Written(component.joint_angles()), 0u);
-  // The second stamp complete: its angles; the ten of the first can pair with nothing now.
+  // The second stamp's palm estimate: the first stamp is given up on, the ring's lower sensor
+  // missing from it (its two DOF NaN, the others' angles there); the second stamp complete.
   FeedPose(harness, 0.2, 0.0, 2 * kPeriod);
   ASSERT_EQ(harness.Step(2 * kPeriod), StepResult::kOk);
+  ASSERT_EQ(harness.Written(component.joint_angles()), 2u);
+  const msg::HandJointAngles& angles = harness.Latest(component.joint_angles());
+  EXPECT_EQ(angles.header().stamp_ns(), static_cast<std::uint64_t>(2 * kPeriod));
+  EXPECT_NEAR(angles.rad()[3], 0.2, 1e-12);  // index_swivel
+  EXPECT_EQ(component.missing_estimates(), 1u);
+  EXPECT_EQ(component.unmatched_estimates(), 0u);
+}
+
+TEST(JointAngles, AMissingSensorsDofAreNaNAndOnlyThey) {
+  ComponentHarness harness(std::make_unique<JointAngles>());
+  ASSERT_TRUE(harness.Start().ok());
+  auto& component = harness.component<JointAngles>();
+  const std::size_t ring_lower = *SensorId("ring_lower");
+  for (int k = 1; k <= 2; ++k) {
+    for (std::size_t id = 0; id < kSensorCount; ++id) {
+      if (id == ring_lower) continue;
+      harness.Feed(component.estimate(id), EstimateAt(Eigen::Quaterniond::Identity(), k * kPeriod));
+    }
+    ASSERT_EQ(harness.Step(k * kPeriod), StepResult::kOk);
+  }
   ASSERT_EQ(harness.Written(component.joint_angles()), 1u);
-  EXPECT_EQ(harness.Latest(component.joint_angles()).header().stamp_ns(),
-            static_cast<std::uint64_t>(2 * kPeriod));
-  EXPECT_EQ(component.unmatched_estimates(), 10u);
+  const msg::HandJointAngles& angles = harness.Latest(component.joint_angles());
+  for (std::size_t dof = 0; dof < kDofCount; ++dof) {
+    const bool uses_it =
+        kDofs[dof].parent_sensor == ring_lower || kDofs[dof].child_sensor == ring_lower;
+    EXPECT_EQ(std::isnan(angles.rad()[dof]), uses_it || kDofs[dof].name == "thumb_upper")
+        << kDofs[dof].name;
+  }
 }
 
 TEST(JointAngles, RefusesAMountingThatIsNoRotation) {

@@ -5,8 +5,9 @@
 // estimates). In one graph the inputs of a tick come together; over DDS each topic's sample may
 // arrive in a tick of its own and in any order, so each input's newest few samples are kept until
 // every input has one of the same instant: a stamp within a tolerance of input 0's (a hub reads
-// its sensors one after the other and stamps each with its own read time). Fixed storage:
-// nothing allocates.
+// its sensors one after the other and stamps each with its own read time). An input that has no
+// sample of an instant by input 0's next one is missing from it, so that one silent sensor does
+// not stop the others. Fixed storage: nothing allocates.
 #pragma once
 
 #include <array>
@@ -24,6 +25,7 @@ class StampMatcher {
   void Clear() {
     counts_ = {};
     dropped_ = 0;
+    missing_ = 0;
   }
 
   // Keeps `message` as input `input`'s newest; when its history is full the oldest goes (dropped).
@@ -37,30 +39,41 @@ class StampMatcher {
     kept[count++] = message;
   }
 
-  // The oldest of input 0's samples that every other input holds one near (the oldest such
-  // one): those samples into `matched` (input order), true. Each input's samples older than its
-  // match go (dropped): nothing can pair them any more once a later instant is complete. False
-  // when no instant is complete yet.
-  bool Pop(std::array<Message, kInputs>& matched) {
-    for (std::size_t k = 0; k < counts_[0]; ++k) {
-      const std::uint64_t stamp = kept_[0][k].header().stamp_ns();
-      std::array<std::size_t, kInputs> at{};
-      bool complete = true;
-      for (std::size_t input = 0; input < kInputs && complete; ++input) {
-        complete = Find(input, stamp, at[input]);
-      }
-      if (!complete) continue;
-      for (std::size_t input = 0; input < kInputs; ++input) {
+  // Input 0's oldest sample with, from each other input, the oldest sample near it: all into
+  // `matched` (input order), present[i] true for each input that had one, and true, when every
+  // input had one or input 0 holds a later sample as well (its oldest's partners had a period to
+  // come: the inputs without one are missing). Else false. Each input's samples older than the
+  // instant go (dropped): nothing can pair them any more.
+  bool Pop(std::array<Message, kInputs>& matched, std::array<bool, kInputs>& present) {
+    if (counts_[0] == 0) return false;
+    const std::uint64_t stamp = kept_[0][0].header().stamp_ns();
+    std::array<std::size_t, kInputs> at{};
+    bool complete = true;
+    for (std::size_t input = 0; input < kInputs; ++input) {
+      present[input] = Find(input, stamp, at[input]);
+      complete = complete && present[input];
+    }
+    if (!complete && counts_[0] < 2) return false;
+    for (std::size_t input = 0; input < kInputs; ++input) {
+      if (present[input]) {
         matched[input] = kept_[input][at[input]];
         // The match and everything before it leave; only those before it are drops.
         dropped_ += at[input];
         for (std::size_t n = 0; n <= at[input]; ++n) Remove(input, 0);
+        continue;
       }
-      return true;
+      ++missing_;
+      // Samples of this input before the instant can pair with no later one of input 0.
+      while (counts_[input] > 0 && kept_[input][0].header().stamp_ns() + tolerance_ns_ < stamp) {
+        Remove(input, 0);
+        ++dropped_;
+      }
     }
-    return false;
+    return true;
   }
 
+  // Since Clear(): inputs missing from an instant Pop gave.
+  std::uint64_t missing() const { return missing_; }
   // Samples that left unmatched since Clear().
   std::uint64_t dropped() const { return dropped_; }
 
@@ -86,6 +99,7 @@ class StampMatcher {
   std::array<std::array<Message, kHistory>, kInputs> kept_{};
   std::array<std::size_t, kInputs> counts_{};
   std::uint64_t dropped_ = 0;
+  std::uint64_t missing_ = 0;
   std::uint64_t tolerance_ns_ = 0;
 };
 

@@ -18,53 +18,68 @@ msg::ImuSample At(std::uint64_t stamp_ns, double rate = 0.0) {
 }
 
 using Matcher = StampMatcher<msg::ImuSample, 3, 4>;
+using Present = std::array<bool, 3>;
+constexpr Present kAll = {true, true, true};
 
 TEST(StampMatcher, PairsSamplesOfOneStampInWhateverOrderTheyCome) {
   Matcher matcher;
   std::array<msg::ImuSample, 3> matched;
+  Present present;
   matcher.Push(2, At(10, 2.0));
-  EXPECT_FALSE(matcher.Pop(matched));
+  EXPECT_FALSE(matcher.Pop(matched, present));
   matcher.Push(0, At(10, 0.5));
   matcher.Push(2, At(20, 2.5));
-  EXPECT_FALSE(matcher.Pop(matched));
+  EXPECT_FALSE(matcher.Pop(matched, present));  // input 1 may still come
   matcher.Push(1, At(10, 1.0));
-  ASSERT_TRUE(matcher.Pop(matched));
+  ASSERT_TRUE(matcher.Pop(matched, present));
+  EXPECT_EQ(present, kAll);
   EXPECT_EQ(matched[0].angular_velocity().x(), 0.5);
   EXPECT_EQ(matched[1].angular_velocity().x(), 1.0);
   EXPECT_EQ(matched[2].angular_velocity().x(), 2.0);
-  EXPECT_FALSE(matcher.Pop(matched));  // 20 waits for inputs 0 and 1
+  EXPECT_FALSE(matcher.Pop(matched, present));  // 20 waits for inputs 0 and 1
   matcher.Push(0, At(20));
   matcher.Push(1, At(20));
-  ASSERT_TRUE(matcher.Pop(matched));
+  ASSERT_TRUE(matcher.Pop(matched, present));
   EXPECT_EQ(matched[2].angular_velocity().x(), 2.5);
   EXPECT_EQ(matcher.dropped(), 0u);
+  EXPECT_EQ(matcher.missing(), 0u);
 }
 
-TEST(StampMatcher, OlderSamplesGoOnceALaterStampIsComplete) {
+TEST(StampMatcher, AnInputWithoutASampleByInputZerosNextIsMissing) {
   Matcher matcher;
   std::array<msg::ImuSample, 3> matched;
-  matcher.Push(0, At(10));  // never completed: inputs 1 and 2 lost theirs
+  Present present;
+  matcher.Push(0, At(10));
+  matcher.Push(2, At(10));
+  matcher.Push(1, At(5));  // older than the instant: never pairs
+  EXPECT_FALSE(matcher.Pop(matched, present));
   matcher.Push(0, At(20));
+  ASSERT_TRUE(matcher.Pop(matched, present));
+  EXPECT_EQ(present, (Present{true, false, true}));
+  EXPECT_EQ(matched[0].header().stamp_ns(), 10u);
+  EXPECT_EQ(matcher.missing(), 1u);
+  EXPECT_EQ(matcher.dropped(), 1u);
+  EXPECT_FALSE(matcher.Pop(matched, present));  // 20 may still be completed
   matcher.Push(1, At(20));
   matcher.Push(2, At(20));
-  ASSERT_TRUE(matcher.Pop(matched));
-  EXPECT_EQ(matched[1].header().stamp_ns(), 20u);
-  EXPECT_EQ(matcher.dropped(), 1u);
-  EXPECT_FALSE(matcher.Pop(matched));
+  ASSERT_TRUE(matcher.Pop(matched, present));
+  EXPECT_EQ(present, kAll);
 }
 
 TEST(StampMatcher, AFullHistoryDropsItsOldest) {
   Matcher matcher;
   std::array<msg::ImuSample, 3> matched;
-  for (std::uint64_t k = 1; k <= 5; ++k) matcher.Push(0, At(10 * k));  // 10 pushed out
-  matcher.Push(1, At(10));
-  matcher.Push(2, At(10));
-  EXPECT_FALSE(matcher.Pop(matched));
+  Present present;
+  for (std::uint64_t k = 1; k <= 5; ++k) matcher.Push(1, At(10 * k));  // 10 pushed out
   EXPECT_EQ(matcher.dropped(), 1u);
+  matcher.Push(0, At(20));
+  matcher.Push(2, At(20));
+  ASSERT_TRUE(matcher.Pop(matched, present));
+  EXPECT_EQ(present, kAll);
   matcher.Clear();
   EXPECT_EQ(matcher.dropped(), 0u);
   matcher.Push(1, At(10));
-  EXPECT_FALSE(matcher.Pop(matched));  // cleared: input 0 holds nothing
+  EXPECT_FALSE(matcher.Pop(matched, present));  // cleared: input 0 holds nothing
 }
 
 TEST(StampMatcher, StampsWithinTheToleranceAreOneInstant) {
@@ -72,29 +87,31 @@ TEST(StampMatcher, StampsWithinTheToleranceAreOneInstant) {
   Matcher matcher;
   matcher.SetTolerance(5);
   std::array<msg::ImuSample, 3> matched;
+  Present present;
   for (std::uint64_t frame = 0; frame < 2; ++frame) {
     for (std::size_t input = 0; input < 3; ++input) matcher.Push(input, At(10 * frame + input));
   }
-  ASSERT_TRUE(matcher.Pop(matched));
+  ASSERT_TRUE(matcher.Pop(matched, present));
   EXPECT_EQ(matched[0].header().stamp_ns(), 0u);
   EXPECT_EQ(matched[2].header().stamp_ns(), 2u);
-  ASSERT_TRUE(matcher.Pop(matched));
+  ASSERT_TRUE(matcher.Pop(matched, present));
   EXPECT_EQ(matched[1].header().stamp_ns(), 11u);
   EXPECT_EQ(matcher.dropped(), 0u);
   // 6 from input 0's stamp is another instant.
   matcher.Push(0, At(30));
   matcher.Push(1, At(36));
   matcher.Push(2, At(30));
-  EXPECT_FALSE(matcher.Pop(matched));
+  EXPECT_FALSE(matcher.Pop(matched, present));
 }
 
 TEST(StampMatcher, AllocatesNothing) {
   Matcher matcher;
   std::array<msg::ImuSample, 3> matched;
+  Present present;
   const plexus::testing::AllocationScope scope;
   for (std::uint64_t k = 1; k <= 100; ++k) {
     for (std::size_t input = 0; input < 3; ++input) matcher.Push(input, At(k));
-    ASSERT_TRUE(matcher.Pop(matched));
+    ASSERT_TRUE(matcher.Pop(matched, present));
   }
   EXPECT_EQ(scope.allocations(), 0u);
 }

@@ -27,8 +27,22 @@ void CheckNeighbourNorm(const Eigen::Vector3d& lower_acc, const Eigen::Vector3d&
 }
 
 void FingerMekf::Update(const FingerSamples& samples, double dt_s) {
+  Update(samples, {true, true, true}, dt_s);
+}
+
+void FingerMekf::Update(const FingerSamples& given, const std::array<bool, kSegmentCount>& present,
+                        double dt_s) {
+  // A segment without a sample updates on one with nothing in it, judged absent.
+  FingerSamples samples;
   std::array<SampleVerdicts, kSegmentCount> verdicts;
-  for (std::size_t s = 0; s < kSegmentCount; ++s) verdicts[s] = filters_[s].Judge(samples[s]);
+  for (std::size_t s = 0; s < kSegmentCount; ++s) {
+    if (present[s]) {
+      samples[s] = given[s];
+      verdicts[s] = filters_[s].Judge(samples[s]);
+    } else {
+      verdicts[s] = {.gyroscope = Verdict::kNoValue, .accelerometer = Verdict::kNoValue};
+    }
+  }
 
   constexpr auto kLower = static_cast<std::size_t>(Segment::kLower);
   constexpr auto kUpper = static_cast<std::size_t>(Segment::kUpper);

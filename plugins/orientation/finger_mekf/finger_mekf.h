@@ -47,6 +47,11 @@ class FingerMekf {
   void Initialize(const FingerSamples& samples);
   // Advances every segment by dt_s, the interval that ended with `samples` (taken together).
   void Update(const FingerSamples& samples, double dt_s);
+  // The same when some segments have no sample of the instant (present false: a sensor that went
+  // silent): their gyroscope and accelerometer are absent (Verdict::kNoValue), their sample is
+  // not read, and the gyroscope rule gives them the other phalanx's rate, or zero.
+  void Update(const FingerSamples& samples, const std::array<bool, kSegmentCount>& present,
+              double dt_s);
 
   const Mekf& Filter(Segment segment) const { return filters_[static_cast<std::size_t>(segment)]; }
   const FingerMekfOptions& options() const { return options_; }

@@ -153,6 +153,32 @@ TEST(FingerMekf, ARejectedGyroscopeTakesTheOtherPhalanxsRate) {
   EXPECT_LT(AngleBetween(zero_rule.Filter(Segment::kPalm).Orientation(), truth[kPalm]), 1e-6);
 }
 
+TEST(FingerMekf, ASilentPhalanxTakesTheOtherPhalanxsRate) {
+  // The finger turns rigidly as above; the upper phalanx's sensor gives nothing from the start.
+  const Eigen::Vector3d rate_palm(0, 0, 0.5);
+  FingerMekf finger;
+  finger.Initialize(AtRest(0));
+  std::array<Eigen::Quaterniond, kSegmentCount> truth = kPoses;
+  for (int step = 1; step <= 100; ++step) {
+    const Eigen::Quaterniond turn = QuaternionFromRotationVector(kDt * (kPalmPose * rate_palm));
+    FingerSamples samples;
+    for (std::size_t s = 0; s < kSegmentCount; ++s) {
+      samples[s] = SampleAt(turn * truth[s], step, truth[s].conjugate() * (kPalmPose * rate_palm));
+      truth[s] = turn * truth[s];
+    }
+    samples[kUpper].gyr_rad_s.setConstant(NAN);  // never read: the sample is absent
+    finger.Update(samples, {true, true, false}, kDt);
+  }
+  const MekfDiagnostics& upper = finger.Filter(Segment::kUpper).Diagnostics();
+  EXPECT_EQ(upper.Count(Sensor::kGyroscope, Verdict::kNoValue), 100u);
+  EXPECT_EQ(upper.Count(Sensor::kAccelerometer, Verdict::kNoValue), 100u);
+  EXPECT_EQ(upper.Count(Sensor::kMagnetometer, Verdict::kNoValue), 100u);
+  EXPECT_EQ(upper.substituted_rates, 100u);
+  EXPECT_LT(AngleBetween(finger.Filter(Segment::kUpper).Orientation(), truth[kUpper]), 1e-6);
+  EXPECT_EQ(finger.Filter(Segment::kLower).Diagnostics().Count(Sensor::kGyroscope, Verdict::kUsed),
+            100u);
+}
+
 TEST(FingerMekf, UpdatesWithoutAllocating) {
   FingerMekf finger;
   finger.Initialize(AtRest(0));

@@ -138,9 +138,9 @@ FingerMekfComponent::FingerMekfComponent()
         "diagnostics_" + name, {.doc = "which of its sensors the update used and why any was "
                                        "refused (criteria 1-4), stamped as the estimate"});
   }
-  // The upper phalanx's sample is the last of a finger a hub or the simulated hand writes; others
-  // that come after it (over DDS) are paired at the next one.
-  SetInputTrigger(*imu_[static_cast<std::size_t>(Segment::kUpper)]);
+  // The palm's: a silent phalanx must not stop the filter. Phalanx samples that come after the
+  // palm's (over DDS) are paired at its next one.
+  SetInputTrigger(*imu_[static_cast<std::size_t>(Segment::kPalm)]);
 }
 
 Status FingerMekfComponent::Configure(const ConfigureContext&) {
@@ -187,37 +187,43 @@ StepResult FingerMekfComponent::Step(const StepContext&) {
   for (std::size_t s = 0; s < kSegmentCount; ++s) {
     imu_[s]->ForEachNew([this, s](const msg::ImuSample& sample) { matcher_.Push(s, sample); });
   }
-  while (matcher_.Pop(matched_)) Process(matched_);
+  while (matcher_.Pop(matched_, present_)) Process(matched_, present_);
   return StepResult::kOk;
 }
 
-void FingerMekfComponent::Process(const std::array<msg::ImuSample, kSegmentCount>& messages) {
+void FingerMekfComponent::Process(const std::array<msg::ImuSample, kSegmentCount>& messages,
+                                  const std::array<bool, kSegmentCount>& present) {
   // The palm's stamp times the update: each sensor's interval is its own only up to the hub's
   // read jitter.
   const std::uint64_t stamp_ns = messages[0].header().stamp_ns();
   if (started_ && stamp_ns == previous_stamp_ns_) return;
   FingerSamples samples;
-  for (std::size_t s = 0; s < kSegmentCount; ++s) samples[s] = FromMessage(messages[s]);
+  for (std::size_t s = 0; s < kSegmentCount; ++s) {
+    if (present[s]) samples[s] = FromMessage(messages[s]);
+  }
   if (started_ && (stamp_ns < previous_stamp_ns_ || stamp_ns - previous_stamp_ns_ > max_gap_ns_)) {
     ++discontinuities_;
     started_ = false;
   }
   if (!started_) {
-    started_ = Start(samples);
+    // Every segment starts from a sample of its own.
+    started_ = present == std::array<bool, kSegmentCount>{true, true, true} && Start(samples);
   } else {
-    finger_->Update(samples, NsToSeconds(static_cast<TimeNs>(stamp_ns - previous_stamp_ns_)));
+    finger_->Update(samples, present,
+                    NsToSeconds(static_cast<TimeNs>(stamp_ns - previous_stamp_ns_)));
   }
   if (!started_) return;
   previous_stamp_ns_ = stamp_ns;
-  Publish(messages);
+  Publish(messages, present);
 }
 
-void FingerMekfComponent::Publish(const std::array<msg::ImuSample, kSegmentCount>& messages) {
+void FingerMekfComponent::Publish(const std::array<msg::ImuSample, kSegmentCount>& messages,
+                                  const std::array<bool, kSegmentCount>& present) {
   msg::FingerChecks checks;
   checks.header().stamp_ns(messages[0].header().stamp_ns());
   for (std::size_t s = 0; s < kSegmentCount; ++s) {
-    // Each estimate carries the stamp of its own sample.
-    const std::uint64_t stamp_ns = messages[s].header().stamp_ns();
+    // Each estimate carries the stamp of its own sample, a missing one the palm's.
+    const std::uint64_t stamp_ns = messages[present[s] ? s : 0].header().stamp_ns();
     const Mekf& filter = finger_->Filter(static_cast<Segment>(s));
     estimate_[s]->Write(
         MakeEstimate(stamp_ns, filter.Orientation(), filter.OrientationCovariance()));

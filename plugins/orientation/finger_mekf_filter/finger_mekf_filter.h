@@ -41,15 +41,19 @@ class FingerMekfComponent final : public Component {
   }
   const Output<msg::FingerChecks>& checks() const { return checks_; }
 
-  // Since activation: samples that found no partners of their stamp (stamp_matcher.h), and
-  // discontinuities (a stamp that went back or a gap over max_gap_s: the filter starts over).
+  // Since activation: samples that found no partners of their stamp, phalanx samples missing
+  // from an update (stamp_matcher.h), and discontinuities (a stamp that went back or a gap over
+  // max_gap_s: the filter starts over).
   std::uint64_t unmatched_samples() const { return matcher_.dropped(); }
+  std::uint64_t missing_samples() const { return matcher_.missing(); }
   std::uint64_t discontinuities() const { return discontinuities_; }
 
  private:
   bool Start(const FingerSamples& samples);
-  void Process(const std::array<msg::ImuSample, kSegmentCount>& messages);
-  void Publish(const std::array<msg::ImuSample, kSegmentCount>& messages);
+  void Process(const std::array<msg::ImuSample, kSegmentCount>& messages,
+               const std::array<bool, kSegmentCount>& present);
+  void Publish(const std::array<msg::ImuSample, kSegmentCount>& messages,
+               const std::array<bool, kSegmentCount>& present);
 
   const std::vector<double>& gyr_noise_rad_s_;
   const double& acc_noise_m_s2_;
@@ -74,6 +78,7 @@ class FingerMekfComponent final : public Component {
 
   StampMatcher<msg::ImuSample, kSegmentCount> matcher_;
   std::array<msg::ImuSample, kSegmentCount> matched_{};
+  std::array<bool, kSegmentCount> present_{};
   std::optional<FingerMekf> finger_;
   std::uint64_t max_gap_ns_ = 0;
   bool started_ = false;

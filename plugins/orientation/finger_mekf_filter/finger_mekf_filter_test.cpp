@@ -101,20 +101,25 @@ TEST_F(FingerMekfComponentTest, PairsTheSamplesOfOneStampWheneverTheyCome) {
   ASSERT_EQ(harness_.Written(finger.estimate(Segment::kUpper)), 1u);
   EXPECT_EQ(harness_.Latest(finger.estimate(Segment::kUpper)).header().stamp_ns(),
             samples_[0][0].header().stamp_ns());
-  // The palm's and the lower's second ones complete the second stamp; a palm sample whose stamp
-  // no other input gives is dropped once a later one is complete.
+  // The palm's and the lower's second ones complete the second stamp.
   harness_.Feed(finger.imu(Segment::kPalm), samples_[0][1]);
   harness_.Feed(finger.imu(Segment::kLower), samples_[1][1]);
   ASSERT_EQ(harness_.Step(StampOf(1)), StepResult::kOk);
   EXPECT_EQ(harness_.Written(finger.estimate(Segment::kUpper)), 2u);
+  // The third stamp's palm sample alone waits for its phalanges until the palm's next: then
+  // they are missing from it (the update runs without them), and the fourth stamp is complete.
   harness_.Feed(finger.imu(Segment::kPalm), samples_[0][2]);
   ASSERT_EQ(harness_.Step(StampOf(2)), StepResult::kOk);
+  EXPECT_EQ(harness_.Written(finger.estimate(Segment::kUpper)), 2u);
   harness_.Feed(finger.imu(Segment::kPalm), samples_[0][3]);
   harness_.Feed(finger.imu(Segment::kLower), samples_[1][3]);
   harness_.Feed(finger.imu(Segment::kUpper), samples_[2][3]);
   ASSERT_EQ(harness_.Step(StampOf(3)), StepResult::kOk);
-  EXPECT_EQ(harness_.Written(finger.estimate(Segment::kUpper)), 3u);
-  EXPECT_EQ(finger.unmatched_samples(), 1u);
+  EXPECT_EQ(harness_.Written(finger.estimate(Segment::kUpper)), 4u);
+  EXPECT_EQ(finger.missing_samples(), 2u);
+  EXPECT_EQ(finger.unmatched_samples(), 0u);
+  EXPECT_EQ(harness_.Latest(finger.diagnostics(Segment::kLower)).header().stamp_ns(),
+            samples_[1][3].header().stamp_ns());
 }
 
 TEST_F(FingerMekfComponentTest, SamplesReadAMillisecondApartAreOneUpdate) {
