@@ -15,3 +15,10 @@ if(PLEXUS_BUILD_TESTS)
   plexus_component_test(plexus_hand_layout_test
     SOURCES layout/hand_layout_test.cpp LIBRARIES plexus_hand_layout)
 endif()
+
+add_subdirectory(valve_terminal)
+
+plexus_add_plugin(plexus_hand
+  SOURCES plugin.cpp
+  LIBRARIES plexus_hand_valve_terminal
+  INSTALL)

@@ -1,0 +1,12 @@
+// The plexus_hand plugin: every component type of plugins/hand, registered in one place.
+#include "plexus/plugin.h"
+
+#include "hand/valve_terminal/valve_terminal.h"
+
+PLEXUS_PLUGIN("plexus_hand", "0.1.0") {
+  using namespace plexus::hand;
+  plugin.Add<ValveTerminal>(
+      "hand/ValveTerminal",
+      "The hand's valve terminal over UDP (PTP v1): 12 pressure setpoints out, measured "
+      "pressures in, watchdogs on both sides");
+}
