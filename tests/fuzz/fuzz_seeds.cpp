@@ -19,6 +19,8 @@
 #include "frame_stream.h"
 #include "fuzz_support.h"
 #include "monitor/mcap.h"
+#include "hand/valve_terminal/terminal_model.h"
+#include "hand/valve_terminal/valve_protocol.h"
 #include "neck/imu_link/imu_protocol.h"
 #include "plexus/canopen/cob_id.h"
 #include "plexus/canopen/sdo.h"
@@ -172,6 +174,25 @@ void WriteRigSeeds(const fs::path& dir) {
 }
 
 // The neck IMU's streams as each end receives them: legacy, binary, the switch, damage.
+// The valve terminal's: one datagram of each type, to the receiver that takes it.
+void WriteValveSeeds(const fs::path& dir) {
+  namespace valve = plexus::hand::valve;
+  valve::Setpoint setpoint{.mode = valve::Mode::kPressure};
+  setpoint.pressure_pa.fill(201325.0F);
+  valve::State state{.seq_echo = 4, .config_seq = 1, .terminal_time_us = 123456,
+                     .status = valve::kStatusSlewLimited, .mode = valve::Mode::kPressure,
+                     .supply_pa = 501325.0F, .exhaust_pa = 101325.0F};
+  state.measured_pa.fill(190000.0F);
+  state.active_pa.fill(201325.0F);
+  const auto seed = [&](const char* name, std::uint8_t first, const valve::Datagram& datagram) {
+    WriteSeed(dir / name, Concat({{first}, Text(valve::Encode(datagram))}));
+  };
+  seed("setpoint", 1, {.seq = 4, .message = setpoint});
+  seed("config", 1,
+       {.seq = 1, .message = valve::TerminalModel::DefaultConfig(valve::kStandardAtmospherePa)});
+  seed("state", 0, {.seq = 9, .message = state});
+}
+
 void WriteImuSeeds(const fs::path& dir) {
   namespace imu = plexus::neck::imu;
   const std::string info = imu::Encode(imu::Frame{.message = imu::Info{.firmware = 1,
@@ -313,6 +334,7 @@ int main(int argc, char** argv) {
   WriteValueTextSeeds(dir / "value_text");
   WriteRigSeeds(dir / "rig_protocol");
   WriteImuSeeds(dir / "imu_protocol");
+  WriteValveSeeds(dir / "valve_protocol");
   WriteCanSeeds(dir);
   return 0;
 }
