@@ -18,9 +18,9 @@
 #include "can/cannelloni_bus.h"
 #include "frame_stream.h"
 #include "fuzz_support.h"
-#include "monitor/mcap.h"
 #include "hand/valve_terminal/terminal_model.h"
 #include "hand/valve_terminal/valve_protocol.h"
+#include "monitor/mcap.h"
 #include "neck/imu_link/imu_protocol.h"
 #include "plexus/canopen/cob_id.h"
 #include "plexus/canopen/sdo.h"
@@ -179,9 +179,13 @@ void WriteValveSeeds(const fs::path& dir) {
   namespace valve = plexus::hand::valve;
   valve::Setpoint setpoint{.mode = valve::Mode::kPressure};
   setpoint.pressure_pa.fill(201325.0F);
-  valve::State state{.seq_echo = 4, .config_seq = 1, .terminal_time_us = 123456,
-                     .status = valve::kStatusSlewLimited, .mode = valve::Mode::kPressure,
-                     .supply_pa = 501325.0F, .exhaust_pa = 101325.0F};
+  valve::State state{.seq_echo = 4,
+                     .config_seq = 1,
+                     .terminal_time_us = 123456,
+                     .status = valve::kStatusSlewLimited,
+                     .mode = valve::Mode::kPressure,
+                     .supply_pa = 501325.0F,
+                     .exhaust_pa = 101325.0F};
   state.measured_pa.fill(190000.0F);
   state.active_pa.fill(201325.0F);
   const auto seed = [&](const char* name, std::uint8_t first, const valve::Datagram& datagram) {

@@ -70,12 +70,13 @@ int main(int argc, char** argv) {
   }
   terminal.Stop();
   const auto counters = terminal.counters();
-  std::printf("hand_valve_sim: %llu setpoints, %llu configs, %llu refused, %llu stale, %llu "
-              "watchdog trips\n",
-              static_cast<unsigned long long>(counters.setpoints),
-              static_cast<unsigned long long>(counters.configs),
-              static_cast<unsigned long long>(counters.refused),
-              static_cast<unsigned long long>(counters.stale_dropped),
-              static_cast<unsigned long long>(counters.watchdog_trips));
+  std::printf(
+      "hand_valve_sim: %llu setpoints, %llu configs, %llu refused, %llu stale, %llu "
+      "watchdog trips\n",
+      static_cast<unsigned long long>(counters.setpoints),
+      static_cast<unsigned long long>(counters.configs),
+      static_cast<unsigned long long>(counters.refused),
+      static_cast<unsigned long long>(counters.stale_dropped),
+      static_cast<unsigned long long>(counters.watchdog_trips));
   return 0;
 }

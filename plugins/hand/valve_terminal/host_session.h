@@ -24,8 +24,8 @@ namespace plexus::hand::valve {
 class HostSession {
  public:
   struct Settings {
-    std::int64_t period_ns = 5000000;          // a SETPOINT every 5 ms (Festo's host: >= 5 ms)
-    std::int64_t host_watchdog_ns = 100000000;  // the command's age at which SAFE is sent
+    std::int64_t period_ns = 5000000;            // a SETPOINT every 5 ms (Festo's host: >= 5 ms)
+    std::int64_t host_watchdog_ns = 100000000;   // the command's age at which SAFE is sent
     std::int64_t stale_deadline_ns = 200000000;  // Festo's host declares the link lost at 200 ms
     std::int64_t config_retry_ns = 100000000;
     Config config;

@@ -20,8 +20,8 @@ namespace plexus::hand::valve {
 class PressureLoop {
  public:
   struct Parameters {
-    double time_constant_s = 0.03;      // tau_p: the closed loop's lag (bandwidth ~ 5 Hz)
-    double max_rate_pa_per_s = 4.0e6;   // |dp/dt| limit: 40 bar/s, the valves' flow into ~10 cm3
+    double time_constant_s = 0.03;     // tau_p: the closed loop's lag (bandwidth ~ 5 Hz)
+    double max_rate_pa_per_s = 4.0e6;  // |dp/dt| limit: 40 bar/s, the valves' flow into ~10 cm3
   };
 
   explicit PressureLoop(Parameters parameters) : parameters_(parameters) {}

@@ -1,7 +1,7 @@
 #include "hand/valve_terminal/simulated_valve_terminal.h"
 
-#include <chrono>
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 
 namespace plexus::hand::valve {

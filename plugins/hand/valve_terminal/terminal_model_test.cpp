@@ -18,7 +18,9 @@ std::string SetpointBytes(std::uint32_t seq, Mode mode, float gauge_pa) {
   setpoint.pressure_pa.fill(static_cast<float>(gauge_pa + kAtm));
   return Encode({.seq = seq, .message = setpoint});
 }
-double Highest(const std::array<double, kChannels>& p) { return *std::max_element(p.begin(), p.end()); }
+double Highest(const std::array<double, kChannels>& p) {
+  return *std::max_element(p.begin(), p.end());
+}
 
 // The terminal on an injected clock, a SETPOINT and a STATE every 5 ms.
 class TerminalModelTest : public ::testing::Test {
@@ -101,13 +103,15 @@ TEST_F(TerminalModelTest, ASilentHostVentsToASafePressureWithinTheDeadline) {
   EXPECT_LE(safe_at - silent_from, 101 * kMs);
   // Venting 1.5 bar: the rate limit's ramp, then the lag's tail to 5 kPa.
   const PressureLoop::Parameters loop;
-  const double bound_s = 1.5e5 / loop.max_rate_pa_per_s + loop.time_constant_s * std::log(1.5e5 / 5.0e3);
+  const double bound_s =
+      1.5e5 / loop.max_rate_pa_per_s + loop.time_constant_s * std::log(1.5e5 / 5.0e3);
   const double vent_s = (vented_at - safe_at) * 1e-9;
   EXPECT_LE(vent_s, bound_s + 0.002);
   EXPECT_GT(vent_s, 0.5 * bound_s);  // it is the loop that vents, not a jump
-  std::printf("terminal watchdog: SAFE %.1f ms after the last SETPOINT, < 5 kPa %.1f ms later "
-              "(bound %.1f ms)\n",
-              (safe_at - silent_from) * 1e-6, vent_s * 1e3, bound_s * 1e3);
+  std::printf(
+      "terminal watchdog: SAFE %.1f ms after the last SETPOINT, < 5 kPa %.1f ms later "
+      "(bound %.1f ms)\n",
+      (safe_at - silent_from) * 1e-6, vent_s * 1e3, bound_s * 1e3);
   // The next SETPOINT takes it back.
   Run(now_ns_ + 10 * kMs, 1.0e5F);
   EXPECT_EQ(last_.mode, Mode::kPressure);

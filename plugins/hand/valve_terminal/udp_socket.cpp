@@ -61,8 +61,8 @@ bool UdpSocket::Wait(int timeout_ms) const {
 
 long UdpSocket::Receive(char* buffer, std::size_t size, sockaddr_in& from, bool& truncated) const {
   socklen_t length = sizeof from;
-  const ssize_t got = ::recvfrom(fd_, buffer, size, MSG_TRUNC,
-                                 reinterpret_cast<sockaddr*>(&from), &length);
+  const ssize_t got =
+      ::recvfrom(fd_, buffer, size, MSG_TRUNC, reinterpret_cast<sockaddr*>(&from), &length);
   if (got < 0) return -1;
   truncated = static_cast<std::size_t>(got) > size;
   return truncated ? static_cast<long>(size) : static_cast<long>(got);

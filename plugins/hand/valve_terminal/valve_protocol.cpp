@@ -1,11 +1,11 @@
 #include "hand/valve_terminal/valve_protocol.h"
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <tuple>
-#include <algorithm>
 
 namespace plexus::hand::valve {
 
@@ -123,8 +123,8 @@ bool ModeByte(Reader& in, Mode& mode, DecodeError& error) {
   const std::size_t offset = in.at();
   const std::uint8_t value = in.U8();
   if (value > static_cast<std::uint8_t>(Mode::kPressure)) {
-    error = Error(ErrorKind::kBadValue, offset, "mode", "%llu, valid: 0 (SAFE), 1 (PRESSURE)",
-                  value);
+    error =
+        Error(ErrorKind::kBadValue, offset, "mode", "%llu, valid: 0 (SAFE), 1 (PRESSURE)", value);
     return false;
   }
   mode = static_cast<Mode>(value);
@@ -145,7 +145,8 @@ bool DecodeConfig(Reader& in, Config& config, DecodeError& error) {
     return false;
   }
   const std::size_t max_at = in.at() + 4 * kChannels;
-  if (!in.Pressures("p_min", config.min_pa, error) || !in.Pressures("p_max", config.max_pa, error)) {
+  if (!in.Pressures("p_min", config.min_pa, error) ||
+      !in.Pressures("p_max", config.max_pa, error)) {
     return false;
   }
   for (std::size_t i = 0; i < kChannels; ++i) {
@@ -270,8 +271,7 @@ Decoded Decode(std::string_view bytes) {
   if (bytes.size() != SizeOf(type)) {
     char text[160];
     std::snprintf(text, sizeof text, "byte %zu (length): %s is %zu bytes, this datagram %zu",
-                  std::min(bytes.size(), SizeOf(type)), NameOf(type), SizeOf(type),
-                  bytes.size());
+                  std::min(bytes.size(), SizeOf(type)), NameOf(type), SizeOf(type), bytes.size());
     error = {ErrorKind::kBadLength, std::min(bytes.size(), SizeOf(type)), text};
     return result;
   }

@@ -36,11 +36,11 @@ enum class Mode : std::uint8_t { kSafe = 0, kPressure = 1 };
 
 // STATE.status bits.
 inline constexpr std::uint16_t kStatusWatchdogTripped = 0x0001;  // SAFE since no SETPOINT came
-inline constexpr std::uint16_t kStatusSupplyLow = 0x0002;   // supply below the highest p_max
-inline constexpr std::uint16_t kStatusClamped = 0x0004;     // a setpoint was clamped
-inline constexpr std::uint16_t kStatusSensorFault = 0x0008;  // a pressure sensor failed
-inline constexpr std::uint16_t kStatusSlewLimited = 0x0010;  // a setpoint ramps at its limit
-inline constexpr std::uint16_t kStatusConfigRejected = 0x0020;  // the last CONFIG was refused
+inline constexpr std::uint16_t kStatusSupplyLow = 0x0002;        // supply below the highest p_max
+inline constexpr std::uint16_t kStatusClamped = 0x0004;          // a setpoint was clamped
+inline constexpr std::uint16_t kStatusSensorFault = 0x0008;      // a pressure sensor failed
+inline constexpr std::uint16_t kStatusSlewLimited = 0x0010;      // a setpoint ramps at its limit
+inline constexpr std::uint16_t kStatusConfigRejected = 0x0020;   // the last CONFIG was refused
 
 using Pressures = std::array<float, kChannels>;  // absolute Pa
 
@@ -59,15 +59,15 @@ struct Config {
 };
 
 struct State {
-  std::uint32_t seq_echo = 0;        // seq of the last SETPOINT taken (0: none yet)
-  std::uint32_t config_seq = 0;      // seq of the CONFIG in force (0: the terminal's defaults)
+  std::uint32_t seq_echo = 0;          // seq of the last SETPOINT taken (0: none yet)
+  std::uint32_t config_seq = 0;        // seq of the CONFIG in force (0: the terminal's defaults)
   std::uint64_t terminal_time_us = 0;  // the terminal's monotonic clock
   std::uint16_t status = 0;
-  Mode mode = Mode::kSafe;             // what the terminal does now
-  float supply_pa = 0.0F;              // absolute
-  float exhaust_pa = 0.0F;             // absolute
-  Pressures measured_pa{};             // absolute
-  Pressures active_pa{};               // the setpoints after clamps and slew limits, absolute
+  Mode mode = Mode::kSafe;  // what the terminal does now
+  float supply_pa = 0.0F;   // absolute
+  float exhaust_pa = 0.0F;  // absolute
+  Pressures measured_pa{};  // absolute
+  Pressures active_pa{};    // the setpoints after clamps and slew limits, absolute
   bool operator==(const State&) const = default;
 };
 

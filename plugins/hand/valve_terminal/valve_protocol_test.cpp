@@ -21,13 +21,18 @@ TEST(ValveProtocol, EveryMessageEncodesToItsSizeAndDecodesBack) {
   config.min_pa.fill(101325.0F);
   config.max_pa.fill(301325.0F);
   config.slew_pa_per_s.fill(4.0e6F);
-  State state{.seq_echo = 7, .config_seq = 3, .terminal_time_us = 1ULL << 40,
-              .status = kStatusWatchdogTripped | kStatusClamped, .mode = Mode::kSafe,
-              .supply_pa = 5.0e5F, .exhaust_pa = 1.0e5F};
+  State state{.seq_echo = 7,
+              .config_seq = 3,
+              .terminal_time_us = 1ULL << 40,
+              .status = kStatusWatchdogTripped | kStatusClamped,
+              .mode = Mode::kSafe,
+              .supply_pa = 5.0e5F,
+              .exhaust_pa = 1.0e5F};
   state.measured_pa.fill(1.2e5F);
   state.active_pa.fill(1.1e5F);
   for (const auto& [datagram, size] :
-       {std::pair{ASetpoint(), kSetpointSize}, std::pair{Datagram{.seq = 3, .message = config}, kConfigSize},
+       {std::pair{ASetpoint(), kSetpointSize},
+        std::pair{Datagram{.seq = 3, .message = config}, kConfigSize},
         std::pair{Datagram{.seq = 0xFFFFFFFFU, .message = state}, kStateSize}}) {
     const std::string bytes = Encode(datagram);
     EXPECT_EQ(bytes.size(), size);
@@ -65,12 +70,16 @@ TEST(ValveProtocol, EachMalformedDatagramNamesItsOffsetAndField) {
   Setpoint not_finite{.mode = Mode::kPressure};
   not_finite.pressure_pa[3] = nan;
   const Case cases[] = {
-      {Decode(good.substr(0, 5)), ErrorKind::kShort, 5, "byte 5 (header): the datagram ends after 5"},
+      {Decode(good.substr(0, 5)), ErrorKind::kShort, 5,
+       "byte 5 (header): the datagram ends after 5"},
       {with(0, 'X'), ErrorKind::kBadMagic, 0, "byte 0 (magic)"},
-      {with(2, 2), ErrorKind::kBadVersion, 2, "byte 2 (version): version 2, this end speaks PTP version 1"},
+      {with(2, 2), ErrorKind::kBadVersion, 2,
+       "byte 2 (version): version 2, this end speaks PTP version 1"},
       {with(3, 9), ErrorKind::kBadType, 3, "valid: 0x01 SETPOINT, 0x02 CONFIG, 0x03 STATE"},
-      {Decode(good + "x"), ErrorKind::kBadLength, 60, "byte 60 (length): SETPOINT is 60 bytes, this datagram 61"},
-      {Decode(good.substr(0, 40)), ErrorKind::kBadLength, 40, "SETPOINT is 60 bytes, this datagram 40"},
+      {Decode(good + "x"), ErrorKind::kBadLength, 60,
+       "byte 60 (length): SETPOINT is 60 bytes, this datagram 61"},
+      {Decode(good.substr(0, 40)), ErrorKind::kBadLength, 40,
+       "SETPOINT is 60 bytes, this datagram 40"},
       {with(8, 5), ErrorKind::kBadValue, 8, "byte 8 (mode): 5, valid: 0 (SAFE), 1 (PRESSURE)"},
       {with(9, 11), ErrorKind::kBadValue, 9, "byte 9 (n): 11 channels, this version has 12"},
       {with(10, 1), ErrorKind::kBadValue, 10, "byte 10 (flags): 0x01, reserved"},

@@ -25,9 +25,9 @@ ValveTerminal::ValveTerminal()
                                     .min = 1,
                                     .max = 65535,
                                     .doc = "the terminal's UDP port (Festo's hand's)"})),
-      local_address_(DeclareString(
-          "local_address", {.default_value = "0.0.0.0",
-                            .doc = "the host address to bind (0.0.0.0: every interface)"})),
+      local_address_(DeclareString("local_address",
+                                   {.default_value = "0.0.0.0",
+                                    .doc = "the host address to bind (0.0.0.0: every interface)"})),
       local_port_(DeclareInteger("local_port", {.default_value = 7776,
                                                 .min = 0,
                                                 .max = 65535,
@@ -76,15 +76,15 @@ ValveTerminal::ValveTerminal()
                                              .unit = "Pa/s",
                                              .doc = "the terminal ramps a setpoint no faster "
                                                     "(CONFIG; 4e6: 40 bar/s)"})),
-      atmosphere_(DeclareReal(
-          "atmosphere", {.default_value = valve::kStandardAtmospherePa,
-                         .min = 5.0e4,
-                         .max = 1.2e5,
-                         .unit = "Pa",
-                         .doc = "ambient pressure: absolute (wire) = gauge (graph) + this"})),
+      atmosphere_(DeclareReal("atmosphere",
+                              {.default_value = valve::kStandardAtmospherePa,
+                               .min = 5.0e4,
+                               .max = 1.2e5,
+                               .unit = "Pa",
+                               .doc = "ambient pressure: absolute (wire) = gauge (graph) + this"})),
       setpoints_(DeclareInput<msg::ChamberPressures>(
-          "setpoints", {.doc = "gauge Pa per DOF; silent for host_watchdog: SAFE is sent",
-                        .required = false})),
+          "setpoints",
+          {.doc = "gauge Pa per DOF; silent for host_watchdog: SAFE is sent", .required = false})),
       measured_(DeclareOutput<msg::ChamberPressures>(
           "measured", {.doc = "the terminal's measured gauge pressures, one per STATE, stamped "
                               "when it came; nothing while stale"})),
@@ -100,8 +100,8 @@ ValveTerminal::~ValveTerminal() { Stop(); }
 
 Status ValveTerminal::CheckParameters() const {
   sockaddr_in ignored{};
-  for (const auto& [name, value] : {std::pair{"address", &address_},
-                                    std::pair{"local_address", &local_address_}}) {
+  for (const auto& [name, value] :
+       {std::pair{"address", &address_}, std::pair{"local_address", &local_address_}}) {
     if (Status status = valve::UdpSocket::Resolve(*value, 0, ignored); !status.ok()) {
       return Status::InvalidArgument(std::string("parameter ") + name + ": " + status.message());
     }
@@ -121,8 +121,8 @@ Status ValveTerminal::Configure(const ConfigureContext& context) {
         "cannot wait for; run hand_valve_sim for a terminal on loopback and the graph on the wall "
         "clock");
   }
-  if (Status status = valve::UdpSocket::Resolve(address_, static_cast<std::uint16_t>(port_),
-                                                terminal_);
+  if (Status status =
+          valve::UdpSocket::Resolve(address_, static_cast<std::uint16_t>(port_), terminal_);
       !status.ok()) {
     return status;
   }
@@ -144,8 +144,7 @@ Status ValveTerminal::Activate() {
   commands_.Reset();
   readings_.Reset();
   last_state_ = {};
-  if (Status status =
-          socket_.Open(local_address_, static_cast<std::uint16_t>(local_port_));
+  if (Status status = socket_.Open(local_address_, static_cast<std::uint16_t>(local_port_));
       !status.ok()) {
     return Status::Unavailable("parameter local_address/local_port: " + status.message());
   }

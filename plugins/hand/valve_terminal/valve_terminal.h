@@ -75,7 +75,7 @@ class ValveTerminal final : public Component {
   valve::UdpSocket socket_;
   serial::LinkCounters counters_;
   serial::FaultLogLimiter fault_log_;
-  serial::ReadingQueue<Command, 16> commands_;  // Step() -> thread
+  serial::ReadingQueue<Command, 16> commands_;   // Step() -> thread
   serial::ReadingQueue<Reading, 256> readings_;  // thread -> Step(): 1.3 s of 200 Hz STATEs
   msg::ValveTerminalState last_state_;
   std::atomic<bool> stop_{false};

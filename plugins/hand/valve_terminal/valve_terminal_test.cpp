@@ -68,7 +68,9 @@ class ValveTerminalTest : public ::testing::Test {
     return false;
   }
   LinkHealth Health() { return harness_.Latest<LinkHealth>("health"); }
-  double Measured(std::size_t i) { return harness_.Latest<ChamberPressures>("measured").gauge_pa()[i]; }
+  double Measured(std::size_t i) {
+    return harness_.Latest<ChamberPressures>("measured").gauge_pa()[i];
+  }
   bool Regulating() {
     return harness_.Written("measured") > 0 && std::abs(Measured(0) - 1.0e5) < 2.0e3 &&
            std::abs(Measured(11) - 1.0e5) < 2.0e3;
@@ -110,8 +112,8 @@ TEST_F(ValveTerminalTest, ASilentHostVentsToASafePressureWithinTheDeadline) {
   const double vented_s = std::chrono::duration<double>(Clock::now() - silent_from).count();
   // The host watchdog (0.1 s), a send period, venting 1 bar to 5 kPa (25 ms ramp + 90 ms tail).
   const valve::PressureLoop::Parameters loop;
-  const double bound_s = 0.1 + 0.005 + 1.0e5 / loop.max_rate_pa_per_s +
-                         loop.time_constant_s * std::log(1.0e5 / 5.0e3);
+  const double bound_s =
+      0.1 + 0.005 + 1.0e5 / loop.max_rate_pa_per_s + loop.time_constant_s * std::log(1.0e5 / 5.0e3);
   std::printf("silent host: vented below 5 kPa in %.1f ms (bound %.1f ms + slack)\n",
               vented_s * 1e3, bound_s * 1e3);
   EXPECT_LE(vented_s, bound_s + kSchedulingSlackS);
@@ -126,7 +128,9 @@ TEST_F(ValveTerminalTest, ASilentTerminalVentsByItsWatchdogAndTheHostGoesStale) 
   terminal_.Inject(SimulatedValveTerminal::Fault::kSilent);
   const Clock::time_point silent_from = Clock::now();
   const std::uint64_t written = harness_.Written("measured");
-  const auto since = [&] { return std::chrono::duration<double>(Clock::now() - silent_from).count(); };
+  const auto since = [&] {
+    return std::chrono::duration<double>(Clock::now() - silent_from).count();
+  };
   double stale_s = -1.0, vented_s = -1.0;
   ASSERT_TRUE(StepUntil(
       [&] {
@@ -136,11 +140,12 @@ TEST_F(ValveTerminalTest, ASilentTerminalVentsByItsWatchdogAndTheHostGoesStale) 
       },
       1.0e5));
   const valve::PressureLoop::Parameters loop;
-  const double bound_s = 0.1 + 0.005 + 1.0e5 / loop.max_rate_pa_per_s +
-                         loop.time_constant_s * std::log(1.0e5 / 5.0e3);
-  std::printf("silent terminal: host stale after %.1f ms; terminal vented in %.1f ms (bound %.1f "
-              "ms + slack)\n",
-              stale_s * 1e3, vented_s * 1e3, bound_s * 1e3);
+  const double bound_s =
+      0.1 + 0.005 + 1.0e5 / loop.max_rate_pa_per_s + loop.time_constant_s * std::log(1.0e5 / 5.0e3);
+  std::printf(
+      "silent terminal: host stale after %.1f ms; terminal vented in %.1f ms (bound %.1f "
+      "ms + slack)\n",
+      stale_s * 1e3, vented_s * 1e3, bound_s * 1e3);
   EXPECT_LE(stale_s, 0.2 + 0.005 + kSchedulingSlackS);
   EXPECT_LE(vented_s, bound_s + kSchedulingSlackS);
   EXPECT_EQ(terminal_.counters().watchdog_trips, 1u);
