@@ -57,12 +57,20 @@ class Reader {
     }
     return true;
   }
+  // `channel` of a field of 12, or kNoChannel.
+  static constexpr std::size_t kNoChannel = kChannels;
   static DecodeError Refuse(ErrorKind kind, std::size_t offset, const char* field,
                             std::size_t channel, float value) {
+    char name[32];
+    if (channel == kNoChannel) {
+      std::snprintf(name, sizeof name, "%s", field);
+    } else {
+      std::snprintf(name, sizeof name, "%s[%zu]", field, channel);
+    }
     char text[160];
     std::snprintf(text, sizeof text,
-                  "byte %zu (%s[%zu]): %g is not an absolute pressure (finite, >= 0 Pa)", offset,
-                  field, channel, static_cast<double>(value));
+                  "byte %zu (%s): %g is not an absolute pressure (finite, >= 0 Pa)", offset, name,
+                  static_cast<double>(value));
     return {kind, offset, text};
   }
 
@@ -188,7 +196,7 @@ bool DecodeState(Reader& in, State& state, DecodeError& error) {
        {std::tuple{state.supply_pa, "p_supply", supply_at},
         std::tuple{state.exhaust_pa, "p_exhaust", supply_at + 4}}) {
     if (!std::isfinite(value) || value < 0.0F) {
-      error = Reader::Refuse(ErrorKind::kBadValue, offset, field, 0, value);
+      error = Reader::Refuse(ErrorKind::kBadValue, offset, field, Reader::kNoChannel, value);
       return false;
     }
   }
@@ -249,7 +257,7 @@ Decoded Decode(std::string_view bytes) {
   }
   Reader in(bytes);
   if (in.U8() != kMagic0 || in.U8() != kMagic1) {
-    error = Error(ErrorKind::kBadMagic, 0, "magic", "%llu: not 'P' 'T' (0x50 0x54)",
+    error = Error(ErrorKind::kBadMagic, 0, "magic", "0x%04llX, not 'P' 'T' (0x5054)",
                   static_cast<unsigned long long>(static_cast<std::uint8_t>(bytes[0])) << 8 |
                       static_cast<std::uint8_t>(bytes[1]));
     return result;

@@ -72,7 +72,7 @@ TEST(ValveProtocol, EachMalformedDatagramNamesItsOffsetAndField) {
   const Case cases[] = {
       {Decode(good.substr(0, 5)), ErrorKind::kShort, 5,
        "byte 5 (header): the datagram ends after 5"},
-      {with(0, 'X'), ErrorKind::kBadMagic, 0, "byte 0 (magic)"},
+      {with(0, 'X'), ErrorKind::kBadMagic, 0, "byte 0 (magic): 0x5854, not 'P' 'T' (0x5054)"},
       {with(2, 2), ErrorKind::kBadVersion, 2,
        "byte 2 (version): version 2, this end speaks PTP version 1"},
       {with(3, 9), ErrorKind::kBadType, 3, "valid: 0x01 SETPOINT, 0x02 CONFIG, 0x03 STATE"},
@@ -112,10 +112,13 @@ TEST(ValveProtocol, ConfigRefusesAZeroWatchdogMinAboveMaxAndANonPositiveSlew) {
               HasSubstr("byte 152 (slew): channel 11: the slew limit must be > 0"));
 }
 
-TEST(ValveProtocol, StateRefusesUndefinedStatusBits) {
+TEST(ValveProtocol, StateRefusesUndefinedStatusBitsAndANegativeSupply) {
   State state{.status = 0x0100};
   EXPECT_THAT(Decode(Encode({.seq = 1, .message = state})).error.message,
               HasSubstr("byte 24 (status): bits 0x0100 are not defined in version 1"));
+  state = State{.exhaust_pa = -1.0F};
+  EXPECT_THAT(Decode(Encode({.seq = 1, .message = state})).error.message,
+              HasSubstr("byte 32 (p_exhaust): -1 is not an absolute pressure"));
 }
 
 TEST(ValveProtocol, GaugeAndAbsoluteDifferByTheAtmosphere) {

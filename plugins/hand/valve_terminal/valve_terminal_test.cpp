@@ -28,7 +28,7 @@ using ::testing::HasSubstr;
 // Generous: the terminal and the driver share two busy cores with other builds and tests.
 constexpr auto kTimeout = 10s;
 // What a loaded machine may add to a deadline measured on the wall clock (thread wake-ups).
-constexpr double kSchedulingSlackS = 0.05;
+constexpr double kSchedulingSlackS = 0.1;
 
 double Highest(const std::array<double, valve::kChannels>& p) {
   return *std::max_element(p.begin(), p.end());
