@@ -34,6 +34,11 @@ std::optional<HostSession::Outgoing> HostSession::Due(std::int64_t now_ns) {
   return Outgoing{Encode({.seq = ++tx_seq_, .message = setpoint}), "SETPOINT"};
 }
 
+HostSession::Outgoing HostSession::Vent() {
+  host_safe_ = true;
+  return {Encode({.seq = ++tx_seq_, .message = Setpoint{.mode = Mode::kSafe}}), "SETPOINT"};
+}
+
 std::int64_t HostSession::NextDue() const {
   std::int64_t next = next_setpoint_ns_.value_or(0);
   if (!config_acknowledged_) next = std::min(next, next_config_ns_.value_or(0));

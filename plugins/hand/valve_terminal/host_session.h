@@ -49,6 +49,9 @@ class HostSession {
   void Command(const Pressures& pressure_pa, std::int64_t now_ns);
   // The next datagram due at `now_ns`, if one is; call until none is.
   std::optional<Outgoing> Due(std::int64_t now_ns);
+  // A SAFE SETPOINT now, whatever the command: the last words of a host that stops, so that the
+  // terminal vents at once rather than at its watchdog.
+  Outgoing Vent();
   // When something is due next (a send, the watchdog, the stale deadline).
   std::int64_t NextDue() const;
   // A datagram from the terminal: the STATE to publish, if it is one to take. `error` gets why

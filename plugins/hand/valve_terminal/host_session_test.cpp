@@ -75,6 +75,15 @@ TEST_F(HostSessionTest, ASilentInputCommandsSafeAtTheHostWatchdog) {
   EXPECT_FALSE(session_.host_safe());
 }
 
+TEST_F(HostSessionTest, VentSendsSafeAtOnce) {
+  Run(100 * kMs, true);
+  ASSERT_EQ(terminal_.mode(), Mode::kPressure);
+  EXPECT_EQ(terminal_.Receive(session_.Vent().bytes, now_ns_), "");
+  EXPECT_EQ(terminal_.mode(), Mode::kSafe);
+  EXPECT_TRUE(session_.host_safe());
+  EXPECT_EQ(terminal_.counters().watchdog_trips, 0u);
+}
+
 TEST_F(HostSessionTest, ASilentTerminalGoesStaleOnceAndIsCounted) {
   Run(100 * kMs, true);
   ASSERT_FALSE(link_.stale);

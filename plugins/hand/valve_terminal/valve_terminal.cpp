@@ -261,6 +261,9 @@ void ValveTerminal::Run() {
     const std::int64_t wait_ns = session.NextDue() - SteadyNs();
     socket_.Wait(static_cast<int>(std::clamp<std::int64_t>((wait_ns + 999999) / 1000000, 0, 5)));
   }
+  if (socket_.SendTo(session.Vent().bytes, terminal_)) {
+    serial::LinkCounters::Increment(counters_.frames_sent);
+  }
 }
 
 }  // namespace plexus::hand

@@ -181,6 +181,18 @@ TEST_F(ValveTerminalTest, EveryInjectedFaultIsCountedAndNoneCrashes) {
   EXPECT_GT(Health().bytes_discarded(), 0u);
 }
 
+// Deactivate's last SETPOINT is SAFE: the terminal vents at once, not at its watchdog.
+TEST_F(ValveTerminalTest, DeactivateVentsTheTerminalAtOnce) {
+  ASSERT_TRUE(StepUntil([&] { return Regulating(); }, 1.0e5));
+  harness_.Deactivate();
+  const Clock::time_point deadline = Clock::now() + kTimeout;
+  while (terminal_.mode() != valve::Mode::kSafe && Clock::now() < deadline) {
+    std::this_thread::sleep_for(1ms);
+  }
+  EXPECT_EQ(terminal_.mode(), valve::Mode::kSafe);
+  EXPECT_EQ(terminal_.counters().watchdog_trips, 0u);
+}
+
 TEST_F(ValveTerminalTest, StepsAllocateNothing) {
   ASSERT_TRUE(StepUntil([&] { return Regulating(); }, 1.0e5));
   std::uint64_t allocations = 0;
