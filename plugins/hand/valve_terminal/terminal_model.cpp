@@ -84,17 +84,17 @@ std::string TerminalModel::Receive(std::string_view datagram, std::int64_t now_n
   mode_ = setpoint->mode;
   requested_pa_ = setpoint->pressure_pa;
   last_setpoint_ns_ = now_ns;
-  status_ &= static_cast<std::uint16_t>(~kStatusWatchdogTripped);
+  watchdog_tripped_ = false;
   ++counters_.setpoints;
   return {};
 }
 
 void TerminalModel::CheckWatchdog(std::int64_t now_ns) {
   // Before any SETPOINT the terminal is SAFE already: it boots venting.
-  if ((status_ & kStatusWatchdogTripped) != 0 || !seq_taken_) return;
+  if (watchdog_tripped_ || !seq_taken_) return;
   if (now_ns < last_setpoint_ns_ + std::int64_t{config_.watchdog_ms} * 1000000) return;
   mode_ = Mode::kSafe;
-  status_ |= kStatusWatchdogTripped;
+  watchdog_tripped_ = true;
   ++counters_.watchdog_trips;
 }
 
@@ -102,13 +102,12 @@ Datagram TerminalModel::Advance(std::int64_t now_ns) {
   if (!started_) {
     started_ = true;
     now_ns_ = now_ns;
-    last_setpoint_ns_ = now_ns;
   }
   const double dt = std::max<std::int64_t>(now_ns - now_ns_, 0) * 1e-9;
   now_ns_ = std::max(now_ns_, now_ns);
   CheckWatchdog(now_ns_);
   const double atmosphere = parameters_.atmosphere_pa;
-  std::uint16_t status = status_ & kStatusWatchdogTripped;
+  std::uint16_t status = watchdog_tripped_ ? kStatusWatchdogTripped : 0;
   State state;
   double highest_max = 0.0;
   for (std::size_t i = 0; i < kChannels; ++i) {

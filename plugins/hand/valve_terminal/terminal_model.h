@@ -63,9 +63,9 @@ class TerminalModel {
   std::array<PressureLoop, kChannels> loops_;
   PressureSensor sensor_;
   Mode mode_ = Mode::kSafe;
-  Pressures requested_pa_{};  // absolute, as the last SETPOINT asked
-  Pressures active_pa_{};     // absolute, after clamps and slew
-  std::uint16_t status_ = 0;
+  Pressures requested_pa_{};       // absolute, as the last SETPOINT asked
+  Pressures active_pa_{};          // absolute, after clamps and slew
+  bool watchdog_tripped_ = false;  // SAFE by the watchdog, until the next SETPOINT
   std::uint32_t seq_echo_ = 0;
   bool seq_taken_ = false;
   std::uint32_t config_seq_ = 0;

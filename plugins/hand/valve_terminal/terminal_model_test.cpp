@@ -84,6 +84,16 @@ TEST_F(TerminalModelTest, DropsReorderedAndDuplicatedSetpoints) {
   EXPECT_EQ(model_.mode(), Mode::kPressure);
 }
 
+TEST_F(TerminalModelTest, BootsSafeAndTripsOnASetpointTakenBeforeItsFirstCycle) {
+  EXPECT_EQ(std::get<State>(model_.Advance(0).message).mode, Mode::kSafe);
+  TerminalModel fresh({});
+  ASSERT_EQ(fresh.Receive(SetpointBytes(1, Mode::kPressure, 1.0e5F), 0), "");
+  EXPECT_EQ(std::get<State>(fresh.Advance(99 * kMs).message).mode, Mode::kPressure);
+  const State tripped = std::get<State>(fresh.Advance(100 * kMs).message);
+  EXPECT_EQ(tripped.mode, Mode::kSafe);
+  EXPECT_NE(tripped.status & kStatusWatchdogTripped, 0);
+}
+
 // A silent host: within watchdog_ms the terminal goes SAFE, and the chambers vent to below
 // 5 kPa (a safe pressure for the fingers) within the bound the loop's parameters give.
 TEST_F(TerminalModelTest, ASilentHostVentsToASafePressureWithinTheDeadline) {

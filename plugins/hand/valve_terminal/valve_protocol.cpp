@@ -4,16 +4,15 @@
 #include <bit>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <tuple>
 
 namespace plexus::hand::valve {
 
 namespace {
 
-static_assert(std::endian::native == std::endian::little, "the wire is little-endian");
-
-constexpr std::uint16_t kStatusDefined = 0x003F;
+constexpr std::uint16_t kStatusDefined = kStatusWatchdogTripped | kStatusSupplyLow |
+                                         kStatusClamped | kStatusSensorFault | kStatusSlewLimited |
+                                         kStatusConfigRejected;
 
 void PutU8(std::string& out, std::uint8_t value) { out.push_back(static_cast<char>(value)); }
 void PutU16(std::string& out, std::uint16_t value) {
