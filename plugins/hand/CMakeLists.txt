@@ -16,9 +16,10 @@ if(PLEXUS_BUILD_TESTS)
     SOURCES layout/hand_layout_test.cpp LIBRARIES plexus_hand_layout)
 endif()
 
+add_subdirectory(simulated_hand)
 add_subdirectory(valve_terminal)
 
 plexus_add_plugin(plexus_hand
   SOURCES plugin.cpp
-  LIBRARIES plexus_hand_valve_terminal
+  LIBRARIES plexus_hand_simulated_hand plexus_hand_valve_terminal
   INSTALL)

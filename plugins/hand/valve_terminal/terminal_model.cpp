@@ -7,7 +7,10 @@ namespace plexus::hand::valve {
 
 namespace {
 
-std::array<PressureLoop, kChannels> MakeLoops(PressureLoop::Parameters parameters) {
+// Twelve loops whose ceiling is the supply: a chamber cannot go above it.
+std::array<PressureLoop, kChannels> MakeLoops(PressureLoopParameters parameters,
+                                              double supply_gauge_pa) {
+  parameters.max_pa = supply_gauge_pa;
   std::array<PressureLoop, kChannels> loops{
       PressureLoop(parameters), PressureLoop(parameters), PressureLoop(parameters),
       PressureLoop(parameters), PressureLoop(parameters), PressureLoop(parameters),
@@ -35,7 +38,7 @@ Config TerminalModel::DefaultConfig(double atmosphere_pa) {
 TerminalModel::TerminalModel(Parameters parameters)
     : parameters_(parameters),
       config_(DefaultConfig(parameters.atmosphere_pa)),
-      loops_(MakeLoops(parameters.loop)),
+      loops_(MakeLoops(parameters.loop, parameters.supply_gauge_pa)),
       sensor_(parameters.sensor, parameters.seed) {
   active_pa_.fill(static_cast<float>(parameters_.atmosphere_pa));
   requested_pa_ = active_pa_;
@@ -127,7 +130,7 @@ Datagram TerminalModel::Advance(std::int64_t now_ns) {
       status |= kStatusSlewLimited;
     }
     active_pa_[i] = active;
-    loops_[i].Advance(active - atmosphere, parameters_.supply_gauge_pa, dt);
+    loops_[i].Advance(active - atmosphere, dt);
     state.measured_pa[i] = static_cast<float>(sensor_.Measure(loops_[i].pressure_pa(), atmosphere));
   }
   if (parameters_.supply_gauge_pa + atmosphere < highest_max) status |= kStatusSupplyLow;

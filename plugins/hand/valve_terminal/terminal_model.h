@@ -3,7 +3,8 @@
 // The simulated valve terminal's behaviour on an injected clock (nanoseconds of any monotonic
 // clock): it takes datagrams (SETPOINT, CONFIG), refuses the malformed ones and the SETPOINTs
 // older than or equal to one it took (reordered, duplicated), clamps and slew-limits the
-// setpoints, closes twelve pressure loops (PressureLoop, PressureSensor) and writes STATE. Its
+// setpoints, closes twelve pressure loops (the simulated hand's PressureLoop, with the supply as
+// its ceiling; PressureSensor) and writes STATE. Its
 // watchdog: no valid SETPOINT for watchdog_ms and it goes SAFE (supply closed, exhaust open:
 // every setpoint 0 gauge) until the next one. No threads, no I/O: SimulatedValveTerminal runs it
 // on loopback UDP, the tests step it by hand.
@@ -14,7 +15,8 @@
 #include <string>
 #include <string_view>
 
-#include "hand/valve_terminal/pressure_loop.h"
+#include "hand/simulated_hand/pressure_loop.h"
+#include "hand/valve_terminal/pressure_sensor.h"
 #include "hand/valve_terminal/valve_protocol.h"
 
 namespace plexus::hand::valve {
@@ -22,7 +24,7 @@ namespace plexus::hand::valve {
 class TerminalModel {
  public:
   struct Parameters {
-    PressureLoop::Parameters loop;
+    PressureLoopParameters loop;  // max_pa: the supply (below)
     PressureSensor::Parameters sensor;
     double atmosphere_pa = kStandardAtmospherePa;
     double supply_gauge_pa = 4.0e5;  // 5 bar absolute: Festo's 2.0 terminal "works best with 5.5"

@@ -112,9 +112,9 @@ TEST_F(TerminalModelTest, ASilentHostVentsToASafePressureWithinTheDeadline) {
   EXPECT_GE(safe_at - silent_from, 100 * kMs);
   EXPECT_LE(safe_at - silent_from, 101 * kMs);
   // Venting 1.5 bar: the rate limit's ramp, then the lag's tail to 5 kPa.
-  const PressureLoop::Parameters loop;
+  const PressureLoopParameters loop;
   const double bound_s =
-      1.5e5 / loop.max_rate_pa_per_s + loop.time_constant_s * std::log(1.5e5 / 5.0e3);
+      1.5e5 / loop.max_rate_pa_s + loop.time_constant_s * std::log(1.5e5 / 5.0e3);
   const double vent_s = (vented_at - safe_at) * 1e-9;
   EXPECT_LE(vent_s, bound_s + 0.002);
   EXPECT_GT(vent_s, 0.5 * bound_s);  // it is the loop that vents, not a jump

@@ -111,9 +111,9 @@ TEST_F(ValveTerminalTest, ASilentHostVentsToASafePressureWithinTheDeadline) {
   ASSERT_TRUE(StepUntil([&] { return Highest(terminal_.pressures_gauge_pa()) < 5.0e3; }));
   const double vented_s = std::chrono::duration<double>(Clock::now() - silent_from).count();
   // The host watchdog (0.1 s), a send period, venting 1 bar to 5 kPa (25 ms ramp + 90 ms tail).
-  const valve::PressureLoop::Parameters loop;
+  const PressureLoopParameters loop;
   const double bound_s =
-      0.1 + 0.005 + 1.0e5 / loop.max_rate_pa_per_s + loop.time_constant_s * std::log(1.0e5 / 5.0e3);
+      0.1 + 0.005 + 1.0e5 / loop.max_rate_pa_s + loop.time_constant_s * std::log(1.0e5 / 5.0e3);
   std::printf("silent host: vented below 5 kPa in %.1f ms (bound %.1f ms + slack)\n",
               vented_s * 1e3, bound_s * 1e3);
   EXPECT_LE(vented_s, bound_s + kSchedulingSlackS);
@@ -139,9 +139,9 @@ TEST_F(ValveTerminalTest, ASilentTerminalVentsByItsWatchdogAndTheHostGoesStale) 
         return stale_s >= 0 && vented_s >= 0;
       },
       1.0e5));
-  const valve::PressureLoop::Parameters loop;
+  const PressureLoopParameters loop;
   const double bound_s =
-      0.1 + 0.005 + 1.0e5 / loop.max_rate_pa_per_s + loop.time_constant_s * std::log(1.0e5 / 5.0e3);
+      0.1 + 0.005 + 1.0e5 / loop.max_rate_pa_s + loop.time_constant_s * std::log(1.0e5 / 5.0e3);
   std::printf(
       "silent terminal: host stale after %.1f ms; terminal vented in %.1f ms (bound %.1f "
       "ms + slack)\n",
