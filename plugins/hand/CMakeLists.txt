@@ -17,8 +17,9 @@ if(PLEXUS_BUILD_TESTS)
 endif()
 
 add_subdirectory(simulated_hand)
+add_subdirectory(valve_terminal)
 
 plexus_add_plugin(plexus_hand
   SOURCES plugin.cpp
-  LIBRARIES plexus_hand_simulated_hand
+  LIBRARIES plexus_hand_simulated_hand plexus_hand_valve_terminal
   INSTALL)

@@ -2,10 +2,15 @@
 #include "plexus/plugin.h"
 
 #include "hand/simulated_hand/simulated_hand.h"
+#include "hand/valve_terminal/valve_terminal.h"
 
 PLEXUS_PLUGIN("plexus_hand", "0.1.0") {
   using namespace plexus::hand;
   plugin.Add<SimulatedHand>(
       "hand/SimulatedHand",
       "simulated pneumatic hand: 12 bellows DOF, pressure loops, gravity by placement, 11 IMUs");
+  plugin.Add<ValveTerminal>(
+      "hand/ValveTerminal",
+      "The hand's valve terminal over UDP (PTP v1): 12 pressure setpoints out, measured "
+      "pressures in, watchdogs on both sides");
 }
