@@ -2,6 +2,7 @@
 #   plexus_common_serial: serial devices (serial/: SerialPort, the baud choices, SequenceTracker,
 #     LinkCounters, SerialLink, the link thread a board's driver runs, ReadingQueue, and
 #     PseudoTerminal, a PTY that plays a USB serial board for tests and simulators).
+#   plexus_common_framing: byte-stream framing (framing/: COBS, CRC-32C), for every framed protocol.
 #   plexus_common_fake_arduino: the Arduino API on the host, for tests of the sketches
 #     (arduino/fake_arduino.h).
 
@@ -14,6 +15,12 @@ target_include_directories(plexus_common_serial PUBLIC "${PLEXUS_PLUGINS_INCLUDE
 target_link_libraries(plexus_common_serial PUBLIC plexus Threads::Threads)
 add_dependencies(plexus_common_serial plexus_msgs)
 set_target_properties(plexus_common_serial PROPERTIES
+  POSITION_INDEPENDENT_CODE ON
+  CXX_VISIBILITY_PRESET hidden)
+
+add_library(plexus_common_framing STATIC framing/cobs.cpp)
+target_include_directories(plexus_common_framing PUBLIC "${PLEXUS_PLUGINS_INCLUDE_DIR}")
+set_target_properties(plexus_common_framing PROPERTIES
   POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden)
 
@@ -32,4 +39,8 @@ if(PLEXUS_BUILD_TESTS)
     SOURCES serial/reading_queue_test.cpp LIBRARIES plexus_common_serial)
   plexus_component_test(plexus_common_sequence_tracker_test
     SOURCES serial/sequence_tracker_test.cpp LIBRARIES plexus_common_serial)
+  plexus_component_test(plexus_common_cobs_test
+    SOURCES framing/cobs_test.cpp LIBRARIES plexus_common_framing)
+  plexus_component_test(plexus_common_crc32c_test
+    SOURCES framing/crc32c_test.cpp LIBRARIES plexus_common_framing)
 endif()

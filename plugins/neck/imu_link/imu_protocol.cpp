@@ -8,6 +8,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "common/framing/cobs.h"
+
 namespace plexus::neck::imu {
 
 namespace {
@@ -88,20 +90,6 @@ std::string Quote(std::string_view bytes) {
   return text + "\"";
 }
 
-// COBS decoding of `encoded` (no 0x00 in it); nullopt when a code byte runs past the end.
-std::optional<std::string> CobsDecode(std::string_view encoded) {
-  std::string decoded;
-  std::size_t at = 0;
-  while (at < encoded.size()) {
-    const std::size_t code = U8(encoded, at);
-    if (at + code > encoded.size()) return std::nullopt;
-    decoded.append(encoded.substr(at + 1, code - 1));
-    at += code;
-    if (code < 0xFF && at < encoded.size()) decoded.push_back('\0');
-  }
-  return decoded;
-}
-
 std::string Payload(const Message& message) {
   std::string out;
   if (const auto* hello = std::get_if<Hello>(&message)) {
@@ -143,27 +131,6 @@ std::uint16_t Crc16(std::string_view bytes) {
   return crc;
 }
 
-std::string CobsEncode(std::string_view bytes) {
-  std::string out;
-  std::size_t code_at = 0;
-  out.push_back('\0');  // the first run's code, filled in below
-  std::uint8_t code = 1;
-  for (const char c : bytes) {
-    if (c != '\0') {
-      out.push_back(c);
-      ++code;
-    }
-    if (c == '\0' || code == 0xFF) {
-      out[code_at] = static_cast<char>(code);
-      code_at = out.size();
-      out.push_back('\0');
-      code = 1;
-    }
-  }
-  out[code_at] = static_cast<char>(code);
-  return out;
-}
-
 std::string Encode(const Frame& frame, std::uint16_t crc_error) {
   std::string raw;
   PutU8(raw, kVersionByte);
@@ -173,7 +140,7 @@ std::string Encode(const Frame& frame, std::uint16_t crc_error) {
   PutU32(raw, frame.device_us);
   raw += Payload(frame.message);
   PutU16(raw, Crc16(raw) ^ crc_error);
-  std::string wire = CobsEncode(raw);
+  std::string wire = framing::CobsEncode(raw);
   wire.push_back('\0');
   return wire;
 }
@@ -313,7 +280,7 @@ void StreamReceiver::EndFrame(std::vector<StreamEvent>& events) {
           events);
     return;
   }
-  const std::optional<std::string> decoded = CobsDecode(pending_);
+  const std::optional<std::string> decoded = framing::CobsDecode(pending_);
   if (!decoded) {
     Fault(FaultKind::kMalformed, "frame " + Hex(pending_) + " is not COBS", events);
     return;

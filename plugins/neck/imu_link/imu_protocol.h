@@ -114,8 +114,6 @@ struct Frame {
 // CRC-16/CCITT-FALSE: polynomial 0x1021, initial 0xFFFF, no reflection, no final XOR
 // ("123456789" gives 0x29B1).
 std::uint16_t Crc16(std::string_view bytes);
-// COBS (Cheshire and Baker 1999): `bytes` without any 0x00, one code byte per run of at most 254.
-std::string CobsEncode(std::string_view bytes);
 // The frame on the wire: COBS of header, payload and CRC, then the 0x00 delimiter. A non-zero
 // `crc_error` is XORed into the CRC, to play a frame damaged on the way (simulated board).
 std::string Encode(const Frame& frame, std::uint16_t crc_error = 0);

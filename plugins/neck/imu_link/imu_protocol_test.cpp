@@ -6,6 +6,8 @@
 #include <cmath>
 #include <string>
 
+#include "common/framing/cobs.h"
+
 namespace plexus::neck::imu {
 namespace {
 
@@ -21,7 +23,7 @@ std::string Bytes(std::initializer_list<int> values) {
 std::string Wire(const std::string& raw, std::optional<std::uint16_t> crc = std::nullopt) {
   const std::uint16_t sum = crc.value_or(Crc16(raw));
   std::string framed = raw + Bytes({sum & 0xFF, sum >> 8});
-  return CobsEncode(framed) + std::string(1, '\0');
+  return framing::CobsEncode(framed) + std::string(1, '\0');
 }
 
 std::vector<StreamEvent> Receive(Receiver receiver, const std::string& stream,
@@ -48,15 +50,6 @@ Sample ExampleSample() {
 TEST(Crc16, IsCcittFalse) {
   EXPECT_EQ(Crc16("123456789"), 0x29B1);  // the catalogue's check value
   EXPECT_EQ(Crc16(""), 0xFFFF);
-}
-
-TEST(Cobs, EncodesTheReferenceExamples) {
-  // Cheshire and Baker's scheme as its usual examples give it.
-  EXPECT_EQ(CobsEncode(Bytes({0x00})), Bytes({0x01, 0x01}));
-  EXPECT_EQ(CobsEncode(Bytes({0x00, 0x00})), Bytes({0x01, 0x01, 0x01}));
-  EXPECT_EQ(CobsEncode(Bytes({0x11, 0x22, 0x00, 0x33})), Bytes({0x03, 0x11, 0x22, 0x02, 0x33}));
-  EXPECT_EQ(CobsEncode(Bytes({0x11, 0x22, 0x33, 0x44})), Bytes({0x05, 0x11, 0x22, 0x33, 0x44}));
-  EXPECT_EQ(CobsEncode(Bytes({0x11, 0x00, 0x00, 0x00})), Bytes({0x02, 0x11, 0x01, 0x01, 0x01}));
 }
 
 TEST(Encode, LaysOutASampleAsProtocolMdSays) {
