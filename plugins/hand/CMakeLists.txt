@@ -11,6 +11,8 @@ cmake_path(GET CMAKE_CURRENT_SOURCE_DIR PARENT_PATH PLEXUS_HAND_INCLUDE_DIR)
 add_library(plexus_hand_layout INTERFACE)
 target_include_directories(plexus_hand_layout INTERFACE "${PLEXUS_HAND_INCLUDE_DIR}")
 
+add_subdirectory(sensor_hub)
+
 if(PLEXUS_BUILD_TESTS)
   plexus_component_test(plexus_hand_layout_test
     SOURCES layout/hand_layout_test.cpp LIBRARIES plexus_hand_layout)

@@ -56,14 +56,16 @@ plexus_fuzz_target(sdo_server LIBRARIES plexus_canopen)
 plexus_fuzz_target(sdo_client LIBRARIES plexus_canopen)
 plexus_fuzz_target(ipos_sim LIBRARIES plexus_canopen_ipos_sim plexus_can)
 plexus_fuzz_target(imu_protocol LIBRARIES plexus_neck_imu_link)
+plexus_fuzz_target(hub_protocol LIBRARIES plexus_hand_sensor_hub)
 
 if(PLEXUS_FUZZ)
   add_executable(fuzz_seeds fuzz_seeds.cpp)
   target_link_libraries(fuzz_seeds PRIVATE plexus_fuzz_support plexus_pneunet_components
-                        plexus_neck_imu_link plexus_can plexus_canopen)
+                        plexus_neck_imu_link plexus_hand_sensor_hub plexus_can plexus_canopen)
   target_include_directories(fuzz_seeds PRIVATE "${PLEXUS_FUZZ_CAN_VIEW}")
   add_custom_target(plexus_fuzz_all DEPENDS fuzz_seeds graph_loader_fuzz test_file_fuzz
                     mcap_reader_fuzz cdr_decoder_fuzz idl_parser_fuzz value_text_fuzz
                     rig_protocol_fuzz candump_line_fuzz cannelloni_fuzz canopen_describe_fuzz
-                    sdo_server_fuzz sdo_client_fuzz ipos_sim_fuzz imu_protocol_fuzz)
+                    sdo_server_fuzz sdo_client_fuzz ipos_sim_fuzz imu_protocol_fuzz
+                    hub_protocol_fuzz)
 endif()

@@ -18,6 +18,7 @@
 #include "can/cannelloni_bus.h"
 #include "frame_stream.h"
 #include "fuzz_support.h"
+#include "hand/sensor_hub/hub_protocol.h"
 #include "monitor/mcap.h"
 #include "neck/imu_link/imu_protocol.h"
 #include "plexus/canopen/cob_id.h"
@@ -172,6 +173,47 @@ void WriteRigSeeds(const fs::path& dir) {
 }
 
 // The neck IMU's streams as each end receives them: legacy, binary, the switch, damage.
+void WriteHubSeeds(const fs::path& dir) {
+  namespace hub = plexus::hand::hub;
+  hub::ImuFrame imu{.sample_counter = 7, .count = 11};
+  for (std::uint8_t id = 0; id < 11; ++id) {
+    imu.entries[id] = {.sensor_id = id,
+                       .status = hub::kStatusPresent | hub::kStatusFusion,
+                       .calib_stat = 0xFF,
+                       .acc = {0, 0, 981},
+                       .gyr = {1, -1, static_cast<std::int16_t>(id)},
+                       .mag = {320, 0, -640},
+                       .quat = {16384, 0, 0, 0},
+                       .dt_us = static_cast<std::int16_t>(-800 * id)};
+  }
+  hub::HubStatus status{.firmware = 1, .cycle_us = 9000, .bus_count = 2, .sensor_count = 2};
+  status.sensors[1] = {.sensor_id = 5, .chip_id = 0xA0, .bus = 1};
+  std::string to_host;
+  for (std::uint16_t seq = 0; seq < 3; ++seq) {
+    imu.sample_counter = seq;
+    to_host +=
+        hub::EncodeSerial(hub::Frame{.seq = seq, .hub_time_us = 10000u * seq, .message = imu});
+  }
+  to_host += hub::EncodeSerial(hub::Frame{.seq = 3, .message = status});
+  to_host += hub::EncodeSerial(hub::Frame{.seq = 4, .message = hub::Ack{.echo = 5}});
+  to_host += hub::EncodeSerial(hub::Frame{.seq = 5, .message = hub::CalibBlob{.sensor_id = 2}});
+  std::string to_hub;
+  for (const hub::Message& command :
+       {hub::Message{hub::SetMode{}}, hub::Message{hub::GetCalib{.sensor_id = 1}},
+        hub::Message{hub::SetCalib{.sensor_id = 1}}, hub::Message{hub::Reset{}},
+        hub::Message{hub::Sync{.host_time_ns = 1}}}) {
+    to_hub += hub::EncodeSerial(hub::Frame{.message = command});
+  }
+  const auto seed = [&](const char* name, std::uint8_t first, const std::string& bytes) {
+    WriteSeed(dir / name, Concat({{first}, Text(bytes)}));
+  };
+  seed("host_stream", 0x1c, to_host);                    // from the hub, 8 bytes per Feed()
+  seed("host_gaps", 0x9c, to_host.substr(5) + to_host);  // a gap after each Feed()
+  seed("hub_stream", 0x0d, to_hub);                      // from the host, 4 bytes per Feed()
+  seed("host_datagram", 0x02, hub::EncodeRaw(hub::Frame{.message = imu}));
+  seed("hub_datagram", 0x03, hub::EncodeRaw(hub::Frame{.message = hub::SetMode{}}));
+}
+
 void WriteImuSeeds(const fs::path& dir) {
   namespace imu = plexus::neck::imu;
   const std::string info = imu::Encode(imu::Frame{.message = imu::Info{.firmware = 1,
@@ -313,6 +355,7 @@ int main(int argc, char** argv) {
   WriteValueTextSeeds(dir / "value_text");
   WriteRigSeeds(dir / "rig_protocol");
   WriteImuSeeds(dir / "imu_protocol");
+  WriteHubSeeds(dir / "hub_protocol");
   WriteCanSeeds(dir);
   return 0;
 }
