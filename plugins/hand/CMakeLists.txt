@@ -17,3 +17,5 @@ if(PLEXUS_BUILD_TESTS)
   plexus_component_test(plexus_hand_layout_test
     SOURCES layout/hand_layout_test.cpp LIBRARIES plexus_hand_layout)
 endif()
+
+plexus_add_plugin(plexus_hand SOURCES plugin.cpp LIBRARIES plexus_hand_sensor_hub INSTALL)

@@ -25,9 +25,9 @@ namespace plexus::serial {
 
 // The baud rates a driver can offer as an enum parameter (names as the graph writes them).
 inline const std::vector<EnumChoice<speed_t>> kBaudRates{
-    {"9600", B9600},     {"19200", B19200},   {"38400", B38400},
-    {"57600", B57600},   {"115200", B115200}, {"230400", B230400},
-    {"460800", B460800}, {"500000", B500000}, {"1000000", B1000000},
+    {"9600", B9600},       {"19200", B19200},     {"38400", B38400},   {"57600", B57600},
+    {"115200", B115200},   {"230400", B230400},   {"460800", B460800}, {"500000", B500000},
+    {"1000000", B1000000}, {"2000000", B2000000},
 };
 
 class SerialPort {

@@ -1,0 +1,92 @@
+// hand_hub_sim: the simulated sensor hub (simulated_hub.h) as a program, for graphs run on the
+// wall clock without the hand:
+//   hand_hub_sim serial                 prints the PTY to give hand/SensorHub as serial:PATH
+//   hand_hub_sim udp HOST_PORT          sends to 127.0.0.1:HOST_PORT (hand/SensorHub's
+//                                       link udp:127.0.0.1:HOST_PORT), prints its own port
+//   [--duration S] [--missing ID] [--stuck ID] [--reset-after S]
+// Runs until interrupted or for --duration seconds; prints what it sent when it ends.
+#include <csignal>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+#include <thread>
+
+#include "hand/sensor_hub/simulated_hub.h"
+
+namespace {
+
+volatile std::sig_atomic_t stop = 0;
+
+int Usage() {
+  std::fprintf(stderr,
+               "usage: hand_hub_sim serial|udp HOST_PORT [--duration S] [--missing ID] "
+               "[--stuck ID] [--reset-after S]\n");
+  return 2;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using plexus::hand::hub::SimulatedHub;
+  if (argc < 2) return Usage();
+  const std::string transport = argv[1];
+  int next = 2;
+  int host_port = 0;
+  if (transport == "udp") {
+    if (argc < 3) return Usage();
+    host_port = std::atoi(argv[2]);
+    next = 3;
+  } else if (transport != "serial") {
+    return Usage();
+  }
+  double duration = 0.0;
+  double reset_after = 0.0;
+  int missing = -1;
+  int stuck = -1;
+  for (int i = next; i + 1 < argc; i += 2) {
+    const std::string option = argv[i];
+    if (option == "--duration") {
+      duration = std::atof(argv[i + 1]);
+    } else if (option == "--reset-after") {
+      reset_after = std::atof(argv[i + 1]);
+    } else if (option == "--missing") {
+      missing = std::atoi(argv[i + 1]);
+    } else if (option == "--stuck") {
+      stuck = std::atoi(argv[i + 1]);
+    } else {
+      return Usage();
+    }
+  }
+  if ((argc - next) % 2 != 0 || missing >= 11 || stuck >= 11) return Usage();
+  std::signal(SIGINT, [](int) { stop = 1; });
+  std::signal(SIGTERM, [](int) { stop = 1; });
+  SimulatedHub hub(
+      transport == "udp" ? SimulatedHub::Transport::kUdp : SimulatedHub::Transport::kSerial,
+      host_port);
+  if (missing >= 0) hub.SetMissing(static_cast<std::size_t>(missing), true);
+  if (stuck >= 0) hub.SetStuck(static_cast<std::size_t>(stuck), true);
+  if (transport == "udp") {
+    std::printf("hand_hub_sim: udp from 127.0.0.1:%d to 127.0.0.1:%d\n", hub.udp_port(), host_port);
+  } else {
+    std::printf("hand_hub_sim: serial:%s\n", hub.serial_path().c_str());
+  }
+  std::fflush(stdout);
+  const auto started = std::chrono::steady_clock::now();
+  bool reset_done = false;
+  while (stop == 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    const double elapsed =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    if (reset_after > 0.0 && !reset_done && elapsed >= reset_after) {
+      hub.Reset();
+      reset_done = true;
+    }
+    if (duration > 0.0 && elapsed >= duration) break;
+  }
+  std::printf("hand_hub_sim: %llu frames sent, %llu commands received, %llu damaged commands\n",
+              static_cast<unsigned long long>(hub.frames_sent()),
+              static_cast<unsigned long long>(hub.commands_received()),
+              static_cast<unsigned long long>(hub.faults_received()));
+  return 0;
+}
