@@ -101,6 +101,7 @@ inline void pinMode(std::uint8_t, std::uint8_t) {}
 inline void digitalWrite(std::uint8_t pin, std::uint8_t value) {
   fake_arduino::digital[pin] = value;
 }
+inline int digitalRead(std::uint8_t pin) { return fake_arduino::digital[pin]; }
 inline int analogRead(std::uint8_t pin) { return fake_arduino::analog[pin]; }
 
 struct FakeSerial {

@@ -30,4 +30,7 @@ if(PLEXUS_BUILD_TESTS)
     SOURCES hub_clock_test.cpp LIBRARIES plexus_hand_sensor_hub)
   plexus_component_test(plexus_hand_sensor_hub_test
     SOURCES sensor_hub_test.cpp LIBRARIES plexus_hand_simulated_hub)
+  # The sketch, built for the host against the fake Arduino API.
+  plexus_component_test(plexus_hand_hub_firmware_test
+    SOURCES firmware/hand_hub_test.cpp LIBRARIES plexus_hand_sensor_hub plexus_common_fake_arduino)
 endif()

@@ -56,11 +56,9 @@ class SimulatedHub {
  public:
   using Clock = std::chrono::steady_clock;
   enum class Transport { kSerial, kUdp };
-  // As firmware/hand_hub: palm and thumb, index and middle, ring, little.
-  static constexpr std::size_t kBuses = 4;
-  static constexpr std::uint8_t BusOf(std::size_t id) {
-    return id < 3 ? 0 : id < 7 ? 1 : id < 9 ? 2 : 3;
-  }
+  // As firmware/hand_hub: two sensors a bus (addresses 0x28 and 0x29), sensor i on bus i / 2.
+  static constexpr std::size_t kBuses = 6;
+  static constexpr std::uint8_t BusOf(std::size_t id) { return static_cast<std::uint8_t>(id / 2); }
 
   // kSerial: a fresh PTY (serial_path()). kUdp: a socket bound to 127.0.0.1 on a free port
   // (udp_port()) that sends to `host_port` on 127.0.0.1 (and answers where commands come from).
