@@ -1,6 +1,7 @@
 // The plexus_hand plugin: every component type of plugins/hand, registered in one place.
 #include "plexus/plugin.h"
 
+#include "hand/sensor_hub/sensor_hub.h"
 #include "hand/simulated_hand/simulated_hand.h"
 #include "hand/valve_terminal/valve_terminal.h"
 
@@ -13,4 +14,7 @@ PLEXUS_PLUGIN("plexus_hand", "0.1.0") {
       "hand/ValveTerminal",
       "The hand's valve terminal over UDP (PTP v1): 12 pressure setpoints out, measured "
       "pressures in, watchdogs on both sides");
+  plugin.Add<SensorHub>("hand/SensorHub",
+                        "The hand's eleven BNO055 behind the sensor hub (HHP v1) over serial or "
+                        "UDP: raw samples, fusion orientations, per-sensor faults");
 }
