@@ -15,3 +15,5 @@ if(PLEXUS_BUILD_TESTS)
   plexus_component_test(plexus_hand_layout_test
     SOURCES layout/hand_layout_test.cpp LIBRARIES plexus_hand_layout)
 endif()
+
+add_subdirectory(bno055)
