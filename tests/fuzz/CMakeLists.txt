@@ -56,6 +56,7 @@ plexus_fuzz_target(sdo_server LIBRARIES plexus_canopen)
 plexus_fuzz_target(sdo_client LIBRARIES plexus_canopen)
 plexus_fuzz_target(ipos_sim LIBRARIES plexus_canopen_ipos_sim plexus_can)
 plexus_fuzz_target(imu_protocol LIBRARIES plexus_neck_imu_link)
+plexus_fuzz_target(bno055_uart LIBRARIES plexus_hand_bno055_sim)
 
 if(PLEXUS_FUZZ)
   add_executable(fuzz_seeds fuzz_seeds.cpp)
@@ -65,5 +66,6 @@ if(PLEXUS_FUZZ)
   add_custom_target(plexus_fuzz_all DEPENDS fuzz_seeds graph_loader_fuzz test_file_fuzz
                     mcap_reader_fuzz cdr_decoder_fuzz idl_parser_fuzz value_text_fuzz
                     rig_protocol_fuzz candump_line_fuzz cannelloni_fuzz canopen_describe_fuzz
-                    sdo_server_fuzz sdo_client_fuzz ipos_sim_fuzz imu_protocol_fuzz)
+                    sdo_server_fuzz sdo_client_fuzz ipos_sim_fuzz imu_protocol_fuzz
+                    bno055_uart_fuzz)
 endif()
