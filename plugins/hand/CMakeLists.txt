@@ -17,3 +17,8 @@ if(PLEXUS_BUILD_TESTS)
 endif()
 
 add_subdirectory(bno055)
+
+plexus_add_plugin(plexus_hand
+  SOURCES plugin.cpp
+  LIBRARIES plexus_hand_bno055
+  INSTALL)

@@ -101,6 +101,8 @@ class ByteTransport {
 class FdTransport final : public ByteTransport {
  public:
   explicit FdTransport(int fd) : fd_(fd) {}
+  // Another descriptor (the device opened again), for an engine that keeps its counts.
+  void set_fd(int fd) { fd_ = fd; }
   Status Send(std::string_view bytes) override;
   Status Receive(std::string& into, std::chrono::microseconds timeout) override;
   void Pause(std::chrono::microseconds duration) override;
