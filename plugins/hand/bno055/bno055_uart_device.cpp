@@ -72,6 +72,7 @@ void Bno055UartDevice::Receive(Time now, std::string_view bytes, std::string& ou
 }
 
 void Bno055UartDevice::Execute(Time now, std::string& out) {
+  burst_ = 0;  // a complete command ends a burst: the next starts after the reply
   const auto reg = static_cast<std::uint8_t>(command_[2]);
   const auto length = static_cast<std::uint8_t>(command_[3]);
   const bool write = static_cast<std::uint8_t>(command_[1]) == kWriteCommand;

@@ -76,7 +76,7 @@ class Bno055UartDevice {
   std::string command_;
   std::array<std::uint8_t, kMaxTransfer> data_{};
   Time last_byte_{Time::min() / 2};
-  std::size_t burst_ = 0;        // bytes back to back so far
+  std::size_t burst_ = 0;        // bytes back to back since a pause or a complete command
   bool dropping_burst_ = false;  // after an error: the rest of the burst is ignored
   UartFault fault_ = UartFault::kNone;
   std::uint8_t fault_status_ = 0x02;

@@ -120,10 +120,12 @@ TEST(Bno055UartDevice, ServedOnAPseudoTerminal) {
   FdTransport transport(port.fd());
   UartBus bus(transport);
   std::array<std::uint8_t, 1> id{};
-  ASSERT_TRUE(bus.Read(kChipId, id).ok());
+  const Status read = bus.Read(kChipId, id);
+  ASSERT_TRUE(read.ok()) << read.message();
   EXPECT_EQ(id[0], kChipIdValue);
   chip.InjectFault(UartFault::kTruncate);
-  ASSERT_TRUE(bus.Read(kChipId, id).ok());
+  const Status retried = bus.Read(kChipId, id);
+  ASSERT_TRUE(retried.ok()) << retried.message();
   EXPECT_EQ(bus.counts().truncated, 1u);
   const std::uint8_t amg[1] = {0x07};
   ASSERT_TRUE(bus.Write(kOprMode, amg).ok());
