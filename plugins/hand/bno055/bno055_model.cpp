@@ -270,7 +270,8 @@ void Bno055Model::WriteOutputs(const std::array<double, 3>& acc, const std::arra
 
 UartStatus Bno055Model::Read(Time now, std::uint8_t reg, std::span<std::uint8_t> out) {
   Settle(now);
-  if (out.empty() || out.size() > kMaxTransfer) return UartStatus::kMinLengthError;
+  if (out.empty()) return UartStatus::kMinLengthError;
+  if (out.size() > kMaxTransfer) return UartStatus::kMaxLengthError;
   if (reg + out.size() > registers_[page_].size()) return UartStatus::kRegmapInvalidAddress;
   if (now < switch_done_) return UartStatus::kReadFail;  // busy switching modes
   std::copy_n(registers_[page_].begin() + reg, out.size(), out.begin());
@@ -299,7 +300,8 @@ UartStatus Bno055Model::Writable(std::uint8_t page, std::uint8_t reg, bool confi
 
 UartStatus Bno055Model::Write(Time now, std::uint8_t reg, std::span<const std::uint8_t> data) {
   Settle(now);
-  if (data.empty() || data.size() > kMaxTransfer) return UartStatus::kMinLengthError;
+  if (data.empty()) return UartStatus::kMinLengthError;
+  if (data.size() > kMaxTransfer) return UartStatus::kMaxLengthError;
   if (reg + data.size() > registers_[page_].size()) return UartStatus::kRegmapInvalidAddress;
   if (now < switch_done_) return UartStatus::kWriteFail;  // busy switching modes
   const bool config = mode_ == OperatingMode::kConfig;
