@@ -1,6 +1,7 @@
 // The plexus_hand plugin: every component type of plugins/hand, registered in one place.
 #include "plexus/plugin.h"
 
+#include "hand/bno055/bno055_uart_component.h"
 #include "hand/sensor_hub/sensor_hub.h"
 #include "hand/simulated_hand/simulated_hand.h"
 #include "hand/valve_terminal/valve_terminal.h"
@@ -17,4 +18,7 @@ PLEXUS_PLUGIN("plexus_hand", "0.1.0") {
   plugin.Add<SensorHub>("hand/SensorHub",
                         "The hand's eleven BNO055 behind the sensor hub (HHP v1) over serial or "
                         "UDP: raw samples, fusion orientations, per-sensor faults");
+  plugin.Add<Bno055Uart>("hand/Bno055Uart",
+                         "One Bosch BNO055 on a serial port (its UART): samples, its fusion "
+                         "quaternion and calibration status, link health");
 }

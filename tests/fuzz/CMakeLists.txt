@@ -58,6 +58,7 @@ plexus_fuzz_target(ipos_sim LIBRARIES plexus_canopen_ipos_sim plexus_can)
 plexus_fuzz_target(imu_protocol LIBRARIES plexus_neck_imu_link)
 plexus_fuzz_target(valve_protocol LIBRARIES plexus_hand_valve_terminal)
 plexus_fuzz_target(hub_protocol LIBRARIES plexus_hand_sensor_hub)
+plexus_fuzz_target(bno055_uart LIBRARIES plexus_hand_bno055_sim)
 
 if(PLEXUS_FUZZ)
   add_executable(fuzz_seeds fuzz_seeds.cpp)
@@ -68,5 +69,5 @@ if(PLEXUS_FUZZ)
                     mcap_reader_fuzz cdr_decoder_fuzz idl_parser_fuzz value_text_fuzz
                     rig_protocol_fuzz candump_line_fuzz cannelloni_fuzz canopen_describe_fuzz
                     sdo_server_fuzz sdo_client_fuzz ipos_sim_fuzz imu_protocol_fuzz
-                    valve_protocol_fuzz hub_protocol_fuzz)
+                    valve_protocol_fuzz hub_protocol_fuzz bno055_uart_fuzz)
 endif()

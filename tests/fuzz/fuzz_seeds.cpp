@@ -18,9 +18,9 @@
 #include "can/cannelloni_bus.h"
 #include "frame_stream.h"
 #include "fuzz_support.h"
+#include "hand/sensor_hub/hub_protocol.h"
 #include "hand/valve_terminal/terminal_model.h"
 #include "hand/valve_terminal/valve_protocol.h"
-#include "hand/sensor_hub/hub_protocol.h"
 #include "monitor/mcap.h"
 #include "neck/imu_link/imu_protocol.h"
 #include "plexus/canopen/cob_id.h"
@@ -385,7 +385,7 @@ int main(int argc, char** argv) {
 }
 
 // The sensor hub's: a stream each way, with gaps, and one datagram each way.
-  WriteHubSeeds(dir / "hub_protocol");
-  WriteCanSeeds(dir);
-  return 0;
+WriteHubSeeds(dir / "hub_protocol");
+WriteCanSeeds(dir);
+return 0;
 }
