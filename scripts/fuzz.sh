@@ -13,7 +13,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 all_targets=(graph_loader test_file mcap_reader cdr_decoder idl_parser value_text rig_protocol
-             candump_line cannelloni canopen_describe sdo_server sdo_client ipos_sim imu_protocol)
+             candump_line cannelloni canopen_describe sdo_server sdo_client ipos_sim imu_protocol
+             valve_protocol hub_protocol bno055_uart)
 seconds=60
 parallel=1
 out=build-fuzz/run

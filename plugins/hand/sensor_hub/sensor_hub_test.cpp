@@ -109,11 +109,12 @@ TEST_F(SensorHubTest, SerialSetsTheModeAndPublishesElevenSensorsInHostTime) {
   EXPECT_NEAR(sample.specific_force().z(), 9.81, 0.05);
   EXPECT_NEAR(sample.magnetic_field().y(), 20.0, 0.5);
   EXPECT_EQ(sample.calibration().system(), 3);
-  // Stamped when the hub read it: before now, and recently.
+  // Stamped when the hub read it, in host time: before now, and not long before (generous: the
+  // hub's thread may wait on a loaded machine).
   const auto now_ns =
       std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - started_).count();
   EXPECT_LT(static_cast<std::int64_t>(sample.header().stamp_ns()), now_ns);
-  EXPECT_GT(static_cast<std::int64_t>(sample.header().stamp_ns()), now_ns - 500'000'000);
+  EXPECT_GT(static_cast<std::int64_t>(sample.header().stamp_ns()), now_ns - 5'000'000'000);
   const OrientationEstimate q = harness_.Latest<OrientationEstimate>("orientation_palm");
   EXPECT_DOUBLE_EQ(q.orientation().w(), 1.0);
   EXPECT_TRUE(std::isnan(q.covariance()[0]));

@@ -27,8 +27,6 @@ using ::testing::HasSubstr;
 
 // Generous: the terminal and the driver share two busy cores with other builds and tests.
 constexpr auto kTimeout = 10s;
-// What a loaded machine may add to a deadline measured on the wall clock (thread wake-ups).
-constexpr double kSchedulingSlackS = 0.1;
 
 double Highest(const std::array<double, valve::kChannels>& p) {
   return *std::max_element(p.begin(), p.end());
@@ -105,7 +103,7 @@ TEST_F(ValveTerminalTest, RegulatesTheSetpointsOverLoopbackUdp) {
 }
 
 // The graph stops feeding setpoints: the host sends SAFE at its watchdog and the terminal vents.
-TEST_F(ValveTerminalTest, ASilentHostVentsToASafePressureWithinTheDeadline) {
+TEST_F(ValveTerminalTest, ASilentHostVentsToASafePressure) {
   ASSERT_TRUE(StepUntil([&] { return Regulating(); }, 1.0e5));
   const Clock::time_point silent_from = Clock::now();
   ASSERT_TRUE(StepUntil([&] { return Highest(terminal_.pressures_gauge_pa()) < 5.0e3; }));
@@ -114,9 +112,10 @@ TEST_F(ValveTerminalTest, ASilentHostVentsToASafePressureWithinTheDeadline) {
   const PressureLoopParameters loop;
   const double bound_s =
       0.1 + 0.005 + 1.0e5 / loop.max_rate_pa_s + loop.time_constant_s * std::log(1.0e5 / 5.0e3);
-  std::printf("silent host: vented below 5 kPa in %.1f ms (bound %.1f ms + slack)\n",
-              vented_s * 1e3, bound_s * 1e3);
-  EXPECT_LE(vented_s, bound_s + kSchedulingSlackS);
+  // The wall clock's time is reported, not asserted (a loaded machine delays both ends' threads):
+  // TerminalModelTest and HostSessionTest pin the deadlines on an injected clock.
+  std::printf("silent host: vented below 5 kPa in %.1f ms (deadline %.1f ms)\n", vented_s * 1e3,
+              bound_s * 1e3);
   EXPECT_EQ(terminal_.mode(), valve::Mode::kSafe);
   ASSERT_TRUE(StepUntil([&] { return harness_.Latest<ValveTerminalState>("state").host_safe(); }));
   EXPECT_EQ(harness_.Latest<ValveTerminalState>("state").host_watchdog_trips(), 1u);
@@ -143,11 +142,9 @@ TEST_F(ValveTerminalTest, ASilentTerminalVentsByItsWatchdogAndTheHostGoesStale) 
   const double bound_s =
       0.1 + 0.005 + 1.0e5 / loop.max_rate_pa_s + loop.time_constant_s * std::log(1.0e5 / 5.0e3);
   std::printf(
-      "silent terminal: host stale after %.1f ms; terminal vented in %.1f ms (bound %.1f "
-      "ms + slack)\n",
-      stale_s * 1e3, vented_s * 1e3, bound_s * 1e3);
-  EXPECT_LE(stale_s, 0.2 + 0.005 + kSchedulingSlackS);
-  EXPECT_LE(vented_s, bound_s + kSchedulingSlackS);
+      "silent terminal: host stale after %.1f ms; terminal vented in %.1f ms (deadline %.1f "
+      "ms)\n",
+      stale_s * 1e3, vented_s * 1e3, bound_s * 1e3);  // reported, not asserted (as above)
   EXPECT_EQ(terminal_.counters().watchdog_trips, 1u);
   EXPECT_EQ(Health().stale_events(), 1u);
   const std::uint64_t stale_written = harness_.Written("measured");
