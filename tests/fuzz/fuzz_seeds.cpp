@@ -382,10 +382,7 @@ int main(int argc, char** argv) {
   WriteRigSeeds(dir / "rig_protocol");
   WriteImuSeeds(dir / "imu_protocol");
   WriteValveSeeds(dir / "valve_protocol");
-}
-
-// The sensor hub's: a stream each way, with gaps, and one datagram each way.
-WriteHubSeeds(dir / "hub_protocol");
-WriteCanSeeds(dir);
-return 0;
+  WriteHubSeeds(dir / "hub_protocol");
+  WriteCanSeeds(dir);
+  return 0;
 }
