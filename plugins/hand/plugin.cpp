@@ -1,8 +1,11 @@
 // The plexus_hand plugin: every component type of plugins/hand, registered in one place.
 #include "plexus/plugin.h"
 
+#include "hand/bno055/bno055_uart_component.h"
 #include "hand/joint_angles/joint_angles.h"
+#include "hand/sensor_hub/sensor_hub.h"
 #include "hand/simulated_hand/simulated_hand.h"
+#include "hand/valve_terminal/valve_terminal.h"
 
 PLEXUS_PLUGIN("plexus_hand", "0.1.0") {
   using namespace plexus::hand;
@@ -12,4 +15,14 @@ PLEXUS_PLUGIN("plexus_hand", "0.1.0") {
   plugin.Add<SimulatedHand>(
       "hand/SimulatedHand",
       "simulated pneumatic hand: 12 bellows DOF, pressure loops, gravity by placement, 11 IMUs");
+  plugin.Add<ValveTerminal>(
+      "hand/ValveTerminal",
+      "The hand's valve terminal over UDP (PTP v1): 12 pressure setpoints out, measured "
+      "pressures in, watchdogs on both sides");
+  plugin.Add<SensorHub>("hand/SensorHub",
+                        "The hand's eleven BNO055 behind the sensor hub (HHP v1) over serial or "
+                        "UDP: raw samples, fusion orientations, per-sensor faults");
+  plugin.Add<Bno055Uart>("hand/Bno055Uart",
+                         "One Bosch BNO055 on a serial port (its UART): samples, its fusion "
+                         "quaternion and calibration status, link health");
 }
