@@ -2,12 +2,16 @@
 #include "plexus/plugin.h"
 
 #include "hand/bno055/bno055_uart_component.h"
+#include "hand/joint_angles/joint_angles.h"
 #include "hand/sensor_hub/sensor_hub.h"
 #include "hand/simulated_hand/simulated_hand.h"
 #include "hand/valve_terminal/valve_terminal.h"
 
 PLEXUS_PLUGIN("plexus_hand", "0.1.0") {
   using namespace plexus::hand;
+  plugin.Add<JointAngles>(
+      "hand/JointAngles",
+      "the twelve joint angles from the eleven orientations: swing-twist, ZYX for the index");
   plugin.Add<SimulatedHand>(
       "hand/SimulatedHand",
       "simulated pneumatic hand: 12 bellows DOF, pressure loops, gravity by placement, 11 IMUs");
