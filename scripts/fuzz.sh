@@ -42,7 +42,8 @@ done
 declare -A max_len=([graph_loader]=16384 [test_file]=16384 [mcap_reader]=65536
                     [cdr_decoder]=8192 [idl_parser]=16384 [value_text]=8192 [rig_protocol]=4096
                     [candump_line]=8192 [cannelloni]=2048 [canopen_describe]=4096 [sdo_server]=4096
-                    [sdo_client]=4096 [ipos_sim]=2048 [imu_protocol]=4096)
+                    [sdo_client]=4096 [ipos_sim]=2048 [imu_protocol]=4096 [valve_protocol]=512
+                    [hub_protocol]=4096 [bno055_uart]=1024)
 
 ./scripts/install-deps.sh
 missing=()
