@@ -19,9 +19,11 @@ endif()
 add_subdirectory(bno055)
 add_subdirectory(sensor_hub)
 add_subdirectory(simulated_hand)
+add_subdirectory(tracking_control)
 add_subdirectory(valve_terminal)
 
 plexus_add_plugin(plexus_hand
   SOURCES plugin.cpp
   LIBRARIES plexus_hand_bno055 plexus_hand_simulated_hand plexus_hand_valve_terminal plexus_hand_sensor_hub
+    plexus_hand_tracking_control
   INSTALL)

@@ -4,6 +4,7 @@
 #include "hand/bno055/bno055_uart_component.h"
 #include "hand/sensor_hub/sensor_hub.h"
 #include "hand/simulated_hand/simulated_hand.h"
+#include "hand/tracking_control/tracking_control.h"
 #include "hand/valve_terminal/valve_terminal.h"
 
 PLEXUS_PLUGIN("plexus_hand", "0.1.0") {
@@ -21,4 +22,8 @@ PLEXUS_PLUGIN("plexus_hand", "0.1.0") {
   plugin.Add<Bno055Uart>("hand/Bno055Uart",
                          "One Bosch BNO055 on a serial port (its UART): samples, its fusion "
                          "quaternion and calibration status, link health");
+  plugin.Add<TrackingControl>(
+      "hand/TrackingControl",
+      "The hand's decentralised 2-DOF tracking control: per DOF a fitted angle-pressure "
+      "feedforward plus std/Pid's law, saturated, with anti-windup");
 }

@@ -52,10 +52,13 @@ inline RealParameter BackCalculationGain() {
           .doc = "rate at which back_calculation pulls the integrator back to the limit"};
 }
 
-// output_min < output_max, and a back_calculation_gain above 0 when back_calculation is chosen.
+// output_min < output_max, and a back_calculation_gain above 0 when back_calculation is chosen;
+// a controller that calls its limits otherwise (hand/TrackingControl's pressure_min, ...) passes
+// their names.
 inline Status CheckSaturation(double output_min, double output_max, PidLaw::AntiWindup anti_windup,
-                              double back_calculation_gain) {
-  if (Status s = RequireLess("output_min", output_min, "output_max", output_max); !s.ok()) {
+                              double back_calculation_gain, const char* min_name = "output_min",
+                              const char* max_name = "output_max") {
+  if (Status s = RequireLess(min_name, output_min, max_name, output_max); !s.ok()) {
     return s;
   }
   if (anti_windup == PidLaw::AntiWindup::kBackCalculation && !(back_calculation_gain > 0.0)) {

@@ -1,0 +1,73 @@
+// File: hand/tracking_control/tracking_control.h
+//
+// hand/TrackingControl: the hand paper's decentralised 2-DOF tracking control, one independent
+// channel per DOF of the layout: u = clamp(p_ff(th_ref) + PID(th_ref - th_hat), p_min, p_max),
+// the PID std/Pid's law (std/pid/pid_law.h) with its anti-windup, p_ff the DOF's fitted
+// angle-pressure table (feedforward_curve.h). The upper thumb phalanx, which carries no sensor,
+// runs on feedforward alone. README.md gives the equations and every choice.
+//
+// Example (graph; configs/hand/tracking_controller.xml is the fitted one):
+//   <component name="controller" type="hand/TrackingControl" rate="100">
+//     <param name="feedforward_angles_thumb_upper" value="0.1, 0.9, 1.4"/>
+//     <param name="feedforward_pressures_thumb_upper" value="0, 5e4, 1e5"/>
+//     <input port="reference" topic="hand/reference"/>
+//     <input port="estimate" topic="hand/joint_angles"/>
+//     <output port="setpoints" topic="hand/setpoints"/>
+//   </component>
+#pragma once
+
+#include <array>
+#include <optional>
+#include <vector>
+
+#include "hand/layout/hand_layout.h"
+#include "plexus/component.h"
+#include "plexus/msg/hand.h"
+#include "plexus/msg/signals.h"
+#include "std/common/piecewise_linear.h"
+#include "std/pid/pid_law.h"
+
+namespace plexus::hand {
+
+class TrackingControl final : public Component {
+ public:
+  static constexpr double kDefaultRateHz = 100.0;  // the IMUs' rate (BNO055 NDOF)
+  static constexpr std::size_t kFeedforwardOnly = 2;  // thumb_upper: no sensor
+  static_assert(kDofs[kFeedforwardOnly].name == "thumb_upper");
+
+  TrackingControl();
+
+  Status CheckParameters() const override;
+  Status Configure(const ConfigureContext& context) override;
+  Status Activate() override;
+  StepResult Step(const StepContext& context) override;
+
+ private:
+  struct Channel {
+    std::optional<std_blocks::PiecewiseLinear> feedforward;  // none: p_ff = 0
+    std_blocks::PidLaw::Gains gains;
+  };
+  // The one reading of the parameters, for CheckParameters() and Configure().
+  Status ReadChannels(std::array<Channel, kDofCount>& channels,
+                      std_blocks::PidLaw::Options& options) const;
+
+  const std::vector<double>& kp_;
+  const std::vector<double>& ki_;
+  const std::vector<double>& kd_;
+  const double& pressure_min_;
+  const double& pressure_max_;
+  const double& derivative_filter_time_constant_;
+  const std_blocks::PidLaw::AntiWindup& anti_windup_;
+  const double& back_calculation_gain_;
+  std::array<const std::vector<double>*, kDofCount> feedforward_angles_{};
+  std::array<const std::vector<double>*, kDofCount> feedforward_pressures_{};
+  Input<msg::HandJointAngles>& reference_;
+  std::array<Input<msg::Scalar>*, kDofCount> dof_references_{};
+  Input<msg::HandJointAngles>& estimate_;
+  Output<msg::ChamberPressures>& setpoints_;
+
+  std::array<Channel, kDofCount> channels_;
+  std::array<std_blocks::PidLaw, kDofCount> laws_;
+};
+
+}  // namespace plexus::hand
