@@ -97,6 +97,19 @@ plexus_stack_must_fail(configs/neck/imu_silent.test.xml slow_interlock --set int
 plexus_stack_must_fail(configs/neck/identification.test.xml no_payload --set plant.payload=0)
 plexus_stack_must_fail(configs/hand/simulated_hand.test.xml one_bar
   --set middle_upper_setpoint.amplitude=100000)
+set(hand_zeros 0,0,0,0,0,0,0,0,0,0,0,0)
+plexus_stack_must_fail(configs/hand/tracking_step.test.xml no_derivative
+  --set controller.kd=${hand_zeros})
+plexus_stack_must_fail(configs/hand/tracking_small_steps.test.xml upright_without_integral
+  --set hand.placement=upright --set controller.ki=${hand_zeros})
+plexus_stack_must_fail(configs/hand/tracking_sine.test.xml half_hertz
+  --set ring_lower_reference.frequency=0.5)
+plexus_stack_must_fail(configs/hand/tracking_sine_1hz.test.xml fifteen_degrees
+  --set ring_lower_reference.amplitude=0.26)
+plexus_stack_must_fail(configs/hand/tracking_blocked.test.xml no_anti_windup
+  --set controller.anti_windup=none)
+plexus_stack_must_fail(configs/hand/tracking_blocked_windup.test.xml with_anti_windup
+  --set controller.anti_windup=clamping)
 set(canopen_pp configs/canopen/profile_position.test.xml)
 plexus_stack_must_fail(${canopen_pp} slower_profile --set drive1.profile_velocity=18)
 plexus_stack_must_fail(${canopen_pp} half_acceleration --set drive1.profile_acceleration=20)
