@@ -1,7 +1,8 @@
-<!-- Written by plexus_hand_fit (tools/hand_fit/README.md) from a lockstep sweep of sweep.xml (levels every 5000 Pa): hand/TrackingControl with
-     each DOF's feedforward table, the mean of its sweep up and down (angles rad, pressures Pa
-     gauge). configs/hand/tracking.xml includes it; a <set> there changes the gains. Regenerate,
-     do not edit. -->
+<!-- Written by plexus_hand_fit (tools/hand_fit/README.md); do not edit, regenerate.
+     From lockstep sweeps of sweep.xml, levels every 5000 Pa to 2e+05 Pa, 0.5 s each.
+     hand/TrackingControl with each DOF's feedforward table, the mean of its sweep up
+     and down (angles rad, pressures Pa gauge). configs/hand/tracking.xml includes it;
+     a <set> there changes the gains. -->
 <graph name="hand_tracking_controller">
   <component name="controller" type="hand/TrackingControl" rate="100">
     <param name="feedforward_angles_thumb_swivel"

@@ -79,8 +79,10 @@ int Run(int argc, char** argv) {
       plexus::internal::LogService::Start();
       sweeps = plexus::hand_fit::RunSweeps(catalog, settings);
       plexus::internal::LogService::Stop();
-      origin = "a lockstep sweep of " + std::filesystem::path(settings.graph).filename().string() +
-               " (levels every " + plexus::testrun::FormatNumber(settings.step_pa) + " Pa)";
+      origin = "lockstep sweeps of " + std::filesystem::path(settings.graph).filename().string() +
+               ", levels every " + plexus::testrun::FormatNumber(settings.step_pa) + " Pa to " +
+               plexus::testrun::FormatNumber(settings.max_pa) + " Pa, " +
+               plexus::testrun::FormatNumber(settings.hold_s) + " s each";
     }
     const auto tables = plexus::hand_fit::Fit(sweeps, min_rise);
     std::ofstream out(output);

@@ -158,13 +158,11 @@ std::array<hand::FeedforwardTable, kDofCount> Fit(const Sweeps& sweeps, double m
 std::string ControllerInclude(const std::array<hand::FeedforwardTable, kDofCount>& tables,
                               const std::string& origin) {
   std::string text =
-      "<!-- Written by plexus_hand_fit (tools/hand_fit/README.md) from " + origin +
-      ": hand/TrackingControl with\n"
-      "     each DOF's feedforward table, the mean of its sweep up and down (angles rad, "
-      "pressures Pa\n"
-      "     gauge). configs/hand/tracking.xml includes it; a <set> there changes the gains. "
-      "Regenerate,\n"
-      "     do not edit. -->\n"
+      "<!-- Written by plexus_hand_fit (tools/hand_fit/README.md); do not edit, regenerate.\n"
+      "     From " + origin + ".\n"
+      "     hand/TrackingControl with each DOF's feedforward table, the mean of its sweep up\n"
+      "     and down (angles rad, pressures Pa gauge). configs/hand/tracking.xml includes it;\n"
+      "     a <set> there changes the gains. -->\n"
       "<graph name=\"hand_tracking_controller\">\n"
       "  <component name=\"controller\" type=\"hand/TrackingControl\" rate=\"100\">\n";
   for (std::size_t dof = 0; dof < kDofCount; ++dof) {

@@ -27,11 +27,11 @@ RealArrayParameter PerDof(double value, const char* unit, const char* doc) {
 }  // namespace
 
 TrackingControl::TrackingControl()
-    : kp_(DeclareRealArray("kp", PerDof(2e4, "Pa/rad",
+    : kp_(DeclareRealArray("kp", PerDof(1e4, "Pa/rad",
                                         "proportional gain per DOF, layout order "
                                         "(thumb_upper's unused: feedforward alone)"))),
-      ki_(DeclareRealArray("ki", PerDof(4e5, "Pa/(rad s)", "integral gain per DOF"))),
-      kd_(DeclareRealArray("kd", PerDof(0.0, "Pa s/rad", "derivative gain per DOF"))),
+      ki_(DeclareRealArray("ki", PerDof(1e5, "Pa/(rad s)", "integral gain per DOF"))),
+      kd_(DeclareRealArray("kd", PerDof(1e3, "Pa s/rad", "derivative gain per DOF"))),
       pressure_min_(DeclareReal("pressure_min", {.default_value = 0.0,
                                                  .unit = "Pa",
                                                  .doc = "lowest setpoint p_min, gauge"})),
@@ -40,7 +40,7 @@ TrackingControl::TrackingControl()
                                                  .doc = "highest setpoint p_max, gauge"})),
       derivative_filter_time_constant_(
           DeclareReal("derivative_filter_time_constant",
-                      {.default_value = 0.0,
+                      {.default_value = 0.01,
                        .min = 0.0,
                        .unit = "s",
                        .doc = "time constant of the derivative's low-pass filter; 0: unfiltered"})),

@@ -22,6 +22,8 @@ using ::testing::HasSubstr;
 constexpr TimeNs kPeriod = 10'000'000;  // 100 Hz
 constexpr std::size_t kThumbUpper = 2;
 constexpr std::size_t kMiddleUpper = 7;
+constexpr const char* kTwelve4e4 = "4e4, 4e4, 4e4, 4e4, 4e4, 4e4, 4e4, 4e4, 4e4, 4e4, 4e4, 4e4";
+constexpr const char* kTwelveZeros = "0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0";
 
 msg::HandJointAngles Angles(double rad) {
   msg::HandJointAngles angles;
@@ -64,7 +66,7 @@ TEST_F(TrackingControlTest, DeclaresAReferencePerDofNamedByTheLayout) {
 
 TEST_F(TrackingControlTest, EachChannelIsPidLawWithTheFeedforward) {
   Start({{"kp", "1e4, 1e4, 1e4, 1e4, 1e4, 1e4, 1e4, 3e4, 1e4, 1e4, 1e4, 1e4"}});
-  PidLaw law({.limits = {.min = 0.0, .max = 2e5}});
+  PidLaw law({.limits = {.min = 0.0, .max = 2e5}, .derivative_filter_time_constant = 0.01});
   for (int k = 0; k < 50; ++k) {
     const double reference = 0.5 + 0.2 * std::sin(0.1 * k), estimate = 0.4 + 0.01 * k;
     msg::HandJointAngles estimates = Angles(estimate);
@@ -73,7 +75,7 @@ TEST_F(TrackingControlTest, EachChannelIsPidLawWithTheFeedforward) {
     // The table's interpolation, as PiecewiseLinear computes it (reference within [0.1, 0.9]).
     const double feedforward = (reference - 0.1) / (0.9 - 0.1) * 5e4;
     const double expected =
-        law.Step(reference, estimate, 0.01, {.kp = 3e4, .ki = 4e5}, feedforward);
+        law.Step(reference, estimate, 0.01, {.kp = 3e4, .ki = 1e5, .kd = 1e3}, feedforward);
     EXPECT_DOUBLE_EQ(StepAt(k).gauge_pa()[kMiddleUpper], expected) << "step " << k;
   }
 }
@@ -123,15 +125,15 @@ double CommandAfterRelease(ComponentHarness& harness) {
 }
 
 TEST_F(TrackingControlTest, ClampingStopsTheIntegralAtTheLimit) {
-  Start({{"pressure_max", "1e5"}});
+  Start({{"pressure_max", "1e5"}, {"kp", kTwelve4e4}, {"kd", kTwelveZeros}});
   // Frozen where the output reached the limit: I = p_max - p_ff - kp e, so at e = 0 the command
-  // is p_max - kp 0.5 = 9e4 Pa, give or take the last step's increment (ki e dt = 2e3 Pa).
-  EXPECT_NEAR(CommandAfterRelease(harness_), 9e4, 2e3);
+  // is p_max - kp 0.5 = 8e4 Pa, give or take the last step's increment (ki e dt = 500 Pa).
+  EXPECT_NEAR(CommandAfterRelease(harness_), 8e4, 500);
 }
 
 TEST_F(TrackingControlTest, WithoutAntiWindupTheIntegralWindsUp) {
-  Start({{"pressure_max", "1e5"}, {"anti_windup", "none"}});
-  // I = ki e t = 4e5 0.5 2 = 4e5 Pa: still saturated after the release.
+  Start({{"pressure_max", "1e5"}, {"anti_windup", "none"}, {"kp", kTwelve4e4}, {"kd", kTwelveZeros}});
+  // I = ki e t = 1e5 0.5 2 = 1e5 Pa, p_ff + I = 1.5e5: still saturated after the release.
   EXPECT_DOUBLE_EQ(CommandAfterRelease(harness_), 1e5);
 }
 
