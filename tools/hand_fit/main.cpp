@@ -22,8 +22,10 @@ using plexus::cli::OptionSpec;
 
 int Run(int argc, char** argv) {
   const std::vector<OptionSpec> options = {
-      {"output", "FILE", "the include file to write (default configs/hand/tracking_controller.xml)"},
-      {"csv", "FILE", "a recorded sweep (dof,pressure_pa,up_rad,down_rad) instead of the simulation"},
+      {"output", "FILE",
+       "the include file to write (default configs/hand/tracking_controller.xml)"},
+      {"csv", "FILE",
+       "a recorded sweep (dof,pressure_pa,up_rad,down_rad) instead of the simulation"},
       {"graph", "FILE", "the sweep graph (default configs/hand/sweep.xml)"},
       {"step", "PA", "between pressure levels (default 5000)"},
       {"max", "PA", "highest level (default 200000)"},
@@ -45,15 +47,15 @@ int Run(int argc, char** argv) {
         options);
     return kExitOk;
   }
-  plexus::hand_fit::SweepSettings settings{
-      .graph = std::string(PLEXUS_HAND_CONFIG_DIR) + "/sweep.xml"};
+  plexus::hand_fit::SweepSettings settings{.graph =
+                                               std::string(PLEXUS_HAND_CONFIG_DIR) + "/sweep.xml"};
   std::string output = std::string(PLEXUS_HAND_CONFIG_DIR) + "/tracking_controller.xml";
   double min_rise = 1e-3;
   if (auto v = parsed->Value("output")) output = *v;
   if (auto v = parsed->Value("graph")) settings.graph = *v;
-  for (auto [name, target] : {std::pair{"step", &settings.step_pa},
-                              std::pair{"max", &settings.max_pa},
-                              std::pair{"hold", &settings.hold_s}, std::pair{"min-rise", &min_rise}}) {
+  for (auto [name, target] :
+       {std::pair{"step", &settings.step_pa}, std::pair{"max", &settings.max_pa},
+        std::pair{"hold", &settings.hold_s}, std::pair{"min-rise", &min_rise}}) {
     if (auto text = parsed->Value(name)) {
       const std::optional<double> value = plexus::cli::ParseDouble(*text);
       if (!value) return bad("--" + std::string(name) + " needs a number");

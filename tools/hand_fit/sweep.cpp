@@ -46,14 +46,14 @@ Sweep RunOne(const internal::PluginCatalog& plugins, const SweepSettings& settin
   }
   const std::size_t levels = sweep.pressures_pa.size();
   const std::string name(kDofs[dof].name);
-  testrun::TestSpec test{.name = "sweep_" + name, .file = settings.graph,
-                         .graph_file = settings.graph};
+  testrun::TestSpec test{
+      .name = "sweep_" + name, .file = settings.graph, .graph_file = settings.graph};
   test.duration_s = 2.0 * static_cast<double>(levels) * settings.hold_s;
   testrun::DriveSpec drive{.topic = "hand/setpoint/" + name, .field = "value"};
   for (std::size_t k = 0; k < 2 * levels; ++k) {
     const std::size_t level = k < levels ? k : 2 * levels - 1 - k;
-    drive.values.push_back({.time_s = static_cast<double>(k) * settings.hold_s,
-                            .value = sweep.pressures_pa[level]});
+    drive.values.push_back(
+        {.time_s = static_cast<double>(k) * settings.hold_s, .value = sweep.pressures_pa[level]});
     testrun::AssertionSpec sample;
     sample.kind = testrun::AssertionKind::kValue;
     sample.topic = "hand/true_joint_angles";
@@ -159,7 +159,9 @@ std::string ControllerInclude(const std::array<hand::FeedforwardTable, kDofCount
                               const std::string& origin) {
   std::string text =
       "<!-- Written by plexus_hand_fit (tools/hand_fit/README.md); do not edit, regenerate.\n"
-      "     From " + origin + ".\n"
+      "     From " +
+      origin +
+      ".\n"
       "     hand/TrackingControl with each DOF's feedforward table, the mean of its sweep up\n"
       "     and down (angles rad, pressures Pa gauge). configs/hand/tracking.xml includes it;\n"
       "     a <set> there changes the gains. -->\n"

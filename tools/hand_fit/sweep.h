@@ -15,10 +15,10 @@
 namespace plexus::hand_fit {
 
 struct SweepSettings {
-  std::string graph;          // configs/hand/sweep.xml
-  double step_pa = 5e3;       // between pressure levels
-  double max_pa = 2e5;        // the highest level
-  double hold_s = 0.5;        // at each level, the angle sampled at its end
+  std::string graph;     // configs/hand/sweep.xml
+  double step_pa = 5e3;  // between pressure levels
+  double max_pa = 2e5;   // the highest level
+  double hold_s = 0.5;   // at each level, the angle sampled at its end
   int jobs = 2;
 };
 

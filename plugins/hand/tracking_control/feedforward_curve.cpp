@@ -13,10 +13,9 @@ Result<FeedforwardTable> FitFeedforward(const std::vector<double>& pressures_pa,
                                         const std::vector<double>& down_rad, double min_rise_rad) {
   const std::size_t n = pressures_pa.size();
   if (up_rad.size() != n || down_rad.size() != n) {
-    return Status::InvalidArgument("a sweep needs an up and a down angle per pressure: " +
-                                   std::to_string(n) + " pressures, " +
-                                   std::to_string(up_rad.size()) + " up, " +
-                                   std::to_string(down_rad.size()) + " down");
+    return Status::InvalidArgument(
+        "a sweep needs an up and a down angle per pressure: " + std::to_string(n) + " pressures, " +
+        std::to_string(up_rad.size()) + " up, " + std::to_string(down_rad.size()) + " down");
   }
   if (n < 2) return Status::InvalidArgument("a sweep needs at least two pressures");
   if (!(min_rise_rad >= 0.0)) {

@@ -32,29 +32,29 @@ TrackingControl::TrackingControl()
                                         "(thumb_upper's unused: feedforward alone)"))),
       ki_(DeclareRealArray("ki", PerDof(1e5, "Pa/(rad s)", "integral gain per DOF"))),
       kd_(DeclareRealArray("kd", PerDof(1e3, "Pa s/rad", "derivative gain per DOF"))),
-      pressure_min_(DeclareReal("pressure_min", {.default_value = 0.0,
-                                                 .unit = "Pa",
-                                                 .doc = "lowest setpoint p_min, gauge"})),
-      pressure_max_(DeclareReal("pressure_max", {.default_value = 2e5,
-                                                 .unit = "Pa",
-                                                 .doc = "highest setpoint p_max, gauge"})),
+      pressure_min_(
+          DeclareReal("pressure_min",
+                      {.default_value = 0.0, .unit = "Pa", .doc = "lowest setpoint p_min, gauge"})),
+      pressure_max_(DeclareReal(
+          "pressure_max",
+          {.default_value = 2e5, .unit = "Pa", .doc = "highest setpoint p_max, gauge"})),
       derivative_filter_time_constant_(
           DeclareReal("derivative_filter_time_constant",
                       {.default_value = 0.01,
                        .min = 0.0,
                        .unit = "s",
                        .doc = "time constant of the derivative's low-pass filter; 0: unfiltered"})),
-      anti_windup_(DeclareEnum<PidLaw::AntiWindup>("anti_windup",
-                                                   std_blocks::controller::AntiWindup())),
-      back_calculation_gain_(DeclareReal("back_calculation_gain",
-                                         std_blocks::controller::BackCalculationGain())),
+      anti_windup_(
+          DeclareEnum<PidLaw::AntiWindup>("anti_windup", std_blocks::controller::AntiWindup())),
+      back_calculation_gain_(
+          DeclareReal("back_calculation_gain", std_blocks::controller::BackCalculationGain())),
       reference_(DeclareInput<msg::HandJointAngles>(
           "reference", {.doc = "reference angles th_ref, rad", .required = false})),
       estimate_(DeclareInput<msg::HandJointAngles>(
           "estimate", {.doc = "estimated joint angles th_hat, rad (thumb_upper's ignored)"})),
       setpoints_(DeclareOutput<msg::ChamberPressures>(
-          "setpoints", {.doc = "chamber pressure setpoints, Pa gauge",
-                        .safe_value = msg::ChamberPressures{}})) {
+          "setpoints",
+          {.doc = "chamber pressure setpoints, Pa gauge", .safe_value = msg::ChamberPressures{}})) {
   for (std::size_t dof = 0; dof < kDofCount; ++dof) {
     const std::string name(kDofs[dof].name);
     feedforward_angles_[dof] = &DeclareRealArray(
@@ -77,9 +77,9 @@ TrackingControl::TrackingControl()
 
 Status TrackingControl::ReadChannels(std::array<Channel, kDofCount>& channels,
                                      PidLaw::Options& options) const {
-  if (Status s = std_blocks::controller::CheckSaturation(pressure_min_, pressure_max_,
-                                                         anti_windup_, back_calculation_gain_,
-                                                         "pressure_min", "pressure_max");
+  if (Status s = std_blocks::controller::CheckSaturation(pressure_min_, pressure_max_, anti_windup_,
+                                                         back_calculation_gain_, "pressure_min",
+                                                         "pressure_max");
       !s.ok()) {
     return s;
   }

@@ -31,7 +31,7 @@ namespace plexus::hand {
 
 class TrackingControl final : public Component {
  public:
-  static constexpr double kDefaultRateHz = 100.0;  // the IMUs' rate (BNO055 NDOF)
+  static constexpr double kDefaultRateHz = 100.0;     // the IMUs' rate (BNO055 NDOF)
   static constexpr std::size_t kFeedforwardOnly = 2;  // thumb_upper: no sensor
   static_assert(kDofs[kFeedforwardOnly].name == "thumb_upper");
 

@@ -132,7 +132,8 @@ TEST_F(TrackingControlTest, ClampingStopsTheIntegralAtTheLimit) {
 }
 
 TEST_F(TrackingControlTest, WithoutAntiWindupTheIntegralWindsUp) {
-  Start({{"pressure_max", "1e5"}, {"anti_windup", "none"}, {"kp", kTwelve4e4}, {"kd", kTwelveZeros}});
+  Start(
+      {{"pressure_max", "1e5"}, {"anti_windup", "none"}, {"kp", kTwelve4e4}, {"kd", kTwelveZeros}});
   // I = ki e t = 1e5 0.5 2 = 1e5 Pa, p_ff + I = 1.5e5: still saturated after the release.
   EXPECT_DOUBLE_EQ(CommandAfterRelease(harness_), 1e5);
 }
@@ -166,8 +167,8 @@ TEST_F(TrackingControlTest, ANonFiniteEstimateFaultsNamingTheDof) {
 TEST_F(TrackingControlTest, StepsAllocateNothing) {
   Start();
   harness_.Step(0);
-  const std::uint64_t allocations = std_blocks::test::AllocationsInSteps(
-      harness_, 1000, kPeriod, kPeriod, [&](int k) {
+  const std::uint64_t allocations =
+      std_blocks::test::AllocationsInSteps(harness_, 1000, kPeriod, kPeriod, [&](int k) {
         harness_.Feed("reference", Angles(0.5 + 0.3 * std::sin(0.01 * k)));
         harness_.Feed("reference_middle_upper", Sample(0.8));
         harness_.Feed("estimate", Angles(0.5));
