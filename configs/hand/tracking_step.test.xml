@@ -6,8 +6,15 @@
      3 deg (0.0524 rad), once settled into that band (measured 0.077 s, bound 0.5 s) and in the
      hold before the step; the steady state within 0.5 deg (the integral removes the residue of
      the fitted curve: gravity, hysteresis). tests/CMakeLists.txt runs it without the derivative
-     (kd 0, measured 28 % overshoot) and it must fail. -->
+     (kd 0, measured 28 % overshoot) and it must fail.
+     The upper thumb phalanx, held at 0.8 rad by its feedforward alone (no sensor): its table
+     gives 31.4 kPa there, and coming up from 0 Pa it sits on the lower branch of the hysteresis
+     loop, half the loop's width f_h / k(p) = 5e-4 / (0.02 + 2e-7 * 31.4e3) = 0.019 rad below the
+     sweeps' mean: bound 0.019 rad (measured 0.0175 below). -->
 <test name="hand_tracking_step" graph="tracking.xml" duration="6">
+  <drive topic="hand/reference/thumb_upper" field="value" rate="100">
+    <value at="0" value="0.8"/>
+  </drive>
   <expect_error topic="hand/joint_angles" field="rad[8]" reference_topic="hand/reference/ring_lower"
                 reference_field="value" metric="max" max="0.0524" from="0.5" to="0.99"/>
   <expect_overshoot topic="hand/joint_angles" field="rad[8]" final="0.799066" max_percent="16.3"
@@ -18,6 +25,7 @@
                 reference_field="value" metric="max" max="0.0524" from="1.5"/>
   <expect_value topic="hand/joint_angles" field="rad[8]" at="5.9" equals="0.799066"
                 tolerance="0.0087"/>
+  <expect_value topic="hand/joint_angles" field="rad[2]" at="5.9" equals="0.8" tolerance="0.019"/>
   <expect_rate topic="hand/setpoints" min_hz="100"/>
   <expect_state component="controller" state="fault" expect="never"/>
 </test>
