@@ -94,11 +94,11 @@ Status TrackingControl::ReadChannels(std::array<Channel, kDofCount>& channels,
     channel.gains = {.kp = kp_[dof], .ki = ki_[dof], .kd = kd_[dof]};
     channel.feedforward.reset();
     if (feedforward_angles_[dof]->empty() && feedforward_pressures_[dof]->empty()) {
-      if (dof == kFeedforwardOnly) {
+      if (FeedforwardOnly(dof)) {
         return Status::InvalidArgument(
-            "feedforward_angles_thumb_upper is empty: the upper thumb phalanx carries no "
-            "sensor and runs on feedforward alone, so it needs its angle-pressure table "
-            "(plexus_hand_fit writes one)");
+            "feedforward_angles_" + std::string(name) +
+            " is empty: this DOF carries no sensor and runs on feedforward alone, so it needs "
+            "its angle-pressure table (plexus_hand_fit writes one)");
       }
       continue;
     }
@@ -151,7 +151,7 @@ StepResult TrackingControl::Step(const StepContext& context) {
     }
     const Channel& channel = channels_[dof];
     const double feedforward = channel.feedforward ? (*channel.feedforward)(*reference) : 0.0;
-    if (dof == kFeedforwardOnly || !estimate_.HasValue()) {
+    if (FeedforwardOnly(dof) || !estimate_.HasValue()) {
       // No feedback without a measurement: the feedforward alone, as the paper drives the
       // upper thumb phalanx.
       u = std::clamp(feedforward, pressure_min_, pressure_max_);

@@ -31,9 +31,12 @@ namespace plexus::hand {
 
 class TrackingControl final : public Component {
  public:
-  static constexpr double kDefaultRateHz = 100.0;     // the IMUs' rate (BNO055 NDOF)
-  static constexpr std::size_t kFeedforwardOnly = 2;  // thumb_upper: no sensor
-  static_assert(kDofs[kFeedforwardOnly].name == "thumb_upper");
+  static constexpr double kDefaultRateHz = 100.0;  // the IMUs' rate (BNO055 NDOF)
+  // A DOF without a sensor on the segment it moves (the layout's thumb_upper) cannot be measured:
+  // feedforward alone.
+  static constexpr bool FeedforwardOnly(std::size_t dof) {
+    return !kDofs[dof].child_sensor.has_value();
+  }
 
   TrackingControl();
 

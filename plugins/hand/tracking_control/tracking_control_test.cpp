@@ -21,6 +21,7 @@ using ::testing::HasSubstr;
 
 constexpr TimeNs kPeriod = 10'000'000;  // 100 Hz
 constexpr std::size_t kThumbUpper = 2;
+static_assert(kDofs[kThumbUpper].name == "thumb_upper" && TrackingControl::FeedforwardOnly(2));
 constexpr std::size_t kMiddleUpper = 7;
 constexpr const char* kTwelve4e4 = "4e4, 4e4, 4e4, 4e4, 4e4, 4e4, 4e4, 4e4, 4e4, 4e4, 4e4, 4e4";
 constexpr const char* kTwelveZeros = "0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0";
@@ -141,7 +142,7 @@ TEST_F(TrackingControlTest, WithoutAntiWindupTheIntegralWindsUp) {
 TEST_F(TrackingControlTest, RefusesWhatItCannotRun) {
   ComponentHarness no_thumb(std::make_unique<TrackingControl>());
   EXPECT_THAT(no_thumb.component().CheckParameters().message(),
-              HasSubstr("feedforward_angles_thumb_upper is empty"));
+              HasSubstr("feedforward_angles_thumb_upper is empty: this DOF carries no sensor"));
   ComponentHarness limits(std::make_unique<TrackingControl>());
   ASSERT_TRUE(limits.Set("feedforward_angles_thumb_upper", "0.1, 0.9").ok());
   ASSERT_TRUE(limits.Set("feedforward_pressures_thumb_upper", "0, 5e4").ok());
