@@ -97,6 +97,11 @@ plexus_stack_must_fail(configs/neck/imu_silent.test.xml slow_interlock --set int
 plexus_stack_must_fail(configs/neck/identification.test.xml no_payload --set plant.payload=0)
 plexus_stack_must_fail(configs/hand/simulated_hand.test.xml one_bar
   --set middle_upper_setpoint.amplitude=100000)
+set(hand_bno configs/hand/simulated_bno.test.xml)
+plexus_stack_must_fail(${hand_bno} palm_uncalibrated --set bno_palm.calibration=none)
+plexus_stack_must_fail(${hand_bno} thumb_started_during_release
+  --set bno_thumb_lower.start_delay=0)
+plexus_stack_must_fail(${hand_bno} unknown_gyro_bias --set hand.gyro_bias=0.02)
 set(canopen_pp configs/canopen/profile_position.test.xml)
 plexus_stack_must_fail(${canopen_pp} slower_profile --set drive1.profile_velocity=18)
 plexus_stack_must_fail(${canopen_pp} half_acceleration --set drive1.profile_acceleration=20)

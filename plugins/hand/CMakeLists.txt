@@ -23,5 +23,5 @@ add_subdirectory(valve_terminal)
 
 plexus_add_plugin(plexus_hand
   SOURCES plugin.cpp
-  LIBRARIES plexus_hand_bno055 plexus_hand_simulated_hand plexus_hand_valve_terminal plexus_hand_sensor_hub
+  LIBRARIES plexus_hand_bno055 plexus_hand_simulated_bno055 plexus_hand_simulated_hand plexus_hand_valve_terminal plexus_hand_sensor_hub
   INSTALL)

@@ -2,6 +2,7 @@
 #include "plexus/plugin.h"
 
 #include "hand/bno055/bno055_uart_component.h"
+#include "hand/bno055/simulated_bno055.h"
 #include "hand/sensor_hub/sensor_hub.h"
 #include "hand/simulated_hand/simulated_hand.h"
 #include "hand/valve_terminal/valve_terminal.h"
@@ -21,4 +22,7 @@ PLEXUS_PLUGIN("plexus_hand", "0.1.0") {
   plugin.Add<Bno055Uart>("hand/Bno055Uart",
                          "One Bosch BNO055 on a serial port (its UART): samples, its fusion "
                          "quaternion and calibration status, link health");
+  plugin.Add<SimulatedBno055>("hand/SimulatedBno055",
+                              "One simulated BNO055 in NDOF behind a simulated sensor, in "
+                              "lockstep: the register model's data and fusion quaternion");
 }

@@ -19,6 +19,14 @@ set_target_properties(plexus_hand_bno055_sim PROPERTIES
   POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden)
 
+# hand/SimulatedBno055: the register model behind a simulated sensor, in lockstep.
+add_library(plexus_hand_simulated_bno055 STATIC simulated_bno055.cpp)
+target_link_libraries(plexus_hand_simulated_bno055 PUBLIC plexus_hand_bno055_sim
+  plexus_orientation_components plexus)
+set_target_properties(plexus_hand_simulated_bno055 PROPERTIES
+  POSITION_INDEPENDENT_CODE ON
+  CXX_VISIBILITY_PRESET hidden)
+
 if(PLEXUS_BUILD_TESTS)
   plexus_component_test(plexus_hand_bno055_registers_test
     SOURCES bno055_registers_test.cpp LIBRARIES plexus_hand_bno055)
@@ -32,4 +40,6 @@ if(PLEXUS_BUILD_TESTS)
     SOURCES bno055_driver_test.cpp LIBRARIES plexus_hand_bno055_sim)
   plexus_component_test(plexus_hand_bno055_uart_component_test
     SOURCES bno055_uart_component_test.cpp LIBRARIES plexus_hand_bno055_sim)
+  plexus_component_test(plexus_hand_simulated_bno055_test
+    SOURCES simulated_bno055_test.cpp LIBRARIES plexus_hand_simulated_bno055)
 endif()
