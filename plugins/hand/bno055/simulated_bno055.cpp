@@ -84,8 +84,8 @@ SimulatedBno055::SimulatedBno055()
                                                   "constant accelerometer bias, chip axes"))),
       gyr_bias_(DeclareRealArray(
           "gyr_bias", Bias(kDefaults.gyr_bias_rad_s, "rad/s", "constant gyroscope bias"))),
-      mag_bias_(DeclareRealArray(
-          "mag_bias", Bias(kDefaults.mag_bias_ut, "uT", "constant hard-iron field"))),
+      mag_bias_(DeclareRealArray("mag_bias",
+                                 Bias(kDefaults.mag_bias_ut, "uT", "constant hard-iron field"))),
       noise_seed_(DeclareInteger(
           "noise_seed",
           {.default_value = 0, .min = 0, .doc = "added to the run's seed for the noise"})),
@@ -115,9 +115,9 @@ Status SimulatedBno055::Configure(const ConfigureContext& context) {
   options_.mag_bias_ut = Array3(mag_bias_);
   // What the driver writes (UNIT_SEL m/s^2, dps); in NDOF the gyroscope's scale is the
   // datasheet's 16 LSB/dps whatever the firmware.
-  scales_ = bno055::ScalesFor(
-      bno055::kUnitSelDriver,
-      bno055::GyrLsbPerDps(options_.sw_rev, bno055::OperatingMode::kNdof, 0));
+  scales_ =
+      bno055::ScalesFor(bno055::kUnitSelDriver,
+                        bno055::GyrLsbPerDps(options_.sw_rev, bno055::OperatingMode::kNdof, 0));
   return Status::Ok();
 }
 
@@ -176,9 +176,10 @@ bool SimulatedBno055::Process(const msg::ImuSample& motion) {
     if (!Start(now)) return false;
     started_ = true;
   } else if (now < last_now_) {
-    log().Error("motion stamp %lld ns is before the previous one (%lld ns): the chip's time "
-                "cannot go back",
-                static_cast<long long>(now.count()), static_cast<long long>(last_now_.count()));
+    log().Error(
+        "motion stamp %lld ns is before the previous one (%lld ns): the chip's time "
+        "cannot go back",
+        static_cast<long long>(now.count()), static_cast<long long>(last_now_.count()));
     return false;
   }
   last_now_ = now;

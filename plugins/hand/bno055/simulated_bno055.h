@@ -6,8 +6,9 @@
 // register model (bno055_model.h) samples it at 100 Hz with its own noise and bias, and what the
 // host would read from the data burst comes out: `imu` (offset-compensated acc/gyr, the
 // magnetometer held at 20 Hz with magnetic_field_new set when it changes, CALIB_STAT, all
-// quantised to the chip's LSBs) and `fusion` (the chip's quaternion). The ports are hand/Bno055Uart's,
-// so that a graph swaps a simulated chip for a real one. README.md, "hand/SimulatedBno055".
+// quantised to the chip's LSBs) and `fusion` (the chip's quaternion). The ports are
+// hand/Bno055Uart's, so that a graph swaps a simulated chip for a real one. README.md,
+// "hand/SimulatedBno055".
 //
 // Example (graph):
 //   <component name="bno_index_lower" type="hand/SimulatedBno055">

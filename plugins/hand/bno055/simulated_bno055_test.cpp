@@ -24,7 +24,8 @@ using ::testing::HasSubstr;
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr TimeNs kPeriod = 10'000'000;  // the chip's 100 Hz
 // The simulated hand's field (48 uT, dip 64 deg) in East-North-Up.
-const Eigen::Vector3d kField = 48.0 * Eigen::Vector3d(0.0, std::cos(64 * kDeg), -std::sin(64 * kDeg));
+const Eigen::Vector3d kField =
+    48.0 * Eigen::Vector3d(0.0, std::cos(64 * kDeg), -std::sin(64 * kDeg));
 
 // The true motion of a sensor turning about up at `rate` from heading 0, at time t.
 msg::ImuSample Motion(TimeNs t, double rate) {
@@ -48,7 +49,8 @@ class SimulatedBno055Test : public ::testing::Test {
   void Start(const std::vector<std::pair<std::string, std::string>>& parameters = {},
              std::uint64_t seed = 1) {
     harness_ = std::make_unique<ComponentHarness>(std::make_unique<SimulatedBno055>());
-    for (const auto& [name, value] : parameters) ASSERT_TRUE(harness_->Set(name, value).ok()) << name;
+    for (const auto& [name, value] : parameters)
+      ASSERT_TRUE(harness_->Set(name, value).ok()) << name;
     ASSERT_TRUE(harness_->Start({.simulated = true, .seed = seed}).ok());
   }
   SimulatedBno055& chip() { return harness_->component<SimulatedBno055>(); }
