@@ -4,14 +4,20 @@
 //   hand_hub_sim udp HOST_PORT          sends to 127.0.0.1:HOST_PORT (hand/SensorHub's
 //                                       link udp:127.0.0.1:HOST_PORT), prints its own port
 //   [--duration S] [--missing ID] [--stuck ID] [--reset-after S]
+//   [--source bno055|resting] [--turn-rate RAD_S]
+// The sensors are BNO055 register models (bno055_source.h: raw LSBs, CALIB_STAT, the chip's
+// fusion) turning about up at --turn-rate (default 0: at rest), or --source resting's fixed
+// readings.
 // Runs until interrupted or for --duration seconds; prints what it sent when it ends.
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <string>
 #include <thread>
 
+#include "hand/sensor_hub/bno055_source.h"
 #include "hand/sensor_hub/simulated_hub.h"
 
 namespace {
@@ -21,7 +27,7 @@ volatile std::sig_atomic_t stop = 0;
 int Usage() {
   std::fprintf(stderr,
                "usage: hand_hub_sim serial|udp HOST_PORT [--duration S] [--missing ID] "
-               "[--stuck ID] [--reset-after S]\n");
+               "[--stuck ID] [--reset-after S] [--source bno055|resting] [--turn-rate RAD_S]\n");
   return 2;
 }
 
@@ -44,6 +50,8 @@ int main(int argc, char** argv) {
   double reset_after = 0.0;
   int missing = -1;
   int stuck = -1;
+  std::string source = "bno055";
+  double turn_rate = 0.0;
   for (int i = next; i + 1 < argc; i += 2) {
     const std::string option = argv[i];
     if (option == "--duration") {
@@ -54,16 +62,28 @@ int main(int argc, char** argv) {
       missing = std::atoi(argv[i + 1]);
     } else if (option == "--stuck") {
       stuck = std::atoi(argv[i + 1]);
+    } else if (option == "--source") {
+      source = argv[i + 1];
+    } else if (option == "--turn-rate") {
+      turn_rate = std::atof(argv[i + 1]);
     } else {
       return Usage();
     }
   }
-  if ((argc - next) % 2 != 0 || missing >= 11 || stuck >= 11) return Usage();
+  if ((argc - next) % 2 != 0 || missing >= 11 || stuck >= 11 ||
+      (source != "bno055" && source != "resting")) {
+    return Usage();
+  }
   std::signal(SIGINT, [](int) { stop = 1; });
   std::signal(SIGTERM, [](int) { stop = 1; });
   SimulatedHub hub(
       transport == "udp" ? SimulatedHub::Transport::kUdp : SimulatedHub::Transport::kSerial,
       host_port);
+  if (source == "bno055") {
+    for (std::size_t id = 0; id < plexus::hand::kSensorCount; ++id) {
+      hub.set_source(id, std::make_unique<plexus::hand::hub::Bno055Source>(id, turn_rate));
+    }
+  }
   if (missing >= 0) hub.SetMissing(static_cast<std::size_t>(missing), true);
   if (stuck >= 0) hub.SetStuck(static_cast<std::size_t>(stuck), true);
   if (transport == "udp") {

@@ -9,6 +9,7 @@
 
 #include "common/framing/cobs.h"
 #include "common/framing/crc32c.h"
+#include "hand/bno055/bno055_registers.h"
 
 namespace plexus::hand::hub {
 
@@ -629,19 +630,16 @@ void StreamReceiver::Restart(std::vector<StreamEvent>& events) {
 // ---- Units. ----
 
 SiReading ToSi(const SensorEntry& entry) {
-  // BNO055 datasheet table 3-17 (1 m/s^2 = 100 LSB), 3-22 (1 dps = 16 LSB), 3-19 (1 uT = 16
-  // LSB), 3.6.5.5 (1 = 2^14 LSB).
-  constexpr double kAccLsbPerMs2 = 100.0;
-  constexpr double kGyrLsbPerDps = 16.0;
-  constexpr double kMagLsbPerUt = 16.0;
-  constexpr double kQuatLsb = 16384.0;
+  // The chip's registers in the units the hub's UNIT_SEL selects (0x00: m/s^2, dps), scaled as
+  // hand/bno055 scales them: one table of scales.
+  const bno055::Scales scales = bno055::ScalesFor(bno055::kUnitSelDriver, bno055::kGyrLsbPerDps);
   SiReading si;
   for (std::size_t axis = 0; axis < 3; ++axis) {
-    si.specific_force[axis] = entry.acc[axis] / kAccLsbPerMs2;
-    si.angular_velocity[axis] = entry.gyr[axis] / kGyrLsbPerDps * (M_PI / 180.0);
-    si.magnetic_field[axis] = entry.mag[axis] / kMagLsbPerUt;
+    si.specific_force[axis] = entry.acc[axis] / scales.acc_lsb_per_m_s2;
+    si.angular_velocity[axis] = entry.gyr[axis] / scales.gyr_lsb_per_rad_s;
+    si.magnetic_field[axis] = entry.mag[axis] / bno055::kMagLsbPerUt;
   }
-  for (std::size_t i = 0; i < 4; ++i) si.orientation[i] = entry.quat[i] / kQuatLsb;
+  for (std::size_t i = 0; i < 4; ++i) si.orientation[i] = entry.quat[i] / bno055::kQuaLsb;
   return si;
 }
 

@@ -6,12 +6,15 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
 #include <memory>
+#include <numbers>
 #include <thread>
 
+#include "hand/sensor_hub/bno055_source.h"
 #include "hand/sensor_hub/simulated_hub.h"
 #include "plexus/testing/allocation_counter.h"
 #include "plexus/testing/component_harness.h"
@@ -139,6 +142,47 @@ TEST_F(SensorHubTest, UdpOneFramePerDatagram) {
   EXPECT_LT(harness_.Written("orientation_ring_upper"), 100u);
   EXPECT_GE(hub.commands_received(), 1u);
   EXPECT_EQ(Health().bad_checksum(), 0u);
+}
+
+TEST_F(SensorHubTest, BehindBno055RegisterModelsGivesTheirLsbsAndFusion) {
+  const auto [host_port, unused] = plexus::testing::FreeUdpPorts();
+  SimulatedHub hub(SimulatedHub::Transport::kUdp, host_port);
+  for (std::size_t id = 0; id < kSensorCount; ++id) {
+    hub.set_source(id, std::make_unique<hub::Bno055Source>(id));
+  }
+  Start("udp:127.0.0.1:" + std::to_string(host_port), {{"stale_deadline", "2"}});
+  std::uint64_t fresh = 0, samples = 0;
+  std::uint64_t seen = 0;
+  ASSERT_TRUE(StepUntil([&] {
+    const std::uint64_t written = Samples("imu_index_upper");
+    if (written > seen) {
+      seen = written;
+      ++samples;
+      if (harness_.Latest<ImuSample>("imu_index_upper").magnetic_field_new()) ++fresh;
+    }
+    return written >= 150;
+  }));
+  const ImuSample sample = harness_.Latest<ImuSample>("imu_index_upper");
+  // Register-true: whole LSBs of the chip's 100 LSB per m/s^2 and 16 per uT.
+  const double acc_lsb = sample.specific_force().z() * 100.0;
+  EXPECT_NEAR(acc_lsb, std::round(acc_lsb), 1e-6);
+  EXPECT_NEAR(sample.specific_force().z(), 9.80665, 0.05);
+  const double mag_lsb = sample.magnetic_field().z() * 16.0;
+  EXPECT_NEAR(mag_lsb, std::round(mag_lsb), 1e-6);
+  // The chip's own CALIB_STAT, not RestingSource's 3s: a field that never turns leaves the
+  // magnetometer at 0.
+  EXPECT_EQ(sample.calibration().magnetometer(), 0);
+  // The chip's fusion at rest, flat, x east: the identity within a degree, and not exactly it.
+  const OrientationEstimate q = harness_.Latest<OrientationEstimate>("orientation_index_upper");
+  const Eigen::Quaterniond fused(q.orientation().w(), q.orientation().x(), q.orientation().y(),
+                                 q.orientation().z());
+  EXPECT_LT(fused.normalized().angularDistance(Eigen::Quaterniond::Identity()),
+            std::numbers::pi / 180.0);
+  EXPECT_NE(q.orientation().w(), 1.0);
+  // The field at 20 Hz: about one sample in five of those this loop saw is new (the loop may
+  // miss samples between its steps, never invent them).
+  EXPECT_GT(fresh, 0u);
+  EXPECT_LT(fresh, samples);
 }
 
 TEST_F(SensorHubTest, CountsEachFaultPerSensorAndKeepsGoing) {

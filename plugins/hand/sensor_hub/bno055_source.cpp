@@ -1,0 +1,83 @@
+// File: hand/sensor_hub/bno055_source.cpp
+#include "hand/sensor_hub/bno055_source.h"
+
+
+#include "hand/layout/hand_layout.h"
+
+namespace plexus::hand::hub {
+namespace {
+
+using bno055::Bno055Model;
+using Time = Bno055Model::Time;
+
+// The model's default field (Truth), East-North-Up, uT.
+const Eigen::Vector3d kField(0.0, 20.0, -44.0);
+
+std::array<std::int16_t, 3> Triple(const std::array<std::uint8_t, bno055::kBurstSize>& burst,
+                                   std::uint8_t reg) {
+  const std::size_t at = reg - bno055::kBurstFirst;
+  return {bno055::ReadInt16(burst, at), bno055::ReadInt16(burst, at + 2),
+          bno055::ReadInt16(burst, at + 4)};
+}
+
+}  // namespace
+
+Bno055Source::Bno055Source(std::size_t sensor_id, double turn_rate_rad_s, std::uint64_t seed)
+    : chip_({.seed = seed * kSensorCount + sensor_id}), turn_rate_(turn_rate_rad_s) {}
+
+Eigen::Quaterniond Bno055Source::Truth(double t) const {
+  return Eigen::Quaterniond(Eigen::AngleAxisd(turn_rate_ * t, Eigen::Vector3d::UnitZ()));
+}
+
+// The firmware's start-up (firmware/hand_hub): the chip has booted with the hub; UNIT_SEL 0 and
+// the offsets (the chip's true biases, as a host restores a saved profile) in CONFIG, then NDOF,
+// which takes 7 ms: the first reads fail.
+void Bno055Source::Boot(Time now) {
+  chip_.PowerOn(now - bno055::kBootTime);
+  const std::uint8_t unit_sel = bno055::kUnitSelDriver;
+  chip_.Write(now, bno055::kUnitSel, {&unit_sel, 1});
+  const bno055::ModelOptions& o = chip_.options();
+  const bno055::Scales scales;
+  bno055::CalibrationOffsets offsets;
+  for (std::size_t i = 0; i < 3; ++i) {
+    offsets.acc[i] = bno055::Quantize(o.acc_bias_m_s2[i] * scales.acc_lsb_per_m_s2);
+    offsets.mag[i] = bno055::Quantize(o.mag_bias_ut[i] * bno055::kMagLsbPerUt);
+    offsets.gyr[i] = bno055::Quantize(o.gyr_bias_rad_s[i] * scales.gyr_lsb_per_rad_s);
+  }
+  chip_.Write(now, bno055::kAccOffset, bno055::EncodeOffsets(offsets));
+  const auto ndof = static_cast<std::uint8_t>(bno055::OperatingMode::kNdof);
+  chip_.Write(now, bno055::kOprMode, {&ndof, 1});
+  last_entry_ = {};
+  booted_ = true;
+}
+
+void Bno055Source::Read(double t, SensorEntry& entry) {
+  const Time now{static_cast<std::int64_t>(t * 1e9)};
+  if (!booted_ || now < last_) Boot(now);  // the hub's clock went back: it was reset
+  last_ = now;
+  const Eigen::Matrix3d r = Truth(t).toRotationMatrix();
+  const Eigen::Vector3d field = r.transpose() * kField;
+  chip_.Step(now, {.angular_velocity_rad_s = {0.0, 0.0, turn_rate_},
+                   .specific_force_m_s2 = {0.0, 0.0, bno055::kStandardGravity},
+                   .magnetic_field_ut = {field.x(), field.y(), field.z()}});
+  std::array<std::uint8_t, bno055::kBurstSize> burst{};
+  std::uint8_t sys_status = 0;
+  if (chip_.Read(now, bno055::kBurstFirst, burst) != bno055::UartStatus::kWriteSuccess ||
+      chip_.Read(now, bno055::kSysStatus, {&sys_status, 1}) != bno055::UartStatus::kWriteSuccess) {
+    entry = last_entry_;  // busy switching modes: nothing new
+    entry.status = kStatusStale;
+    return;
+  }
+  entry.acc = Triple(burst, bno055::kAccData);
+  entry.gyr = Triple(burst, bno055::kGyrData);
+  entry.mag = Triple(burst, bno055::kMagData);
+  for (std::size_t i = 0; i < 4; ++i) {
+    entry.quat[i] = bno055::ReadInt16(burst, bno055::kQuaData - bno055::kBurstFirst + 2 * i);
+  }
+  entry.calib_stat = burst[bno055::kCalibStat - bno055::kBurstFirst];
+  entry.sys_status = sys_status;
+  entry.status = entry.mag != last_entry_.mag ? kStatusMagNew : 0;
+  last_entry_ = entry;
+}
+
+}  // namespace plexus::hand::hub
