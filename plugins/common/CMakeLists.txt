@@ -3,6 +3,8 @@
 #     LinkCounters, SerialLink, the link thread a board's driver runs, ReadingQueue, and
 #     PseudoTerminal, a PTY that plays a USB serial board for tests and simulators).
 #   plexus_common_framing: byte-stream framing (framing/: COBS, CRC-32C), for every framed protocol.
+#   plexus_common_net: networks (net/: UdpSocket, a non-blocking IPv4 UDP socket, and
+#     ParseIpv4Endpoint), for drivers of devices on UDP and their simulators.
 #   plexus_common_fake_arduino: the Arduino API on the host, for tests of the sketches
 #     (arduino/fake_arduino.h).
 
@@ -21,6 +23,13 @@ set_target_properties(plexus_common_serial PROPERTIES
 add_library(plexus_common_framing STATIC framing/cobs.cpp)
 target_include_directories(plexus_common_framing PUBLIC "${PLEXUS_PLUGINS_INCLUDE_DIR}")
 set_target_properties(plexus_common_framing PROPERTIES
+  POSITION_INDEPENDENT_CODE ON
+  CXX_VISIBILITY_PRESET hidden)
+
+add_library(plexus_common_net STATIC net/udp_socket.cpp)
+target_include_directories(plexus_common_net PUBLIC "${PLEXUS_PLUGINS_INCLUDE_DIR}")
+target_link_libraries(plexus_common_net PUBLIC plexus)
+set_target_properties(plexus_common_net PROPERTIES
   POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden)
 
@@ -43,4 +52,6 @@ if(PLEXUS_BUILD_TESTS)
     SOURCES framing/cobs_test.cpp LIBRARIES plexus_common_framing)
   plexus_component_test(plexus_common_crc32c_test
     SOURCES framing/crc32c_test.cpp LIBRARIES plexus_common_framing)
+  plexus_component_test(plexus_common_udp_socket_test
+    SOURCES net/udp_socket_test.cpp LIBRARIES plexus_common_net)
 endif()

@@ -12,7 +12,7 @@ target_include_directories(plexus_hand_sensor_hub PUBLIC "${PLEXUS_HAND_INCLUDE_
 # libplexus after the archive on the plugin's link line (as plugins/neck/imu_link says).
 # hand/bno055's scales (ToSi).
 target_link_libraries(plexus_hand_sensor_hub PUBLIC plexus_hand_layout plexus_hand_bno055
-  plexus_common_framing plexus_common_serial plexus Threads::Threads)
+  plexus_common_framing plexus_common_net plexus_common_serial plexus Threads::Threads)
 add_dependencies(plexus_hand_sensor_hub plexus_msgs)
 set_target_properties(plexus_hand_sensor_hub PROPERTIES
   POSITION_INDEPENDENT_CODE ON

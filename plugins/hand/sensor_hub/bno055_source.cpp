@@ -1,7 +1,6 @@
 // File: hand/sensor_hub/bno055_source.cpp
 #include "hand/sensor_hub/bno055_source.h"
 
-
 #include "hand/layout/hand_layout.h"
 
 namespace plexus::hand::hub {

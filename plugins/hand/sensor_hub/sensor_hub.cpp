@@ -82,14 +82,14 @@ Status ParseHubLink(std::string_view link, HubLinkAddress& address) {
     address.udp = true;
     const std::string_view endpoint = rest.substr(4);
     sockaddr_in parsed{};
-    if (!hub::ParseIpv4Endpoint(endpoint, parsed))
+    if (!net::ParseIpv4Endpoint(endpoint, parsed))
       return invalid("\"" + std::string(endpoint) + "\" is not ADDRESS:PORT (IPv4)");
     const std::size_t colon = endpoint.rfind(':');
     address.bind = std::string(endpoint.substr(0, colon));
     address.port = ntohs(parsed.sin_port);
     if (!key.empty()) {
       if (key != "hub") return invalid("unknown option \"" + std::string(key) + "\" (udp: hub)");
-      if (!hub::ParseIpv4Endpoint(value, parsed))
+      if (!net::ParseIpv4Endpoint(value, parsed))
         return invalid("hub=" + std::string(value) + " is not ADDRESS:PORT (IPv4)");
       address.hub = std::string(value);
     }

@@ -4,8 +4,9 @@
 // for a serial line: it binds a local address at Start() (so that a port in use is an error of
 // the activation, not a silent thread), waits for datagrams and hands each to the driver's
 // protocol with its arrival time, sends to the device at the address it last heard from (or a
-// configured one), and counts in serial::LinkCounters what happens. UDP has no connection:
-// `connected` means bound, and losing the device is the protocol's stale deadline.
+// configured one), and counts in serial::LinkCounters what happens; the socket is common/net's. UDP
+// has no connection: `connected` means bound, and losing the device is the protocol's stale
+// deadline.
 //
 // Example (in a driver component that implements UdpLink::Protocol):
 //   UdpLink link_{log(), *this};
@@ -21,6 +22,7 @@
 #include <string_view>
 #include <thread>
 
+#include "common/net/udp_socket.h"
 #include "common/serial/link_health.h"
 #include "plexus/log.h"
 #include "plexus/status.h"
@@ -85,7 +87,7 @@ class UdpLink {
   Protocol& protocol_;
   serial::LinkCounters counters_;
   std::string name_;
-  int fd_ = -1;
+  net::UdpSocket socket_;
   int stop_fd_ = -1;
   int local_port_ = 0;
   bool has_peer_ = false;
@@ -93,8 +95,5 @@ class UdpLink {
   serial::FaultLogLimiter fault_log_;
   std::thread thread_;
 };
-
-// "ADDRESS:PORT" (IPv4) into a socket address; false when it is not one.
-bool ParseIpv4Endpoint(std::string_view text, sockaddr_in& address);
 
 }  // namespace plexus::hand::hub

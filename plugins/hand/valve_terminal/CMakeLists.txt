@@ -1,14 +1,14 @@
 # hand/ValveTerminal: the hand's valve terminal over UDP (README.md, PROTOCOL.md).
 #   plexus_hand_valve_terminal: the protocol, the host session, the pressure sensor, the terminal
-#     model (on the simulated hand's pressure loop), the UDP socket and the component.
+#     model (on the simulated hand's pressure loop) and the component (on common/net's UDP
+#     socket).
 #   plexus_hand_simulated_valve_terminal: the terminal model on a UDP socket, and hand_valve_sim.
 
 add_library(plexus_hand_valve_terminal STATIC
-  valve_protocol.cpp host_session.cpp pressure_sensor.cpp terminal_model.cpp udp_socket.cpp
-  valve_terminal.cpp)
+  valve_protocol.cpp host_session.cpp pressure_sensor.cpp terminal_model.cpp valve_terminal.cpp)
 target_include_directories(plexus_hand_valve_terminal PUBLIC "${PLEXUS_HAND_INCLUDE_DIR}")
 target_link_libraries(plexus_hand_valve_terminal PUBLIC plexus_hand_layout
-                      plexus_hand_simulated_hand_model plexus_common_serial
+                      plexus_hand_simulated_hand_model plexus_common_serial plexus_common_net
                       plexus Threads::Threads)
 add_dependencies(plexus_hand_valve_terminal plexus_msgs)
 set_target_properties(plexus_hand_valve_terminal PROPERTIES

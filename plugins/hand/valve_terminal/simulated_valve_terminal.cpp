@@ -59,14 +59,14 @@ void SimulatedValveTerminal::Run() {
     if (fault == Fault::kSilent) {
       // Off the network: what the host sends is lost, the model still runs (and its watchdog).
       sockaddr_in from{};
-      bool truncated = false;
-      while (socket_.Receive(buffer, sizeof buffer, from, truncated) >= 0) {
+      std::size_t datagram_size = 0;
+      while (socket_.Receive(buffer, sizeof buffer, from, datagram_size) >= 0) {
       }
     } else {
       sockaddr_in from{};
-      bool truncated = false;
+      std::size_t datagram_size = 0;
       long got = 0;
-      while ((got = socket_.Receive(buffer, sizeof buffer, from, truncated)) >= 0) {
+      while ((got = socket_.Receive(buffer, sizeof buffer, from, datagram_size)) >= 0) {
         const std::lock_guard lock(mutex_);
         if (model_.Receive({buffer, static_cast<std::size_t>(got)}, now).empty()) {
           host_ = from;

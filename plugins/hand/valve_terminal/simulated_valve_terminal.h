@@ -14,8 +14,8 @@
 #include <string>
 #include <thread>
 
+#include "common/net/udp_socket.h"
 #include "hand/valve_terminal/terminal_model.h"
-#include "hand/valve_terminal/udp_socket.h"
 
 namespace plexus::hand::valve {
 
@@ -49,7 +49,7 @@ class SimulatedValveTerminal {
   void Send(const std::string& bytes);
 
   Settings settings_;
-  UdpSocket socket_;
+  net::UdpSocket socket_;
   mutable std::mutex mutex_;
   TerminalModel model_;
   std::atomic<Fault> fault_{Fault::kNone};

@@ -102,7 +102,7 @@ Status ValveTerminal::CheckParameters() const {
   sockaddr_in ignored{};
   for (const auto& [name, value] :
        {std::pair{"address", &address_}, std::pair{"local_address", &local_address_}}) {
-    if (Status status = valve::UdpSocket::Resolve(*value, 0, ignored); !status.ok()) {
+    if (Status status = net::UdpSocket::Resolve(*value, 0, ignored); !status.ok()) {
       return Status::InvalidArgument(std::string("parameter ") + name + ": " + status.message());
     }
   }
@@ -122,7 +122,7 @@ Status ValveTerminal::Configure(const ConfigureContext& context) {
         "clock");
   }
   if (Status status =
-          valve::UdpSocket::Resolve(address_, static_cast<std::uint16_t>(port_), terminal_);
+          net::UdpSocket::Resolve(address_, static_cast<std::uint16_t>(port_), terminal_);
       !status.ok()) {
     return status;
   }
@@ -219,9 +219,9 @@ void ValveTerminal::Run() {
     const std::int64_t now = SteadyNs();
     commands_.Drain([&](const Command& command) { session.Command(command.pressure_pa, now); });
     sockaddr_in from{};
-    bool truncated = false;
+    std::size_t datagram_size = 0;
     long got = 0;
-    while ((got = socket_.Receive(buffer, sizeof buffer, from, truncated)) >= 0) {
+    while ((got = socket_.Receive(buffer, sizeof buffer, from, datagram_size)) >= 0) {
       const std::optional<valve::State> state =
           session.Received({buffer, static_cast<std::size_t>(got)}, now, error);
       if (!state) {

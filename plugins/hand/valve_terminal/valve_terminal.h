@@ -13,10 +13,10 @@
 #include <string>
 #include <thread>
 
+#include "common/net/udp_socket.h"
 #include "common/serial/link_health.h"
 #include "common/serial/reading_queue.h"
 #include "hand/valve_terminal/host_session.h"
-#include "hand/valve_terminal/udp_socket.h"
 #include "plexus/component.h"
 #include "plexus/msg/diagnostics.h"
 #include "plexus/msg/hand.h"
@@ -72,7 +72,7 @@ class ValveTerminal final : public Component {
 
   valve::HostSession::Settings session_settings_;
   sockaddr_in terminal_{};
-  valve::UdpSocket socket_;
+  net::UdpSocket socket_;
   serial::LinkCounters counters_;
   serial::FaultLogLimiter fault_log_;
   serial::ReadingQueue<Command, 16> commands_;   // Step() -> thread

@@ -1,4 +1,5 @@
-#include "hand/valve_terminal/udp_socket.h"
+// File: common/net/udp_socket.cpp
+#include "common/net/udp_socket.h"
 
 #include <arpa/inet.h>
 #include <poll.h>
@@ -6,9 +7,10 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <charconv>
 #include <cstring>
 
-namespace plexus::hand::valve {
+namespace plexus::net {
 
 Status UdpSocket::Resolve(const std::string& address, std::uint16_t port, sockaddr_in& out) {
   out = {};
@@ -21,7 +23,7 @@ Status UdpSocket::Resolve(const std::string& address, std::uint16_t port, sockad
   return Status::Ok();
 }
 
-Status UdpSocket::Open(const std::string& address, std::uint16_t port) {
+Status UdpSocket::Open(const std::string& address, std::uint16_t port, std::string_view name) {
   Close();
   sockaddr_in local{};
   if (Status status = Resolve(address, port, local); !status.ok()) return status;
@@ -30,8 +32,9 @@ Status UdpSocket::Open(const std::string& address, std::uint16_t port) {
   if (::bind(fd_, reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0) {
     const int error = errno;
     Close();
-    return Status::Unavailable("cannot bind UDP " + address + ":" + std::to_string(port) + ": " +
-                               std::strerror(error));
+    const std::string what =
+        name.empty() ? "UDP " + address + ":" + std::to_string(port) : std::string(name);
+    return Status::Unavailable("cannot bind " + what + ": " + std::strerror(error));
   }
   return Status::Ok();
 }
@@ -59,13 +62,33 @@ bool UdpSocket::Wait(int timeout_ms) const {
   return ::poll(&poll_fd, 1, timeout_ms) > 0 && (poll_fd.revents & POLLIN) != 0;
 }
 
-long UdpSocket::Receive(char* buffer, std::size_t size, sockaddr_in& from, bool& truncated) const {
+long UdpSocket::Receive(char* buffer, std::size_t size, sockaddr_in& from,
+                        std::size_t& datagram_size) const {
   socklen_t length = sizeof from;
+  // MSG_TRUNC: the datagram's real length, even when the buffer is shorter.
   const ssize_t got =
       ::recvfrom(fd_, buffer, size, MSG_TRUNC, reinterpret_cast<sockaddr*>(&from), &length);
   if (got < 0) return -1;
-  truncated = static_cast<std::size_t>(got) > size;
-  return truncated ? static_cast<long>(size) : static_cast<long>(got);
+  datagram_size = static_cast<std::size_t>(got);
+  return datagram_size > size ? static_cast<long>(size) : static_cast<long>(got);
 }
 
-}  // namespace plexus::hand::valve
+bool ParseIpv4Endpoint(std::string_view text, sockaddr_in& address) {
+  const std::size_t colon = text.rfind(':');
+  if (colon == std::string_view::npos) return false;
+  const std::string host(text.substr(0, colon));
+  const std::string_view port_text = text.substr(colon + 1);
+  int port = -1;
+  const auto [end, error] =
+      std::from_chars(port_text.data(), port_text.data() + port_text.size(), port);
+  if (error != std::errc() || end != port_text.data() + port_text.size() || port < 0 ||
+      port > 65535) {
+    return false;
+  }
+  address = {};
+  address.sin_family = AF_INET;
+  address.sin_port = htons(static_cast<std::uint16_t>(port));
+  return inet_pton(AF_INET, host.c_str(), &address.sin_addr) == 1;
+}
+
+}  // namespace plexus::net
