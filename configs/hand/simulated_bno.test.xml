@@ -15,9 +15,11 @@
      7.4) * 0.02 m = 0.26 m/s^2 at the peaks, 0.027 rad, 2/pi of it on average, which Mahony's
      filter passes at 0.5 Hz with kp / |kp + j 2 pi 0.5| = 0.23: 0.004 rad; 0.0115 in all,
      asserted 0.02 rad, and at least 0.001 (the chip passes no truth
-     through: its noise and quantisation show). Measured 0.0088 rad. The paper's BNO055 MAE is
-     3.45 deg: the stand-in fusion on an undisturbed simulated field is far better than Bosch's
-     on the real hand. tests/CMakeLists.txt runs it with the palm's chip uncalibrated, with the
+     through: its noise and quantisation show). Measured 0.0088 rad. The paper's BNO055 mean MAE
+     is 3.82 deg (Tables 1 and 2; its MEKF's 3.08 and 3.45), of the lower ring phalanx relative
+     to the palm against an optical reference: the stand-in fusion on an undisturbed simulated
+     field is far better than Bosch's on the real hand, and this test does not claim the
+     paper's ordering. tests/CMakeLists.txt runs it with the palm's chip uncalibrated, with the
      thumb's chip started during the hand's release (start_delay 0), and with a gyroscope bias
      on the true motion the restored offsets do not know; each must fail. -->
 <test name="hand_simulated_bno" graph="simulated_bno.xml" duration="60">

@@ -47,8 +47,7 @@ class UdpSocket {
   bool Wait(int timeout_ms) const;
   // One datagram into `buffer`: the bytes stored (-1 when none is waiting), with the datagram's
   // whole length in `datagram_size`; a longer datagram than the buffer comes cut to `size`.
-  long Receive(char* buffer, std::size_t size, sockaddr_in& from,
-               std::size_t& datagram_size) const;
+  long Receive(char* buffer, std::size_t size, sockaddr_in& from, std::size_t& datagram_size) const;
 
  private:
   int fd_ = -1;

@@ -54,8 +54,8 @@ TEST(UdpSocket, ErrorsNameTheAddressAndTheReason) {
   ASSERT_TRUE(a.Open("127.0.0.1", 0).ok());
   const Status taken = b.Open("127.0.0.1", a.local_port());
   EXPECT_EQ(taken.code(), StatusCode::kUnavailable);
-  EXPECT_THAT(taken.message(), HasSubstr("cannot bind UDP 127.0.0.1:" +
-                                         std::to_string(a.local_port()) + ": "));
+  EXPECT_THAT(taken.message(),
+              HasSubstr("cannot bind UDP 127.0.0.1:" + std::to_string(a.local_port()) + ": "));
   EXPECT_FALSE(b.open());
   EXPECT_THAT(b.Open("127.0.0.1", a.local_port(), "udp:lo").message(),
               HasSubstr("cannot bind udp:lo: "));
@@ -69,8 +69,8 @@ TEST(ParseIpv4Endpoint, TakesAddressColonPortOnly) {
   EXPECT_EQ(ntohs(address.sin_port), 7782);
   EXPECT_EQ(ntohl(address.sin_addr.s_addr), 0xC0A80132u);
   EXPECT_TRUE(ParseIpv4Endpoint("0.0.0.0:0", address));
-  for (const char* bad : {"192.168.1.50", "localhost:1", "1.2.3.4:65536", "1.2.3.4:-1",
-                          "1.2.3.4:12x", "1.2.3.4:"}) {
+  for (const char* bad :
+       {"192.168.1.50", "localhost:1", "1.2.3.4:65536", "1.2.3.4:-1", "1.2.3.4:12x", "1.2.3.4:"}) {
     EXPECT_FALSE(ParseIpv4Endpoint(bad, address)) << bad;
   }
 }

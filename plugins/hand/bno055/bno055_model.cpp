@@ -146,7 +146,6 @@ void Bno055Model::Tick(const Truth& truth) {
 void Bno055Model::Learn(const std::array<double, 3>& acc, const std::array<double, 3>& gyr,
                         const std::array<double, 3>& mag, bool mag_new) {
   const SensorsOn on = SensorsOf(mode_);
-  const AxisRemap remap{registers_[0][kAxisMapConfig], registers_[0][kAxisMapSign]};
   const bool rest =
       Vec(gyr).norm() < kRestRate && std::abs(Vec(acc).norm() - kStandardGravity) < kRestForce;
   if (!rest) {
@@ -177,27 +176,43 @@ void Bno055Model::Learn(const std::array<double, 3>& acc, const std::array<doubl
     }
     faces_ |= 1u << (2 * axis + (acc[axis] < 0 ? 1 : 0));
     const std::uint8_t level = Level(faces_);
-    if (level == 3 && calibration_.accelerometer < 3) {
-      const std::array<double, 3> bias = ApplyRemap(remap, options_.acc_bias_m_s2);
-      const double lsb =
-          (registers_[0][kUnitSel] & kUnitAccMg) != 0 ? 1000.0 / kStandardGravity : kAccLsbPerMs2;
-      for (int i = 0; i < 3; ++i) active_.acc[i] = Quantize(bias[i] * lsb);
-    }
+    if (level == 3 && calibration_.accelerometer < 3) active_.acc = TrueOffsets().acc;
     calibration_.accelerometer = level;
   }
   // Magnetometer: the field seen in six of the eight octants; at three, its hard iron.
   if (on.mag && mag_new) {
     octants_ |= 1u << ((mag[0] < 0 ? 1 : 0) | (mag[1] < 0 ? 2 : 0) | (mag[2] < 0 ? 4 : 0));
     const std::uint8_t level = Level(octants_);
-    if (level == 3 && calibration_.magnetometer < 3) {
-      const std::array<double, 3> bias = ApplyRemap(remap, options_.mag_bias_ut);
-      for (int i = 0; i < 3; ++i) active_.mag[i] = Quantize(bias[i] * kMagLsbPerUt);
-    }
+    if (level == 3 && calibration_.magnetometer < 3) active_.mag = TrueOffsets().mag;
     calibration_.magnetometer = std::max(calibration_.magnetometer, level);
   }
   calibration_.system =
       on.mag ? std::min(calibration_.gyroscope, calibration_.magnetometer) : calibration_.gyroscope;
   SetOffsetRegisters();
+}
+
+CalibrationOffsets Bno055Model::TrueOffsets() const {
+  const AxisRemap remap{registers_[0][kAxisMapConfig], registers_[0][kAxisMapSign]};
+  const std::array<double, 3> acc = ApplyRemap(remap, options_.acc_bias_m_s2);
+  const std::array<double, 3> mag = ApplyRemap(remap, options_.mag_bias_ut);
+  const std::array<double, 3> gyr = ApplyRemap(remap, options_.gyr_bias_rad_s);
+  const double acc_lsb =
+      (registers_[0][kUnitSel] & kUnitAccMg) != 0 ? 1000.0 / kStandardGravity : kAccLsbPerMs2;
+  const double gyr_lsb_per_rad_s = kGyrLsbPerDps * 180.0 / std::numbers::pi;
+  CalibrationOffsets offsets = active_;  // the radii as they are
+  for (std::size_t i = 0; i < 3; ++i) {
+    offsets.acc[i] = Quantize(acc[i] * acc_lsb);
+    offsets.mag[i] = Quantize(mag[i] * kMagLsbPerUt);
+    offsets.gyr[i] = Quantize(gyr[i] * gyr_lsb_per_rad_s);
+  }
+  return offsets;
+}
+
+UartStatus WriteHostConfiguration(Bno055Model& chip, Bno055Model::Time now, bool restore) {
+  const std::uint8_t unit_sel = kUnitSelDriver;
+  const UartStatus status = chip.Write(now, kUnitSel, {&unit_sel, 1});
+  if (status != UartStatus::kWriteSuccess || !restore) return status;
+  return chip.Write(now, kAccOffset, EncodeOffsets(chip.TrueOffsets()));
 }
 
 void Bno055Model::SetOffsetRegisters() {

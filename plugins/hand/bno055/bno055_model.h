@@ -93,6 +93,10 @@ class Bno055Model {
   // The fusion estimate, remapped-sensor-to-ENU.
   Eigen::Quaterniond fusion() const { return filter_.Orientation(); }
   const ModelOptions& options() const { return options_; }
+  // The offsets that cancel the chip's own biases, in the axes and units its AXIS_MAP and UNIT_SEL
+  // now select (the gyroscope's at 16 LSB/dps): what a complete calibration ends with, and what a
+  // host restores from a saved profile.
+  CalibrationOffsets TrueOffsets() const;
 
  private:
   void Settle(Time now);  // completes a mode switch due by now
@@ -129,5 +133,10 @@ class Bno055Model {
   orientation::MahonyFilter filter_;
   bool filter_started_ = false;
 };
+
+// For simulations that drive the model without a bus: what a host writes to a booted chip in
+// CONFIG before it selects a fusion mode, as Bno055Driver does: UNIT_SEL 0 (m/s^2, dps) and, with
+// `restore`, the chip's TrueOffsets() as a restored profile. WRITE_SUCCESS or the first failure.
+UartStatus WriteHostConfiguration(Bno055Model& chip, Bno055Model::Time now, bool restore);
 
 }  // namespace plexus::hand::bno055

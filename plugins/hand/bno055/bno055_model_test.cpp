@@ -228,6 +228,27 @@ TEST(Bno055Model, RestoredOffsetsCompensateWithoutRaisingTheStatus) {
   EXPECT_EQ(r.calibration.magnetometer, 0);
 }
 
+TEST(Bno055Model, TheHostsConfigurationRestoresTheTrueOffsets) {
+  Chip chip;  // the default biases
+  ASSERT_EQ(WriteHostConfiguration(chip.model, chip.now, /*restore=*/true), kOk);
+  EXPECT_EQ(chip.Get(kUnitSel), kUnitSelDriver);
+  // acc (0.05, -0.03, 0.08) m/s^2 at 100 LSB, hard iron (12, -8, 5) uT at 16, gyro (0.004, -0.006,
+  // 0.002) rad/s at 16 LSB/dps.
+  const CalibrationOffsets& active = chip.model.active_offsets();
+  EXPECT_EQ(active.acc, (std::array<std::int16_t, 3>{5, -3, 8}));
+  EXPECT_EQ(active.mag, (std::array<std::int16_t, 3>{192, -128, 80}));
+  EXPECT_EQ(active.gyr, (std::array<std::int16_t, 3>{4, -6, 2}));
+  EXPECT_EQ(active, chip.model.TrueOffsets());
+  chip.Mode(OperatingMode::kNdof);
+  chip.Run(milliseconds(500));
+  const Reading r = chip.Burst();
+  EXPECT_NEAR(r.specific_force_m_s2[2], kStandardGravity, 0.05);  // compensated
+  // Without `restore` only UNIT_SEL is written.
+  Chip bare;
+  ASSERT_EQ(WriteHostConfiguration(bare.model, bare.now, /*restore=*/false), kOk);
+  EXPECT_EQ(bare.model.active_offsets(), CalibrationOffsets{});
+}
+
 TEST(Bno055Model, FusionQuaternionFollowsTheTruth) {
   Chip chip(Quiet());
   // Sensor yawed +90 deg from ENU about up: its x points north, where the field points.

@@ -2,7 +2,6 @@
 #include "hand/bno055/simulated_bno055.h"
 
 #include <cmath>
-#include <numbers>
 #include <string>
 
 #include "hand/layout/hand_layout.h"
@@ -132,21 +131,9 @@ Status SimulatedBno055::Activate() {
 // (when restored) are written at it, OPR_MODE NDOF start_delay later (WriteNdof). The mode
 // switch's 7 ms leaves the sample at which NDOF is written in CONFIG.
 bool SimulatedBno055::Start(Time now) {
-  Bno055Model& chip = *chip_;
-  chip.PowerOn(now - bno055::kBootTime);
-  const std::uint8_t unit_sel = bno055::kUnitSelDriver;
-  bno055::UartStatus status = chip.Write(now, bno055::kUnitSel, {&unit_sel, 1});
-  if (status == bno055::UartStatus::kWriteSuccess && calibration_ == Calibration::kRestored) {
-    constexpr double kGyrOffsetLsbPerRadS = bno055::kGyrLsbPerDps * 180.0 / std::numbers::pi;
-    bno055::CalibrationOffsets offsets;
-    for (std::size_t i = 0; i < 3; ++i) {
-      offsets.acc[i] = bno055::Quantize(options_.acc_bias_m_s2[i] * scales_.acc_lsb_per_m_s2);
-      offsets.mag[i] = bno055::Quantize(options_.mag_bias_ut[i] * bno055::kMagLsbPerUt);
-      offsets.gyr[i] = bno055::Quantize(options_.gyr_bias_rad_s[i] * kGyrOffsetLsbPerRadS);
-    }
-    const auto block = bno055::EncodeOffsets(offsets);
-    status = chip.Write(now, bno055::kAccOffset, block);
-  }
+  chip_->PowerOn(now - bno055::kBootTime);
+  const bno055::UartStatus status =
+      bno055::WriteHostConfiguration(*chip_, now, calibration_ == Calibration::kRestored);
   if (status != bno055::UartStatus::kWriteSuccess) {
     log().Error("the simulated chip refused its configuration: %s",
                 bno055::UartStatusName(static_cast<std::uint8_t>(status)).c_str());

@@ -33,17 +33,7 @@ Eigen::Quaterniond Bno055Source::Truth(double t) const {
 // which takes 7 ms: the first reads fail.
 void Bno055Source::Boot(Time now) {
   chip_.PowerOn(now - bno055::kBootTime);
-  const std::uint8_t unit_sel = bno055::kUnitSelDriver;
-  chip_.Write(now, bno055::kUnitSel, {&unit_sel, 1});
-  const bno055::ModelOptions& o = chip_.options();
-  const bno055::Scales scales;
-  bno055::CalibrationOffsets offsets;
-  for (std::size_t i = 0; i < 3; ++i) {
-    offsets.acc[i] = bno055::Quantize(o.acc_bias_m_s2[i] * scales.acc_lsb_per_m_s2);
-    offsets.mag[i] = bno055::Quantize(o.mag_bias_ut[i] * bno055::kMagLsbPerUt);
-    offsets.gyr[i] = bno055::Quantize(o.gyr_bias_rad_s[i] * scales.gyr_lsb_per_rad_s);
-  }
-  chip_.Write(now, bno055::kAccOffset, bno055::EncodeOffsets(offsets));
+  bno055::WriteHostConfiguration(chip_, now, /*restore=*/true);
   const auto ndof = static_cast<std::uint8_t>(bno055::OperatingMode::kNdof);
   chip_.Write(now, bno055::kOprMode, {&ndof, 1});
   last_entry_ = {};

@@ -63,7 +63,9 @@ TEST(Bno055Source, MagnetometerIsNewEveryFifthReadAndCalibStatRisesAtRest) {
   for (int k = 0; k <= 300; ++k) {
     source.Read(0.01 * k, entry);
     if (k <= 20 && (entry.status & kStatusMagNew) != 0) fresh.push_back(k);
-    if (k == 100) EXPECT_EQ(SplitCalibStat(entry.calib_stat).gyroscope, 1);
+    if (k == 100) {
+      EXPECT_EQ(SplitCalibStat(entry.calib_stat).gyroscope, 1);
+    }
     gyr_level = SplitCalibStat(entry.calib_stat).gyroscope;
   }
   EXPECT_THAT(fresh, ::testing::ElementsAre(1, 6, 11, 16));
