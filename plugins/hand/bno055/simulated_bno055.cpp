@@ -31,14 +31,14 @@ RealArrayParameter Bias(const std::array<double, 3>& value, const char* unit, co
 
 std::array<double, 3> Array3(const std::vector<double>& v) { return {v[0], v[1], v[2]}; }
 
-std::array<double, 3> Array3(const msg::Axes3& axes) { return {axes.x(), axes.y(), axes.z()}; }
+// The message conversions are the orientation plugin's; these adapt them to the model's arrays.
+std::array<double, 3> Array3(const msg::Axes3& axes) {
+  const Eigen::Vector3d v = orientation::FromMessage(axes);
+  return {v.x(), v.y(), v.z()};
+}
 
 msg::Axes3 ToAxes(const std::array<double, 3>& v) {
-  msg::Axes3 axes;
-  axes.x(v[0]);
-  axes.y(v[1]);
-  axes.z(v[2]);
-  return axes;
+  return orientation::ToMessage(Eigen::Vector3d(v[0], v[1], v[2]));
 }
 
 const bno055::ModelOptions kDefaults{};
