@@ -2,6 +2,7 @@
 #include "plexus/plugin.h"
 
 #include "hand/bno055/bno055_uart_component.h"
+#include "hand/bno055/simulated_bno055.h"
 #include "hand/joint_angles/joint_angles.h"
 #include "hand/sensor_hub/sensor_hub.h"
 #include "hand/simulated_hand/simulated_hand.h"
@@ -30,4 +31,7 @@ PLEXUS_PLUGIN("plexus_hand", "0.1.0") {
       "hand/TrackingControl",
       "The hand's decentralised 2-DOF tracking control: per DOF a fitted angle-pressure "
       "feedforward plus std/Pid's law, saturated, with anti-windup");
+  plugin.Add<SimulatedBno055>("hand/SimulatedBno055",
+                              "One simulated BNO055 in NDOF behind a simulated sensor, in "
+                              "lockstep: the register model's data and fusion quaternion");
 }
