@@ -1,0 +1,153 @@
+#include "campaign.h"
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <numbers>
+#include <sstream>
+
+namespace plexus::hand_campaign {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+
+class HandCampaignTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    plugins_ = new internal::PluginCatalog(std::vector<std::string>{PLEXUS_BUILD_PLUGIN_DIR});
+    plugins_->LoadAll();
+  }
+  static void TearDownTestSuite() { delete plugins_; }
+
+  // main.cpp's --quick: one placement, two seeds, 10 s and 20 s.
+  static CampaignOptions SmallCampaign(const std::string& output) {
+    CampaignOptions options;
+    options.config_directory = PLEXUS_SOURCE_DIR "/configs/hand";
+    options.output_directory = (fs::current_path() / output).string();
+    options.placements = {"palm_down"};
+    options.repetitions = 2;
+    options.short_s = 10;
+    options.long_s = 20;
+    return options;
+  }
+
+  static inline internal::PluginCatalog* plugins_ = nullptr;
+};
+
+std::string ReadFile(const fs::path& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+// The mean of a std/CsvRecorder file's last column over [from_s, to_s], read here rather than
+// by the test runner (the recorder keeps every tenth sample: close to, not equal to, the MAE).
+double RecordedMean(const fs::path& file, double from_s, double to_s) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);  // receive_time_ns,header.stamp_ns,header.seq,value
+  double sum = 0;
+  int count = 0;
+  while (std::getline(in, line)) {
+    const double t = std::stod(line.substr(0, line.find(','))) * 1e-9;
+    if (t < from_s || t > to_s) continue;
+    sum += std::abs(std::stod(line.substr(line.rfind(',') + 1)));
+    ++count;
+  }
+  return count == 0 ? std::nan("") : sum / count;
+}
+
+std::size_t Index(const char* estimator) {
+  return static_cast<std::size_t>(
+      std::find_if(kEstimators.begin(), kEstimators.end(),
+                   [&](const char* name) { return std::string(name) == estimator; }) -
+      kEstimators.begin());
+}
+
+const Tracking& Find(const CampaignResult& result, const std::string& name, bool anti_windup) {
+  for (const Tracking& run : result.tracking) {
+    if (run.name == name && run.anti_windup == anti_windup) return run;
+  }
+  throw std::runtime_error("no such run");
+}
+
+TEST_F(HandCampaignTest, RunsEveryExperimentOnTwoWorkersAndWritesItsOutputs) {
+  const CampaignOptions options = SmallCampaign("small");
+  std::size_t reported = 0;
+  const CampaignResult result =
+      RunCampaign(*plugins_, options,
+                  [&](const std::string&, std::size_t done, std::size_t) { reported = done; });
+  // Two seeds of one placement, four tracking cases with and without anti-windup.
+  ASSERT_EQ(result.estimations.size(), 2u);
+  ASSERT_EQ(result.tracking.size(), 8u);
+  EXPECT_EQ(reported, 10u);
+
+  // The MAE is that of the recording, read back independently (every tenth sample of it).
+  const fs::path out(options.output_directory);
+  const Estimation& first = result.estimations[0];
+  ASSERT_FALSE(first.recording.empty());
+  EXPECT_TRUE(result.estimations[1].recording.empty());
+  const std::size_t checked = Index("ring_mekf");
+  const std::size_t bno = Index("bno");
+  EXPECT_NEAR(first.mae_long_deg[checked],
+              kDegPerRad * RecordedMean(out / first.recording / "hand_campaign_error_ring_mekf.csv",
+                                        options.from_s, options.long_s),
+              0.05);
+  EXPECT_NEAR(first.mae_long_deg[bno],
+              kDegPerRad * RecordedMean(out / first.recording / "hand_campaign_error_bno.csv",
+                                        options.from_s, options.long_s),
+              0.05);
+  // Seeds differ; every estimator measured.
+  EXPECT_NE(first.mae_long_deg[bno], result.estimations[1].mae_long_deg[bno]);
+  for (const Estimation& run : result.estimations) {
+    for (std::size_t e = 0; e < kEstimators.size(); ++e) {
+      EXPECT_FALSE(std::isnan(run.mae_short_deg[e])) << kEstimators[e];
+    }
+  }
+  // The disturbance (from 20 s) is outside the quick runs: with undisturbed fields the checks
+  // change nothing much, and the MEKF beats the chip's fusion (measured 0.2 against 0.35 deg);
+  // criterion (1) at its default refuses every measurement of a restored chip (16 deg).
+  EXPECT_LT(MeanMae(result, "palm_down", checked, true), 1.0);
+  EXPECT_LT(MeanMae(result, "palm_down", checked, true), MeanMae(result, "palm_down", bno, true));
+  EXPECT_GT(MeanMae(result, "palm_down", Index("ring_mekf_calib2"), true), 5.0);
+
+  // Tracking: the paper's goal on the step and the sine; the blocked finger settles only with
+  // anti-windup (tracking_blocked*.test.xml).
+  EXPECT_LT(Find(result, "step", true).final_max_error_deg, 3.0);
+  EXPECT_LT(Find(result, "small_steps", true).final_max_error_deg, 3.0);
+  EXPECT_LT(Find(result, "sine", true).final_max_error_deg, 3.0);
+  EXPECT_LT(Find(result, "blocked", true).settling_s, 3.5);
+  EXPECT_TRUE(std::isnan(Find(result, "blocked", false).settling_s));
+  EXPECT_GT(Find(result, "blocked", false).final_max_error_deg, 3.0);
+
+  WriteOutputs(result, options);
+  const std::string csv = ReadFile(out / "results.csv");
+  // The header, 2 runs x 8 estimators x 2 windows, 8 tracking runs.
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 32 + 8);
+  const std::string table = ReadFile(out / "table.md");
+  EXPECT_THAT(table, HasSubstr("## Test Row 1 (Table 1)"));
+  EXPECT_THAT(table, HasSubstr("| blocked | none |"));
+  EXPECT_TRUE(fs::exists(out / "runs/tracking_blocked_windup/hand_joint_angles.csv"));
+}
+
+TEST_F(HandCampaignTest, RefusesAnUnknownPlacement) {
+  CampaignOptions options = SmallCampaign("refused");
+  options.placements = {"sideways"};
+  try {
+    RunCampaign(*plugins_, options, nullptr);
+    FAIL() << "placement sideways was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_THAT(e.what(), HasSubstr("not one of palm_down, upright, on_edge"));
+  }
+}
+
+}  // namespace
+}  // namespace plexus::hand_campaign

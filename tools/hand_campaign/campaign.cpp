@@ -1,0 +1,327 @@
+#include "campaign.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <numbers>
+#include <sstream>
+#include <stdexcept>
+
+#include "testrun/assertions.h"
+#include "testrun/runner.h"
+#include "testrun/test_file.h"
+
+namespace plexus::hand_campaign {
+
+namespace {
+
+using testrun::AssertionKind;
+using testrun::AssertionSpec;
+using testrun::FormatNumber;
+namespace fs = std::filesystem;
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+constexpr double kDegPerRad = 180.0 / std::numbers::pi;
+// The chips campaign_estimation.xml does not read (simulated_sensors.xml has all eleven).
+constexpr const char* kUnreadChips[] = {"bno_thumb_base",   "bno_thumb_lower",  "bno_index_lower",
+                                        "bno_index_upper",  "bno_middle_lower", "bno_middle_upper",
+                                        "bno_little_lower", "bno_little_upper"};
+// tracking.xml's lower ring phalanx (the paper's r_1): channel 8 of the layout.
+constexpr const char* kRingLowerAngle = "rad[8]";
+constexpr double kTrackingFrom = 1.0;  // the reference's first step (tracking.xml)
+constexpr double kFinalWindow = 1.0;   // the settled error: the last 1 s (small steps: 1.5 s apart)
+
+AssertionSpec Error(const std::string& topic, const std::string& field,
+                    const std::string& reference_topic, testrun::ErrorMetric metric, double from_s,
+                    double to_s) {
+  AssertionSpec spec;
+  spec.kind = AssertionKind::kError;
+  spec.topic = topic;
+  spec.field = field;
+  spec.reference_topic = reference_topic;
+  spec.reference_field = "value";
+  spec.metric = metric;
+  spec.from_s = from_s;
+  spec.to_s = to_s;
+  spec.max_error = kInfinity;
+  return spec;
+}
+
+// One lockstep run of `test`; the measured numbers in the order of test.assertions.
+std::vector<double> Measure(const internal::PluginCatalog& plugins, const testrun::TestSpec& test,
+                            const std::vector<std::string>& overrides,
+                            const std::string& output_directory) {
+  const testrun::RunSettings settings{.overrides = overrides, .output_directory = output_directory};
+  const testrun::TestOutcome outcome = testrun::RunTest(test, plugins, settings);
+  if (!outcome.errors.empty()) {
+    throw std::runtime_error(test.name + " failed:" + campaign::DescribeErrors(outcome.errors));
+  }
+  std::vector<double> measured;
+  for (const testrun::AssertionResult& result : outcome.results) {
+    measured.push_back(result.measured);
+  }
+  return measured;
+}
+
+void RunEstimation(const internal::PluginCatalog& plugins, const CampaignOptions& options,
+                   Estimation& run) {
+  const std::string graph =
+      (fs::path(options.config_directory) / "campaign_estimation.xml").string();
+  testrun::TestSpec test{.name = "estimation_" + run.placement + "_" + std::to_string(run.seed),
+                         .file = graph,
+                         .graph_file = graph,
+                         .duration_s = options.long_s,
+                         .seed = static_cast<std::uint64_t>(run.seed)};
+  for (const char* chip : kUnreadChips) test.removals.push_back({.component = chip});
+  if (run.recording.empty()) test.removals.push_back({.component = "recorder"});
+  for (const double to_s : {options.short_s, options.long_s}) {
+    for (const char* estimator : kEstimators) {
+      test.assertions.push_back(Error(std::string("hand/campaign_error/") + estimator, "value",
+                                      "zero", testrun::ErrorMetric::kMeanAbsolute, options.from_s,
+                                      to_s));
+    }
+  }
+  const std::string output =
+      run.recording.empty() ? "" : (fs::path(options.output_directory) / run.recording).string();
+  const std::vector<double> m = Measure(plugins, test, {"hand.placement=" + run.placement}, output);
+  for (std::size_t e = 0; e < kEstimators.size(); ++e) {
+    run.mae_short_deg[e] = kDegPerRad * m[e];
+    run.mae_long_deg[e] = kDegPerRad * m[kEstimators.size() + e];
+  }
+}
+
+// A tracking case as its test file defines it (its <set>s, <remove>s and <drive>s), on
+// campaign_tracking.xml, measured here instead of asserted; its expect_settles kept without a
+// bound.
+void RunTracking(const internal::PluginCatalog& plugins, const CampaignOptions& options,
+                 Tracking& run) {
+  const std::string file =
+      (fs::path(options.config_directory) / ("tracking_" + run.name + ".test.xml")).string();
+  testrun::LoadedTest loaded = testrun::LoadTestFile(file);
+  if (!loaded.errors.empty()) {
+    throw std::runtime_error("cannot load " + file + campaign::DescribeErrors(loaded.errors));
+  }
+  testrun::TestSpec test = std::move(loaded.test);
+  test.graph_file = (fs::path(options.config_directory) / "campaign_tracking.xml").string();
+  run.duration_s = test.duration_s;
+  std::vector<AssertionSpec> assertions = {
+      Error("hand/joint_angles", kRingLowerAngle, "hand/reference/ring_lower",
+            testrun::ErrorMetric::kMeanAbsolute, kTrackingFrom, test.duration_s),
+      Error("hand/joint_angles", kRingLowerAngle, "hand/reference/ring_lower",
+            testrun::ErrorMetric::kMax, test.duration_s - kFinalWindow, test.duration_s)};
+  for (AssertionSpec spec : test.assertions) {
+    if (spec.kind != AssertionKind::kSettles) continue;
+    spec.within_s = kInfinity;
+    assertions.push_back(spec);
+    break;
+  }
+  test.assertions = assertions;
+  std::vector<std::string> overrides;
+  if (!run.anti_windup) overrides.push_back("controller.anti_windup=none");
+  const std::vector<double> m = Measure(
+      plugins, test, overrides, (fs::path(options.output_directory) / run.recording).string());
+  run.mean_abs_error_deg = kDegPerRad * m[0];
+  run.final_max_error_deg = kDegPerRad * m[1];
+  if (m.size() > 2) run.settling_s = m[2];
+}
+
+void Check(const CampaignOptions& options) {
+  const auto refuse = [](const std::string& why) { throw std::invalid_argument(why); };
+  if (options.placements.empty()) refuse("no placements");
+  for (const std::string& placement : options.placements) {
+    if (std::find(kPlacements.begin(), kPlacements.end(), placement) == kPlacements.end()) {
+      refuse("placement \"" + placement +
+             "\" is not one of palm_down, upright, on_edge (hand/SimulatedHand's placement)");
+    }
+  }
+  if (options.repetitions < 1 || options.repetitions > 100) {
+    refuse("repetitions must be from 1 to 100");
+  }
+  if (!(options.short_s > options.from_s + 1)) {
+    refuse("the short window must end more than 1 s after the MAE's start (" +
+           FormatNumber(options.from_s) + " s)");
+  }
+  if (!(options.long_s >= options.short_s)) refuse("the long runs must not be shorter than 70 s's");
+  if (options.jobs < 1 || options.jobs > 64) refuse("jobs must be from 1 to 64");
+}
+
+std::string Cell(double value, const char* format = "%.3f") {
+  if (std::isnan(value)) return "—";
+  char text[32];
+  std::snprintf(text, sizeof text, format, value);
+  return text;
+}
+
+std::size_t IndexOf(const char* estimator) {
+  return static_cast<std::size_t>(
+      std::find_if(kEstimators.begin(), kEstimators.end(),
+                   [&](const char* name) { return std::string(name) == estimator; }) -
+      kEstimators.begin());
+}
+
+}  // namespace
+
+CampaignResult RunCampaign(const internal::PluginCatalog& plugins, const CampaignOptions& options,
+                           const campaign::Progress& progress) {
+  Check(options);
+  const auto start = std::chrono::steady_clock::now();
+  fs::create_directories(options.output_directory);
+  CampaignResult result;
+  for (const std::string& placement : options.placements) {
+    for (int seed = 1; seed <= options.repetitions; ++seed) {
+      // The first repetition of each placement is recorded for the figures.
+      result.estimations.push_back({.placement = placement,
+                                    .seed = seed,
+                                    .recording = seed == 1 ? "runs/estimation_" + placement : ""});
+      result.simulated_s += options.long_s;
+    }
+  }
+  if (options.tracking) {
+    for (const char* name : kTrackingCases) {
+      for (const bool anti_windup : {true, false}) {
+        result.tracking.push_back(
+            {.name = name,
+             .anti_windup = anti_windup,
+             .recording = std::string("runs/tracking_") + name + (anti_windup ? "" : "_windup")});
+      }
+    }
+  }
+  // The estimation runs are the long ones: they go first, so that the workers finish together.
+  const std::size_t count = result.estimations.size() + result.tracking.size();
+  campaign::ForEachInParallel(count, options.jobs, "runs", progress, [&](std::size_t i) {
+    if (i < result.estimations.size()) {
+      RunEstimation(plugins, options, result.estimations[i]);
+    } else {
+      RunTracking(plugins, options, result.tracking[i - result.estimations.size()]);
+    }
+  });
+  for (const Tracking& run : result.tracking) result.simulated_s += run.duration_s;
+  result.wall_s = campaign::SecondsSince(start);
+  return result;
+}
+
+double MeanMae(const CampaignResult& result, const std::string& placement, std::size_t estimator,
+               bool long_window) {
+  double sum = 0;
+  int count = 0;
+  for (const Estimation& run : result.estimations) {
+    if (run.placement != placement) continue;
+    sum += long_window ? run.mae_long_deg[estimator] : run.mae_short_deg[estimator];
+    ++count;
+  }
+  return count == 0 ? kNotMeasured : sum / count;
+}
+
+std::string FormatTable(const CampaignResult& result, const CampaignOptions& options) {
+  const std::string short_s = FormatNumber(options.short_s) + " s";
+  const std::string long_s = FormatNumber(options.long_s) + " s";
+  const std::size_t checked = IndexOf("ring_mekf");
+  const std::size_t unchecked = IndexOf("ring_mekf_unchecked");
+  const std::size_t bno = IndexOf("bno");
+  // The paper's Table 1 per placement (EKF, BNO), deg.
+  const auto paper_row1 = [](const std::string& placement) -> std::string {
+    if (placement == "palm_down") return "3.610 / 5.102";
+    if (placement == "upright") return "2.168 / 2.553";
+    return "3.453 / 3.802";
+  };
+  std::ostringstream out;
+  out << "# Hand campaign: the paper's experiments in simulation\n\n"
+      << "Orientation MAE (deg) of the lower ring phalanx r_1 against the simulated truth, from "
+      << FormatNumber(options.from_s) << " s, mean over " << options.repetitions
+      << " seeds; MEKF on the simulated BNO055's data, BNO = its fusion quaternion.\n\n"
+      << "## Test Row 1 (Table 1): the MEKF without plausibility checks, per placement\n\n"
+      << "| Placement | MEKF " << short_s << " | BNO " << short_s << " | MEKF " << long_s
+      << " | BNO " << long_s << " | paper (70 s) EKF / BNO |\n|---|---|---|---|---|---|\n";
+  double sum_mekf = 0, sum_bno = 0;
+  for (const std::string& placement : options.placements) {
+    const double mekf = MeanMae(result, placement, unchecked, false);
+    const double fusion = MeanMae(result, placement, bno, false);
+    sum_mekf += mekf;
+    sum_bno += fusion;
+    out << "| " << placement << " | " << Cell(mekf) << " | " << Cell(fusion) << " | "
+        << Cell(MeanMae(result, placement, unchecked, true)) << " | "
+        << Cell(MeanMae(result, placement, bno, true)) << " | " << paper_row1(placement) << " |\n";
+  }
+  const double placements = static_cast<double>(options.placements.size());
+  out << "| mean | " << Cell(sum_mekf / placements) << " | " << Cell(sum_bno / placements)
+      << " | | | 3.077 / 3.819 |\n"
+      << "\n## Test Row 2 (Table 2): every check, placement " << options.placements.front()
+      << ", per repetition\n\n"
+      << "| Seed | MEKF " << short_s << " | BNO " << short_s << " | MEKF " << long_s << " | BNO "
+      << long_s << " |\n|---|---|---|---|---|\n";
+  for (const Estimation& run : result.estimations) {
+    if (run.placement != options.placements.front()) continue;
+    out << "| " << run.seed << " | " << Cell(run.mae_short_deg[checked]) << " | "
+        << Cell(run.mae_short_deg[bno]) << " | " << Cell(run.mae_long_deg[checked]) << " | "
+        << Cell(run.mae_long_deg[bno]) << " |\n";
+  }
+  const std::string first = options.placements.front();
+  out << "| mean | " << Cell(MeanMae(result, first, checked, false)) << " | "
+      << Cell(MeanMae(result, first, bno, false)) << " | "
+      << Cell(MeanMae(result, first, checked, true)) << " | "
+      << Cell(MeanMae(result, first, bno, true)) << " |\n"
+      << "\nPaper: EKF 3.151, 3.970, 3.812, 2.586 (70 s), 3.734 (500 s), mean 3.451; BNO mean "
+         "3.824.\n"
+      << "\n## What each check does (mean MAE over every placement and seed, deg)\n\n"
+      << "| Filter | " << short_s << " | " << long_s << " | change against every check, " << short_s
+      << " |\n|---|---|---|---|\n";
+  const auto overall = [&](std::size_t estimator, bool long_window) {
+    double sum = 0;
+    for (const std::string& placement : options.placements) {
+      sum += MeanMae(result, placement, estimator, long_window);
+    }
+    return sum / placements;
+  };
+  const char* labels[] = {"every check",
+                          "no check",
+                          "(1) at min_calibration 2",
+                          "(2) field norm and dip off",
+                          "(3) gyroscope spikes off",
+                          "(4) linear acceleration off",
+                          "(5) neighbour's norm off",
+                          "BNO fusion"};
+  for (std::size_t e = 0; e < kEstimators.size(); ++e) {
+    out << "| " << labels[e] << " | " << Cell(overall(e, false)) << " | " << Cell(overall(e, true))
+        << " | " << Cell(overall(e, false) - overall(checked, false), "%+.3f") << " |\n";
+  }
+  if (!result.tracking.empty()) {
+    out << "\n## Tracking (Figs. 5-6): the lower ring phalanx, true angle as the estimate\n\n"
+        << "| Case | anti-windup | mean abs error from 1 s (deg) | max error, last 1 s (deg) "
+           "| settling into 3 deg (s) | paper's goal |\n|---|---|---|---|---|---|\n";
+    for (const Tracking& run : result.tracking) {
+      out << "| " << run.name << " | " << (run.anti_windup ? "clamping" : "none") << " | "
+          << Cell(run.mean_abs_error_deg) << " | " << Cell(run.final_max_error_deg) << " | "
+          << Cell(run.settling_s, "%.2f") << " | below 3 deg |\n";
+    }
+  }
+  return out.str();
+}
+
+void WriteOutputs(const CampaignResult& result, const CampaignOptions& options) {
+  std::ostringstream csv;
+  csv << "experiment,placement,seed,estimator,window_s,mae_deg,case,anti_windup,"
+         "mean_abs_error_deg,final_max_error_deg,settling_s,recording\n";
+  const auto number = [](double value) {
+    return std::isnan(value) ? std::string() : FormatNumber(value);
+  };
+  for (const Estimation& run : result.estimations) {
+    for (std::size_t e = 0; e < kEstimators.size(); ++e) {
+      for (const auto& [window, mae] : {std::pair{options.short_s, run.mae_short_deg[e]},
+                                        std::pair{options.long_s, run.mae_long_deg[e]}}) {
+        csv << "estimation," << run.placement << "," << run.seed << "," << kEstimators[e] << ","
+            << FormatNumber(window) << "," << number(mae) << ",,,,,," << run.recording << "\n";
+      }
+    }
+  }
+  for (const Tracking& run : result.tracking) {
+    csv << "tracking,,,,,," << run.name << "," << (run.anti_windup ? "clamping" : "none") << ","
+        << number(run.mean_abs_error_deg) << "," << number(run.final_max_error_deg) << ","
+        << number(run.settling_s) << "," << run.recording << "\n";
+  }
+  campaign::WriteFile(options.output_directory, "results.csv", csv.str());
+  campaign::WriteFile(options.output_directory, "table.md", FormatTable(result, options));
+}
+
+}  // namespace plexus::hand_campaign
