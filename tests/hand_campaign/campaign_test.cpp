@@ -65,6 +65,29 @@ double RecordedMean(const fs::path& file, double from_s, double to_s) {
   return count == 0 ? std::nan("") : sum / count;
 }
 
+// The column `column` of a std/CsvRecorder file as (seconds, value) rows.
+std::vector<std::pair<double, double>> RecordedColumn(const fs::path& file,
+                                                      const std::string& column) {
+  std::ifstream in(file);
+  std::string line;
+  std::getline(in, line);
+  std::size_t index = 0;
+  for (std::size_t at = 0; line.substr(at, line.find(',', at) - at) != column; ++index) {
+    at = line.find(',', at);
+    if (at == std::string::npos) throw std::runtime_error("no column " + column);
+    ++at;
+  }
+  std::vector<std::pair<double, double>> rows;
+  while (std::getline(in, line)) {
+    std::stringstream cells(line);
+    std::string cell;
+    std::vector<std::string> values;
+    while (std::getline(cells, cell, ',')) values.push_back(cell);
+    rows.emplace_back(std::stod(values[0]) * 1e-9, std::stod(values.at(index)));
+  }
+  return rows;
+}
+
 std::size_t Index(const char* estimator) {
   return static_cast<std::size_t>(
       std::find_if(kEstimators.begin(), kEstimators.end(),
@@ -85,10 +108,12 @@ TEST_F(HandCampaignTest, RunsEveryExperimentOnTwoWorkersAndWritesItsOutputs) {
   const CampaignResult result =
       RunCampaign(*plugins_, options,
                   [&](const std::string&, std::size_t done, std::size_t) { reported = done; });
-  // Two seeds of one placement, four tracking cases with and without anti-windup.
+  // Two seeds of one placement, four tracking cases and the two every-DOF cases with and without
+  // anti-windup.
   ASSERT_EQ(result.estimations.size(), 2u);
   ASSERT_EQ(result.tracking.size(), 8u);
-  EXPECT_EQ(reported, 10u);
+  ASSERT_EQ(result.all_dofs.size(), 4u);
+  EXPECT_EQ(reported, 14u);
 
   // The MAE is that of the recording, read back independently (every tenth sample of it).
   const fs::path out(options.output_directory);
@@ -128,11 +153,42 @@ TEST_F(HandCampaignTest, RunsEveryExperimentOnTwoWorkersAndWritesItsOutputs) {
   EXPECT_TRUE(std::isnan(Find(result, "blocked", false).settling_s));
   EXPECT_GT(Find(result, "blocked", false).final_max_error_deg, 3.0);
 
+  // Every DOF with feedback ends its step within the paper's 3 deg (measured 0.2 deg at most);
+  // the upper thumb phalanx, on feedforward alone, keeps what its fitted curve misses.
+  for (const AllDofTracking& run : result.all_dofs) {
+    for (std::size_t d = 0; d < hand::kDofCount; ++d) {
+      if (hand::kDofs[d].name == "thumb_upper") continue;
+      EXPECT_LT(run.final_max_error_deg[d], 3.0) << run.name << " " << hand::kDofs[d].name;
+    }
+    EXPECT_GT(run.final_max_error_deg[2], run.final_max_error_deg[8]) << run.name;
+  }
+  // r_1 in the every-DOF step: the error of the recording, read back.
+  const AllDofTracking& step = result.all_dofs[0];
+  ASSERT_EQ(step.name, "step");
+  const auto angle = RecordedColumn(out / step.recording / "hand_joint_angles.csv", "rad[8]");
+  const auto reference =
+      RecordedColumn(out / step.recording / "hand_reference_ring_lower.csv", "value");
+  // Its mean absolute error from 1 s (the step's transient in it: measured 0.51 deg), from every
+  // tenth sample of the angle.
+  double sum = 0;
+  int count = 0;
+  std::size_t held = 0;
+  for (const auto& [t, value] : angle) {
+    while (held + 1 < reference.size() && reference[held + 1].first <= t) ++held;
+    if (t < 1.0) continue;
+    sum += std::abs(value - reference[held].second);
+    ++count;
+  }
+  ASSERT_GT(count, 0);
+  EXPECT_GT(step.mean_abs_error_deg[8], 0.2);
+  EXPECT_NEAR(step.mean_abs_error_deg[8], kDegPerRad * sum / count, 0.05);
+
   WriteOutputs(result, options);
   const std::string csv = ReadFile(out / "results.csv");
-  // The header, 2 runs x 8 estimators x 2 windows, 8 tracking runs.
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 32 + 8);
   const std::string table = ReadFile(out / "table.md");
+  // The header, 2 runs x 8 estimators x 2 windows, 8 tracking runs, 4 runs x 12 DOF.
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 32 + 8 + 48);
+  EXPECT_THAT(table, HasSubstr("| thumb_upper |"));
   EXPECT_THAT(table, HasSubstr("## Test Row 1 (Table 1)"));
   EXPECT_THAT(table, HasSubstr("| blocked | none |"));
   EXPECT_TRUE(fs::exists(out / "runs/tracking_blocked_windup/hand_joint_angles.csv"));

@@ -1,7 +1,7 @@
 # hand_campaign: the hand paper's experiments in simulation (README.md). The library holds the
 # campaign so that tests/hand_campaign runs it in small; the executable lands in <build>/bin.
 add_library(hand_campaign_lib STATIC campaign.cpp)
-target_link_libraries(hand_campaign_lib PUBLIC plexus_campaign_common)
+target_link_libraries(hand_campaign_lib PUBLIC plexus_campaign_common plexus_hand_layout)
 target_include_directories(hand_campaign_lib PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}")
 # The runs load these plugins' components.
 add_dependencies(hand_campaign_lib plexus_std plexus_hand plexus_orientation)

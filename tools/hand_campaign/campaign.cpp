@@ -127,6 +127,46 @@ void RunTracking(const internal::PluginCatalog& plugins, const CampaignOptions& 
   if (m.size() > 2) run.settling_s = m[2];
 }
 
+// Every DOF at once (campaign_tracking_all.xml): the graph's steps, or sines at 0.2 Hz as
+// tracking_sine.test.xml's on r_1 (0.7 +- 0.26 rad; the swivels 0.3 +- 0.15 rad, within their
+// 0.6 rad).
+void RunAllDofs(const internal::PluginCatalog& plugins, const CampaignOptions& options,
+                AllDofTracking& run) {
+  const std::string graph =
+      (fs::path(options.config_directory) / "campaign_tracking_all.xml").string();
+  const bool sine = run.name == "sine";
+  run.duration_s = sine ? 12 : 6;
+  testrun::TestSpec test{.name = "tracking_all_" + run.name,
+                         .file = graph,
+                         .graph_file = graph,
+                         .duration_s = run.duration_s};
+  std::vector<std::string> overrides;
+  if (!run.anti_windup) overrides.push_back("controller.anti_windup=none");
+  for (std::size_t d = 0; d < hand::kDofCount; ++d) {
+    const std::string dof(hand::kDofs[d].name);
+    const std::string field = "rad[" + std::to_string(d) + "]";
+    test.assertions.push_back(Error("hand/joint_angles", field, "hand/reference/" + dof,
+                                    testrun::ErrorMetric::kMeanAbsolute, kTrackingFrom,
+                                    run.duration_s));
+    test.assertions.push_back(Error("hand/joint_angles", field, "hand/reference/" + dof,
+                                    testrun::ErrorMetric::kMax, run.duration_s - kFinalWindow,
+                                    run.duration_s));
+    if (!sine) continue;
+    const bool swivel = hand::kDofs[d].axis == hand::JointAxis::kZ;
+    const std::string reference = dof + "_reference.";
+    overrides.push_back(reference + "waveform=sine");
+    overrides.push_back(reference + "frequency=0.2");
+    overrides.push_back(reference + "offset=" + (swivel ? "0.3" : "0.7"));
+    overrides.push_back(reference + "amplitude=" + (swivel ? "0.15" : "0.26"));
+  }
+  const std::vector<double> m = Measure(
+      plugins, test, overrides, (fs::path(options.output_directory) / run.recording).string());
+  for (std::size_t d = 0; d < hand::kDofCount; ++d) {
+    run.mean_abs_error_deg[d] = kDegPerRad * m[2 * d];
+    run.final_max_error_deg[d] = kDegPerRad * m[2 * d + 1];
+  }
+}
+
 void Check(const CampaignOptions& options) {
   const auto refuse = [](const std::string& why) { throw std::invalid_argument(why); };
   if (options.placements.empty()) refuse("no placements");
@@ -187,17 +227,30 @@ CampaignResult RunCampaign(const internal::PluginCatalog& plugins, const Campaig
              .recording = std::string("runs/tracking_") + name + (anti_windup ? "" : "_windup")});
       }
     }
+    for (const char* name : kAllDofCases) {
+      for (const bool anti_windup : {true, false}) {
+        result.all_dofs.push_back({.name = name,
+                                   .anti_windup = anti_windup,
+                                   .recording = std::string("runs/tracking_all_") + name +
+                                                (anti_windup ? "" : "_windup")});
+      }
+    }
   }
   // The estimation runs are the long ones: they go first, so that the workers finish together.
-  const std::size_t count = result.estimations.size() + result.tracking.size();
+  const std::size_t estimations = result.estimations.size();
+  const std::size_t cases = estimations + result.tracking.size();
+  const std::size_t count = cases + result.all_dofs.size();
   campaign::ForEachInParallel(count, options.jobs, "runs", progress, [&](std::size_t i) {
-    if (i < result.estimations.size()) {
+    if (i < estimations) {
       RunEstimation(plugins, options, result.estimations[i]);
+    } else if (i < cases) {
+      RunTracking(plugins, options, result.tracking[i - estimations]);
     } else {
-      RunTracking(plugins, options, result.tracking[i - result.estimations.size()]);
+      RunAllDofs(plugins, options, result.all_dofs[i - cases]);
     }
   });
   for (const Tracking& run : result.tracking) result.simulated_s += run.duration_s;
+  for (const AllDofTracking& run : result.all_dofs) result.simulated_s += run.duration_s;
   result.wall_s = campaign::SecondsSince(start);
   return result;
 }
@@ -295,6 +348,22 @@ std::string FormatTable(const CampaignResult& result, const CampaignOptions& opt
           << Cell(run.mean_abs_error_deg) << " | " << Cell(run.final_max_error_deg) << " | "
           << Cell(run.settling_s, "%.2f") << " | below 3 deg |\n";
     }
+    out << "\n## Tracking, every DOF at once: the largest error over the last 1 s (deg)\n\n"
+        << "Steps of 20 deg (swivels 10 deg) at 1 s, 6 s runs; sines of 15 deg (swivels 8.6 deg) "
+           "at 0.2 Hz, 12 s runs. The upper thumb phalanx on feedforward alone.\n\n| DOF |";
+    for (const AllDofTracking& run : result.all_dofs) {
+      out << " " << run.name << ", " << (run.anti_windup ? "clamping" : "none") << " |";
+    }
+    out << "\n|---|";
+    for (std::size_t i = 0; i < result.all_dofs.size(); ++i) out << "---|";
+    out << "\n";
+    for (std::size_t d = 0; d < hand::kDofCount; ++d) {
+      out << "| " << hand::kDofs[d].name << " |";
+      for (const AllDofTracking& run : result.all_dofs) {
+        out << " " << Cell(run.final_max_error_deg[d]) << " |";
+      }
+      out << "\n";
+    }
   }
   return out.str();
 }
@@ -319,6 +388,13 @@ void WriteOutputs(const CampaignResult& result, const CampaignOptions& options) 
     csv << "tracking,,,,,," << run.name << "," << (run.anti_windup ? "clamping" : "none") << ","
         << number(run.mean_abs_error_deg) << "," << number(run.final_max_error_deg) << ","
         << number(run.settling_s) << "," << run.recording << "\n";
+  }
+  for (const AllDofTracking& run : result.all_dofs) {
+    for (std::size_t d = 0; d < hand::kDofCount; ++d) {
+      csv << "tracking_all,,," << hand::kDofs[d].name << ",,," << run.name << ","
+          << (run.anti_windup ? "clamping" : "none") << "," << number(run.mean_abs_error_deg[d])
+          << "," << number(run.final_max_error_deg[d]) << ",," << run.recording << "\n";
+    }
   }
   campaign::WriteFile(options.output_directory, "results.csv", csv.str());
   campaign::WriteFile(options.output_directory, "table.md", FormatTable(result, options));

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "hand/layout/hand_layout.h"
 #include "runs.h"
 #include "runtime/plugin_loader.h"
 
@@ -60,9 +61,23 @@ struct Tracking {
   double settling_s = kNotMeasured;  // the case file's expect_settles, if any; NaN: not settled
 };
 
+// The cases every DOF runs at once (campaign_tracking_all.xml).
+inline constexpr std::array<const char*, 2> kAllDofCases = {"step", "sine"};
+
+// One run of every DOF at once: each DOF's angle against its reference, deg.
+struct AllDofTracking {
+  std::string name;  // "step", "sine"
+  bool anti_windup = true;
+  double duration_s = 0;
+  std::string recording;
+  std::array<double, hand::kDofCount> mean_abs_error_deg{};   // over [1 s, end]
+  std::array<double, hand::kDofCount> final_max_error_deg{};  // over the last 1 s
+};
+
 struct CampaignResult {
   std::vector<Estimation> estimations;
   std::vector<Tracking> tracking;
+  std::vector<AllDofTracking> all_dofs;
   double simulated_s = 0;
   double wall_s = 0;
 };

@@ -3,7 +3,8 @@
 
     plots.py DIR    DIR/plots/: estimation_error.png (Fig. 3: each estimator's error over time,
                     first repetition per placement), tracking.png (Figs. 5-6: the lower ring
-                    phalanx against its reference per case, with and without anti-windup)
+                    phalanx against its reference per case, with and without anti-windup),
+                    tracking_all.png (every DOF's step and sine against its reference)
 """
 import csv
 import math
@@ -78,6 +79,34 @@ def plot_tracking(directory, results, plots):
     return save(fig, plots, "tracking.png")
 
 
+DOFS = ["thumb_swivel", "thumb_lower", "thumb_upper", "index_swivel", "index_lower",
+        "index_upper", "middle_lower", "middle_upper", "ring_lower", "ring_upper",
+        "little_lower", "little_upper"]  # plugins/hand/layout/hand_layout.h's order
+
+
+def plot_tracking_all(directory, results, plots):
+    runs = {}
+    for r in results:
+        if r["experiment"] == "tracking_all" and r["anti_windup"] == "clamping":
+            runs[r["case"]] = r["recording"]
+    fig, axes = plt.subplots(len(runs), 1, figsize=(9, 3.4 * len(runs)), squeeze=False)
+    deg = 180 / math.pi
+    cmap = plt.get_cmap("tab20")
+    for ax, (case, recording) in zip(axes[:, 0], runs.items()):
+        rec = os.path.join(directory, recording)
+        for d, dof in enumerate(DOFS):
+            t, y = series(rec, "hand/joint_angles", "rad[%d]" % d, deg)
+            ax.plot(t, y, lw=0.9, color=cmap(d), label=dof)
+            t, y = series(rec, "hand/reference/" + dof, scale=deg)
+            ax.plot(t, y, lw=0.6, ls="--", color=cmap(d))
+        ax.set_title("every DOF, %s (dashed: references)" % case, fontsize=10)
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel("angle (deg)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=6, ncol=4)
+    return save(fig, plots, "tracking_all.png")
+
+
 def main(directory):
     plots = os.path.join(directory, "plots")
     os.makedirs(plots, exist_ok=True)
@@ -85,6 +114,8 @@ def main(directory):
     paths = [plot_estimation(directory, results, plots)]
     if any(r["experiment"] == "tracking" for r in results):
         paths.append(plot_tracking(directory, results, plots))
+    if any(r["experiment"] == "tracking_all" for r in results):
+        paths.append(plot_tracking_all(directory, results, plots))
     for path in paths:
         print(path)
 
