@@ -85,7 +85,11 @@ void RunEstimation(const internal::PluginCatalog& plugins, const CampaignOptions
   }
   const std::string output =
       run.recording.empty() ? "" : (fs::path(options.output_directory) / run.recording).string();
-  const std::vector<double> m = Measure(plugins, test, {"hand.placement=" + run.placement}, output);
+  const std::vector<double> m =
+      Measure(plugins, test,
+              {"hand.placement=" + run.placement,
+               "hand.disturbance_field=[" + FormatNumber(options.disturbance_ut) + ", 0, 0]"},
+              output);
   for (std::size_t e = 0; e < kEstimators.size(); ++e) {
     run.mae_short_deg[e] = kDegPerRad * m[e];
     run.mae_long_deg[e] = kDegPerRad * m[kEstimators.size() + e];
@@ -184,6 +188,9 @@ void Check(const CampaignOptions& options) {
            FormatNumber(options.from_s) + " s)");
   }
   if (!(options.long_s >= options.short_s)) refuse("the long runs must not be shorter than 70 s's");
+  if (!(std::abs(options.disturbance_ut) <= 1000)) {
+    refuse("the disturbance must be within +-1000 uT");
+  }
   if (options.jobs < 1 || options.jobs > 64) refuse("jobs must be from 1 to 64");
 }
 
@@ -283,7 +290,9 @@ std::string FormatTable(const CampaignResult& result, const CampaignOptions& opt
   out << "# Hand campaign: the paper's experiments in simulation\n\n"
       << "Orientation MAE (deg) of the lower ring phalanx r_1 against the simulated truth, from "
       << FormatNumber(options.from_s) << " s, mean over " << options.repetitions
-      << " seeds; MEKF on the simulated BNO055's data, BNO = its fusion quaternion.\n\n"
+      << " seeds; MEKF on the simulated BNO055's data, BNO = its fusion quaternion; "
+      << FormatNumber(options.disturbance_ut)
+      << " uT of magnetic disturbance on r_1 from 20 s for 10 s.\n\n"
       << "## Test Row 1 (Table 1): the MEKF without plausibility checks, per placement\n\n"
       << "| Placement | MEKF " << short_s << " | BNO " << short_s << " | MEKF " << long_s
       << " | BNO " << long_s << " | paper (70 s) EKF / BNO |\n|---|---|---|---|---|---|\n";

@@ -30,11 +30,13 @@ struct CampaignOptions {
   std::string config_directory;  // configs/hand
   std::string output_directory;
   std::vector<std::string> placements = {kPlacements.begin(), kPlacements.end()};
-  int repetitions = 5;   // seeds 1 ... repetitions
-  double short_s = 70;   // Tables 1 and 2's runs: the MAE over the first short_s of each run
-  double long_s = 500;   // Fig. 3(b) and experiment 2.5: the whole run
-  double from_s = 1.5;   // the MAE's start: the chips start at 1 s (simulated_sensors.xml)
-  bool tracking = true;  // the tracking cases, with and without anti-windup
+  int repetitions = 5;  // seeds 1 ... repetitions
+  double short_s = 70;  // Tables 1 and 2's runs: the MAE over the first short_s of each run
+  double long_s = 500;  // Fig. 3(b) and experiment 2.5: the whole run
+  double from_s = 1.5;  // the MAE's start: the chips start at 1 s (simulated_sensors.xml)
+  // East, on the lower ring phalanx's field from 20 s for 10 s (campaign_estimation.xml); 0: none.
+  double disturbance_ut = 30;
+  bool tracking = true;  // the tracking cases (r_1, then every DOF), with and without anti-windup
   int jobs = 2;
 };
 

@@ -34,6 +34,7 @@ int Run(int argc, char** argv) {
       {"repetitions", "N", "seeds per placement (default 5)"},
       {"short-duration", "S", "Tables 1-2's window (default 70)"},
       {"long-duration", "S", "each estimation run's length, Fig. 3(b)'s window (default 500)"},
+      {"disturbance", "UT", "the field added on r_1 from 20 s for 10 s (default 30; 0: none)"},
       {"quick", "", "one placement, two seeds, 10 s and 20 s: the pipeline in a few seconds"},
       {"no-tracking", "", "leave out the tracking cases"},
       {"jobs", "N", "worker threads (default 2)"},
@@ -89,6 +90,7 @@ int Run(int argc, char** argv) {
        {std::pair{"repetitions", integer("repetitions", settings.repetitions)},
         std::pair{"short-duration", real("short-duration", settings.short_s)},
         std::pair{"long-duration", real("long-duration", settings.long_s)},
+        std::pair{"disturbance", real("disturbance", settings.disturbance_ut)},
         std::pair{"jobs", integer("jobs", settings.jobs)}}) {
     if (!ok) return bad(std::string("--") + name + " " + *parsed->Value(name) + " is not valid");
   }
