@@ -52,6 +52,7 @@
     <output port="imu_ring_upper" topic="hand/imu/ring_upper"/>
     <output port="imu_little_lower" topic="hand/imu/little_lower"/>
     <output port="imu_little_upper" topic="hand/imu/little_upper"/>
+    <output port="truth_palm" topic="hand/truth/palm"/>
     <output port="truth_ring_lower" topic="hand/truth/ring_lower"/>
   </component>
   <include file="simulated_sensors.xml"/>
@@ -65,6 +66,7 @@
     <input port="imu_palm" topic="hand/bno/palm"/>
     <input port="imu_lower" topic="hand/bno/ring_lower"/>
     <input port="imu_upper" topic="hand/bno/ring_upper"/>
+    <output port="estimate_palm" topic="hand/campaign_estimate/ring_mekf_palm"/>
     <output port="estimate_lower" topic="hand/campaign_estimate/ring_mekf"/>
   </component>
   <component name="ring_mekf_error" type="orientation/OrientationError">
@@ -84,6 +86,7 @@
     <input port="imu_palm" topic="hand/bno/palm"/>
     <input port="imu_lower" topic="hand/bno/ring_lower"/>
     <input port="imu_upper" topic="hand/bno/ring_upper"/>
+    <output port="estimate_palm" topic="hand/campaign_estimate/ring_mekf_unchecked_palm"/>
     <output port="estimate_lower" topic="hand/campaign_estimate/ring_mekf_unchecked"/>
   </component>
   <component name="ring_mekf_unchecked_error" type="orientation/OrientationError">
@@ -167,6 +170,38 @@
     <input port="reference" topic="hand/truth/ring_lower"/>
     <output port="total" topic="hand/campaign_error/bno"/>
   </component>
+  <!-- The paper's measure is the rotation of r_1 relative to the palm: the lower ring joint's
+       angle (orientation/JointAngle, twist about the palm's y; the palm's board is turned 90 deg
+       about the palm's z, as estimation.xml's joint angles say) from the true, the two MEKF's and
+       the fusion's palm and r_1 orientations. -->
+  <component name="truth_joint" type="orientation/JointAngle">
+    <param name="axis" value="[0, 1, 0]"/>
+    <param name="parent_mounting" value="[0.7071067811865476, 0, 0, -0.7071067811865476]"/>
+    <input port="parent" topic="hand/truth/palm"/>
+    <input port="child" topic="hand/truth/ring_lower"/>
+    <output port="angle" topic="hand/campaign_joint/truth"/>
+  </component>
+  <component name="ring_mekf_joint" type="orientation/JointAngle">
+    <param name="axis" value="[0, 1, 0]"/>
+    <param name="parent_mounting" value="[0.7071067811865476, 0, 0, -0.7071067811865476]"/>
+    <input port="parent" topic="hand/campaign_estimate/ring_mekf_palm"/>
+    <input port="child" topic="hand/campaign_estimate/ring_mekf"/>
+    <output port="angle" topic="hand/campaign_joint/ring_mekf"/>
+  </component>
+  <component name="ring_mekf_unchecked_joint" type="orientation/JointAngle">
+    <param name="axis" value="[0, 1, 0]"/>
+    <param name="parent_mounting" value="[0.7071067811865476, 0, 0, -0.7071067811865476]"/>
+    <input port="parent" topic="hand/campaign_estimate/ring_mekf_unchecked_palm"/>
+    <input port="child" topic="hand/campaign_estimate/ring_mekf_unchecked"/>
+    <output port="angle" topic="hand/campaign_joint/ring_mekf_unchecked"/>
+  </component>
+  <component name="bno_joint" type="orientation/JointAngle">
+    <param name="axis" value="[0, 1, 0]"/>
+    <param name="parent_mounting" value="[0.7071067811865476, 0, 0, -0.7071067811865476]"/>
+    <input port="parent" topic="hand/bno_fusion/palm"/>
+    <input port="child" topic="hand/bno_fusion/ring_lower"/>
+    <output port="angle" topic="hand/campaign_joint/bno"/>
+  </component>
   <component name="zero" type="std/SignalSource" rate="1">
     <param name="amplitude" value="0"/>
     <output port="y" topic="zero"/>
@@ -174,6 +209,8 @@
   <!-- The errors for the figures (Fig. 3); the campaign removes it from the repetitions it does
        not plot. -->
   <component name="recorder" type="std/CsvRecorder" rate="10">
+    <input port="in" topic="hand/true_joint_angles"/>
+    <input port="in" topic="hand/campaign_joint/truth"/>
     <input port="in" topic="hand/campaign_error/ring_mekf"/>
     <input port="in" topic="hand/campaign_error/ring_mekf_unchecked"/>
     <input port="in" topic="hand/campaign_error/bno"/>

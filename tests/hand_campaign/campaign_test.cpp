@@ -144,6 +144,29 @@ TEST_F(HandCampaignTest, RunsEveryExperimentOnTwoWorkersAndWritesItsOutputs) {
   EXPECT_LT(MeanMae(result, "palm_down", checked, true), MeanMae(result, "palm_down", bno, true));
   EXPECT_GT(MeanMae(result, "palm_down", Index("ring_mekf_calib2"), true), 5.0);
 
+  // r_1 relative to the palm: the truth's joint angle is the simulated hand's (the mounting and
+  // axis of campaign_estimation.xml are right), and the estimates' errors are measured and small
+  // (measured 0.1-0.3 deg), the MEKF's below the fusion's.
+  const auto true_angle =
+      RecordedColumn(out / first.recording / "hand_true_joint_angles.csv", "rad[8]");
+  const auto joint_truth =
+      RecordedColumn(out / first.recording / "hand_campaign_joint_truth.csv", "angle");
+  std::size_t compared = 0;
+  for (std::size_t i = 0, j = 0; i < joint_truth.size(); ++i) {
+    while (j + 1 < true_angle.size() && true_angle[j].first < joint_truth[i].first) ++j;
+    if (true_angle[j].first != joint_truth[i].first) continue;
+    EXPECT_NEAR(joint_truth[i].second, true_angle[j].second, 1e-9) << joint_truth[i].first;
+    ++compared;
+  }
+  EXPECT_GT(compared, 100u);
+  for (const Estimation& run : result.estimations) {
+    for (std::size_t e = 0; e < kJointEstimators.size(); ++e) {
+      EXPECT_GT(run.joint_mae_long_deg[e], 0.0) << kJointEstimators[e];
+      EXPECT_LT(run.joint_mae_long_deg[e], 1.0) << kJointEstimators[e];
+    }
+    EXPECT_LT(run.joint_mae_long_deg[0], run.joint_mae_long_deg[2]);
+  }
+
   // Tracking: the paper's goal on the step and the sine; the blocked finger settles only with
   // anti-windup (tracking_blocked*.test.xml).
   EXPECT_LT(Find(result, "step", true).final_max_error_deg, 3.0);
@@ -186,8 +209,9 @@ TEST_F(HandCampaignTest, RunsEveryExperimentOnTwoWorkersAndWritesItsOutputs) {
   WriteOutputs(result, options);
   const std::string csv = ReadFile(out / "results.csv");
   const std::string table = ReadFile(out / "table.md");
-  // The header, 2 runs x 8 estimators x 2 windows, 8 tracking runs, 4 runs x 12 DOF.
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 32 + 8 + 48);
+  // The header, 2 runs x 8 estimators x 2 windows, 2 x 3 joint angles x 2 windows, 8 tracking
+  // runs, 4 runs x 12 DOF.
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 32 + 12 + 8 + 48);
   EXPECT_THAT(table, HasSubstr("| thumb_upper |"));
   EXPECT_THAT(table, HasSubstr("## Test Row 1 (Table 1)"));
   EXPECT_THAT(table, HasSubstr("| blocked | none |"));

@@ -35,13 +35,13 @@ constexpr double kFinalWindow = 1.0;   // the settled error: the last 1 s (small
 
 AssertionSpec Error(const std::string& topic, const std::string& field,
                     const std::string& reference_topic, testrun::ErrorMetric metric, double from_s,
-                    double to_s) {
+                    double to_s, const std::string& reference_field = "value") {
   AssertionSpec spec;
   spec.kind = AssertionKind::kError;
   spec.topic = topic;
   spec.field = field;
   spec.reference_topic = reference_topic;
-  spec.reference_field = "value";
+  spec.reference_field = reference_field;
   spec.metric = metric;
   spec.from_s = from_s;
   spec.to_s = to_s;
@@ -83,6 +83,13 @@ void RunEstimation(const internal::PluginCatalog& plugins, const CampaignOptions
                                       to_s));
     }
   }
+  for (const double to_s : {options.short_s, options.long_s}) {
+    for (const char* estimator : kJointEstimators) {
+      test.assertions.push_back(Error(
+          std::string("hand/campaign_joint/") + estimator, "angle", "hand/campaign_joint/truth",
+          testrun::ErrorMetric::kMeanAbsolute, options.from_s, to_s, "angle"));
+    }
+  }
   const std::string output =
       run.recording.empty() ? "" : (fs::path(options.output_directory) / run.recording).string();
   const std::vector<double> m =
@@ -93,6 +100,11 @@ void RunEstimation(const internal::PluginCatalog& plugins, const CampaignOptions
   for (std::size_t e = 0; e < kEstimators.size(); ++e) {
     run.mae_short_deg[e] = kDegPerRad * m[e];
     run.mae_long_deg[e] = kDegPerRad * m[kEstimators.size() + e];
+  }
+  const std::size_t joints = 2 * kEstimators.size();
+  for (std::size_t e = 0; e < kJointEstimators.size(); ++e) {
+    run.joint_mae_short_deg[e] = kDegPerRad * m[joints + e];
+    run.joint_mae_long_deg[e] = kDegPerRad * m[joints + kJointEstimators.size() + e];
   }
 }
 
@@ -326,7 +338,27 @@ std::string FormatTable(const CampaignResult& result, const CampaignOptions& opt
       << Cell(MeanMae(result, first, bno, true)) << " |\n"
       << "\nPaper: EKF 3.151, 3.970, 3.812, 2.586 (70 s), 3.734 (500 s), mean 3.451; BNO mean "
          "3.824.\n"
-      << "\n## What each check does (mean MAE over every placement and seed, deg)\n\n"
+      << "\n## Relative to the palm (the paper's R^{bh br1}): the lower ring joint angle's MAE "
+         "(deg)\n\n| Placement | MEKF, every check "
+      << short_s << " | no check " << short_s << " | BNO " << short_s << " | every check " << long_s
+      << " | no check " << long_s << " | BNO " << long_s << " |\n|---|---|---|---|---|---|---|\n";
+  for (const std::string& placement : options.placements) {
+    out << "| " << placement << " |";
+    for (const bool long_window : {false, true}) {
+      for (std::size_t e = 0; e < kJointEstimators.size(); ++e) {
+        double sum = 0;
+        int count = 0;
+        for (const Estimation& run : result.estimations) {
+          if (run.placement != placement) continue;
+          sum += long_window ? run.joint_mae_long_deg[e] : run.joint_mae_short_deg[e];
+          ++count;
+        }
+        out << " " << Cell(sum / count) << " |";
+      }
+    }
+    out << "\n";
+  }
+  out << "\n## What each check does (mean MAE over every placement and seed, deg)\n\n"
       << "| Filter | " << short_s << " | " << long_s << " | change against every check, " << short_s
       << " |\n|---|---|---|---|\n";
   const auto overall = [&](std::size_t estimator, bool long_window) {
@@ -390,6 +422,16 @@ void WriteOutputs(const CampaignResult& result, const CampaignOptions& options) 
                                         std::pair{options.long_s, run.mae_long_deg[e]}}) {
         csv << "estimation," << run.placement << "," << run.seed << "," << kEstimators[e] << ","
             << FormatNumber(window) << "," << number(mae) << ",,,,,," << run.recording << "\n";
+      }
+    }
+  }
+  for (const Estimation& run : result.estimations) {
+    for (std::size_t e = 0; e < kJointEstimators.size(); ++e) {
+      for (const auto& [window, mae] : {std::pair{options.short_s, run.joint_mae_short_deg[e]},
+                                        std::pair{options.long_s, run.joint_mae_long_deg[e]}}) {
+        csv << "estimation_joint," << run.placement << "," << run.seed << "," << kJointEstimators[e]
+            << "," << FormatNumber(window) << "," << number(mae) << ",,,,,," << run.recording
+            << "\n";
       }
     }
   }

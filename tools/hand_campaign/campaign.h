@@ -21,6 +21,10 @@ namespace plexus::hand_campaign {
 inline constexpr std::array<const char*, 8> kEstimators = {
     "ring_mekf",     "ring_mekf_unchecked", "ring_mekf_calib2", "ring_mekf_no2",
     "ring_mekf_no3", "ring_mekf_no4",       "ring_mekf_no5",    "bno"};
+// Those of them whose lower ring joint angle (r_1 relative to the palm, the paper's measure) is
+// measured too, against the truth's.
+inline constexpr std::array<const char*, 3> kJointEstimators = {"ring_mekf", "ring_mekf_unchecked",
+                                                                "bno"};
 inline constexpr std::array<const char*, 3> kPlacements = {"palm_down", "upright", "on_edge"};
 // The tracking cases: configs/hand/tracking_<case>.test.xml.
 inline constexpr std::array<const char*, 4> kTrackingCases = {"small_steps", "step", "sine",
@@ -50,6 +54,9 @@ struct Estimation {
   std::string recording;  // relative to the output directory; empty: not recorded
   std::array<double, kEstimators.size()> mae_short_deg{};
   std::array<double, kEstimators.size()> mae_long_deg{};
+  // The lower ring joint angle's MAE, deg, per kJointEstimators.
+  std::array<double, kJointEstimators.size()> joint_mae_short_deg{};
+  std::array<double, kJointEstimators.size()> joint_mae_long_deg{};
 };
 
 // One tracking run: the lower ring phalanx against its reference, deg.
