@@ -45,6 +45,12 @@ RealArrayParameter PerDof(double DofParameters::*field, const char* unit, const 
           .doc = doc};
 }
 
+std::vector<EnumChoice<int>> NoneAllOrSensor() {
+  std::vector<EnumChoice<int>> choices = NoneOr(kSensorNames);
+  choices.push_back({"all", SimulatedHand::kAll});
+  return choices;
+}
+
 bool Within(double elapsed, double start, double duration) {
   return elapsed >= start && elapsed - start < duration;
 }
@@ -158,6 +164,20 @@ SimulatedHand::SimulatedHand()
                                                                  .allow_infinite = true,
                                                                  .unit = "s",
                                                                  .doc = "how long it stays"})),
+      silent_sensor_(DeclareEnum<int>(
+          "silent_sensor", {.choices = NoneAllOrSensor(),
+                            .default_value = kNone,
+                            .doc = "the sensor whose IMU output falls silent (all: the hub)"})),
+      silent_start_(DeclareReal("silent_start", {.default_value = kInfinity,
+                                                 .min = 0.0,
+                                                 .allow_infinite = true,
+                                                 .unit = "s",
+                                                 .doc = "when its IMU samples stop"})),
+      silent_duration_(DeclareReal("silent_duration", {.default_value = kInfinity,
+                                                       .min = 0.0,
+                                                       .allow_infinite = true,
+                                                       .unit = "s",
+                                                       .doc = "how long they stay away"})),
       torque_dof_(DeclareEnum<int>(
           "external_torque_dof",
           {.choices = NoneOr(DofNames()),
@@ -276,6 +296,7 @@ void SimulatedHand::WriteSensors(TimeNs now_ns, double elapsed_s, bool imu_due) 
   const Eigen::Vector3d earth_field =
       field_strength_ * Eigen::Vector3d(0.0, std::cos(dip_ * kDeg), -std::sin(dip_ * kDeg));
   const bool disturbed = Within(elapsed_s, disturbance_start_, disturbance_duration_);
+  const bool silence = Within(elapsed_s, silent_start_, silent_duration_);
   const auto noise = [&](double sigma) {
     const double x = random_.Normal(), y = random_.Normal(), z = random_.Normal();
     return Eigen::Vector3d(sigma * x, sigma * y, sigma * z);
@@ -301,7 +322,10 @@ void SimulatedHand::WriteSensors(TimeNs now_ns, double elapsed_s, bool imu_due) 
     sample.calibration().accelerometer(3);
     sample.calibration().magnetometer(3);
     sample.calibration().system(3);
-    imu_[id]->Write(sample);
+    // Drawn and built all the same, so that silence changes no other sensor's noise.
+    if (!silence || (silent_sensor_ != kAll && silent_sensor_ != static_cast<int>(id))) {
+      imu_[id]->Write(sample);
+    }
     truth_[id]->Write(orientation::MakeEstimate(
         static_cast<std::uint64_t>(now_ns), Eigen::Quaterniond(motion.orientation), std::nullopt));
   }

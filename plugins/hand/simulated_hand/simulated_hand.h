@@ -33,6 +33,7 @@ class SimulatedHand final : public Component {
  public:
   static constexpr double kDefaultRateHz = 1000.0;
   static constexpr int kNone = -1;  // no sensor or DOF chosen
+  static constexpr int kAll = -2;   // every sensor (a silent hub)
 
   SimulatedHand();
 
@@ -67,6 +68,9 @@ class SimulatedHand final : public Component {
   const std::vector<double>& disturbance_field_;
   const double& disturbance_start_;
   const double& disturbance_duration_;
+  const int& silent_sensor_;
+  const double& silent_start_;
+  const double& silent_duration_;
   const int& torque_dof_;
   const double& external_torque_;
   const double& torque_start_;

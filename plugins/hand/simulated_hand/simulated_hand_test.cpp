@@ -98,6 +98,25 @@ TEST(SimulatedHand, MagneticDisturbanceReachesOneSensorFromItsStart) {
   EXPECT_NEAR(norm("imu_ring_upper"), 48.0, 1e-9);
 }
 
+// A silent sensor writes no IMU sample in its window, the others and its truth go on; `all` is
+// the hub gone quiet. Samples come at 100 Hz: k % 10 == 0 at 1 kHz.
+TEST(SimulatedHand, ASilentSensorWritesNoImuSampleInItsWindow) {
+  for (const char* silent : {"ring_lower", "all"}) {
+    ComponentHarness harness(std::make_unique<SimulatedHand>());
+    ASSERT_TRUE(harness.Set("silent_sensor", silent).ok());
+    ASSERT_TRUE(harness.Set("silent_start", "0.3").ok());
+    ASSERT_TRUE(harness.Set("silent_duration", "0.2").ok());
+    ASSERT_TRUE(harness.Start({.simulated = true}).ok());
+    for (int k = 0; k < 1000; ++k) ASSERT_EQ(harness.Step(k * kPeriod), StepResult::kOk);
+    const std::uint64_t ring = harness.Written("imu_ring_lower");
+    const std::uint64_t palm = harness.Written("imu_palm");
+    const std::uint64_t truth = harness.Written("truth_ring_lower");
+    EXPECT_EQ(ring, 80u) << silent;  // 100 samples but the 20 of [0.3, 0.5) s
+    EXPECT_EQ(palm, std::string(silent) == "all" ? 80u : 100u) << silent;
+    EXPECT_EQ(truth, 100u) << silent;
+  }
+}
+
 Eigen::Vector3d VectorOf(const msg::Axes3& a) { return {a.x(), a.y(), a.z()}; }
 
 // At rest the IMU measures what its truth port says, plus a bias constant in time: gravity in

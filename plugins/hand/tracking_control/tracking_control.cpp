@@ -52,6 +52,10 @@ TrackingControl::TrackingControl()
           "reference", {.doc = "reference angles th_ref, rad", .required = false})),
       estimate_(DeclareInput<msg::HandJointAngles>(
           "estimate", {.doc = "estimated joint angles th_hat, rad (thumb_upper's ignored)"})),
+      safe_(DeclareInput<msg::Flag>(
+          "safe", {.doc = "true: every channel vented at pressure_min and its law reset, held "
+                          "while true (an interlock's tripped flag)",
+                   .required = false})),
       setpoints_(DeclareOutput<msg::ChamberPressures>(
           "setpoints",
           {.doc = "chamber pressure setpoints, Pa gauge", .safe_value = msg::ChamberPressures{}})) {
@@ -132,6 +136,14 @@ StepResult TrackingControl::Step(const StepContext& context) {
   if (!std_blocks::CheckTimeAdvanced(log(), context)) return StepResult::kError;
   const double dt = NsToSeconds(context.dt_ns);
   msg::ChamberPressures out;
+  if (safe_.HasValue() && safe_.Latest().value()) {
+    // Reset, so that a cleared trip starts each channel afresh rather than on an integral that
+    // wound up against a hand that was not following.
+    for (PidLaw& law : laws_) law.Reset();
+    for (double& u : out.gauge_pa()) u = pressure_min_;
+    setpoints_.Write(out);
+    return StepResult::kOk;
+  }
   for (std::size_t dof = 0; dof < kDofCount; ++dof) {
     const char* name = kDofs[dof].name.data();
     double& u = out.gauge_pa()[dof];

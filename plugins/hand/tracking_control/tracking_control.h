@@ -4,7 +4,8 @@
 // channel per DOF of the layout: u = clamp(p_ff(th_ref) + PID(th_ref - th_hat), p_min, p_max),
 // the PID std/Pid's law (std/pid/pid_law.h) with its anti-windup, p_ff the DOF's fitted
 // angle-pressure table (feedforward_curve.h). The upper thumb phalanx, which carries no sensor,
-// runs on feedforward alone. README.md gives the equations and every choice.
+// runs on feedforward alone. While `safe` is true (an interlock's tripped flag) every channel
+// is vented at p_min and its law reset. README.md gives the equations and every choice.
 //
 // Example (graph; configs/hand/tracking_controller.xml is the fitted one):
 //   <component name="controller" type="hand/TrackingControl" rate="100">
@@ -67,6 +68,7 @@ class TrackingControl final : public Component {
   Input<msg::HandJointAngles>& reference_;
   std::array<Input<msg::Scalar>*, kDofCount> dof_references_{};
   Input<msg::HandJointAngles>& estimate_;
+  Input<msg::Flag>& safe_;
   Output<msg::ChamberPressures>& setpoints_;
 
   std::array<Channel, kDofCount> channels_;

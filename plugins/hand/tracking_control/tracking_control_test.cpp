@@ -165,6 +165,41 @@ TEST_F(TrackingControlTest, ANonFiniteEstimateFaultsNamingTheDof) {
   EXPECT_EQ(harness_.Step(0), StepResult::kError);
 }
 
+msg::Flag Safe(bool value) {
+  msg::Flag flag;
+  flag.value(value);
+  return flag;
+}
+
+TEST_F(TrackingControlTest, SafeVentsEveryChannelWhileTrueAndRestartsAfresh) {
+  Start({{"pressure_min", "1000"}});
+  harness_.Feed("reference", Angles(0.9));
+  for (int k = 0; k < 100; ++k) {
+    harness_.Feed("estimate", Angles(0.4));  // 0.5 rad short: the integral grows
+    StepAt(k);
+  }
+  harness_.Feed("safe", Safe(true));
+  for (int k = 100; k < 110; ++k) {
+    harness_.Feed("estimate", Angles(0.4));
+    const msg::ChamberPressures& out = StepAt(k);
+    for (double u : out.gauge_pa()) EXPECT_DOUBLE_EQ(u, 1000.0) << "step " << k;
+  }
+  // Cleared: each channel's law as a new one, its integral empty (the table gives 5e4 at 0.9).
+  harness_.Feed("safe", Safe(false));
+  harness_.Feed("estimate", Angles(0.4));
+  PidLaw law({.limits = {.min = 1000.0, .max = 2e5}, .derivative_filter_time_constant = 0.01});
+  EXPECT_DOUBLE_EQ(StepAt(110).gauge_pa()[kMiddleUpper],
+                   law.Step(0.9, 0.4, 0.01, {.kp = 1e4, .ki = 1e5, .kd = 1e3}, 5e4));
+}
+
+TEST_F(TrackingControlTest, WhileSafeANonFiniteEstimateIsNotRead) {
+  Start();
+  harness_.Feed("reference", Angles(0.5));
+  harness_.Feed("estimate", Angles(std::numeric_limits<double>::quiet_NaN()));
+  harness_.Feed("safe", Safe(true));
+  EXPECT_EQ(harness_.Step(0), StepResult::kOk);
+}
+
 TEST_F(TrackingControlTest, StepsAllocateNothing) {
   Start();
   harness_.Step(0);
@@ -173,6 +208,7 @@ TEST_F(TrackingControlTest, StepsAllocateNothing) {
         harness_.Feed("reference", Angles(0.5 + 0.3 * std::sin(0.01 * k)));
         harness_.Feed("reference_middle_upper", Sample(0.8));
         harness_.Feed("estimate", Angles(0.5));
+        harness_.Feed("safe", Safe(k % 100 < 10));
       });
   EXPECT_EQ(allocations, 0u);
 }
