@@ -1,18 +1,14 @@
-<!-- The hand's estimation on the simulated hand (simulated_hand.xml, placement palm_down): one
-     orientation/FingerMekf per finger (the thumb's on the palm, its base and its lower phalanx),
-     hand/JointAngles on their eleven estimates, and each sensor's error against the simulated
-     truth (orientation/OrientationError, rad). Besides simulated_hand.xml's 0.5 bar step on the
-     upper middle phalanx, seven chambers follow sines of 0.2 to 0.6 bar at 0.3 to 0.6 Hz, both
-     swivels among them, so that every kind of DOF moves. The index finger's filter gives the
-     palm's estimate; the other four run the same palm block on the same samples, and their palm
-     outputs are left unconnected (plugins/orientation/README.md, "FingerMekf").
-     The joint angles' mounting: the palm's board is turned 90 deg about the palm's z, and the
-     thumb's base 60 deg about it before its swivel (plugins/hand/simulated_hand/README.md,
-     "Geometry").
+<!-- The hand's estimation on the simulated hand in open loop: simulated_hand.xml (plant.xml,
+     placement palm_down, and its 0.5 bar step on the upper middle phalanx at 0.5 s), the
+     estimators of estimators.xml (five orientation/FingerMekf, hand/JointAngles), and each
+     sensor's error against the simulated truth (orientation/OrientationError, rad, on
+     hand/error/<sensor>). Seven chambers besides follow sines of 0.2 to 0.6 bar at 0.3 to
+     0.6 Hz, both swivels among them, so that every kind of DOF moves.
      Run: plexus run configs/hand/estimation.xml --sim --duration 20 --output-dir out/hand
-     Tested by estimation.test.xml. -->
+     Tested by estimation.test.xml and estimation_disturbance.test.xml. -->
 <graph name="hand_estimation">
   <include file="simulated_hand.xml"/>
+  <include file="estimators.xml"/>
   <component name="thumb_swivel_setpoint" type="std/SignalSource" rate="100">
     <param name="waveform" value="sine"/>
     <param name="offset" value="40000"/>
@@ -68,74 +64,6 @@
     <param name="frequency" value="0.55"/>
     <param name="phase" value="3.0"/>
     <output port="y" topic="hand/setpoint/little_upper"/>
-  </component>
-  <component name="thumb_mekf" type="orientation/FingerMekf">
-    <input port="imu_palm" topic="hand/imu/palm"/>
-    <input port="imu_lower" topic="hand/imu/thumb_base"/>
-    <input port="imu_upper" topic="hand/imu/thumb_lower"/>
-    <output port="estimate_lower" topic="hand/estimate/thumb_base"/>
-    <output port="estimate_upper" topic="hand/estimate/thumb_lower"/>
-    <output port="diagnostics_lower" topic="hand/diagnostics/thumb_base"/>
-    <output port="diagnostics_upper" topic="hand/diagnostics/thumb_lower"/>
-    <output port="checks" topic="hand/checks/thumb"/>
-  </component>
-  <component name="index_mekf" type="orientation/FingerMekf">
-    <input port="imu_palm" topic="hand/imu/palm"/>
-    <input port="imu_lower" topic="hand/imu/index_lower"/>
-    <input port="imu_upper" topic="hand/imu/index_upper"/>
-    <output port="estimate_palm" topic="hand/estimate/palm"/>
-    <output port="diagnostics_palm" topic="hand/diagnostics/palm"/>
-    <output port="estimate_lower" topic="hand/estimate/index_lower"/>
-    <output port="estimate_upper" topic="hand/estimate/index_upper"/>
-    <output port="diagnostics_lower" topic="hand/diagnostics/index_lower"/>
-    <output port="diagnostics_upper" topic="hand/diagnostics/index_upper"/>
-    <output port="checks" topic="hand/checks/index"/>
-  </component>
-  <component name="middle_mekf" type="orientation/FingerMekf">
-    <input port="imu_palm" topic="hand/imu/palm"/>
-    <input port="imu_lower" topic="hand/imu/middle_lower"/>
-    <input port="imu_upper" topic="hand/imu/middle_upper"/>
-    <output port="estimate_lower" topic="hand/estimate/middle_lower"/>
-    <output port="estimate_upper" topic="hand/estimate/middle_upper"/>
-    <output port="diagnostics_lower" topic="hand/diagnostics/middle_lower"/>
-    <output port="diagnostics_upper" topic="hand/diagnostics/middle_upper"/>
-    <output port="checks" topic="hand/checks/middle"/>
-  </component>
-  <component name="ring_mekf" type="orientation/FingerMekf">
-    <input port="imu_palm" topic="hand/imu/palm"/>
-    <input port="imu_lower" topic="hand/imu/ring_lower"/>
-    <input port="imu_upper" topic="hand/imu/ring_upper"/>
-    <output port="estimate_lower" topic="hand/estimate/ring_lower"/>
-    <output port="estimate_upper" topic="hand/estimate/ring_upper"/>
-    <output port="diagnostics_lower" topic="hand/diagnostics/ring_lower"/>
-    <output port="diagnostics_upper" topic="hand/diagnostics/ring_upper"/>
-    <output port="checks" topic="hand/checks/ring"/>
-  </component>
-  <component name="little_mekf" type="orientation/FingerMekf">
-    <input port="imu_palm" topic="hand/imu/palm"/>
-    <input port="imu_lower" topic="hand/imu/little_lower"/>
-    <input port="imu_upper" topic="hand/imu/little_upper"/>
-    <output port="estimate_lower" topic="hand/estimate/little_lower"/>
-    <output port="estimate_upper" topic="hand/estimate/little_upper"/>
-    <output port="diagnostics_lower" topic="hand/diagnostics/little_lower"/>
-    <output port="diagnostics_upper" topic="hand/diagnostics/little_upper"/>
-    <output port="checks" topic="hand/checks/little"/>
-  </component>
-  <component name="joint_angles" type="hand/JointAngles">
-    <param name="mounting_palm" value="[0.7071067811865476, 0, 0, -0.7071067811865476]"/>
-    <param name="zero_angles_rad" value="[1.0471975511965976, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 0]"/>
-    <input port="estimate_palm" topic="hand/estimate/palm"/>
-    <input port="estimate_thumb_base" topic="hand/estimate/thumb_base"/>
-    <input port="estimate_thumb_lower" topic="hand/estimate/thumb_lower"/>
-    <input port="estimate_index_lower" topic="hand/estimate/index_lower"/>
-    <input port="estimate_index_upper" topic="hand/estimate/index_upper"/>
-    <input port="estimate_middle_lower" topic="hand/estimate/middle_lower"/>
-    <input port="estimate_middle_upper" topic="hand/estimate/middle_upper"/>
-    <input port="estimate_ring_lower" topic="hand/estimate/ring_lower"/>
-    <input port="estimate_ring_upper" topic="hand/estimate/ring_upper"/>
-    <input port="estimate_little_lower" topic="hand/estimate/little_lower"/>
-    <input port="estimate_little_upper" topic="hand/estimate/little_upper"/>
-    <output port="joint_angles" topic="hand/joint_angles"/>
   </component>
   <component name="palm_error" type="orientation/OrientationError">
     <input port="estimate" topic="hand/estimate/palm"/>

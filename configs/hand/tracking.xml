@@ -1,11 +1,14 @@
-<!-- The hand's tracking control in lockstep (plugins/hand/tracking_control/README.md): the
-     simulated hand (placement palm_down, 1 kHz) behind hand/TrackingControl (100 Hz), whose
-     fitted feedforward is the include tracking_controller.xml (plexus_hand_fit writes it). The
-     reference: a 20 deg step of the lower ring phalanx (the paper's r_1, Figs. 5-6) from 0.45 rad
-     at 1 s; the other DOF have none and stay vented. The tests (tracking_*.test.xml) replace it.
-     The estimate is the simulated hand's true joint angles on hand/joint_angles for now; to close
-     the loop through the estimators, bind the hand's joint_angles to hand/true_joint_angles and
-     let hand/JointAngles write hand/joint_angles (one remap).
+<!-- The hand's tracking control on the TRUE joint angles, in lockstep
+     (plugins/hand/tracking_control/README.md): hand/TrackingControl (100 Hz, its fitted
+     feedforward the include tracking_controller.xml, which plexus_hand_fit writes) behind the
+     simulated hand (placement palm_down, 1 kHz), the estimators left out, so that the
+     tracking_*.test.xml files measure the controller alone. The reference: a 20 deg step of the
+     lower ring phalanx (the paper's r_1, Figs. 5-6) from 0.45 rad at 1 s; the other DOF have
+     none and stay vented. The tests replace it.
+     The hand is its own component here, not plant.xml: the controller reads hand/joint_angles,
+     which plant.xml leaves to the estimators (its truth goes to hand/true_joint_angles), and a
+     graph file binds a port only where the component is defined. closed_loop.xml is the same
+     loop through the estimators.
      Run: plexus run configs/hand/tracking.xml --sim --duration 6 --no-dds --output-dir out/t -->
 <graph name="hand_tracking">
   <include file="tracking_controller.xml"/>

@@ -55,6 +55,7 @@
            value="0, 5000, 10000, 15000, 20000, 25000, 30000, 35000, 40000, 45000, 50000, 55000, 60000, 65000, 70000, 75000, 80000, 85000, 90000, 95000, 100000, 105000, 110000, 115000, 120000, 125000, 130000, 140000, 150000, 160000, 170000, 180000, 190000, 200000"/>
     <input port="reference" topic="hand/reference"/>
     <input port="estimate" topic="hand/joint_angles"/>
+    <input port="safe" topic="hand/safe"/>
     <input port="reference_thumb_swivel" topic="hand/reference/thumb_swivel"/>
     <input port="reference_thumb_lower" topic="hand/reference/thumb_lower"/>
     <input port="reference_thumb_upper" topic="hand/reference/thumb_upper"/>

@@ -177,7 +177,8 @@ std::string ControllerInclude(const std::array<hand::FeedforwardTable, kDofCount
   }
   text +=
       "    <input port=\"reference\" topic=\"hand/reference\"/>\n"
-      "    <input port=\"estimate\" topic=\"hand/joint_angles\"/>\n";
+      "    <input port=\"estimate\" topic=\"hand/joint_angles\"/>\n"
+      "    <input port=\"safe\" topic=\"hand/safe\"/>\n";
   for (std::size_t dof = 0; dof < kDofCount; ++dof) {
     const std::string name(kDofs[dof].name);
     text += "    <input port=\"reference_" + name + "\" topic=\"hand/reference/" + name + "\"/>\n";
