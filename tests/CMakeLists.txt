@@ -110,6 +110,14 @@ plexus_stack_must_fail(configs/hand/tracking_blocked.test.xml no_anti_windup
   --set controller.anti_windup=none)
 plexus_stack_must_fail(configs/hand/tracking_blocked_windup.test.xml with_anti_windup
   --set controller.anti_windup=clamping)
+plexus_stack_must_fail(configs/hand/closed_loop_hold.test.xml no_zero_angles
+  --set joint_angles.zero_angles_rad=${hand_zeros})
+plexus_stack_must_fail(configs/hand/closed_loop_step_sine.test.xml half_hertz
+  --set index_lower_reference.frequency=0.5 --set middle_upper_reference.frequency=0.5)
+plexus_stack_must_fail(configs/hand/closed_loop_silent_hub.test.xml slow_interlock
+  --set interlock.timeout=0.5)
+plexus_stack_must_fail(configs/hand/closed_loop_silent_phalanx.test.xml slow_interlock
+  --set interlock.timeout=0.5)
 set(canopen_pp configs/canopen/profile_position.test.xml)
 plexus_stack_must_fail(${canopen_pp} slower_profile --set drive1.profile_velocity=18)
 plexus_stack_must_fail(${canopen_pp} half_acceleration --set drive1.profile_acceleration=20)

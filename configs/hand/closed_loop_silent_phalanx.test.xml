@@ -12,6 +12,7 @@
      (0.02 s), then first-order with tau_p = 0.03 s to 2 kPa (2 % of a bar; the pressure sensor's
      noise is 200 Pa): 0.03 ln(1.2e5 / 2e3) = 0.123 s. So every chamber is below 2 kPa within
      0.11 + 0.001 + 0.02 + 0.123 = 0.254 s of the silence, from any pressure: asserted 0.26 s.
+     Measured: tripped at 5.10 s, every chamber below 2 kPa by 0.195 s at most.
      Latched: still vented 2.9 s later. tests/CMakeLists.txt runs it with the interlock's timeout
      at 0.5 s, and it must fail. -->
 <test name="hand_closed_loop_silent_phalanx" graph="closed_loop.xml" duration="8">

@@ -8,8 +8,8 @@
      truth) 1.5 deg on average: the paper's mean MAE is 3.1 to 3.5 deg on its BNO055s, and the
      simulated IMUs are cleaner (white noise, a constant 0.002 rad/s gyroscope bias, an
      undisturbed field). Measured (seed 0): joint angles at most 0.0357 rad (2.0 deg,
-     middle_upper) and 0.0010 to 0.0145 rad on average; orientation MAE 0.0038 (middle_upper)
-     to 0.0160 rad (thumb_base), 0.22 to 0.92 deg.
+     middle_upper) and 0.0034 to 0.0145 rad on average; orientation MAE 0.0038 (middle_upper)
+     to 0.0152 rad (middle_lower), 0.22 to 0.87 deg.
      Seen to fail: with joint_angles.zero_angles_rad all 0 the thumb's swivel is 60 deg off. -->
 <test name="hand_estimation" graph="estimation.xml" duration="20">
   <!-- thumb_swivel -->

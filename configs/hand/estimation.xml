@@ -8,7 +8,6 @@
      Tested by estimation.test.xml and estimation_disturbance.test.xml. -->
 <graph name="hand_estimation">
   <include file="simulated_hand.xml"/>
-  <include file="estimators.xml"/>
   <component name="thumb_swivel_setpoint" type="std/SignalSource" rate="100">
     <param name="waveform" value="sine"/>
     <param name="offset" value="40000"/>
@@ -65,6 +64,7 @@
     <param name="phase" value="3.0"/>
     <output port="y" topic="hand/setpoint/little_upper"/>
   </component>
+  <include file="estimators.xml"/>
   <component name="palm_error" type="orientation/OrientationError">
     <input port="estimate" topic="hand/estimate/palm"/>
     <input port="reference" topic="hand/truth/palm"/>

@@ -6,11 +6,11 @@
      Run: plexus run configs/hand/simulated_hand.xml --sim --duration 5 --output-dir out/hand
      Tested by simulated_hand.test.xml. -->
 <graph name="hand_simulated_hand">
-  <include file="plant.xml"/>
   <component name="middle_upper_setpoint" type="std/SignalSource" rate="1000">
     <param name="waveform" value="step"/>
     <param name="amplitude" value="50000"/>
     <param name="start_time" value="0.5"/>
     <output port="y" topic="hand/setpoint/middle_upper"/>
   </component>
+  <include file="plant.xml"/>
 </graph>
