@@ -139,3 +139,14 @@ foreach(graph hardware plant_udp closed_loop_udp)
            COMMAND plexus_cli check "${CMAKE_SOURCE_DIR}/configs/neck/${graph}.xml")
   set_tests_properties("check/configs/neck/${graph}.xml" PROPERTIES TIMEOUT 60)
 endforeach()
+# The hand's: the hardware graph (the hub's serial port, the valve terminal's address), the
+# replay graph and the run it replays; and the replay itself, over DDS domain 196.
+foreach(graph hardware replay recording)
+  add_test(NAME "check/configs/hand/${graph}.xml"
+           COMMAND plexus_cli check "${CMAKE_SOURCE_DIR}/configs/hand/${graph}.xml")
+  set_tests_properties("check/configs/hand/${graph}.xml" PROPERTIES TIMEOUT 60)
+endforeach()
+add_test(NAME "replay/configs/hand/replay.xml"
+         COMMAND sh "${CMAKE_SOURCE_DIR}/configs/hand/replay_test.sh" $<TARGET_FILE:plexus_cli>
+                 "${CMAKE_SOURCE_DIR}/configs/hand" "${CMAKE_CURRENT_BINARY_DIR}/hand_replay" 196)
+set_tests_properties("replay/configs/hand/replay.xml" PROPERTIES TIMEOUT 120)
