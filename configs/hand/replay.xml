@@ -8,8 +8,11 @@
      The IMU topics keep 256 samples each, reliable (2.5 s at 100 Hz), so that samples that come
      before the executor runs or faster than the estimators step wait for them instead of
      replacing each other; the joint angles 16, for the recorder's sake.
-     Run (two shells, one domain):
+     Run (two shells, one domain), and play once the graph runs (its first plexus/diagnostics
+     sample; samples queued before it come to the filters in one burst, more than the four per
+     sensor their stamp pairing keeps):
        plexus run configs/hand/replay.xml --domain 7 --duration 10 --output-dir out/replay
+       plexus topic echo plexus/diagnostics --once --domain 7 > /dev/null
        plexus play hand.mcap --topics 'hand/imu/*' --wait-readers 1 --domain 7
      Tested by replay_test.sh (ctest replay/configs/hand/replay.xml). -->
 <graph name="hand_replay">
