@@ -210,6 +210,9 @@ TEST(SimulatedHand, StepsAllocateNothing) {
   ASSERT_TRUE(hand.Set("disturbance_start", "0.2").ok());
   ASSERT_TRUE(hand.Set("external_torque_dof", "ring_upper").ok());
   ASSERT_TRUE(hand.Set("external_torque_start", "0.3").ok());
+  ASSERT_TRUE(hand.Set("silent_sensor", "all").ok());
+  ASSERT_TRUE(hand.Set("silent_start", "0.4").ok());
+  ASSERT_TRUE(hand.Set("silent_duration", "0.2").ok());
   ASSERT_TRUE(hand.Start({.simulated = true}).ok());
   hand.Step(0);
   const std::uint64_t allocations = std_blocks::test::AllocationsInSteps(
