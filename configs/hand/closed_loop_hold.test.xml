@@ -4,16 +4,18 @@
      finger up from 0 Pa, and the integral takes out the rest of the fitted curve's residue
      within about a second, as in tracking_small_steps.test.xml) within 0.5 deg (0.0087 rad) of
      it, that file's steady-state bound (measured 0.0026 to 0.0047 rad); the thumb's swivel
-     within 1 deg (0.0175): its estimate, through the thumb's base, the noisiest of the eleven
-     (orientation MAE 0.016 rad in estimation.test.xml), moves faster than the loop follows
-     (measured 0.0145). The TRUE angle is then off by the
-     estimate's own error besides: at most 0.036 rad on a moving hand in estimation.test.xml,
-     less on a held one, so within 0.0175 + 0.036 = 0.054 rad, about the paper's 3 deg (0.0524
-     rad), which is asserted from 1 s (measured 0.0035 to 0.022 rad). The upper thumb phalanx, on
-     feedforward alone: half the hysteresis loop, f_h / k(p) = 5e-4 / (0.02 + 2e-7 * 1.8e4) =
-     0.021 rad, plus the change of gravity's torque from the sweep's pose (the lower thumb
-     phalanx vented, near 0.17 rad) to this one (0.6 rad): at most m g L/2 * 0.43 = 2.8e-3 * 0.43
-     = 1.2e-3 N m, 0.051 rad over k(p): bound 0.072 rad (measured 0.050).
+     within 1 deg (0.0175): its estimate, through the thumb's base, is among the noisiest
+     (orientation MAE 0.015 rad, its swivel 0.013 rad on average, in estimation.test.xml) and
+     moves faster than the loop follows (measured 0.0145).
+     The TRUE angle is then off by the estimate's own error besides: at most 0.036 rad on a
+     moving hand in estimation.test.xml, so by the sum within 0.0175 + 0.036 = 0.054 rad;
+     asserted is the paper's 3 deg (0.0524 rad), from 1 s (measured 0.0035 to 0.022 rad: a held
+     phalanx is estimated better than a moving one).
+     The upper thumb phalanx, on feedforward alone: half the hysteresis loop, f_h / k(p) =
+     5e-4 / (0.02 + 2e-7 * 1.8e4) = 0.021 rad, plus the change of gravity's torque from the
+     sweep's pose (the lower thumb phalanx vented, near 0.17 rad) to this one (0.6 rad): at most
+     m g L/2 * 0.43 = 2.8e-3 * 0.43 = 1.2e-3 N m, 0.051 rad over k(p): bound 0.072 rad
+     (measured 0.050).
      tests/CMakeLists.txt runs it with hand/JointAngles' zero angles all 0 (the thumb's swivel
      then reads 60 deg off) and it must fail. -->
 <test name="hand_closed_loop_hold" graph="closed_loop.xml" duration="6">
