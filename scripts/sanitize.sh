@@ -67,7 +67,8 @@ tsan_flags="-fsanitize=thread"
 # that a reliable 100 Hz stream between wall-clock processes arrives without a gap, which TSan's
 # slowdown breaks on a loaded machine, and Cyclone's side of it is not instrumented anyway; the
 # Plexus side is the one the CLI tests run (docs/testing.md, "Sanitizers").
-tsan_test_dirs=(tests/core/runtime tests/core/can tests/cli tests/testrun)
+tsan_test_dirs=(tests/core/runtime tests/core/can tests/cli tests/testrun plugins/hand/bno055
+  plugins/hand/sensor_hub plugins/hand/valve_terminal)
 tsan_targets=(executor_test plugin_loader_test host_test step_record_test periodic_schedule_test
   parameter_service_test param_command_test dds_bridge_test
   # the CAN buses: the shared-memory ring is read and written by several threads and processes
@@ -78,8 +79,16 @@ tsan_targets=(executor_test plugin_loader_test host_test step_record_test period
   fault_test dds_peers_test sim_time_test can_command_test canopen_udp_test
   canopen_check_test neck_udp_test
   test_file_test assertions_test runner_test report_test test_command_test launch_test
+  # the hand's drivers against their simulated devices (a link thread each, on a pty or UDP), and
+  # the other tests of their folders, which ctest runs with them
+  plexus_hand_bno055_driver_test plexus_hand_bno055_uart_component_test
+  plexus_hand_bno055_uart_device_test plexus_hand_bno055_registers_test plexus_hand_bno055_uart_test
+  plexus_hand_bno055_model_test plexus_hand_simulated_bno055_test plexus_hand_sensor_hub_test
+  plexus_hand_hub_protocol_test plexus_hand_hub_clock_test plexus_hand_bno055_source_test
+  plexus_hand_hub_firmware_test plexus_hand_valve_terminal_test plexus_hand_valve_protocol_test
+  plexus_hand_pressure_sensor_test plexus_hand_terminal_model_test plexus_hand_host_session_test
   # plugin_readmes_match_plexus_plugins describes these plugins' types too
-  plexus_pneunet plexus_orientation plexus_canopen_plugin plexus_ipos_sim plexus_neck)
+  plexus_pneunet plexus_orientation plexus_canopen_plugin plexus_ipos_sim plexus_neck plexus_hand)
 
 status=0
 for m in asan tsan; do

@@ -141,8 +141,13 @@ void SimulatedHub::Run() {
   while (true) {
     const int input = transport_ == Transport::kSerial ? pty_->master_fd() : udp_fd_;
     pollfd fds[2] = {{stop_fd_, POLLIN, 0}, {input, POLLIN, 0}};
-    const auto wait = std::chrono::duration_cast<std::chrono::milliseconds>(
-        std::min(next_cycle_, next_status_) - Clock::now());
+    Clock::time_point next_due;
+    {
+      std::lock_guard lock(mutex_);  // Reset() on the test's thread moves both
+      next_due = std::min(next_cycle_, next_status_);
+    }
+    const auto wait =
+        std::chrono::duration_cast<std::chrono::milliseconds>(next_due - Clock::now());
     poll(fds, 2, static_cast<int>(std::clamp<std::int64_t>(wait.count(), 0, 10)));
     if ((fds[0].revents & POLLIN) != 0) return;
     std::lock_guard lock(mutex_);
