@@ -26,5 +26,6 @@ add_subdirectory(valve_terminal)
 plexus_add_plugin(plexus_hand
   SOURCES plugin.cpp
   LIBRARIES plexus_hand_bno055 plexus_hand_joint_angles plexus_hand_sensor_hub
-    plexus_hand_simulated_hand plexus_hand_tracking_control plexus_hand_valve_terminal
+    plexus_hand_simulated_bno055 plexus_hand_simulated_hand plexus_hand_tracking_control
+    plexus_hand_valve_terminal
   INSTALL)
