@@ -110,6 +110,14 @@ plexus_stack_must_fail(configs/hand/tracking_blocked.test.xml no_anti_windup
   --set controller.anti_windup=none)
 plexus_stack_must_fail(configs/hand/tracking_blocked_windup.test.xml with_anti_windup
   --set controller.anti_windup=clamping)
+plexus_stack_must_fail(configs/hand/closed_loop_hold.test.xml no_zero_angles
+  --set joint_angles.zero_angles_rad=${hand_zeros})
+plexus_stack_must_fail(configs/hand/closed_loop_step_sine.test.xml half_hertz
+  --set index_lower_reference.frequency=0.5 --set middle_upper_reference.frequency=0.5)
+plexus_stack_must_fail(configs/hand/closed_loop_silent_hub.test.xml slow_interlock
+  --set interlock.timeout=0.5)
+plexus_stack_must_fail(configs/hand/closed_loop_silent_phalanx.test.xml slow_interlock
+  --set interlock.timeout=0.5)
 set(hand_bno configs/hand/simulated_bno.test.xml)
 plexus_stack_must_fail(${hand_bno} palm_uncalibrated --set bno_palm.calibration=none)
 plexus_stack_must_fail(${hand_bno} thumb_started_during_release
@@ -136,3 +144,14 @@ foreach(graph hardware plant_udp closed_loop_udp)
            COMMAND plexus_cli check "${CMAKE_SOURCE_DIR}/configs/neck/${graph}.xml")
   set_tests_properties("check/configs/neck/${graph}.xml" PROPERTIES TIMEOUT 60)
 endforeach()
+# The hand's: the hardware graph (the hub's serial port, the valve terminal's address), the
+# replay graph and the run it replays; and the replay itself, over DDS domain 196.
+foreach(graph hardware replay recording)
+  add_test(NAME "check/configs/hand/${graph}.xml"
+           COMMAND plexus_cli check "${CMAKE_SOURCE_DIR}/configs/hand/${graph}.xml")
+  set_tests_properties("check/configs/hand/${graph}.xml" PROPERTIES TIMEOUT 60)
+endforeach()
+add_test(NAME "replay/configs/hand/replay.xml"
+         COMMAND sh "${CMAKE_SOURCE_DIR}/configs/hand/replay_test.sh" $<TARGET_FILE:plexus_cli>
+                 "${CMAKE_SOURCE_DIR}/configs/hand" "${CMAKE_CURRENT_BINARY_DIR}/hand_replay" 196)
+set_tests_properties("replay/configs/hand/replay.xml" PROPERTIES TIMEOUT 120)
