@@ -19,18 +19,18 @@ plexus=$1 dir=$2 work=$3 domain=$4
 rm -rf "$work" && mkdir -p "$work"
 
 # 2.5 s of samples (4 s, the first 1.5 silent) at 100 Hz from eleven sensors: 2750, every one.
-"$plexus" record 'hand/imu/*' -o "$work/hand.mcap" --domain "$domain" --timeout 30 \
-  --expect 'messages==2750' &
+# The recorder stops 10 s after the first sample, 7.5 s after the last one is written: no
+# signal that could cut the last ones off; --expect fails the test if one is missing.
+"$plexus" record 'hand/imu/*' -o "$work/hand.mcap" --domain "$domain" --duration 10 \
+  --timeout 60 --expect 'messages==2750' &
 recorder=$!
 "$plexus" run "$dir/recording.xml" --sim --rate 1 --duration 4 --domain "$domain" \
   --output-dir "$work/original" --set hand.silent_sensor=all --set hand.silent_start=0 \
   --set hand.silent_duration=1.5 >"$work/original.log" 2>&1
-# A second for the last reliable samples to arrive; the recorder's --expect says if it was not.
-sleep 1
-kill -INT "$recorder"
 wait "$recorder"
 
-"$plexus" run "$dir/replay.xml" --domain "$domain" --duration 12 --output-dir "$work/replayed" \
+# 20 s on the wall clock: the play below (5 s at half speed) starts within a few seconds.
+"$plexus" run "$dir/replay.xml" --domain "$domain" --duration 20 --output-dir "$work/replayed" \
   >"$work/replayed.log" 2>&1 &
 replay=$!
 # Played only once the replay graph steps (its host's first diagnostics sample): samples queued
