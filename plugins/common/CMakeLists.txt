@@ -1,7 +1,8 @@
 # Code that more than one plugin's drivers use; no plugin of its own.
 #   plexus_common_serial: serial devices (serial/: SerialPort, the baud choices, SequenceTracker,
-#     LinkCounters, SerialLink, the link thread a board's driver runs, ReadingQueue, and
-#     PseudoTerminal, a PTY that plays a USB serial board for tests and simulators).
+#     LinkCounters, SerialLink, the link thread a board's driver runs, ReadingQueue,
+#     PseudoTerminal, a PTY that plays a USB serial board for tests and simulators, and board_sim,
+#     the flags, device link and serve loop of the simulated boards' programs).
 #   plexus_common_framing: byte-stream framing (framing/: COBS, CRC-32C), for every framed protocol.
 #   plexus_common_fake_arduino: the Arduino API on the host, for tests of the sketches
 #     (arduino/fake_arduino.h).
@@ -10,7 +11,7 @@
 cmake_path(GET CMAKE_CURRENT_SOURCE_DIR PARENT_PATH PLEXUS_PLUGINS_INCLUDE_DIR)
 
 add_library(plexus_common_serial STATIC
-  serial/serial_port.cpp serial/serial_link.cpp serial/pseudo_terminal.cpp)
+  serial/serial_port.cpp serial/serial_link.cpp serial/pseudo_terminal.cpp serial/board_sim.cpp)
 target_include_directories(plexus_common_serial PUBLIC "${PLEXUS_PLUGINS_INCLUDE_DIR}")
 target_link_libraries(plexus_common_serial PUBLIC plexus Threads::Threads)
 add_dependencies(plexus_common_serial plexus_msgs)
@@ -39,6 +40,8 @@ if(PLEXUS_BUILD_TESTS)
     SOURCES serial/reading_queue_test.cpp LIBRARIES plexus_common_serial)
   plexus_component_test(plexus_common_sequence_tracker_test
     SOURCES serial/sequence_tracker_test.cpp LIBRARIES plexus_common_serial)
+  plexus_component_test(plexus_common_board_sim_test
+    SOURCES serial/board_sim_test.cpp LIBRARIES plexus_common_serial)
   plexus_component_test(plexus_common_cobs_test
     SOURCES framing/cobs_test.cpp LIBRARIES plexus_common_framing)
   plexus_component_test(plexus_common_crc32c_test
