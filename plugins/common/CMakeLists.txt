@@ -3,6 +3,8 @@
 #     LinkCounters, SerialLink, the link thread a board's driver runs, ReadingQueue,
 #     PseudoTerminal, a PTY that plays a USB serial board for tests and simulators, and board_sim,
 #     the flags, device link and serve loop of the simulated boards' programs).
+#   plexus_common_serial_testing: the fixture of a board driver's tests on the wall clock
+#     (serial/driver_test_fixture.h), for the tests only.
 #   plexus_common_framing: byte-stream framing (framing/: COBS, CRC-32C), for every framed protocol.
 #   plexus_common_fake_arduino: the Arduino API on the host, for tests of the sketches
 #     (arduino/fake_arduino.h).
@@ -18,6 +20,10 @@ add_dependencies(plexus_common_serial plexus_msgs)
 set_target_properties(plexus_common_serial PROPERTIES
   POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden)
+
+# The fixture of a board driver's tests (serial/driver_test_fixture.h), header-only.
+add_library(plexus_common_serial_testing INTERFACE)
+target_link_libraries(plexus_common_serial_testing INTERFACE plexus_common_serial plexus_testing)
 
 add_library(plexus_common_framing STATIC framing/cobs.cpp)
 target_include_directories(plexus_common_framing PUBLIC "${PLEXUS_PLUGINS_INCLUDE_DIR}")

@@ -38,7 +38,8 @@ if(PLEXUS_BUILD_TESTS)
   plexus_component_test(plexus_pneunet_rig_protocol_test
     SOURCES rig_driver/rig_protocol_test.cpp LIBRARIES plexus_pneunet_components)
   plexus_component_test(plexus_pneunet_rig_driver_test
-    SOURCES rig_driver/rig_driver_test.cpp LIBRARIES plexus_pneunet_simulated_board)
+    SOURCES rig_driver/rig_driver_test.cpp LIBRARIES plexus_pneunet_simulated_board
+    plexus_common_serial_testing)
   # The board with pneunet/Actuator's model behind it, as a program: for graphs run without the rig.
   # It drives the Actuator through the SDK's harness (the test helpers' allocation counter comes
   # along, counting and nothing else).

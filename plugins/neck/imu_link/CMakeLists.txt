@@ -20,7 +20,7 @@ if(PLEXUS_BUILD_TESTS)
   add_library(plexus_neck_simulated_imu STATIC simulated_imu.cpp)
   target_link_libraries(plexus_neck_simulated_imu PUBLIC plexus_neck_imu_link)
   plexus_component_test(plexus_neck_imu_link_test
-    SOURCES imu_link_test.cpp LIBRARIES plexus_neck_simulated_imu)
+    SOURCES imu_link_test.cpp LIBRARIES plexus_neck_simulated_imu plexus_common_serial_testing)
   add_executable(neck_imu_sim neck_imu_sim_main.cpp)
   target_link_libraries(neck_imu_sim PRIVATE plexus_neck_simulated_imu)
   set_target_properties(neck_imu_sim PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")

@@ -5,10 +5,10 @@
 
 #include <chrono>
 #include <filesystem>
-#include <functional>
 #include <memory>
 #include <thread>
 
+#include "common/serial/driver_test_fixture.h"
 #include "neck/imu_link/simulated_imu.h"
 #include "plexus/testing/allocation_counter.h"
 #include "plexus/testing/captured_log.h"
@@ -27,44 +27,14 @@ using plexus::testing::CapturedLog;
 using plexus::testing::ComponentHarness;
 using ::testing::Contains;
 using ::testing::HasSubstr;
-using Clock = std::chrono::steady_clock;
 
 // Generous: the board and the driver share two busy cores with other builds and tests.
 constexpr auto kTimeout = 10s;
 
-// The driver on the test's wall clock: each Step() is stamped with the time since the fixture
-// began, as the host's wall-clock executor would.
-class ImuLinkTest : public ::testing::Test {
+class ImuLinkTest : public serial::DriverTestFixture {
  protected:
-  void Start(const std::string& device,
-             std::initializer_list<std::pair<const char*, std::string>> parameters = {}) {
-    ASSERT_TRUE(harness_.Set("device", device).ok());
-    ASSERT_TRUE(harness_.Set("reconnect_interval", "0.05").ok());
-    for (const auto& [name, value] : parameters) {
-      ASSERT_TRUE(harness_.Set(name, value).ok()) << name;
-    }
-    const Status status = harness_.Start();
-    ASSERT_TRUE(status.ok()) << status.message();
-  }
-  StepResult Step() {
-    return harness_.Step(
-        std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - started_).count() + 1);
-  }
-  // Steps every 2 ms until `done` holds (true) or `timeout` passes (false).
-  bool StepUntil(const std::function<bool()>& done, std::chrono::milliseconds timeout = kTimeout) {
-    const Clock::time_point deadline = Clock::now() + timeout;
-    while (Clock::now() < deadline) {
-      EXPECT_EQ(Step(), StepResult::kOk);
-      if (done()) return true;
-      std::this_thread::sleep_for(2ms);
-    }
-    return false;
-  }
-  LinkHealth Health() { return harness_.Latest<LinkHealth>("health"); }
+  ImuLinkTest() : DriverTestFixture(std::make_unique<ImuLink>(), {.timeout = kTimeout}) {}
   std::uint64_t Samples() { return harness_.Written("imu"); }
-
-  const Clock::time_point started_ = Clock::now();
-  ComponentHarness harness_{std::make_unique<ImuLink>()};
 };
 
 TEST(ImuLinkTopology, DeclaresItsPortsAndParameters) {

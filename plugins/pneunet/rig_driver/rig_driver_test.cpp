@@ -6,10 +6,10 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
-#include <functional>
 #include <memory>
 #include <thread>
 
+#include "common/serial/driver_test_fixture.h"
 #include "plexus/testing/allocation_counter.h"
 #include "plexus/testing/captured_log.h"
 #include "plexus/testing/component_harness.h"
@@ -88,40 +88,13 @@ std::size_t CountLines(const std::vector<std::string>& log, const std::string& t
   });
 }
 
-// The driver on the test's wall clock: each Step() is stamped with the time since the fixture
-// began, as the host's wall-clock executor would.
-class RigDriverTest : public ::testing::Test {
+class RigDriverTest : public serial::DriverTestFixture {
  protected:
-  void Start(const std::string& device,
-             std::initializer_list<std::pair<const char*, std::string>> parameters = {}) {
-    ASSERT_TRUE(harness_.Set("device", device).ok());
-    ASSERT_TRUE(harness_.Set("stale_deadline", "0.1").ok());
-    ASSERT_TRUE(harness_.Set("reconnect_interval", "0.05").ok());
-    for (const auto& [name, value] : parameters) {
-      ASSERT_TRUE(harness_.Set(name, value).ok()) << name;
-    }
-    const Status status = harness_.Start();
-    ASSERT_TRUE(status.ok()) << status.message();
-  }
-  StepResult Step() {
-    return harness_.Step(
-        std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now() - started_).count() + 1);
-  }
-  // Steps every 2 ms until `done` holds (true) or `timeout` passes (false).
-  bool StepUntil(const std::function<bool()>& done, std::chrono::milliseconds timeout = kTimeout) {
-    const Clock::time_point deadline = Clock::now() + timeout;
-    while (Clock::now() < deadline) {
-      EXPECT_EQ(Step(), StepResult::kOk);
-      if (done()) return true;
-      std::this_thread::sleep_for(2ms);
-    }
-    return false;
-  }
-  LinkHealth Health() { return harness_.Latest<LinkHealth>("health"); }
+  RigDriverTest()
+      : DriverTestFixture(std::make_unique<RigDriver>(),
+                          {.defaults = {{"stale_deadline", "0.1"}, {"reconnect_interval", "0.05"}},
+                           .timeout = kTimeout}) {}
   bool Connected() { return Health().connected(); }
-
-  const Clock::time_point started_ = Clock::now();
-  ComponentHarness harness_{std::make_unique<RigDriver>()};
 };
 
 TEST(RigDriverTopology, DeclaresItsPortsAndParameters) {
