@@ -8,20 +8,17 @@
 #include <fstream>
 #include <sstream>
 
+#include "campaign_test_fixture.h"
+#include "support/files.h"
+
 namespace plexus::neck_campaign {
 namespace {
 
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-class NeckCampaignTest : public ::testing::Test {
+class NeckCampaignTest : public campaign::CampaignTestFixture {
  protected:
-  static void SetUpTestSuite() {
-    plugins_ = new internal::PluginCatalog(std::vector<std::string>{PLEXUS_BUILD_PLUGIN_DIR});
-    plugins_->LoadAll();
-  }
-  static void TearDownTestSuite() { delete plugins_; }
-
   static CampaignOptions SmallCampaign(const std::string& output) {
     CampaignOptions options;
     options.config_directory = PLEXUS_SOURCE_DIR "/configs/neck";
@@ -31,16 +28,7 @@ class NeckCampaignTest : public ::testing::Test {
     options.step_s = 12;
     return options;
   }
-
-  static inline internal::PluginCatalog* plugins_ = nullptr;
 };
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // The value of the last sample received at or before `at_s` in a std/CsvRecorder file, read
 // here rather than by the test runner.
@@ -105,9 +93,9 @@ TEST_F(NeckCampaignTest, RunsEveryExperimentOnTwoWorkersAndWritesItsOutputs) {
   EXPECT_FALSE(std::isnan(motor.settling_s));
 
   WriteOutputs(result, options);
-  const std::string csv = ReadFile(out / "results.csv");
+  const std::string csv = testing::ReadFile(out / "results.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 8);  // the header and 7 runs
-  const std::string table = ReadFile(out / "table.md");
+  const std::string table = testing::ReadFile(out / "table.md");
   EXPECT_THAT(table, HasSubstr("## Closed loop (section 7.3)"));
   EXPECT_THAT(table, HasSubstr("| 1000 |"));
   EXPECT_TRUE(fs::exists(out / "bode.csv"));

@@ -10,7 +10,9 @@
 #include <map>
 #include <sstream>
 
+#include "campaign_test_fixture.h"
 #include "statistics.h"
+#include "support/files.h"
 
 namespace plexus::pneunet_campaign {
 namespace {
@@ -57,14 +59,8 @@ TEST(MeasuredWindowTest, WholePeriodsAtLeastThreeAndTwentySeconds) {
   EXPECT_NEAR(MeasuredWindow(options, 0.33), 7 / 0.33, 1e-12);  // 6.6 periods in 20 s: 7
 }
 
-class CampaignTest : public ::testing::Test {
+class CampaignTest : public campaign::CampaignTestFixture {
  protected:
-  static void SetUpTestSuite() {
-    plugins_ = new internal::PluginCatalog(std::vector<std::string>{PLEXUS_BUILD_PLUGIN_DIR});
-    plugins_->LoadAll();
-  }
-  static void TearDownTestSuite() { delete plugins_; }
-
   static CampaignOptions SmallCampaign(const std::string& output) {
     CampaignOptions options;
     options.config_directory = PLEXUS_SOURCE_DIR "/configs/pneunet";
@@ -74,16 +70,7 @@ class CampaignTest : public ::testing::Test {
     options.response_frequencies_hz = {5};
     return options;
   }
-
-  static inline internal::PluginCatalog* plugins_ = nullptr;
 };
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 using CsvRow = std::map<std::string, std::string>;
 
@@ -221,7 +208,7 @@ TEST_F(CampaignTest, TunesRunsEveryTrialAndWritesItsOutputs) {
 
   WriteOutputs(result, options);
   const fs::path output = options.output_directory;
-  const std::string csv = ReadFile(output / "results.csv");
+  const std::string csv = testing::ReadFile(output / "results.csv");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 24);
   EXPECT_THAT(csv, HasSubstr("variant,tuning,frequency_hz,trial,seed,error_deg,measured_from_s,"
                              "measured_to_s,kp,ki,kd,response_directory\n"));
@@ -234,7 +221,7 @@ TEST_F(CampaignTest, TunesRunsEveryTrialAndWritesItsOutputs) {
   std::snprintf(median, sizeof median, "%.2f", (a + b) / 2);
   std::snprintf(quartiles, sizeof quartiles, " (%.2f, %.2f) |",
                 std::min(a, b) + std::abs(b - a) / 4, std::max(a, b) - std::abs(b - a) / 4);
-  const std::string table = ReadFile(output / "table.md");
+  const std::string table = testing::ReadFile(output / "table.md");
   const std::size_t row = table.find("\n| 0.5 | ");
   ASSERT_NE(row, std::string::npos);
   const std::size_t cell = row + 9;

@@ -6,8 +6,8 @@ target_include_directories(neck_campaign_lib PUBLIC "${CMAKE_CURRENT_SOURCE_DIR}
 # The runs load these plugins' components.
 add_dependencies(neck_campaign_lib plexus_std plexus_neck plexus_canopen_plugin plexus_orientation)
 
-add_executable(neck_campaign main.cpp "${CMAKE_SOURCE_DIR}/core/src/cli/arguments.cpp")
-target_link_libraries(neck_campaign PRIVATE neck_campaign_lib plexus_cli_headers)
+add_executable(neck_campaign main.cpp)
+target_link_libraries(neck_campaign PRIVATE neck_campaign_lib plexus_campaign_command_line)
 target_compile_definitions(neck_campaign PRIVATE
   PLEXUS_NECK_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs/neck")
 set_target_properties(neck_campaign PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")

@@ -1,33 +1,16 @@
 // neck_campaign: the soft-neck paper's experiments in simulation (README.md).
 #include <cstdio>
-#include <exception>
 #include <iostream>
-#include <optional>
-#include <sstream>
+#include <stdexcept>
 
 #include "campaign.h"
-#include "cli/arguments.h"
-#include "log_service.h"
+#include "command_line.h"
 
 namespace {
 
-using plexus::cli::kExitBadArguments;
-using plexus::cli::kExitFailed;
 using plexus::cli::kExitOk;
 using plexus::cli::OptionSpec;
 namespace neck = plexus::neck_campaign;
-
-std::optional<std::vector<double>> ParseNumbers(const std::string& text) {
-  std::vector<double> values;
-  std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) {
-    const auto value = plexus::cli::ParseDouble(item);
-    if (!value) return std::nullopt;
-    values.push_back(*value);
-  }
-  return values;
-}
 
 void ReportProgress(const std::string& stage, std::size_t done, std::size_t total) {
   plexus::campaign::PrintProgress("neck_campaign", stage, done, total);
@@ -44,78 +27,35 @@ int Run(int argc, char** argv) {
       {"output-dir", "DIR",
        "where results.csv, table.md, bode.csv, model_steps.csv and runs/ go "
        "(default out/neck_campaign)"}};
-  const auto parsed =
-      plexus::cli::ParseArguments(std::vector<std::string>(argv + 1, argv + argc), options);
-  const auto bad = [](const std::string& why) {
-    std::cerr << "neck_campaign: " << why << "\n";
-    return kExitBadArguments;
-  };
-  if (!parsed.ok()) return bad(parsed.message());
-  if (parsed->help) {
-    std::cout << plexus::cli::FormatHelp(
-        "neck_campaign [options]",
-        "Reproduces the soft-neck paper's experiments in simulation: the motor loops' designs "
-        "and step,\nsection 6's open loop and Fig. 14's identification per payload, section "
-        "7.3's closed-loop steps\nper payload and orientation; writes results.csv, table.md, "
-        "bode.csv, model_steps.csv and the\nrecordings under runs/.",
-        options);
-    return kExitOk;
-  }
-  if (!parsed->positionals.empty()) return bad("takes no positional arguments");
+  plexus::campaign::CommandLine line(
+      "neck_campaign", argc, argv, options, "neck_campaign [options]",
+      "Reproduces the soft-neck paper's experiments in simulation: the motor loops' designs "
+      "and step,\nsection 6's open loop and Fig. 14's identification per payload, section "
+      "7.3's closed-loop steps\nper payload and orientation; writes results.csv, table.md, "
+      "bode.csv, model_steps.csv and the\nrecordings under runs/.");
+  if (const std::optional<int> done = line.Finished()) return *done;
   neck::CampaignOptions settings;
-  settings.config_directory = parsed->Value("config-dir").value_or(PLEXUS_NECK_CONFIG_DIR);
-  settings.output_directory = parsed->Value("output-dir").value_or("out/neck_campaign");
-  const auto real = [&](const char* name, double& into) {
-    if (const auto text = parsed->Value(name)) {
-      const auto value = plexus::cli::ParseDouble(*text);
-      if (!value) return false;
-      into = *value;
-    }
-    return true;
-  };
-  const auto list = [&](const char* name, std::vector<double>& into) {
-    if (const auto text = parsed->Value(name)) {
-      const auto values = ParseNumbers(*text);
-      if (!values) return false;
-      into = *values;
-    }
-    return true;
-  };
-  const auto jobs = [&] {
-    if (const auto text = parsed->Value("jobs")) {
-      const auto value = plexus::cli::ParseInteger(*text);
-      if (!value || *value < 1 || *value > 64) return false;
-      settings.jobs = static_cast<int>(*value);
-    }
-    return true;
-  };
-  for (const auto& [name, ok] :
-       {std::pair{"payloads", list("payloads", settings.payloads_g)},
-        std::pair{"orientations", list("orientations", settings.orientations_deg)},
-        std::pair{"step-duration", real("step-duration", settings.step_s)},
-        std::pair{"settling-band", real("settling-band", settings.settling_band)},
-        std::pair{"jobs", jobs()}}) {
-    if (!ok) return bad(std::string("--") + name + " " + *parsed->Value(name) + " is not valid");
-  }
+  settings.config_directory = line.Value("config-dir").value_or(PLEXUS_NECK_CONFIG_DIR);
+  settings.output_directory = line.Value("output-dir").value_or("out/neck_campaign");
+  line.Numbers("payloads", settings.payloads_g);
+  line.Numbers("orientations", settings.orientations_deg);
+  line.Real("step-duration", settings.step_s);
+  line.Real("settling-band", settings.settling_band);
+  line.Integer("jobs", settings.jobs, 1, 64);
+  if (const std::optional<int> bad = line.Invalid()) return *bad;
 
-  plexus::internal::PluginCatalog catalog;
-  catalog.LoadAll();
-  // The progress lines are the output; component logs only when something went wrong.
-  plexus::internal::LogService::SetMinimumLevel(plexus::LogLevel::kWarn);
-  plexus::internal::LogService::Start();
   neck::CampaignResult result;
-  try {
-    result = neck::RunCampaign(catalog, settings, ReportProgress);
-    neck::WriteOutputs(result, settings);
-  } catch (const std::invalid_argument& e) {
-    plexus::internal::LogService::Stop();
-    return bad(e.what());
-  } catch (const std::exception& e) {
-    plexus::internal::LogService::Stop();
-    std::cerr << "neck_campaign: " << e.what() << "\n";
-    return kExitFailed;
-  }
-  plexus::internal::LogService::Stop();
+  const int code = plexus::campaign::RunWithPlugins(
+      "neck_campaign", [&](const plexus::internal::PluginCatalog& catalog) {
+        try {
+          result = neck::RunCampaign(catalog, settings, ReportProgress);
+          neck::WriteOutputs(result, settings);
+        } catch (const std::invalid_argument& e) {
+          return line.Bad(e.what());  // the settings, refused by the campaign
+        }
+        return kExitOk;
+      });
+  if (code != kExitOk) return code;
   double simulated_s = 0.0;
   for (const neck::Run& run : result.runs) simulated_s += run.duration_s;
   std::fprintf(stderr,

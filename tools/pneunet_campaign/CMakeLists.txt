@@ -7,8 +7,8 @@ target_include_directories(pneunet_campaign_lib PUBLIC "${CMAKE_CURRENT_SOURCE_D
 # The trials load these plugins' components.
 add_dependencies(pneunet_campaign_lib plexus_std plexus_pneunet)
 
-add_executable(pneunet_campaign main.cpp "${CMAKE_SOURCE_DIR}/core/src/cli/arguments.cpp")
-target_link_libraries(pneunet_campaign PRIVATE pneunet_campaign_lib plexus_cli_headers)
+add_executable(pneunet_campaign main.cpp)
+target_link_libraries(pneunet_campaign PRIVATE pneunet_campaign_lib plexus_campaign_command_line)
 target_compile_definitions(pneunet_campaign PRIVATE
   PLEXUS_PNEUNET_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs/pneunet")
 set_target_properties(pneunet_campaign PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${CMAKE_BINARY_DIR}/bin")
