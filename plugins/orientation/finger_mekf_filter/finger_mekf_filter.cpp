@@ -4,6 +4,7 @@
 
 #include "orientation/estimator_component/message_conversion.h"
 #include "orientation/mekf_filter/mekf_filter.h"
+#include "orientation/mekf_filter/mekf_parameters.h"
 
 namespace plexus::orientation {
 
@@ -14,85 +15,24 @@ constexpr std::array<const char*, kSegmentCount> kSegmentNames = {"palm", "lower
 }  // namespace
 
 FingerMekfComponent::FingerMekfComponent()
-    : gyr_noise_rad_s_(DeclareRealArray(
-          "gyr_noise_rad_s",
-          {.default_value = std::vector<double>{0.05, 0.05, 0.05},
-           .min = 0.0,
-           .min_size = 3,
-           .max_size = 3,
-           .unit = "rad/s",
-           .doc = "standard deviation of the angular rate about the sensor's x, y, z axes, noise "
-                  "and the unestimated bias together (every segment)"})),
-      acc_noise_m_s2_(DeclareReal(
-          "acc_noise_m_s2", {.default_value = 0.5,
-                             .min = 1e-6,
-                             .unit = "m/s^2",
-                             .doc = "standard deviation of the specific force per axis, linear "
-                                    "acceleration included"})),
-      mag_noise_(DeclareReal("mag_noise", {.default_value = 0.05,
-                                           .min = 1e-6,
-                                           .doc = "standard deviation of the normalised field "
-                                                  "per axis"})),
-      use_magnetometer_(DeclareBool(
-          "use_magnetometer", {.default_value = true,
-                               .doc = "9D: the magnetometer sets and corrects the heading; 6D "
-                                      "(false): heading 0 at the start, then the gyroscope's"})),
-      magnetometer_heading_only_(DeclareBool(
-          "magnetometer_heading_only",
-          {.default_value = false,
-           .doc = "the field corrects the heading alone (false: the paper's update, all three "
-                  "angles)"})),
-      initialization_samples_(DeclareInteger(
-          "initialization_samples",
-          {.default_value = 1,
-           .min = 1,
-           .max = 100000,
-           .doc = "start from the mean of this many samples, which must be at rest"})),
-      min_calibration_(DeclareInteger(
-          "min_calibration",
-          {.default_value = 2,
-           .min = 0,
-           .max = 3,
-           .doc = "(1) least calibration status (0..3) a measurement may have; unknown (255) "
-                  "passes"})),
-      max_field_norm_deviation_(DeclareReal(
-          "max_field_norm_deviation",
-          {.default_value = 0.10,
-           .min = 0.0,
-           .allow_infinite = true,
-           .doc = "(2) largest relative deviation of the field's norm from its initial one; inf "
-                  "turns the check off"})),
-      max_field_dip_deviation_rad_(DeclareReal(
-          "max_field_dip_deviation_rad",
-          {.default_value = 10.0 * std::numbers::pi / 180.0,
-           .min = 0.0,
-           .allow_infinite = true,
-           .unit = "rad",
-           .doc = "(2) largest deviation of the field's dip from its initial one; inf turns the "
-                  "check off"})),
-      max_gyr_jump_rad_s_(DeclareReal(
-          "max_gyr_jump_rad_s",
-          {.default_value = 5.0,
-           .min = 0.0,
-           .allow_infinite = true,
-           .unit = "rad/s",
-           .doc = "(3) a larger change of the rate from one sample to the next is a spike; inf "
-                  "turns the check off"})),
-      max_rate_for_acc_rad_s_(DeclareReal(
-          "max_rate_for_acc_rad_s",
-          {.default_value = 1.0,
-           .min = 0.0,
-           .allow_infinite = true,
-           .unit = "rad/s",
-           .doc = "(4) above this rate the accelerometer is not used; inf turns the check off"})),
-      max_acc_norm_deviation_m_s2_(DeclareReal(
-          "max_acc_norm_deviation_m_s2",
-          {.default_value = 0.5,
-           .min = 0.0,
-           .allow_infinite = true,
-           .unit = "m/s^2",
-           .doc = "(4) largest deviation of the specific force's norm from 9.81; inf turns the "
-                  "check off"})),
+    : gyr_noise_rad_s_(DeclareRealArray("gyr_noise_rad_s", mekf_parameters::GyrNoise())),
+      acc_noise_m_s2_(DeclareReal("acc_noise_m_s2", mekf_parameters::AccNoise())),
+      mag_noise_(DeclareReal("mag_noise", mekf_parameters::MagNoise())),
+      use_magnetometer_(DeclareBool("use_magnetometer", mekf_parameters::UseMagnetometer())),
+      magnetometer_heading_only_(
+          DeclareBool("magnetometer_heading_only", mekf_parameters::MagnetometerHeadingOnly())),
+      initialization_samples_(
+          DeclareInteger("initialization_samples", mekf_parameters::InitializationSamples())),
+      min_calibration_(DeclareInteger("min_calibration", mekf_parameters::MinCalibration())),
+      max_field_norm_deviation_(
+          DeclareReal("max_field_norm_deviation", mekf_parameters::MaxFieldNormDeviation())),
+      max_field_dip_deviation_rad_(
+          DeclareReal("max_field_dip_deviation_rad", mekf_parameters::MaxFieldDipDeviation())),
+      max_gyr_jump_rad_s_(DeclareReal("max_gyr_jump_rad_s", mekf_parameters::MaxGyrJump())),
+      max_rate_for_acc_rad_s_(
+          DeclareReal("max_rate_for_acc_rad_s", mekf_parameters::MaxRateForAcc())),
+      max_acc_norm_deviation_m_s2_(
+          DeclareReal("max_acc_norm_deviation_m_s2", mekf_parameters::MaxAccNormDeviation("9.81"))),
       max_neighbour_acc_norm_difference_m_s2_(DeclareReal(
           "max_neighbour_acc_norm_difference_m_s2",
           {.default_value = 0.5,

@@ -16,6 +16,7 @@
 
 #include "orientation/estimator_component/estimator_component.h"
 #include "orientation/mekf/mekf.h"
+#include "orientation/mekf_filter/mekf_parameters.h"
 
 namespace plexus::orientation {
 
@@ -37,26 +38,10 @@ class MekfComponent final : public EstimatorComponent {
   const Mekf* mekf_ = nullptr;
 
   // Noise (MekfOptions; README.md, "MEKF", gives the reasons for the defaults).
-  const std::vector<double>& gyr_noise_rad_s_ = DeclareRealArray(
-      "gyr_noise_rad_s",
-      {.default_value = std::vector<double>{0.05, 0.05, 0.05},
-       .min = 0.0,
-       .min_size = 3,
-       .max_size = 3,
-       .unit = "rad/s",
-       .doc = "standard deviation of the angular rate about the sensor's x, y, z axes, noise and "
-              "the unestimated bias together"});
-  const double& acc_noise_m_s2_ = DeclareReal(
-      "acc_noise_m_s2", {.default_value = 0.5,
-                         .min = 1e-6,
-                         .unit = "m/s^2",
-                         .doc = "standard deviation of the specific force per axis, linear "
-                                "acceleration included"});
-  const double& mag_noise_ = DeclareReal(
-      "mag_noise", {.default_value = 0.05,
-                    .min = 1e-6,
-                    .doc = "standard deviation of the normalised field per axis (0.05: about 3 "
-                           "deg of direction)"});
+  const std::vector<double>& gyr_noise_rad_s_ =
+      DeclareRealArray("gyr_noise_rad_s", mekf_parameters::GyrNoise());
+  const double& acc_noise_m_s2_ = DeclareReal("acc_noise_m_s2", mekf_parameters::AccNoise());
+  const double& mag_noise_ = DeclareReal("mag_noise", mekf_parameters::MagNoise());
   const double& initial_std_rad_ = DeclareReal(
       "initial_std_rad", {.default_value = 10.0 * std::numbers::pi / 180.0,
                           .min = 1e-6,
@@ -76,29 +61,18 @@ class MekfComponent final : public EstimatorComponent {
                          .unit = "s",
                          .doc = "longer intervals are gaps: no gyroscope integration, and the "
                                 "covariance grows by the initial one"});
-  const bool& use_magnetometer_ = DeclareBool(
-      "use_magnetometer",
-      {.default_value = true,
-       .doc = "9D: the magnetometer sets and corrects the heading; 6D (false): heading 0 at the "
-              "start, then the gyroscope's"});
-  const bool& magnetometer_heading_only_ = DeclareBool(
-      "magnetometer_heading_only",
-      {.default_value = false,
-       .doc = "the field corrects the heading alone, never roll and pitch (false: the paper's "
-              "update, all three)"});
+  const bool& use_magnetometer_ =
+      DeclareBool("use_magnetometer", mekf_parameters::UseMagnetometer());
+  const bool& magnetometer_heading_only_ =
+      DeclareBool("magnetometer_heading_only", mekf_parameters::MagnetometerHeadingOnly());
   // Initialisation.
   const AttitudeMethod& initialization_ = DeclareEnum<AttitudeMethod>(
       "initialization",
       {.choices = {{"quest", AttitudeMethod::kQuest}, {"triad", AttitudeMethod::kTriad}},
        .default_value = AttitudeMethod::kQuest,
        .doc = "the attitude solver of the start: QUEST (weighted) or TRIAD (gravity exact)"});
-  const std::int64_t& initialization_samples_ = DeclareInteger(
-      "initialization_samples",
-      {.default_value = 1,
-       .min = 1,
-       .max = 100000,
-       .doc = "start from the mean of this many samples, which must be at rest; 1: from the "
-              "first"});
+  const std::int64_t& initialization_samples_ =
+      DeclareInteger("initialization_samples", mekf_parameters::InitializationSamples());
   const double& quest_acc_weight_ = DeclareReal(
       "quest_acc_weight",
       {.default_value = 0.9, .min = 1e-6, .doc = "QUEST's weight of the accelerometer direction"});
@@ -117,36 +91,14 @@ class MekfComponent final : public EstimatorComponent {
        .unit = "rad",
        .doc = "the field's dip, positive below the horizon; used only with measure_dip false"});
   // Plausibility checks (PlausibilityOptions; proposed thresholds, see plausibility.h).
-  const std::int64_t& min_calibration_ = DeclareInteger(
-      "min_calibration",
-      {.default_value = 2,
-       .min = 0,
-       .max = 3,
-       .doc = "(1) least calibration status (0..3) a measurement may have; an unknown status "
-              "(255) passes"});
-  const double& max_field_norm_deviation_ = DeclareReal(
-      "max_field_norm_deviation",
-      {.default_value = 0.10,
-       .min = 0.0,
-       .allow_infinite = true,
-       .doc = "(2) largest relative deviation of the field's norm from its initial one; inf "
-              "turns the check off"});
-  const double& max_field_dip_deviation_rad_ = DeclareReal(
-      "max_field_dip_deviation_rad",
-      {.default_value = 10.0 * std::numbers::pi / 180.0,
-       .min = 0.0,
-       .allow_infinite = true,
-       .unit = "rad",
-       .doc = "(2) largest deviation of the field's dip from its initial one; inf turns the "
-              "check off"});
-  const double& max_gyr_jump_rad_s_ = DeclareReal(
-      "max_gyr_jump_rad_s",
-      {.default_value = 5.0,
-       .min = 0.0,
-       .allow_infinite = true,
-       .unit = "rad/s",
-       .doc = "(3) a larger change of the rate from one sample to the next is a spike; inf turns "
-              "the check off"});
+  const std::int64_t& min_calibration_ =
+      DeclareInteger("min_calibration", mekf_parameters::MinCalibration());
+  const double& max_field_norm_deviation_ =
+      DeclareReal("max_field_norm_deviation", mekf_parameters::MaxFieldNormDeviation());
+  const double& max_field_dip_deviation_rad_ =
+      DeclareReal("max_field_dip_deviation_rad", mekf_parameters::MaxFieldDipDeviation());
+  const double& max_gyr_jump_rad_s_ =
+      DeclareReal("max_gyr_jump_rad_s", mekf_parameters::MaxGyrJump());
   const double& gyr_range_rad_s_ = DeclareReal(
       "gyr_range_rad_s", {.default_value = 2000.0 * std::numbers::pi / 180.0,
                           .min = 1e-6,
@@ -160,21 +112,10 @@ class MekfComponent final : public EstimatorComponent {
                    .min = 1e-6,
                    .max = 1.0,
                    .doc = "(3) an axis beyond this fraction of gyr_range_rad_s is saturated"});
-  const double& max_rate_for_acc_rad_s_ = DeclareReal(
-      "max_rate_for_acc_rad_s",
-      {.default_value = 1.0,
-       .min = 0.0,
-       .allow_infinite = true,
-       .unit = "rad/s",
-       .doc = "(4) above this rate the accelerometer is not used; inf turns the check off"});
+  const double& max_rate_for_acc_rad_s_ =
+      DeclareReal("max_rate_for_acc_rad_s", mekf_parameters::MaxRateForAcc());
   const double& max_acc_norm_deviation_m_s2_ = DeclareReal(
-      "max_acc_norm_deviation_m_s2",
-      {.default_value = 0.5,
-       .min = 0.0,
-       .allow_infinite = true,
-       .unit = "m/s^2",
-       .doc = "(4) largest deviation of the specific force's norm from gravity_m_s2; inf turns "
-              "the check off"});
+      "max_acc_norm_deviation_m_s2", mekf_parameters::MaxAccNormDeviation("gravity_m_s2"));
   const double& gravity_m_s2_ = DeclareReal(
       "gravity_m_s2", {.default_value = 9.81,
                        .min = 1e-6,
