@@ -24,70 +24,43 @@ using BiasAwareComponentTest =
     test::EstimatorComponentTest<BiasAwareComponent, BiasAwareFilter, BiasAwareOptions>;
 
 TEST_F(BiasAwareComponentTest, DeclaresWhatTheReadmeLists) {
-  std_blocks::test::ExpectPorts(component(), {
-                                                 {.name = "imu", .type = "plexus::msg::ImuSample"},
-                                                 {.name = "estimate",
-                                                  .direction = PortDirection::kOutput,
-                                                  .type = "plexus::msg::OrientationEstimate"},
-                                                 {.name = "diagnostics",
-                                                  .direction = PortDirection::kOutput,
-                                                  .type = "plexus::msg::OrientationDiagnostics"},
-                                             });
+  ExpectPortsWithDiagnostics();
   const double deg = kPi / 180.0;
-  std_blocks::test::ExpectParameters(
-      component(),
-      {
-          {.name = "max_gap_s", .default_value = 0.1, .min = 1e-6, .unit = "s"},
-          {.name = "on_gap",
-           .type = ParameterType::kEnum,
-           .default_value = std::string("hold"),
-           .choices = {"hold", "restart"}},
-          {.name = "use_magnetometer", .type = ParameterType::kBool, .default_value = true},
-          {.name = "acc_tau_s", .default_value = 3.0, .min = 1e-3, .unit = "s"},
-          {.name = "mag_tau_s", .default_value = 9.0, .min = 1e-3, .unit = "s"},
-          {.name = "mag_heading_error_rad", .default_value = 2 * deg, .min = 0.0, .unit = "rad"},
-          {.name = "bias_initial_std_rad_s",
-           .default_value = 0.5 * deg,
-           .min = 1e-9,
-           .unit = "rad/s"},
-          {.name = "bias_random_walk_rad_s_sqrt_s",
-           .default_value = 0.01 * deg,
-           .min = 0.0,
-           .unit = "rad/s/sqrt(s)"},
-          {.name = "bias_limit_rad_s", .default_value = 2 * deg, .min = 0.0, .unit = "rad/s"},
-          {.name = "rest_gyr_noise_density",
-           .default_value = 0.03 * deg,
-           .min = 1e-9,
-           .unit = "rad/s/sqrt(Hz)"},
-          {.name = "motion_bias_estimation", .type = ParameterType::kBool, .default_value = true},
-          {.name = "motion_bias_std_rad_s",
-           .default_value = 0.1 * deg,
-           .min = 1e-9,
-           .unit = "rad/s"},
-          {.name = "rest_min_s", .default_value = 1.5, .min = 0.0, .unit = "s"},
-          {.name = "rest_reference_tau_s", .default_value = 0.5, .min = 1e-3, .unit = "s"},
-          {.name = "rest_max_gyr_deviation_rad_s",
-           .default_value = 2 * deg,
-           .min = 0.0,
-           .unit = "rad/s"},
-          {.name = "rest_max_acc_deviation_m_s2",
-           .default_value = 0.5,
-           .min = 0.0,
-           .unit = "m/s^2"},
-          {.name = "rest_max_rate_rad_s", .default_value = 2 * deg, .min = 0.0, .unit = "rad/s"},
-          {.name = "gyr_saturation_rad_s",
-           .default_value = 0.95 * 2000 * deg,
-           .min = 1e-6,
-           .unit = "rad/s"},
-          {.name = "max_interval_s", .default_value = 0.5, .min = 1e-6, .unit = "s"},
-          {.name = "mag_max_norm_deviation", .default_value = 0.1, .min = 0.0},
-          {.name = "mag_max_dip_deviation_rad",
-           .default_value = 10 * deg,
-           .min = 0.0,
-           .unit = "rad"},
-          {.name = "mag_reference_tau_s", .default_value = 20.0, .min = 1e-3, .unit = "s"},
-          {.name = "mag_new_field_s", .default_value = 20.0, .min = 0.0, .unit = "s"},
-      });
+  ExpectParametersAfterTheBases({
+      {.name = "use_magnetometer", .type = ParameterType::kBool, .default_value = true},
+      {.name = "acc_tau_s", .default_value = 3.0, .min = 1e-3, .unit = "s"},
+      {.name = "mag_tau_s", .default_value = 9.0, .min = 1e-3, .unit = "s"},
+      {.name = "mag_heading_error_rad", .default_value = 2 * deg, .min = 0.0, .unit = "rad"},
+      {.name = "bias_initial_std_rad_s", .default_value = 0.5 * deg, .min = 1e-9, .unit = "rad/s"},
+      {.name = "bias_random_walk_rad_s_sqrt_s",
+       .default_value = 0.01 * deg,
+       .min = 0.0,
+       .unit = "rad/s/sqrt(s)"},
+      {.name = "bias_limit_rad_s", .default_value = 2 * deg, .min = 0.0, .unit = "rad/s"},
+      {.name = "rest_gyr_noise_density",
+       .default_value = 0.03 * deg,
+       .min = 1e-9,
+       .unit = "rad/s/sqrt(Hz)"},
+      {.name = "motion_bias_estimation", .type = ParameterType::kBool, .default_value = true},
+      {.name = "motion_bias_std_rad_s", .default_value = 0.1 * deg, .min = 1e-9, .unit = "rad/s"},
+      {.name = "rest_min_s", .default_value = 1.5, .min = 0.0, .unit = "s"},
+      {.name = "rest_reference_tau_s", .default_value = 0.5, .min = 1e-3, .unit = "s"},
+      {.name = "rest_max_gyr_deviation_rad_s",
+       .default_value = 2 * deg,
+       .min = 0.0,
+       .unit = "rad/s"},
+      {.name = "rest_max_acc_deviation_m_s2", .default_value = 0.5, .min = 0.0, .unit = "m/s^2"},
+      {.name = "rest_max_rate_rad_s", .default_value = 2 * deg, .min = 0.0, .unit = "rad/s"},
+      {.name = "gyr_saturation_rad_s",
+       .default_value = 0.95 * 2000 * deg,
+       .min = 1e-6,
+       .unit = "rad/s"},
+      {.name = "max_interval_s", .default_value = 0.5, .min = 1e-6, .unit = "s"},
+      {.name = "mag_max_norm_deviation", .default_value = 0.1, .min = 0.0},
+      {.name = "mag_max_dip_deviation_rad", .default_value = 10 * deg, .min = 0.0, .unit = "rad"},
+      {.name = "mag_reference_tau_s", .default_value = 20.0, .min = 1e-3, .unit = "s"},
+      {.name = "mag_new_field_s", .default_value = 20.0, .min = 0.0, .unit = "s"},
+  });
 }
 
 TEST_F(BiasAwareComponentTest, ByDefaultRunsTheFilterWithItsDefaults) {
@@ -257,8 +230,7 @@ TEST_F(BiasAwareComponentTest, SixDimensionalNeverUsesTheMagnetometer) {
 }
 
 TEST_F(BiasAwareComponentTest, StepAllocatesNothing) {
-  EXPECT_EQ(AllocationsInEveryStep(), 0u);
-  EXPECT_EQ(harness_.Written(*component().diagnostics()), samples_.size());
+  ExpectStepsAllocateNothingAndDiagnoseEverySample();
 }
 
 }  // namespace

@@ -1,7 +1,6 @@
 #include "orientation/complementary/madgwick.h"
 
 #include <gtest/gtest.h>
-#include <plexus/testing/allocation_counter.h>
 
 #include <cmath>
 #include <numbers>
@@ -21,8 +20,6 @@ using testing::Yaw;
 constexpr double kDeg = std::numbers::pi / 180.0;
 constexpr double kDt = 0.0035;
 
-// Runs `seconds` of rest at `truth`.
-// The rotation about up between the two orientations.
 TEST(Madgwick, StartsAtTheSamplesOrientationInEastNorthUp) {
   const Eigen::Quaterniond truth =
       Eigen::Quaterniond(Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, -2, 3).normalized()));
@@ -79,13 +76,8 @@ TEST(Madgwick, PullsAWrongInclinationToGravityAtAboutTwiceBeta) {
 TEST(Madgwick, CorrectsHeadingWithTheMagnetometerAndOnlyThen) {
   MadgwickFilter nine_d;
   MadgwickFilter six_d({.use_magnetometer = false});
-  nine_d.Initialize(SampleAt(Eigen::Quaterniond::Identity()));
-  six_d.Initialize(SampleAt(Eigen::Quaterniond::Identity()));
-  const Eigen::Quaterniond turned = Yaw(30 * kDeg);
-  HoldAt(nine_d, turned, 20.0);
-  HoldAt(six_d, turned, 20.0);
-  EXPECT_LT(AngleBetween(nine_d.Orientation(), turned), 0.1 * kDeg);
-  EXPECT_NEAR(HeadingDifference(six_d.Orientation(), turned), 30 * kDeg, 1e-6);
+  testing::ExpectOnlyTheMagnetometerCorrectsTheHeading(nine_d, six_d, 20.0);
+  EXPECT_LT(AngleBetween(nine_d.Orientation(), Yaw(30 * kDeg)), 0.1 * kDeg);
 }
 
 TEST(Madgwick, ASampleWithoutANewFieldGetsTheSixAxisStep) {
@@ -116,40 +108,16 @@ TEST(Madgwick, TheHalfLengthFieldReferenceTakesAnotherPathToTheSameTruth) {
 
 TEST(Madgwick, WithoutCorrectionIntegratesAConstantRotation) {
   MadgwickFilter filter({.beta = 0.0});
-  const Eigen::Quaterniond start(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()));
-  filter.Initialize(SampleAt(start));
-  const Eigen::Vector3d rate(0.4, -1.0, 0.7);  // rad/s in the sensor frame
-  const double dt = 0.001;
-  for (int k = 0; k < 1000; ++k) filter.Update(SampleAt(start, rate), dt);
-  const Eigen::Quaterniond expected = start * QuaternionFromRotationVector(rate * 1.0);
-  // One Euler step turns by 2 atan(|w| dt / 2), short of |w| dt by (|w| dt)^3 / 12 per step.
-  EXPECT_LT(AngleBetween(filter.Orientation(), expected), 1e-6);
+  testing::ExpectItIntegratesAConstantRotation(filter);
 }
 
 TEST(Madgwick, BadInputNeverMakesTheOrientationNaN) {
-  for (const testing::BadInput& bad : testing::BadInputs()) {
-    for (const bool use_magnetometer : {false, true}) {
-      MadgwickFilter filter({.use_magnetometer = use_magnetometer});
-      filter.Initialize(bad.sample);
-      EXPECT_TRUE(testing::IsUnitAndFinite(filter.Orientation())) << bad.name;
-      for (int k = 0; k < 10; ++k) filter.Update(bad.sample, bad.dt_s);
-      EXPECT_TRUE(testing::IsUnitAndFinite(filter.Orientation())) << bad.name;
-    }
-  }
+  testing::ExpectBadInputNeverMakesTheOrientationNaN(
+      [](bool use_magnetometer) { return MadgwickFilter({.use_magnetometer = use_magnetometer}); });
 }
 
 TEST(Madgwick, AnUnusableGyroscopeOrIntervalLeavesTheEstimate) {
-  const Eigen::Quaterniond start(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX()));
-  for (const testing::BadInput& bad : testing::BadInputs()) {
-    const bool unusable =
-        !bad.sample.gyr_rad_s.allFinite() || !(bad.dt_s > 0.0) || !std::isfinite(bad.dt_s);
-    if (!unusable) continue;
-    MadgwickFilter filter;
-    filter.Initialize(SampleAt(start));
-    const Eigen::Quaterniond before = filter.Orientation();
-    filter.Update(bad.sample, bad.dt_s);
-    EXPECT_EQ(filter.Orientation().coeffs(), before.coeffs()) << bad.name;
-  }
+  testing::ExpectAnUnusableGyroscopeOrIntervalLeavesTheEstimate([] { return MadgwickFilter(); });
 }
 
 TEST(Madgwick, WithoutAnAccelerometerTheGyroscopeAloneAdvances) {
@@ -165,11 +133,7 @@ TEST(Madgwick, WithoutAnAccelerometerTheGyroscopeAloneAdvances) {
 
 TEST(Madgwick, UpdateAllocatesNothing) {
   MadgwickFilter filter;
-  const ImuSample sample = SampleAt(Yaw(0.2), {0.1, 0.2, 0.3});
-  filter.Initialize(sample);
-  plexus::testing::AllocationScope scope;
-  for (int k = 0; k < 100; ++k) filter.Update(sample, kDt);
-  EXPECT_EQ(scope.allocations(), 0u);
+  testing::ExpectUpdateAllocatesNothing(filter);
 }
 
 }  // namespace

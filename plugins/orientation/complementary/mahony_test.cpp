@@ -1,7 +1,6 @@
 #include "orientation/complementary/mahony.h"
 
 #include <gtest/gtest.h>
-#include <plexus/testing/allocation_counter.h>
 
 #include <cmath>
 #include <limits>
@@ -51,13 +50,7 @@ TEST(Mahony, CorrectsHeadingWithTheMagnetometerAndOnlyThen) {
   // The field is 68 deg steep: its cross product turns the heading at about kp cos^2(68 deg).
   MahonyFilter nine_d({.kp = 1.0, .ki = 0.0});
   MahonyFilter six_d({.kp = 1.0, .ki = 0.0, .use_magnetometer = false});
-  nine_d.Initialize(SampleAt(Eigen::Quaterniond::Identity()));
-  six_d.Initialize(SampleAt(Eigen::Quaterniond::Identity()));
-  const Eigen::Quaterniond turned = Yaw(30 * kDeg);
-  HoldAt(nine_d, turned, 120.0);
-  HoldAt(six_d, turned, 120.0);
-  EXPECT_LT(HeadingDifference(nine_d.Orientation(), turned), 0.1 * kDeg);
-  EXPECT_NEAR(HeadingDifference(six_d.Orientation(), turned), 30 * kDeg, 1e-6);
+  testing::ExpectOnlyTheMagnetometerCorrectsTheHeading(nine_d, six_d, 120.0);
 }
 
 TEST(Mahony, ASampleWithoutANewFieldGetsGravityAlone) {
@@ -90,40 +83,23 @@ TEST(Mahony, TheIntegralLearnsAConstantGyroscopeBias) {
 
 TEST(Mahony, WithoutCorrectionIntegratesAConstantRotation) {
   MahonyFilter filter({.kp = 0.0, .ki = 0.0});
-  const Eigen::Quaterniond start(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()));
-  filter.Initialize(SampleAt(start));
-  const Eigen::Vector3d rate(0.4, -1.0, 0.7);
-  const double dt = 0.001;
-  for (int k = 0; k < 1000; ++k) filter.Update(SampleAt(start, rate), dt);
-  EXPECT_LT(AngleBetween(filter.Orientation(), start * QuaternionFromRotationVector(rate)), 1e-6);
+  testing::ExpectItIntegratesAConstantRotation(filter);
 }
 
 TEST(Mahony, BadInputNeverMakesTheOrientationNaN) {
-  for (const testing::BadInput& bad : testing::BadInputs()) {
-    for (const bool use_magnetometer : {false, true}) {
-      MahonyFilter filter({.use_magnetometer = use_magnetometer});
-      filter.Initialize(bad.sample);
-      EXPECT_TRUE(testing::IsUnitAndFinite(filter.Orientation())) << bad.name;
-      for (int k = 0; k < 10; ++k) filter.Update(bad.sample, bad.dt_s);
-      EXPECT_TRUE(testing::IsUnitAndFinite(filter.Orientation())) << bad.name;
-      EXPECT_TRUE(filter.GyroscopeBias().allFinite()) << bad.name;
-    }
-  }
+  testing::ExpectBadInputNeverMakesTheOrientationNaN(
+      [](bool use_magnetometer) { return MahonyFilter({.use_magnetometer = use_magnetometer}); },
+      [](const MahonyFilter& filter, const std::string& name) {
+        EXPECT_TRUE(filter.GyroscopeBias().allFinite()) << name;
+      });
 }
 
 TEST(Mahony, AnUnusableGyroscopeOrIntervalLeavesTheEstimate) {
-  const Eigen::Quaterniond start(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX()));
-  for (const testing::BadInput& bad : testing::BadInputs()) {
-    const bool unusable =
-        !bad.sample.gyr_rad_s.allFinite() || !(bad.dt_s > 0.0) || !std::isfinite(bad.dt_s);
-    if (!unusable) continue;
-    MahonyFilter filter;
-    filter.Initialize(SampleAt(start));
-    const Eigen::Quaterniond before = filter.Orientation();
-    filter.Update(bad.sample, bad.dt_s);
-    EXPECT_EQ(filter.Orientation().coeffs(), before.coeffs()) << bad.name;
-    EXPECT_EQ(filter.GyroscopeBias(), Eigen::Vector3d::Zero()) << bad.name;
-  }
+  testing::ExpectAnUnusableGyroscopeOrIntervalLeavesTheEstimate(
+      [] { return MahonyFilter(); },
+      [](const MahonyFilter& filter, const std::string& name) {
+        EXPECT_EQ(filter.GyroscopeBias(), Eigen::Vector3d::Zero()) << name;
+      });
 }
 
 TEST(Mahony, WithoutAnAccelerometerTheBiasCorrectedGyroscopeAdvances) {
@@ -254,11 +230,7 @@ TEST(Mahony, UpdateAllocatesNothing) {
   for (const MahonyVariant variant :
        {MahonyVariant::kStandard, MahonyVariant::kSparkFun, MahonyVariant::kSparkFunZeroGyro}) {
     MahonyFilter filter({.variant = variant});
-    const ImuSample sample = SampleAt(Yaw(0.2), {0.1, 0.2, 0.3});
-    filter.Initialize(sample);
-    plexus::testing::AllocationScope scope;
-    for (int k = 0; k < 100; ++k) filter.Update(sample, kDt);
-    EXPECT_EQ(scope.allocations(), 0u);
+    testing::ExpectUpdateAllocatesNothing(filter);
   }
 }
 

@@ -1,10 +1,12 @@
 // File: orientation/complementary/test_support.h
 //
-// What the filters' tests share: noise-free samples of a sensor at a known orientation, and the
-// bad input no estimator may turn into a NaN orientation.
+// What the filters' tests share: noise-free samples of a sensor at a known orientation, the bad
+// input no estimator may turn into a NaN orientation, and the checks Madgwick's and Mahony's
+// tests both make.
 #pragma once
 
 #include <gtest/gtest.h>
+#include <plexus/testing/allocation_counter.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -16,6 +18,7 @@
 #include "orientation/broad/errors.h"
 #include "orientation/estimation/estimator.h"
 #include "orientation/estimation/imu_sample.h"
+#include "orientation/estimation/rotation.h"
 
 namespace plexus::orientation::testing {
 
@@ -110,6 +113,82 @@ inline std::vector<BadInput> BadInputs() {
 
 inline bool IsUnitAndFinite(const Eigen::Quaterniond& q) {
   return q.coeffs().allFinite() && std::abs(q.norm() - 1.0) < 1e-12;
+}
+
+// Started level and held 30 deg round in heading for `seconds`, the 9D filter turns to the new
+// heading and the 6D one keeps its own.
+inline void ExpectOnlyTheMagnetometerCorrectsTheHeading(OrientationEstimator& nine_d,
+                                                        OrientationEstimator& six_d,
+                                                        double seconds) {
+  nine_d.Initialize(SampleAt(Eigen::Quaterniond::Identity()));
+  six_d.Initialize(SampleAt(Eigen::Quaterniond::Identity()));
+  const Eigen::Quaterniond turned = Yaw(std::numbers::pi / 6.0);
+  HoldAt(nine_d, turned, seconds);
+  HoldAt(six_d, turned, seconds);
+  EXPECT_LT(std::abs(HeadingDifference(nine_d.Orientation(), turned)),
+            0.1 * std::numbers::pi / 180);
+  EXPECT_NEAR(HeadingDifference(six_d.Orientation(), turned), std::numbers::pi / 6.0, 1e-6);
+}
+
+// A filter whose corrections are off integrates a constant rate exactly: one Euler step turns by
+// 2 atan(|w| dt / 2), short of |w| dt by (|w| dt)^3 / 12 per step.
+inline void ExpectItIntegratesAConstantRotation(OrientationEstimator& uncorrected) {
+  const Eigen::Quaterniond start(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitY()));
+  uncorrected.Initialize(SampleAt(start));
+  const Eigen::Vector3d rate(0.4, -1.0, 0.7);  // rad/s in the sensor frame
+  const double dt = 0.001;
+  for (int k = 0; k < 1000; ++k) uncorrected.Update(SampleAt(start, rate), dt);
+  EXPECT_LT(AngleBetween(uncorrected.Orientation(), start * QuaternionFromRotationVector(rate)),
+            1e-6);
+}
+
+// What a test adds to the bad-input checks below: nothing.
+struct NothingElse {
+  template <typename Filter>
+  void operator()(const Filter&, const std::string&) const {}
+};
+
+// Started on and fed each of BadInputs(), 6D and 9D (`make(use_magnetometer)`), a filter's
+// orientation stays a unit quaternion; `also(filter, name)` checks what else must stay sane.
+template <typename Make, typename Also = NothingElse>
+void ExpectBadInputNeverMakesTheOrientationNaN(const Make& make, const Also& also = {}) {
+  for (const BadInput& bad : BadInputs()) {
+    for (const bool use_magnetometer : {false, true}) {
+      auto filter = make(use_magnetometer);
+      filter.Initialize(bad.sample);
+      EXPECT_TRUE(IsUnitAndFinite(filter.Orientation())) << bad.name;
+      for (int k = 0; k < 10; ++k) filter.Update(bad.sample, bad.dt_s);
+      EXPECT_TRUE(IsUnitAndFinite(filter.Orientation())) << bad.name;
+      also(filter, bad.name);
+    }
+  }
+}
+
+// A sample whose rate or interval cannot be integrated leaves the estimate of a filter from
+// `make()` as it was; `also(filter, name)` checks what else it must leave.
+template <typename Make, typename Also = NothingElse>
+void ExpectAnUnusableGyroscopeOrIntervalLeavesTheEstimate(const Make& make, const Also& also = {}) {
+  const Eigen::Quaterniond start(Eigen::AngleAxisd(0.5, Eigen::Vector3d::UnitX()));
+  for (const BadInput& bad : BadInputs()) {
+    const bool unusable =
+        !bad.sample.gyr_rad_s.allFinite() || !(bad.dt_s > 0.0) || !std::isfinite(bad.dt_s);
+    if (!unusable) continue;
+    auto filter = make();
+    filter.Initialize(SampleAt(start));
+    const Eigen::Quaterniond before = filter.Orientation();
+    filter.Update(bad.sample, bad.dt_s);
+    EXPECT_EQ(filter.Orientation().coeffs(), before.coeffs()) << bad.name;
+    also(filter, bad.name);
+  }
+}
+
+// Update() allocates nothing, turning at a heading of 0.2 rad.
+inline void ExpectUpdateAllocatesNothing(OrientationEstimator& filter) {
+  const ImuSample sample = SampleAt(Yaw(0.2), {0.1, 0.2, 0.3});
+  filter.Initialize(sample);
+  plexus::testing::AllocationScope scope;
+  for (int k = 0; k < 100; ++k) filter.Update(sample, kBroadIntervalS);
+  EXPECT_EQ(scope.allocations(), 0u);
 }
 
 }  // namespace plexus::orientation::testing

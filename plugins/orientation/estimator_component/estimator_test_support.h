@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <initializer_list>
 #include <memory>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -101,6 +102,30 @@ class EstimatorComponentTest : public ::testing::Test {
  protected:
   Component& component() { return harness_.template component<Component>(); }
 
+  // Expects the parameters EstimatorComponent declares for every estimator (max_gap_s, on_gap),
+  // then the component's `own`, in declaration order.
+  void ExpectParametersAfterTheBases(const std::vector<std_blocks::test::ExpectedParameter>& own) {
+    std::vector<std_blocks::test::ExpectedParameter> all = {
+        {.name = "max_gap_s", .default_value = 0.1, .min = 1e-6, .unit = "s"},
+        {.name = "on_gap",
+         .type = ParameterType::kEnum,
+         .default_value = std::string("hold"),
+         .choices = {"hold", "restart"}}};
+    all.insert(all.end(), own.begin(), own.end());
+    std_blocks::test::ExpectParameters(component(), all);
+  }
+
+  // Expects the ports of a component with diagnostics: imu in; estimate and diagnostics out.
+  void ExpectPortsWithDiagnostics() {
+    std_blocks::test::ExpectPorts(component(), {{.name = "imu", .type = "plexus::msg::ImuSample"},
+                                                {.name = "estimate",
+                                                 .direction = PortDirection::kOutput,
+                                                 .type = "plexus::msg::OrientationEstimate"},
+                                                {.name = "diagnostics",
+                                                 .direction = PortDirection::kOutput,
+                                                 .type = "plexus::msg::OrientationDiagnostics"}});
+  }
+
   void ExpectRunsTheFilter(std::initializer_list<std::pair<const char*, const char*>> settings,
                            const Options& options) {
     for (const auto& [name, value] : settings) ASSERT_TRUE(harness_.Set(name, value).ok()) << name;
@@ -132,6 +157,12 @@ class EstimatorComponentTest : public ::testing::Test {
     return std_blocks::test::AllocationsInSteps(
         harness_, static_cast<int>(samples_.size()), 0, kPeriodNs,
         [&](int k) { harness_.Feed(component().imu(), samples_[k]); });
+  }
+
+  // Every step allocates nothing and publishes diagnostics (components that have them).
+  void ExpectStepsAllocateNothingAndDiagnoseEverySample() {
+    EXPECT_EQ(AllocationsInEveryStep(), 0u);
+    EXPECT_EQ(harness_.Written(*component().diagnostics()), samples_.size());
   }
 
   // With use_magnetometer false, no diagnostics say the magnetometer was used (components that

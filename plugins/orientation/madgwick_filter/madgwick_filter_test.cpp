@@ -12,24 +12,15 @@
 namespace plexus::orientation {
 namespace {
 
-using std_blocks::test::ExpectedParameter;
-
 using MadgwickComponentTest =
     test::EstimatorComponentTest<MadgwickComponent, MadgwickFilter, MadgwickOptions>;
 
 TEST_F(MadgwickComponentTest, DeclaresWhatTheReadmeLists) {
-  std_blocks::test::ExpectParameters(
-      component(),
-      {
-          {.name = "max_gap_s", .default_value = 0.1, .min = 1e-6, .unit = "s"},
-          {.name = "on_gap",
-           .type = ParameterType::kEnum,
-           .default_value = std::string("hold"),
-           .choices = {"hold", "restart"}},
-          {.name = "beta", .default_value = 0.12, .min = 0.0, .unit = "rad/s"},
-          {.name = "use_magnetometer", .type = ParameterType::kBool, .default_value = true},
-          {.name = "magnetic_reference_scale", .default_value = 1.0, .min = 0.1, .max = 1.0},
-      });
+  ExpectParametersAfterTheBases({
+      {.name = "beta", .default_value = 0.12, .min = 0.0, .unit = "rad/s"},
+      {.name = "use_magnetometer", .type = ParameterType::kBool, .default_value = true},
+      {.name = "magnetic_reference_scale", .default_value = 1.0, .min = 0.1, .max = 1.0},
+  });
   EXPECT_EQ(component().diagnostics(), nullptr);
   EXPECT_EQ(component().trigger().input, "imu");
 }

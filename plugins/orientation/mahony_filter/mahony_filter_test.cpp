@@ -14,28 +14,19 @@
 namespace plexus::orientation {
 namespace {
 
-using std_blocks::test::ExpectedParameter;
-
 using MahonyComponentTest =
     test::EstimatorComponentTest<MahonyComponent, MahonyFilter, MahonyOptions>;
 
 TEST_F(MahonyComponentTest, DeclaresWhatTheReadmeLists) {
-  std_blocks::test::ExpectParameters(
-      component(),
-      {
-          {.name = "max_gap_s", .default_value = 0.1, .min = 1e-6, .unit = "s"},
-          {.name = "on_gap",
-           .type = ParameterType::kEnum,
-           .default_value = std::string("hold"),
-           .choices = {"hold", "restart"}},
-          {.name = "kp", .default_value = 0.74, .min = 0.0, .unit = "rad/s"},
-          {.name = "ki", .default_value = 0.0012, .min = 0.0, .unit = "rad/s^2"},
-          {.name = "use_magnetometer", .type = ParameterType::kBool, .default_value = true},
-          {.name = "variant",
-           .type = ParameterType::kEnum,
-           .default_value = std::string("standard"),
-           .choices = {"standard", "sparkfun", "sparkfun_zero_gyro"}},
-      });
+  ExpectParametersAfterTheBases({
+      {.name = "kp", .default_value = 0.74, .min = 0.0, .unit = "rad/s"},
+      {.name = "ki", .default_value = 0.0012, .min = 0.0, .unit = "rad/s^2"},
+      {.name = "use_magnetometer", .type = ParameterType::kBool, .default_value = true},
+      {.name = "variant",
+       .type = ParameterType::kEnum,
+       .default_value = std::string("standard"),
+       .choices = {"standard", "sparkfun", "sparkfun_zero_gyro"}},
+  });
   EXPECT_EQ(component().diagnostics(), nullptr);
   EXPECT_EQ(component().trigger().input, "imu");
 }

@@ -13,7 +13,6 @@
 namespace plexus::orientation {
 namespace {
 
-using std_blocks::test::ExpectedParameter;
 using std_blocks::test::ExpectedPort;
 using std_blocks::test::kInfinity;
 
@@ -22,80 +21,57 @@ constexpr double kPi = std::numbers::pi;
 using MekfComponentTest = test::EstimatorComponentTest<MekfComponent, Mekf, MekfOptions>;
 
 TEST_F(MekfComponentTest, DeclaresWhatTheReadmeLists) {
-  std_blocks::test::ExpectPorts(component(), {
-                                                 {.name = "imu", .type = "plexus::msg::ImuSample"},
-                                                 {.name = "estimate",
-                                                  .direction = PortDirection::kOutput,
-                                                  .type = "plexus::msg::OrientationEstimate"},
-                                                 {.name = "diagnostics",
-                                                  .direction = PortDirection::kOutput,
-                                                  .type = "plexus::msg::OrientationDiagnostics"},
-                                             });
-  std_blocks::test::ExpectParameters(
-      component(),
-      {
-          {.name = "max_gap_s", .default_value = 0.1, .min = 1e-6, .unit = "s"},
-          {.name = "on_gap",
-           .type = ParameterType::kEnum,
-           .default_value = std::string("hold"),
-           .choices = {"hold", "restart"}},
-          {.name = "gyr_noise_rad_s",
-           .type = ParameterType::kRealArray,
-           .default_value = std::vector<double>{0.05, 0.05, 0.05},
-           .min = 0.0,
-           .unit = "rad/s"},
-          {.name = "acc_noise_m_s2", .default_value = 0.5, .min = 1e-6, .unit = "m/s^2"},
-          {.name = "mag_noise", .default_value = 0.05, .min = 1e-6},
-          {.name = "initial_std_rad",
-           .default_value = 10.0 * kPi / 180.0,
-           .min = 1e-6,
-           .unit = "rad"},
-          {.name = "rejected_gyr_std_rad_s", .default_value = 5.0, .min = 0.0, .unit = "rad/s"},
-          {.name = "max_interval_s", .default_value = 0.5, .min = 1e-6, .unit = "s"},
-          {.name = "use_magnetometer", .type = ParameterType::kBool, .default_value = true},
-          {.name = "magnetometer_heading_only",
-           .type = ParameterType::kBool,
-           .default_value = false},
-          {.name = "initialization",
-           .type = ParameterType::kEnum,
-           .default_value = std::string("quest"),
-           .choices = {"quest", "triad"}},
-          {.name = "initialization_samples",
-           .type = ParameterType::kInteger,
-           .default_value = std::int64_t{1},
-           .min = 1,
-           .max = 100000},
-          {.name = "quest_acc_weight", .default_value = 0.9, .min = 1e-6},
-          {.name = "quest_mag_weight", .default_value = 0.1, .min = 1e-6},
-          {.name = "measure_dip", .type = ParameterType::kBool, .default_value = true},
-          {.name = "magnetic_dip_rad",
-           .default_value = 0.0,
-           .min = -kPi / 2,
-           .max = kPi / 2,
-           .unit = "rad"},
-          {.name = "min_calibration",
-           .type = ParameterType::kInteger,
-           .default_value = std::int64_t{2},
-           .min = 0,
-           .max = 3},
-          {.name = "max_field_norm_deviation", .default_value = 0.1, .min = 0.0},
-          {.name = "max_field_dip_deviation_rad",
-           .default_value = 10.0 * kPi / 180.0,
-           .min = 0.0,
-           .unit = "rad"},
-          {.name = "max_gyr_jump_rad_s", .default_value = 5.0, .min = 0.0, .unit = "rad/s"},
-          {.name = "gyr_range_rad_s",
-           .default_value = 2000.0 * kPi / 180.0,
-           .min = 1e-6,
-           .unit = "rad/s"},
-          {.name = "saturation_fraction", .default_value = 0.95, .min = 1e-6, .max = 1.0},
-          {.name = "max_rate_for_acc_rad_s", .default_value = 1.0, .min = 0.0, .unit = "rad/s"},
-          {.name = "max_acc_norm_deviation_m_s2",
-           .default_value = 0.5,
-           .min = 0.0,
-           .unit = "m/s^2"},
-          {.name = "gravity_m_s2", .default_value = 9.81, .min = 1e-6, .unit = "m/s^2"},
-      });
+  ExpectPortsWithDiagnostics();
+  ExpectParametersAfterTheBases({
+      {.name = "gyr_noise_rad_s",
+       .type = ParameterType::kRealArray,
+       .default_value = std::vector<double>{0.05, 0.05, 0.05},
+       .min = 0.0,
+       .unit = "rad/s"},
+      {.name = "acc_noise_m_s2", .default_value = 0.5, .min = 1e-6, .unit = "m/s^2"},
+      {.name = "mag_noise", .default_value = 0.05, .min = 1e-6},
+      {.name = "initial_std_rad", .default_value = 10.0 * kPi / 180.0, .min = 1e-6, .unit = "rad"},
+      {.name = "rejected_gyr_std_rad_s", .default_value = 5.0, .min = 0.0, .unit = "rad/s"},
+      {.name = "max_interval_s", .default_value = 0.5, .min = 1e-6, .unit = "s"},
+      {.name = "use_magnetometer", .type = ParameterType::kBool, .default_value = true},
+      {.name = "magnetometer_heading_only", .type = ParameterType::kBool, .default_value = false},
+      {.name = "initialization",
+       .type = ParameterType::kEnum,
+       .default_value = std::string("quest"),
+       .choices = {"quest", "triad"}},
+      {.name = "initialization_samples",
+       .type = ParameterType::kInteger,
+       .default_value = std::int64_t{1},
+       .min = 1,
+       .max = 100000},
+      {.name = "quest_acc_weight", .default_value = 0.9, .min = 1e-6},
+      {.name = "quest_mag_weight", .default_value = 0.1, .min = 1e-6},
+      {.name = "measure_dip", .type = ParameterType::kBool, .default_value = true},
+      {.name = "magnetic_dip_rad",
+       .default_value = 0.0,
+       .min = -kPi / 2,
+       .max = kPi / 2,
+       .unit = "rad"},
+      {.name = "min_calibration",
+       .type = ParameterType::kInteger,
+       .default_value = std::int64_t{2},
+       .min = 0,
+       .max = 3},
+      {.name = "max_field_norm_deviation", .default_value = 0.1, .min = 0.0},
+      {.name = "max_field_dip_deviation_rad",
+       .default_value = 10.0 * kPi / 180.0,
+       .min = 0.0,
+       .unit = "rad"},
+      {.name = "max_gyr_jump_rad_s", .default_value = 5.0, .min = 0.0, .unit = "rad/s"},
+      {.name = "gyr_range_rad_s",
+       .default_value = 2000.0 * kPi / 180.0,
+       .min = 1e-6,
+       .unit = "rad/s"},
+      {.name = "saturation_fraction", .default_value = 0.95, .min = 1e-6, .max = 1.0},
+      {.name = "max_rate_for_acc_rad_s", .default_value = 1.0, .min = 0.0, .unit = "rad/s"},
+      {.name = "max_acc_norm_deviation_m_s2", .default_value = 0.5, .min = 0.0, .unit = "m/s^2"},
+      {.name = "gravity_m_s2", .default_value = 9.81, .min = 1e-6, .unit = "m/s^2"},
+  });
 }
 
 TEST_F(MekfComponentTest, ByDefaultRunsTheFilterWithItsDefaults) { ExpectRunsTheFilter({}, {}); }
@@ -238,8 +214,7 @@ TEST_F(MekfComponentTest, SixDimensionalNeverUsesTheMagnetometer) {
 }
 
 TEST_F(MekfComponentTest, StepAllocatesNothing) {
-  EXPECT_EQ(AllocationsInEveryStep(), 0u);
-  EXPECT_EQ(harness_.Written(*component().diagnostics()), samples_.size());
+  ExpectStepsAllocateNothingAndDiagnoseEverySample();
 }
 
 }  // namespace
