@@ -12,15 +12,6 @@
 
 namespace plexus::serial {
 
-namespace {
-
-SerialLink::Clock::duration Seconds(double seconds) {
-  return std::chrono::duration_cast<SerialLink::Clock::duration>(
-      std::chrono::duration<double>(seconds));
-}
-
-}  // namespace
-
 Status SerialLink::Start(Settings settings) {
   settings_ = std::move(settings);
   counters_.Reset();

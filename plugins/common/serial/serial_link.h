@@ -20,6 +20,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cstdint>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -31,6 +32,17 @@
 #include "plexus/status.h"
 
 namespace plexus::serial {
+
+// A parameter in seconds as a duration of the link's clock (steady_clock), for its deadlines.
+inline std::chrono::steady_clock::duration Seconds(double seconds) {
+  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(seconds));
+}
+
+// A time of the link's clock in nanoseconds, the host time base of a board clock's mapping.
+inline std::int64_t Nanoseconds(std::chrono::steady_clock::time_point time) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(time.time_since_epoch()).count();
+}
 
 class SerialLink {
  public:

@@ -7,7 +7,9 @@ add_library(plexus_neck_imu_link STATIC imu_protocol.cpp imu_link.cpp)
 target_include_directories(plexus_neck_imu_link PUBLIC "${PLEXUS_NECK_INCLUDE_DIR}")
 # libplexus after the archive on the plugin's link line: with the toolchain's --as-needed, a
 # libplexus named only before it would be dropped from the plugin's needed libraries.
-target_link_libraries(plexus_neck_imu_link PUBLIC plexus_common_serial plexus_common_framing plexus Threads::Threads)
+# plexus_orientation_components for its message conversion (the samples' axes).
+target_link_libraries(plexus_neck_imu_link PUBLIC plexus_common_serial plexus_common_framing
+  plexus_orientation_components plexus Threads::Threads)
 add_dependencies(plexus_neck_imu_link plexus_msgs)
 set_target_properties(plexus_neck_imu_link PROPERTIES
   POSITION_INDEPENDENT_CODE ON

@@ -4,28 +4,12 @@
 #include <cmath>
 #include <cstdio>
 
+#include "orientation/estimator_component/message_conversion.h"
+
 namespace plexus::neck {
 
-namespace {
-
-std::chrono::steady_clock::duration Seconds(double seconds) {
-  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(seconds));
-}
-
-std::int64_t Nanoseconds(std::chrono::steady_clock::time_point time) {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(time.time_since_epoch()).count();
-}
-
-msg::Axes3 ToAxes(const std::array<double, 3>& v) {
-  msg::Axes3 axes;
-  axes.x(v[0]);
-  axes.y(v[1]);
-  axes.z(v[2]);
-  return axes;
-}
-
-}  // namespace
+using serial::Nanoseconds;
+using serial::Seconds;
 
 ImuLink::ImuLink()
     : device_(
@@ -159,9 +143,12 @@ StepResult ImuLink::Step(const StepContext& context) {
     }
     msg::ImuSample sample;
     sample.header().stamp_ns(static_cast<std::uint64_t>(stamp));
-    sample.specific_force(ToAxes(reading.sample.specific_force));
-    sample.angular_velocity(ToAxes(reading.sample.angular_velocity));
-    sample.magnetic_field(ToAxes(reading.sample.magnetic_field));
+    sample.specific_force(
+        orientation::ToMessage(Eigen::Vector3d(reading.sample.specific_force.data())));
+    sample.angular_velocity(
+        orientation::ToMessage(Eigen::Vector3d(reading.sample.angular_velocity.data())));
+    sample.magnetic_field(
+        orientation::ToMessage(Eigen::Vector3d(reading.sample.magnetic_field.data())));
     sample.magnetic_field_new(reading.sample.magnetic_field_new);
     // The MPU-9250 has no calibration status.
     sample.calibration().gyroscope(255);

@@ -5,14 +5,7 @@
 
 namespace plexus::pneunet {
 
-namespace {
-
-std::chrono::steady_clock::duration Seconds(double seconds) {
-  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(seconds));
-}
-
-}  // namespace
+using serial::Seconds;
 
 RigDriver::RigDriver()
     : device_(DeclareString("device",
