@@ -17,9 +17,11 @@
 //   }
 #pragma once
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdint>
 #include <functional>
 #include <initializer_list>
 #include <memory>
@@ -29,6 +31,7 @@
 #include <vector>
 
 #include "plexus/msg/diagnostics.h"
+#include "plexus/testing/allocation_counter.h"
 #include "plexus/testing/component_harness.h"
 
 namespace plexus::serial {
@@ -78,6 +81,43 @@ class DriverTestFixture : public ::testing::Test {
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
     return false;
+  }
+  // The driver refuses a lockstep (--sim) run, saying `lockstep`, and `fresh`, another of its
+  // kind, an empty address, saying `empty`: a board on the wall clock cannot be simulated time.
+  void ExpectRefusesLockstepRunsAndAnEmptyAddress(std::unique_ptr<Component> fresh,
+                                                  const std::string& lockstep,
+                                                  const std::string& empty) {
+    EXPECT_THAT(harness_.Configure({.simulated = true}).message(), ::testing::HasSubstr(lockstep));
+    testing::ComponentHarness unnamed(std::move(fresh));
+    ASSERT_TRUE(unnamed.Set(setup_.address_parameter, "").ok());
+    EXPECT_THAT(unnamed.Configure().message(), ::testing::HasSubstr(empty));
+  }
+  // Steps `count` times, every 2 ms, each after before_step(k) (uncounted); returns what the
+  // steps allocated, which a driver's Step() must keep at 0.
+  std::uint64_t AllocationsInSteps(int count, const std::function<void(int)>& before_step = {}) {
+    std::uint64_t allocations = 0;
+    for (int k = 0; k < count; ++k) {
+      if (before_step) before_step(k);
+      testing::AllocationScope scope;
+      const StepResult result = Step();
+      allocations += scope.allocations();
+      EXPECT_EQ(result, StepResult::kOk);
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    return allocations;
+  }
+  // None of the faults every link counts: garbage, a lost link, a board reset, a failed send.
+  static void ExpectNoFaults(const msg::LinkHealth& health) {
+    for (const auto& [name, count] : std::vector<std::pair<const char*, std::uint64_t>>{
+             {"bad_checksum", health.bad_checksum()},
+             {"malformed", health.malformed()},
+             {"truncated", health.truncated()},
+             {"bytes_discarded", health.bytes_discarded()},
+             {"device_resets", health.device_resets()},
+             {"disconnects", health.disconnects()},
+             {"send_failures", health.send_failures()}}) {
+      EXPECT_EQ(count, 0u) << name;
+    }
   }
   msg::LinkHealth Health() { return harness_.Latest<msg::LinkHealth>("health"); }
 

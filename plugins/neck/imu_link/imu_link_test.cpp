@@ -6,11 +6,9 @@
 #include <chrono>
 #include <filesystem>
 #include <memory>
-#include <thread>
 
 #include "common/serial/driver_test_fixture.h"
 #include "neck/imu_link/simulated_imu.h"
-#include "plexus/testing/allocation_counter.h"
 #include "plexus/testing/captured_log.h"
 #include "plexus/testing/component_harness.h"
 #include "std/common/test_util.h"
@@ -73,13 +71,11 @@ TEST(ImuLinkTopology, DeclaresItsPortsAndParameters) {
 }
 
 TEST_F(ImuLinkTest, RefusesLockstepRunsAndAnEmptyDevice) {
-  EXPECT_THAT(harness_.Configure({.simulated = true}).message(),
-              HasSubstr("talks to the neck's Arduino, which a lockstep (--sim) run cannot wait "
-                        "for; run neck_imu_sim"));
-  ComponentHarness unnamed(std::make_unique<ImuLink>());
-  ASSERT_TRUE(unnamed.Set("device", "").ok());
-  EXPECT_THAT(unnamed.Configure().message(),
-              HasSubstr("parameter device is empty: name the board's serial device"));
+  ExpectRefusesLockstepRunsAndAnEmptyAddress(
+      std::make_unique<ImuLink>(),
+      "talks to the neck's Arduino, which a lockstep (--sim) run cannot wait for; run "
+      "neck_imu_sim",
+      "parameter device is empty: name the board's serial device");
 }
 
 TEST_F(ImuLinkTest, LegacyWaitsForTheBannerThenPollsAndPublishesTheAngles) {
@@ -96,16 +92,7 @@ TEST_F(ImuLinkTest, LegacyWaitsForTheBannerThenPollsAndPublishesTheAngles) {
   const LinkHealth health = Health();
   EXPECT_FALSE(health.stale());
   EXPECT_EQ(health.connects(), 1u);
-  for (const auto& [name, count] : std::vector<std::pair<const char*, std::uint64_t>>{
-           {"bad_checksum", health.bad_checksum()},
-           {"malformed", health.malformed()},
-           {"truncated", health.truncated()},
-           {"bytes_discarded", health.bytes_discarded()},
-           {"device_resets", health.device_resets()},
-           {"disconnects", health.disconnects()},
-           {"send_failures", health.send_failures()}}) {
-    EXPECT_EQ(count, 0u) << name;
-  }
+  ExpectNoFaults(health);
   EXPECT_GE(board.requests_received(), 30u);
 
   // The board resets: its banner again is counted, and the polling goes on after it.
@@ -338,16 +325,8 @@ TEST_F(ImuLinkTest, StepsAllocateNothing) {
   Start(board.slave_path(), {{"stale_deadline", "2"}});
   board.Boot();
   ASSERT_TRUE(StepUntil([&] { return Samples() > 0; }));
-  std::uint64_t allocations = 0;
   const std::uint64_t before = Samples();
-  for (int k = 0; k < 300; ++k) {
-    plexus::testing::AllocationScope scope;
-    const StepResult result = Step();
-    allocations += scope.allocations();
-    ASSERT_EQ(result, StepResult::kOk);
-    std::this_thread::sleep_for(2ms);
-  }
-  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(AllocationsInSteps(300), 0u);
   EXPECT_GT(Samples(), before + 100);  // the steps had samples to publish
 }
 

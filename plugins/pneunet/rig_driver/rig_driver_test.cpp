@@ -7,10 +7,8 @@
 #include <cmath>
 #include <filesystem>
 #include <memory>
-#include <thread>
 
 #include "common/serial/driver_test_fixture.h"
-#include "plexus/testing/allocation_counter.h"
 #include "plexus/testing/captured_log.h"
 #include "plexus/testing/component_harness.h"
 #include "pneunet/rig_driver/simulated_board.h"
@@ -121,13 +119,11 @@ TEST(RigDriverTopology, DeclaresItsPortsAndParameters) {
 }
 
 TEST_F(RigDriverTest, RefusesLockstepRunsAndAnEmptyDevice) {
-  EXPECT_THAT(harness_.Configure({.simulated = true}).message(),
-              HasSubstr("configure failed: talks to the real rig, which a lockstep (--sim) run "
-                        "cannot wait for; simulate the rig with pneunet/Actuator instead"));
-  ComponentHarness unnamed(std::make_unique<RigDriver>());
-  ASSERT_TRUE(unnamed.Set("device", "").ok());
-  EXPECT_THAT(unnamed.Configure().message(),
-              HasSubstr("parameters refused: device is empty: name the board's serial device"));
+  ExpectRefusesLockstepRunsAndAnEmptyAddress(
+      std::make_unique<RigDriver>(),
+      "configure failed: talks to the real rig, which a lockstep (--sim) run cannot wait for; "
+      "simulate the rig with pneunet/Actuator instead",
+      "parameters refused: device is empty: name the board's serial device");
 }
 
 TEST_F(RigDriverTest, StreamsReadingsAsResistancesWithoutFaults) {
@@ -151,18 +147,9 @@ TEST_F(RigDriverTest, StreamsReadingsAsResistancesWithoutFaults) {
   EXPECT_TRUE(health.connected());
   EXPECT_FALSE(health.stale());
   EXPECT_EQ(health.connects(), 1u);
-  for (const auto& [name, count] : std::vector<std::pair<const char*, std::uint64_t>>{
-           {"bad_checksum", health.bad_checksum()},
-           {"malformed", health.malformed()},
-           {"truncated", health.truncated()},
-           {"bytes_discarded", health.bytes_discarded()},
-           {"sequence_gaps", health.sequence_gaps()},
-           {"device_resets", health.device_resets()},
-           {"disconnects", health.disconnects()},
-           {"stale_events", health.stale_events()},
-           {"send_failures", health.send_failures()}}) {
-    EXPECT_EQ(count, 0u) << name;
-  }
+  ExpectNoFaults(health);
+  EXPECT_EQ(health.sequence_gaps(), 0u);
+  EXPECT_EQ(health.stale_events(), 0u);
   // V = 612.5 / 1024 * 4.8 = 2.87109375 V across the resistor, 1.62890625 V across the sensor.
   EXPECT_DOUBLE_EQ(harness_.Latest<Scalar>("resistance").value(),
                    DividerOhms(612, 33000.0, 4.5, 4.8));
@@ -515,17 +502,11 @@ TEST_F(RigDriverTest, StepsAllocateNothing) {
   Start(board.slave_path());
   board.StartStreaming(5ms);
   ASSERT_TRUE(StepUntil([&] { return Health().frames_ok() > 0; }));
-  std::uint64_t allocations = 0;
   const std::uint64_t readings_before = harness_.Written("resistance");
-  for (int k = 0; k < 500; ++k) {
-    harness_.Feed("duty", Percent(50.0 + 40.0 * std::sin(k * 0.05)));
-    plexus::testing::AllocationScope scope;
-    const StepResult result = Step();
-    allocations += scope.allocations();
-    ASSERT_EQ(result, StepResult::kOk);
-    std::this_thread::sleep_for(2ms);
-  }
-  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(
+      AllocationsInSteps(
+          500, [&](int k) { harness_.Feed("duty", Percent(50.0 + 40.0 * std::sin(k * 0.05))); }),
+      0u);
   EXPECT_GT(harness_.Written("resistance"), readings_before + 100);  // the steps had readings
 }
 
