@@ -49,6 +49,12 @@ void PrintProgress(const char* tool, const std::string& stage, std::size_t done,
   }
 }
 
+Progress ProgressOnStderr(const char* tool) {
+  return [tool](const std::string& stage, std::size_t done, std::size_t total) {
+    PrintProgress(tool, stage, done, total);
+  };
+}
+
 double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }

@@ -27,6 +27,8 @@ void ForEachInParallel(std::size_t count, int jobs, const std::string& stage,
 // Progress on stderr as "TOOL: STAGE DONE/TOTAL", one line per tenth of a stage and at its end:
 // readable in a terminal and in a log file alike.
 void PrintProgress(const char* tool, const std::string& stage, std::size_t done, std::size_t total);
+// PrintProgress for `tool` (a string literal), as a campaign's Progress.
+Progress ProgressOnStderr(const char* tool);
 
 double SecondsSince(std::chrono::steady_clock::time_point start);
 

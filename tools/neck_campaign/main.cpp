@@ -12,10 +12,6 @@ using plexus::cli::kExitOk;
 using plexus::cli::OptionSpec;
 namespace neck = plexus::neck_campaign;
 
-void ReportProgress(const std::string& stage, std::size_t done, std::size_t total) {
-  plexus::campaign::PrintProgress("neck_campaign", stage, done, total);
-}
-
 int Run(int argc, char** argv) {
   const std::vector<OptionSpec> options = {
       {"payloads", "G,G,...", "payloads in g, 0-1000 (default 0,200,400,500,600,800,1000)"},
@@ -48,7 +44,8 @@ int Run(int argc, char** argv) {
   const int code = plexus::campaign::RunWithPlugins(
       "neck_campaign", [&](const plexus::internal::PluginCatalog& catalog) {
         try {
-          result = neck::RunCampaign(catalog, settings, ReportProgress);
+          result = neck::RunCampaign(catalog, settings,
+                                     plexus::campaign::ProgressOnStderr("neck_campaign"));
           neck::WriteOutputs(result, settings);
         } catch (const std::invalid_argument& e) {
           return line.Bad(e.what());  // the settings, refused by the campaign

@@ -11,10 +11,6 @@ using plexus::cli::kExitOk;
 using plexus::cli::OptionSpec;
 namespace campaign = plexus::pneunet_campaign;
 
-void ReportProgress(const std::string& stage, std::size_t done, std::size_t total) {
-  plexus::campaign::PrintProgress("pneunet_campaign", stage, done, total);
-}
-
 int Run(int argc, char** argv) {
   const campaign::CampaignOptions defaults;
   const std::vector<OptionSpec> options = {
@@ -54,7 +50,8 @@ int Run(int argc, char** argv) {
   campaign::CampaignResult result;
   const int code = plexus::campaign::RunWithPlugins(
       "pneunet_campaign", [&](const plexus::internal::PluginCatalog& catalog) {
-        result = campaign::RunCampaign(catalog, settings, ReportProgress);
+        result = campaign::RunCampaign(catalog, settings,
+                                       plexus::campaign::ProgressOnStderr("pneunet_campaign"));
         campaign::WriteOutputs(result, settings);
         return kExitOk;
       });
