@@ -1,7 +1,10 @@
 # Code that more than one plugin's drivers use; no plugin of its own.
 #   plexus_common_serial: serial devices (serial/: SerialPort, the baud choices, SequenceTracker,
-#     LinkCounters, SerialLink, the link thread a board's driver runs, ReadingQueue, and
-#     PseudoTerminal, a PTY that plays a USB serial board for tests and simulators).
+#     LinkCounters, SerialLink, the link thread a board's driver runs, ReadingQueue,
+#     PseudoTerminal, a PTY that plays a USB serial board for tests and simulators, and board_sim,
+#     the flags, device link and serve loop of the simulated boards' programs).
+#   plexus_common_serial_testing: the fixture of a board driver's tests on the wall clock
+#     (serial/driver_test_fixture.h), for the tests only.
 #   plexus_common_framing: byte-stream framing (framing/: COBS, CRC-32C), for every framed protocol.
 #   plexus_common_net: networks (net/: UdpSocket, a non-blocking IPv4 UDP socket, and
 #     ParseIpv4Endpoint), for drivers of devices on UDP and their simulators.
@@ -12,13 +15,17 @@
 cmake_path(GET CMAKE_CURRENT_SOURCE_DIR PARENT_PATH PLEXUS_PLUGINS_INCLUDE_DIR)
 
 add_library(plexus_common_serial STATIC
-  serial/serial_port.cpp serial/serial_link.cpp serial/pseudo_terminal.cpp)
+  serial/serial_port.cpp serial/serial_link.cpp serial/pseudo_terminal.cpp serial/board_sim.cpp)
 target_include_directories(plexus_common_serial PUBLIC "${PLEXUS_PLUGINS_INCLUDE_DIR}")
 target_link_libraries(plexus_common_serial PUBLIC plexus Threads::Threads)
 add_dependencies(plexus_common_serial plexus_msgs)
 set_target_properties(plexus_common_serial PROPERTIES
   POSITION_INDEPENDENT_CODE ON
   CXX_VISIBILITY_PRESET hidden)
+
+# The fixture of a board driver's tests (serial/driver_test_fixture.h), header-only.
+add_library(plexus_common_serial_testing INTERFACE)
+target_link_libraries(plexus_common_serial_testing INTERFACE plexus_common_serial plexus_testing)
 
 add_library(plexus_common_framing STATIC framing/cobs.cpp)
 target_include_directories(plexus_common_framing PUBLIC "${PLEXUS_PLUGINS_INCLUDE_DIR}")
@@ -48,6 +55,8 @@ if(PLEXUS_BUILD_TESTS)
     SOURCES serial/reading_queue_test.cpp LIBRARIES plexus_common_serial)
   plexus_component_test(plexus_common_sequence_tracker_test
     SOURCES serial/sequence_tracker_test.cpp LIBRARIES plexus_common_serial)
+  plexus_component_test(plexus_common_board_sim_test
+    SOURCES serial/board_sim_test.cpp LIBRARIES plexus_common_serial)
   plexus_component_test(plexus_common_cobs_test
     SOURCES framing/cobs_test.cpp LIBRARIES plexus_common_framing)
   plexus_component_test(plexus_common_crc32c_test
