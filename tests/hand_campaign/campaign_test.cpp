@@ -10,6 +10,9 @@
 #include <numbers>
 #include <sstream>
 
+#include "campaign_test_fixture.h"
+#include "support/files.h"
+
 namespace plexus::hand_campaign {
 namespace {
 
@@ -18,14 +21,8 @@ using ::testing::HasSubstr;
 
 constexpr double kDegPerRad = 180.0 / std::numbers::pi;
 
-class HandCampaignTest : public ::testing::Test {
+class HandCampaignTest : public campaign::CampaignTestFixture {
  protected:
-  static void SetUpTestSuite() {
-    plugins_ = new internal::PluginCatalog(std::vector<std::string>{PLEXUS_BUILD_PLUGIN_DIR});
-    plugins_->LoadAll();
-  }
-  static void TearDownTestSuite() { delete plugins_; }
-
   // main.cpp's --quick: one placement, two seeds, 10 s and 20 s.
   static CampaignOptions SmallCampaign(const std::string& output) {
     CampaignOptions options;
@@ -37,16 +34,7 @@ class HandCampaignTest : public ::testing::Test {
     options.long_s = 20;
     return options;
   }
-
-  static inline internal::PluginCatalog* plugins_ = nullptr;
 };
-
-std::string ReadFile(const fs::path& path) {
-  std::ifstream in(path);
-  std::stringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
 
 // The mean of a std/CsvRecorder file's last column over [from_s, to_s], read here rather than
 // by the test runner (the recorder keeps every tenth sample: close to, not equal to, the MAE).
@@ -79,11 +67,8 @@ std::vector<std::pair<double, double>> RecordedColumn(const fs::path& file,
   }
   std::vector<std::pair<double, double>> rows;
   while (std::getline(in, line)) {
-    std::stringstream cells(line);
-    std::string cell;
-    std::vector<std::string> values;
-    while (std::getline(cells, cell, ',')) values.push_back(cell);
-    rows.emplace_back(std::stod(values[0]) * 1e-9, std::stod(values.at(index)));
+    const std::vector<std::string> values = testing::CellsOf(line);
+    rows.emplace_back(std::stod(values.at(0)) * 1e-9, std::stod(values.at(index)));
   }
   return rows;
 }
@@ -207,8 +192,8 @@ TEST_F(HandCampaignTest, RunsEveryExperimentOnTwoWorkersAndWritesItsOutputs) {
   EXPECT_NEAR(step.mean_abs_error_deg[8], kDegPerRad * sum / count, 0.05);
 
   WriteOutputs(result, options);
-  const std::string csv = ReadFile(out / "results.csv");
-  const std::string table = ReadFile(out / "table.md");
+  const std::string csv = testing::ReadFile(out / "results.csv");
+  const std::string table = testing::ReadFile(out / "table.md");
   // The header, 2 runs x 8 estimators x 2 windows, 2 x 3 joint angles x 2 windows, 8 tracking
   // runs, 4 runs x 12 DOF.
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 32 + 12 + 8 + 48);

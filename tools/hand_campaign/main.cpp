@@ -1,17 +1,14 @@
 // hand_campaign: the hand paper's experiments in simulation (README.md).
 #include <cstdio>
-#include <exception>
 #include <iostream>
 #include <sstream>
+#include <stdexcept>
 
 #include "campaign.h"
-#include "cli/arguments.h"
-#include "log_service.h"
+#include "command_line.h"
 
 namespace {
 
-using plexus::cli::kExitBadArguments;
-using plexus::cli::kExitFailed;
 using plexus::cli::kExitOk;
 using plexus::cli::OptionSpec;
 namespace hand = plexus::hand_campaign;
@@ -19,13 +16,8 @@ namespace hand = plexus::hand_campaign;
 std::vector<std::string> SplitNames(const std::string& text) {
   std::vector<std::string> names;
   std::stringstream stream(text);
-  std::string item;
-  while (std::getline(stream, item, ',')) names.push_back(item);
+  for (std::string item; std::getline(stream, item, ',');) names.push_back(item);
   return names;
-}
-
-void ReportProgress(const std::string& stage, std::size_t done, std::size_t total) {
-  plexus::campaign::PrintProgress("hand_campaign", stage, done, total);
 }
 
 int Run(int argc, char** argv) {
@@ -41,82 +33,48 @@ int Run(int argc, char** argv) {
       {"config-dir", "DIR", "the hand's graphs (default " PLEXUS_HAND_CONFIG_DIR ")"},
       {"output-dir", "DIR",
        "where results.csv, table.md and runs/ go (default out/hand_campaign)"}};
-  const auto parsed =
-      plexus::cli::ParseArguments(std::vector<std::string>(argv + 1, argv + argc), options);
-  const auto bad = [](const std::string& why) {
-    std::cerr << "hand_campaign: " << why << "\n";
-    return kExitBadArguments;
-  };
-  if (!parsed.ok()) return bad(parsed.message());
-  if (parsed->help) {
-    std::cout << plexus::cli::FormatHelp(
-        "hand_campaign [options]",
-        "Reproduces the hand paper's experiments in simulation: Test Rows 1 and 2 (the MEKF and "
-        "the BNO055's\nfusion against the truth per placement and seed, with and without "
-        "plausibility checks) and\nthe tracking cases of Figs. 5-6 with and without anti-windup; "
-        "writes results.csv, table.md and\nthe recordings under runs/.",
-        options);
-    return kExitOk;
-  }
-  if (!parsed->positionals.empty()) return bad("takes no positional arguments");
+  plexus::campaign::CommandLine line(
+      "hand_campaign", argc, argv, options, "hand_campaign [options]",
+      "Reproduces the hand paper's experiments in simulation: Test Rows 1 and 2 (the MEKF and "
+      "the BNO055's\nfusion against the truth per placement and seed, with and without "
+      "plausibility checks) and\nthe tracking cases of Figs. 5-6 with and without anti-windup; "
+      "writes results.csv, table.md and\nthe recordings under runs/.");
+  if (const std::optional<int> done = line.Finished()) return *done;
   hand::CampaignOptions settings;
-  if (parsed->Has("quick")) {
+  if (line.Value("quick")) {
     settings.placements = {"palm_down"};
     settings.repetitions = 2;
     settings.short_s = 10;
     settings.long_s = 20;
   }
-  settings.config_directory = parsed->Value("config-dir").value_or(PLEXUS_HAND_CONFIG_DIR);
-  settings.output_directory = parsed->Value("output-dir").value_or("out/hand_campaign");
-  settings.tracking = !parsed->Has("no-tracking");
-  if (const auto text = parsed->Value("placements")) settings.placements = SplitNames(*text);
-  const auto real = [&](const char* name, double& into) {
-    if (const auto text = parsed->Value(name)) {
-      const auto value = plexus::cli::ParseDouble(*text);
-      if (!value) return false;
-      into = *value;
-    }
-    return true;
-  };
-  const auto integer = [&](const char* name, int& into) {
-    if (const auto text = parsed->Value(name)) {
-      const auto value = plexus::cli::ParseInteger(*text);
-      if (!value || *value < 1 || *value > 100) return false;
-      into = static_cast<int>(*value);
-    }
-    return true;
-  };
-  for (const auto& [name, ok] :
-       {std::pair{"repetitions", integer("repetitions", settings.repetitions)},
-        std::pair{"short-duration", real("short-duration", settings.short_s)},
-        std::pair{"long-duration", real("long-duration", settings.long_s)},
-        std::pair{"disturbance", real("disturbance", settings.disturbance_ut)},
-        std::pair{"jobs", integer("jobs", settings.jobs)}}) {
-    if (!ok) return bad(std::string("--") + name + " " + *parsed->Value(name) + " is not valid");
-  }
+  settings.config_directory = line.Value("config-dir").value_or(PLEXUS_HAND_CONFIG_DIR);
+  settings.output_directory = line.Value("output-dir").value_or("out/hand_campaign");
+  settings.tracking = !line.Value("no-tracking");
+  if (const auto text = line.Value("placements")) settings.placements = SplitNames(*text);
+  line.Integer("repetitions", settings.repetitions, 1, 100);
+  line.Real("short-duration", settings.short_s);
+  line.Real("long-duration", settings.long_s);
+  line.Real("disturbance", settings.disturbance_ut);
+  line.Integer("jobs", settings.jobs, 1, 64);
+  if (const std::optional<int> bad = line.Invalid()) return *bad;
 
-  plexus::internal::PluginCatalog catalog;
-  catalog.LoadAll();
-  // The progress lines are the output; component logs only when something went wrong.
-  plexus::internal::LogService::SetMinimumLevel(plexus::LogLevel::kWarn);
-  plexus::internal::LogService::Start();
   hand::CampaignResult result;
-  try {
-    result = hand::RunCampaign(catalog, settings, ReportProgress);
-    hand::WriteOutputs(result, settings);
-  } catch (const std::invalid_argument& e) {
-    plexus::internal::LogService::Stop();
-    return bad(e.what());
-  } catch (const std::exception& e) {
-    plexus::internal::LogService::Stop();
-    std::cerr << "hand_campaign: " << e.what() << "\n";
-    return kExitFailed;
-  }
-  plexus::internal::LogService::Stop();
+  const int code = plexus::campaign::RunWithPlugins(
+      "hand_campaign", [&](const plexus::internal::PluginCatalog& catalog) {
+        try {
+          result = hand::RunCampaign(catalog, settings,
+                                     plexus::campaign::ProgressOnStderr("hand_campaign"));
+          hand::WriteOutputs(result, settings);
+        } catch (const std::invalid_argument& e) {
+          return line.Bad(e.what());  // the settings, refused by the campaign
+        }
+        return kExitOk;
+      });
+  if (code != kExitOk) return code;
   std::fprintf(stderr,
                "hand_campaign: %zu runs (%.0f s of simulated time) in %.2f s on %d workers\n",
-               result.estimations.size() + result.tracking.size(), result.simulated_s,
-               result.wall_s, settings.jobs);
+               result.estimations.size() + result.tracking.size() + result.all_dofs.size(),
+               result.simulated_s, result.wall_s, settings.jobs);
   std::cout << "results: " << settings.output_directory << "/{table.md,results.csv,runs/}\n";
   return kExitOk;
 }
