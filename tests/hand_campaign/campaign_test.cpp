@@ -80,9 +80,12 @@ std::size_t Index(const char* estimator) {
       kEstimators.begin());
 }
 
-const Tracking& Find(const CampaignResult& result, const std::string& name, bool anti_windup) {
+const Tracking& Find(const CampaignResult& result, const std::string& name, bool anti_windup,
+                     bool closed_loop = false) {
   for (const Tracking& run : result.tracking) {
-    if (run.name == name && run.anti_windup == anti_windup) return run;
+    if (run.name == name && run.anti_windup == anti_windup && run.closed_loop == closed_loop) {
+      return run;
+    }
   }
   throw std::runtime_error("no such run");
 }
@@ -93,12 +96,12 @@ TEST_F(HandCampaignTest, RunsEveryExperimentOnTwoWorkersAndWritesItsOutputs) {
   const CampaignResult result =
       RunCampaign(*plugins_, options,
                   [&](const std::string&, std::size_t done, std::size_t) { reported = done; });
-  // Two seeds of one placement, four tracking cases and the two every-DOF cases with and without
-  // anti-windup.
+  // Two seeds of one placement, four tracking cases open and closed loop and the two every-DOF
+  // cases, each with and without anti-windup.
   ASSERT_EQ(result.estimations.size(), 2u);
-  ASSERT_EQ(result.tracking.size(), 8u);
+  ASSERT_EQ(result.tracking.size(), 16u);
   ASSERT_EQ(result.all_dofs.size(), 4u);
-  EXPECT_EQ(reported, 14u);
+  EXPECT_EQ(reported, 22u);
 
   // The MAE is that of the recording, read back independently (every tenth sample of it).
   const fs::path out(options.output_directory);
@@ -160,6 +163,18 @@ TEST_F(HandCampaignTest, RunsEveryExperimentOnTwoWorkersAndWritesItsOutputs) {
   EXPECT_LT(Find(result, "blocked", true).settling_s, 3.5);
   EXPECT_TRUE(std::isnan(Find(result, "blocked", false).settling_s));
   EXPECT_GT(Find(result, "blocked", false).final_max_error_deg, 3.0);
+  // The same with the estimators in the loop (closed_loop.xml): the true angle within 3 deg,
+  // its error above the open loop's by the estimate's (measured 0.74 against 0.008 deg after
+  // the step), the blocked finger back only with anti-windup.
+  for (const char* name : {"small_steps", "step", "sine"}) {
+    EXPECT_LT(Find(result, name, true, true).final_max_error_deg, 3.0) << name;
+  }
+  EXPECT_GT(Find(result, "step", true, true).final_max_error_deg,
+            Find(result, "step", true).final_max_error_deg);
+  EXPECT_LT(Find(result, "blocked", true, true).settling_s, 4.0);
+  EXPECT_TRUE(std::isnan(Find(result, "blocked", false, true).settling_s));
+  EXPECT_TRUE(
+      fs::exists(out / Find(result, "step", true, true).recording / "hand_true_joint_angles.csv"));
 
   // Every DOF with feedback ends its step within the paper's 3 deg (measured 0.2 deg at most);
   // the upper thumb phalanx, on feedforward alone, keeps what its fitted curve misses.
@@ -194,12 +209,12 @@ TEST_F(HandCampaignTest, RunsEveryExperimentOnTwoWorkersAndWritesItsOutputs) {
   WriteOutputs(result, options);
   const std::string csv = testing::ReadFile(out / "results.csv");
   const std::string table = testing::ReadFile(out / "table.md");
-  // The header, 2 runs x 8 estimators x 2 windows, 2 x 3 joint angles x 2 windows, 8 tracking
+  // The header, 2 runs x 8 estimators x 2 windows, 2 x 3 joint angles x 2 windows, 16 tracking
   // runs, 4 runs x 12 DOF.
-  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 32 + 12 + 8 + 48);
+  EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 1 + 32 + 12 + 16 + 48);
   EXPECT_THAT(table, HasSubstr("| thumb_upper |"));
   EXPECT_THAT(table, HasSubstr("## Test Row 1 (Table 1)"));
-  EXPECT_THAT(table, HasSubstr("| blocked | none |"));
+  EXPECT_THAT(table, HasSubstr("| blocked | closed | none |"));
   EXPECT_TRUE(fs::exists(out / "runs/tracking_blocked_windup/hand_joint_angles.csv"));
 }
 

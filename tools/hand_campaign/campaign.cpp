@@ -120,15 +120,32 @@ void RunTracking(const internal::PluginCatalog& plugins, const CampaignOptions& 
     throw std::runtime_error("cannot load " + file + campaign::DescribeErrors(loaded.errors));
   }
   testrun::TestSpec test = std::move(loaded.test);
-  test.graph_file = (fs::path(options.config_directory) / "campaign_tracking.xml").string();
+  test.graph_file = (fs::path(options.config_directory) /
+                     (run.closed_loop ? "campaign_closed_loop.xml" : "campaign_tracking.xml"))
+                        .string();
+  // closed_loop.xml has a reference component for every DOF (references.xml, named
+  // <dof>_reference); one whose topic the case drives gives way to the drive.
+  constexpr std::string_view kReferences = "hand/reference/";
+  for (const testrun::DriveSpec& drive : test.drives) {
+    if (!run.closed_loop || !drive.topic.starts_with(kReferences)) continue;
+    const std::string writer = drive.topic.substr(kReferences.size()) + "_reference";
+    if (std::none_of(
+            test.removals.begin(), test.removals.end(),
+            [&](const testrun::Removal& removal) { return removal.component == writer; })) {
+      test.removals.push_back({.component = writer});
+    }
+  }
+  // The true angle: hand/joint_angles is the estimate in the closed loop.
+  const char* angle = run.closed_loop ? "hand/true_joint_angles" : "hand/joint_angles";
   run.duration_s = test.duration_s;
   std::vector<AssertionSpec> assertions = {
-      Error("hand/joint_angles", kRingLowerAngle, "hand/reference/ring_lower",
+      Error(angle, kRingLowerAngle, "hand/reference/ring_lower",
             testrun::ErrorMetric::kMeanAbsolute, kTrackingFrom, test.duration_s),
-      Error("hand/joint_angles", kRingLowerAngle, "hand/reference/ring_lower",
-            testrun::ErrorMetric::kMax, test.duration_s - kFinalWindow, test.duration_s)};
+      Error(angle, kRingLowerAngle, "hand/reference/ring_lower", testrun::ErrorMetric::kMax,
+            test.duration_s - kFinalWindow, test.duration_s)};
   for (AssertionSpec spec : test.assertions) {
     if (spec.kind != AssertionKind::kSettles) continue;
+    spec.topic = angle;
     spec.within_s = kInfinity;
     assertions.push_back(spec);
     break;
@@ -238,12 +255,16 @@ CampaignResult RunCampaign(const internal::PluginCatalog& plugins, const Campaig
     }
   }
   if (options.tracking) {
-    for (const char* name : kTrackingCases) {
-      for (const bool anti_windup : {true, false}) {
-        result.tracking.push_back(
-            {.name = name,
-             .anti_windup = anti_windup,
-             .recording = std::string("runs/tracking_") + name + (anti_windup ? "" : "_windup")});
+    for (const bool closed_loop : {false, true}) {
+      for (const char* name : kTrackingCases) {
+        for (const bool anti_windup : {true, false}) {
+          result.tracking.push_back(
+              {.name = name,
+               .anti_windup = anti_windup,
+               .closed_loop = closed_loop,
+               .recording = std::string(closed_loop ? "runs/closed_loop_" : "runs/tracking_") +
+                            name + (anti_windup ? "" : "_windup")});
+        }
       }
     }
     for (const char* name : kAllDofCases) {
@@ -381,13 +402,18 @@ std::string FormatTable(const CampaignResult& result, const CampaignOptions& opt
         << " | " << Cell(overall(e, false) - overall(checked, false), "%+.3f") << " |\n";
   }
   if (!result.tracking.empty()) {
-    out << "\n## Tracking (Figs. 5-6): the lower ring phalanx, true angle as the estimate\n\n"
-        << "| Case | anti-windup | mean abs error from 1 s (deg) | max error, last 1 s (deg) "
-           "| settling into 3 deg (s) | paper's goal |\n|---|---|---|---|---|---|\n";
+    out << "\n## Tracking (Figs. 5-6): the lower ring phalanx's true angle against its "
+           "reference\n\n"
+        << "Open: the true angle as the estimate (tracking.xml); closed: the estimators in the "
+           "loop (closed_loop.xml).\n\n"
+        << "| Case | loop | anti-windup | mean abs error from 1 s (deg) | max error, last 1 s "
+           "(deg) "
+           "| settling into 3 deg (s) | paper's goal |\n|---|---|---|---|---|---|---|\n";
     for (const Tracking& run : result.tracking) {
-      out << "| " << run.name << " | " << (run.anti_windup ? "clamping" : "none") << " | "
-          << Cell(run.mean_abs_error_deg) << " | " << Cell(run.final_max_error_deg) << " | "
-          << Cell(run.settling_s, "%.2f") << " | below 3 deg |\n";
+      out << "| " << run.name << " | " << (run.closed_loop ? "closed" : "open") << " | "
+          << (run.anti_windup ? "clamping" : "none") << " | " << Cell(run.mean_abs_error_deg)
+          << " | " << Cell(run.final_max_error_deg) << " | " << Cell(run.settling_s, "%.2f")
+          << " | below 3 deg |\n";
     }
     out << "\n## Tracking, every DOF at once: the largest error over the last 1 s (deg)\n\n"
         << "Steps of 20 deg (swivels 10 deg) at 1 s, 6 s runs; sines of 15 deg (swivels 8.6 deg) "
@@ -436,9 +462,10 @@ void WriteOutputs(const CampaignResult& result, const CampaignOptions& options) 
     }
   }
   for (const Tracking& run : result.tracking) {
-    csv << "tracking,,,,,," << run.name << "," << (run.anti_windup ? "clamping" : "none") << ","
-        << number(run.mean_abs_error_deg) << "," << number(run.final_max_error_deg) << ","
-        << number(run.settling_s) << "," << run.recording << "\n";
+    csv << (run.closed_loop ? "closed_loop" : "tracking") << ",,,,,," << run.name << ","
+        << (run.anti_windup ? "clamping" : "none") << "," << number(run.mean_abs_error_deg) << ","
+        << number(run.final_max_error_deg) << "," << number(run.settling_s) << "," << run.recording
+        << "\n";
   }
   for (const AllDofTracking& run : result.all_dofs) {
     for (std::size_t d = 0; d < hand::kDofCount; ++d) {

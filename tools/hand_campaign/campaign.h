@@ -63,6 +63,9 @@ struct Estimation {
 struct Tracking {
   std::string name;  // "small_steps"
   bool anti_windup = true;
+  // On campaign_closed_loop.xml, the estimate in the loop (false: campaign_tracking.xml, the
+  // true angle as the estimate); the error is the true angle's either way.
+  bool closed_loop = false;
   double duration_s = 0;
   std::string recording;
   double mean_abs_error_deg = kNotMeasured;   // over [1 s, end]

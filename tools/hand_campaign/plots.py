@@ -3,7 +3,8 @@
 
     plots.py DIR    DIR/plots/: estimation_error.png (Fig. 3: each estimator's error over time,
                     first repetition per placement), tracking.png (Figs. 5-6: the lower ring
-                    phalanx against its reference per case, with and without anti-windup),
+                    phalanx's true angle against its reference per case, open and closed loop,
+                    with and without anti-windup),
                     tracking_all.png (every DOF's step and sine against its reference)
 """
 import csv
@@ -59,18 +60,23 @@ def plot_estimation(directory, results, plots):
 
 
 def plot_tracking(directory, results, plots):
-    runs = [r for r in results if r["experiment"] == "tracking"]
+    runs = [r for r in results if r["experiment"] in ("tracking", "closed_loop")]
     cases = sorted({r["case"] for r in runs}, key=[r["case"] for r in runs].index)
     fig, axes = plt.subplots(len(cases), 1, figsize=(8, 2.6 * len(cases)), squeeze=False)
     deg = 180 / math.pi
     for ax, case in zip(axes[:, 0], cases):
         for run in (r for r in runs if r["case"] == case):
             rec = os.path.join(directory, run["recording"])
-            if run["anti_windup"] == "clamping":
+            closed = run["experiment"] == "closed_loop"
+            if run["anti_windup"] == "clamping" and not closed:
                 t, y = series(rec, "hand/reference/ring_lower", scale=deg)
                 ax.step(t, y, where="post", color="0.4", lw=1, label="reference")
-            t, y = series(rec, "hand/joint_angles", "rad[8]", deg)
-            ax.plot(t, y, lw=1, label="r_1, anti-windup " + run["anti_windup"])
+            # The true angle: in the closed loop hand/joint_angles is the estimate.
+            t, y = series(rec, "hand/true_joint_angles" if closed else "hand/joint_angles",
+                          "rad[8]", deg)
+            ax.plot(t, y, lw=1, ls="--" if closed else "-",
+                    label="r_1, %s loop, anti-windup %s" % ("closed" if closed else "open",
+                                                           run["anti_windup"]))
         ax.set_title(case, fontsize=10)
         ax.set_xlabel("time (s)")
         ax.set_ylabel("angle (deg)")
