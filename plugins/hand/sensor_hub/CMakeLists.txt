@@ -10,9 +10,10 @@ add_library(plexus_hand_sensor_hub STATIC hub_protocol.cpp hub_clock.cpp udp_lin
   sensor_hub.cpp)
 target_include_directories(plexus_hand_sensor_hub PUBLIC "${PLEXUS_HAND_INCLUDE_DIR}")
 # libplexus after the archive on the plugin's link line (as plugins/neck/imu_link says).
-# hand/bno055's scales (ToSi).
+# hand/bno055's scales (ToSi); plexus_orientation_components for its message conversion.
 target_link_libraries(plexus_hand_sensor_hub PUBLIC plexus_hand_layout plexus_hand_bno055
-  plexus_common_framing plexus_common_net plexus_common_serial plexus Threads::Threads)
+  plexus_common_framing plexus_common_net plexus_common_serial plexus_orientation_components
+  plexus Threads::Threads)
 add_dependencies(plexus_hand_sensor_hub plexus_msgs)
 set_target_properties(plexus_hand_sensor_hub PROPERTIES
   POSITION_INDEPENDENT_CODE ON

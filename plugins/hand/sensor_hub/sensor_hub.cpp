@@ -8,25 +8,17 @@
 #include <fstream>
 #include <limits>
 
+#include "orientation/estimator_component/message_conversion.h"
+
 namespace plexus::hand {
 
 namespace {
 
-std::chrono::steady_clock::duration Seconds(double seconds) {
-  return std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-      std::chrono::duration<double>(seconds));
-}
-
-std::int64_t Nanoseconds(std::chrono::steady_clock::time_point time) {
-  return std::chrono::duration_cast<std::chrono::nanoseconds>(time.time_since_epoch()).count();
-}
+using serial::Nanoseconds;
+using serial::Seconds;
 
 msg::Axes3 ToAxes(const std::array<double, 3>& v) {
-  msg::Axes3 axes;
-  axes.x(v[0]);
-  axes.y(v[1]);
-  axes.z(v[2]);
-  return axes;
+  return orientation::ToMessage(Eigen::Vector3d(v.data()));
 }
 
 constexpr const char* kLinkForms =
