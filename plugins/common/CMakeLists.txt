@@ -5,7 +5,8 @@
 #     the flags, device link and serve loop of the simulated boards' programs).
 #   plexus_common_serial_testing: the fixture of a board driver's tests on the wall clock
 #     (serial/driver_test_fixture.h), for the tests only.
-#   plexus_common_framing: byte-stream framing (framing/: COBS, CRC-32C), for every framed protocol.
+#   plexus_common_framing: byte-stream framing (framing/: COBS, CRC-32C, little-endian fields),
+#     for every framed protocol.
 #   plexus_common_net: networks (net/: UdpSocket, a non-blocking IPv4 UDP socket, and
 #     ParseIpv4Endpoint), for drivers of devices on UDP and their simulators.
 #   plexus_common_fake_arduino: the Arduino API on the host, for tests of the sketches
@@ -27,7 +28,7 @@ set_target_properties(plexus_common_serial PROPERTIES
 add_library(plexus_common_serial_testing INTERFACE)
 target_link_libraries(plexus_common_serial_testing INTERFACE plexus_common_serial plexus_testing)
 
-add_library(plexus_common_framing STATIC framing/cobs.cpp)
+add_library(plexus_common_framing STATIC framing/cobs.cpp framing/little_endian.cpp)
 target_include_directories(plexus_common_framing PUBLIC "${PLEXUS_PLUGINS_INCLUDE_DIR}")
 set_target_properties(plexus_common_framing PROPERTIES
   POSITION_INDEPENDENT_CODE ON
@@ -61,6 +62,8 @@ if(PLEXUS_BUILD_TESTS)
     SOURCES framing/cobs_test.cpp LIBRARIES plexus_common_framing)
   plexus_component_test(plexus_common_crc32c_test
     SOURCES framing/crc32c_test.cpp LIBRARIES plexus_common_framing)
+  plexus_component_test(plexus_common_little_endian_test
+    SOURCES framing/little_endian_test.cpp LIBRARIES plexus_common_framing)
   plexus_component_test(plexus_common_udp_socket_test
     SOURCES net/udp_socket_test.cpp LIBRARIES plexus_common_net)
 endif()

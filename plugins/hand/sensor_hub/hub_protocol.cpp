@@ -9,6 +9,7 @@
 
 #include "common/framing/cobs.h"
 #include "common/framing/crc32c.h"
+#include "common/framing/little_endian.h"
 #include "hand/bno055/bno055_registers.h"
 
 namespace plexus::hand::hub {
@@ -18,19 +19,11 @@ namespace {
 // The longest frame a receiver takes, COBS-encoded.
 constexpr std::size_t kMaxEncodedSize = framing::CobsMaxEncodedSize(kMaxFrameSize);
 
-void PutU8(std::string& out, std::uint8_t value) { out.push_back(static_cast<char>(value)); }
-void PutU16(std::string& out, std::uint16_t value) {
-  PutU8(out, static_cast<std::uint8_t>(value & 0xFF));
-  PutU8(out, static_cast<std::uint8_t>(value >> 8));
-}
-void PutU32(std::string& out, std::uint32_t value) {
-  PutU16(out, static_cast<std::uint16_t>(value & 0xFFFF));
-  PutU16(out, static_cast<std::uint16_t>(value >> 16));
-}
-void PutU64(std::string& out, std::uint64_t value) {
-  PutU32(out, static_cast<std::uint32_t>(value & 0xFFFFFFFFu));
-  PutU32(out, static_cast<std::uint32_t>(value >> 32));
-}
+using framing::PutU16;
+using framing::PutU32;
+using framing::PutU64;
+using framing::PutU8;
+
 template <std::size_t N>
 void PutI16s(std::string& out, const std::array<std::int16_t, N>& values) {
   for (const std::int16_t value : values) PutU16(out, static_cast<std::uint16_t>(value));
@@ -112,20 +105,6 @@ bool SentByHost(std::uint8_t type) {
   return type == 0x10 || type == 0x11 || type == 0x13 || type == 0x16 || type == 0x17;
 }
 
-// The first bytes of a frame in hex ("B5 10 01 ..."), for messages.
-std::string Hex(std::string_view bytes) {
-  constexpr std::size_t kShown = 12;
-  std::string text;
-  char digits[4];
-  for (std::size_t i = 0; i < bytes.size() && i < kShown; ++i) {
-    std::snprintf(digits, sizeof digits, i == 0 ? "%02X" : " %02X",
-                  static_cast<std::uint8_t>(bytes[i]));
-    text += digits;
-  }
-  if (bytes.size() > kShown) text += " ...";
-  return text;
-}
-
 // A payload field's name, put into words only for an error: "entries[3].acc[1]".
 struct Field {
   const char* name;
@@ -163,20 +142,13 @@ class Reader {
 
   std::uint8_t U8(const Field& field) { return Take(1, field) ? Byte(at_ - 1) : 0; }
   std::uint16_t U16(const Field& field) {
-    if (!Take(2, field)) return 0;
-    return static_cast<std::uint16_t>(Byte(at_ - 2) | (Byte(at_ - 1) << 8));
+    return Take(2, field) ? framing::GetU16(frame_, at_ - 2) : 0;
   }
   std::uint64_t U64(const Field& field) {
-    if (!Take(8, field)) return 0;
-    std::uint64_t value = 0;
-    for (int i = 7; i >= 0; --i) value = (value << 8) | Byte(at_ - 8 + static_cast<std::size_t>(i));
-    return value;
+    return Take(8, field) ? framing::GetU64(frame_, at_ - 8) : 0;
   }
   std::uint32_t U32(const Field& field) {
-    if (!Take(4, field)) return 0;
-    std::uint32_t value = 0;
-    for (int i = 3; i >= 0; --i) value = (value << 8) | Byte(at_ - 4 + static_cast<std::size_t>(i));
-    return value;
+    return Take(4, field) ? framing::GetU32(frame_, at_ - 4) : 0;
   }
   template <std::size_t N>
   void I16s(const Field& field, std::array<std::int16_t, N>& out) {
@@ -201,7 +173,7 @@ class Reader {
   }
 
  private:
-  std::uint8_t Byte(std::size_t at) const { return static_cast<std::uint8_t>(frame_[at]); }
+  std::uint8_t Byte(std::size_t at) const { return framing::GetU8(frame_, at); }
   bool Take(std::size_t size, const Field& field) {
     if (failed_) return false;
     if (at_ + size > end_) {
@@ -492,10 +464,10 @@ std::string EncodeSerial(const Frame& frame, std::uint32_t crc_error) {
 }
 
 Decoded DecodeFrame(std::string_view raw, Sender sender) {
-  const auto byte = [&raw](std::size_t at) { return static_cast<std::uint8_t>(raw[at]); };
+  const auto byte = [&raw](std::size_t at) { return framing::GetU8(raw, at); };
   if (raw.size() < kHeaderSize + kCrcSize) {
     return Error(FaultKind::kMalformed, raw.size(), "header",
-                 "a frame of " + std::to_string(raw.size()) + " bytes (" + Hex(raw) +
+                 "a frame of " + std::to_string(raw.size()) + " bytes (" + framing::HexPrefix(raw) +
                      "); a header and CRC take " + std::to_string(kHeaderSize + kCrcSize));
   }
   if (raw.size() > kMaxFrameSize) {
@@ -504,15 +476,13 @@ Decoded DecodeFrame(std::string_view raw, Sender sender) {
                      std::to_string(kMaxFrameSize) + " are sent");
   }
   const std::size_t crc_at = raw.size() - kCrcSize;
-  std::uint32_t sent = 0;
-  for (std::size_t i = 0; i < kCrcSize; ++i)
-    sent |= static_cast<std::uint32_t>(byte(crc_at + i)) << (8 * i);
+  const std::uint32_t sent = framing::GetU32(raw, crc_at);
   const std::uint32_t computed = framing::Crc32c(raw.substr(0, crc_at));
   if (sent != computed) {
     char numbers[48];
     std::snprintf(numbers, sizeof numbers, ": computed %08X, sent %08X", computed, sent);
     return Error(FaultKind::kBadChecksum, crc_at, "crc32c",
-                 "bad checksum in frame " + Hex(raw) + numbers);
+                 "bad checksum in frame " + framing::HexPrefix(raw) + numbers);
   }
   if (byte(0) != kMagic) {
     char text[48];
@@ -541,7 +511,7 @@ Decoded DecodeFrame(std::string_view raw, Sender sender) {
                      (from_hub ? "the hub" : "the host") + " sends; this end takes the " +
                      (from_hub ? "host's" : "hub's") + " frames");
   }
-  const std::size_t payload_len = byte(6) | (byte(7) << 8);
+  const std::size_t payload_len = framing::GetU16(raw, 6);
   if (kHeaderSize + payload_len != crc_at) {
     return Error(FaultKind::kMalformed, 6, "payload_len",
                  std::to_string(payload_len) + " bytes, but the frame holds " +
@@ -549,11 +519,8 @@ Decoded DecodeFrame(std::string_view raw, Sender sender) {
   }
   Decoded decoded;
   decoded.frame.flags = byte(3);
-  decoded.frame.seq = static_cast<std::uint16_t>(byte(4) | (byte(5) << 8));
-  for (int i = 7; i >= 0; --i) {
-    decoded.frame.hub_time_us =
-        (decoded.frame.hub_time_us << 8) | byte(8 + static_cast<std::size_t>(i));
-  }
+  decoded.frame.seq = framing::GetU16(raw, 4);
+  decoded.frame.hub_time_us = framing::GetU64(raw, 8);
   Reader reader(raw, kHeaderSize, crc_at, TypeName(static_cast<MessageType>(type)));
   decoded.frame.message = DecodePayload(static_cast<MessageType>(type), reader);
   // A newer minor version may append fields: its longer payload's tail is not read.
@@ -594,11 +561,11 @@ void StreamReceiver::End(std::vector<StreamEvent>& events) {
                                  .message = "byte " + std::to_string(start_) + ": " + message});
   };
   if (pending_bytes_ > kMaxEncodedSize) {
-    fault(FaultKind::kGarbage, std::to_string(pending_bytes_) +
-                                   " bytes without a 0x00, longer than any frame (" +
-                                   std::to_string(kMaxEncodedSize) + "): " + Hex(pending_));
+    fault(FaultKind::kGarbage,
+          std::to_string(pending_bytes_) + " bytes without a 0x00, longer than any frame (" +
+              std::to_string(kMaxEncodedSize) + "): " + framing::HexPrefix(pending_));
   } else if (const std::optional<std::string> raw = framing::CobsDecode(pending_); !raw) {
-    fault(FaultKind::kMalformed, "frame " + Hex(pending_) + " is not COBS");
+    fault(FaultKind::kMalformed, "frame " + framing::HexPrefix(pending_) + " is not COBS");
   } else if (Decoded decoded = DecodeFrame(*raw, sender_); !decoded.ok) {
     fault(decoded.error.kind, decoded.error.message);
   } else {
@@ -610,12 +577,12 @@ void StreamReceiver::End(std::vector<StreamEvent>& events) {
 
 void StreamReceiver::Cut(const char* why, std::vector<StreamEvent>& events) {
   if (pending_bytes_ == 0) return;
-  events.push_back(StreamFault{.kind = FaultKind::kTruncated,
-                               .offset = start_,
-                               .bytes = pending_bytes_,
-                               .message = "byte " + std::to_string(start_) + ": frame " +
-                                          Hex(pending_) + " of " + std::to_string(pending_bytes_) +
-                                          " bytes cut short (" + why + ")"});
+  events.push_back(StreamFault{
+      .kind = FaultKind::kTruncated,
+      .offset = start_,
+      .bytes = pending_bytes_,
+      .message = "byte " + std::to_string(start_) + ": frame " + framing::HexPrefix(pending_) +
+                 " of " + std::to_string(pending_bytes_) + " bytes cut short (" + why + ")"});
   pending_.clear();
   pending_bytes_ = 0;
 }

@@ -9,6 +9,7 @@ add_library(plexus_hand_valve_terminal STATIC
 target_include_directories(plexus_hand_valve_terminal PUBLIC "${PLEXUS_HAND_INCLUDE_DIR}")
 target_link_libraries(plexus_hand_valve_terminal PUBLIC plexus_hand_layout
                       plexus_hand_simulated_hand_model plexus_common_serial plexus_common_net
+                      plexus_common_framing
                       plexus Threads::Threads)
 add_dependencies(plexus_hand_valve_terminal plexus_msgs)
 set_target_properties(plexus_hand_valve_terminal PROPERTIES

@@ -6,6 +6,8 @@
 #include <cstdio>
 #include <tuple>
 
+#include "common/framing/little_endian.h"
+
 namespace plexus::hand::valve {
 
 namespace {
@@ -14,20 +16,11 @@ constexpr std::uint16_t kStatusDefined = kStatusWatchdogTripped | kStatusSupplyL
                                          kStatusClamped | kStatusSensorFault | kStatusSlewLimited |
                                          kStatusConfigRejected;
 
-void PutU8(std::string& out, std::uint8_t value) { out.push_back(static_cast<char>(value)); }
-void PutU16(std::string& out, std::uint16_t value) {
-  PutU8(out, static_cast<std::uint8_t>(value & 0xFF));
-  PutU8(out, static_cast<std::uint8_t>(value >> 8));
-}
-void PutU32(std::string& out, std::uint32_t value) {
-  PutU16(out, static_cast<std::uint16_t>(value & 0xFFFF));
-  PutU16(out, static_cast<std::uint16_t>(value >> 16));
-}
-void PutU64(std::string& out, std::uint64_t value) {
-  PutU32(out, static_cast<std::uint32_t>(value & 0xFFFFFFFFU));
-  PutU32(out, static_cast<std::uint32_t>(value >> 32));
-}
-void PutF32(std::string& out, float value) { PutU32(out, std::bit_cast<std::uint32_t>(value)); }
+using framing::PutF32;
+using framing::PutU16;
+using framing::PutU32;
+using framing::PutU64;
+using framing::PutU8;
 void PutAll(std::string& out, const Pressures& values) {
   for (const float value : values) PutF32(out, value);
 }
@@ -37,10 +30,11 @@ class Reader {
  public:
   explicit Reader(std::string_view bytes) : bytes_(bytes) {}
 
-  std::uint8_t U8() { return static_cast<std::uint8_t>(bytes_[at_++]); }
-  std::uint16_t U16() { return static_cast<std::uint16_t>(U8() | (U8() << 8)); }
-  std::uint32_t U32() { return U16() | (static_cast<std::uint32_t>(U16()) << 16); }
-  std::uint64_t U64() { return U32() | (static_cast<std::uint64_t>(U32()) << 32); }
+  // The datagram's size was checked against its type's before any field is read.
+  std::uint8_t U8() { return Next<std::uint8_t>(); }
+  std::uint16_t U16() { return Next<std::uint16_t>(); }
+  std::uint32_t U32() { return Next<std::uint32_t>(); }
+  std::uint64_t U64() { return Next<std::uint64_t>(); }
   float F32() { return std::bit_cast<float>(U32()); }
   std::size_t at() const { return at_; }
 
@@ -74,6 +68,13 @@ class Reader {
   }
 
  private:
+  template <typename T>
+  T Next() {
+    const T value = framing::GetLittleEndian<T>(bytes_, at_);
+    at_ += sizeof(T);
+    return value;
+  }
+
   std::string_view bytes_;
   std::size_t at_ = 0;
 };

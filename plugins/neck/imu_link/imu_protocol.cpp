@@ -9,6 +9,7 @@
 #include <cstdio>
 
 #include "common/framing/cobs.h"
+#include "common/framing/little_endian.h"
 
 namespace plexus::neck::imu {
 
@@ -21,25 +22,12 @@ constexpr std::size_t kSamplePayload = 20;
 // error line is longer than a legacy line, and worth quoting whole).
 constexpr std::size_t kKeptBytes = 96;
 
-void PutU8(std::string& out, std::uint8_t value) { out.push_back(static_cast<char>(value)); }
-void PutU16(std::string& out, std::uint16_t value) {
-  PutU8(out, static_cast<std::uint8_t>(value & 0xFF));
-  PutU8(out, static_cast<std::uint8_t>(value >> 8));
-}
-void PutU32(std::string& out, std::uint32_t value) {
-  PutU16(out, static_cast<std::uint16_t>(value & 0xFFFF));
-  PutU16(out, static_cast<std::uint16_t>(value >> 16));
-}
-
-std::uint8_t U8(std::string_view bytes, std::size_t at) {
-  return static_cast<std::uint8_t>(bytes[at]);
-}
-std::uint16_t U16(std::string_view bytes, std::size_t at) {
-  return static_cast<std::uint16_t>(U8(bytes, at) | (U8(bytes, at + 1) << 8));
-}
-std::uint32_t U32(std::string_view bytes, std::size_t at) {
-  return U16(bytes, at) | (static_cast<std::uint32_t>(U16(bytes, at + 2)) << 16);
-}
+using framing::GetU16;
+using framing::GetU32;
+using framing::GetU8;
+using framing::PutU16;
+using framing::PutU32;
+using framing::PutU8;
 
 const char* TypeName(MessageType type) {
   switch (type) {
@@ -53,19 +41,6 @@ const char* TypeName(MessageType type) {
       return "LEGACY";
   }
   return "?";
-}
-
-// The first bytes of a frame in hex ("03 10 03 ..."), for messages.
-std::string Hex(std::string_view bytes) {
-  constexpr std::size_t kShown = 12;
-  std::string text;
-  char digits[4];
-  for (std::size_t i = 0; i < bytes.size() && i < kShown; ++i) {
-    std::snprintf(digits, sizeof digits, i == 0 ? "%02X" : " %02X", U8(bytes, i));
-    text += digits;
-  }
-  if (bytes.size() > kShown) text += " ...";
-  return text;
 }
 
 // A line quoted with its unprintable bytes escaped ("\x01", "\r").
@@ -204,7 +179,8 @@ void StreamReceiver::Restart(std::vector<StreamEvent>& events) {
 
 void StreamReceiver::Cut(const char* why, std::vector<StreamEvent>& events) {
   if (state_ == State::kFrame) {
-    Fault(FaultKind::kTruncated, "frame " + Hex(pending_) + " cut short (" + why + ")", events);
+    Fault(FaultKind::kTruncated,
+          "frame " + framing::HexPrefix(pending_) + " cut short (" + why + ")", events);
   } else if (state_ == State::kLine) {
     Fault(FaultKind::kTruncated, "line " + Quote(pending_) + " cut short (" + why + ")", events);
   }
@@ -276,32 +252,33 @@ void StreamReceiver::EndFrame(std::vector<StreamEvent>& events) {
   if (encoded_size > kMaxEncodedSize) {
     Fault(FaultKind::kMalformed,
           "a frame of " + std::to_string(encoded_size) + " bytes; at most " +
-              std::to_string(kMaxEncodedSize) + " are sent: " + Hex(pending_),
+              std::to_string(kMaxEncodedSize) + " are sent: " + framing::HexPrefix(pending_),
           events);
     return;
   }
   const std::optional<std::string> decoded = framing::CobsDecode(pending_);
   if (!decoded) {
-    Fault(FaultKind::kMalformed, "frame " + Hex(pending_) + " is not COBS", events);
+    Fault(FaultKind::kMalformed, "frame " + framing::HexPrefix(pending_) + " is not COBS", events);
     return;
   }
   const std::string_view raw = *decoded;
   if (raw.size() < kHeaderSize + kCrcSize) {
     Fault(FaultKind::kMalformed,
-          "frame " + Hex(raw) + " of " + std::to_string(raw.size()) +
+          "frame " + framing::HexPrefix(raw) + " of " + std::to_string(raw.size()) +
               " bytes; a header and CRC take " + std::to_string(kHeaderSize + kCrcSize),
           events);
     return;
   }
-  const std::uint16_t sent = U16(raw, raw.size() - kCrcSize);
+  const std::uint16_t sent = GetU16(raw, raw.size() - kCrcSize);
   const std::uint16_t computed = Crc16(raw.substr(0, raw.size() - kCrcSize));
   if (sent != computed) {
     char numbers[40];
     std::snprintf(numbers, sizeof numbers, ": computed %04X, sent %04X", computed, sent);
-    Fault(FaultKind::kBadChecksum, "bad checksum in frame " + Hex(raw) + numbers, events);
+    Fault(FaultKind::kBadChecksum, "bad checksum in frame " + framing::HexPrefix(raw) + numbers,
+          events);
     return;
   }
-  const std::uint8_t version = U8(raw, 0);
+  const std::uint8_t version = GetU8(raw, 0);
   if ((version >> 4) != kProtocolMajor) {
     Fault(FaultKind::kMalformed,
           "frame of protocol " + std::to_string(version >> 4) + "." + std::to_string(version & 15) +
@@ -309,9 +286,9 @@ void StreamReceiver::EndFrame(std::vector<StreamEvent>& events) {
           events);
     return;
   }
-  const std::uint8_t type = U8(raw, 1);
+  const std::uint8_t type = GetU8(raw, 1);
   const std::string_view payload = raw.substr(kHeaderSize, raw.size() - kHeaderSize - kCrcSize);
-  Frame frame{.flags = U8(raw, 2), .seq = U16(raw, 3), .device_us = U32(raw, 5)};
+  Frame frame{.flags = GetU8(raw, 2), .seq = GetU16(raw, 3), .device_us = GetU32(raw, 5)};
   // Longer payloads than this end knows are a newer minor version's: their tail is ignored.
   const auto needs = [&](std::size_t size, MessageType kind) {
     if (payload.size() >= size) return true;
@@ -341,30 +318,30 @@ void StreamReceiver::EndFrame(std::vector<StreamEvent>& events) {
   switch (static_cast<MessageType>(type)) {
     case MessageType::kHello:
       if (!needs(kHelloPayload, MessageType::kHello)) return;
-      frame.message = Hello{.rate_hz = U16(payload, 0)};
+      frame.message = Hello{.rate_hz = GetU16(payload, 0)};
       break;
     case MessageType::kInfo: {
       if (!needs(kInfoPayload, MessageType::kInfo)) return;
-      frame.message = Info{.firmware = U16(payload, 0),
-                           .mpu_who_am_i = U8(payload, 2),
-                           .mag_who_am_i = U8(payload, 3),
-                           .mag_asa = {U8(payload, 4), U8(payload, 5), U8(payload, 6)},
-                           .output_rate_hz = U16(payload, 7),
-                           .mag_rate_hz = U8(payload, 9),
-                           .stream_rate_hz = U16(payload, 10),
-                           .reset_cause = U8(payload, 12)};
+      frame.message = Info{.firmware = GetU16(payload, 0),
+                           .mpu_who_am_i = GetU8(payload, 2),
+                           .mag_who_am_i = GetU8(payload, 3),
+                           .mag_asa = {GetU8(payload, 4), GetU8(payload, 5), GetU8(payload, 6)},
+                           .output_rate_hz = GetU16(payload, 7),
+                           .mag_rate_hz = GetU8(payload, 9),
+                           .stream_rate_hz = GetU16(payload, 10),
+                           .reset_cause = GetU8(payload, 12)};
       break;
     }
     case MessageType::kSample: {
       if (!needs(kSamplePayload, MessageType::kSample)) return;
       Sample sample;
       for (std::size_t axis = 0; axis < 3; ++axis) {
-        sample.accel[axis] = static_cast<std::int16_t>(U16(payload, 2 * axis));
-        sample.gyro[axis] = static_cast<std::int16_t>(U16(payload, 6 + 2 * axis));
-        sample.mag[axis] = static_cast<std::int16_t>(U16(payload, 12 + 2 * axis));
+        sample.accel[axis] = static_cast<std::int16_t>(GetU16(payload, 2 * axis));
+        sample.gyro[axis] = static_cast<std::int16_t>(GetU16(payload, 6 + 2 * axis));
+        sample.mag[axis] = static_cast<std::int16_t>(GetU16(payload, 12 + 2 * axis));
       }
-      sample.scales = U8(payload, 18);
-      sample.status = U8(payload, 19);
+      sample.scales = GetU8(payload, 18);
+      sample.status = GetU8(payload, 19);
       frame.message = sample;
       break;
     }
