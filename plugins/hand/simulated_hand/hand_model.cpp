@@ -66,38 +66,46 @@ Eigen::Matrix3d Yaw(double radians) {
   return Eigen::AngleAxisd(radians, Eigen::Vector3d::UnitZ()).toRotationMatrix();
 }
 
-Eigen::Vector3d AxisOf(std::size_t dof) {
-  return kDofs[dof].axis == JointAxis::kZ ? Eigen::Vector3d::UnitZ() : Eigen::Vector3d::UnitY();
-}
-
-// Whether DOF `dof`'s joint moves frame `frame`: it is that frame or on its way to the palm.
-bool WalkMoves(std::size_t dof, int frame) {
-  for (int f = frame; f != kPalm; f = Links()[f].previous) {
-    if (f == static_cast<int>(dof)) return true;
-  }
-  return false;
-}
-
-// The same as a table, and each link's constant rotation, computed once: the substeps use both.
+// Each link's constant rotation and each sensor board's yaw, computed once: every substep and
+// every sensor sample uses them.
 struct ChainTables {
-  std::array<std::array<bool, kDofCount>, kDofCount> moves;  // [dof][frame]
   std::array<Eigen::Matrix3d, kDofCount> mounting;
+  std::array<bool, kDofCount> mounted;  // a rotation other than the identity
+  std::array<Eigen::Matrix3d, kSensorCount> board;
 };
 
 const ChainTables& Tables() {
   static const ChainTables tables = [] {
     ChainTables t;
     for (std::size_t dof = 0; dof < kDofCount; ++dof) {
-      for (std::size_t f = 0; f < kDofCount; ++f)
-        t.moves[dof][f] = WalkMoves(dof, static_cast<int>(f));
       t.mounting[dof] = Yaw(Links()[dof].yaw_deg * kDeg);
+      t.mounted[dof] = Links()[dof].yaw_deg != 0.0;
     }
+    for (std::size_t id = 0; id < kSensorCount; ++id) t.board[id] = Yaw(kMounts[id].yaw_deg * kDeg);
     return t;
   }();
   return tables;
 }
 
-bool Moves(std::size_t dof, std::size_t frame) { return Tables().moves[dof][frame]; }
+// `joint` times the rotation by `angle` about its y or z axis, as Eigen's product with
+// AngleAxis(angle, axis).toRotationMatrix() gives it but for the signs of zeros: the same sums in
+// the same order with the terms that are products with 0 left out, and AngleAxis's entry along
+// the axis, (1 - c) + c, which is not always exactly 1.
+Eigen::Matrix3d RotatedAbout(const Eigen::Matrix3d& joint, JointAxis axis, double angle) {
+  const double s = std::sin(angle), c = std::cos(angle);
+  const double along = (1.0 - c) + c;
+  Eigen::Matrix3d r;
+  if (axis == JointAxis::kZ) {
+    r.col(0) = joint.col(0) * c + joint.col(1) * s;
+    r.col(1) = joint.col(0) * -s + joint.col(1) * c;
+    r.col(2) = joint.col(2) * along;
+  } else {
+    r.col(0) = joint.col(0) * c + joint.col(2) * -s;
+    r.col(1) = joint.col(1) * along;
+    r.col(2) = joint.col(0) * s + joint.col(2) * c;
+  }
+  return r;
+}
 
 Eigen::Vector3d SensorOffset(int frame) {
   const double length = frame == kPalm ? 0.0 : Links()[frame].length;
@@ -149,19 +157,22 @@ HandModel::HandModel(const HandParameters& parameters)
   DofArray rest{};
   for (std::size_t dof = 0; dof < kDofCount; ++dof) rest[dof] = parameters_.dofs[dof].rest_angle;
   ComputeFrames(rest, frames_);
-  for (std::size_t dof = 0; dof < kDofCount; ++dof) {
-    double inertia = 0;
-    for (std::size_t f = 0; f < kDofCount; ++f) {
-      const double length = Links()[f].length;
-      if (length == 0.0 || !Moves(dof, f)) continue;
-      const Eigen::Vector3d centre = frames_[f].origin + frames_[f].rotation.col(0) * length / 2;
-      const Eigen::Vector3d arm = centre - frames_[dof].origin;
-      const double r = (arm - arm.dot(frames_[dof].axis) * frames_[dof].axis).norm();
-      inertia += parameters_.segment_mass * (length * length / 12.0 + r * r);
+  // The DOF moving a phalanx are those on its frame's way to the palm.
+  for (std::size_t f = 0; f < kDofCount; ++f) {
+    const double length = Links()[f].length;
+    if (length == 0.0) continue;
+    const Eigen::Vector3d centre = frames_[f].origin + frames_[f].rotation.col(0) * length / 2;
+    for (int d = static_cast<int>(f); d != kPalm; d = Links()[d].previous) {
+      const auto dof = static_cast<std::size_t>(d);
+      const Frame& joint = frames_[dof];
+      const Eigen::Vector3d arm = centre - joint.origin;
+      const double r = (arm - arm.dot(joint.axis) * joint.axis).norm();
+      inertia_[dof] += parameters_.segment_mass * (length * length / 12.0 + r * r);
     }
-    inertia_[dof] = inertia;
+  }
+  for (std::size_t dof = 0; dof < kDofCount; ++dof) {
     damping_[dof] = 2.0 * parameters_.dofs[dof].damping_ratio *
-                    std::sqrt(parameters_.dofs[dof].stiffness * inertia);
+                    std::sqrt(parameters_.dofs[dof].stiffness * inertia_[dof]);
   }
   Reset();
 }
@@ -176,28 +187,39 @@ void HandModel::Reset() {
 }
 
 void HandModel::ComputeFrames(const DofArray& angles, Frames& frames) const {
+  const ChainTables& tables = Tables();
   for (std::size_t dof = 0; dof < kDofCount; ++dof) {
     const Link& link = Links()[dof];
     const Eigen::Matrix3d& parent = link.previous == kPalm ? palm_ : frames[link.previous].rotation;
     const Eigen::Vector3d parent_origin =
         link.previous == kPalm ? Eigen::Vector3d::Zero() : frames[link.previous].origin;
-    const Eigen::Matrix3d joint = parent * Tables().mounting[dof];
-    frames[dof].axis = joint * AxisOf(dof);
+    Eigen::Matrix3d mounted;
+    const Eigen::Matrix3d* joint = &parent;
+    if (tables.mounted[dof]) {
+      mounted = parent * tables.mounting[dof];
+      joint = &mounted;
+    }
+    const JointAxis axis = kDofs[dof].axis;
+    frames[dof].axis = joint->col(axis == JointAxis::kZ ? 2 : 1);
     frames[dof].origin = parent_origin + parent * link.offset;
-    frames[dof].rotation = joint * Eigen::AngleAxisd(angles[dof], AxisOf(dof)).toRotationMatrix();
+    frames[dof].rotation = RotatedAbout(*joint, axis, angles[dof]);
   }
 }
 
 DofArray HandModel::GravityTorques(const Frames& frames) const {
-  const Eigen::Vector3d weight(0.0, 0.0, -parameters_.segment_mass * kGravity);
+  // The weight is along -z: axis . (r x (0, 0, w)) = a_x r_y w - a_y r_x w, the terms of the
+  // cross and dot products that are not products with 0, in their order.
+  const double weight = -parameters_.segment_mass * kGravity;
   DofArray torque{};
   for (std::size_t f = 0; f < kDofCount; ++f) {
     const double length = Links()[f].length;
     if (length == 0.0) continue;
     const Eigen::Vector3d centre = frames[f].origin + frames[f].rotation.col(0) * length / 2;
-    for (std::size_t dof = 0; dof < kDofCount; ++dof) {
-      if (!Moves(dof, f)) continue;
-      torque[dof] += frames[dof].axis.dot((centre - frames[dof].origin).cross(weight));
+    for (int d = static_cast<int>(f); d != kPalm; d = Links()[d].previous) {
+      const auto dof = static_cast<std::size_t>(d);
+      const Eigen::Vector3d& axis = frames[dof].axis;
+      const Eigen::Vector3d arm = centre - frames[dof].origin;
+      torque[dof] += axis.x() * (arm.y() * weight) - axis.y() * (arm.x() * weight);
     }
   }
   return torque;
@@ -265,7 +287,7 @@ SensorMotion HandModel::Sensor(std::size_t sensor_id) const {
   const Eigen::Vector3d r = rotation * SensorOffset(mount.frame);
   accel += alpha.cross(r) + omega.cross(omega.cross(r));
   SensorMotion motion;
-  motion.orientation = rotation * Yaw(mount.yaw_deg * kDeg);
+  motion.orientation = rotation * Tables().board[sensor_id];
   motion.position = origin + r;
   motion.angular_velocity = motion.orientation.transpose() * omega;
   motion.specific_force =

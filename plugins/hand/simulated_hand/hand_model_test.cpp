@@ -115,6 +115,32 @@ TEST(HandModel, ParentAndChildSensorsDifferByTheJointRotation) {
   EXPECT_LT((relative - expected).norm(), 1e-12);
 }
 
+// The chain's rotations are Eigen's AngleAxis products bit for bit (the model builds them from the
+// joint's sine and cosine directly): the thumb's base (palm, its 60 deg mounting, the swivel about
+// z), the index's lower phalanx (swivel about z, bend about y), the middle's upper (two bends).
+TEST(HandModel, SensorOrientationsAreTheAngleAxisChainExactly) {
+  HandModel hand({.placement = Placement::kUpright});
+  DofArray setpoints;
+  for (std::size_t dof = 0; dof < kDofCount; ++dof) setpoints[dof] = 3e4 + 7e3 * dof;
+  Settle(hand, setpoints, 0.2);
+  const auto rotation = [&](std::size_t dof, const Eigen::Vector3d& axis) {
+    return Eigen::AngleAxisd(hand.angles()[dof], axis).toRotationMatrix();
+  };
+  const Eigen::Matrix3d palm = PalmOrientation(Placement::kUpright);
+  const Eigen::Matrix3d thumb_mounting =
+      Eigen::AngleAxisd(60.0 * (M_PI / 180.0), Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Matrix3d thumb_base = palm * thumb_mounting * rotation(0, Eigen::Vector3d::UnitZ());
+  const Eigen::Matrix3d index_lower = palm * rotation(3, Eigen::Vector3d::UnitZ()) *
+                                      rotation(kIndexLower, Eigen::Vector3d::UnitY());
+  const Eigen::Matrix3d middle_upper = palm * rotation(6, Eigen::Vector3d::UnitY()) *
+                                       rotation(kMiddleUpper, Eigen::Vector3d::UnitY());
+  EXPECT_GT(std::abs(hand.angles()[0]), 0.05);
+  EXPECT_GT(hand.angles()[kIndexLower], 0.1);
+  EXPECT_TRUE(hand.Sensor(1).orientation == thumb_base) << hand.Sensor(1).orientation;
+  EXPECT_TRUE(hand.Sensor(3).orientation == index_lower) << hand.Sensor(3).orientation;
+  EXPECT_TRUE(hand.Sensor(6).orientation == middle_upper) << hand.Sensor(6).orientation;
+}
+
 // At rest every sensor measures R^{sn} (0, 0, g) and no rotation.
 TEST(HandModel, StaticSpecificForceIsGravityInTheSensorFrame) {
   for (Placement placement : {Placement::kPalmDown, Placement::kUpright, Placement::kOnEdge}) {

@@ -26,6 +26,8 @@ class PressureLoop {
  private:
   PressureLoopParameters parameters_;
   double pressure_pa_ = 0.0;
+  double lag_seconds_ = 0.0;  // the interval lag_factor_ is of
+  double lag_factor_ = 0.0;   // 1 - exp(-lag_seconds_ / tau_p)
 };
 
 }  // namespace plexus::hand

@@ -25,6 +25,19 @@ TEST(PressureLoop, LargeStepIsRateLimited) {
   EXPECT_NEAR(loop.pressure_pa(), 2e5, 1e-3);
 }
 
+// The lag's factor is kept between steps of one interval: a step of another interval (and the
+// first one's again) is that interval's exact lag all the same.
+TEST(PressureLoop, EachIntervalHasItsOwnLag) {
+  constexpr double kTau = 0.03;
+  PressureLoop loop({.time_constant_s = kTau, .max_rate_pa_s = 1e9, .max_pa = 2e5});
+  double expected = 0.0;
+  for (const double seconds : {1e-3, 1e-3, 2.5e-4, 1e-3, 0.0, 4e-3}) {
+    loop.Advance(1000.0, seconds);
+    expected += (1000.0 - expected) * (1.0 - std::exp(-seconds / kTau));
+    EXPECT_EQ(loop.pressure_pa(), expected) << seconds;
+  }
+}
+
 TEST(PressureLoop, SetpointIsClampedToTheRange) {
   PressureLoop loop({.time_constant_s = 0.01, .max_rate_pa_s = 1e9, .max_pa = 2e5});
   for (int k = 0; k < 1000; ++k) loop.Advance(5e5, kStep);
