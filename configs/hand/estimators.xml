@@ -1,10 +1,11 @@
 <!-- The hand's estimation (included by estimation.xml, closed_loop.xml, hardware.xml and
      replay.xml): one orientation/FingerMekf per finger on hand/imu/<sensor> (the thumb's on the
      palm, its base and its lower phalanx; plugins/orientation/README.md, "FingerMekf": criterion
-     (5) and the gyroscope rule across the phalanges, the palm run in each) and hand/JointAngles on
+     (5) and the gyroscope rule across the phalanges, the palm run in one) and hand/JointAngles on
      their eleven estimates, on hand/joint_angles (rad, layout order, NaN for thumb_upper). The
-     index finger's filter gives the palm's estimate; the other four run the same palm block on
-     the same samples, their palm outputs left unconnected. Per sensor the estimate on
+     index finger's filter gives the palm's estimate; the other four would run the same palm
+     block on the same samples, so they do not (run_palm false: their phalanges' estimates are
+     the same bit for bit). Per sensor the estimate on
      hand/estimate/<sensor> and its diagnostics (criteria 1-4) on hand/diagnostics/<sensor>, per
      finger criterion (5)'s and the gyroscope rule's decisions on hand/checks/<finger>.
      The joint angles' mounting: the palm's board is turned 90 deg about the palm's z, and the
@@ -13,6 +14,7 @@
      zero_angles_rad). -->
 <graph name="hand_estimators">
   <component name="thumb_mekf" type="orientation/FingerMekf">
+    <param name="run_palm" value="false"/>
     <input port="imu_palm" topic="hand/imu/palm"/>
     <input port="imu_lower" topic="hand/imu/thumb_base"/>
     <input port="imu_upper" topic="hand/imu/thumb_lower"/>
@@ -35,6 +37,7 @@
     <output port="checks" topic="hand/checks/index"/>
   </component>
   <component name="middle_mekf" type="orientation/FingerMekf">
+    <param name="run_palm" value="false"/>
     <input port="imu_palm" topic="hand/imu/palm"/>
     <input port="imu_lower" topic="hand/imu/middle_lower"/>
     <input port="imu_upper" topic="hand/imu/middle_upper"/>
@@ -45,6 +48,7 @@
     <output port="checks" topic="hand/checks/middle"/>
   </component>
   <component name="ring_mekf" type="orientation/FingerMekf">
+    <param name="run_palm" value="false"/>
     <input port="imu_palm" topic="hand/imu/palm"/>
     <input port="imu_lower" topic="hand/imu/ring_lower"/>
     <input port="imu_upper" topic="hand/imu/ring_upper"/>
@@ -55,6 +59,7 @@
     <output port="checks" topic="hand/checks/ring"/>
   </component>
   <component name="little_mekf" type="orientation/FingerMekf">
+    <param name="run_palm" value="false"/>
     <input port="imu_palm" topic="hand/imu/palm"/>
     <input port="imu_lower" topic="hand/imu/little_lower"/>
     <input port="imu_upper" topic="hand/imu/little_upper"/>

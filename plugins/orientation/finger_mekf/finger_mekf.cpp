@@ -9,7 +9,7 @@ FingerMekf::FingerMekf(const FingerMekfOptions& options)
     : options_(options), filters_{Mekf(options.mekf), Mekf(options.mekf), Mekf(options.mekf)} {}
 
 void FingerMekf::Initialize(const FingerSamples& samples) {
-  for (std::size_t s = 0; s < kSegmentCount; ++s) filters_[s].Initialize(samples[s]);
+  for (std::size_t s = FirstSegment(); s < kSegmentCount; ++s) filters_[s].Initialize(samples[s]);
 }
 
 void CheckNeighbourNorm(const Eigen::Vector3d& lower_acc, const Eigen::Vector3d& upper_acc,
@@ -35,7 +35,7 @@ void FingerMekf::Update(const FingerSamples& given, const std::array<bool, kSegm
   // A segment without a sample updates on one with nothing in it, judged absent.
   FingerSamples samples;
   std::array<SampleVerdicts, kSegmentCount> verdicts;
-  for (std::size_t s = 0; s < kSegmentCount; ++s) {
+  for (std::size_t s = FirstSegment(); s < kSegmentCount; ++s) {
     if (present[s]) {
       samples[s] = given[s];
       verdicts[s] = filters_[s].Judge(samples[s]);
@@ -63,7 +63,7 @@ void FingerMekf::Update(const FingerSamples& given, const std::array<bool, kSegm
     substitutes[self] = RateSubstitute{.rate_rad_s = self_from_other * samples[other].gyr_rad_s,
                                        .std_rad_s = options_.substituted_gyr_std_rad_s};
   }
-  for (std::size_t s = 0; s < kSegmentCount; ++s) {
+  for (std::size_t s = FirstSegment(); s < kSegmentCount; ++s) {
     filters_[s].UpdateJudged(samples[s], dt_s, verdicts[s], substitutes[s]);
   }
 }

@@ -11,7 +11,8 @@
 //     phalanx's accepted rate, turned into its own frame by the estimated relative orientation;
 //     both rejected: a zero rate (Mekf's own rule).
 // The palm takes part in neither (it is no phalanx), so every finger's palm block gives the same
-// estimate from the same samples. README.md, "FingerMekf", says why these choices.
+// estimate from the same samples (run_palm: once per hand is enough). README.md, "FingerMekf",
+// says why these choices.
 #pragma once
 
 #include <array>
@@ -35,6 +36,10 @@ struct FingerMekfOptions {
   // The standard deviation per axis of a rate taken from the other phalanx: it misses the rate
   // of the joint between them (1 rad/s: a finger closing in about 1.5 s).
   double substituted_gyr_std_rad_s = 1.0;
+  // false: the palm's filter is not run and Filter(kPalm) stays as constructed, for a hand whose
+  // palm estimate another finger's filter gives. The phalanges' estimates are the same bit for
+  // bit: neither rule reads the palm's filter.
+  bool run_palm = true;
 };
 
 using FingerSamples = std::array<ImuSample, kSegmentCount>;
@@ -58,6 +63,10 @@ class FingerMekf {
 
  private:
   Mekf& Of(Segment segment) { return filters_[static_cast<std::size_t>(segment)]; }
+  // The palm's index, or the lower phalanx's when the palm is not run.
+  std::size_t FirstSegment() const {
+    return static_cast<std::size_t>(options_.run_palm ? Segment::kPalm : Segment::kLower);
+  }
 
   FingerMekfOptions options_;
   std::array<Mekf, kSegmentCount> filters_;

@@ -179,6 +179,48 @@ TEST(FingerMekf, ASilentPhalanxTakesTheOtherPhalanxsRate) {
             100u);
 }
 
+// The palm is in neither rule: a finger that does not run it gives the phalanges' estimates of one
+// that does, bit for bit, through criterion (5), the gyroscope rule and a silent phalanx.
+TEST(FingerMekf, WithoutThePalmThePhalangesAreTheSameBitForBit) {
+  FingerMekf with_palm;
+  FingerMekf without_palm(FingerMekfOptions{.run_palm = false});
+  with_palm.Initialize(AtRest(0));
+  without_palm.Initialize(AtRest(0));
+  const Eigen::Vector3d rate_palm(0.1, -0.2, 0.5);
+  std::array<Eigen::Quaterniond, kSegmentCount> truth = kPoses;
+  for (int step = 1; step <= 120; ++step) {
+    const Eigen::Quaterniond turn = QuaternionFromRotationVector(kDt * (kPalmPose * rate_palm));
+    FingerSamples samples;
+    for (std::size_t s = 0; s < kSegmentCount; ++s) {
+      samples[s] = SampleAt(turn * truth[s], step, truth[s].conjugate() * (kPalmPose * rate_palm));
+      truth[s] = turn * truth[s];
+    }
+    if (step >= 20 && step < 40) samples[kLower].calibration.gyroscope = 0;
+    if (step >= 50 && step < 60) {  // 0.51 m/s^2 apart: criterion (5) refuses the upper
+      samples[kLower].acc_m_s2 *= 9.70 / kGravity;
+      samples[kUpper].acc_m_s2 *= 10.21 / kGravity;
+    }
+    const std::array<bool, kSegmentCount> present = {true, true, step < 90 || step >= 100};
+    with_palm.Update(samples, present, kDt);
+    without_palm.Update(samples, present, kDt);
+  }
+  for (const Segment segment : {Segment::kLower, Segment::kUpper}) {
+    const Mekf& a = with_palm.Filter(segment);
+    const Mekf& b = without_palm.Filter(segment);
+    EXPECT_EQ(a.Orientation().coeffs(), b.Orientation().coeffs());
+    EXPECT_EQ(a.OrientationCovariance(), b.OrientationCovariance());
+    EXPECT_EQ(a.Diagnostics().updates, b.Diagnostics().updates);
+  }
+  const MekfDiagnostics& lower = without_palm.Filter(Segment::kLower).Diagnostics();
+  EXPECT_EQ(lower.substituted_rates, 20u);
+  EXPECT_EQ(without_palm.Filter(Segment::kUpper)
+                .Diagnostics()
+                .Count(Sensor::kAccelerometer, Verdict::kNeighbourNorm),
+            10u);
+  EXPECT_EQ(with_palm.Filter(Segment::kPalm).Diagnostics().updates, 120u);
+  EXPECT_EQ(without_palm.Filter(Segment::kPalm).Diagnostics().updates, 0u);
+}
+
 TEST(FingerMekf, UpdatesWithoutAllocating) {
   FingerMekf finger;
   finger.Initialize(AtRest(0));

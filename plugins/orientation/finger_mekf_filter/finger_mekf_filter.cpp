@@ -62,6 +62,12 @@ FingerMekfComponent::FingerMekfComponent()
            .doc = "samples of the three inputs whose stamps are at most this far from the palm's "
                   "make one update (a hub stamps each sensor with its own read time); 0.005: "
                   "half the period at 100 Hz"})),
+      run_palm_(DeclareBool(
+          "run_palm",
+          {.default_value = true,
+           .doc = "false: the palm's filter is not run and estimate_palm and diagnostics_palm "
+                  "stay silent (another finger's filter gives the palm's estimate); the "
+                  "phalanges' estimates are the same"})),
       checks_(DeclareOutput<msg::FingerChecks>(
           "checks", {.doc = "what criterion (5) and the gyroscope rule decided per segment, "
                             "stamped with the palm sample's stamp"})) {
@@ -100,7 +106,8 @@ Status FingerMekfComponent::Configure(const ConfigureContext&) {
   finger_.emplace(FingerMekfOptions{
       .mekf = mekf,
       .max_neighbour_acc_norm_difference_m_s2 = max_neighbour_acc_norm_difference_m_s2_,
-      .substituted_gyr_std_rad_s = substituted_gyr_std_rad_s_});
+      .substituted_gyr_std_rad_s = substituted_gyr_std_rad_s_,
+      .run_palm = run_palm_});
   max_gap_ns_ = static_cast<std::uint64_t>(SecondsToNs(max_gap_s_));
   matcher_.SetTolerance(static_cast<std::uint64_t>(SecondsToNs(max_stamp_skew_s_)));
   return Status::Ok();
@@ -162,6 +169,7 @@ void FingerMekfComponent::Publish(const std::array<msg::ImuSample, kSegmentCount
   msg::FingerChecks checks;
   checks.header().stamp_ns(messages[0].header().stamp_ns());
   for (std::size_t s = 0; s < kSegmentCount; ++s) {
+    if (s == 0 && !run_palm_) continue;
     // Each estimate carries the stamp of its own sample, a missing one the palm's.
     const std::uint64_t stamp_ns = messages[present[s] ? s : 0].header().stamp_ns();
     const Mekf& filter = finger_->Filter(static_cast<Segment>(s));

@@ -71,6 +71,7 @@ class FingerMekfComponent final : public Component {
   const double& substituted_gyr_std_rad_s_;
   const double& max_gap_s_;
   const double& max_stamp_skew_s_;
+  const bool& run_palm_;
   std::array<Input<msg::ImuSample>*, kSegmentCount> imu_{};
   std::array<Output<msg::OrientationEstimate>*, kSegmentCount> estimate_{};
   std::array<Output<msg::OrientationDiagnostics>*, kSegmentCount> diagnostics_{};

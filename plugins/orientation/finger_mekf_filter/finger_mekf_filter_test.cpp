@@ -153,6 +153,34 @@ TEST_F(FingerMekfComponentTest, SamplesReadAMillisecondApartAreOneUpdate) {
   EXPECT_EQ(strict.Written(strict_finger.estimate(Segment::kPalm)), 0u);
 }
 
+// run_palm false (the four fingers that leave the palm to the index's filter): the palm's outputs
+// stay silent, the phalanges' are those of a finger that runs it, bit for bit.
+TEST_F(FingerMekfComponentTest, WithoutThePalmItsOutputsStaySilent) {
+  ASSERT_TRUE(harness_.Start().ok());
+  testing::ComponentHarness without_palm(std::make_unique<FingerMekfComponent>());
+  ASSERT_TRUE(without_palm.Set("run_palm", "false").ok());
+  ASSERT_TRUE(without_palm.Start().ok());
+  auto& finger = without_palm.component<FingerMekfComponent>();
+  for (int k = 0; k < 300; ++k) {
+    Feed(k);
+    for (std::size_t s = 0; s < kSegmentCount; ++s) {
+      without_palm.Feed(finger.imu(static_cast<Segment>(s)), samples_[s][k]);
+    }
+    ASSERT_EQ(harness_.Step(StampOf(k)), StepResult::kOk);
+    ASSERT_EQ(without_palm.Step(StampOf(k)), StepResult::kOk);
+    for (const Segment segment : {Segment::kLower, Segment::kUpper}) {
+      const msg::UnitQuaternion a = harness_.Latest(component().estimate(segment)).orientation();
+      const msg::UnitQuaternion b = without_palm.Latest(finger.estimate(segment)).orientation();
+      ASSERT_TRUE(a.w() == b.w() && a.x() == b.x() && a.y() == b.y() && a.z() == b.z())
+          << "sample " << k;
+    }
+  }
+  EXPECT_EQ(without_palm.Written(finger.estimate(Segment::kPalm)), 0u);
+  EXPECT_EQ(without_palm.Written(finger.diagnostics(Segment::kPalm)), 0u);
+  EXPECT_EQ(without_palm.Written(finger.estimate(Segment::kUpper)), 300u);
+  EXPECT_EQ(without_palm.Latest(finger.checks()).rate_substitutions()[kLower], 50u);
+}
+
 TEST_F(FingerMekfComponentTest, StepsWithoutAllocating) {
   ASSERT_TRUE(harness_.Start().ok());
   EXPECT_EQ(std_blocks::test::AllocationsInSteps(harness_, 300, 0, test::kPeriodNs,
