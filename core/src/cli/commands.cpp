@@ -33,7 +33,11 @@ struct CheckedGraph {
   graph::ValidationResult validation;
 };
 
-// Loads, overrides and validates a graph; prints every problem; false if there was any.
+const OptionSpec kHostOption{
+    "host", "NAME", "only the components the graph places on this <host>; the rest over DDS"};
+
+// Loads, overrides and validates a graph, and with --host narrows it to that host's part, checked
+// again on its own; prints every problem; false if there was any.
 bool LoadAndCheck(const std::string& path, const ParsedArguments& arguments,
                   const PluginCatalog& catalog, CheckedGraph& checked) {
   checked.loaded = graph::LoadGraphFile(path);
@@ -45,7 +49,15 @@ bool LoadAndCheck(const std::string& path, const ParsedArguments& arguments,
   problems.insert(problems.end(), checked.validation.errors.begin(),
                   checked.validation.errors.end());
   ReportProblems(path, problems, catalog);
-  return problems.empty();
+  const auto host = arguments.Value("host");
+  if (!problems.empty() || !host) return problems.empty();
+  if (Status selected = graph::SelectHost(checked.loaded.graph, *host); !selected.ok()) {
+    Fail(selected);
+    return false;
+  }
+  checked.validation = graph::ValidateGraph(checked.loaded.graph, catalog);
+  ReportProblems(path, checked.validation.errors, catalog);
+  return checked.validation.errors.empty();
 }
 
 std::atomic<internal::Host*> signalled_host{nullptr};
@@ -97,6 +109,7 @@ std::vector<OptionSpec> RunOptionSpecs() {
       {"duration", "SECONDS", "stop after this much graph time (default: until SIGINT/SIGTERM)"},
       {"domain", "N", "DDS domain id (default: the graph's, else $PLEXUS_DOMAIN, else 0)"},
       kSetOption,
+      kHostOption,
       {"seed", "N", "seed for components' randomness (default: the graph's, else 0)"},
       {"output-dir", "DIR",
        "where components write files (default: a new directory per run under "
@@ -135,6 +148,18 @@ Result<internal::RunOptions> ParseRunOptions(const ParsedArguments& arguments) {
     run_options.real_time_factor = *factor;
   }
   run_options.dds = !arguments.Has("no-dds");
+  if (arguments.Has("host") && run_options.mode == internal::ClockMode::kSimulated) {
+    // docs/deployment.md, "Placing components on hosts": a lockstep across processes would wait
+    // for a DDS round trip every tick, and the determinism would hang on every process's timing.
+    return Status::InvalidArgument(
+        "--sim cannot run with --host: lockstep simulated time stays inside one process, whose "
+        "single thread steps every component of a tick in data order; run the whole graph "
+        "without --host to simulate it (docs/deployment.md, \"Placing components on hosts\")");
+  }
+  if (arguments.Has("host") && !run_options.dds) {
+    return Status::InvalidArgument(
+        "--no-dds cannot run with --host: the host's part reaches the others only over DDS");
+  }
   run_options.statistics = arguments.Has("statistics");
   return run_options;
 }
@@ -326,13 +351,14 @@ int RunCommand(const std::vector<std::string>& argv) {
 }
 
 int CheckCommand(const std::vector<std::string>& argv) {
-  const std::vector<OptionSpec> options = {kSetOption, kPluginOption};
+  const std::vector<OptionSpec> options = {kSetOption, kHostOption, kPluginOption};
   auto arguments = ParseArguments(argv, options);
   if (!arguments.ok()) return Fail(arguments.status());
   if (arguments->help) {
     std::cout << FormatHelp("plexus check GRAPH [options]",
                             "Loads and validates a graph without running anything; prints every "
-                            "problem with file:line,\nor the resolved graph when there is none.",
+                            "problem with file:line,\nor the resolved graph when there is none "
+                            "(with --host, that host's part).",
                             options);
     return kExitOk;
   }

@@ -8,6 +8,7 @@
 #include <tuple>
 
 #include "plexus/parameters.h"
+#include "util/text_distance.h"
 
 namespace plexus::graph {
 
@@ -17,6 +18,27 @@ std::string SourceLocation::ToString() const {
 }
 
 std::string Diagnostic::ToString() const { return where.ToString() + ": error: " + message; }
+
+Status SelectHost(GraphSpec& graph, const std::string& host) {
+  std::vector<std::string> names;
+  for (const HostSpec& declared : graph.hosts) names.push_back(declared.name);
+  const std::string where = graph.where.ToString().empty() ? graph.file : graph.where.ToString();
+  if (names.empty()) {
+    return Status::InvalidArgument("--host " + util::Quoted(host) + ": graph " + where +
+                                   " declares no <host>, so it is not partitioned; run it whole, "
+                                   "without --host");
+  }
+  if (std::find(names.begin(), names.end(), host) == names.end()) {
+    return Status::InvalidArgument(
+        "--host " + util::Quoted(host) + ": graph " + where + " declares no such host" +
+        util::DidYouMean(host, names, "its hosts: " + util::Join(names)));
+  }
+  std::erase_if(graph.components,
+                [&](const ComponentSpec& component) { return component.host != host; });
+  std::erase_if(graph.hosts, [&](const HostSpec& declared) { return declared.name != host; });
+  graph.name = (graph.name.empty() ? graph.file : graph.name) + "@" + host;
+  return Status::Ok();
+}
 
 void SortByLocation(std::vector<Diagnostic>& diagnostics, const std::string& first_file) {
   const auto key = [&](const Diagnostic& diagnostic) {

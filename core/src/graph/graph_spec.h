@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "plexus/ports.h"
+#include "plexus/status.h"
 #include "plexus/time.h"
 
 namespace plexus::graph {
@@ -58,6 +59,15 @@ struct ComponentSpec {
   std::optional<TimeNs> watchdog_ns;
   std::vector<ParameterSetting> parameters;  // later settings of one name override earlier ones
   std::vector<PortBinding> bindings;
+  // The <host> it runs on when the graph is run one host at a time (`plexus run --host`); empty:
+  // not placed. From its own host attribute, else its nearest <include host=...>.
+  std::string host;
+  SourceLocation where;
+};
+
+// A named part of a partitioned graph: one process, usually on its own machine.
+struct HostSpec {
+  std::string name;
   SourceLocation where;
 };
 
@@ -97,7 +107,18 @@ struct GraphSpec {
   ExecutorSpec executor;
   std::vector<ComponentSpec> components;
   std::vector<TopicSpec> topics;  // declared with <topic>; others get default QoS
+  // Declared with <host>; empty: the graph is not partitioned.
+  std::vector<HostSpec> hosts;
 };
+
+// Narrows `graph` to the components placed on `host` and to that <host>, for `plexus run GRAPH
+// --host NAME`; its name
+// becomes "NAME@HOST", which names its DDS participant, so the parts are told apart. Topics stay
+// declared as they are: one a part writes and another reads has its writer here and its reader
+// there, and an exported topic without a writer in the process is read from DDS. The graph is
+// checked whole first (ValidateGraph), which refuses cross-host topics that cannot go over DDS.
+// An error naming the declared hosts when `host` is not one of them.
+Status SelectHost(GraphSpec& graph, const std::string& host);
 
 // Limits of the values a graph holds. The XML loader reports a value beyond them at its attribute
 // and keeps the default; the validator checks them again, for graphs built in code. Each Check

@@ -110,6 +110,8 @@ class GraphLoader : private XmlReader {
         ReadTopic(*child, file);
       } else if (name == "include") {
         ReadInclude(*child, file);
+      } else if (name == "host") {
+        ReadHost(*child, file, top_level);
       } else if (name == "executor") {
         if (!top_level) {
           Error({file, child->GetLineNum()},
@@ -122,7 +124,7 @@ class GraphLoader : private XmlReader {
           ReadExecutor(*child, file);
         }
       } else {
-        UnknownElement(*child, root, file, {"executor", "topic", "include", "component"});
+        UnknownElement(*child, root, file, {"executor", "host", "topic", "include", "component"});
       }
     }
   }
@@ -187,6 +189,29 @@ class GraphLoader : private XmlReader {
     }
   }
 
+  // Hosts are the machines of the whole system, which only the top-level file knows; a fragment
+  // is placed by the <include host=...> that brings it.
+  void ReadHost(const XMLElement& element, const std::string& file, bool top_level) {
+    CheckAttributes(element, file, {"name"});
+    ExpectNoChildren(element, file);
+    const SourceLocation where{file, element.GetLineNum()};
+    if (!top_level) {
+      Error(where, "only the top-level graph file may declare a <host>; " + file +
+                       " is included (place its components with <include host=...>)");
+      return;
+    }
+    const auto name = Required(element, file, "name");
+    if (!name) return;
+    for (const HostSpec& host : loaded_.graph.hosts) {
+      if (host.name == *name) {
+        Error(where,
+              "host " + Quoted(*name) + " is declared twice; first at " + host.where.ToString());
+        return;
+      }
+    }
+    loaded_.graph.hosts.push_back({.name = *name, .where = where});
+  }
+
   void ReadTopic(const XMLElement& element, const std::string& file) {
     CheckAttributes(element, file,
                     {"name", "reliability", "depth", "deadline_ms", "liveliness_ms", "export"});
@@ -234,8 +259,10 @@ class GraphLoader : private XmlReader {
   }
 
   void ReadComponent(const XMLElement& element, const std::string& file) {
-    CheckAttributes(element, file, {"name", "type", "rate", "budget_ms", "watchdog_ms"});
+    CheckAttributes(element, file, {"name", "type", "rate", "budget_ms", "watchdog_ms", "host"});
     ComponentSpec component{.where = {file, element.GetLineNum()}};
+    const char* host = element.Attribute("host");
+    component.host = host != nullptr ? host : include_host_;
     const auto name = Required(element, file, "name");
     const auto type = Required(element, file, "type");
     component.rate_hz =
@@ -310,8 +337,11 @@ class GraphLoader : private XmlReader {
   }
 
   void ReadInclude(const XMLElement& element, const std::string& file) {
-    CheckAttributes(element, file, {"file"});
+    CheckAttributes(element, file, {"file", "host"});
     const SourceLocation where{file, element.GetLineNum()};
+    // Components of the fragment (and of the files it includes) without a host of their own.
+    const std::string outer_host = include_host_;
+    if (const char* host = element.Attribute("host")) include_host_ = host;
     std::vector<const XMLElement*> sets;
     for (const XMLElement* child : Children(element, file)) {
       if (std::strcmp(child->Name(), "set") == 0) {
@@ -323,6 +353,7 @@ class GraphLoader : private XmlReader {
     const auto included = Required(element, file, "file");
     const std::size_t first_component = loaded_.graph.components.size();
     const bool loaded = included && LoadIncluded(*included, where);
+    include_host_ = outer_host;
     for (const XMLElement* set : sets) {
       ReadSet(*set, file, loaded ? std::optional(first_component) : std::nullopt,
               included.value_or(""));
@@ -400,6 +431,8 @@ class GraphLoader : private XmlReader {
   std::vector<ChainEntry> include_chain_;
   std::map<std::string, Definition> component_locations_;
   std::map<std::string, Definition> topic_locations_;
+  // The host of the innermost <include host=...> being read; empty at the top.
+  std::string include_host_;
 };
 
 }  // namespace

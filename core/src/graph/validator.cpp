@@ -93,6 +93,7 @@ class Validator {
     CheckTopicDeclarations();
     for (const ComponentSpec& spec : graph_.components) CheckComponent(spec);
     CheckTopics();
+    CheckHosts();
     CheckInputs();
     std::vector<std::size_t> order = StepOrder();
     ValidationResult result;
@@ -528,6 +529,106 @@ class Validator {
     }
   }
 
+  // A partitioned graph: every component placed on a declared host, and every topic between
+  // hosts one that DDS carries to the other side as it is (graph_spec.h, SelectHost).
+  void CheckHosts() {
+    std::vector<std::string> names;
+    for (const HostSpec& host : graph_.hosts) {
+      if (!IsValidHostName(host.name)) {
+        Error(host.where,
+              "host name " + Quoted(host.name) + " is not valid: use letters, digits, _ and -");
+      }
+      names.push_back(host.name);
+    }
+    const std::string choices =
+        names.empty() ? "the graph declares no hosts; declare each with <host name=...>"
+                      : "declared hosts: " + Join(names);
+    std::set<std::string> used;
+    bool placed = true;
+    // Every component, known type or not: a host's components are those the graph places on it.
+    for (const ComponentSpec& spec : graph_.components) {
+      if (spec.host.empty()) {
+        if (!names.empty()) {
+          Error(spec.where, Describe(spec) + " is on no host, but the graph is partitioned; " +
+                                "give it host=\"...\" (or its <include>); " + choices);
+          placed = false;
+        }
+      } else if (std::find(names.begin(), names.end(), spec.host) == names.end()) {
+        Error(spec.where, Describe(spec) + " is placed on undeclared host " + Quoted(spec.host) +
+                              DidYouMean(spec.host, names, choices));
+        placed = false;
+      }
+      used.insert(spec.host);
+    }
+    for (const HostSpec& host : graph_.hosts) {
+      if (!used.contains(host.name)) {
+        Error(host.where, "host " + Quoted(host.name) +
+                              " has no components; place some on it or remove the <host>");
+      }
+    }
+    if (!placed) return;
+    for (const auto& [name, uses] : topic_uses_) CheckCrossHostTopic(name, uses);
+  }
+
+  static bool IsValidHostName(std::string_view name) {
+    return !name.empty() && std::all_of(name.begin(), name.end(), [](unsigned char c) {
+      return std::isalnum(c) || c == '_' || c == '-';
+    });
+  }
+
+  // "sensor.y (host robot)"
+  std::string OnHost(const Use& use) const {
+    return EndpointName(use) + " (host " + nodes_[use.node].spec->host + ")";
+  }
+
+  void CheckCrossHostTopic(const std::string& name, const TopicUses& uses) {
+    if (uses.writers.size() != 1) return;  // none: fed from outside; more: reported already
+    const Use& writer = uses.writers.front();
+    const std::string& writer_host = nodes_[writer.node].spec->host;
+    // Per host reading it elsewhere: its readers, and whether one of them has the topic's type.
+    std::map<std::string, std::pair<std::vector<const Use*>, bool>> remote;
+    for (const Use& reader : uses.readers) {
+      const std::string& host = nodes_[reader.node].spec->host;
+      if (host == writer_host) continue;
+      auto& [readers, typed] = remote[host];
+      readers.push_back(&reader);
+      typed = typed || !reader.port->any_type;
+    }
+    if (remote.empty()) return;
+    const auto declared = declared_topics_.find(name);
+    const TopicSpec* topic = declared == declared_topics_.end() ? nullptr : declared->second;
+    for (const auto& [host, readers_typed] : remote) {
+      const auto& [readers, typed] = readers_typed;
+      const std::string sides =
+          "topic " + Quoted(name) + " goes from " + OnHost(writer) + " to " + OnHost(*readers[0]);
+      if (topic != nullptr && !topic->exported) {
+        Error(topic->where, sides +
+                                ", but export=\"false\" keeps it off DDS; remove export or "
+                                "place both on one host");
+      }
+      // The reader's part would not know the type to ask DDS for (a port of any type takes it
+      // from the topic's other users, and there are none in that process).
+      if (!typed) {
+        Error(readers[0]->binding->where,
+              sides + ", whose readers on host " + host +
+                  " are all ports of any type, so that part cannot know the type to read it as; "
+                  "add a reader of type " +
+                  TypeName(*writer.port) + " on host " + host + " or place them with the writer");
+      }
+      // DDS would report a missed deadline every period, and hold the readers at their safe
+      // values for good.
+      const double rate_hz = nodes_[writer.node].rate_hz;
+      if (topic != nullptr && topic->qos.deadline_ns > 0 && rate_hz > 0 &&
+          SecondsToNs(1.0 / rate_hz) > topic->qos.deadline_ns) {
+        Error(topic->where,
+              sides + ": its deadline " + FormatParameterValue(topic->qos.deadline_ns / 1e6) +
+                  " ms is shorter than the writer's period " + FormatParameterValue(1e3 / rate_hz) +
+                  " ms, so the readers would never get a sample in time; make the "
+                  "deadline at least the period");
+      }
+    }
+  }
+
   // Required inputs must be bound, and so must the input that triggers a component.
   void CheckInputs() {
     std::vector<std::set<std::string>> bound_inputs(nodes_.size());
@@ -713,11 +814,17 @@ std::string DescribeResolvedGraph(const GraphSpec& graph, const ResolvedGraph& r
     out << "  executor: SCHED_FIFO priority " << graph.executor.priority << ", CPUs "
         << (cpus.empty() ? "any" : Join(cpus)) << "\n";
   }
+  if (!graph.hosts.empty()) {
+    std::vector<std::string> hosts;
+    for (const HostSpec& host : graph.hosts) hosts.push_back(host.name);
+    out << "  hosts: " << Join(hosts) << "\n";
+  }
   out << "components, in step order:\n";
   for (const ResolvedComponent& component : resolved.components) {
     const ComponentSpec& spec = *component.spec;
     const ComponentSchema& schema = *component.schema;
     out << "  " << spec.name << " (" << spec.type << "), ";
+    if (!spec.host.empty()) out << "on host " << spec.host << ", ";
     if (schema.trigger.kind == Trigger::Kind::kInput) {
       out << "on input " << Quoted(schema.trigger.input) << "\n";
     } else {
