@@ -1,4 +1,5 @@
-// The limits of a graph's values, the machine's CPUs and the order problems are reported in.
+// The limits of a graph's values, the machine's CPUs, the order problems are reported in, and
+// the part of a partitioned graph that one host runs.
 #include "graph/graph_spec.h"
 
 #include <gmock/gmock.h>
@@ -8,6 +9,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+
+#include "graph/graph_xml.h"
 
 namespace plexus::graph {
 namespace {
@@ -70,6 +73,44 @@ TEST(SortByLocationTest, TheFirstFileThenOthersByNameThenTheCommandLine) {
   for (const Diagnostic& diagnostic : diagnostics) order.push_back(diagnostic.message);
   // Within one line, as found.
   EXPECT_THAT(order, ElementsAre("g", "d", "f", "b", "e", "h", "c", "a"));
+}
+
+TEST(SelectHostTest, KeepsThatHostsComponentsAndNamesThePart) {
+  LoadedGraph loaded = LoadGraphText(R"(<graph name="arm">
+  <host name="robot"/>
+  <host name="pc"/>
+  <topic name="s" reliability="best_effort"/>
+  <component name="wave" type="t" host="robot"/>
+  <component name="sink" type="t" host="pc"/>
+  <component name="motor" type="t" host="robot"/>
+</graph>)",
+                                     "arm.xml");
+  ASSERT_THAT(loaded.errors, ::testing::IsEmpty());
+  GraphSpec graph = loaded.graph;
+  ASSERT_TRUE(SelectHost(graph, "robot").ok());
+  EXPECT_EQ(graph.name, "arm@robot");
+  ASSERT_EQ(graph.components.size(), 2u);
+  EXPECT_EQ(graph.components[0].name, "wave");
+  EXPECT_EQ(graph.components[1].name, "motor");
+  ASSERT_EQ(graph.hosts.size(), 1u);
+  EXPECT_EQ(graph.hosts[0].name, "robot");
+  // The declared QoS stays, for the writer here and the reader in the other part alike.
+  ASSERT_EQ(graph.topics.size(), 1u);
+  EXPECT_EQ(graph.topics[0].qos.reliability, Reliability::kBestEffort);
+
+  graph = loaded.graph;
+  const Status unknown = SelectHost(graph, "robto");
+  EXPECT_EQ(unknown.message(),
+            "--host \"robto\": graph arm.xml:1 declares no such host; did you mean \"robot\"? "
+            "its hosts: robot, pc");
+  EXPECT_EQ(graph.components.size(), 3u);  // left as it was
+}
+
+TEST(SelectHostTest, RefusesAGraphWithoutHosts) {
+  GraphSpec graph{.file = "loop.xml"};
+  EXPECT_EQ(SelectHost(graph, "pc").message(),
+            "--host \"pc\": graph loop.xml declares no <host>, so it is not partitioned; run it "
+            "whole, without --host");
 }
 
 }  // namespace

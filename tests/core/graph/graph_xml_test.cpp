@@ -165,8 +165,9 @@ TEST(LoadGraphTextTest, ReportsUnknownAttributesWithTheValidOnes) {
       Errors(R"(<graph name="g">
   <component name="pid" type="std/Pid" rat="100"/>
 </graph>)"),
-      ElementsAre("graph.xml:2: error: unknown attribute \"rat\" on <component>; did you "
-                  "mean \"rate\"? valid attributes: name, type, rate, budget_ms, watchdog_ms"));
+      ElementsAre(
+          "graph.xml:2: error: unknown attribute \"rat\" on <component>; did you "
+          "mean \"rate\"? valid attributes: name, type, rate, budget_ms, watchdog_ms, host"));
   EXPECT_THAT(
       Errors(R"(<graph nmae="g" colour="red">
   <topic name="t" qos="fast"/>
@@ -186,7 +187,7 @@ TEST(LoadGraphTextTest, ReportsUnknownAttributesWithTheValidOnes) {
                   "graph.xml:3: error: unknown attribute \"affinity\" on <executor>; valid "
                   "attributes: priority, cpus, on_fault",
                   "graph.xml:4: error: unknown attribute \"optional\" on <include>; valid "
-                  "attributes: file",
+                  "attributes: file, host",
                   HasSubstr("graph.xml:4: error: cannot read included file \"x.xml\" (x.xml): "),
                   "graph.xml:6: error: unknown attribute \"unit\" on <param>; valid attributes: "
                   "name, value",
@@ -195,7 +196,8 @@ TEST(LoadGraphTextTest, ReportsUnknownAttributesWithTheValidOnes) {
 }
 
 TEST(LoadGraphTextTest, ReportsUnknownElementsWithTheValidOnes) {
-  EXPECT_THAT(Errors(R"(<graph>
+  EXPECT_THAT(
+      Errors(R"(<graph>
   <compnent name="a" type="t"/>
   <component name="b" type="t">
     <parameter name="x" value="1"/>
@@ -204,17 +206,17 @@ TEST(LoadGraphTextTest, ReportsUnknownElementsWithTheValidOnes) {
   <include file="missing.xml"><override param="a.b" value="1"/></include>
   <topic name="t"><qos/></topic>
 </graph>)"),
-              ElementsAre("graph.xml:2: error: unknown element <compnent> in <graph>; did you "
-                          "mean <component>? valid elements: executor, topic, include, component",
-                          "graph.xml:4: error: unknown element <parameter> in <component>; "
-                          "valid elements: param, input, output",
-                          "graph.xml:5: error: unknown element <extra> in <input>; <input> has "
-                          "no child elements",
-                          "graph.xml:7: error: unknown element <override> in <include>; valid "
-                          "elements: set",
-                          HasSubstr("graph.xml:7: error: cannot read included file"),
-                          "graph.xml:8: error: unknown element <qos> in <topic>; <topic> has no "
-                          "child elements"));
+      ElementsAre("graph.xml:2: error: unknown element <compnent> in <graph>; did you "
+                  "mean <component>? valid elements: executor, host, topic, include, component",
+                  "graph.xml:4: error: unknown element <parameter> in <component>; "
+                  "valid elements: param, input, output",
+                  "graph.xml:5: error: unknown element <extra> in <input>; <input> has "
+                  "no child elements",
+                  "graph.xml:7: error: unknown element <override> in <include>; valid "
+                  "elements: set",
+                  HasSubstr("graph.xml:7: error: cannot read included file"),
+                  "graph.xml:8: error: unknown element <qos> in <topic>; <topic> has no "
+                  "child elements"));
 }
 
 TEST(LoadGraphTextTest, ReportsMissingAndEmptyRequiredAttributes) {
@@ -675,6 +677,61 @@ TEST(ApplyOverridesTest, ReportsMalformedOverridesAndUnknownComponents) {
   for (const auto& component : loaded.graph.components) {
     EXPECT_THAT(component.parameters, IsEmpty());
   }
+}
+
+// ---- Hosts (docs/graph-format.md, "<host>") ----
+
+TEST(LoadGraphFileTest, PlacesComponentsOnTheirOwnHostElseTheNearestIncludes) {
+  const TempDir dir;
+  dir.Write("drivers.xml", R"(<graph>
+  <component name="imu" type="t"/>
+  <component name="display" type="t" host="pc"/>
+  <include file="leaf.xml"/>
+  <include file="leaf2.xml" host="pc"/>
+</graph>)");
+  dir.Write("leaf.xml", R"(<graph><component name="valve" type="t"/></graph>)");
+  dir.Write("leaf2.xml", R"(<graph><component name="logger" type="t"/></graph>)");
+  const std::string top = dir.Write("top.xml", R"(<graph name="robot">
+  <host name="robot"/>
+  <host name="pc"/>
+  <include file="drivers.xml" host="robot"/>
+  <component name="control" type="t" host="pc"/>
+  <component name="loose" type="t"/>
+</graph>)");
+  const LoadedGraph loaded = LoadGraphFile(top);
+  ASSERT_THAT(Messages(loaded), IsEmpty());
+  ASSERT_THAT(loaded.graph.hosts, SizeIs(2));
+  EXPECT_EQ(loaded.graph.hosts[0].name, "robot");
+  EXPECT_EQ(loaded.graph.hosts[1].where.ToString(), top + ":3");
+  std::vector<std::string> placed;
+  for (const ComponentSpec& component : loaded.graph.components) {
+    placed.push_back(component.name + "@" + component.host);
+  }
+  // The include's host reaches into the files it includes; a component's own host wins, and so
+  // does a nested include's; after an include, its host no longer applies.
+  EXPECT_THAT(placed, ElementsAre("imu@robot", "display@pc", "valve@robot", "logger@pc",
+                                  "control@pc", "loose@"));
+}
+
+TEST(LoadGraphFileTest, OnlyTheTopLevelFileDeclaresHostsAndEachOnce) {
+  const TempDir dir;
+  dir.Write("part.xml", R"(<graph>
+  <host name="robot"/>
+  <component name="x" type="t"/>
+</graph>)");
+  const std::string top = dir.Write("top.xml", R"(<graph>
+  <host name="robot"/>
+  <host name="robot"/>
+  <host/>
+  <include file="part.xml"/>
+</graph>)");
+  const std::string part = dir.Path("part.xml");
+  EXPECT_THAT(
+      Messages(LoadGraphFile(top)),
+      ElementsAre(top + ":3: error: host \"robot\" is declared twice; first at " + top + ":2",
+                  top + ":4: error: <host> is missing required attribute \"name\"",
+                  part + ":2: error: only the top-level graph file may declare a <host>; " + part +
+                      " is included (place its components with <include host=...>)"));
 }
 
 }  // namespace

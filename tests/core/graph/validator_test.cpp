@@ -1134,5 +1134,96 @@ TEST(ValidateGraphTest, NeverCrashesOnOddGraphsAndSchemas) {
                           "type>)"));
 }
 
+// ---- Hosts: a partitioned graph (docs/graph-format.md, "<host>") ----
+
+// A source on "robot", a P controller and its sink on "pc", as a robot split over two machines.
+constexpr const char* kPartitioned = R"(<graph>
+  <host name="robot"/>
+  <host name="pc"/>
+  <component name="wave" type="test/Source" host="robot"><output port="out" topic="s"/></component>
+  <component name="gain" type="test/Gain" host="pc">
+    <input port="in" topic="s"/><output port="out" topic="g"/>
+  </component>
+  <component name="sink" type="test/Sink" host="pc"><input port="in" topic="g"/></component>
+</graph>)";
+
+TEST(ValidateGraphTest, ResolvesAPartitionedGraphAndSaysWhereEachComponentRuns) {
+  auto checked = Check(kPartitioned);
+  ASSERT_THAT(checked->errors, IsEmpty());
+  const std::string described =
+      DescribeResolvedGraph(checked->loaded.graph, *checked->result.graph);
+  EXPECT_THAT(described, HasSubstr("  hosts: robot, pc\n"));
+  EXPECT_THAT(described, HasSubstr("  wave (test/Source), on host robot, every 10 ms"));
+  EXPECT_THAT(described, HasSubstr("  gain (test/Gain), on host pc, on input \"in\""));
+}
+
+TEST(ValidateGraphTest, RefusesUndeclaredHostsAndUnplacedComponentsListingTheHosts) {
+  EXPECT_THAT(Errors(R"(<graph>
+  <host name="robot"/>
+  <host name="pc"/>
+  <host name="lap top"/>
+  <component name="wave" type="test/Source" host="robto"><output port="out" topic="s"/></component>
+  <component name="sink" type="test/Sink"><input port="in" topic="s"/></component>
+  <component name="other" type="test/Sink" host="pc"><input port="in" topic="s"/></component>
+</graph>)"),
+              ElementsAre("graph.xml:4: error: host name \"lap top\" is not valid: use letters, "
+                          "digits, _ and -",
+                          "graph.xml:5: error: component \"wave\" (test/Source) is placed on "
+                          "undeclared host \"robto\"; did you mean \"robot\"? declared hosts: "
+                          "robot, pc, lap top",
+                          "graph.xml:6: error: component \"sink\" (test/Sink) is on no host, but "
+                          "the graph is partitioned; give it host=\"...\" (or its <include>); "
+                          "declared hosts: robot, pc, lap top",
+                          "graph.xml:2: error: host \"robot\" has no components; place some on it "
+                          "or remove the <host>",
+                          "graph.xml:4: error: host \"lap top\" has no components; place some on "
+                          "it or remove the <host>"));
+  // A host without any <host>: the declarations are what catches a misspelt one.
+  EXPECT_THAT(Errors(R"(<graph>
+  <component name="wave" type="test/Source" host="robot"/>
+</graph>)"),
+              ElementsAre("graph.xml:2: error: component \"wave\" (test/Source) is placed on "
+                          "undeclared host \"robot\"; the graph declares no hosts; declare each "
+                          "with <host name=...>"));
+}
+
+TEST(ValidateGraphTest, RefusesCrossHostTopicsThatCannotGoOverDdsNamingBothSides) {
+  const TestCatalog catalog = CatalogWithRecorder();
+  auto checked = Check(R"(<graph>
+  <host name="robot"/>
+  <host name="pc"/>
+  <topic name="s" export="false"/>
+  <topic name="fast" deadline_ms="5"/>
+  <component name="wave" type="test/Source" host="robot"><output port="out" topic="s"/></component>
+  <component name="sink" type="test/Sink" host="pc"><input port="in" topic="s"/></component>
+  <component name="local" type="test/Sink" host="robot"><input port="in" topic="s"/></component>
+  <component name="slow" type="test/Source" host="robot" rate="100">
+    <output port="out" topic="fast"/>
+  </component>
+  <component name="recorder" type="test/Recorder" host="pc"><input port="in" topic="fast"/></component>
+</graph>)",
+                       catalog);
+  EXPECT_THAT(
+      checked->errors,
+      ElementsAre("graph.xml:12: error: topic \"fast\" goes from slow.out (host robot) to "
+                  "recorder.in (host pc), whose readers on host pc are all ports of any type, "
+                  "so that part cannot know the type to read it as; add a reader of type "
+                  "plexus::msg::Scalar on host pc or place them with the writer",
+                  "graph.xml:5: error: topic \"fast\" goes from slow.out (host robot) to "
+                  "recorder.in (host pc): its deadline 5 ms is shorter than the writer's period "
+                  "10 ms, so the readers would never get a sample in time; make the deadline at "
+                  "least the period",
+                  "graph.xml:4: error: topic \"s\" goes from wave.out (host robot) to sink.in "
+                  "(host pc), but export=\"false\" keeps it off DDS; remove export or place both "
+                  "on one host"));
+  // The same graph on one host is valid: in one process the topics never meet DDS.
+  std::string whole = R"(<graph>
+  <topic name="s" export="false"/>
+  <component name="wave" type="test/Source"><output port="out" topic="s"/></component>
+  <component name="sink" type="test/Sink"><input port="in" topic="s"/></component>
+</graph>)";
+  EXPECT_THAT(Check(whole)->errors, IsEmpty());
+}
+
 }  // namespace
 }  // namespace plexus::graph
