@@ -25,7 +25,7 @@ target_compile_definitions(dds_peers_test PRIVATE
 add_dependencies(dds_peers_test test_misbehaving plexus_cli plexus_std)
 
 plexus_test(partition_test SOURCES partition_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp")
-add_dependencies(partition_test plexus_cli plexus_std)
+add_dependencies(partition_test plexus_cli plexus_std plexus_pneunet)
 
 plexus_test(sim_time_test SOURCES sim_time_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp")
 add_dependencies(sim_time_test plexus_cli plexus_std)

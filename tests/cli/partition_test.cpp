@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -23,8 +24,8 @@ namespace {
 using testing::CellsOf;
 using testing::ChildProcess;
 using ::testing::HasSubstr;
-using ::testing::Not;
 using testing::LinesOf;
+using ::testing::Not;
 using testing::ProcessResult;
 using testing::ReadFile;
 using testing::TemporaryDirectory;
@@ -141,6 +142,39 @@ TEST(Partition, CheckPrintsOneHostsPartAndRunRefusesLockstepAndUnknownHosts) {
   EXPECT_NE(lockstep.exit_code, 0);
   EXPECT_THAT(lockstep.err, HasSubstr("--sim cannot run with --host: lockstep simulated time stays "
                                       "inside one process"));
+}
+
+// The last value of a recorder's CSV file, of complete rows only.
+double LastValue(const std::string& file) {
+  std::string text = ReadFile(file);
+  text.erase(text.rfind('\n') == std::string::npos ? 0 : text.rfind('\n') + 1);
+  const std::vector<std::string> lines = LinesOf(text);
+  return lines.size() < 2 ? std::nan("") : std::stod(CellsOf(lines.back()).back());
+}
+
+// configs/pneunet/pid_two_hosts.xml: the actuator and flex sensor on "robot", the PID on "pc", the
+// loop closed over DDS in both directions (duty there, angle back). The angle follows the
+// reference, which it could not without both topics crossing.
+TEST(Partition, ThePneuNetStackRunsSplitOverTwoHosts) {
+  TemporaryDirectory robot_dir;
+  TemporaryDirectory pc_dir;
+  const std::string graph = std::string(PLEXUS_SOURCE_DIR) + "/configs/pneunet/pid_two_hosts.xml";
+  ChildProcess robot({kPlexus, "run", graph, "--host", "robot", "--domain", "191", "--output-dir",
+                      robot_dir.str()});
+  const ProcessResult pc =
+      testing::RunProcess({kPlexus, "run", graph, "--host", "pc", "--domain", "191", "--duration",
+                           "6", "--output-dir", pc_dir.str()});
+  robot.Signal(SIGINT);
+  const ProcessResult robot_ended = robot.Wait(30s);
+  ASSERT_EQ(pc.exit_code, 0) << pc.err;
+  EXPECT_EQ(robot_ended.exit_code, 0) << robot_ended.err;
+  EXPECT_THAT(robot_ended.out, HasSubstr("actuator "));
+  EXPECT_THAT(robot_ended.out, Not(HasSubstr("controller ")));
+  // The reference moves 45 -> ~75 deg in 6 s; the angle, from the robot, within 3 deg of it.
+  const double reference = LastValue(pc_dir / "reference.csv");
+  const double angle = LastValue(pc_dir / "angle.csv");
+  EXPECT_GT(reference, 60.0);
+  EXPECT_NEAR(angle, reference, 3.0);
 }
 
 }  // namespace
