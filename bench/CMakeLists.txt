@@ -9,6 +9,9 @@
 #                      orientation estimators (one 9D update each)
 #   control_bench      Google Benchmark of one control step: std/FractionalPi's law with each
 #                      discretisation against std/Pid's integer-order PI, in the same loop
+#   hand_cycle_bench   Google Benchmark of the pneumatic hand's 100 Hz cycle: five
+#                      orientation/FingerMekf, hand/JointAngles and hand/TrackingControl as
+#                      configs/hand/closed_loop.xml configures them, on the simulated hand's samples
 #   raw_pingpong       raw Fast DDS ping-pong with Plexus' QoS, the baseline of the DDS hop
 #   bare_loop          bare clock_nanosleep 1 kHz loop, the baseline of the jitter benchmark
 #   wake_latency       one eventfd/epoll thread wake-up, the floor of a thread hop
@@ -46,6 +49,16 @@ target_include_directories(plexus_micro_bench PRIVATE
 
 add_executable(control_bench micro/fractional_pi_bench.cpp)
 target_link_libraries(control_bench PRIVATE plexus_std_fractional_pi benchmark::benchmark)
+
+# The hand's estimation and control per 100 Hz cycle, on configs/hand/closed_loop.xml as loaded by
+# the host's graph reader (docs/performance.md, "Pneumatic hand").
+add_executable(hand_cycle_bench micro/hand_cycle_bench.cpp)
+target_include_directories(hand_cycle_bench PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(hand_cycle_bench PRIVATE plexus_graph plexus_hand_simulated_hand
+  plexus_hand_joint_angles plexus_hand_tracking_control plexus_orientation_components
+  plexus_std_components plexus_testing benchmark::benchmark)
+target_compile_definitions(hand_cycle_bench PRIVATE
+  PLEXUS_HAND_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs/hand")
 
 # The raw baseline uses fastddsgen's own PubSubType for the same IDL, without any Plexus code:
 # its own generation, since plexus_add_idl compiles only the type classes.

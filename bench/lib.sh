@@ -22,7 +22,7 @@ bench_ensure_build() {
         -DPLEXUS_BUILD_BENCHMARKS=ON >/dev/null
     fi
     cmake --build "$bench_build" -j"$(nproc)" --target plexus_cli plexus_std plexus_bench \
-      plexus_micro_bench control_bench raw_pingpong bare_loop wake_latency raw_soak pneunet_campaign \
+      plexus_micro_bench control_bench hand_cycle_bench raw_pingpong bare_loop wake_latency raw_soak pneunet_campaign \
       >"$bench_build/bench-build.log" 2>&1 || {
       tail -30 "$bench_build/bench-build.log" >&2
       echo "bench: build failed (log: $bench_build/bench-build.log)" >&2
@@ -31,7 +31,7 @@ bench_ensure_build() {
   fi
   local missing=0 binaries=("$plexus_bin" "$bench_build/lib/plexus/plugins/libplexus_bench.so")
   if [[ "${1:-}" != soak ]]; then
-    binaries+=("$bench_bin/plexus_micro_bench" "$bench_bin/control_bench" "$bench_bin/raw_pingpong" "$bench_bin/bare_loop"
+    binaries+=("$bench_bin/plexus_micro_bench" "$bench_bin/control_bench" "$bench_bin/hand_cycle_bench" "$bench_bin/raw_pingpong" "$bench_bin/bare_loop"
                "$bench_bin/wake_latency" "$bench_build/bin/pneunet_campaign")
   fi
   for binary in "${binaries[@]}"; do

@@ -20,7 +20,9 @@
 #
 # Items: (a) in-process hop and (d) executor step overhead: Google Benchmark over the executor
 # API (bench/micro/executor_bench.cpp). The cost of one control step, std/FractionalPi's
-# discretisations against std/Pid's law (control_bench, bench/micro/fractional_pi_bench.cpp). (b) DDS ping-pong between two `plexus` processes,
+# discretisations against std/Pid's law (control_bench, bench/micro/fractional_pi_bench.cpp). The
+# pneumatic hand's estimation and control per 100 Hz cycle (hand_cycle_bench,
+# bench/micro/hand_cycle_bench.cpp). (b) DDS ping-pong between two `plexus` processes,
 # (c) raw Fast DDS with Plexus' QoS and UDPv4 only, (c') the same with default transports
 # (bench/raw/raw_pingpong.cpp). (e) simulated-time speed of configs/examples/closed_loop.xml,
 # with and without its recorder. (g) the PneuNet campaign, Table III's 1050 trials with 1 and 2
@@ -61,6 +63,11 @@ echo "bench: (a) in-process hop, (d) executor step overhead"
 echo "bench: control step, std/FractionalPi's discretisations against std/Pid's law"
 "$bench_bin/control_bench" --benchmark_enable_random_interleaving=true \
   --benchmark_out="$out/control.json" --benchmark_out_format=json >"$out/control.txt" 2>&1
+
+# ---- the pneumatic hand's 100 Hz cycle: five FingerMekf, JointAngles, TrackingControl ----
+echo "bench: the hand's estimation and control per 100 Hz cycle (configs/hand/closed_loop.xml)"
+"$bench_bin/hand_cycle_bench" --benchmark_repetitions="$reps" \
+  --benchmark_out="$out/hand.json" --benchmark_out_format=json >"$out/hand.txt" 2>&1
 
 # ---- (b), (c), (c'): ping-pong, cases interleaved ----
 # Both sides ignore the first $warmup pongs, whenever discovery lets them come, and measure the

@@ -3,10 +3,10 @@
 
    python3 bench/summarize.py OUT_DIR [SECTION...]
 
-SECTION is micro, control, pingpong, sim, campaign or jitter (default: all, in that order).
+SECTION is micro, control, hand, pingpong, sim, campaign or jitter (default: all, in that order).
 
 Reads OUT_DIR/results.txt (one "<label> key=value ..." line per measurement, repetitions in the
-order they ran), OUT_DIR/micro.json and OUT_DIR/control.json (Google Benchmark) and
+order they ran), OUT_DIR/micro.json, OUT_DIR/control.json and OUT_DIR/hand.json (Google Benchmark) and
 OUT_DIR/machine.txt. Every figure is the median over repetitions; a ratio is the ratio of those
 medians, followed by the per-repetition ratios of neighbouring runs in brackets.
 """
@@ -225,6 +225,28 @@ def control_section(path):
     return lines
 
 
+def hand_section(path):
+    try:
+        data = json.load(open(path))
+    except (OSError, ValueError):
+        return ["(no hand.json: hand_cycle_bench failed; see hand.txt)"]
+    runs = [b for b in data["benchmarks"] if b.get("run_type") == "iteration" and "median_ns" in b]
+    if not runs:
+        return ["(hand.json holds no finished run: see hand.txt)"]
+    lines = ["### Pneumatic hand: estimation and control per 100 Hz cycle (hand_cycle_bench)", "",
+             "| stage | ns per cycle (median of the repetitions' medians) |", "|---|---|"]
+    for key, label in [("mekf_ns", "five orientation/FingerMekf"),
+                       ("joint_angles_ns", "hand/JointAngles"),
+                       ("control_ns", "hand/TrackingControl (12 DOF)"),
+                       ("median_ns", "the cycle (median of the sums)"),
+                       ("p99_ns", "the cycle, p99")]:
+        lines.append(f"| {label} | {fmt(median([r[key] for r in runs]), 0)} |")
+    lines += ["", f"Share of one core at 100 Hz: {fmt(median([r['core_percent'] for r in runs]), 3)} % "
+              "(target: well under 5 %); estimate error at the end "
+              f"{fmt(median([r['estimate_error_deg'] for r in runs]), 2)} deg; {len(runs)} repetitions."]
+    return lines
+
+
 def main():
     out = sys.argv[1]
     results = load_results(f"{out}/results.txt")
@@ -235,6 +257,7 @@ def main():
     lines = ["## Benchmark report", "", machine, ""]
     sections = {"micro": lambda: micro_section(f"{out}/micro.json"),
                 "control": lambda: control_section(f"{out}/control.json"),
+                "hand": lambda: hand_section(f"{out}/hand.json"),
                 "pingpong": lambda: pingpong_section(results),
                 "sim": lambda: sim_section(results),
                 "campaign": lambda: campaign_section(results),
