@@ -67,11 +67,13 @@ struct KnownType {
 };
 const std::vector<KnownType>& KnownTypes() {
   static const std::vector<KnownType> types = {
-      {"std/SignalSource", Stage::kNone, [] { return std::make_unique<std_blocks::SignalSource>(); }},
+      {"std/SignalSource", Stage::kNone,
+       [] { return std::make_unique<std_blocks::SignalSource>(); }},
       {"hand/SimulatedHand", Stage::kNone, [] { return std::make_unique<hand::SimulatedHand>(); }},
       {"orientation/FingerMekf", Stage::kMekf,
        [] { return std::make_unique<orientation::FingerMekfComponent>(); }},
-      {"hand/JointAngles", Stage::kJointAngles, [] { return std::make_unique<hand::JointAngles>(); }},
+      {"hand/JointAngles", Stage::kJointAngles,
+       [] { return std::make_unique<hand::JointAngles>(); }},
       {"hand/TrackingControl", Stage::kControl,
        [] { return std::make_unique<hand::TrackingControl>(); }},
   };
@@ -180,7 +182,8 @@ class HandCycleRig {
   void Connect(const graph::GraphSpec& graph) {
     std::map<std::string, std::pair<std::size_t, std::string>> writers;  // topic -> node, port
     std::map<std::string, std::size_t> index;
-    for (std::size_t i = 0; i < nodes_.size(); ++i) index[nodes_[i].harness->component().name()] = i;
+    for (std::size_t i = 0; i < nodes_.size(); ++i)
+      index[nodes_[i].harness->component().name()] = i;
     for (const graph::ComponentSpec& spec : graph.components) {
       if (!index.contains(spec.name)) continue;
       for (const graph::PortBinding& binding : spec.bindings) {
@@ -197,9 +200,10 @@ class HandCycleRig {
         if (binding.direction != PortDirection::kInput || writer == writers.end()) continue;
         const PortBase* port = FindPort(consumer.harness->component(), binding.port);
         const Copy copy =
-            port == nullptr ? nullptr
-                            : CopyFor<msg::ImuSample, msg::OrientationEstimate, msg::HandJointAngles,
-                                      msg::ChamberPressures, msg::Scalar>(port->schema().type);
+            port == nullptr
+                ? nullptr
+                : CopyFor<msg::ImuSample, msg::OrientationEstimate, msg::HandJointAngles,
+                          msg::ChamberPressures, msg::Scalar>(port->schema().type);
         if (copy == nullptr) {
           Fail(binding.where.ToString() + ": input " + spec.name + "." + binding.port +
                " has a type the benchmark does not carry");
@@ -282,7 +286,8 @@ void BM_HandCycle(benchmark::State& state) {
   // One estimate per cycle: the filters stepped on every cycle's samples.
   const std::uint64_t estimates = rig.estimates() - estimates_before;
   const double error_deg = rig.EstimateErrorDeg();
-  if (estimates != static_cast<std::uint64_t>(state.iterations()) || !(error_deg < kMaxEstimateErrorDeg)) {
+  if (estimates != static_cast<std::uint64_t>(state.iterations()) ||
+      !(error_deg < kMaxEstimateErrorDeg)) {
     const std::string message = std::to_string(estimates) + " estimates in " +
                                 std::to_string(state.iterations()) + " cycles, error " +
                                 std::to_string(error_deg) + " deg";

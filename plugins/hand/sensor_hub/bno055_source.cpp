@@ -1,6 +1,9 @@
 // File: hand/sensor_hub/bno055_source.cpp
 #include "hand/sensor_hub/bno055_source.h"
 
+#include <cmath>
+#include <numbers>
+
 #include "hand/layout/hand_layout.h"
 
 namespace plexus::hand::hub {
@@ -21,11 +24,48 @@ std::array<std::int16_t, 3> Triple(const std::array<std::uint8_t, bno055::kBurst
 
 }  // namespace
 
+double BendStimulus::Rate(double t) const {
+  if (period_s <= 0.0) return 0.0;
+  const double phase = std::fmod(t, period_s);
+  if (phase < move_s) return rate_rad_s;
+  if (phase >= period_s / 2 && phase < period_s / 2 + move_s) return -rate_rad_s;
+  return 0.0;
+}
+
+double BendStimulus::Angle(double t) const {
+  if (period_s <= 0.0) return low_rad;
+  const double phase = std::fmod(t, period_s);
+  const double high = rate_rad_s * move_s;
+  if (phase < move_s) return low_rad + rate_rad_s * phase;
+  if (phase < period_s / 2) return low_rad + high;
+  if (phase < period_s / 2 + move_s) return low_rad + high - rate_rad_s * (phase - period_s / 2);
+  return low_rad;
+}
+
+BendStimulusDetector::BendStimulusDetector(std::size_t sensor_id, const BendStimulus& stimulus)
+    : sensor_id_(sensor_id),
+      threshold_lsb_(0.5 * stimulus.rate_rad_s * bno055::kGyrLsbPerDps * 180.0 / std::numbers::pi) {
+}
+
+int BendStimulusDetector::MoveStart(const ImuFrame& frame) {
+  for (std::size_t i = 0; i < frame.count; ++i) {
+    const SensorEntry& entry = frame.entries[i];
+    // A stale or missing reading says nothing: the next fresh one decides.
+    if (entry.sensor_id != sensor_id_ || (entry.status & kStatusStale) != 0) continue;
+    const int now = entry.gyr[1] > threshold_lsb_ ? 1 : entry.gyr[1] < -threshold_lsb_ ? -1 : 0;
+    const int start = now != previous_ ? now : 0;
+    previous_ = now;
+    return start;
+  }
+  return 0;
+}
+
 Bno055Source::Bno055Source(std::size_t sensor_id, double turn_rate_rad_s, std::uint64_t seed)
     : chip_({.seed = seed * kSensorCount + sensor_id}), turn_rate_(turn_rate_rad_s) {}
 
 Eigen::Quaterniond Bno055Source::Truth(double t) const {
-  return Eigen::Quaterniond(Eigen::AngleAxisd(turn_rate_ * t, Eigen::Vector3d::UnitZ()));
+  return Eigen::Quaterniond(Eigen::AngleAxisd(turn_rate_ * t, Eigen::Vector3d::UnitZ()) *
+                            Eigen::AngleAxisd(stimulus_.Angle(t), Eigen::Vector3d::UnitY()));
 }
 
 // The firmware's start-up (firmware/hand_hub): the chip has booted with the hub; UNIT_SEL 0 and
@@ -46,8 +86,13 @@ void Bno055Source::Read(double t, SensorEntry& entry) {
   last_ = now;
   const Eigen::Matrix3d r = Truth(t).toRotationMatrix();
   const Eigen::Vector3d field = r.transpose() * kField;
-  chip_.Step(now, {.angular_velocity_rad_s = {0.0, 0.0, turn_rate_},
-                   .specific_force_m_s2 = {0.0, 0.0, bno055::kStandardGravity},
+  // In the sensor's frame: the turn about up seen through the bend, plus the bend's own rate.
+  const Eigen::Vector3d rate = Eigen::AngleAxisd(-stimulus_.Angle(t), Eigen::Vector3d::UnitY()) *
+                                   Eigen::Vector3d(0.0, 0.0, turn_rate_) +
+                               Eigen::Vector3d(0.0, stimulus_.Rate(t), 0.0);
+  const Eigen::Vector3d force = r.transpose() * Eigen::Vector3d(0.0, 0.0, bno055::kStandardGravity);
+  chip_.Step(now, {.angular_velocity_rad_s = {rate.x(), rate.y(), rate.z()},
+                   .specific_force_m_s2 = {force.x(), force.y(), force.z()},
                    .magnetic_field_ut = {field.x(), field.y(), field.z()}});
   std::array<std::uint8_t, bno055::kBurstSize> burst{};
   std::uint8_t sys_status = 0;

@@ -103,5 +103,60 @@ TEST(Bno055Source, DeterministicPerSensorAndReadsWithoutAllocating) {
   EXPECT_TRUE(differs);
 }
 
+// --stimulus of hand_hub_sim: up by rate * move_s at the period's start, back at its middle.
+TEST(BendStimulus, MovesUpAndBackAtItsRateAndHoldsBetween) {
+  const BendStimulus bend{.period_s = 0.4, .low_rad = 0.6};
+  EXPECT_DOUBLE_EQ(bend.Angle(0.0), 0.6);
+  EXPECT_DOUBLE_EQ(bend.Rate(0.01), 4.0);
+  EXPECT_NEAR(bend.Angle(0.025), 0.7, 1e-12);
+  EXPECT_NEAR(bend.Angle(0.1), 0.8, 1e-12);
+  EXPECT_DOUBLE_EQ(bend.Rate(0.1), 0.0);
+  EXPECT_DOUBLE_EQ(bend.Rate(0.21), -4.0);
+  EXPECT_NEAR(bend.Angle(0.225), 0.7, 1e-12);
+  EXPECT_NEAR(bend.Angle(0.3), 0.6, 1e-12);
+  EXPECT_NEAR(bend.Angle(0.5), 0.8, 1e-12);          // the next period's hold
+  EXPECT_DOUBLE_EQ(BendStimulus{}.Angle(1.0), 0.0);  // period 0: none
+  EXPECT_DOUBLE_EQ(BendStimulus{}.Rate(0.01), 0.0);
+}
+
+// The chip sees the bend as a motion: its gyroscope's y the rate during a move, its gravity
+// turned by the angle between; the detector finds each move's first frame, once, with its sign.
+TEST(BendStimulus, TheChipMeasuresTheBendAndTheDetectorStampsEachMoveOnce) {
+  const BendStimulus bend{.period_s = 0.4, .low_rad = 0.6};
+  Bno055Source source(8);
+  source.set_stimulus(bend);
+  BendStimulusDetector detector(8, bend);
+  SensorEntry entry;
+  std::vector<std::pair<int, int>> starts;  // frame, direction
+  double gyr_y_in_move = 0.0;
+  for (int k = 0; k < 100; ++k) {
+    entry = {};
+    source.Read(0.01 * k, entry);
+    ImuFrame frame{.sample_counter = static_cast<std::uint32_t>(k), .count = 1};
+    frame.entries[0] = entry;
+    frame.entries[0].sensor_id = 8;
+    if (const int direction = detector.MoveStart(frame); direction != 0) {
+      starts.emplace_back(k, direction);
+    }
+    if (k == 42) gyr_y_in_move = ToSi(entry).angular_velocity[1];
+    if (k == 15) {
+      // Held at 0.8 rad: gravity turned about y, x = -g sin 0.8 (offsets and noise aside).
+      EXPECT_NEAR(ToSi(entry).specific_force[0], -9.81 * std::sin(0.8), 0.1);
+      EXPECT_NEAR(ToSi(entry).specific_force[2], 9.81 * std::cos(0.8), 0.1);
+    }
+  }
+  EXPECT_NEAR(gyr_y_in_move, 4.0, 0.05);
+  // Moves start at 0, 0.2, 0.4, ... s: each found in the first frame read at or after its start
+  // (the first frame after boot is stale, NDOF's switch, so the first move shows in the second;
+  // 0.01 * 60 falls a rounding short of 0.6 s, so that move shows in frame 61).
+  ASSERT_EQ(starts.size(), 5u);
+  for (std::size_t i = 0; i < starts.size(); ++i) {
+    EXPECT_EQ(starts[i].second, i % 2 == 0 ? 1 : -1) << i;
+    const int scheduled = 20 * static_cast<int>(i);
+    EXPECT_GE(starts[i].first, scheduled) << i;
+    EXPECT_LE(starts[i].first, scheduled + 1) << i;
+  }
+}
+
 }  // namespace
 }  // namespace plexus::hand::hub

@@ -5,10 +5,16 @@
 //                                       link udp:127.0.0.1:HOST_PORT), prints its own port
 //   [--duration S] [--missing ID] [--stuck ID] [--reset-after S]
 //   [--source bno055|resting] [--turn-rate RAD_S]
+//   [--stimulus ID] [--stimulus-period S] [--stimulus-low RAD] [--stimulus-log FILE]
 // The sensors are BNO055 register models (bno055_source.h: raw LSBs, CALIB_STAT, the chip's
 // fusion) turning about up at --turn-rate (default 0: at rest), or --source resting's fixed
-// readings.
+// readings. --stimulus bends sensor ID about its y axis (bno055_source.h, BendStimulus): from
+// --stimulus-low (default 0) by 0.2 rad at 4 rad/s at the start of every --stimulus-period
+// (default 0.5 s), back at its middle. --stimulus-log writes a line per move, for the latency
+// benchmark (bench/hand_latency.sh): the CLOCK_MONOTONIC ns just after the first frame carrying
+// it was sent, the direction (1 up, -1 back) and the frame's sample_counter.
 // Runs until interrupted or for --duration seconds; prints what it sent when it ends.
+#include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -27,7 +33,9 @@ volatile std::sig_atomic_t stop = 0;
 int Usage() {
   std::fprintf(stderr,
                "usage: hand_hub_sim serial|udp HOST_PORT [--duration S] [--missing ID] "
-               "[--stuck ID] [--reset-after S] [--source bno055|resting] [--turn-rate RAD_S]\n");
+               "[--stuck ID] [--reset-after S] [--source bno055|resting] [--turn-rate RAD_S] "
+               "[--stimulus ID] [--stimulus-period S] [--stimulus-low RAD] "
+               "[--stimulus-log FILE]\n");
   return 2;
 }
 
@@ -52,6 +60,9 @@ int main(int argc, char** argv) {
   int stuck = -1;
   std::string source = "bno055";
   double turn_rate = 0.0;
+  int stimulus = -1;
+  plexus::hand::hub::BendStimulus bend{.period_s = 0.5};
+  std::string stimulus_log;
   for (int i = next; i + 1 < argc; i += 2) {
     const std::string option = argv[i];
     if (option == "--duration") {
@@ -66,12 +77,23 @@ int main(int argc, char** argv) {
       source = argv[i + 1];
     } else if (option == "--turn-rate") {
       turn_rate = std::atof(argv[i + 1]);
+    } else if (option == "--stimulus") {
+      stimulus = std::atoi(argv[i + 1]);
+    } else if (option == "--stimulus-period") {
+      bend.period_s = std::atof(argv[i + 1]);
+    } else if (option == "--stimulus-low") {
+      bend.low_rad = std::atof(argv[i + 1]);
+    } else if (option == "--stimulus-log") {
+      stimulus_log = argv[i + 1];
     } else {
       return Usage();
     }
   }
-  if ((argc - next) % 2 != 0 || missing >= 11 || stuck >= 11 ||
-      (source != "bno055" && source != "resting")) {
+  // Two moves a period, each with time to settle: a period under 4 moves' length is refused.
+  if ((argc - next) % 2 != 0 || missing >= 11 || stuck >= 11 || stimulus >= 11 ||
+      (source != "bno055" && source != "resting") ||
+      (stimulus >= 0 && (source != "bno055" || !(bend.period_s >= 4 * bend.move_s))) ||
+      (!stimulus_log.empty() && stimulus < 0)) {
     return Usage();
   }
   std::signal(SIGINT, [](int) { stop = 1; });
@@ -81,8 +103,31 @@ int main(int argc, char** argv) {
       host_port);
   if (source == "bno055") {
     for (std::size_t id = 0; id < plexus::hand::kSensorCount; ++id) {
-      hub.set_source(id, std::make_unique<plexus::hand::hub::Bno055Source>(id, turn_rate));
+      auto chip = std::make_unique<plexus::hand::hub::Bno055Source>(id, turn_rate);
+      if (static_cast<int>(id) == stimulus) chip->set_stimulus(bend);
+      hub.set_source(id, std::move(chip));
     }
+  }
+  std::FILE* log = nullptr;
+  if (!stimulus_log.empty()) {
+    log = std::fopen(stimulus_log.c_str(), "w");
+    if (log == nullptr) {
+      std::fprintf(stderr, "hand_hub_sim: cannot write %s\n", stimulus_log.c_str());
+      return 1;
+    }
+    std::fprintf(log, "# send_ns direction sample_counter\n");
+    hub.set_frame_observer([log, detector = plexus::hand::hub::BendStimulusDetector(
+                                     static_cast<std::size_t>(stimulus), bend)](
+                               const plexus::hand::hub::ImuFrame& frame,
+                               SimulatedHub::Clock::time_point sent) mutable {
+      if (const int direction = detector.MoveStart(frame); direction != 0) {
+        std::fprintf(log, "%lld %d %u\n",
+                     static_cast<long long>(std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                                sent.time_since_epoch())
+                                                .count()),
+                     direction, frame.sample_counter);
+      }
+    });
   }
   if (missing >= 0) hub.SetMissing(static_cast<std::size_t>(missing), true);
   if (stuck >= 0) hub.SetStuck(static_cast<std::size_t>(stuck), true);
@@ -103,6 +148,10 @@ int main(int argc, char** argv) {
       reset_done = true;
     }
     if (duration > 0.0 && elapsed >= duration) break;
+  }
+  if (log != nullptr) {
+    hub.set_frame_observer(nullptr);
+    std::fclose(log);
   }
   std::printf("hand_hub_sim: %llu frames sent, %llu commands received, %llu damaged commands\n",
               static_cast<unsigned long long>(hub.frames_sent()),

@@ -11,8 +11,10 @@
 #include <fstream>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <numbers>
 #include <thread>
+#include <vector>
 
 #include "hand/sensor_hub/bno055_source.h"
 #include "hand/sensor_hub/simulated_hub.h"
@@ -143,6 +145,35 @@ TEST_F(SensorHubTest, UdpOneFramePerDatagram) {
   EXPECT_LT(harness_.Written("orientation_ring_upper"), 100u);
   EXPECT_GE(hub.commands_received(), 1u);
   EXPECT_EQ(Health().bad_checksum(), 0u);
+}
+
+// hand_hub_sim --stimulus-log's hook: every IMU_FRAME once, in order, stamped on the steady clock
+// after it went out (so after the host could read it: the host's sample arrives after the stamp
+// only by the time between sendto returning and the observer's clock read, which is the wrong
+// way for a stamp to fool a latency figure).
+TEST_F(SensorHubTest, TheFrameObserverSeesEachImuFrameOnceAfterItWasSent) {
+  const auto [host_port, unused] = plexus::testing::FreeUdpPorts();
+  SimulatedHub hub(SimulatedHub::Transport::kUdp, host_port);
+  std::mutex mutex;
+  std::vector<std::pair<std::uint32_t, Clock::time_point>> seen;
+  const Clock::time_point before = Clock::now();
+  hub.set_frame_observer([&](const hub::ImuFrame& frame, Clock::time_point sent) {
+    const std::lock_guard lock(mutex);
+    seen.emplace_back(frame.sample_counter, sent);
+  });
+  Start("udp:127.0.0.1:" + std::to_string(host_port));
+  ASSERT_TRUE(StepUntil([&] { return Samples("imu_palm") >= 20; }));
+  hub.set_frame_observer(nullptr);
+  const Clock::time_point after = Clock::now();
+  const std::lock_guard lock(mutex);
+  ASSERT_GE(seen.size(), 20u);
+  EXPECT_LE(seen.size(), hub.frames_sent());
+  for (std::size_t i = 1; i < seen.size(); ++i) {
+    EXPECT_EQ(seen[i].first, seen[i - 1].first + 1) << i;
+    EXPECT_GE(seen[i].second, seen[i - 1].second) << i;
+  }
+  EXPECT_GE(seen.front().second, before);
+  EXPECT_LE(seen.back().second, after);
 }
 
 TEST_F(SensorHubTest, BehindBno055RegisterModelsGivesTheirLsbsAndFusion) {

@@ -76,6 +76,11 @@ void SimulatedHub::set_source(std::size_t id, std::unique_ptr<SensorSource> sour
   sources_.at(id) = std::move(source);
 }
 
+void SimulatedHub::set_frame_observer(FrameObserver observer) {
+  std::lock_guard lock(mutex_);
+  frame_observer_ = std::move(observer);
+}
+
 Uid SimulatedHub::uid(std::size_t id) const {
   Uid uid{};
   uid[0] = 0xA0;
@@ -239,6 +244,7 @@ void SimulatedHub::Cycle(Clock::time_point now) {
     entry.dt_us = static_cast<std::int16_t>(-800 * static_cast<int>(kSensorCount - id));
   }
   SendFrame(imu, hub_us);
+  if (frame_observer_) frame_observer_(imu, Clock::now());
   ++frames_sent_;
   if (now >= next_status_) {
     next_status_ = now + std::chrono::seconds(1);

@@ -72,6 +72,12 @@ class SimulatedHub {
 
   // Replaces sensor `id`'s source (any time).
   void set_source(std::size_t id, std::unique_ptr<SensorSource> source);
+  // Called on the hub's thread after each IMU_FRAME went out, with the frame and the steady clock
+  // (CLOCK_MONOTONIC) just after its write or sendto returned: the latency benchmark's stamps
+  // (hand_hub_sim --stimulus-log). It runs under the hub's lock: it must not call the hub.
+  using FrameObserver = std::function<void(const ImuFrame& frame, Clock::time_point sent)>;
+  void set_frame_observer(FrameObserver observer);
+
   // The sensor's UNIQUE_ID (default: 0xA0 ... with its id in the last byte).
   Uid uid(std::size_t id) const;
 
@@ -112,6 +118,7 @@ class SimulatedHub {
   mutable std::mutex mutex_;
   mutable std::condition_variable changed_;
   std::array<std::unique_ptr<SensorSource>, kSensorCount> sources_;
+  FrameObserver frame_observer_;
   std::array<SensorEntry, kSensorCount> last_{};
   std::array<bool, kSensorCount> missing_{};
   std::array<bool, kSensorCount> stuck_{};

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <string_view>
+#include <variant>
 
 namespace plexus::hand::valve {
 
@@ -67,10 +69,18 @@ void SimulatedValveTerminal::Run() {
       std::size_t datagram_size = 0;
       long got = 0;
       while ((got = socket_.Receive(buffer, sizeof buffer, from, datagram_size)) >= 0) {
+        const std::int64_t received_ns = SteadyNs();
+        const std::string_view bytes(buffer, static_cast<std::size_t>(got));
         const std::lock_guard lock(mutex_);
-        if (model_.Receive({buffer, static_cast<std::size_t>(got)}, now).empty()) {
+        if (model_.Receive(bytes, now).empty()) {
           host_ = from;
           host_known_ = true;
+          if (settings_.on_setpoint) {
+            const Decoded decoded = Decode(bytes);
+            if (const auto* setpoint = std::get_if<Setpoint>(&decoded.datagram.message)) {
+              settings_.on_setpoint(received_ns, decoded.datagram.seq, *setpoint);
+            }
+          }
         }
       }
     }

@@ -10,6 +10,7 @@
 
 #include <atomic>
 #include <cstdint>
+#include <functional>
 #include <mutex>
 #include <string>
 #include <thread>
@@ -28,6 +29,10 @@ class SimulatedValveTerminal {
     std::string address = "127.0.0.1";
     std::uint16_t port = 0;  // 0: the kernel picks (port())
     double period_s = 0.005;
+    // Called on the terminal's thread for each SETPOINT the model took, with the steady clock
+    // (CLOCK_MONOTONIC, ns) just after the datagram's receive returned: the latency benchmark's
+    // stamps (hand_valve_sim --setpoint-log). Under the terminal's lock: it must not call it.
+    std::function<void(std::int64_t received_ns, std::uint32_t seq, const Setpoint&)> on_setpoint;
   };
 
   explicit SimulatedValveTerminal(Settings settings);

@@ -7,7 +7,10 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <thread>
+#include <tuple>
+#include <vector>
 
 #include "hand/valve_terminal/simulated_valve_terminal.h"
 #include "plexus/testing/allocation_counter.h"
@@ -78,6 +81,52 @@ class ValveTerminalTest : public ::testing::Test {
   SimulatedValveTerminal terminal_{{}};
   ComponentHarness harness_{std::make_unique<ValveTerminal>()};
 };
+
+// hand_valve_sim --setpoint-log's hook: each SETPOINT taken, once, with its seq and pressures,
+// stamped on the steady clock after it arrived; a CONFIG, or a SETPOINT refused, is not one.
+TEST(SimulatedValveTerminalHook, ReportsEachSetpointTakenWithItsArrivalTime) {
+  std::mutex mutex;
+  std::vector<std::tuple<std::int64_t, std::uint32_t, valve::Setpoint>> taken;
+  SimulatedValveTerminal::Settings settings;
+  settings.on_setpoint = [&](std::int64_t received_ns, std::uint32_t seq,
+                             const valve::Setpoint& setpoint) {
+    const std::lock_guard lock(mutex);
+    taken.emplace_back(received_ns, seq, setpoint);
+  };
+  SimulatedValveTerminal terminal(settings);
+  ASSERT_TRUE(terminal.Start().ok());
+  net::UdpSocket host;
+  ASSERT_TRUE(host.Open("127.0.0.1", 0).ok());
+  sockaddr_in to{};
+  ASSERT_TRUE(net::UdpSocket::Resolve("127.0.0.1", terminal.port(), to).ok());
+  valve::Setpoint setpoint{.mode = valve::Mode::kPressure};
+  setpoint.pressure_pa.fill(2.0e5F);
+  setpoint.pressure_pa[9] = 1.5e5F;
+  const auto sent_ns = [] {
+    return std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+        .count();
+  };
+  const std::int64_t before = sent_ns();
+  ASSERT_TRUE(host.SendTo(valve::Encode({.seq = 1, .message = valve::Config{}}), to));
+  ASSERT_TRUE(host.SendTo(valve::Encode({.seq = 2, .message = setpoint}), to));
+  ASSERT_TRUE(host.SendTo(valve::Encode({.seq = 2, .message = setpoint}), to));  // not after 2
+  setpoint.pressure_pa[9] = 1.6e5F;
+  ASSERT_TRUE(host.SendTo(valve::Encode({.seq = 3, .message = setpoint}), to));
+  const Clock::time_point deadline = Clock::now() + 2s;
+  while (Clock::now() < deadline && terminal.counters().setpoints < 2) {
+    std::this_thread::sleep_for(1ms);
+  }
+  terminal.Stop();
+  const std::lock_guard lock(mutex);
+  ASSERT_EQ(taken.size(), 2u);
+  EXPECT_EQ(std::get<1>(taken[0]), 2u);
+  EXPECT_EQ(std::get<2>(taken[0]).pressure_pa[9], 1.5e5F);
+  EXPECT_EQ(std::get<1>(taken[1]), 3u);
+  EXPECT_EQ(std::get<2>(taken[1]).pressure_pa[9], 1.6e5F);
+  EXPECT_GE(std::get<0>(taken[0]), before);
+  EXPECT_LE(std::get<0>(taken[0]), std::get<0>(taken[1]));
+  EXPECT_LE(std::get<0>(taken[1]), sent_ns());
+}
 
 TEST(ValveTerminalChecks, RefusesLockstepRunsAndABadAddress) {
   ComponentHarness harness(std::make_unique<ValveTerminal>());
