@@ -152,6 +152,11 @@ foreach(graph hardware replay recording)
            COMMAND plexus_cli check "${CMAKE_SOURCE_DIR}/configs/hand/${graph}.xml")
   set_tests_properties("check/configs/hand/${graph}.xml" PROPERTIES TIMEOUT 60)
 endforeach()
+# The hub-to-valve latency benchmark's graph (bench/hand_latency.sh): hardware.xml with its
+# settings, so that a change of hardware.xml's names shows here rather than in a benchmark run.
+add_test(NAME "check/bench/configs/hand_latency.xml"
+         COMMAND plexus_cli check "${CMAKE_SOURCE_DIR}/bench/configs/hand_latency.xml")
+set_tests_properties("check/bench/configs/hand_latency.xml" PROPERTIES TIMEOUT 60)
 add_test(NAME "replay/configs/hand/replay.xml"
          COMMAND sh "${CMAKE_SOURCE_DIR}/configs/hand/replay_test.sh" $<TARGET_FILE:plexus_cli>
                  "${CMAKE_SOURCE_DIR}/configs/hand" "${CMAKE_CURRENT_BINARY_DIR}/hand_replay" 196)
