@@ -51,7 +51,7 @@ add_executable(control_bench micro/fractional_pi_bench.cpp)
 target_link_libraries(control_bench PRIVATE plexus_std_fractional_pi benchmark::benchmark)
 
 # The hand's estimation and control per 100 Hz cycle, on configs/hand/closed_loop.xml as loaded by
-# the host's graph reader (docs/performance.md, "Pneumatic hand").
+# the host's graph reader (docs/performance.md, "The pneumatic hand").
 add_executable(hand_cycle_bench micro/hand_cycle_bench.cpp)
 target_include_directories(hand_cycle_bench PRIVATE "${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(hand_cycle_bench PRIVATE plexus_graph plexus_hand_simulated_hand

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The pneumatic hand's hub-to-valve latency of one control cycle on the wall clock, through the
-# real interfaces (docs/performance.md, "Pneumatic hand"): hand_hub_sim on loopback UDP ->
+# real interfaces (docs/performance.md, "The pneumatic hand"): hand_hub_sim on loopback UDP ->
 # hand/SensorHub -> five orientation/FingerMekf -> hand/JointAngles -> hand/TrackingControl ->
 # hand/ValveTerminal -> hand_valve_sim over UDP, three processes (bench/configs/hand_latency.xml:
 # configs/hand/hardware.xml with the references). Stimulus and response: hand_hub_sim bends the

@@ -1,5 +1,5 @@
 <!-- The hub-to-valve latency of one control cycle (bench/hand_latency.sh, docs/performance.md,
-     "Pneumatic hand"): configs/hand/hardware.xml as a user with the hand runs it (hub, the five
+     "The pneumatic hand"): configs/hand/hardware.xml as a user with the hand runs it (hub, the five
      filters, joint angles, the interlock, the controller, the valve terminal, the recorder), its
      hub on loopback UDP from hand_hub_sim and its terminal hand_valve_sim on loopback, with the
      references of references.xml so that every DOF is controlled. hand_hub_sim bends the upper

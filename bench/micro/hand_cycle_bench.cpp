@@ -1,6 +1,6 @@
 // Google Benchmark of the pneumatic hand's estimation and control at 100 Hz (docs/performance.md,
-// "Pneumatic hand"; issue 15: "the estimation and control of all 12 DOF at 100 Hz cost well under
-// 5 % of a core").
+// "The pneumatic hand"; issue 15: "the estimation and control of all 12 DOF at 100 Hz cost well
+// under 5 % of a core").
 //
 // The graph is configs/hand/closed_loop.xml itself, read with the host's graph loader (includes
 // and their <set>s applied), so every component has the parameters a user's run gives it. Each
