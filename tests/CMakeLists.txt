@@ -13,6 +13,9 @@ function(plexus_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 endfunction()
 
+# The network-namespace LAN that the tests across machines run on (tests/support/netns.h).
+plexus_test(netns_test SOURCES support/netns_test.cpp support/netns.cpp support/process.cpp)
+
 add_subdirectory(core)
 add_subdirectory(cli)
 add_subdirectory(fuzz)
