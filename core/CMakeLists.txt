@@ -82,9 +82,10 @@ target_link_libraries(plexus_base_internal INTERFACE plexus)
 plexus_static_layer(plexus_util
   src/util/text_file.cpp
   src/util/text_distance.cpp
-  src/util/dds_identity.cpp)
+  src/util/dds_identity.cpp
+  src/util/dds_discovery.cpp)
 plexus_layer_view(plexus_util PUBLIC util)
-target_link_libraries(plexus_util PUBLIC plexus)
+target_link_libraries(plexus_util PUBLIC plexus PRIVATE fastrtps)
 
 add_library(plexus_reflect SHARED
   src/reflect/type.cpp

@@ -24,6 +24,12 @@ target_compile_definitions(dds_peers_test PRIVATE
   PLEXUS_MISBEHAVING_PLUGIN_FILE="$<TARGET_FILE:test_misbehaving>")
 add_dependencies(dds_peers_test test_misbehaving plexus_cli plexus_std)
 
+# Hosts and tools on machines that are network namespaces (tests/support/netns.h).
+plexus_test(discovery_test
+  SOURCES discovery_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp"
+          "${CMAKE_SOURCE_DIR}/tests/support/netns.cpp")
+add_dependencies(discovery_test plexus_cli plexus_std)
+
 plexus_test(sim_time_test SOURCES sim_time_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp")
 add_dependencies(sim_time_test plexus_cli plexus_std)
 

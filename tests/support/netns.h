@@ -5,7 +5,8 @@
 //
 //   PLEXUS_SKIP_WITHOUT_NETNS();
 //   testing::NetnsLan lan({.hosts = 2, .multicast = false});
-//   testing::ChildProcess host(lan.In(0, {kPlexus, "run", graph}));   // after the LAN: killed first
+//   testing::ChildProcess host(lan.In(0, {kPlexus, "run", graph}));   // after the LAN: killed
+//   first
 #pragma once
 
 #include <gtest/gtest.h>
@@ -53,9 +54,9 @@ class NetnsLan {
 };
 
 #define PLEXUS_SKIP_WITHOUT_NETNS(...)                                                \
-  do {                                                                               \
+  do {                                                                                \
     const std::string why = ::plexus::testing::NetnsLan::WhyUnavailable(__VA_ARGS__); \
-    if (!why.empty()) GTEST_SKIP() << "network namespaces unavailable: " << why;     \
+    if (!why.empty()) GTEST_SKIP() << "network namespaces unavailable: " << why;      \
   } while (false)
 
 }  // namespace plexus::testing

@@ -45,9 +45,9 @@ int BoundSocket(const NetnsLan& lan, int host, const std::string& address) {
 
 void Send(int fd, const std::string& text, const std::string& address) {
   const sockaddr_in to = Endpoint(address, kPort);
-  ASSERT_EQ(sendto(fd, text.data(), text.size(), 0, reinterpret_cast<const sockaddr*>(&to),
-                   sizeof to),
-            static_cast<ssize_t>(text.size()))
+  ASSERT_EQ(
+      sendto(fd, text.data(), text.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to),
+      static_cast<ssize_t>(text.size()))
       << strerror(errno);
 }
 
@@ -63,8 +63,7 @@ std::string Receive(int fd, int timeout_ms) {
 // A sender in host 0 and a receiver in host 1 that has joined kGroup on its LAN address.
 struct MulticastPair {
   explicit MulticastPair(const NetnsLan& lan)
-      : sender(lan.SocketIn(0, AF_INET, SOCK_DGRAM)),
-        receiver(BoundSocket(lan, 1, "0.0.0.0")) {
+      : sender(lan.SocketIn(0, AF_INET, SOCK_DGRAM)), receiver(BoundSocket(lan, 1, "0.0.0.0")) {
     ip_mreq membership{};
     inet_pton(AF_INET, kGroup, &membership.imr_multiaddr);
     inet_pton(AF_INET, NetnsLan::Address(1).c_str(), &membership.imr_interface);
@@ -72,7 +71,7 @@ struct MulticastPair {
               0)
         << strerror(errno);
     // As Fast DDS does: the interface named, so that no multicast route is needed.
-    in_addr interface{};
+    in_addr interface {};
     inet_pton(AF_INET, NetnsLan::Address(0).c_str(), &interface);
     EXPECT_EQ(setsockopt(sender, IPPROTO_IP, IP_MULTICAST_IF, &interface, sizeof interface), 0)
         << strerror(errno);

@@ -76,6 +76,7 @@ class Supervisor {
 
   std::string graph_name_;
   int domain_id_ = 0;
+  internal::DiscoverySpec discovery_;
   pid_t supervisor_pid_ = 0;
   SupervisedPage* page_ = nullptr;
   // The host's log queue (LogService::UseSharedQueue), read after a crash.

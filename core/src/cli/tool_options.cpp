@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cctype>
 #include <cstdio>
+#include <cstdlib>
 #include <iostream>
 #include <thread>
 
@@ -23,6 +24,13 @@ const OptionSpec kExpectOption = {
     "success criterion such as 'rate>=95' or 'writers==1'; exit code 1 when one fails", true};
 const OptionSpec kIdlOption = {"idl", "FILE",
                                "IDL file defining types that their writers do not announce", true};
+
+const OptionSpec kDiscoveryServerOption = {
+    "discovery-server", "IP:PORT[;...]",
+    "discover through these discovery servers (default: $ROS_DISCOVERY_SERVER)"};
+const OptionSpec kStaticPeersOption = {
+    "static-peers", "IP[;...]",
+    "also announce to these machines, for networks without multicast (default: $ROS_STATIC_PEERS)"};
 
 const OptionSpec kReaderReliabilityOption = {
     "reliability", "KIND", "read RELIABLE or BEST_EFFORT (default: what every writer offers)"};
@@ -76,6 +84,40 @@ Result<long long> ParseCount(const std::string& name, const std::string& text, l
 
 namespace {
 
+// An option, else its environment variable, as "--NAME" or "$VARIABLE" for the errors.
+std::optional<std::pair<std::string, std::string>> OptionOrEnvironment(
+    const ParsedArguments& arguments, const std::string& name, const char* variable) {
+  if (auto text = arguments.Value(name)) return std::pair("--" + name, *text);
+  const char* value = std::getenv(variable);
+  if (value != nullptr && *value != '\0') return std::pair("$" + std::string(variable), value);
+  return std::nullopt;
+}
+
+Result<internal::DiscoverySpec> ReadDiscoveryOptions(const ParsedArguments& arguments) {
+  internal::DiscoverySpec discovery;
+  const auto servers =
+      OptionOrEnvironment(arguments, kDiscoveryServerOption.name, "ROS_DISCOVERY_SERVER");
+  const auto peers = OptionOrEnvironment(arguments, kStaticPeersOption.name, "ROS_STATIC_PEERS");
+  if (servers && peers) {
+    return Status::InvalidArgument(servers->first + " and " + peers->first +
+                                   " are two ways to discover; give one");
+  }
+  if (servers) {
+    discovery.mode = internal::DiscoveryMode::kServer;
+    if (std::string problem = internal::ParseDiscoveryServers(servers->second, discovery.servers);
+        !problem.empty()) {
+      return Status::InvalidArgument(servers->first + ": " + problem);
+    }
+  } else if (peers) {
+    discovery.mode = internal::DiscoveryMode::kStatic;
+    if (std::string problem = internal::ParseStaticPeers(peers->second, discovery.peers);
+        !problem.empty()) {
+      return Status::InvalidArgument(peers->first + ": " + problem);
+    }
+  }
+  return discovery;
+}
+
 Result<ToolSettings> ReadToolSettings(const ParsedArguments& arguments, const std::string& verb,
                                       const std::vector<monitor::MetricSpec>& metrics) {
   ToolSettings settings;
@@ -87,6 +129,7 @@ Result<ToolSettings> ReadToolSettings(const ParsedArguments& arguments, const st
   PLEXUS_ASSIGN_OR_RETURN(settings.expectations,
                           monitor::ParseExpectations(arguments.All("expect"), metrics, verb));
   settings.idl_files = arguments.All("idl");
+  PLEXUS_ASSIGN_OR_RETURN(settings.discovery, ReadDiscoveryOptions(arguments));
   return settings;
 }
 
@@ -94,9 +137,11 @@ Result<ToolSettings> ReadToolSettings(const ParsedArguments& arguments, const st
 
 Result<ToolInvocation> ParseToolArguments(const ToolVerb& verb,
                                           const std::vector<std::string>& argv) {
-  PLEXUS_ASSIGN_OR_RETURN(ParsedArguments arguments, ParseArguments(argv, verb.options));
+  std::vector<OptionSpec> options = verb.options;
+  options.insert(options.end(), {kDiscoveryServerOption, kStaticPeersOption});
+  PLEXUS_ASSIGN_OR_RETURN(ParsedArguments arguments, ParseArguments(argv, options));
   if (arguments.help) {
-    std::cout << FormatHelp(verb.usage, verb.description, verb.options);
+    std::cout << FormatHelp(verb.usage, verb.description, options);
     return ToolInvocation{std::move(arguments), {}};
   }
   const std::size_t given = arguments.positionals.size();
@@ -115,7 +160,8 @@ Result<ToolInvocation> ParseToolArguments(const ToolVerb& verb,
 }
 
 Result<std::unique_ptr<monitor::DomainView>> OpenDomain(const ToolSettings& settings) {
-  return monitor::DomainView::Create({.domain_id = settings.domain_id});
+  return monitor::DomainView::Create(
+      {.domain_id = settings.domain_id, .discovery = settings.discovery});
 }
 
 Result<monitor::TypeCatalog> LoadTypeCatalog(const ParsedArguments& arguments,

@@ -20,6 +20,7 @@
 #include "monitor/mcap.h"
 #include "monitor/raw_endpoints.h"
 #include "monitor/type_catalog.h"
+#include "util/dds_discovery.h"
 
 namespace plexus::cli {
 
@@ -27,6 +28,9 @@ extern const OptionSpec kDomainOption;
 extern const OptionSpec kTimeoutOption;
 extern const OptionSpec kExpectOption;
 extern const OptionSpec kIdlOption;
+// How the tool's participant finds the others (util/dds_discovery.h), given to every tool verb.
+extern const OptionSpec kDiscoveryServerOption;
+extern const OptionSpec kStaticPeersOption;
 
 struct ToolSettings {
   int domain_id = 0;
@@ -36,6 +40,7 @@ struct ToolSettings {
   std::optional<std::chrono::steady_clock::duration> timeout;
   std::vector<monitor::Expectation> expectations;
   std::vector<std::string> idl_files;
+  internal::DiscoverySpec discovery;
 
   // started + timeout, or started + `fallback` when no --timeout was given: the same instant
   // however often it is asked.
@@ -78,8 +83,10 @@ struct ToolInvocation {
 };
 
 // Parses a verb's arguments and its common options: --domain (else $PLEXUS_DOMAIN, else 0),
-// --timeout, --expect (checked against the verb's metrics) and --idl; kInvalidArgument naming a
-// bad one. With --help it prints the help and returns arguments.help set: the verb is done.
+// --timeout, --expect (checked against the verb's metrics), --idl, and --discovery-server (else
+// $ROS_DISCOVERY_SERVER) or --static-peers (else $ROS_STATIC_PEERS), which every verb takes;
+// kInvalidArgument naming a bad one. With --help it prints the help and returns arguments.help set:
+// the verb is done.
 Result<ToolInvocation> ParseToolArguments(const ToolVerb& verb,
                                           const std::vector<std::string>& argv);
 

@@ -10,6 +10,7 @@
 
 #include "plexus/ports.h"
 #include "plexus/time.h"
+#include "util/dds_discovery.h"
 
 namespace plexus::graph {
 
@@ -95,6 +96,7 @@ struct GraphSpec {
   std::optional<int> domain_id;
   std::optional<std::uint64_t> seed;
   ExecutorSpec executor;
+  internal::DiscoverySpec discovery;  // <discovery>; simple when absent
   std::vector<ComponentSpec> components;
   std::vector<TopicSpec> topics;  // declared with <topic>; others get default QoS
 };

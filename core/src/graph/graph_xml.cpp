@@ -102,6 +102,7 @@ class GraphLoader : private XmlReader {
       }
     }
     const XMLElement* executor = nullptr;
+    const XMLElement* discovery = nullptr;
     for (const XMLElement* child : Children(root, file)) {
       const std::string_view name = child->Name();
       if (name == "component") {
@@ -121,8 +122,21 @@ class GraphLoader : private XmlReader {
           executor = child;
           ReadExecutor(*child, file);
         }
+      } else if (name == "discovery") {
+        // How this process finds the others is the process's, as the domain is.
+        if (!top_level) {
+          Error({file, child->GetLineNum()},
+                "only the top-level graph file may have a <discovery>; " + file + " is included");
+        } else if (discovery != nullptr) {
+          Error({file, child->GetLineNum()}, "second <discovery>; the first is at " + file + ":" +
+                                                 std::to_string(discovery->GetLineNum()));
+        } else {
+          discovery = child;
+          ReadDiscovery(*child, file);
+        }
       } else {
-        UnknownElement(*child, root, file, {"executor", "topic", "include", "component"});
+        UnknownElement(*child, root, file,
+                       {"executor", "topic", "include", "component", "discovery"});
       }
     }
   }
@@ -184,6 +198,43 @@ class GraphLoader : private XmlReader {
             element, file, "on_fault",
             {.type = ParameterType::kEnum, .choices = {"continue", "stop"}}, kNoCheck)) {
       executor.on_fault = *on_fault == "stop" ? FaultPolicySpec::kStop : FaultPolicySpec::kContinue;
+    }
+  }
+
+  void ReadDiscovery(const XMLElement& element, const std::string& file) {
+    CheckAttributes(element, file, {"mode", "servers", "peers", "lease_ms"});
+    ExpectNoChildren(element, file);
+    internal::DiscoverySpec& discovery = loaded_.graph.discovery;
+    if (const auto mode = Read<std::string>(
+            element, file, "mode",
+            {.type = ParameterType::kEnum, .choices = {"simple", "server", "static"}}, kNoCheck)) {
+      discovery.mode = *mode == "server"   ? internal::DiscoveryMode::kServer
+                       : *mode == "static" ? internal::DiscoveryMode::kStatic
+                                           : internal::DiscoveryMode::kSimple;
+    }
+    // Each list belongs to one mode: given to another, it would be ignored without a word.
+    const auto read_list = [&](const char* attribute, internal::DiscoveryMode mode,
+                               const char* mode_name, auto parse, std::vector<std::string>& out) {
+      const XMLAttribute* list = element.FindAttribute(attribute);
+      const SourceLocation where{file, list ? list->GetLineNum() : element.GetLineNum()};
+      const std::string prefix = "attribute " + std::string(attribute) + " of <discovery>: ";
+      if (list == nullptr) {
+        if (discovery.mode == mode) {
+          Error(where, "<discovery mode=\"" + std::string(mode_name) + "\"> needs " + attribute);
+        }
+      } else if (discovery.mode != mode) {
+        Error(where, prefix + "only for mode=\"" + mode_name + "\"");
+      } else if (std::string problem = parse(list->Value(), out); !problem.empty()) {
+        Error(where, prefix + problem);
+      }
+    };
+    read_list("servers", internal::DiscoveryMode::kServer, "server",
+              internal::ParseDiscoveryServers, discovery.servers);
+    read_list("peers", internal::DiscoveryMode::kStatic, "static", internal::ParseStaticPeers,
+              discovery.peers);
+    if (const auto lease = ReadMilliseconds(element, file, "lease_ms", "participant lease",
+                                            internal::CheckDiscoveryLease)) {
+      discovery.lease_ns = *lease;
     }
   }
 

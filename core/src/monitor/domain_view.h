@@ -19,6 +19,7 @@
 
 #include "monitor/qos_match.h"
 #include "plexus/result.h"
+#include "util/dds_discovery.h"
 
 namespace eprosima::fastdds::dds {
 class DomainParticipant;
@@ -71,6 +72,7 @@ struct DomainSnapshot {
 struct DomainViewOptions {
   int domain_id = 0;
   std::string participant_name = "plexus/tool";
+  internal::DiscoverySpec discovery;
 };
 
 class DomainView {

@@ -508,7 +508,7 @@ Result<std::unique_ptr<DdsBridge>> DdsBridge::Create(const DdsBridgeOptions& opt
   impl->wait_when_full = options.wait_when_full;
   impl->wake_fd = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
 
-  dds::DomainParticipantQos qos = ParticipantQos(options.graph_name, kRoleHost);
+  dds::DomainParticipantQos qos = ParticipantQos(options.graph_name, kRoleHost, options.discovery);
   if (options.statistics) {
     qos.properties().properties().emplace_back(
         "fastdds.statistics",

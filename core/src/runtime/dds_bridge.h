@@ -43,6 +43,7 @@ namespace plexus::internal {
 struct DdsBridgeOptions {
   int domain_id = 0;
   std::string graph_name;
+  DiscoverySpec discovery;  // the graph's <discovery>
   // Fast DDS statistics topics (for eProsima's Fast DDS Monitor).
   bool statistics = false;
   // A full queue to the publisher thread makes Export() wait (a lockstep run, which is not real

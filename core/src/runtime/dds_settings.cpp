@@ -135,7 +135,8 @@ std::unique_ptr<dds::TopicDataType> MakeTopicDataType(const TypeSupport& type) {
   return std::make_unique<ErasedTopicDataType>(type);
 }
 
-dds::DomainParticipantQos ParticipantQos(const std::string& graph_name, const char* role) {
+dds::DomainParticipantQos ParticipantQos(const std::string& graph_name, const char* role,
+                                         const DiscoverySpec& discovery) {
   dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
   const bool supervisor = std::string(role) == kRoleSupervisor;
   qos.name("plexus/" + graph_name + (supervisor ? "/supervisor" : ""));
@@ -146,6 +147,7 @@ dds::DomainParticipantQos ParticipantQos(const std::string& graph_name, const ch
   gethostname(host, sizeof host - 1);
   const std::string identity = FormatPlexusIdentity(graph_name, host, getpid(), role);
   qos.user_data().data_vec(std::vector<rtps::octet>(identity.begin(), identity.end()));
+  ApplyDiscovery(discovery, /*sees_everything=*/false, qos);
   return qos;
 }
 

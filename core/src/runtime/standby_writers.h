@@ -39,6 +39,7 @@ class StandbyWriters {
  public:
   static Result<std::unique_ptr<StandbyWriters>> Create(int domain_id,
                                                         const std::string& graph_name,
+                                                        const DiscoverySpec& discovery,
                                                         std::vector<StandbyTopic> topics);
   ~StandbyWriters();
   StandbyWriters(const StandbyWriters&) = delete;

@@ -205,7 +205,8 @@ TEST(LoadGraphTextTest, ReportsUnknownElementsWithTheValidOnes) {
   <topic name="t"><qos/></topic>
 </graph>)"),
               ElementsAre("graph.xml:2: error: unknown element <compnent> in <graph>; did you "
-                          "mean <component>? valid elements: executor, topic, include, component",
+                          "mean <component>? valid elements: executor, topic, include, component, "
+                          "discovery",
                           "graph.xml:4: error: unknown element <parameter> in <component>; "
                           "valid elements: param, input, output",
                           "graph.xml:5: error: unknown element <extra> in <input>; <input> has "
@@ -394,6 +395,58 @@ TEST(LoadGraphTextTest, OnlyTheTopLevelFileSetsDomainSeedAndExecutor) {
   // The included file's name does not rename the graph.
   EXPECT_EQ(loaded.graph.name, "");
   EXPECT_THAT(loaded.graph.components, SizeIs(1));
+}
+
+TEST(LoadGraphTextTest, ReadsDiscoveryModesTheirListsAndTheLease) {
+  const LoadedGraph server = LoadGraphText(R"(<graph>
+  <discovery mode="server" servers=";10.0.0.2:11900, 10.0.0.3" lease_ms="1000"/>
+</graph>)",
+                                           "graph.xml");
+  EXPECT_THAT(Messages(server), IsEmpty());
+  EXPECT_EQ(server.graph.discovery.mode, internal::DiscoveryMode::kServer);
+  // The first id skipped, the default port filled in.
+  EXPECT_THAT(server.graph.discovery.servers, ElementsAre("", "10.0.0.2:11900", "10.0.0.3:11811"));
+  EXPECT_EQ(server.graph.discovery.lease_ns, 1'000'000'000);
+  const LoadedGraph peers = LoadGraphText(R"(<graph>
+  <discovery mode="static" peers="10.0.0.2;10.0.0.3"/>
+</graph>)",
+                                          "graph.xml");
+  EXPECT_THAT(Messages(peers), IsEmpty());
+  EXPECT_EQ(peers.graph.discovery.mode, internal::DiscoveryMode::kStatic);
+  EXPECT_THAT(peers.graph.discovery.peers, ElementsAre("10.0.0.2", "10.0.0.3"));
+  // Without <discovery>: simple, Fast DDS' lease.
+  const LoadedGraph simple = LoadGraphText("<graph/>", "graph.xml");
+  EXPECT_EQ(simple.graph.discovery.mode, internal::DiscoveryMode::kSimple);
+  EXPECT_EQ(simple.graph.discovery.lease_ns, 0);
+}
+
+TEST(LoadGraphTextTest, ReportsBadDiscoveryAtItsAttribute) {
+  EXPECT_THAT(Errors(R"(<graph>
+  <discovery mode="multicast"/>
+</graph>)"),
+              ElementsAre("graph.xml:2: error: attribute mode of <discovery>: value \"multicast\" "
+                          "is not one of: simple, server, static"));
+  EXPECT_THAT(Errors(R"(<graph>
+  <discovery mode="server"
+             peers="10.0.0.2"/>
+</graph>)"),
+              ElementsAre("graph.xml:2: error: <discovery mode=\"server\"> needs servers",
+                          "graph.xml:3: error: attribute peers of <discovery>: only for "
+                          "mode=\"static\""));
+  EXPECT_THAT(Errors(R"(<graph>
+  <discovery mode="server" servers="10.0.0.1:0;robot:11811" lease_ms="5"/>
+</graph>)"),
+              ElementsAre("graph.xml:2: error: attribute servers of <discovery>: server "
+                          "\"10.0.0.1:0\": the port is not an integer in [1, 65535]",
+                          "graph.xml:2: error: attribute lease_ms of <discovery>: participant "
+                          "lease 5 ms is not between 10 ms and an hour"));
+  EXPECT_THAT(Errors(R"(<graph>
+  <discovery mode="static" peers=" ; "/>
+  <discovery/>
+</graph>)"),
+              ElementsAre("graph.xml:2: error: attribute peers of <discovery>: no peer: give at "
+                          "least one IPv4 address",
+                          "graph.xml:3: error: second <discovery>; the first is at graph.xml:2"));
 }
 
 TEST(LoadGraphFileTest, ResolvesNestedIncludesRelativeToTheIncludingFile) {
