@@ -27,6 +27,12 @@ add_dependencies(dds_peers_test test_misbehaving plexus_cli plexus_std)
 plexus_test(partition_test SOURCES partition_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp")
 add_dependencies(partition_test plexus_cli plexus_std plexus_pneunet)
 
+# Hosts and tools on machines that are network namespaces (tests/support/netns.h).
+plexus_test(discovery_test
+  SOURCES discovery_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp"
+          "${CMAKE_SOURCE_DIR}/tests/support/netns.cpp")
+add_dependencies(discovery_test plexus_cli plexus_std)
+
 plexus_test(sim_time_test SOURCES sim_time_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp")
 add_dependencies(sim_time_test plexus_cli plexus_std)
 

@@ -11,6 +11,7 @@
 #include "plexus/ports.h"
 #include "plexus/status.h"
 #include "plexus/time.h"
+#include "util/dds_discovery.h"
 
 namespace plexus::graph {
 
@@ -105,6 +106,7 @@ struct GraphSpec {
   std::optional<int> domain_id;
   std::optional<std::uint64_t> seed;
   ExecutorSpec executor;
+  internal::DiscoverySpec discovery;  // <discovery>; simple when absent
   std::vector<ComponentSpec> components;
   std::vector<TopicSpec> topics;  // declared with <topic>; others get default QoS
   // Declared with <host>; empty: the graph is not partitioned.
