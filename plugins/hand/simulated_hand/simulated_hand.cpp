@@ -178,6 +178,21 @@ SimulatedHand::SimulatedHand()
                                                        .allow_infinite = true,
                                                        .unit = "s",
                                                        .doc = "how long they stay away"})),
+      stuck_sensor_(DeclareEnum<int>(
+          "stuck_sensor", {.choices = NoneOr(kSensorNames),
+                           .default_value = kNone,
+                           .doc = "the sensor whose readings freeze at their last values (a "
+                                  "BNO055 whose registers stop updating)"})),
+      stuck_start_(DeclareReal("stuck_start", {.default_value = kInfinity,
+                                               .min = 0.0,
+                                               .allow_infinite = true,
+                                               .unit = "s",
+                                               .doc = "when its readings freeze"})),
+      stuck_duration_(DeclareReal("stuck_duration", {.default_value = kInfinity,
+                                                     .min = 0.0,
+                                                     .allow_infinite = true,
+                                                     .unit = "s",
+                                                     .doc = "how long they stay frozen"})),
       torque_dof_(DeclareEnum<int>(
           "external_torque_dof",
           {.choices = NoneOr(DofNames()),
@@ -277,6 +292,7 @@ Status SimulatedHand::Activate() {
     accel_bias_of_[id] = draw(accel_bias_);
   }
   setpoint_pa_.fill(0.0);
+  frozen_sample_ = msg::ImuSample{};
   started_ = false;
   return Status::Ok();
 }
@@ -297,6 +313,7 @@ void SimulatedHand::WriteSensors(TimeNs now_ns, double elapsed_s, bool imu_due) 
       field_strength_ * Eigen::Vector3d(0.0, std::cos(dip_ * kDeg), -std::sin(dip_ * kDeg));
   const bool disturbed = Within(elapsed_s, disturbance_start_, disturbance_duration_);
   const bool silence = Within(elapsed_s, silent_start_, silent_duration_);
+  const bool stuck = Within(elapsed_s, stuck_start_, stuck_duration_);
   const auto noise = [&](double sigma) {
     const double x = random_.Normal(), y = random_.Normal(), z = random_.Normal();
     return Eigen::Vector3d(sigma * x, sigma * y, sigma * z);
@@ -322,6 +339,15 @@ void SimulatedHand::WriteSensors(TimeNs now_ns, double elapsed_s, bool imu_due) 
     sample.calibration().accelerometer(3);
     sample.calibration().magnetometer(3);
     sample.calibration().system(3);
+    // A stuck chip returns the bytes of its last reading; the hub stamps it with its read time.
+    if (stuck_sensor_ == static_cast<int>(id)) {
+      if (stuck) {
+        frozen_sample_.header().stamp_ns(sample.header().stamp_ns());
+        sample = frozen_sample_;
+      } else {
+        frozen_sample_ = sample;
+      }
+    }
     // Drawn and built all the same, so that silence changes no other sensor's noise.
     if (!silence || (silent_sensor_ != kAll && silent_sensor_ != static_cast<int>(id))) {
       imu_[id]->Write(sample);

@@ -71,6 +71,9 @@ class SimulatedHand final : public Component {
   const int& silent_sensor_;
   const double& silent_start_;
   const double& silent_duration_;
+  const int& stuck_sensor_;
+  const double& stuck_start_;
+  const double& stuck_duration_;
   const int& torque_dof_;
   const double& external_torque_;
   const double& torque_start_;
@@ -92,6 +95,8 @@ class SimulatedHand final : public Component {
   HandModel model_;
   std::array<Eigen::Vector3d, kSensorCount> gyro_bias_of_{}, accel_bias_of_{};
   DofArray setpoint_pa_{};
+  // The stuck sensor's last reading before its fault (all zero for one stuck from the start).
+  msg::ImuSample frozen_sample_;
   bool started_ = false;
   TimeNs started_at_ = 0;
   TimeNs next_imu_ns_ = 0;

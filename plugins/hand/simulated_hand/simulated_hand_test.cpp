@@ -119,6 +119,36 @@ TEST(SimulatedHand, ASilentSensorWritesNoImuSampleInItsWindow) {
 
 Eigen::Vector3d VectorOf(const msg::Axes3& a) { return {a.x(), a.y(), a.z()}; }
 
+// A stuck sensor repeats the bytes of its last sample before the window, with new stamps, while
+// the hand moves; the other sensors go on, and so does it after the window.
+TEST(SimulatedHand, AStuckSensorRepeatsItsLastSampleInItsWindow) {
+  ComponentHarness harness(std::make_unique<SimulatedHand>());
+  ASSERT_TRUE(harness.Set("stuck_sensor", "ring_upper").ok());
+  ASSERT_TRUE(harness.Set("stuck_start", "0.3").ok());
+  ASSERT_TRUE(harness.Set("stuck_duration", "0.2").ok());
+  ASSERT_TRUE(harness.Start({.simulated = true}).ok());
+  msg::ImuSample before;
+  msg::ImuSample neighbour_before;
+  for (int k = 0; k < 600; ++k) {
+    harness.Feed("setpoints", Pressures(1e5 * k / 600.0));
+    ASSERT_EQ(harness.Step(k * kPeriod), StepResult::kOk);
+    if (k % 10 != 0) continue;  // the IMUs write at 100 Hz
+    const auto& ring = harness.Latest<msg::ImuSample>("imu_ring_upper");
+    const auto& neighbour = harness.Latest<msg::ImuSample>("imu_ring_lower");
+    ASSERT_EQ(ring.header().stamp_ns(), static_cast<std::uint64_t>(k * kPeriod)) << k;
+    if (k == 290) {
+      before = ring;
+      neighbour_before = neighbour;
+    }
+    if (k < 300) continue;
+    msg::ImuSample same_header = ring;  // the output numbers its samples in seq
+    same_header.header() = before.header();
+    EXPECT_EQ(same_header == before, k < 500) << k;
+    EXPECT_NE(VectorOf(neighbour.angular_velocity()), VectorOf(neighbour_before.angular_velocity()))
+        << k;
+  }
+}
+
 // At rest the IMU measures what its truth port says, plus a bias constant in time: gravity in
 // the true sensor frame, the field with its norm and dip, and no rotation; the noise has the
 // standard deviation asked for.
@@ -213,6 +243,9 @@ TEST(SimulatedHand, StepsAllocateNothing) {
   ASSERT_TRUE(hand.Set("silent_sensor", "all").ok());
   ASSERT_TRUE(hand.Set("silent_start", "0.4").ok());
   ASSERT_TRUE(hand.Set("silent_duration", "0.2").ok());
+  ASSERT_TRUE(hand.Set("stuck_sensor", "ring_lower").ok());
+  ASSERT_TRUE(hand.Set("stuck_start", "0.1").ok());
+  ASSERT_TRUE(hand.Set("stuck_duration", "0.5").ok());
   ASSERT_TRUE(hand.Start({.simulated = true}).ok());
   hand.Step(0);
   const std::uint64_t allocations = std_blocks::test::AllocationsInSteps(
