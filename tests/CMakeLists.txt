@@ -119,6 +119,8 @@ plexus_stack_must_fail(configs/hand/closed_loop_silent_hub.test.xml slow_interlo
   --set interlock.timeout=0.5)
 plexus_stack_must_fail(configs/hand/closed_loop_silent_phalanx.test.xml slow_interlock
   --set interlock.timeout=0.5)
+plexus_stack_must_fail(configs/hand/estimation_stuck.test.xml paper_checks_only
+  --set ring_mekf.stuck_samples=100000)
 set(hand_bno configs/hand/simulated_bno.test.xml)
 plexus_stack_must_fail(${hand_bno} palm_uncalibrated --set bno_palm.calibration=none)
 plexus_stack_must_fail(${hand_bno} thumb_started_during_release

@@ -6,10 +6,36 @@
 namespace plexus::orientation {
 
 FingerMekf::FingerMekf(const FingerMekfOptions& options)
-    : options_(options), filters_{Mekf(options.mekf), Mekf(options.mekf), Mekf(options.mekf)} {}
+    : options_(options),
+      filters_{Mekf(options.mekf), Mekf(options.mekf), Mekf(options.mekf)},
+      stuck_checks_{StuckCheck(options.stuck_samples), StuckCheck(options.stuck_samples),
+                    StuckCheck(options.stuck_samples)} {}
 
 void FingerMekf::Initialize(const FingerSamples& samples) {
-  for (std::size_t s = 0; s < kSegmentCount; ++s) filters_[s].Initialize(samples[s]);
+  for (std::size_t s = 0; s < kSegmentCount; ++s) {
+    filters_[s].Initialize(samples[s]);
+    stuck_checks_[s].Reset(samples[s]);
+  }
+  stuck_ = {};
+  stuck_updates_ = {};
+}
+
+void StuckCheck::Reset(const ImuSample& first) {
+  gyr_rad_s_ = first.gyr_rad_s;
+  acc_m_s2_ = first.acc_m_s2;
+  identical_ = 1;
+}
+
+bool StuckCheck::Check(const ImuSample& sample) {
+  // Exact comparison on purpose: the same bytes, not a similar reading. NaN never repeats.
+  if (sample.gyr_rad_s == gyr_rad_s_ && sample.acc_m_s2 == acc_m_s2_) {
+    if (identical_ < stuck_samples_) ++identical_;
+  } else {
+    gyr_rad_s_ = sample.gyr_rad_s;
+    acc_m_s2_ = sample.acc_m_s2;
+    identical_ = 1;
+  }
+  return identical_ >= stuck_samples_;
 }
 
 void CheckNeighbourNorm(const Eigen::Vector3d& lower_acc, const Eigen::Vector3d& upper_acc,
@@ -36,9 +62,19 @@ void FingerMekf::Update(const FingerSamples& given, const std::array<bool, kSegm
   FingerSamples samples;
   std::array<SampleVerdicts, kSegmentCount> verdicts;
   for (std::size_t s = 0; s < kSegmentCount; ++s) {
+    stuck_[s] = false;
     if (present[s]) {
       samples[s] = given[s];
       verdicts[s] = filters_[s].Judge(samples[s]);
+      // Like criterion (5), the check only adds refusals: a reading refused already keeps the
+      // paper's reason.
+      if (stuck_checks_[s].Check(samples[s])) {
+        stuck_[s] = true;
+        ++stuck_updates_[s];
+        for (Verdict* verdict : {&verdicts[s].gyroscope, &verdicts[s].accelerometer}) {
+          if (*verdict == Verdict::kUsed) *verdict = Verdict::kStuck;
+        }
+      }
     } else {
       verdicts[s] = {.gyroscope = Verdict::kNoValue, .accelerometer = Verdict::kNoValue};
     }

@@ -9,7 +9,12 @@
 //     threshold: the one whose norm is further from g is not used (Verdict::kNeighbourNorm);
 //   - the gyroscope rule: a phalanx whose gyroscope criteria (1)-(3) reject integrates the other
 //     phalanx's accepted rate, turned into its own frame by the estimated relative orientation;
-//     both rejected: a zero rate (Mekf's own rule).
+//     both rejected: a zero rate (Mekf's own rule);
+//   - not the paper's: a sensor whose gyroscope and accelerometer readings repeat bit for bit in
+//     `stuck_samples` samples in a row is stuck (a chip whose registers stopped updating): its
+//     gyroscope and accelerometer are not used (Verdict::kStuck), so the gyroscope rule takes
+//     over. The paper's criteria pass such a sensor: its frozen rate has no spike and its frozen
+//     specific force a plausible norm.
 // The palm takes part in neither (it is no phalanx), so every finger's palm block gives the same
 // estimate from the same samples. README.md, "FingerMekf", says why these choices.
 #pragma once
@@ -35,6 +40,28 @@ struct FingerMekfOptions {
   // The standard deviation per axis of a rate taken from the other phalanx: it misses the rate
   // of the joint between them (1 rad/s: a finger closing in about 1.5 s).
   double substituted_gyr_std_rad_s = 1.0;
+  // A sensor whose gyroscope and accelerometer readings are bit-identical in this many samples in
+  // a row is stuck (README.md, "FingerMekf": 4 keeps a live BNO055's quantised noise from ever
+  // looking stuck, and costs two stuck samples).
+  int stuck_samples = 4;
+};
+
+// Whether a sensor is stuck: its gyroscope and accelerometer readings bit-identical in
+// stuck_samples samples in a row. A live sensor's noise changes some digit of six numbers at
+// every sample; a chip that stopped updating returns the same bytes.
+class StuckCheck {
+ public:
+  explicit StuckCheck(int stuck_samples = 4) : stuck_samples_(stuck_samples) {}
+  // Starts the count over from `first`.
+  void Reset(const ImuSample& first);
+  // Whether `sample` is the stuck_samples-th identical one in a row, or a later one.
+  bool Check(const ImuSample& sample);
+
+ private:
+  int stuck_samples_;
+  Eigen::Vector3d gyr_rad_s_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d acc_m_s2_ = Eigen::Vector3d::Zero();
+  int identical_ = 0;  // samples in a row with these readings
 };
 
 using FingerSamples = std::array<ImuSample, kSegmentCount>;
@@ -55,12 +82,21 @@ class FingerMekf {
 
   const Mekf& Filter(Segment segment) const { return filters_[static_cast<std::size_t>(segment)]; }
   const FingerMekfOptions& options() const { return options_; }
+  // Whether the last update judged the segment stuck, and in how many updates since Initialize
+  // it did (whatever verdicts the paper's criteria had given its readings).
+  bool Stuck(Segment segment) const { return stuck_[static_cast<std::size_t>(segment)]; }
+  std::uint64_t StuckUpdates(Segment segment) const {
+    return stuck_updates_[static_cast<std::size_t>(segment)];
+  }
 
  private:
   Mekf& Of(Segment segment) { return filters_[static_cast<std::size_t>(segment)]; }
 
   FingerMekfOptions options_;
   std::array<Mekf, kSegmentCount> filters_;
+  std::array<StuckCheck, kSegmentCount> stuck_checks_;
+  std::array<bool, kSegmentCount> stuck_{};
+  std::array<std::uint64_t, kSegmentCount> stuck_updates_{};
 };
 
 // Criterion (5) on the two phalanges' verdicts: when both accelerometers have a norm and those

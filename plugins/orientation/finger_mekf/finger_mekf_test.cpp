@@ -30,11 +30,12 @@ const std::array<Eigen::Quaterniond, kSegmentCount> kPoses = {
     kPalmPose* Eigen::AngleAxisd(70 * kDeg, Eigen::Vector3d::UnitY())};
 
 // What a noise-free sensor with orientation q turning at `rate` (sensor frame) reads, with a
-// field that differs by a trifle per step so that it is always new (plausibility.h).
+// field that differs by a trifle per step so that it is always new (plausibility.h), and a rate
+// likewise, as a live sensor's noise makes it (a sensor that repeats its readings is stuck).
 ImuSample SampleAt(const Eigen::Quaterniond& q, int step,
                    const Eigen::Vector3d& rate = Eigen::Vector3d::Zero()) {
   ImuSample sample;
-  sample.gyr_rad_s = rate;
+  sample.gyr_rad_s = rate + Eigen::Vector3d::Constant(1e-12 * (step + 1));
   sample.acc_m_s2 = q.conjugate() * Eigen::Vector3d(0, 0, kGravity);
   sample.mag = (1.0 + 1e-9 * (step + 1)) * (q.conjugate() * kFieldEnu);
   sample.has_mag = true;
@@ -179,16 +180,120 @@ TEST(FingerMekf, ASilentPhalanxTakesTheOtherPhalanxsRate) {
             100u);
 }
 
+TEST(FingerMekf, StuckCheckCountsBitIdenticalReadingsInARow) {
+  StuckCheck check(4);
+  ImuSample sample = SampleAt(kPoses[0], 0);
+  check.Reset(sample);  // the first of a run
+  EXPECT_FALSE(check.Check(sample));
+  EXPECT_FALSE(check.Check(sample));
+  EXPECT_TRUE(check.Check(sample));  // the fourth identical one
+  EXPECT_TRUE(check.Check(sample));
+  // One bit of one axis differs: a new reading, and the run starts over from it.
+  ImuSample next = sample;
+  next.acc_m_s2.x() = std::nextafter(next.acc_m_s2.x(), 0.0);
+  EXPECT_FALSE(check.Check(next));
+  EXPECT_FALSE(check.Check(next));
+  next.gyr_rad_s.z() = std::nextafter(next.gyr_rad_s.z(), 1.0);
+  EXPECT_FALSE(check.Check(next));
+  EXPECT_FALSE(check.Check(next));
+  EXPECT_FALSE(check.Check(next));
+  EXPECT_TRUE(check.Check(next));
+  // The field is not compared: a BNO055 in fusion repeats it at 100 Hz while alive.
+  next.mag *= 2.0;
+  EXPECT_TRUE(check.Check(next));
+  // NaN equals nothing, not even itself: never stuck (the paper's checks refuse it already).
+  ImuSample nan = sample;
+  nan.gyr_rad_s.x() = NAN;
+  check.Reset(nan);
+  for (int k = 0; k < 10; ++k) EXPECT_FALSE(check.Check(nan));
+}
+
+TEST(FingerMekf, AStuckPhalanxIsRefusedAndFollowsTheOtherPhalanx) {
+  // The whole finger turns rigidly about the palm's z at 0.8 rad/s for 0.5 s, then rests. The
+  // upper phalanx's sensor sticks at its reading of step 30 from step 31 to 199 (a chip that
+  // stopped updating: the same bytes, turning at 0.8 rad/s while the finger rests), then reads
+  // again. The paper's criteria pass all of it: the frozen rate has no jump and is in range,
+  // the frozen specific force has g's norm and comes with a rate below criterion (4)'s 1 rad/s.
+  const Eigen::Vector3d rate_palm(0, 0, 0.8);
+  FingerMekf finger;
+  FingerMekf paper(FingerMekfOptions{.stuck_samples = 100000});  // the check off
+  finger.Initialize(AtRest(0));
+  paper.Initialize(AtRest(0));
+  std::array<Eigen::Quaterniond, kSegmentCount> truth = kPoses;
+  ImuSample frozen;
+  double error_when_refused = 0.0;
+  double paper_error_stuck = 0.0;
+  for (int step = 1; step <= 300; ++step) {
+    const bool turning = step <= 50;
+    const Eigen::Vector3d rate_earth =
+        turning ? Eigen::Vector3d(kPalmPose * rate_palm) : Eigen::Vector3d::Zero();
+    const Eigen::Quaterniond turn = QuaternionFromRotationVector(kDt * rate_earth);
+    FingerSamples samples;
+    for (std::size_t s = 0; s < kSegmentCount; ++s) {
+      samples[s] = SampleAt(turn * truth[s], step, truth[s].conjugate() * rate_earth);
+      truth[s] = turn * truth[s];
+    }
+    if (step == 30) frozen = samples[kUpper];
+    if (step > 30 && step < 200) samples[kUpper] = frozen;
+    finger.Update(samples, kDt);
+    paper.Update(samples, kDt);
+    const Mekf& upper = finger.Filter(Segment::kUpper);
+    // The first two stuck samples (runs of 2 and 3) pass; from the third on both are refused.
+    const bool refused = step >= 33 && step < 200;
+    ASSERT_EQ(finger.Stuck(Segment::kUpper), refused) << step;
+    ASSERT_EQ(upper.Diagnostics().VerdictOf(Sensor::kGyroscope) == Verdict::kStuck, refused)
+        << step;
+    ASSERT_EQ(upper.Diagnostics().rate_substituted, refused) << step;
+    // The two stuck samples that pass pull the estimate toward a gravity 2 steps old, less
+    // than the turn since (2 kDt 0.8 rad/s). From then on the lower phalanx's rate carries it:
+    // the joint does not move, so that rate is the truth, and the error stays.
+    const double error = AngleBetween(upper.Orientation(), truth[kUpper]);
+    if (step == 33) {
+      error_when_refused = error;
+      ASSERT_LT(error, 2 * kDt * 0.8);
+    }
+    if (step > 33 && step < 200) {
+      ASSERT_LT(error, error_when_refused + 1e-9) << step;
+    }
+    if (step == 199) {
+      paper_error_stuck = AngleBetween(paper.Filter(Segment::kUpper).Orientation(), truth[kUpper]);
+    }
+    ASSERT_FALSE(finger.Stuck(Segment::kLower)) << step;
+    ASSERT_FALSE(finger.Stuck(Segment::kPalm)) << step;
+  }
+  EXPECT_EQ(finger.StuckUpdates(Segment::kUpper), 167u);  // steps 33 to 199
+  EXPECT_EQ(
+      finger.Filter(Segment::kUpper).Diagnostics().Count(Sensor::kAccelerometer, Verdict::kStuck),
+      167u);
+  EXPECT_EQ(finger.StuckUpdates(Segment::kLower), 0u);
+  // Without the check the frozen 0.8 rad/s is integrated for 1.7 s while the finger rests (the
+  // frozen accelerometer holds some of the inclination, nothing the heading: measured 50 deg),
+  // and 1 s after the sensor is back the estimate is still 17 deg off; with the check it stayed
+  // within the two samples' error (0.022 deg), which the sensor's return corrects (0.0002).
+  EXPECT_EQ(paper.StuckUpdates(Segment::kUpper), 0u);
+  EXPECT_EQ(paper.Filter(Segment::kUpper).Diagnostics().Count(Sensor::kGyroscope, Verdict::kUsed),
+            300u);
+  EXPECT_GT(paper_error_stuck, 40 * kDeg);
+  EXPECT_GT(AngleBetween(paper.Filter(Segment::kUpper).Orientation(), truth[kUpper]), 10 * kDeg);
+  EXPECT_LT(AngleBetween(finger.Filter(Segment::kUpper).Orientation(), truth[kUpper]),
+            0.5 * error_when_refused);
+}
+
 TEST(FingerMekf, UpdatesWithoutAllocating) {
   FingerMekf finger;
   finger.Initialize(AtRest(0));
-  FingerSamples samples = AtRest(1);
-  samples[kLower].calibration.gyroscope = 0;  // the substitution's path too
-  samples[kUpper].acc_m_s2 *= 1.04;
+  const FingerSamples first = AtRest(1);
   plexus::testing::AllocationScope scope;
-  for (int step = 1; step <= 20; ++step) finger.Update(samples, kDt);
+  for (int step = 1; step <= 20; ++step) {
+    FingerSamples samples = AtRest(step);
+    samples[kPalm] = first[kPalm];              // the stuck check's path
+    samples[kLower].calibration.gyroscope = 0;  // the substitution's path too
+    samples[kUpper].acc_m_s2 *= 1.04;
+    finger.Update(samples, kDt);
+  }
   EXPECT_EQ(scope.allocations(), 0u);
   EXPECT_EQ(finger.Filter(Segment::kLower).Diagnostics().substituted_rates, 20u);
+  EXPECT_EQ(finger.StuckUpdates(Segment::kPalm), 17u);
 }
 
 }  // namespace

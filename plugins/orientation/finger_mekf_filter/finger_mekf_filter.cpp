@@ -48,6 +48,14 @@ FingerMekfComponent::FingerMekfComponent()
            .unit = "rad/s",
            .doc = "standard deviation per axis of the other phalanx's rate taken for a rejected "
                   "gyroscope (the joint's rate it misses)"})),
+      stuck_samples_(DeclareInteger(
+          "stuck_samples",
+          {.default_value = 4,
+           .min = 2,
+           .max = 100000,
+           .doc = "not the paper's: a sensor whose gyroscope and accelerometer readings are "
+                  "bit-identical in this many samples in a row is stuck and neither is used "
+                  "(a live sensor's noise changes them); 100000 turns the check off in practice"})),
       max_gap_s_(DeclareReal(
           "max_gap_s", {.default_value = 0.1,
                         .min = 1e-6,
@@ -63,8 +71,8 @@ FingerMekfComponent::FingerMekfComponent()
                   "make one update (a hub stamps each sensor with its own read time); 0.005: "
                   "half the period at 100 Hz"})),
       checks_(DeclareOutput<msg::FingerChecks>(
-          "checks", {.doc = "what criterion (5) and the gyroscope rule decided per segment, "
-                            "stamped with the palm sample's stamp"})) {
+          "checks", {.doc = "what criterion (5), the stuck-sensor check and the gyroscope "
+                            "rule decided per segment, stamped with the palm sample's stamp"})) {
   for (std::size_t s = 0; s < kSegmentCount; ++s) {
     const std::string name = kSegmentNames[s];
     imu_[s] = &DeclareInput<msg::ImuSample>(
@@ -100,7 +108,8 @@ Status FingerMekfComponent::Configure(const ConfigureContext&) {
   finger_.emplace(FingerMekfOptions{
       .mekf = mekf,
       .max_neighbour_acc_norm_difference_m_s2 = max_neighbour_acc_norm_difference_m_s2_,
-      .substituted_gyr_std_rad_s = substituted_gyr_std_rad_s_});
+      .substituted_gyr_std_rad_s = substituted_gyr_std_rad_s_,
+      .stuck_samples = static_cast<int>(stuck_samples_)});
   max_gap_ns_ = static_cast<std::uint64_t>(SecondsToNs(max_gap_s_));
   matcher_.SetTolerance(static_cast<std::uint64_t>(SecondsToNs(max_stamp_skew_s_)));
   return Status::Ok();
@@ -185,6 +194,8 @@ void FingerMekfComponent::Publish(const std::array<msg::ImuSample, kSegmentCount
     checks.rate_substitutions()[s] = mekf.substituted_rates;
     checks.zero_rate()[s] = zero_rate;
     checks.zero_rates()[s] = zero_rates_[s];
+    checks.stuck()[s] = finger_->Stuck(static_cast<Segment>(s));
+    checks.stuck_updates()[s] = finger_->StuckUpdates(static_cast<Segment>(s));
   }
   checks_.Write(checks);
 }

@@ -69,6 +69,7 @@ class FingerMekfComponent final : public Component {
   const double& max_acc_norm_deviation_m_s2_;
   const double& max_neighbour_acc_norm_difference_m_s2_;
   const double& substituted_gyr_std_rad_s_;
+  const std::int64_t& stuck_samples_;
   const double& max_gap_s_;
   const double& max_stamp_skew_s_;
   std::array<Input<msg::ImuSample>*, kSegmentCount> imu_{};

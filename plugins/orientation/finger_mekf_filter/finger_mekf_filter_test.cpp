@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "orientation/estimation/rotation.h"
@@ -151,6 +154,43 @@ TEST_F(FingerMekfComponentTest, SamplesReadAMillisecondApartAreOneUpdate) {
   }
   ASSERT_EQ(strict.Step(StampOf(0)), StepResult::kOk);
   EXPECT_EQ(strict.Written(strict_finger.estimate(Segment::kPalm)), 0u);
+}
+
+// The upper phalanx's sensor stuck from sample 200 to 249: the bytes of sample 199 with their
+// own stamps. From the stuck_samples-th identical reading in a row (4: sample 202) to the last,
+// `checks` says stuck, its diagnostics that the gyroscope was not used, and the count follows;
+// the parameter reaches the filter.
+TEST_F(FingerMekfComponentTest, PublishesTheStuckChecksDecisions) {
+  constexpr std::size_t kUpper = static_cast<std::size_t>(Segment::kUpper);
+  std::array<std::vector<msg::ImuSample>, kSegmentCount> samples = samples_;
+  for (int k = 200; k < 250; ++k) {
+    const std::uint64_t stamp_ns = samples[kUpper][k].header().stamp_ns();
+    samples[kUpper][k] = samples[kUpper][199];
+    samples[kUpper][k].header().stamp_ns(stamp_ns);
+  }
+  for (const auto& [stuck_samples, first_refused] : {std::pair{4, 202}, std::pair{10, 208}}) {
+    testing::ComponentHarness harness(std::make_unique<FingerMekfComponent>());
+    auto& finger = harness.component<FingerMekfComponent>();
+    ASSERT_TRUE(harness.Set("stuck_samples", std::to_string(stuck_samples)).ok());
+    ASSERT_TRUE(harness.Start().ok());
+    for (int k = 0; k < 300; ++k) {
+      for (std::size_t s = 0; s < kSegmentCount; ++s) {
+        harness.Feed(finger.imu(static_cast<Segment>(s)), samples[s][k]);
+      }
+      ASSERT_EQ(harness.Step(StampOf(k)), StepResult::kOk);
+      const bool refused = k >= first_refused && k < 250;
+      const msg::FingerChecks& checks = harness.Latest(finger.checks());
+      ASSERT_EQ(checks.stuck()[kUpper], refused) << k;
+      ASSERT_EQ(checks.stuck_updates()[kUpper], static_cast<std::uint64_t>(std::clamp(
+                                                    k - first_refused + 1, 0, 250 - first_refused)))
+          << k;
+      ASSERT_EQ(checks.stuck()[kLower], false) << k;
+      if (refused) {
+        ASSERT_FALSE(harness.Latest(finger.diagnostics(Segment::kUpper)).gyroscope_used()) << k;
+        ASSERT_TRUE(checks.rate_substituted()[kUpper]) << k;
+      }
+    }
+  }
 }
 
 TEST_F(FingerMekfComponentTest, StepsWithoutAllocating) {

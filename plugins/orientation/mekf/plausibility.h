@@ -6,7 +6,8 @@
 // dip (VQF's addition), against the values at initialisation; (3) gyroscope spikes and
 // saturation; (4) linear acceleration, judged by the angular rate and by the accelerometer's
 // norm against g. Criterion (5) compares two sensors of one finger and belongs to whatever
-// combines them (finger_mekf/finger_mekf.h), which records it here as kNeighbourNorm. Thresholds
+// combines them (finger_mekf/finger_mekf.h), which records it here as kNeighbourNorm, and so is
+// the stuck-sensor check that filter adds to the paper's (kStuck). Thresholds
 // are options; the defaults are proposals (the paper gives no numbers), VQF's for the field.
 #pragma once
 
@@ -34,8 +35,9 @@ enum class Verdict : std::uint8_t {
   kRotating,          // (4) turning too fast for the accelerometer to show gravity alone
   kAccelerationNorm,  // (4) accelerometer norm too far from g
   kNeighbourNorm,     // (5) accelerometer norm too far from the adjacent phalanx's
+  kStuck,  // not the paper's: the sensor repeats its readings bit for bit (finger_mekf.h)
 };
-inline constexpr std::size_t kVerdictCount = 13;
+inline constexpr std::size_t kVerdictCount = 14;
 
 struct PlausibilityOptions {
   // (1) the least CALIB_STAT value a measurement may have; an unknown status
