@@ -15,8 +15,9 @@
 //     gyroscope and accelerometer are not used (Verdict::kStuck), so the gyroscope rule takes
 //     over. The paper's criteria pass such a sensor: its frozen rate has no spike and its frozen
 //     specific force a plausible norm.
-// The palm takes part in neither (it is no phalanx), so every finger's palm block gives the same
-// estimate from the same samples. README.md, "FingerMekf", says why these choices.
+// The palm takes part in neither of the paper's rules (it is no phalanx), so every finger's palm
+// block gives the same estimate from the same samples (the stuck check judges it on its own).
+// README.md, "FingerMekf", says why these choices.
 #pragma once
 
 #include <array>
@@ -51,7 +52,7 @@ struct FingerMekfOptions {
 // every sample; a chip that stopped updating returns the same bytes.
 class StuckCheck {
  public:
-  explicit StuckCheck(int stuck_samples = 4) : stuck_samples_(stuck_samples) {}
+  explicit StuckCheck(int stuck_samples) : stuck_samples_(stuck_samples) {}
   // Starts the count over from `first`.
   void Reset(const ImuSample& first);
   // Whether `sample` is the stuck_samples-th identical one in a row, or a later one.
