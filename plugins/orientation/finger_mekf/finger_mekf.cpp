@@ -12,7 +12,7 @@ FingerMekf::FingerMekf(const FingerMekfOptions& options)
                     StuckCheck(options.stuck_samples)} {}
 
 void FingerMekf::Initialize(const FingerSamples& samples) {
-  for (std::size_t s = 0; s < kSegmentCount; ++s) {
+  for (std::size_t s = FirstSegment(); s < kSegmentCount; ++s) {
     filters_[s].Initialize(samples[s]);
     stuck_checks_[s].Reset(samples[s]);
   }
@@ -61,7 +61,7 @@ void FingerMekf::Update(const FingerSamples& given, const std::array<bool, kSegm
   // A segment without a sample updates on one with nothing in it, judged absent.
   FingerSamples samples;
   std::array<SampleVerdicts, kSegmentCount> verdicts;
-  for (std::size_t s = 0; s < kSegmentCount; ++s) {
+  for (std::size_t s = FirstSegment(); s < kSegmentCount; ++s) {
     stuck_[s] = false;
     if (present[s]) {
       samples[s] = given[s];
@@ -99,7 +99,7 @@ void FingerMekf::Update(const FingerSamples& given, const std::array<bool, kSegm
     substitutes[self] = RateSubstitute{.rate_rad_s = self_from_other * samples[other].gyr_rad_s,
                                        .std_rad_s = options_.substituted_gyr_std_rad_s};
   }
-  for (std::size_t s = 0; s < kSegmentCount; ++s) {
+  for (std::size_t s = FirstSegment(); s < kSegmentCount; ++s) {
     filters_[s].UpdateJudged(samples[s], dt_s, verdicts[s], substitutes[s]);
   }
 }

@@ -16,8 +16,8 @@
 //     over. The paper's criteria pass such a sensor: its frozen rate has no spike and its frozen
 //     specific force a plausible norm.
 // The palm takes part in neither of the paper's rules (it is no phalanx), so every finger's palm
-// block gives the same estimate from the same samples (the stuck check judges it on its own).
-// README.md, "FingerMekf", says why these choices.
+// block gives the same estimate from the same samples (the stuck check judges it on its own;
+// run_palm: once per hand is enough). README.md, "FingerMekf", says why these choices.
 #pragma once
 
 #include <array>
@@ -45,6 +45,10 @@ struct FingerMekfOptions {
   // a row is stuck (README.md, "FingerMekf": 4 keeps a live BNO055's quantised noise from ever
   // looking stuck, and costs two stuck samples).
   int stuck_samples = 4;
+  // false: the palm's filter is not run and Filter(kPalm) stays as constructed, for a hand whose
+  // palm estimate another finger's filter gives. The phalanges' estimates are the same bit for
+  // bit: neither rule reads the palm's filter.
+  bool run_palm = true;
 };
 
 // Whether a sensor is stuck: its gyroscope and accelerometer readings bit-identical in
@@ -92,6 +96,10 @@ class FingerMekf {
 
  private:
   Mekf& Of(Segment segment) { return filters_[static_cast<std::size_t>(segment)]; }
+  // The palm's index, or the lower phalanx's when the palm is not run.
+  std::size_t FirstSegment() const {
+    return static_cast<std::size_t>(options_.run_palm ? Segment::kPalm : Segment::kLower);
+  }
 
   FingerMekfOptions options_;
   std::array<Mekf, kSegmentCount> filters_;

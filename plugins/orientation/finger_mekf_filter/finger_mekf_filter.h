@@ -72,6 +72,7 @@ class FingerMekfComponent final : public Component {
   const std::int64_t& stuck_samples_;
   const double& max_gap_s_;
   const double& max_stamp_skew_s_;
+  const bool& run_palm_;
   std::array<Input<msg::ImuSample>*, kSegmentCount> imu_{};
   std::array<Output<msg::OrientationEstimate>*, kSegmentCount> estimate_{};
   std::array<Output<msg::OrientationDiagnostics>*, kSegmentCount> diagnostics_{};
