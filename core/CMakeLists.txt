@@ -17,6 +17,7 @@
 #   plexus_runtime  plugin loader, executor, clocks, DDS bridge, host  <- base internals, graph,
 #                                                                      reflect, util, Fast DDS
 #   plexus_testrun  config-driven integration tests               <- runtime
+#   plexus_launch   system files, their check, `plexus launch`'s processes  <- graph, util
 #   plexus_monitor  the DDS tools' library: discovery, QoS, MCAP   <- reflect, util, Fast DDS
 #   plexus_testing  the SDK's helpers for plugins' unit tests      <- plexus, base internals
 #   plexus_cli      the plexus executable                          <- everything
@@ -82,7 +83,8 @@ target_link_libraries(plexus_base_internal INTERFACE plexus)
 plexus_static_layer(plexus_util
   src/util/text_file.cpp
   src/util/text_distance.cpp
-  src/util/dds_identity.cpp)
+  src/util/dds_identity.cpp
+  src/util/wait_status.cpp)
 plexus_layer_view(plexus_util PUBLIC util)
 target_link_libraries(plexus_util PUBLIC plexus)
 
@@ -190,6 +192,13 @@ plexus_static_layer(plexus_testrun
 plexus_layer_view(plexus_testrun PUBLIC testrun)
 target_link_libraries(plexus_testrun PUBLIC plexus_runtime PRIVATE tinyxml2::tinyxml2 yaml-cpp)
 
+plexus_static_layer(plexus_launch
+  src/launch/system_xml.cpp
+  src/launch/system_check.cpp
+  src/launch/launcher.cpp)
+plexus_layer_view(plexus_launch PUBLIC launch)
+target_link_libraries(plexus_launch PUBLIC plexus_graph plexus_util PRIVATE tinyxml2::tinyxml2)
+
 plexus_static_layer(plexus_monitor
   src/monitor/domain_view.cpp
   src/monitor/dds_qos.cpp
@@ -239,6 +248,7 @@ add_executable(plexus_cli
   src/cli/completion.cpp
   src/cli/component_docs.cpp
   src/cli/interface_command.cpp
+  src/cli/launch_command.cpp
   src/cli/json_writer.cpp
   src/cli/graph_loading.cpp
   src/cli/new_command.cpp
@@ -253,7 +263,8 @@ add_executable(plexus_cli
   src/cli/supervisor.cpp
   src/cli/verbs.cpp
   "${PLEXUS_EMBEDDED_TEMPLATES}")
-target_link_libraries(plexus_cli PRIVATE plexus_testrun plexus_monitor plexus_can plexus_canopen)
+target_link_libraries(plexus_cli PRIVATE plexus_testrun plexus_launch plexus_monitor plexus_can
+                                         plexus_canopen)
 plexus_layer_view(plexus_cli PRIVATE cli can)  # can: candump_format.h, url_options.h
 target_compile_definitions(plexus_cli PRIVATE PLEXUS_VERSION="${PROJECT_VERSION}")
 set_target_properties(plexus_cli PROPERTIES

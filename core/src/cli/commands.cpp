@@ -272,6 +272,24 @@ int RunGraph(const CheckedGraph& checked, const PluginCatalog& catalog,
 
 }  // namespace
 
+std::string CheckRunArguments(const std::vector<std::string>& words,
+                              std::vector<std::string>& overrides,
+                              std::vector<std::string>& plugins) {
+  auto arguments = ParseArguments(words, RunOptionSpecs());
+  if (!arguments.ok()) return arguments.message();
+  if (arguments->help) return "--help runs nothing";
+  if (!arguments->positionals.empty()) {
+    return "\"" + arguments->positionals[0] +
+           "\" is not an option; the graph is the process' graph=";
+  }
+  if (auto options = ParseRunOptions(*arguments); !options.ok()) return options.message();
+  if (auto domain = ResolveDomainId(*arguments); !domain.ok()) return domain.message();
+  if (auto seed = ResolveSeed(*arguments, {}); !seed.ok()) return seed.message();
+  overrides = arguments->All("set");
+  plugins = arguments->All("plugin");
+  return "";
+}
+
 int RunCommand(const std::vector<std::string>& argv) {
   const std::vector<OptionSpec> options = RunOptionSpecs();
   auto arguments = ParseArguments(argv, options);
@@ -330,14 +348,23 @@ int CheckCommand(const std::vector<std::string>& argv) {
   auto arguments = ParseArguments(argv, options);
   if (!arguments.ok()) return Fail(arguments.status());
   if (arguments->help) {
-    std::cout << FormatHelp("plexus check GRAPH [options]",
+    std::cout << FormatHelp("plexus check GRAPH|SYSTEM [options]",
                             "Loads and validates a graph without running anything; prints every "
-                            "problem with file:line,\nor the resolved graph when there is none.",
+                            "problem with file:line,\nor the resolved graph when there is none. "
+                            "A system file (root <system>) is checked with\nevery graph it names "
+                            "and the topics between its processes (docs/deployment.md).",
                             options);
     return kExitOk;
   }
   if (arguments->positionals.size() != 1) {
     return Fail(kExitBadArguments, "check needs exactly one GRAPH file (see plexus check --help)");
+  }
+  if (IsSystemFile(arguments->positionals[0])) {
+    if (arguments->Has("set")) {
+      return Fail(kExitBadArguments,
+                  "--set changes a graph; a system file's processes take --set in their <arg>s");
+    }
+    return CheckSystemCommand(arguments->positionals[0], arguments->All("plugin"));
   }
   PluginCatalog catalog;
   if (Status loaded = LoadPlugins(*arguments, catalog); !loaded.ok()) {

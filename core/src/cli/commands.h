@@ -9,6 +9,15 @@ namespace plexus::cli {
 
 int RunCommand(const std::vector<std::string>& arguments);
 int CheckCommand(const std::vector<std::string>& arguments);
+// Checks `words` as `plexus run GRAPH` takes them after the graph: the problem (empty: none);
+// their --set values in `overrides`, their --plugin values in `plugins`.
+std::string CheckRunArguments(const std::vector<std::string>& words,
+                              std::vector<std::string>& overrides,
+                              std::vector<std::string>& plugins);
+// cli/launch_command.cpp: `plexus launch SYSTEM`, and `plexus check` of a system file.
+int LaunchCommand(const std::vector<std::string>& arguments);
+int CheckSystemCommand(const std::string& path, const std::vector<std::string>& plugins);
+bool IsSystemFile(const std::string& path);
 int PluginsCommand(const std::vector<std::string>& arguments);
 // cli/test_command.cpp
 int TestCommand(const std::vector<std::string>& arguments);

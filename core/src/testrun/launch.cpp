@@ -15,12 +15,14 @@
 #include <thread>
 
 #include "util/text_distance.h"
+#include "util/wait_status.h"
 
 namespace plexus::testrun {
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
+using util::DescribeWaitStatus;
 using util::Quoted;
 
 constexpr auto kPollInterval = std::chrono::milliseconds(10);
@@ -41,15 +43,6 @@ std::string Printed(const std::string& output) {
   const bool cut = output.size() > kQuotedOutputLimit;
   return std::string("it printed") + (cut ? " (the end)" : "") + ":\n" +
          output.substr(cut ? output.size() - kQuotedOutputLimit : 0);
-}
-
-std::string DescribeStatus(int status) {
-  if (WIFEXITED(status)) return "exited with code " + std::to_string(WEXITSTATUS(status));
-  if (WIFSIGNALED(status)) {
-    return "was killed by signal " + std::to_string(WTERMSIG(status)) + " (" +
-           strsignal(WTERMSIG(status)) + ")";
-  }
-  return "ended (status " + std::to_string(status) + ")";
 }
 
 // Whether `pid` has exited, without reaping it: until it is reaped its ID cannot be reused, so
@@ -191,8 +184,8 @@ bool LaunchedPrograms::Start(const LaunchSpec& launch, std::vector<Diagnostic>& 
     if (exited) {
       started.pid = -1;
       const int status = KillGroupAndReap(pid);
-      return fail(path + " " + DescribeStatus(status) + " before printing " + Quoted(launch.ready) +
-                  "; " + Printed(output));
+      return fail(path + " " + DescribeWaitStatus(status) + " before printing " +
+                  Quoted(launch.ready) + "; " + Printed(output));
     }
     if (Clock::now() >= deadline) {
       return fail(path + " did not print " + Quoted(launch.ready) + " within " +
@@ -224,7 +217,7 @@ void LaunchedPrograms::StopAll(std::vector<Diagnostic>& errors) {
     if (!status || (WIFEXITED(*status) && WEXITSTATUS(*status) == 0)) continue;
     errors.push_back({program.launch.where, "<launch name=" + Quoted(program.launch.name) +
                                                 ">: " + program.launch.program + " " +
-                                                DescribeStatus(*status) + " during the test; " +
+                                                DescribeWaitStatus(*status) + " during the test; " +
                                                 Printed(ReadLog(program.log_path))});
   }
   programs_.clear();
