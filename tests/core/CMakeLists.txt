@@ -1,6 +1,7 @@
 add_subdirectory(can)
 add_subdirectory(canopen)
 add_subdirectory(graph)
+add_subdirectory(launch)
 add_subdirectory(reflect)
 add_subdirectory(runtime)
 add_subdirectory(testing)
