@@ -98,3 +98,8 @@ add_dependencies(neck_udp_test plexus_cli plexus_std plexus_canopen_plugin plexu
 plexus_test(canopen_check_test
   SOURCES canopen_check_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp")
 add_dependencies(canopen_check_test plexus_cli plexus_canopen_plugin)
+
+# `plexus launch` and `plexus check SYSTEM` with real `plexus run` children.
+plexus_test(launch_command_test
+  SOURCES launch_command_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp")
+add_dependencies(launch_command_test plexus_cli plexus_std)

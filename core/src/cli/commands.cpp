@@ -272,22 +272,28 @@ int RunGraph(const CheckedGraph& checked, const PluginCatalog& catalog,
 
 }  // namespace
 
-std::string CheckRunArguments(const std::vector<std::string>& words,
-                              std::vector<std::string>& overrides,
-                              std::vector<std::string>& plugins) {
+RunArguments CheckRunArguments(const std::vector<std::string>& words) {
+  RunArguments checked;
   auto arguments = ParseArguments(words, RunOptionSpecs());
-  if (!arguments.ok()) return arguments.message();
-  if (arguments->help) return "--help runs nothing";
-  if (!arguments->positionals.empty()) {
-    return "\"" + arguments->positionals[0] +
-           "\" is not an option; the graph is the process' graph=";
+  if (!arguments.ok()) {
+    checked.problem = arguments.message();
+  } else if (arguments->help) {
+    checked.problem = "--help runs nothing";
+  } else if (!arguments->positionals.empty()) {
+    checked.problem =
+        "\"" + arguments->positionals[0] + "\" is not an option; the graph is the process' graph=";
+  } else if (auto options = ParseRunOptions(*arguments); !options.ok()) {
+    checked.problem = options.message();
+  } else if (auto domain = ResolveDomainId(*arguments); !domain.ok()) {
+    checked.problem = domain.message();
+  } else if (auto seed = ResolveSeed(*arguments, {}); !seed.ok()) {
+    checked.problem = seed.message();
+  } else {
+    checked.overrides = arguments->All("set");
+    checked.plugins = arguments->All("plugin");
+    checked.dds = options->dds;
   }
-  if (auto options = ParseRunOptions(*arguments); !options.ok()) return options.message();
-  if (auto domain = ResolveDomainId(*arguments); !domain.ok()) return domain.message();
-  if (auto seed = ResolveSeed(*arguments, {}); !seed.ok()) return seed.message();
-  overrides = arguments->All("set");
-  plugins = arguments->All("plugin");
-  return "";
+  return checked;
 }
 
 int RunCommand(const std::vector<std::string>& argv) {

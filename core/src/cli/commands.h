@@ -9,11 +9,14 @@ namespace plexus::cli {
 
 int RunCommand(const std::vector<std::string>& arguments);
 int CheckCommand(const std::vector<std::string>& arguments);
-// Checks `words` as `plexus run GRAPH` takes them after the graph: the problem (empty: none);
-// their --set values in `overrides`, their --plugin values in `plugins`.
-std::string CheckRunArguments(const std::vector<std::string>& words,
-                              std::vector<std::string>& overrides,
-                              std::vector<std::string>& plugins);
+// `words` checked as `plexus run GRAPH` takes them after the graph (cli/commands.cpp).
+struct RunArguments {
+  std::string problem;                 // empty: none
+  std::vector<std::string> overrides;  // the --set values
+  std::vector<std::string> plugins;    // the --plugin values
+  bool dds = true;                     // no --no-dds
+};
+RunArguments CheckRunArguments(const std::vector<std::string>& words);
 // cli/launch_command.cpp: `plexus launch SYSTEM`, and `plexus check` of a system file.
 int LaunchCommand(const std::vector<std::string>& arguments);
 int CheckSystemCommand(const std::string& path, const std::vector<std::string>& plugins);

@@ -42,11 +42,10 @@ bool LoadAndCheckSystem(const std::string& path, const std::vector<std::string>&
     catalog.LoadAll();
     std::vector<std::string> wanted = plugins;
     for (const launch::ProcessSpec& process : result.loaded.system.processes) {
-      std::vector<std::string> words, overrides, named;
+      std::vector<std::string> words;
       for (const launch::ArgumentSpec& arg : process.args) words.push_back(arg.value);
-      if (CheckRunArguments(words, overrides, named).empty()) {
-        wanted.insert(wanted.end(), named.begin(), named.end());
-      }
+      const RunArguments run = CheckRunArguments(words);
+      wanted.insert(wanted.end(), run.plugins.begin(), run.plugins.end());
     }
     for (const std::string& plugin : wanted) {
       if (Status loaded = catalog.Load(plugin); !loaded.ok()) {
@@ -55,10 +54,9 @@ bool LoadAndCheckSystem(const std::string& path, const std::vector<std::string>&
     }
     result.checked = launch::CheckSystem(
         result.loaded.system, catalog, [](const std::vector<std::string>& words) {
-          launch::ProcessArguments read;
-          std::vector<std::string> plugins_named;
-          read.problem = CheckRunArguments(words, read.overrides, plugins_named);
-          return read;
+          RunArguments run = CheckRunArguments(words);
+          return launch::ProcessArguments{
+              .problem = run.problem, .overrides = std::move(run.overrides), .dds = run.dds};
         });
     problems.insert(problems.end(), result.checked.errors.begin(), result.checked.errors.end());
   }

@@ -59,6 +59,7 @@ class CrossProcessCheck {
     std::map<std::string, std::vector<Side>> writers;
     std::map<std::string, std::vector<Side>> readers;
     for (const auto& process : processes) {
+      if (!process->dds) continue;
       for (const graph::ResolvedTopic& topic : process->validation.graph->topics) {
         if (topic.writer) {
           writers[topic.name].push_back({process.get(), &topic, *topic.writer});
@@ -179,6 +180,7 @@ CheckedSystem CheckSystem(const SystemSpec& system, const graph::ComponentCatalo
     entry->run_arguments.insert(entry->run_arguments.end(), words.begin(), words.end());
     CheckArgumentsAgainstSystem(system, process, checked.errors);
     const ProcessArguments arguments = read_arguments(words);
+    entry->dds = arguments.dds;
     if (!arguments.problem.empty()) {
       const SourceLocation where = process.args.empty() ? process.where : process.args[0].where;
       checked.errors.push_back({where, "process " + Quoted(process.name) +

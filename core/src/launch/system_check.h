@@ -18,11 +18,11 @@
 
 namespace plexus::launch {
 
-// What the caller (the CLI, which knows `plexus run`'s options) makes of a process' arguments:
-// a problem with them (empty: none), and the --set overrides to apply to its graph.
+// What the caller (the CLI, which knows `plexus run`'s options) makes of a process' arguments.
 struct ProcessArguments {
-  std::string problem;
-  std::vector<std::string> overrides;
+  std::string problem;                 // empty: none
+  std::vector<std::string> overrides;  // the --set values, applied to its graph
+  bool dds = true;  // false (--no-dds): its topics stay inside it, none is between processes
 };
 using ArgumentReader = std::function<ProcessArguments(const std::vector<std::string>& arguments)>;
 
@@ -32,6 +32,7 @@ struct CheckedProcess {
   graph::ValidationResult validation;  // points into `loaded`: CheckedProcess never moves
   // What follows `plexus` to run it: run GRAPH [--host H] [--domain N] ARGS...
   std::vector<std::string> run_arguments;
+  bool dds = true;
 };
 
 struct CheckedSystem {

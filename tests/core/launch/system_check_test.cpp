@@ -190,6 +190,20 @@ TEST_F(SystemCheckTest, ATopicWrittenInTwoProcessesIsRefused) {
                           "topic has one writer"));
 }
 
+TEST_F(SystemCheckTest, AProcessWithoutDdsSharesNoTopic) {
+  Write("writer.xml", Writer("reliability=\"best_effort\""));
+  Write("reader.xml", Reader("reliability=\"reliable\""));
+  const ArgumentReader reader = [](const std::vector<std::string>& words) {
+    return ProcessArguments{.dds = words.empty()};
+  };
+  EXPECT_THAT(Check(R"(<system>
+  <process name="source" graph="writer.xml"><arg value="--no-dds"/></process>
+  <process name="sink" graph="reader.xml"/>
+</system>)",
+                    reader),
+              IsEmpty());
+}
+
 TEST_F(SystemCheckTest, HostPartsOfOneGraphAreLeftToTheGraphsOwnCheck) {
   Write("writer.xml", Writer(""));
   EXPECT_THAT(Check(R"(<system>
