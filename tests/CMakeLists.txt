@@ -139,8 +139,8 @@ foreach(graph three_drives_udp neck_hardware)
   set_tests_properties("check/configs/canopen/${graph}.xml" PROPERTIES TIMEOUT 60)
 endforeach()
 # Likewise the neck's: the hardware graph (socketcan:can0, the Arduino), and the two processes of
-# the UDP closed loop (run by tests/cli/neck_udp_test.cpp).
-foreach(graph hardware plant_udp closed_loop_udp)
+# the UDP closed loop (run by tests/cli/neck_udp_test.cpp), and the system file that launches both.
+foreach(graph hardware plant_udp closed_loop_udp udp.system)
   add_test(NAME "check/configs/neck/${graph}.xml"
            COMMAND plexus_cli check "${CMAKE_SOURCE_DIR}/configs/neck/${graph}.xml")
   set_tests_properties("check/configs/neck/${graph}.xml" PROPERTIES TIMEOUT 60)

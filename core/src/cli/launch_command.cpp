@@ -31,10 +31,12 @@ struct Checked {
 };
 
 // Loads and checks `path` with every graph; prints every problem; false if there was any. The
-// plugins are the search path's, `plugins` and those the processes' --plugin arguments name.
+// plugins are the search path's, `plugins` and those the processes' --plugin arguments name;
+// `domain` (--domain) replaces the system's.
 bool LoadAndCheckSystem(const std::string& path, const std::vector<std::string>& plugins,
-                        PluginCatalog& catalog, Checked& result) {
+                        std::optional<int> domain, PluginCatalog& catalog, Checked& result) {
   result.loaded = launch::LoadSystemFile(path);
+  if (domain) result.loaded.system.domain_id = domain;
   std::vector<graph::Diagnostic> problems = result.loaded.errors;
   // The graphs are checked once the system file itself is sound (a graph file named wrong
   // would otherwise be reported twice).
@@ -120,7 +122,7 @@ bool IsSystemFile(const std::string& path) {
 int CheckSystemCommand(const std::string& path, const std::vector<std::string>& plugins) {
   PluginCatalog catalog;
   Checked result;
-  if (!LoadAndCheckSystem(path, plugins, catalog, result)) return kExitFailed;
+  if (!LoadAndCheckSystem(path, plugins, std::nullopt, catalog, result)) return kExitFailed;
   const launch::SystemSpec& system = result.loaded.system;
   std::cout << "system " << Quoted(system.name) << ": " << system.processes.size() << " process"
             << (system.processes.size() == 1 ? "" : "es");
@@ -141,6 +143,7 @@ int LaunchCommand(const std::vector<std::string>& argv) {
   const std::vector<OptionSpec> options = {
       {"machine", "NAME",
        "run the processes of this machine (default: the one named as this computer's hostname)"},
+      {"domain", "N", "DDS domain id of every process, instead of the system's domain="},
       kPluginOption};
   auto arguments = ParseArguments(argv, options);
   if (!arguments.ok()) return Fail(arguments.status());
@@ -163,9 +166,17 @@ int LaunchCommand(const std::vector<std::string>& argv) {
                 "launch needs exactly one SYSTEM file (see plexus launch --help)");
   }
   const std::string& path = arguments->positionals[0];
+  std::optional<int> domain;
+  if (arguments->Has("domain")) {
+    auto resolved = ResolveDomainId(*arguments);
+    if (!resolved.ok()) return Fail(resolved.status());
+    domain = *resolved;
+  }
   PluginCatalog catalog;
   Checked result;
-  if (!LoadAndCheckSystem(path, arguments->All("plugin"), catalog, result)) return kExitFailed;
+  if (!LoadAndCheckSystem(path, arguments->All("plugin"), domain, catalog, result)) {
+    return kExitFailed;
+  }
   auto machine = LocalMachine(result.loaded.system, arguments->Value("machine"));
   if (!machine.ok()) return Fail(machine.status());
 
