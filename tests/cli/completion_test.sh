@@ -35,6 +35,13 @@ expect "--sim --set --seed --statistics" run --s      # options of run
 expect "--domain" topic echo --dom                    # options of a tool verb
 expect "plexus::msg::Scalar" interface show plexus::msg::Scal  # a message type
 expect "--version" --vers
+expect "--machine" launch system.xml --mach          # options of launch
+# The machines of the system file on the command line.
+system_dir="$(mktemp -d)"
+printf '<system><machine name="laptop" address="10.0.0.1"/><machine name="robot" address="10.0.0.2"/></system>\n' >"$system_dir/robot.xml"
+expect "laptop robot" launch "$system_dir/robot.xml" --machine ""
+expect "robot" launch "$system_dir/robot.xml" --machine r
+rm -rf "$system_dir"
 
 # Topic names, from discovery on the domain of --domain: a host runs there until it is found.
 output="$(mktemp -d)"

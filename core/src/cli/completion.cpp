@@ -14,6 +14,7 @@
 #include "cli/commands.h"
 #include "cli/tool_options.h"
 #include "cli/verbs.h"
+#include "launch/system_xml.h"
 
 namespace plexus::cli {
 
@@ -92,6 +93,24 @@ std::vector<std::string> TopicNames(const std::vector<std::string>& words) {
       .Topics();
 }
 
+// The machines of the system file a `launch` command line names (its first positional).
+std::vector<std::string> MachineNames(const std::vector<std::string>& before,
+                                      const std::vector<OptionSpec>& options) {
+  for (std::size_t i = 1; i < before.size(); ++i) {
+    const OptionSpec* option = FindOption(options, before[i]);
+    if (option != nullptr && !option->value_name.empty()) {
+      ++i;  // its value
+    } else if (!before[i].empty() && before[i][0] != '-') {
+      std::vector<std::string> names;
+      for (const launch::MachineSpec& machine : launch::LoadSystemFile(before[i]).system.machines) {
+        names.push_back(machine.name);
+      }
+      return names;
+    }
+  }
+  return {};
+}
+
 std::vector<std::string> Candidates(const std::vector<std::string>& words) {
   const std::vector<std::string> before(words.begin(), words.end() - 1);
   if (before.empty()) {
@@ -109,6 +128,7 @@ std::vector<std::string> Candidates(const std::vector<std::string>& words) {
   if (previous == "=" && before.size() >= 2) previous = before[before.size() - 2];
   if (const OptionSpec* option = FindOption(options, previous);
       option && !option->value_name.empty()) {
+    if (verb->name == "launch" && option->name == "machine") return MachineNames(before, options);
     return ValueChoices(*option);
   }
   const std::string& current = words.back();
