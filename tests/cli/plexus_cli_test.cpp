@@ -53,16 +53,17 @@ TEST(PlexusCli, HelpAndUsageErrors) {
   EXPECT_EQ(help.exit_code, 0);
   EXPECT_THAT(help.out,
               AllOf(HasSubstr("run GRAPH"), HasSubstr("check GRAPH"), HasSubstr("plugins [TYPE]")));
-  for (const char* verb : {"run", "check", "plugins"}) {
+  for (const char* verb : {"run", "check", "launch", "plugins"}) {
     ProcessResult verb_help = RunProcess({kPlexus, verb, "--help"});
     EXPECT_EQ(verb_help.exit_code, 0) << verb;
     EXPECT_THAT(verb_help.out, HasSubstr(std::string("Usage: plexus ") + verb)) << verb;
   }
-  ProcessResult unknown_verb = RunProcess({kPlexus, "launch"});
+  ProcessResult unknown_verb = RunProcess({kPlexus, "deploy"});
   EXPECT_EQ(unknown_verb.exit_code, 3);
   EXPECT_EQ(unknown_verb.err,
-            "plexus: unknown verb \"launch\"; verbs: run, check, plugins, test, new, interface, "
-            "can, version, topic, node, graph, record, play, param (see plexus --help)\n");
+            "plexus: unknown verb \"deploy\"; verbs: run, check, launch, plugins, test, new, "
+            "interface, can, version, topic, node, graph, record, play, param (see plexus "
+            "--help)\n");
   ProcessResult typo = RunProcess({kPlexus, "plugns"});
   EXPECT_EQ(typo.exit_code, 3);
   EXPECT_THAT(typo.err, HasSubstr("plexus: unknown verb \"plugns\"; did you mean \"plugins\"? "

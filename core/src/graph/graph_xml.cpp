@@ -448,8 +448,8 @@ void ApplyOverride(const std::string& component, const std::string& parameter,
   found->parameters.push_back({.name = parameter, .value = value, .where = where});
 }
 
-void ApplyOverrides(const std::vector<std::string>& overrides, LoadedGraph& loaded) {
-  const SourceLocation where{kCommandLine, 0};
+void ApplyOverrides(const std::vector<std::string>& overrides, LoadedGraph& loaded,
+                    const SourceLocation& where) {
   for (const std::string& override_text : overrides) {
     const std::size_t equals = override_text.find('=');
     const auto qualified = SplitQualifiedParameter(

@@ -24,8 +24,9 @@ LoadedGraph LoadGraphFile(const std::string& path);
 LoadedGraph LoadGraphText(const std::string& text, const std::string& file_name);
 
 // Applies command-line overrides "component.param=value" (the last one wins) and reports those
-// that are malformed or name no component of the graph.
-void ApplyOverrides(const std::vector<std::string>& overrides, LoadedGraph& loaded);
+// that are malformed or name no component of the graph, at `where` (a system file's <arg>).
+void ApplyOverrides(const std::vector<std::string>& overrides, LoadedGraph& loaded,
+                    const SourceLocation& where = {kCommandLine, 0});
 // One override from elsewhere (a test file's <set>): sets `component`'s `parameter` after every
 // setting so far; a component the graph lacks is reported at `where` as "<what>: no component
 // ...", listing the graph's components.

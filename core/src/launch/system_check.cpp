@@ -158,6 +158,19 @@ void CheckArgumentsAgainstSystem(const SystemSpec& system, const ProcessSpec& pr
   }
 }
 
+// The <arg> that gives `override_text` ("--set=X", or "X" after "--set"), where its mistakes are
+// reported; else the process.
+SourceLocation SetLocation(const ProcessSpec& process, const std::string& override_text) {
+  for (std::size_t i = 0; i < process.args.size(); ++i) {
+    const std::string& value = process.args[i].value;
+    if (value == "--set=" + override_text ||
+        (value == override_text && i > 0 && process.args[i - 1].value == "--set")) {
+      return process.args[i].where;
+    }
+  }
+  return process.where;
+}
+
 }  // namespace
 
 CheckedSystem CheckSystem(const SystemSpec& system, const graph::ComponentCatalog& catalog,
@@ -187,7 +200,9 @@ CheckedSystem CheckSystem(const SystemSpec& system, const graph::ComponentCatalo
                                            ": arguments of plexus run: " + arguments.problem});
     }
     entry->loaded = graph::LoadGraphFile(process.graph_file);
-    graph::ApplyOverrides(arguments.overrides, entry->loaded);
+    for (const std::string& override_text : arguments.overrides) {
+      graph::ApplyOverrides({override_text}, entry->loaded, SetLocation(process, override_text));
+    }
     checked.errors.insert(checked.errors.end(), entry->loaded.errors.begin(),
                           entry->loaded.errors.end());
     if (!entry->loaded.errors.empty()) {

@@ -230,14 +230,14 @@ TEST_F(SystemCheckTest, ArgumentsAreCheckedAndTheirSetsApplied) {
   <process name="other" graph="reader.xml"><arg value="--domain=3"/><arg value="--host"/></process>
 </system>)",
                     reader),
-              ElementsAre("system.xml:3: error: process \"sink\": arguments of plexus run: "
+              ElementsAre(HasSubstr("system.xml:2: error: component \"wave\" (std/SignalSource) "
+                                    "parameter \"amplitude\": value \"x\""),
+                          "system.xml:3: error: process \"sink\": arguments of plexus run: "
                           "unknown option --domian",
                           "system.xml:4: error: <arg> \"--domain=3\": the system's domain=\"7\" "
                           "gives every process its domain",
                           "system.xml:4: error: <arg> \"--host\": give the host part with the "
-                          "process' host= attribute",
-                          HasSubstr("error: component \"wave\" (std/SignalSource) parameter "
-                                    "\"amplitude\": value \"x\"")));
+                          "process' host= attribute"));
 }
 
 }  // namespace
