@@ -87,25 +87,30 @@ std::vector<std::string> Matching(const std::string& text, const std::string& pa
 }
 
 TEST_F(LaunchCommand, CheckPrintsTheSystemAndLaunchRunsItWithPrefixedOutput) {
+  // Recording into the test's directory, as every system here: never into $HOME's run directories.
   const std::string system = WriteSystem(R"(<system name="pair">
   <arg value="--no-dds"/>
   <arg value="--sim"/>
-  <process name="once" graph="recorded.xml"><arg value="--duration"/><arg value="0.5"/></process>
+  <process name="once" graph="recorded.xml"><arg value="--duration"/><arg value="0.5"/>
+    <arg value="--output-dir"/><arg value="once"/></process>
   <process name="twice" graph="recorded.xml" restart="always" max_restarts="1" restart_delay_ms="0">
-    <arg value="--duration"/><arg value="0.2"/>
+    <arg value="--duration"/><arg value="0.2"/><arg value="--output-dir"/><arg value="twice"/>
   </process>
 </system>
 )");
   ProcessResult checked = RunProcess({kPlexus, "check", system});
   EXPECT_EQ(checked.exit_code, 0) << checked.err;
-  EXPECT_THAT(checked.out, HasSubstr("system \"pair\": 2 processes\n  process \"once\": plexus "
-                                     "run " +
-                                     (directory_ / "recorded.xml") +
-                                     " --no-dds --sim --duration 0.5\n    restart never, stop "
-                                     "timeout 5000 ms\n"));
+  EXPECT_THAT(checked.out,
+              HasSubstr("system \"pair\": 2 processes\n  process \"once\": plexus "
+                        "run " +
+                        (directory_ / "recorded.xml") +
+                        " --no-dds --sim --duration 0.5 --output-dir once\n    restart "
+                        "never, stop timeout 5000 ms\n"));
   EXPECT_THAT(checked.out, HasSubstr("restart always (at most 1, after 0 ms)"));
 
-  const ProcessResult launched = RunProcess({kPlexus, "launch", system}, {}, 60s);
+  const ProcessResult launched = RunProcess(
+      {"/bin/sh", "-c", "cd " + directory_.str() + " && exec " + kPlexus + " launch " + system}, {},
+      60s);
   EXPECT_EQ(launched.exit_code, 0) << launched.err;
   EXPECT_THAT(Matching(launched.out, "ran graph"),
               ::testing::UnorderedElementsAre(
@@ -198,11 +203,15 @@ TEST_F(LaunchCommand, OnlyTheProcessesOfThisMachineRun) {
   <arg value="--sim"/>
   <arg value="--duration"/>
   <arg value="0.1"/>
+  <arg value="--output-dir"/>
+  <arg value="runs"/>
   <process name="control" machine="laptop" graph="recorded.xml"/>
   <process name="drives" machine="robot" graph="recorded.xml"/>
 </system>
 )");
-  ProcessResult result = RunProcess({kPlexus, "launch", system, "--machine", "robot"});
+  ProcessResult result = RunProcess({"/bin/sh", "-c",
+                                     "cd " + directory_.str() + " && exec " + kPlexus + " launch " +
+                                         system + " --machine robot"});
   EXPECT_EQ(result.exit_code, 0) << result.err;
   EXPECT_THAT(result.err, HasSubstr("plexus launch: skipping \"control\": it runs on machine "
                                     "\"laptop\""));
