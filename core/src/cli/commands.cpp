@@ -297,6 +297,30 @@ int RunGraph(const CheckedGraph& checked, const PluginCatalog& catalog,
 
 }  // namespace
 
+RunArguments CheckRunArguments(const std::vector<std::string>& words) {
+  RunArguments checked;
+  auto arguments = ParseArguments(words, RunOptionSpecs());
+  if (!arguments.ok()) {
+    checked.problem = arguments.message();
+  } else if (arguments->help) {
+    checked.problem = "--help runs nothing";
+  } else if (!arguments->positionals.empty()) {
+    checked.problem =
+        "\"" + arguments->positionals[0] + "\" is not an option; the graph is the process' graph=";
+  } else if (auto options = ParseRunOptions(*arguments); !options.ok()) {
+    checked.problem = options.message();
+  } else if (auto domain = ResolveDomainId(*arguments); !domain.ok()) {
+    checked.problem = domain.message();
+  } else if (auto seed = ResolveSeed(*arguments, {}); !seed.ok()) {
+    checked.problem = seed.message();
+  } else {
+    checked.overrides = arguments->All("set");
+    checked.plugins = arguments->All("plugin");
+    checked.dds = options->dds;
+  }
+  return checked;
+}
+
 int RunCommand(const std::vector<std::string>& argv) {
   const std::vector<OptionSpec> options = RunOptionSpecs();
   auto arguments = ParseArguments(argv, options);
@@ -355,15 +379,24 @@ int CheckCommand(const std::vector<std::string>& argv) {
   auto arguments = ParseArguments(argv, options);
   if (!arguments.ok()) return Fail(arguments.status());
   if (arguments->help) {
-    std::cout << FormatHelp("plexus check GRAPH [options]",
+    std::cout << FormatHelp("plexus check GRAPH|SYSTEM [options]",
                             "Loads and validates a graph without running anything; prints every "
                             "problem with file:line,\nor the resolved graph when there is none "
-                            "(with --host, that host's part).",
+                            "(with --host, that host's part). A system file (root <system>) is\n"
+                            "checked with every graph it names and the topics between its "
+                            "processes (docs/deployment.md).",
                             options);
     return kExitOk;
   }
   if (arguments->positionals.size() != 1) {
     return Fail(kExitBadArguments, "check needs exactly one GRAPH file (see plexus check --help)");
+  }
+  if (IsSystemFile(arguments->positionals[0])) {
+    if (arguments->Has("set")) {
+      return Fail(kExitBadArguments,
+                  "--set changes a graph; a system file's processes take --set in their <arg>s");
+    }
+    return CheckSystemCommand(arguments->positionals[0], arguments->All("plugin"));
   }
   PluginCatalog catalog;
   if (Status loaded = LoadPlugins(*arguments, catalog); !loaded.ok()) {
