@@ -98,8 +98,10 @@ TEST(Partition, TwoHostsOfOneGraphTalkOverDdsWithTheDeclaredQosAndALostHostHolds
   ASSERT_TRUE(WaitForCommand(pc_dir, 0.5)) << pc.err();
 
   // The declared QoS on both sides, as any DDS tool sees it.
+  // Discovery runs until both ends are seen (a fixed 3 s is not enough on a loaded machine).
   const ProcessResult info =
-      testing::RunProcess({kPlexus, "topic", "info", "measurement", "--domain", "190"});
+      testing::RunProcess({kPlexus, "topic", "info", "measurement", "--domain", "190", "--expect",
+                           "writers>=1", "--expect", "readers>=1", "--timeout", "60"});
   EXPECT_THAT(info.out, HasSubstr("1 writer, 1 reader"));
   EXPECT_THAT(info.out, HasSubstr("of plexus/loop@robot (pid "));
   EXPECT_THAT(info.out, HasSubstr("of plexus/loop@pc (pid "));
