@@ -313,13 +313,6 @@ void ComponentInstance::LogFault() const {
       outputs_without_safe_value_.c_str());
 }
 
-void ComponentInstance::RecordStepDuration(std::uint64_t duration_ns) {
-  statistics_.last_step_ns.store(duration_ns, std::memory_order_relaxed);
-  if (duration_ns > statistics_.max_step_ns.load(std::memory_order_relaxed)) {
-    statistics_.max_step_ns.store(duration_ns, std::memory_order_relaxed);
-  }
-}
-
 bool ComponentInstance::UpdateHold(TimeNs now_ns) {
   const InputBase* lost = nullptr;
   for (const InputBase* input : required_inputs_) {

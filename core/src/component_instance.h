@@ -107,7 +107,13 @@ class ComponentInstance {
   // thread never returns, since the host has gone on without it.
   StepResult Step(const StepContext& context);
   void WatchSteps(StepRecord* record) { step_record_ = record; }
-  void RecordStepDuration(std::uint64_t duration_ns);
+  // Inline: the executor calls it after every step, from another library.
+  void RecordStepDuration(std::uint64_t duration_ns) {
+    statistics_.last_step_ns.store(duration_ns, std::memory_order_relaxed);
+    if (duration_ns > statistics_.max_step_ns.load(std::memory_order_relaxed)) {
+      statistics_.max_step_ns.store(duration_ns, std::memory_order_relaxed);
+    }
+  }
   // Steps since the latest activation: StepContext::step_index of the next step.
   std::uint64_t steps_since_activation() const {
     return statistics_.step_count.load(std::memory_order_relaxed) - steps_before_activation_;

@@ -5,20 +5,16 @@
 #include <fstream>
 #include <string>
 
-#if defined(__x86_64__)
-#include <x86intrin.h>
-#endif
-
 namespace plexus::internal {
 
-namespace {
-std::uint64_t MonotonicNs() {
+std::uint64_t CycleClock::MonotonicNs() {
   timespec ts;
   clock_gettime(CLOCK_MONOTONIC, &ts);
   return static_cast<std::uint64_t>(ts.tv_sec) * 1'000'000'000ull +
          static_cast<std::uint64_t>(ts.tv_nsec);
 }
 
+namespace {
 bool HasInvariantTsc() {
 #if defined(__x86_64__)
   std::ifstream cpuinfo("/proc/cpuinfo");
@@ -42,11 +38,11 @@ Calibration Calibrate() {
 #if defined(__x86_64__)
   if (!calibration.use_tsc) return calibration;
   // Against CLOCK_MONOTONIC over 5 ms; step times need percent accuracy, not better.
-  const std::uint64_t ns_start = MonotonicNs();
+  const std::uint64_t ns_start = CycleClock::MonotonicNs();
   const std::uint64_t tsc_start = __rdtsc();
-  while (MonotonicNs() - ns_start < 5'000'000) {
+  while (CycleClock::MonotonicNs() - ns_start < 5'000'000) {
   }
-  const std::uint64_t ns_elapsed = MonotonicNs() - ns_start;
+  const std::uint64_t ns_elapsed = CycleClock::MonotonicNs() - ns_start;
   const std::uint64_t tsc_elapsed = __rdtsc() - tsc_start;
   calibration.ns_per_tick = static_cast<double>(ns_elapsed) / static_cast<double>(tsc_elapsed);
 #endif
@@ -60,13 +56,6 @@ CycleClock::CycleClock() {
   static const Calibration calibration = Calibrate();  // thread-safe initialisation
   use_tsc_ = calibration.use_tsc;
   ns_per_tick_ = calibration.ns_per_tick;
-}
-
-std::uint64_t CycleClock::Now() const {
-#if defined(__x86_64__)
-  if (use_tsc_) return __rdtsc();
-#endif
-  return MonotonicNs();
 }
 
 }  // namespace plexus::internal

@@ -5,12 +5,24 @@
 
 #include <cstdint>
 
+#if defined(__x86_64__)
+#include <x86intrin.h>
+#endif
+
 namespace plexus::internal {
 
 class CycleClock {
  public:
   CycleClock();
-  std::uint64_t Now() const;  // ticks
+  // Ticks. Inline: the executor reads it after every step.
+  std::uint64_t Now() const {
+#if defined(__x86_64__)
+    if (use_tsc_) return __rdtsc();
+#endif
+    return MonotonicNs();
+  }
+  // CLOCK_MONOTONIC in nanoseconds: the ticks without an invariant TSC.
+  static std::uint64_t MonotonicNs();
   std::uint64_t TicksToNs(std::uint64_t ticks) const {
     return static_cast<std::uint64_t>(static_cast<double>(ticks) * ns_per_tick_);
   }

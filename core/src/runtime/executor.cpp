@@ -8,6 +8,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -29,6 +30,7 @@ Executor::Executor(std::vector<ScheduledComponent> components, ExecutorOptions o
                    TopicTransport* transport, TimeNs* clock)
     : components_(std::move(components)),
       next_due_(components_.size(), 0),
+      schedules_(components_.size()),
       activations_(components_.size(), 0),
       previous_step_(components_.size(), -1),
       budget_reports_(components_.size()),
@@ -156,14 +158,6 @@ bool Executor::WaitUntil(TimeNs deadline_ns) {
   }
 }
 
-TimeNs Executor::NextTickTime() const {
-  TimeNs next_tick = kNever;
-  for (std::size_t i = 0; i < components_.size(); ++i) {
-    if (components_[i].period_ns > 0 && next_due_[i] < next_tick) next_tick = next_due_[i];
-  }
-  return next_tick;
-}
-
 ExecutorReport Executor::Run() {
   report_ = ExecutorReport{};
   const ThreadSettingsRestorer restore_thread_settings;
@@ -175,9 +169,14 @@ ExecutorReport Executor::Run() {
   report_.start_ns = start_ns_;
   record_->run_start_ns.store(start_ns_, std::memory_order_relaxed);
   record_->graph_time_ns.store(start_ns_, std::memory_order_relaxed);
+  next_tick_ns_ = kNever;
   for (std::size_t i = 0; i < components_.size(); ++i) {
     activations_[i] = 0;
     next_due_[i] = start_ns_;
+    schedules_[i] = {.start_ns = start_ns_,
+                     .rate_hz = components_[i].rate_hz,
+                     .period_ns = components_[i].period_ns};
+    if (components_[i].period_ns > 0) next_tick_ns_ = start_ns_;
     budget_reports_[i] = BudgetReport{};
     components_[i].instance->SetRunStart(start_ns_);
   }
@@ -287,12 +286,6 @@ bool Executor::RunReceivedTicks() {
   return true;
 }
 
-PeriodicSchedule Executor::ScheduleOf(std::size_t component) const {
-  return {.start_ns = start_ns_,
-          .rate_hz = components_[component].rate_hz,
-          .period_ns = components_[component].period_ns};
-}
-
 void Executor::NoteOverBudget(std::size_t component, std::uint64_t duration_ns,
                               std::uint64_t now_ticks) {
   ScheduledComponent& scheduled = components_[component];
@@ -359,23 +352,31 @@ void Executor::RunTick() {
   ++report_.ticks;
   if (options_.prologue != nullptr) options_.prologue->BeforeTick(now_ns_, start_ns_);
   const bool timed = options_.mode == ClockMode::kWall;
+  // Held in registers across the steps: only Run() moves the clock, and the schedule does not
+  // change during a tick.
+  const TimeNs now = now_ns_;
+  const std::size_t count = components_.size();
+  TimeNs next_tick = kNever;
   std::uint64_t last_ticks = cycle_clock_.Now();
-  for (std::size_t i = 0; i < components_.size(); ++i) {
+  for (std::size_t i = 0; i < count; ++i) {
     ScheduledComponent& scheduled = components_[i];
     const bool periodic = scheduled.period_ns > 0;
-    const bool due = periodic ? next_due_[i] <= now_ns_
+    const bool due = periodic ? next_due_[i] <= now
                               : scheduled.trigger != nullptr && scheduled.trigger->HasNew();
-    if (!due) continue;
+    if (!due) {
+      if (periodic) next_tick = std::min(next_tick, next_due_[i]);
+      continue;
+    }
     ComponentInstance& instance = *scheduled.instance;
-    const bool steps = instance.state() == LifecycleState::kActive && !instance.UpdateHold(now_ns_);
+    const bool steps = instance.state() == LifecycleState::kActive && !instance.UpdateHold(now);
     if (steps) {
-      const TimeNs dt = previous_step_[i] < 0 ? (periodic ? scheduled.period_ns : 0)
-                                              : now_ns_ - previous_step_[i];
-      const StepContext context{.now_ns = now_ns_,
+      const TimeNs dt =
+          previous_step_[i] < 0 ? (periodic ? scheduled.period_ns : 0) : now - previous_step_[i];
+      const StepContext context{.now_ns = now,
                                 .dt_ns = dt,
                                 .period_ns = scheduled.period_ns,
                                 .step_index = instance.steps_since_activation()};
-      record_->graph_time_ns.store(now_ns_, std::memory_order_relaxed);
+      record_->graph_time_ns.store(now, std::memory_order_relaxed);
       record_->stepping.store(StepRecord::Pack(last_ticks, i), std::memory_order_release);
       const StepResult result = instance.Step(context);  // it ends the record's step
       const std::uint64_t ticks = cycle_clock_.Now();
@@ -392,7 +393,7 @@ void Executor::RunTick() {
         }
       }
       last_ticks = ticks;
-      previous_step_[i] = now_ns_;
+      previous_step_[i] = now;
       ++report_.steps;
       if (result == StepResult::kError) {
         report_.faulted = true;
@@ -407,19 +408,22 @@ void Executor::RunTick() {
     // A held or faulted component's safe values, written as it changed state, go out too.
     for (TopicBuffer* topic : scheduled.exported_outputs) transport_->Export(*topic);
     if (!periodic) continue;
-    next_due_[i] = ScheduleOf(i).DueTime(++activations_[i]);
-    if (next_due_[i] <= now_ns_) {
+    const PeriodicSchedule& schedule = schedules_[i];
+    next_due_[i] = schedule.DueTime(++activations_[i]);
+    if (next_due_[i] <= now) {
       // More than one period late: skip the missed activations rather than run a burst.
-      const std::uint64_t next = ScheduleOf(i).FirstActivationAfter(now_ns_);
+      const std::uint64_t next = schedule.FirstActivationAfter(now);
       const std::uint64_t missed = next - activations_[i];
       activations_[i] = next;
-      next_due_[i] = ScheduleOf(i).DueTime(next);
+      next_due_[i] = schedule.DueTime(next);
       auto& overruns = instance.statistics().overruns;
       overruns.store(overruns.load(std::memory_order_relaxed) + missed, std::memory_order_relaxed);
       report_.overruns += missed;
       if (timed) NoteOverruns(missed, last_ticks);
     }
+    next_tick = std::min(next_tick, next_due_[i]);
   }
+  next_tick_ns_ = next_tick;
 }
 
 }  // namespace plexus::internal

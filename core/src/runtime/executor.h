@@ -137,8 +137,8 @@ class Executor {
 
  private:
   void RunTick();
-  PeriodicSchedule ScheduleOf(std::size_t component) const;
-  TimeNs NextTickTime() const;
+  // The earliest activation due of any periodic component (as RunTick() left them).
+  TimeNs NextTickTime() const { return next_tick_ns_; }
   bool WaitUntil(TimeNs deadline_ns);  // false when woken for another reason
   TimeNs WallNow() const;
   void ApplyThreadSettings(ExecutorReport& report);
@@ -151,6 +151,11 @@ class Executor {
   std::vector<ScheduledComponent> components_;
   // When each periodic component's next activation is due (runtime/periodic_schedule.h).
   std::vector<TimeNs> next_due_;
+  std::vector<PeriodicSchedule> schedules_;  // set by Run(), which knows the start
+  // The earliest of next_due_ over the periodic components, kept by RunTick() as it moves them
+  // (it visits every component anyway), so that a lockstep tick needs no second pass to find
+  // the next one.
+  TimeNs next_tick_ns_ = 0;
   std::vector<std::uint64_t> activations_;
   std::vector<TimeNs> previous_step_;  // -1: never stepped
   // Over-budget steps not yet reported, per component, and when the last report was.

@@ -5,13 +5,7 @@
 
 namespace plexus::internal {
 
-TimeNs PeriodicSchedule::DueTime(std::uint64_t activation) const {
-  // A rate whose period is a whole number of nanoseconds (1 kHz, 40 Hz, ...) is that period
-  // exactly: an integer product, exact at any activation count and cheaper than the rounding
-  // (which an executor runs once per step).
-  if (rate_hz <= 0 || static_cast<double>(period_ns) * rate_hz == 1e9) {
-    return start_ns + static_cast<TimeNs>(activation) * period_ns;
-  }
+TimeNs PeriodicSchedule::RoundedDueTime(std::uint64_t activation) const {
   return start_ns +
          static_cast<TimeNs>(std::llround(static_cast<double>(activation) * 1e9 / rate_hz));
 }

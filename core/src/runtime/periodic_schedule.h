@@ -15,11 +15,22 @@ struct PeriodicSchedule {
   double rate_hz = 0.0;  // exact rate; 0: use period_ns
   TimeNs period_ns = 0;
 
-  TimeNs DueTime(std::uint64_t activation) const;
+  // Inline: the executor asks after every periodic step. A rate whose period is a whole number
+  // of nanoseconds (1 kHz, 40 Hz, ...) is that period exactly: an integer product, exact at any
+  // activation count and cheaper than the rounding.
+  TimeNs DueTime(std::uint64_t activation) const {
+    if (rate_hz <= 0 || static_cast<double>(period_ns) * rate_hz == 1e9) {
+      return start_ns + static_cast<TimeNs>(activation) * period_ns;
+    }
+    return RoundedDueTime(activation);
+  }
   // The first activation due strictly after `now_ns`: where a component that fell behind goes on
   // (the activations due meanwhile, one due exactly now included, are skipped). As fast for a
   // tick hours late as for one a period late.
   std::uint64_t FirstActivationAfter(TimeNs now_ns) const;
+
+ private:
+  TimeNs RoundedDueTime(std::uint64_t activation) const;
 };
 
 }  // namespace plexus::internal
