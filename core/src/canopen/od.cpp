@@ -1,5 +1,7 @@
 #include "plexus/canopen/od.h"
 
+#include <bit>
+#include <cstring>
 #include <limits>
 #include <utility>
 
@@ -39,7 +41,12 @@ std::string_view DataTypeName(DataType type) {
   return "unknown";
 }
 
-std::size_t DataTypeSize(DataType type) {
+namespace {
+
+// The bodies of DataTypeSize() and IsSignedType(), which a device's per-cycle reads call through
+// NumberOf(): as exported functions of a shared library those are calls through the PLT that the
+// compiler may not inline (another library could interpose them); these it inlines.
+constexpr std::size_t SizeOf(DataType type) {
   switch (type) {
     case DataType::kBoolean:
     case DataType::kInteger8:
@@ -62,10 +69,16 @@ std::size_t DataTypeSize(DataType type) {
   return 0;
 }
 
-bool IsSignedType(DataType type) {
+constexpr bool IsSigned(DataType type) {
   return type == DataType::kInteger8 || type == DataType::kInteger16 ||
          type == DataType::kInteger32 || type == DataType::kInteger64;
 }
+
+}  // namespace
+
+std::size_t DataTypeSize(DataType type) { return SizeOf(type); }
+
+bool IsSignedType(DataType type) { return IsSigned(type); }
 
 std::string_view AccessName(Access access) {
   switch (access) {
@@ -83,10 +96,38 @@ std::string_view AccessName(Access access) {
 
 namespace {
 
-// The little-endian bytes of a number of `size` bytes, sign-extended when `is_signed`.
+// The little-endian bytes of a number of `Size` bytes: one load on a little-endian host (g++ 12
+// does not merge the byte loop's loads into one).
+template <std::size_t Size>
+std::uint64_t LittleEndian(const std::uint8_t* bytes) {
+  std::uint64_t raw = 0;
+  if constexpr (std::endian::native == std::endian::little) {
+    std::memcpy(&raw, bytes, Size);
+  } else {
+    for (std::size_t i = 0; i < Size; ++i) raw |= std::uint64_t{bytes[i]} << (8 * i);
+  }
+  return raw;
+}
+
+// The little-endian bytes of a number (1 to 8 of them), sign-extended when `is_signed`.
 std::int64_t NumberFromBytes(std::span<const std::uint8_t> bytes, bool is_signed) {
   std::uint64_t raw = 0;
-  for (std::size_t i = 0; i < bytes.size(); ++i) raw |= std::uint64_t{bytes[i]} << (8 * i);
+  switch (bytes.size()) {
+    case 1:
+      raw = bytes[0];
+      break;
+    case 2:
+      raw = LittleEndian<2>(bytes.data());
+      break;
+    case 4:
+      raw = LittleEndian<4>(bytes.data());
+      break;
+    case 8:
+      raw = LittleEndian<8>(bytes.data());
+      break;
+    default:
+      for (std::size_t i = 0; i < bytes.size(); ++i) raw |= std::uint64_t{bytes[i]} << (8 * i);
+  }
   const std::size_t bits = 8 * bytes.size();
   if (is_signed && bits < 64 && (raw >> (bits - 1)) & 1) raw |= ~std::uint64_t{0} << bits;
   return static_cast<std::int64_t>(raw);
@@ -94,17 +135,17 @@ std::int64_t NumberFromBytes(std::span<const std::uint8_t> bytes, bool is_signed
 
 // Whether `value` fits the type's bits (as signed or unsigned).
 bool FitsType(std::int64_t value, DataType type) {
-  const std::size_t bits = 8 * DataTypeSize(type);
+  const std::size_t bits = 8 * SizeOf(type);
   if (bits == 64 || type == DataType::kReal32) return true;
   if (type == DataType::kBoolean) return value == 0 || value == 1;
-  if (IsSignedType(type)) {
+  if (IsSigned(type)) {
     const std::int64_t limit = std::int64_t{1} << (bits - 1);
     return value >= -limit && value < limit;
   }
   return value >= 0 && value < (std::int64_t{1} << bits);
 }
 
-bool IsString(DataType type) { return DataTypeSize(type) == 0; }
+bool IsString(DataType type) { return SizeOf(type) == 0; }
 
 }  // namespace
 
@@ -133,8 +174,7 @@ Status ObjectDictionary::Add(ObjectSpec spec) {
                                      " is outside its " + std::string(DataTypeName(spec.type)) +
                                      " type or range");
     }
-    entry.value =
-        SdoData::Unsigned(static_cast<std::uint64_t>(spec.value), DataTypeSize(spec.type));
+    entry.value = SdoData::Unsigned(static_cast<std::uint64_t>(spec.value), SizeOf(spec.type));
   }
   entry.spec = std::move(spec);
   const std::uint32_t key = Key(entry.spec.index, entry.spec.subindex);
@@ -182,11 +222,11 @@ std::uint32_t ObjectDictionary::Write(std::uint16_t index, std::uint8_t subindex
     entry.value.Assign(bytes);
     return 0;
   }
-  const std::size_t size = DataTypeSize(spec.type);
+  const std::size_t size = SizeOf(spec.type);
   if (bytes.size() > size) return sdo_abort::kLengthTooHigh;
   if (bytes.size() < size) return sdo_abort::kLengthTooLow;
   if (spec.type != DataType::kReal32) {
-    const std::int64_t value = NumberFromBytes(bytes, IsSignedType(spec.type));
+    const std::int64_t value = NumberFromBytes(bytes, IsSigned(spec.type));
     const bool above_int64 = spec.type == DataType::kUnsigned64 && value < 0;
     if (spec.type == DataType::kBoolean && value > 1) return sdo_abort::kInvalidValue;
     if (spec.maximum && (above_int64 || value > *spec.maximum)) return sdo_abort::kValueTooHigh;
@@ -207,7 +247,7 @@ Status ObjectDictionary::Set(std::uint16_t index, std::uint8_t subindex, std::in
                                    std::string(DataTypeName(entry.spec.type)) + ") cannot hold " +
                                    std::to_string(value));
   }
-  entry.value = SdoData::Unsigned(static_cast<std::uint64_t>(value), DataTypeSize(entry.spec.type));
+  entry.value = SdoData::Unsigned(static_cast<std::uint64_t>(value), SizeOf(entry.spec.type));
   return Status::Ok();
 }
 
@@ -225,7 +265,7 @@ Result<std::int64_t> ObjectDictionary::Get(std::uint16_t index, std::uint8_t sub
 
 std::int64_t ObjectDictionary::NumberOf(const ObjectEntry& entry) {
   if (IsString(entry.spec.type)) return 0;
-  return NumberFromBytes(entry.value.bytes(), IsSignedType(entry.spec.type));
+  return NumberFromBytes(entry.value.bytes(), IsSigned(entry.spec.type));
 }
 
 }  // namespace plexus::canopen

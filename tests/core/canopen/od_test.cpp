@@ -86,5 +86,36 @@ TEST(ObjectDictionary, TheDeviceSetsValuesWhateverTheSdoRights) {
   EXPECT_EQ(od.Set(0x6042, 0, 1).code(), StatusCode::kNotFound);
 }
 
+TEST(ObjectDictionary, NumberOfReadsEveryWidthSignExtendingTheSignedTypes) {
+  struct Case {
+    DataType type;
+    std::int64_t value;
+  };
+  const Case cases[] = {
+      {DataType::kBoolean, 1},
+      {DataType::kInteger8, -128},
+      {DataType::kUnsigned8, 0xFE},
+      {DataType::kInteger16, -2},
+      {DataType::kUnsigned16, 0xFFFE},
+      {DataType::kInteger32, -123456789},
+      {DataType::kUnsigned32, 0xFEDCBA98},
+      {DataType::kReal32, 0x3FC00000},
+      {DataType::kInteger64, -0x0123456789ABCDEF},
+      {DataType::kUnsigned64, 0x7EDCBA9876543210},
+  };
+  ObjectDictionary od;
+  std::uint8_t subindex = 0;
+  for (const Case& c : cases) {
+    ASSERT_TRUE(od.Add({.index = 0x2000, .subindex = subindex, .name = "n", .type = c.type}).ok());
+    ASSERT_TRUE(od.Set(0x2000, subindex, c.value).ok()) << DataTypeName(c.type);
+    EXPECT_EQ(ObjectDictionary::NumberOf(*od.Find(0x2000, subindex)), c.value)
+        << DataTypeName(c.type);
+    ++subindex;
+  }
+  // An SDO write of the bytes reads back as the same number.
+  EXPECT_EQ(od.Write(0x2000, 5, Bytes({0x34, 0x12, 0xFF, 0xFF})), 0u);
+  EXPECT_EQ(ObjectDictionary::NumberOf(*od.Find(0x2000, 5)), -0xEDCC);
+}
+
 }  // namespace
 }  // namespace plexus::canopen
