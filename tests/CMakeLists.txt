@@ -13,6 +13,9 @@ function(plexus_test name)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 30 PROPERTIES TIMEOUT 120)
 endfunction()
 
+# The network-namespace LAN that the tests across machines run on (tests/support/netns.h).
+plexus_test(netns_test SOURCES support/netns_test.cpp support/netns.cpp support/process.cpp)
+
 add_subdirectory(core)
 add_subdirectory(cli)
 add_subdirectory(fuzz)
@@ -119,6 +122,8 @@ plexus_stack_must_fail(configs/hand/closed_loop_silent_hub.test.xml slow_interlo
   --set interlock.timeout=0.5)
 plexus_stack_must_fail(configs/hand/closed_loop_silent_phalanx.test.xml slow_interlock
   --set interlock.timeout=0.5)
+plexus_stack_must_fail(configs/hand/estimation_stuck.test.xml paper_checks_only
+  --set ring_mekf.stuck_samples=100000)
 set(hand_bno configs/hand/simulated_bno.test.xml)
 plexus_stack_must_fail(${hand_bno} palm_uncalibrated --set bno_palm.calibration=none)
 plexus_stack_must_fail(${hand_bno} thumb_started_during_release
@@ -152,6 +157,11 @@ foreach(graph hardware replay recording)
            COMMAND plexus_cli check "${CMAKE_SOURCE_DIR}/configs/hand/${graph}.xml")
   set_tests_properties("check/configs/hand/${graph}.xml" PROPERTIES TIMEOUT 60)
 endforeach()
+# The hub-to-valve latency benchmark's graph (bench/hand_latency.sh): hardware.xml with its
+# settings, so that a change of hardware.xml's names shows here rather than in a benchmark run.
+add_test(NAME "check/bench/configs/hand_latency.xml"
+         COMMAND plexus_cli check "${CMAKE_SOURCE_DIR}/bench/configs/hand_latency.xml")
+set_tests_properties("check/bench/configs/hand_latency.xml" PROPERTIES TIMEOUT 60)
 add_test(NAME "replay/configs/hand/replay.xml"
          COMMAND sh "${CMAKE_SOURCE_DIR}/configs/hand/replay_test.sh" $<TARGET_FILE:plexus_cli>
                  "${CMAKE_SOURCE_DIR}/configs/hand" "${CMAKE_CURRENT_BINARY_DIR}/hand_replay" 196)

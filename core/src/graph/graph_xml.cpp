@@ -102,6 +102,7 @@ class GraphLoader : private XmlReader {
       }
     }
     const XMLElement* executor = nullptr;
+    const XMLElement* discovery = nullptr;
     for (const XMLElement* child : Children(root, file)) {
       const std::string_view name = child->Name();
       if (name == "component") {
@@ -110,6 +111,8 @@ class GraphLoader : private XmlReader {
         ReadTopic(*child, file);
       } else if (name == "include") {
         ReadInclude(*child, file);
+      } else if (name == "host") {
+        ReadHost(*child, file, top_level);
       } else if (name == "executor") {
         if (!top_level) {
           Error({file, child->GetLineNum()},
@@ -121,8 +124,21 @@ class GraphLoader : private XmlReader {
           executor = child;
           ReadExecutor(*child, file);
         }
+      } else if (name == "discovery") {
+        // How this process finds the others is the process's, as the domain is.
+        if (!top_level) {
+          Error({file, child->GetLineNum()},
+                "only the top-level graph file may have a <discovery>; " + file + " is included");
+        } else if (discovery != nullptr) {
+          Error({file, child->GetLineNum()}, "second <discovery>; the first is at " + file + ":" +
+                                                 std::to_string(discovery->GetLineNum()));
+        } else {
+          discovery = child;
+          ReadDiscovery(*child, file);
+        }
       } else {
-        UnknownElement(*child, root, file, {"executor", "topic", "include", "component"});
+        UnknownElement(*child, root, file,
+                       {"executor", "host", "topic", "include", "component", "discovery"});
       }
     }
   }
@@ -187,6 +203,66 @@ class GraphLoader : private XmlReader {
     }
   }
 
+  // Hosts are the machines of the whole system, which only the top-level file knows; a fragment
+  // is placed by the <include host=...> that brings it.
+  void ReadHost(const XMLElement& element, const std::string& file, bool top_level) {
+    CheckAttributes(element, file, {"name"});
+    ExpectNoChildren(element, file);
+    const SourceLocation where{file, element.GetLineNum()};
+    if (!top_level) {
+      Error(where, "only the top-level graph file may declare a <host>; " + file +
+                       " is included (place its components with <include host=...>)");
+      return;
+    }
+    const auto name = Required(element, file, "name");
+    if (!name) return;
+    for (const HostSpec& host : loaded_.graph.hosts) {
+      if (host.name == *name) {
+        Error(where,
+              "host " + Quoted(*name) + " is declared twice; first at " + host.where.ToString());
+        return;
+      }
+    }
+    loaded_.graph.hosts.push_back({.name = *name, .where = where});
+  }
+
+  void ReadDiscovery(const XMLElement& element, const std::string& file) {
+    CheckAttributes(element, file, {"mode", "servers", "peers", "lease_ms"});
+    ExpectNoChildren(element, file);
+    internal::DiscoverySpec& discovery = loaded_.graph.discovery;
+    if (const auto mode = Read<std::string>(
+            element, file, "mode",
+            {.type = ParameterType::kEnum, .choices = {"simple", "server", "static"}}, kNoCheck)) {
+      discovery.mode = *mode == "server"   ? internal::DiscoveryMode::kServer
+                       : *mode == "static" ? internal::DiscoveryMode::kStatic
+                                           : internal::DiscoveryMode::kSimple;
+    }
+    // Each list belongs to one mode: given to another, it would be ignored without a word.
+    const auto read_list = [&](const char* attribute, internal::DiscoveryMode mode,
+                               const char* mode_name, auto parse, std::vector<std::string>& out) {
+      const XMLAttribute* list = element.FindAttribute(attribute);
+      const SourceLocation where{file, list ? list->GetLineNum() : element.GetLineNum()};
+      const std::string prefix = "attribute " + std::string(attribute) + " of <discovery>: ";
+      if (list == nullptr) {
+        if (discovery.mode == mode) {
+          Error(where, "<discovery mode=\"" + std::string(mode_name) + "\"> needs " + attribute);
+        }
+      } else if (discovery.mode != mode) {
+        Error(where, prefix + "only for mode=\"" + mode_name + "\"");
+      } else if (std::string problem = parse(list->Value(), out); !problem.empty()) {
+        Error(where, prefix + problem);
+      }
+    };
+    read_list("servers", internal::DiscoveryMode::kServer, "server",
+              internal::ParseDiscoveryServers, discovery.servers);
+    read_list("peers", internal::DiscoveryMode::kStatic, "static", internal::ParseStaticPeers,
+              discovery.peers);
+    if (const auto lease = ReadMilliseconds(element, file, "lease_ms", "participant lease",
+                                            internal::CheckDiscoveryLease)) {
+      discovery.lease_ns = *lease;
+    }
+  }
+
   void ReadTopic(const XMLElement& element, const std::string& file) {
     CheckAttributes(element, file,
                     {"name", "reliability", "depth", "deadline_ms", "liveliness_ms", "export"});
@@ -234,8 +310,10 @@ class GraphLoader : private XmlReader {
   }
 
   void ReadComponent(const XMLElement& element, const std::string& file) {
-    CheckAttributes(element, file, {"name", "type", "rate", "budget_ms", "watchdog_ms"});
+    CheckAttributes(element, file, {"name", "type", "rate", "budget_ms", "watchdog_ms", "host"});
     ComponentSpec component{.where = {file, element.GetLineNum()}};
+    const char* host = element.Attribute("host");
+    component.host = host != nullptr ? host : include_host_;
     const auto name = Required(element, file, "name");
     const auto type = Required(element, file, "type");
     component.rate_hz =
@@ -310,8 +388,11 @@ class GraphLoader : private XmlReader {
   }
 
   void ReadInclude(const XMLElement& element, const std::string& file) {
-    CheckAttributes(element, file, {"file"});
+    CheckAttributes(element, file, {"file", "host"});
     const SourceLocation where{file, element.GetLineNum()};
+    // Components of the fragment (and of the files it includes) without a host of their own.
+    const std::string outer_host = include_host_;
+    if (const char* host = element.Attribute("host")) include_host_ = host;
     std::vector<const XMLElement*> sets;
     for (const XMLElement* child : Children(element, file)) {
       if (std::strcmp(child->Name(), "set") == 0) {
@@ -323,6 +404,7 @@ class GraphLoader : private XmlReader {
     const auto included = Required(element, file, "file");
     const std::size_t first_component = loaded_.graph.components.size();
     const bool loaded = included && LoadIncluded(*included, where);
+    include_host_ = outer_host;
     for (const XMLElement* set : sets) {
       ReadSet(*set, file, loaded ? std::optional(first_component) : std::nullopt,
               included.value_or(""));
@@ -400,6 +482,8 @@ class GraphLoader : private XmlReader {
   std::vector<ChainEntry> include_chain_;
   std::map<std::string, Definition> component_locations_;
   std::map<std::string, Definition> topic_locations_;
+  // The host of the innermost <include host=...> being read; empty at the top.
+  std::string include_host_;
 };
 
 }  // namespace
