@@ -208,6 +208,12 @@ struct DdsBridge::Impl {
     void on_publication_matched(dds::DataWriter*,
                                 const dds::PublicationMatchedStatus& status) override {
       channel->matched_readers.store(status.current_count, std::memory_order_release);
+      // The writer's half of a match, so that a system's start-up can be timed from both sides
+      // (bench/netns_latency.sh).
+      if (status.current_count_change > 0) {
+        Logger("dds").Debug("topic \"%s\": matched a reader (%d in all)",
+                            channel->topic->name().c_str(), status.current_count);
+      }
     }
   };
   struct WriterChannel {
