@@ -3,7 +3,9 @@
 // pongs received are ignored (whenever discovery completes), the next `count` are measured, later
 // ones ignored. A pong carries its ping's number and two CLOCK_MONOTONIC stamps: origin (just
 // before the ping's write) and echo (just before the pong's write); `now` is taken where the pong
-// is consumed. Lost = pings numbered within the measured span whose pong never came.
+// is consumed. Lost = pings numbered within the measured span whose pong never came; span_ns =
+// from the first measured pong's `now` to the last's, so that measured / span is the delivered
+// rate.
 #pragma once
 
 #include <cstdint>
@@ -21,6 +23,7 @@ class RoundTripRecorder {
     warmup_ = warmup;
     count_ = count;
     seen_ = measured_ = first_seq_ = last_seq_ = highest_seq_ = out_of_order_ = 0;
+    first_ns_ = last_ns_ = 0;
     round_trip_.Reserve(count);
     a_to_b_.Reserve(count);
     b_to_a_.Reserve(count);
@@ -31,8 +34,12 @@ class RoundTripRecorder {
     if (seq <= highest_seq_) ++out_of_order_;
     if (seq > highest_seq_) highest_seq_ = seq;
     if (++seen_ <= warmup_ || measured_ >= count_) return;
-    if (measured_++ == 0) first_seq_ = seq;
+    if (measured_++ == 0) {
+      first_seq_ = seq;
+      first_ns_ = now_ns;
+    }
     last_seq_ = seq;
+    last_ns_ = now_ns;
     round_trip_.Add(now_ns - origin_ns);
     a_to_b_.Add(echo_ns - origin_ns);
     b_to_a_.Add(now_ns - echo_ns);
@@ -47,7 +54,8 @@ class RoundTripRecorder {
                                " wanted=" + std::to_string(count_) +
                                " seen=" + std::to_string(seen_) +
                                " lost=" + std::to_string(span > measured_ ? span - measured_ : 0) +
-                               " out_of_order=" + std::to_string(out_of_order_) + extra;
+                               " out_of_order=" + std::to_string(out_of_order_) +
+                               " span_ns=" + std::to_string(last_ns_ - first_ns_) + extra;
     return {FormatSummary(label + ".rtt", round_trip_.Summarize(), counts),
             FormatSummary(label + ".a_to_b", a_to_b_.Summarize()),
             FormatSummary(label + ".b_to_a", b_to_a_.Summarize())};
@@ -62,6 +70,8 @@ class RoundTripRecorder {
   std::uint64_t last_seq_ = 0;
   std::uint64_t highest_seq_ = 0;
   std::uint64_t out_of_order_ = 0;
+  std::int64_t first_ns_ = 0;
+  std::int64_t last_ns_ = 0;
   LatencyRecorder round_trip_;
   LatencyRecorder a_to_b_;
   LatencyRecorder b_to_a_;

@@ -8,6 +8,7 @@
 //   raw_pingpong --role ping --domain 202 [--transport udp|default]
 //                [--hop listener|thread|thread_pub] [--rate HZ] [--count N] [--warmup N]
 //                [--label L] [--output FILE]
+//   both roles: [--reliability reliable|best_effort] (default reliable, as the bench/ graphs)
 //
 // --transport udp: UDPv4 as the only transport, as Plexus; default: Fast DDS' built-in
 // transports (SHM + UDPv4). Data sharing is off in both, as in Plexus.
@@ -67,6 +68,7 @@ struct Options {
   int domain = 202;
   std::string transport = "udp";
   std::string hop = "listener";
+  std::string reliability = "reliable";
   double rate_hz = 1000.0;
   long count = 20000;
   long warmup = 2000;
@@ -98,6 +100,8 @@ Options Parse(int argc, char** argv) {
       options.transport = value;
     else if (flag == "--hop")
       options.hop = value;
+    else if (flag == "--reliability")
+      options.reliability = value;
     else if (flag == "--rate")
       options.rate_hz = std::atof(value);
     else if (flag == "--count")
@@ -120,16 +124,20 @@ Options Parse(int argc, char** argv) {
   if (options.hop != "listener" && options.hop != "thread" && options.hop != "thread_pub") {
     Usage("--hop must be listener, thread or thread_pub");
   }
+  if (options.reliability != "reliable" && options.reliability != "best_effort") {
+    Usage("--reliability must be reliable or best_effort");
+  }
   if (options.rate_hz <= 0 || options.count <= 0 || options.warmup < 0)
     Usage("bad rate/count/warmup");
   if (options.label.empty()) options.label = "raw_" + options.transport + "_" + options.hop;
   return options;
 }
 
-// The QoS of core/src/runtime/dds_bridge.cpp for a topic declared reliable, depth 1.
+// The QoS of core/src/runtime/dds_bridge.cpp for a topic declared with this reliability, depth 1.
 template <typename Qos>
-void ApplyPlexusQos(Qos& qos) {
-  qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+void ApplyPlexusQos(Qos& qos, const std::string& reliability) {
+  qos.reliability().kind =
+      reliability == "reliable" ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
   qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;
   qos.history().depth = 1;
   qos.durability().kind = dds::VOLATILE_DURABILITY_QOS;
@@ -272,10 +280,10 @@ Endpoints Create(const Options& options, const char* write_topic, const char* re
   dds::Subscriber* subscriber =
       endpoints.participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
   dds::DataWriterQos writer_qos = dds::DATAWRITER_QOS_DEFAULT;
-  ApplyPlexusQos(writer_qos);
+  ApplyPlexusQos(writer_qos, options.reliability);
   endpoints.writer = publisher->create_datawriter(out, writer_qos);
   dds::DataReaderQos reader_qos = dds::DATAREADER_QOS_DEFAULT;
-  ApplyPlexusQos(reader_qos);
+  ApplyPlexusQos(reader_qos, options.reliability);
   endpoints.reader =
       subscriber->create_datareader(in, reader_qos, nullptr, dds::StatusMask::none());
   if (endpoints.writer == nullptr || endpoints.reader == nullptr) Usage("cannot create endpoints");
