@@ -96,10 +96,14 @@ TEST(DdsPeers, AKilledWriterHoldsItsReadersAtTheirSafeValuesUntilAWriterReturns)
   // Without a supervisor, the process killed is the host itself.
   auto writer = std::make_unique<ChildProcess>(
       std::vector<std::string>{kPlexus, "run", writer_graph, "--domain", domain, "--no-supervisor",
-                               "--output-dir", directory.str()});
-  // Matched, and alive: liveliness reports the loss of a writer that was once seen alive.
+                               "--output-dir", directory.str()},
+      std::vector<std::string>{"PLEXUS_LOG_LEVEL=debug"});
+  // Matched on both sides, and alive: liveliness reports the loss of a writer that was once seen
+  // alive.
   ASSERT_TRUE(reader.WaitForStderr("topic \"measurement\": matched a writer of plexus/sensor", 60s))
       << reader.err();
+  ASSERT_TRUE(writer->WaitForStderr("topic \"measurement\": matched a reader (1 in all)", 60s))
+      << writer->err();
   ASSERT_TRUE(reader.WaitForStderr("1 alive (+1)", 60s)) << reader.err();
   // And measured: the controller has acted on a sample (the recorder flushes every 100 ms).
   const auto deadline = std::chrono::steady_clock::now() + 60s;
