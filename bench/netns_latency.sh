@@ -36,7 +36,7 @@ latency_warmup=${WARMUP:-500}
 flood_rate=${FLOOD_RATE:-10000}
 flood_seconds=${FLOOD_SECONDS:-2}
 launch_runs=${LAUNCH_RUNS:-5}
-domain=196
+domain=197  # its own (a test uses 196); inside the namespaces anyway
 prefix=plxlat$$
 work=$(mktemp -d)
 mkdir -p "${OUT:-$work}"
