@@ -44,12 +44,14 @@ results=${OUT:-$work}/results.txt
 : >"$results"
 trap '"$lan_script" down $prefix; rm -rf "$work"' EXIT
 for binary in "$plexus" "$raw"; do
-  [[ -x $binary ]] || { echo "netns_latency: missing $binary (build plexus_cli raw_pingpong)" >&2; exit 1; }
+  [[ -x $binary ]] || {
+    echo "netns_latency: missing $binary (build plexus_cli plexus_std plexus_bench raw_pingpong)" >&2
+    exit 1
+  }
 done
 "$lan_script" up $prefix 3
 h0=(ip netns exec $prefix-h0)
 h1=(ip netns exec $prefix-h1)
-h2=(ip netns exec $prefix-h2)
 
 # ---- 1. ping-pong ----
 # pingpong PATH MODE: one repetition; appends <PATH>_<MODE>.rtt/.a_to_b/.b_to_a lines.
