@@ -243,6 +243,14 @@ struct DdsBridge::Impl {
     std::atomic<bool> deadline_missed{false};
     std::atomic<int> matched{0};
     std::atomic<std::uint64_t> missed_deadlines{0};
+    // Samples its writer wrote that never arrived, from the gaps in the writer's header sequence
+    // numbers (types with a SampleHeader only). Only the thread that holds `draining` touches
+    // last_seq.
+    std::uint64_t last_seq = 0;
+    std::atomic<bool> new_writer{true};  // the next sample starts the count afresh
+    std::atomic<std::uint64_t> samples_lost{0};
+    std::atomic<std::uint64_t> gaps{0};
+    std::atomic<std::uint64_t> out_of_order{0};
 
     void on_data_available(dds::DataReader* data_reader) override {
       impl->OnDataAvailable(*this, data_reader);
@@ -252,6 +260,7 @@ struct DdsBridge::Impl {
       matched.store(status.current_count);
       const std::string peer = impl->peers.Describe(status.last_publication_handle);
       if (status.current_count_change > 0) {
+        new_writer.store(true, std::memory_order_release);
         Logger("dds").Debug("topic \"%s\": matched a writer of %s", topic->name().c_str(),
                             peer.c_str());
         return;
@@ -457,6 +466,34 @@ struct DdsBridge::Impl {
     return Status::Ok();
   }
 
+  // A writer numbers its samples 1, 2, ... (TopicBuffer::Write), so a jump forward is samples
+  // that never came: dropped by a best-effort link, overwritten in a reliable writer's history
+  // before they were repaired, skipped by its full queue, or written while this reader was cut
+  // off. A newly matched writer (a restarted one starts again at 1) starts the count afresh;
+  // from the same writer, a number that does not go forward came out of order (or twice).
+  void CountGap(ReaderChannel& channel, void* sample) {
+    const TypeSupport& type = channel.topic->type();
+    if (!type.has_header) return;
+    const std::uint64_t seq = type.header_seq(sample);
+    // A writer that matched this reader late wrote its earlier samples to nobody.
+    const bool fresh = channel.new_writer.exchange(false, std::memory_order_acq_rel);
+    if (!fresh && seq > channel.last_seq + 1) {
+      const std::uint64_t missing = seq - channel.last_seq - 1;
+      if (channel.gaps.fetch_add(1, std::memory_order_relaxed) == 0) {
+        Logger("dds").Warn(
+            "topic \"%s\": %llu samples lost before sample %llu arrived (its writer's "
+            "sequence numbers skipped them); the run's end reports all losses",
+            channel.topic->name().c_str(), static_cast<unsigned long long>(missing),
+            static_cast<unsigned long long>(seq));
+      }
+      channel.samples_lost.fetch_add(missing, std::memory_order_relaxed);
+    } else if (!fresh && seq <= channel.last_seq) {
+      channel.out_of_order.fetch_add(1, std::memory_order_relaxed);
+      return;  // the gap it leaves behind was counted already
+    }
+    channel.last_seq = seq;
+  }
+
   void OnDataAvailable(ReaderChannel& channel, dds::DataReader* reader) {
     channel.pending.fetch_add(1, std::memory_order_acq_rel);
     if (channel.draining.exchange(true, std::memory_order_acq_rel)) return;  // it sees pending
@@ -468,6 +505,7 @@ struct DdsBridge::Impl {
         void* slot = channel.queue->ProducerSlot();
         if (reader->take_next_sample(slot, &info) != ReturnCode_t::RETCODE_OK) break;
         if (!info.valid_data) continue;
+        CountGap(channel, slot);
         channel.queue->Commit(slot);
         any = true;
       }
@@ -691,6 +729,18 @@ std::uint64_t DdsBridge::dropped_received() const {
   std::uint64_t dropped = 0;
   for (const auto& channel : impl_->readers) dropped += channel->queue->dropped();
   return dropped;
+}
+
+std::vector<DdsBridge::TopicLoss> DdsBridge::losses() const {
+  std::vector<TopicLoss> losses;
+  for (const auto& channel : impl_->readers) {
+    const std::uint64_t lost = channel->samples_lost.load(std::memory_order_relaxed);
+    const std::uint64_t late = channel->out_of_order.load(std::memory_order_relaxed);
+    if (lost + late == 0) continue;
+    losses.push_back(
+        {channel->topic->name(), lost, channel->gaps.load(std::memory_order_relaxed), late});
+  }
+  return losses;
 }
 
 std::uint64_t DdsBridge::samples_written() const {

@@ -26,6 +26,7 @@
 
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "graph/graph_spec.h"
 #include "log_service.h"
@@ -91,6 +92,17 @@ class DdsBridge final : public TopicTransport {
   // fell behind.
   std::uint64_t dropped_received() const;
   std::uint64_t dropped_sent() const;
+  // Samples of other processes' writers that never reached this one, per topic read here (those
+  // with losses only): the gaps in the writers' header sequence numbers (a best-effort link's
+  // drops, a reliable history overwritten before repair, an outage), and samples that came after
+  // a later one. Types without a SampleHeader are not counted.
+  struct TopicLoss {
+    std::string topic;
+    std::uint64_t samples = 0;
+    std::uint64_t gaps = 0;          // times the sequence jumped
+    std::uint64_t out_of_order = 0;  // samples numbered at or below one received before
+  };
+  std::vector<TopicLoss> losses() const;
   // Samples handed to Fast DDS: those of topics without a matched reader are not (Export()).
   std::uint64_t samples_written() const;
 

@@ -426,6 +426,14 @@ void Host::Shutdown() {
           "not published (the publisher thread fell behind)",
           static_cast<unsigned long long>(received), static_cast<unsigned long long>(sent));
     }
+    for (const DdsBridge::TopicLoss& loss : bridge_->losses()) {
+      Logger("dds").Warn(
+          "topic \"%s\": %llu samples of its writer never arrived, in %llu gaps of its "
+          "sequence numbers (lost on the network or while cut off); %llu came out of order",
+          loss.topic.c_str(), static_cast<unsigned long long>(loss.samples),
+          static_cast<unsigned long long>(loss.gaps),
+          static_cast<unsigned long long>(loss.out_of_order));
+    }
     // Reliable readers get the last samples (the safe values) before the process may end.
     bridge_->Flush();
   }

@@ -75,6 +75,73 @@ TEST(DdsBridge, WritesNothingToATopicNoReaderHasMatchedAndEverySampleOnceOneHas)
     }
   }
   EXPECT_EQ(values, (std::vector<double>{100, 101, 102, 103, 104, 105, 106, 107, 108, 109}));
+  EXPECT_TRUE(reader_host->losses().empty());
+}
+
+// Imports until a sample with `value` arrives (or 30 s, a failure).
+bool ImportUntil(DdsBridge& bridge, const TopicBuffer& topic, double value) {
+  const auto deadline = Clock::now() + std::chrono::seconds(30);
+  while (Clock::now() < deadline) {
+    if (!bridge.Import()) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    if (topic.written() > 0 &&
+        static_cast<const msg::Scalar*>(topic.Sample(topic.written()))->value() == value) {
+      return true;
+    }
+  }
+  return false;
+}
+
+TEST(DdsBridge, CountsTheSamplesThatNeverArrivedFromTheGapsInTheWritersSequenceNumbers) {
+  const TimeNs clock = 0;
+  const TypeSupport& type = TypeSupportFor<msg::Scalar>();
+  std::unique_ptr<DdsBridge> writer_host = MakeBridge("bridge_gap_writer");
+  std::unique_ptr<DdsBridge> reader_host = MakeBridge("bridge_gap_reader");
+  ASSERT_NE(writer_host, nullptr);
+  ASSERT_NE(reader_host, nullptr);
+  TopicBuffer written("bridge_test/gaps", type, 4, &clock);
+  TopicBuffer received("bridge_test/gaps", type, 64, &clock);
+  ASSERT_TRUE(writer_host->AddWriter(written, {}).ok());
+  ASSERT_TRUE(reader_host->AddReader(received, {}).ok());
+  // Samples written before the writer matched went to nobody: not a loss.
+  const auto deadline = Clock::now() + std::chrono::seconds(30);
+  while (received.written() == 0 && Clock::now() < deadline) {
+    WriteAndExport(written, *writer_host, -1.0);
+    writer_host->Flush();
+    reader_host->Import();
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ASSERT_GT(received.written(), 0u) << "the reader never received a sample";
+  WriteAndExport(written, *writer_host, 1.0);
+  writer_host->Flush();
+  ASSERT_TRUE(ImportUntil(*reader_host, received, 1.0));
+  EXPECT_TRUE(reader_host->losses().empty());
+
+  // Ten writes between two exports: the writer's 4-sample ring holds the last four, so six
+  // sequence numbers never reach DDS (as if a lossy link had dropped them), in one gap.
+  for (int i = 0; i < 10; ++i) {
+    msg::Scalar sample;
+    sample.value(10 + i);
+    written.Write(&sample);
+  }
+  writer_host->Export(written);
+  writer_host->Flush();
+  ASSERT_TRUE(ImportUntil(*reader_host, received, 19.0));
+  WriteAndExport(written, *writer_host, 20.0);  // and the count goes on from there
+  writer_host->Flush();
+  ASSERT_TRUE(ImportUntil(*reader_host, received, 20.0));
+  // A sample numbered below the last one received came out of order.
+  msg::Scalar late;
+  late.header().seq(3);
+  late.value(21.0);
+  writer_host->WriteNow(written, &late);
+  writer_host->Flush();
+  ASSERT_TRUE(ImportUntil(*reader_host, received, 21.0));
+  const std::vector<DdsBridge::TopicLoss> losses = reader_host->losses();
+  ASSERT_EQ(losses.size(), 1u);
+  EXPECT_EQ(losses[0].topic, "bridge_test/gaps");
+  EXPECT_EQ(losses[0].samples, 6u);
+  EXPECT_EQ(losses[0].gaps, 1u);
+  EXPECT_EQ(losses[0].out_of_order, 1u);
 }
 
 }  // namespace
