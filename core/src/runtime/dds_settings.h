@@ -35,7 +35,9 @@ eprosima::fastrtps::Duration_t DurationOf(TimeNs ns);
 
 // The graph's QoS of one topic (reliability, depth, deadline, liveliness), plus what every
 // Plexus endpoint gets: data sharing off (a reader segfaulted under a flood with it on) and
-// preallocated history.
+// preallocated history; and every writer a heartbeat every kReliableHeartbeatNs, so that a
+// reliable reader asks for lost samples before its writer's history overwrites them.
+constexpr TimeNs kReliableHeartbeatNs = 100'000'000;
 void ApplyTopicQos(const graph::QosSpec& spec, eprosima::fastdds::dds::DataWriterQos& qos);
 void ApplyTopicQos(const graph::QosSpec& spec, eprosima::fastdds::dds::DataReaderQos& qos);
 
