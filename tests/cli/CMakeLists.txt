@@ -32,6 +32,10 @@ plexus_test(discovery_test
   SOURCES discovery_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp"
           "${CMAKE_SOURCE_DIR}/tests/support/netns.cpp")
 add_dependencies(discovery_test plexus_cli plexus_std)
+plexus_test(links_test
+  SOURCES links_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp"
+          "${CMAKE_SOURCE_DIR}/tests/support/netns.cpp")
+add_dependencies(links_test plexus_cli plexus_std)
 
 plexus_test(sim_time_test SOURCES sim_time_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp")
 add_dependencies(sim_time_test plexus_cli plexus_std)

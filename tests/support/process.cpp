@@ -92,9 +92,9 @@ void ChildProcess::Pump(int timeout_ms) {
 }
 
 bool ChildProcess::WaitFor(std::string ProcessResult::*stream, const std::string& text,
-                           std::chrono::milliseconds timeout) {
+                           std::chrono::milliseconds timeout, std::size_t from) {
   const auto deadline = Clock::now() + timeout;
-  while ((result_.*stream).find(text) == std::string::npos) {
+  while ((result_.*stream).find(text, from) == std::string::npos) {
     if (done_ || Clock::now() >= deadline) return false;
     Pump(20);
     int status = 0;
@@ -104,18 +104,20 @@ bool ChildProcess::WaitFor(std::string ProcessResult::*stream, const std::string
       done_ = true;
       result_.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
       result_.signal = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
-      return (result_.*stream).find(text) != std::string::npos;
+      return (result_.*stream).find(text, from) != std::string::npos;
     }
   }
   return true;
 }
 
-bool ChildProcess::WaitForStderr(const std::string& text, std::chrono::milliseconds timeout) {
-  return WaitFor(&ProcessResult::err, text, timeout);
+bool ChildProcess::WaitForStderr(const std::string& text, std::chrono::milliseconds timeout,
+                                 std::size_t from) {
+  return WaitFor(&ProcessResult::err, text, timeout, from);
 }
 
-bool ChildProcess::WaitForStdout(const std::string& text, std::chrono::milliseconds timeout) {
-  return WaitFor(&ProcessResult::out, text, timeout);
+bool ChildProcess::WaitForStdout(const std::string& text, std::chrono::milliseconds timeout,
+                                 std::size_t from) {
+  return WaitFor(&ProcessResult::out, text, timeout, from);
 }
 
 void ChildProcess::Signal(int signal) {

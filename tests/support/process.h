@@ -33,10 +33,12 @@ class ChildProcess {
   ChildProcess(const ChildProcess&) = delete;
   ChildProcess& operator=(const ChildProcess&) = delete;
 
-  // Reads the child's stderr (stdout) until it contains `text`, the child ends or `timeout`
-  // passes; true if it does.
-  bool WaitForStderr(const std::string& text, std::chrono::milliseconds timeout);
-  bool WaitForStdout(const std::string& text, std::chrono::milliseconds timeout);
+  // Reads the child's stderr (stdout) until it contains `text` past its first `from` characters
+  // (to wait for a line that repeats), the child ends or `timeout` passes; true if it does.
+  bool WaitForStderr(const std::string& text, std::chrono::milliseconds timeout,
+                     std::size_t from = 0);
+  bool WaitForStdout(const std::string& text, std::chrono::milliseconds timeout,
+                     std::size_t from = 0);
   // What the child wrote so far.
   const std::string& out() const { return result_.out; }
   const std::string& err() const { return result_.err; }
@@ -51,7 +53,7 @@ class ChildProcess {
   // Reads what this child left in its pipes once it has ended.
   void DrainToEnd();
   bool WaitFor(std::string ProcessResult::*stream, const std::string& text,
-               std::chrono::milliseconds timeout);
+               std::chrono::milliseconds timeout, std::size_t from);
 
   pid_t pid_ = -1;
   int out_fd_ = -1;
