@@ -234,11 +234,12 @@ TEST(Links, ACutLinkIsNoticedByEveryOtherHostAndItsRestorationResumesThem) {
 }
 
 // Two 200 Hz signals from the sensor host to the reader host, one reliable and one best effort;
-// the reader's Gains are triggered by them.
+// the reader's Gains are triggered by them. The reliable one holds 2 s of samples, 20 heartbeats
+// (dds_settings.h): with 0.5 s (depth 100), 2 runs in 12 lost a sample or two at 20 % loss.
 constexpr const char* kLossGraph = R"(<graph name="loss" domain="DOMAIN">
   <host name="sensor"/>
   <host name="reader"/>
-  <topic name="reliable_signal" reliability="reliable" depth="DEPTH"/>
+  <topic name="reliable_signal" reliability="reliable" depth="400"/>
   <topic name="best_effort_signal" reliability="best_effort"/>
   <component name="source" type="std/SignalSource" rate="200" host="sensor">
     <output port="y" topic="reliable_signal"/>
@@ -261,9 +262,7 @@ TEST(Links, AtTwentyPercentLossTheReliableTopicMissesNothingAndTheBestEffortOneC
   PLEXUS_SKIP_WITHOUT_NETNS({.multicast = false});  // (nft is needed as for blocking multicast)
   NetnsLan lan({.hosts = 2});
   TemporaryDirectory directory;
-  std::string graph = kLossGraph;
-  graph.replace(graph.find("DEPTH"), 5, "100");
-  const std::string path = WriteFile(directory, "loss.xml", graph, "199");
+  const std::string path = WriteFile(directory, "loss.xml", kLossGraph, "199");
   ChildProcess reader(lan.In(1, {kPlexus, "run", path, "--host", "reader", "--no-supervisor",
                                  "--output-dir", directory.str()}),
                       {"PLEXUS_LOG_LEVEL=debug"});

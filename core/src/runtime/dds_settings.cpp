@@ -160,8 +160,9 @@ void ApplyTopicQos(const graph::QosSpec& spec, dds::DataWriterQos& qos) {
   ApplyQos(spec, qos);
   // A reliable reader asks for a lost sample only when a heartbeat tells it what it missed, and a
   // KEEP_LAST writer can repair only what its history still holds. Fast DDS' 3 s heartbeat
-  // outlasts the history of any control topic (100 samples at 200 Hz: 0.5 s), so at 20 % loss a
-  // reliable topic lost samples; at 100 ms it lost none (tests/cli/links_test.cpp). Fast DDS sends
+  // outlasts the history of any control topic (100 samples at 200 Hz: 0.5 s): at 20 % loss such a
+  // topic lost samples in every run; at 100 ms in 2 runs of 12 (1-2 samples), and with 2 s of
+  // history in none of 15 (tests/cli/links_test.cpp). Fast DDS sends
   // periodic heartbeats only while a sample is unacknowledged, so a healthy link hardly sees them.
   qos.reliable_writer_qos().times.heartbeatPeriod = DurationOf(kReliableHeartbeatNs);
 }
