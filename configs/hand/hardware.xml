@@ -73,7 +73,22 @@
     <output port="orientation_little_lower" topic="hand/bno_fusion/little_lower"/>
     <output port="orientation_little_upper" topic="hand/bno_fusion/little_upper"/>
   </component>
-  <include file="estimators.xml"/>
+  <!-- The hub reads its eleven sensors one after another, the palm first, and stamps each
+       with its own read time (PROTOCOL.md, dt_us): one frame's stamps follow the palm's by up to
+       frame_span_s. hand_hub_sim (and a hub that keeps 100 Hz at 0.8 ms a read) reads the last
+       8 ms after the palm; the estimators then take a frame as the samples within
+       max_stamp_skew_s (5 ms, half the 10 ms period) of its middle, palm + 4 ms: every sample
+       belongs to one frame (plugins/orientation/README.md, "FingerMekf", "Time"). For another
+       hub: frame_span_s = its HUB_STATUS cycle_us less one read, max_stamp_skew_s = half its
+       period (the Mega sketch at about 25 Hz: 0.036 and 0.02). -->
+  <include file="estimators.xml">
+    <set param="thumb_mekf.frame_span_s" value="0.008"/>
+    <set param="index_mekf.frame_span_s" value="0.008"/>
+    <set param="middle_mekf.frame_span_s" value="0.008"/>
+    <set param="ring_mekf.frame_span_s" value="0.008"/>
+    <set param="little_mekf.frame_span_s" value="0.008"/>
+    <set param="joint_angles.frame_span_s" value="0.008"/>
+  </include>
   <include file="safety.xml">
     <set param="interlock.startup_grace" value="10"/>
   </include>

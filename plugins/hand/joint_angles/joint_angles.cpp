@@ -5,6 +5,7 @@
 #include <string>
 
 #include "orientation/estimator_component/message_conversion.h"
+#include "orientation/estimator_component/stamp_window.h"
 
 namespace plexus::hand {
 
@@ -25,14 +26,8 @@ JointAngles::JointAngles()
            .unit = "rad",
            .doc = "each DOF's angle (layout order) in the hand's zero pose, subtracted; for the "
                   "simulated hand 1.0471975511965976 (60 deg) on thumb_swivel, 0 elsewhere"})),
-      max_stamp_skew_s_(DeclareReal(
-          "max_stamp_skew_s",
-          {.default_value = 0.005,
-           .min = 0.0,
-           .unit = "s",
-           .doc = "estimates whose stamps are at most this far from the palm's give one set of "
-                  "angles (a hub stamps each sensor with its own read time); 0.005: half the "
-                  "period at 100 Hz"})),
+      max_stamp_skew_s_(DeclareReal("max_stamp_skew_s", orientation::stamp_window::MaxStampSkew())),
+      frame_span_s_(DeclareReal("frame_span_s", orientation::stamp_window::FrameSpan())),
       joint_angles_(DeclareOutput<msg::HandJointAngles>(
           "joint_angles",
           {.doc = "the twelve joint angles, rad, layout order, NaN for thumb_upper; stamped with "
@@ -65,7 +60,7 @@ Status JointAngles::CheckParameters() const {
                                      ": not a unit quaternion (w, x, y, z)");
     }
   }
-  return Status::Ok();
+  return orientation::stamp_window::Check(max_stamp_skew_s_, frame_span_s_);
 }
 
 Status JointAngles::Configure(const ConfigureContext&) {
@@ -76,7 +71,7 @@ Status JointAngles::Configure(const ConfigureContext&) {
   for (std::size_t dof = 0; dof < kDofCount; ++dof) {
     calibration_.zero_angle_rad[dof] = zero_angles_rad_[dof];
   }
-  matcher_.SetTolerance(static_cast<std::uint64_t>(SecondsToNs(max_stamp_skew_s_)));
+  orientation::stamp_window::Apply(max_stamp_skew_s_, frame_span_s_, matcher_);
   return Status::Ok();
 }
 

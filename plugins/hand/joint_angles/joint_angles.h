@@ -46,6 +46,7 @@ class JointAngles final : public Component {
   std::array<const std::vector<double>*, kSensorCount> mountings_{};
   const std::vector<double>& zero_angles_rad_;
   const double& max_stamp_skew_s_;
+  const double& frame_span_s_;
   std::array<Input<msg::OrientationEstimate>*, kSensorCount> estimates_{};
   Output<msg::HandJointAngles>& joint_angles_;
 

@@ -4,8 +4,12 @@
 // each per update (orientation/FingerMekf: a finger's three IMUs; hand/JointAngles: eleven
 // estimates). In one graph the inputs of a tick come together; over DDS each topic's sample may
 // arrive in a tick of its own and in any order, so each input's newest few samples are kept until
-// every input has one of the same instant: a stamp within a tolerance of input 0's (a hub reads
-// its sensors one after the other and stamps each with its own read time). An input that has no
+// every input has one of the same instant. A hub reads its sensors one after the other, input 0
+// (the palm) first, and stamps each with its own read time: the others of its frame follow input
+// 0's by up to the frame's span. So an instant is a window about the frame's middle, input 0's
+// stamp plus half the span, with a tolerance either side; with the tolerance half the period the
+// windows of successive frames tile the time line, and every sample belongs to one frame, whatever
+// the span (below a period). An input that has no
 // sample of an instant by input 0's next one is missing from it, so that one silent sensor does
 // not stop the others. Fixed storage: nothing allocates.
 #pragma once
@@ -19,8 +23,13 @@ namespace plexus::orientation {
 template <typename Message, std::size_t kInputs, std::size_t kHistory = 4>
 class StampMatcher {
  public:
-  // Samples pair when their stamps are at most this far from input 0's (0: equal stamps only).
-  void SetTolerance(std::uint64_t tolerance_ns) { tolerance_ns_ = tolerance_ns; }
+  // Samples pair when their stamps are at most `tolerance_ns` from the frame's middle, input 0's
+  // stamp plus half of `span_ns` (how long after input 0 the frame's last read comes; 0: all
+  // read at once). With a zero tolerance and span, equal stamps only.
+  void SetWindow(std::uint64_t tolerance_ns, std::uint64_t span_ns) {
+    tolerance_ns_ = static_cast<std::int64_t>(tolerance_ns);
+    center_ns_ = static_cast<std::int64_t>(span_ns / 2);
+  }
 
   void Clear() {
     counts_ = {};
@@ -64,7 +73,7 @@ class StampMatcher {
       }
       ++missing_;
       // Samples of this input before the instant can pair with no later one of input 0.
-      while (counts_[input] > 0 && kept_[input][0].header().stamp_ns() + tolerance_ns_ < stamp) {
+      while (counts_[input] > 0 && Offset(kept_[input][0], stamp) < -tolerance_ns_) {
         Remove(input, 0);
         ++dropped_;
       }
@@ -78,11 +87,15 @@ class StampMatcher {
   std::uint64_t dropped() const { return dropped_; }
 
  private:
-  // The oldest sample of `input` within the tolerance of `stamp`.
+  // How far `message` is from the middle of the frame whose input 0 is stamped `stamp`.
+  std::int64_t Offset(const Message& message, std::uint64_t stamp) const {
+    return static_cast<std::int64_t>(message.header().stamp_ns() - stamp) - center_ns_;
+  }
+  // The oldest sample of `input` within the window of input 0's `stamp`.
   bool Find(std::size_t input, std::uint64_t stamp, std::size_t& at) const {
     for (std::size_t k = 0; k < counts_[input]; ++k) {
-      const std::uint64_t other = kept_[input][k].header().stamp_ns();
-      if ((other > stamp ? other - stamp : stamp - other) <= tolerance_ns_) {
+      const std::int64_t offset = Offset(kept_[input][k], stamp);
+      if (offset >= -tolerance_ns_ && offset <= tolerance_ns_) {
         at = k;
         return true;
       }
@@ -100,7 +113,8 @@ class StampMatcher {
   std::array<std::size_t, kInputs> counts_{};
   std::uint64_t dropped_ = 0;
   std::uint64_t missing_ = 0;
-  std::uint64_t tolerance_ns_ = 0;
+  std::int64_t tolerance_ns_ = 0;
+  std::int64_t center_ns_ = 0;
 };
 
 }  // namespace plexus::orientation

@@ -85,7 +85,7 @@ TEST(StampMatcher, AFullHistoryDropsItsOldest) {
 TEST(StampMatcher, StampsWithinTheToleranceAreOneInstant) {
   // A hub that reads its sensors 1 ms apart, every 10 ms; a tolerance of 5 ms.
   Matcher matcher;
-  matcher.SetTolerance(5);
+  matcher.SetWindow(5, 0);
   std::array<msg::ImuSample, 3> matched;
   Present present;
   for (std::uint64_t frame = 0; frame < 2; ++frame) {
@@ -102,6 +102,44 @@ TEST(StampMatcher, StampsWithinTheToleranceAreOneInstant) {
   matcher.Push(1, At(36));
   matcher.Push(2, At(30));
   EXPECT_FALSE(matcher.Pop(matched, present));
+}
+
+TEST(StampMatcher, AFrameSpanningMostOfThePeriodPairsByFrameEvenWithoutItsPalm) {
+  // hand_hub_sim's timing scaled down: the palm (input 0) read first, the others 4 and 8 after it,
+  // every 10; the span, 8, is more than half the period, so no tolerance about the palm's stamp
+  // alone separates the frames (the previous frame's last read is 2 before this palm). The window
+  // about the frame's middle, palm + 4, with half the period either side does.
+  Matcher matcher;
+  matcher.SetWindow(5, 8);
+  std::array<msg::ImuSample, 3> matched;
+  Present present;
+  const auto frame = [&](std::uint64_t palm, bool with_palm) {
+    if (with_palm) matcher.Push(0, At(palm));
+    matcher.Push(1, At(palm + 4));
+    matcher.Push(2, At(palm + 8));
+  };
+  frame(100, true);
+  ASSERT_TRUE(matcher.Pop(matched, present));
+  EXPECT_EQ(matched[2].header().stamp_ns(), 108u);
+  frame(110, false);  // its palm sample lost: its phalanges pair with no later palm
+  frame(120, true);
+  ASSERT_TRUE(matcher.Pop(matched, present));
+  EXPECT_EQ(present, kAll);
+  EXPECT_EQ(matched[1].header().stamp_ns(), 124u);
+  EXPECT_EQ(matched[2].header().stamp_ns(), 128u);
+  EXPECT_EQ(matcher.dropped(), 2u);  // frame 110's two
+  EXPECT_FALSE(matcher.Pop(matched, present));
+  // A symmetric tolerance wide enough for the span (9 about the palm) pairs frame 110's last
+  // read, 2 before palm 120, with it: one frame off.
+  Matcher symmetric;
+  symmetric.SetWindow(9, 0);
+  symmetric.Push(1, At(114));
+  symmetric.Push(2, At(118));
+  symmetric.Push(0, At(120));
+  symmetric.Push(1, At(124));
+  symmetric.Push(2, At(128));
+  ASSERT_TRUE(symmetric.Pop(matched, present));
+  EXPECT_EQ(matched[2].header().stamp_ns(), 118u);
 }
 
 TEST(StampMatcher, AllocatesNothing) {

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "orientation/estimator_component/message_conversion.h"
+#include "orientation/estimator_component/stamp_window.h"
 #include "orientation/mekf_filter/mekf_filter.h"
 #include "orientation/mekf_filter/mekf_parameters.h"
 
@@ -62,14 +63,8 @@ FingerMekfComponent::FingerMekfComponent()
                         .unit = "s",
                         .doc = "longest interval between two updates' stamps that is integrated; "
                                "a longer one, or a stamp that goes back, starts the filter over"})),
-      max_stamp_skew_s_(DeclareReal(
-          "max_stamp_skew_s",
-          {.default_value = 0.005,
-           .min = 0.0,
-           .unit = "s",
-           .doc = "samples of the three inputs whose stamps are at most this far from the palm's "
-                  "make one update (a hub stamps each sensor with its own read time); 0.005: "
-                  "half the period at 100 Hz"})),
+      max_stamp_skew_s_(DeclareReal("max_stamp_skew_s", stamp_window::MaxStampSkew())),
+      frame_span_s_(DeclareReal("frame_span_s", stamp_window::FrameSpan())),
       run_palm_(DeclareBool(
           "run_palm",
           {.default_value = true,
@@ -97,7 +92,12 @@ FingerMekfComponent::FingerMekfComponent()
   SetInputTrigger(*imu_[static_cast<std::size_t>(Segment::kPalm)]);
 }
 
+Status FingerMekfComponent::CheckParameters() const {
+  return stamp_window::Check(max_stamp_skew_s_, frame_span_s_);
+}
+
 Status FingerMekfComponent::Configure(const ConfigureContext&) {
+  PLEXUS_RETURN_IF_ERROR(CheckParameters());
   MekfOptions mekf{
       .gyr_noise_rad_s = {gyr_noise_rad_s_[0], gyr_noise_rad_s_[1], gyr_noise_rad_s_[2]},
       .acc_noise_m_s2 = acc_noise_m_s2_,
@@ -118,7 +118,7 @@ Status FingerMekfComponent::Configure(const ConfigureContext&) {
       .stuck_samples = static_cast<int>(stuck_samples_),
       .run_palm = run_palm_});
   max_gap_ns_ = static_cast<std::uint64_t>(SecondsToNs(max_gap_s_));
-  matcher_.SetTolerance(static_cast<std::uint64_t>(SecondsToNs(max_stamp_skew_s_)));
+  stamp_window::Apply(max_stamp_skew_s_, frame_span_s_, matcher_);
   return Status::Ok();
 }
 

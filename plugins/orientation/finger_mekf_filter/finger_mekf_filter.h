@@ -26,6 +26,7 @@ class FingerMekfComponent final : public Component {
  public:
   FingerMekfComponent();
 
+  Status CheckParameters() const override;
   Status Configure(const ConfigureContext& context) override;
   Status Activate() override;
   StepResult Step(const StepContext& context) override;
@@ -72,6 +73,7 @@ class FingerMekfComponent final : public Component {
   const std::int64_t& stuck_samples_;
   const double& max_gap_s_;
   const double& max_stamp_skew_s_;
+  const double& frame_span_s_;
   const bool& run_palm_;
   std::array<Input<msg::ImuSample>*, kSegmentCount> imu_{};
   std::array<Output<msg::OrientationEstimate>*, kSegmentCount> estimate_{};
