@@ -48,6 +48,14 @@ TrackingControl::TrackingControl()
           DeclareEnum<PidLaw::AntiWindup>("anti_windup", std_blocks::controller::AntiWindup())),
       back_calculation_gain_(
           DeclareReal("back_calculation_gain", std_blocks::controller::BackCalculationGain())),
+      max_unmeasured_s_(DeclareReal(
+          "max_unmeasured_s",
+          {.default_value = 0.1,
+           .min = 0.0,
+           .unit = "s",
+           .doc = "longest a DOF's estimate may be NaN (not measured: hand/JointAngles had no "
+                  "estimate of its sensors for an instant) while the DOF holds its last setpoint "
+                  "and its law; longer, or an infinite estimate, is a broken upstream: a fault"})),
       reference_(DeclareInput<msg::HandJointAngles>(
           "reference", {.doc = "reference angles th_ref, rad", .required = false})),
       estimate_(DeclareInput<msg::HandJointAngles>(
@@ -129,6 +137,9 @@ Status TrackingControl::Configure(const ConfigureContext&) {
 
 Status TrackingControl::Activate() {
   for (PidLaw& law : laws_) law.Reset();
+  held_.fill(pressure_min_);
+  unmeasured_since_ns_.fill(kMeasured);
+  unmeasured_steps_.fill(0);
   return Status::Ok();
 }
 
@@ -141,6 +152,8 @@ StepResult TrackingControl::Step(const StepContext& context) {
     // wound up against a hand that was not following.
     for (PidLaw& law : laws_) law.Reset();
     for (double& u : out.gauge_pa()) u = pressure_min_;
+    held_.fill(pressure_min_);
+    unmeasured_since_ns_.fill(kMeasured);
     setpoints_.Write(out);
     return StepResult::kOk;
   }
@@ -170,12 +183,30 @@ StepResult TrackingControl::Step(const StepContext& context) {
       continue;
     }
     const double estimate = estimate_.Latest().rad()[dof];
+    if (std::isnan(estimate)) {
+      // Not measured at this instant: as ros2_controllers' PidController, which leaves a DOF
+      // without a finite state uncomputed and its command as it was, the setpoint and the law
+      // are held, for up to max_unmeasured_s.
+      TimeNs& since = unmeasured_since_ns_[dof];
+      if (since == kMeasured) since = context.now_ns;
+      ++unmeasured_steps_[dof];
+      if (context.now_ns - since > SecondsToNs(max_unmeasured_s_)) {
+        log().Error("estimate of %s has been NaN (not measured) for %g s, more than "
+                    "max_unmeasured_s %g s",
+                    name, NsToSeconds(context.now_ns - since), max_unmeasured_s_);
+        return StepResult::kError;
+      }
+      u = held_[dof];
+      continue;
+    }
     if (!std::isfinite(estimate)) {
       log().Error("estimate of %s is %g rad, not a finite number", name, estimate);
       return StepResult::kError;
     }
+    unmeasured_since_ns_[dof] = kMeasured;
     u = laws_[dof].Step(*reference, estimate, dt, channel.gains, feedforward);
   }
+  held_ = out.gauge_pa();
   setpoints_.Write(out);
   return StepResult::kOk;
 }

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -46,6 +47,9 @@ class TrackingControl final : public Component {
   Status Activate() override;
   StepResult Step(const StepContext& context) override;
 
+  // Since activation: the steps in which `dof`'s estimate was NaN and its setpoint held.
+  std::uint64_t unmeasured_steps(std::size_t dof) const { return unmeasured_steps_[dof]; }
+
  private:
   struct Channel {
     std::optional<std_blocks::PiecewiseLinear> feedforward;  // none: p_ff = 0
@@ -63,6 +67,7 @@ class TrackingControl final : public Component {
   const double& derivative_filter_time_constant_;
   const std_blocks::PidLaw::AntiWindup& anti_windup_;
   const double& back_calculation_gain_;
+  const double& max_unmeasured_s_;
   std::array<const std::vector<double>*, kDofCount> feedforward_angles_{};
   std::array<const std::vector<double>*, kDofCount> feedforward_pressures_{};
   Input<msg::HandJointAngles>& reference_;
@@ -73,6 +78,11 @@ class TrackingControl final : public Component {
 
   std::array<Channel, kDofCount> channels_;
   std::array<std_blocks::PidLaw, kDofCount> laws_;
+  // Each DOF's last setpoint, and since when its estimate has been NaN (kMeasured: it is not).
+  static constexpr TimeNs kMeasured = -1;
+  std::array<double, kDofCount> held_{};
+  std::array<TimeNs, kDofCount> unmeasured_since_ns_{};
+  std::array<std::uint64_t, kDofCount> unmeasured_steps_{};
 };
 
 }  // namespace plexus::hand

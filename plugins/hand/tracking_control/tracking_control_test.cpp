@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 
+#include "plexus/testing/captured_log.h"
 #include "plexus/testing/component_harness.h"
 #include "std/common/test_util.h"
 
@@ -17,6 +18,7 @@ namespace {
 using plexus::std_blocks::PidLaw;
 using plexus::std_blocks::test::Sample;
 using plexus::testing::ComponentHarness;
+using ::testing::Contains;
 using ::testing::HasSubstr;
 
 constexpr TimeNs kPeriod = 10'000'000;  // 100 Hz
@@ -156,13 +158,59 @@ TEST_F(TrackingControlTest, RefusesWhatItCannotRun) {
                         "feedforward_pressures_thumb_upper has 3"));
 }
 
-TEST_F(TrackingControlTest, ANonFiniteEstimateFaultsNamingTheDof) {
+TEST_F(TrackingControlTest, ADofNotMeasuredHoldsItsSetpointAndLawTheOthersGoOn) {
   Start();
+  harness_.Feed("reference", Angles(0.9));
+  PidLaw law({.limits = {.min = 0.0, .max = 2e5}, .derivative_filter_time_constant = 0.01});
+  const PidLaw::Gains gains{.kp = 1e4, .ki = 1e5, .kd = 1e3};
+  double held = 0.0;
+  for (int k = 0; k < 20; ++k) {
+    harness_.Feed("estimate", Angles(0.4));
+    held = StepAt(k).gauge_pa()[kMiddleUpper];
+    EXPECT_DOUBLE_EQ(held, law.Step(0.9, 0.4, 0.01, gains, 5e4)) << "step " << k;
+  }
+  // Five instants without the middle phalanx's estimate: its setpoint stays, the index's moves.
+  msg::HandJointAngles estimates = Angles(0.4);
+  estimates.rad()[kMiddleUpper] = std::numeric_limits<double>::quiet_NaN();
+  const double index_before = harness_.Latest<msg::ChamberPressures>("setpoints").gauge_pa()[4];
+  for (int k = 20; k < 25; ++k) {
+    harness_.Feed("estimate", estimates);
+    const msg::ChamberPressures& out = StepAt(k);
+    EXPECT_DOUBLE_EQ(out.gauge_pa()[kMiddleUpper], held) << "step " << k;
+    EXPECT_GT(out.gauge_pa()[4], index_before) << "step " << k;  // its integral still grows
+  }
+  const auto& control = harness_.component<TrackingControl>();
+  EXPECT_EQ(control.unmeasured_steps(kMiddleUpper), 5u);
+  EXPECT_EQ(control.unmeasured_steps(4), 0u);
+  // Measured again: the law goes on from where it was held (one step's dt, no integral of
+  // the gap).
+  harness_.Feed("estimate", Angles(0.4));
+  EXPECT_DOUBLE_EQ(StepAt(25).gauge_pa()[kMiddleUpper], law.Step(0.9, 0.4, 0.01, gains, 5e4));
+}
+
+TEST_F(TrackingControlTest, ADofNotMeasuredLongerThanMaxUnmeasuredFaultsNamingIt) {
+  Start({{"max_unmeasured_s", "0.05"}});
+  plexus::testing::CapturedLog log;
   harness_.Feed("reference", Angles(0.5));
   msg::HandJointAngles estimates = Angles(0.5);
   estimates.rad()[kMiddleUpper] = std::numeric_limits<double>::quiet_NaN();
   harness_.Feed("estimate", estimates);
+  for (int k = 0; k <= 5; ++k) StepAt(k);  // 0.05 s: still held
+  EXPECT_EQ(harness_.Step(6 * kPeriod), StepResult::kError);
+  EXPECT_THAT(log.Lines("under_test"),
+              Contains(HasSubstr("estimate of middle_upper has been NaN (not measured) for 0.06 "
+                                 "s, more than max_unmeasured_s 0.05 s")));
+}
+
+TEST_F(TrackingControlTest, AnInfiniteEstimateFaultsNamingTheDof) {
+  Start();
+  plexus::testing::CapturedLog log;
+  harness_.Feed("reference", Angles(0.5));
+  msg::HandJointAngles estimates = Angles(0.5);
+  estimates.rad()[kMiddleUpper] = std::numeric_limits<double>::infinity();
+  harness_.Feed("estimate", estimates);
   EXPECT_EQ(harness_.Step(0), StepResult::kError);
+  EXPECT_THAT(log.Lines("under_test"), Contains(HasSubstr("estimate of middle_upper is inf rad")));
 }
 
 msg::Flag Safe(bool value) {
