@@ -275,7 +275,9 @@ struct SiReading {
   std::array<double, 4> orientation{};       // w, x, y, z, as the chip gives it (~unit)
 };
 SiReading ToSi(const SensorEntry& entry);
-// CALIB_STAT split: system, gyroscope, accelerometer, magnetometer, each 0 ... 3.
+// CALIB_STAT split: system, gyroscope, accelerometer, magnetometer, each 0 ... 3 (fully
+// calibrated: kCalibrated).
+inline constexpr std::uint8_t kCalibrated = 3;
 struct CalibStat {
   std::uint8_t system = 0, gyroscope = 0, accelerometer = 0, magnetometer = 0;
 };

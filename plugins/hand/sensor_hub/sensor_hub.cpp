@@ -380,6 +380,8 @@ void SensorHub::HubRestarted() {
   for (SensorState& sensor : link_.sensors) {
     sensor.restored = false;
     sensor.saved = false;
+    sensor.profile_seq.reset();
+    sensor.profile = false;
   }
 }
 
@@ -467,6 +469,14 @@ void SensorHub::HandleImu(const hub::ImuFrame& imu, std::int64_t frame_host_ns,
                     .calib = hub::SplitCalibStat(entry.calib_stat),
                     .si = hub::ToSi(entry),
                     .host_ns = frame_host_ns + entry.dt_us * 1000};
+    if (state.profile) {
+      // A BNO055 leaves CALIB_STAT at 0 after a restore and raises it only as its own routine
+      // sees the poses again (six faces, a turning field), which a hand at work may never show;
+      // its offsets are those saved at 0xFF, so its data are calibrated (README.md,
+      // "Calibration"). The fusion's system status stays the chip's.
+      reading.calib.gyroscope = reading.calib.accelerometer = reading.calib.magnetometer =
+          hub::kCalibrated;
+    }
     if (!queue_.Push(reading) && queue_.dropped() == 1) {
       log().Error("queue full: the component has not stepped for %zu samples; dropping new ones",
                   queue_.kCapacity);
@@ -499,7 +509,8 @@ void SensorHub::HandleStatus(const hub::HubStatus& status, Clock::time_point now
     if (state.known && state.uid != info.uid) {
       log().Warn("sensor %u (%s): a new chip (another UNIQUE_ID)", info.sensor_id,
                  std::string(kSensorNames[info.sensor_id]).c_str());
-      state.restored = state.saved = false;
+      state.restored = state.saved = state.profile = false;
+      state.profile_seq.reset();
     }
     state.known = true;
     state.uid = info.uid;
@@ -522,6 +533,7 @@ void SensorHub::HandleStatus(const hub::HubStatus& status, Clock::time_point now
     log().Info("sensor %u (%s): restoring its calibration from %s", info.sensor_id,
                std::string(kSensorNames[info.sensor_id]).c_str(),
                CalibrationPath(info.uid).c_str());
+    state.profile_seq = link_.tx_seq;
     Send(set, now);
   }
 }
@@ -531,6 +543,11 @@ void SensorHub::HandleAck(const hub::Ack& ack, Clock::time_point now) {
     if (ack.status == hub::AckStatus::kOk) {
       link_.mode_acked = true;
       log().Info("hub set to %s at %g Hz", ChoiceName(opr_mode_).c_str(), rate_);
+    }
+  }
+  if (ack.command == hub::MessageType::kSetCalib && ack.status == hub::AckStatus::kOk) {
+    for (SensorState& state : link_.sensors) {
+      if (state.profile_seq == ack.command_seq) state.profile = true;
     }
   }
   if (ack.status != hub::AckStatus::kOk) {

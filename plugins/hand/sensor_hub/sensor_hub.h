@@ -14,6 +14,7 @@
 #include <array>
 #include <atomic>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -85,6 +86,10 @@ class SensorHub final : public Component,
     hub::Uid uid{};
     bool restored = false;  // calibration restored (or none saved) on this hub boot
     bool saved = false;     // calibration saved on this hub boot
+    // The SET_CALIB sent on this hub boot, and whether the hub acknowledged it: the chip then
+    // runs on a profile saved fully calibrated, whatever its own CALIB_STAT says.
+    std::optional<std::uint16_t> profile_seq;
+    bool profile = false;
   };
   // The conversation with the hub: the link thread's alone while it runs.
   struct Link {

@@ -281,6 +281,39 @@ TEST_F(SensorHubTest, SavesAndRestoresCalibrationByUniqueId) {
   std::filesystem::remove_all(dir);
 }
 
+TEST_F(SensorHubTest, AChipOnARestoredProfileIsReportedCalibratedTheOthersAsTheyAre) {
+  // A BNO055 lying still after a restore keeps its accelerometer's and magnetometer's CALIB_STAT
+  // at 0 (no six faces, no turning field): behind the register models, a sensor whose saved
+  // profile the hub acknowledged is calibrated (3, 3, 3), the others give the chip's own fields.
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("hub_profile_" + std::to_string(getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto [host_port, unused] = plexus::testing::FreeUdpPorts();
+  SimulatedHub hub(SimulatedHub::Transport::kUdp, host_port);
+  for (std::size_t id = 0; id < kSensorCount; ++id) {
+    hub.set_source(id, std::make_unique<hub::Bno055Source>(id));
+  }
+  // ring_upper's (id 8) profile, under its UNIQUE_ID.
+  std::ofstream(dir / "bno055-a0000000000000000000000000000008.calib") << std::string(44, '0')
+                                                                         << "\n";
+  Start("udp:127.0.0.1:" + std::to_string(host_port),
+        {{"stale_deadline", "2"}, {"calibration_dir", dir.string()}});
+  ASSERT_TRUE(hub.WaitFor([&] { return hub.calibration(8).has_value(); }, kTimeout));
+  ASSERT_TRUE(StepUntil([&] {
+    return Samples("imu_ring_upper") > 0 && Samples("imu_ring_lower") > 0 &&
+           harness_.Latest<ImuSample>("imu_ring_upper").calibration().accelerometer() == 3;
+  }));
+  const ImuSample restored = harness_.Latest<ImuSample>("imu_ring_upper");
+  EXPECT_EQ(restored.calibration().gyroscope(), 3);
+  EXPECT_EQ(restored.calibration().magnetometer(), 3);
+  const ImuSample other = harness_.Latest<ImuSample>("imu_ring_lower");
+  EXPECT_EQ(other.calibration().accelerometer(), 0);
+  EXPECT_EQ(other.calibration().magnetometer(), 0);
+  harness_.Deactivate();
+  std::filesystem::remove_all(dir);
+}
+
 TEST_F(SensorHubTest, StepsAllocateNothing) {
   SimulatedHub hub(SimulatedHub::Transport::kSerial);
   Start("serial:" + hub.serial_path(), {{"stale_deadline", "2"}});
