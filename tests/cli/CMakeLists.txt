@@ -112,3 +112,9 @@ add_dependencies(canopen_check_test plexus_cli plexus_canopen_plugin)
 plexus_test(launch_command_test
   SOURCES launch_command_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp")
 add_dependencies(launch_command_test plexus_cli plexus_std)
+# configs/hand/hardware.xml on the wall clock against hand_hub_sim and hand_valve_sim, each a
+# process of its own, references over DDS.
+plexus_test(hand_hardware_test
+  SOURCES hand_hardware_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp")
+add_dependencies(hand_hardware_test plexus_cli plexus_std plexus_hand plexus_orientation
+  hand_hub_sim hand_valve_sim)
