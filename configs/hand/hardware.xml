@@ -41,7 +41,14 @@
      sends SAFE as it deactivates or when its setpoints stop (valves.host_watchdog), and the
      terminal vents by itself when the SETPOINTs stop (valves.terminal_watchdog).
      Each sensor's calibration offsets are kept in calibration/ (hub.calibration_dir, a path
-     relative to where plexus runs), per UNIQUE_ID, and restored at the next start. -->
+     relative to where plexus runs), per UNIQUE_ID, and restored at the next start. Until a
+     sensor has a saved profile its samples carry the chip's own CALIB_STAT, and the filters
+     (min_calibration 2) refuse its accelerometer and magnetometer until it has been turned
+     through six faces and a field in six octants: calibrate once, moving the hand slowly in all
+     directions while sensor_health's CALIB_STAT reaches 0xFF (each profile is then saved); a
+     chip on a restored profile is reported calibrated (sensor_hub/README.md, "Calibration").
+     Without the hand: tests/cli/hand_hardware_test.cpp runs this graph against hand_hub_sim
+     and hand_valve_sim. -->
 <graph name="hand_hardware">
   <component name="hub" type="hand/SensorHub" rate="200">
     <param name="link" value="serial:/dev/ttyACM0?baud=2000000"/>

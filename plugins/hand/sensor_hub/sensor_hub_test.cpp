@@ -295,8 +295,8 @@ TEST_F(SensorHubTest, AChipOnARestoredProfileIsReportedCalibratedTheOthersAsThey
     hub.set_source(id, std::make_unique<hub::Bno055Source>(id));
   }
   // ring_upper's (id 8) profile, under its UNIQUE_ID.
-  std::ofstream(dir / "bno055-a0000000000000000000000000000008.calib") << std::string(44, '0')
-                                                                         << "\n";
+  std::ofstream(dir / "bno055-a0000000000000000000000000000008.calib")
+      << std::string(44, '0') << "\n";
   Start("udp:127.0.0.1:" + std::to_string(host_port),
         {{"stale_deadline", "2"}, {"calibration_dir", dir.string()}});
   ASSERT_TRUE(hub.WaitFor([&] { return hub.calibration(8).has_value(); }, kTimeout));

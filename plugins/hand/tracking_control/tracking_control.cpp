@@ -191,9 +191,10 @@ StepResult TrackingControl::Step(const StepContext& context) {
       if (since == kMeasured) since = context.now_ns;
       ++unmeasured_steps_[dof];
       if (context.now_ns - since > SecondsToNs(max_unmeasured_s_)) {
-        log().Error("estimate of %s has been NaN (not measured) for %g s, more than "
-                    "max_unmeasured_s %g s",
-                    name, NsToSeconds(context.now_ns - since), max_unmeasured_s_);
+        log().Error(
+            "estimate of %s has been NaN (not measured) for %g s, more than "
+            "max_unmeasured_s %g s",
+            name, NsToSeconds(context.now_ns - since), max_unmeasured_s_);
         return StepResult::kError;
       }
       u = held_[dof];

@@ -17,9 +17,10 @@ inline RealParameter MaxStampSkew() {
   return {.default_value = 0.005,
           .min = 0.0,
           .unit = "s",
-          .doc = "samples whose stamps are at most this far from their frame's middle (the "
-                 "palm's stamp plus frame_span_s / 2) make one instant; 0.005: half the period "
-                 "at 100 Hz, so that successive frames' windows tile time and never overlap"};
+          .doc =
+              "samples whose stamps are at most this far from their frame's middle (the "
+              "palm's stamp plus frame_span_s / 2) make one instant; 0.005: half the period "
+              "at 100 Hz, so that successive frames' windows tile time and never overlap"};
 }
 
 inline RealParameter FrameSpan() {
@@ -27,17 +28,20 @@ inline RealParameter FrameSpan() {
           .min = 0.0,
           .max = 1.0,
           .unit = "s",
-          .doc = "how long after the palm's read a hub reads the last sensor of one frame (it "
-                 "reads them one after another and stamps each with its own read time); 0: all "
-                 "at once (hand/SimulatedHand); hand_hub_sim: 0.008 (0.8 ms a sensor)"};
+          .doc =
+              "how long after the palm's read a hub reads the last sensor of one frame (it "
+              "reads them one after another and stamps each with its own read time); 0: all "
+              "at once (hand/SimulatedHand); hand_hub_sim: 0.008 (0.8 ms a sensor)"};
 }
 
 // The window must hold the frame's first and last reads: skew >= span / 2.
 inline Status Check(double max_stamp_skew_s, double frame_span_s) {
   if (max_stamp_skew_s >= frame_span_s / 2) return Status::Ok();
   return Status::InvalidArgument(
-      "max_stamp_skew_s " + std::to_string(max_stamp_skew_s) + " s is less than half of "
-      "frame_span_s " + std::to_string(frame_span_s) +
+      "max_stamp_skew_s " + std::to_string(max_stamp_skew_s) +
+      " s is less than half of "
+      "frame_span_s " +
+      std::to_string(frame_span_s) +
       " s: the palm's and the frame's last read could not both be within it of the frame's "
       "middle; valid: max_stamp_skew_s >= frame_span_s / 2 (and, to keep frames apart, at most "
       "half the period)");
