@@ -119,6 +119,50 @@ TEST(JointAngles, AMissingSensorsDofAreNaNAndOnlyThey) {
   }
 }
 
+TEST(JointAngles, AHubFrameReadOneSensorAfterAnotherPairsByFrame) {
+  // hand_hub_sim's timing: sensor i read 0.8 ms after sensor i - 1, a frame every 10 ms; the
+  // little finger's upper phalanx bent 0.1 rad more in each frame. With the span set each set of
+  // angles is its frame's; with the default window about the palm's stamp alone the little
+  // finger's estimates (7.2 and 8 ms after their palm, 2.8 and 2 ms before the next) pair with the
+  // next frame's palm: a frame late.
+  for (const bool span : {true, false}) {
+    ComponentHarness harness(std::make_unique<JointAngles>());
+    if (span) ASSERT_TRUE(harness.Set("frame_span_s", "0.008").ok());
+    ASSERT_TRUE(harness.Start().ok());
+    auto& component = harness.component<JointAngles>();
+    for (int k = 1; k <= 4; ++k) {
+      for (std::size_t id = 0; id < kSensorCount; ++id) {
+        const Eigen::Quaterniond q(Eigen::AngleAxisd(
+            kSensorNames[id] == "little_upper" ? 0.1 * k : 0.0, Eigen::Vector3d::UnitY()));
+        harness.Feed(component.estimate(id),
+                     EstimateAt(q, k * kPeriod + static_cast<TimeNs>(id) * 800'000));
+      }
+      ASSERT_EQ(harness.Step(k * kPeriod + 8'000'000), StepResult::kOk);
+    }
+    ASSERT_GE(harness.Written(component.joint_angles()), 3u);
+    const msg::HandJointAngles& angles = harness.Latest(component.joint_angles());
+    const double frame = static_cast<double>(angles.header().stamp_ns()) / kPeriod;
+    const double little_upper = std::abs(angles.rad()[kDofCount - 1]);
+    if (span) {
+      EXPECT_NEAR(little_upper, 0.1 * frame, 1e-9);
+      EXPECT_EQ(component.missing_estimates(), 0u);
+    } else {
+      EXPECT_NEAR(little_upper, 0.1 * (frame - 1), 1e-9);
+    }
+  }
+}
+
+TEST(JointAngles, RefusesAWindowThatCannotHoldItsFrame) {
+  ComponentHarness harness(std::make_unique<JointAngles>());
+  ASSERT_TRUE(harness.Set("frame_span_s", "0.02").ok());
+  const Status status = harness.Start();
+  EXPECT_FALSE(status.ok());
+  EXPECT_NE(status.message().find("max_stamp_skew_s 0.005000 s is less than half of frame_span_s "
+                                  "0.020000 s"),
+            std::string::npos)
+      << status.message();
+}
+
 TEST(JointAngles, RefusesAMountingThatIsNoRotation) {
   ComponentHarness harness(std::make_unique<JointAngles>());
   ASSERT_TRUE(harness.Set("mounting_ring_lower", "[0, 0, 0, 0]").ok());
