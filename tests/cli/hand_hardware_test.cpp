@@ -30,13 +30,13 @@ namespace {
 using testing::CellsOf;
 using testing::ChildProcess;
 using testing::FreeUdpPorts;
+using ::testing::HasSubstr;
 using testing::LinesOf;
+using ::testing::Not;
 using testing::ProcessResult;
 using testing::ReadFile;
 using testing::RunProcess;
 using testing::TemporaryDirectory;
-using ::testing::HasSubstr;
-using ::testing::Not;
 using namespace std::chrono_literals;
 
 const std::string kBin = std::string(PLEXUS_BINARY_DIR) + "/bin/";
@@ -61,10 +61,9 @@ std::vector<std::vector<std::string>> Rows(const std::string& path) {
 // The least of the gyroscope's, accelerometer's and magnetometer's calibration in one sample of
 // `topic` (plexus topic echo over DDS), or -1 without one.
 int LeastCalibration(const std::string& topic) {
-  const ProcessResult echo =
-      RunProcess({kBin + "plexus", "topic", "echo", topic, "--once", "--json", "--domain", kDomain,
-                  "--timeout", "10"},
-                 {}, 30s);
+  const ProcessResult echo = RunProcess({kBin + "plexus", "topic", "echo", topic, "--once",
+                                         "--json", "--domain", kDomain, "--timeout", "10"},
+                                        {}, 30s);
   int least = -1;
   for (const char* field : {"\"gyroscope\":", "\"accelerometer\":", "\"magnetometer\":"}) {
     const std::size_t at = echo.out.find(field);
@@ -79,10 +78,9 @@ int LeastCalibration(const std::string& topic) {
 // accelerometer of its own sensor: a sample missing from its frame, or refused as uncalibrated,
 // leaves them false (the estimate then runs on a borrowed rate alone).
 bool UsedItsOwnSample(const std::string& topic) {
-  const ProcessResult echo =
-      RunProcess({kBin + "plexus", "topic", "echo", topic, "--once", "--json", "--domain", kDomain,
-                  "--timeout", "10"},
-                 {}, 30s);
+  const ProcessResult echo = RunProcess({kBin + "plexus", "topic", "echo", topic, "--once",
+                                         "--json", "--domain", kDomain, "--timeout", "10"},
+                                        {}, 30s);
   return echo.out.find("\"gyroscope_used\":true") != std::string::npos &&
          echo.out.find("\"accelerometer_used\":true") != std::string::npos;
 }
@@ -128,8 +126,8 @@ TEST(HandHardwareTest, TheGraphRunsCleanAgainstTheSimulatedHubAndValveTerminal) 
     EXPECT_GE(least, 2) << topic << " (criterion (1)'s min_calibration)";
   }
   // The estimators take each sample in its frame, the last read (8 ms after the palm) too.
-  for (const char* topic : {"hand/diagnostics/palm", "hand/diagnostics/ring_lower",
-                            "hand/diagnostics/little_upper"}) {
+  for (const char* topic :
+       {"hand/diagnostics/palm", "hand/diagnostics/ring_lower", "hand/diagnostics/little_upper"}) {
     EXPECT_TRUE(UsedItsOwnSample(topic)) << topic;
   }
 
