@@ -41,7 +41,14 @@
      sends SAFE as it deactivates or when its setpoints stop (valves.host_watchdog), and the
      terminal vents by itself when the SETPOINTs stop (valves.terminal_watchdog).
      Each sensor's calibration offsets are kept in calibration/ (hub.calibration_dir, a path
-     relative to where plexus runs), per UNIQUE_ID, and restored at the next start. -->
+     relative to where plexus runs), per UNIQUE_ID, and restored at the next start. Until a
+     sensor has a saved profile its samples carry the chip's own CALIB_STAT, and the filters
+     (min_calibration 2) refuse its accelerometer and magnetometer until it has been turned
+     through six faces and a field in six octants: calibrate once, moving the hand slowly in all
+     directions while sensor_health's CALIB_STAT reaches 0xFF (each profile is then saved); a
+     chip on a restored profile is reported calibrated (sensor_hub/README.md, "Calibration").
+     Without the hand: tests/cli/hand_hardware_test.cpp runs this graph against hand_hub_sim
+     and hand_valve_sim. -->
 <graph name="hand_hardware">
   <component name="hub" type="hand/SensorHub" rate="200">
     <param name="link" value="serial:/dev/ttyACM0?baud=2000000"/>
@@ -73,7 +80,22 @@
     <output port="orientation_little_lower" topic="hand/bno_fusion/little_lower"/>
     <output port="orientation_little_upper" topic="hand/bno_fusion/little_upper"/>
   </component>
-  <include file="estimators.xml"/>
+  <!-- The hub reads its eleven sensors one after another, the palm first, and stamps each
+       with its own read time (PROTOCOL.md, dt_us): one frame's stamps follow the palm's by up to
+       frame_span_s. hand_hub_sim (and a hub that keeps 100 Hz at 0.8 ms a read) reads the last
+       8 ms after the palm; the estimators then take a frame as the samples within
+       max_stamp_skew_s (5 ms, half the 10 ms period) of its middle, palm + 4 ms: every sample
+       belongs to one frame (plugins/orientation/README.md, "FingerMekf", "Time"). For another
+       hub: frame_span_s = its HUB_STATUS cycle_us less one read, max_stamp_skew_s = half its
+       period (the Mega sketch at about 25 Hz: 0.036 and 0.02). -->
+  <include file="estimators.xml">
+    <set param="thumb_mekf.frame_span_s" value="0.008"/>
+    <set param="index_mekf.frame_span_s" value="0.008"/>
+    <set param="middle_mekf.frame_span_s" value="0.008"/>
+    <set param="ring_mekf.frame_span_s" value="0.008"/>
+    <set param="little_mekf.frame_span_s" value="0.008"/>
+    <set param="joint_angles.frame_span_s" value="0.008"/>
+  </include>
   <include file="safety.xml">
     <set param="interlock.startup_grace" value="10"/>
   </include>
