@@ -85,6 +85,7 @@ plexus_static_layer(plexus_util
   src/util/text_distance.cpp
   src/util/dds_identity.cpp
   src/util/dds_discovery.cpp
+  src/util/dds_security.cpp
   src/util/wait_status.cpp)
 plexus_layer_view(plexus_util PUBLIC util)
 target_link_libraries(plexus_util PUBLIC plexus PRIVATE fastrtps)
@@ -196,7 +197,8 @@ target_link_libraries(plexus_testrun PUBLIC plexus_runtime PRIVATE tinyxml2::tin
 plexus_static_layer(plexus_launch
   src/launch/system_xml.cpp
   src/launch/system_check.cpp
-  src/launch/launcher.cpp)
+  src/launch/launcher.cpp
+  src/launch/keystore.cpp)
 plexus_layer_view(plexus_launch PUBLIC launch)
 target_link_libraries(plexus_launch PUBLIC plexus_graph plexus_util PRIVATE tinyxml2::tinyxml2)
 
@@ -260,6 +262,7 @@ add_executable(plexus_cli
   src/cli/record_command.cpp
   src/cli/play_command.cpp
   src/cli/param_command.cpp
+  src/cli/security_command.cpp
   src/cli/host_services.cpp
   src/cli/supervisor.cpp
   src/cli/verbs.cpp

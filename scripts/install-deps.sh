@@ -11,6 +11,7 @@ packages=(
   graphviz  # `plexus graph` renders SVG with dot when it is installed (tested where it is)
   cyclonedds-dev cyclonedds-tools  # the interoperability test peer (tests/interop)
   python3  # bench/summarize.py
+  openssl  # `plexus security`: keys, certificates and S/MIME-signed DDS Security documents
   iproute2 nftables  # machines as network namespaces in the tests across hosts (tests/support/netns.h)
   clang-format  # scripts/check-format.sh, which CI runs
   python3-matplotlib  # the PneuNet plots (scripts/run-example.sh, scripts/pneunet-campaign.sh)

@@ -61,8 +61,8 @@ TEST(PlexusCli, HelpAndUsageErrors) {
   ProcessResult unknown_verb = RunProcess({kPlexus, "deploy"});
   EXPECT_EQ(unknown_verb.exit_code, 3);
   EXPECT_EQ(unknown_verb.err,
-            "plexus: unknown verb \"deploy\"; verbs: run, check, launch, plugins, test, new, "
-            "interface, can, version, topic, node, graph, record, play, param (see plexus "
+            "plexus: unknown verb \"deploy\"; verbs: run, check, launch, security, plugins, test, "
+            "new, interface, can, version, topic, node, graph, record, play, param (see plexus "
             "--help)\n");
   ProcessResult typo = RunProcess({kPlexus, "plugns"});
   EXPECT_EQ(typo.exit_code, 3);

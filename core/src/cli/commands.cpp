@@ -118,6 +118,8 @@ std::vector<OptionSpec> RunOptionSpecs() {
       {"statistics", "", "publish Fast DDS statistics topics (for Fast DDS Monitor)"},
       {"no-supervisor", "",
        "no supervisor process: nobody publishes the safe values if this process dies"},
+      kEnclaveOption,
+      kKeystoreOption,
       kPluginOption};
 }
 
@@ -251,8 +253,8 @@ int RunGraph(const CheckedGraph& checked, const PluginCatalog& catalog,
   // With DDS, a supervisor process covers what this one cannot survive (cli/supervisor.h).
   std::unique_ptr<Supervisor> supervisor;
   if (run_options.dds && !arguments.Has("no-supervisor")) {
-    auto prepared =
-        Supervisor::Prepare(graph, *checked.validation.graph, catalog, run_options.domain_id);
+    auto prepared = Supervisor::Prepare(graph, *checked.validation.graph, catalog,
+                                        run_options.domain_id, run_options.security);
     if (!prepared.ok()) return Fail(kExitFailed, prepared.message());
     if (!(*prepared)->empty()) {
       supervisor = std::move(*prepared);
@@ -352,6 +354,11 @@ int RunCommand(const std::vector<std::string>& argv) {
   auto seed = ResolveSeed(*arguments, graph);
   if (!seed.ok()) return Fail(seed.status());
   run_options->seed = *seed;
+  if (run_options->dds) {
+    auto security = ReadSecurity(*arguments, graph.enclave, graph.enclave_where);
+    if (!security.ok()) return Fail(security.status());
+    run_options->security = *std::move(security);
+  }
 
   // A run directory nothing was written to is removed at the end: runs without recorders leave
   // nothing behind.

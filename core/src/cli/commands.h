@@ -40,6 +40,9 @@ int InterfaceCommand(const std::vector<std::string>& arguments);
 int VersionCommand(const std::vector<std::string>& arguments);
 // cli/completion.cpp: `plexus __complete WORD...`, for the bash completion script.
 int CompleteCommand(const std::vector<std::string>& words);
+// cli/security_command.cpp: DDS Security's keystore and a system's enclaves.
+extern const std::vector<std::string> kSecurityVerbs;
+int SecurityCommand(const std::vector<std::string>& arguments);
 // cli/param_command.cpp
 int ParamCommand(const std::vector<std::string>& arguments);
 

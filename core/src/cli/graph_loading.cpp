@@ -11,6 +11,32 @@ const OptionSpec kPluginOption{"plugin", "NAME|PATH",
                                "load this plugin besides those on the search path", true};
 const OptionSpec kSetOption{"set", "COMPONENT.PARAM=VALUE", "override a parameter", true};
 
+const OptionSpec kKeystoreOption{
+    "keystore", "DIR", "the DDS Security keystore of --enclave (default: $PLEXUS_KEYSTORE)"};
+const OptionSpec kEnclaveOption{"enclave", "PATH",
+                                "run secured with DDS Security, as this enclave of the keystore"};
+
+std::string KeystoreOf(const ParsedArguments& arguments) {
+  if (auto keystore = arguments.Value(kKeystoreOption.name)) return *keystore;
+  const char* variable = std::getenv("PLEXUS_KEYSTORE");
+  return variable == nullptr ? "" : variable;
+}
+
+Result<internal::SecuritySpec> ReadSecurity(const ParsedArguments& arguments,
+                                            const std::string& enclave,
+                                            const graph::SourceLocation& where) {
+  internal::SecuritySpec security{.keystore = KeystoreOf(arguments), .enclave = enclave};
+  std::string origin = where.ToString() + ": enclave=";
+  if (auto given = arguments.Value(kEnclaveOption.name)) {
+    security.enclave = *given;
+    origin = "--enclave";
+  }
+  if (std::string problem = internal::CheckSecurity(security); !problem.empty()) {
+    return Status::InvalidArgument(origin + ": " + problem);
+  }
+  return security;
+}
+
 int Fail(int code, const std::string& reason) {
   internal::LogService::Flush();
   std::cerr << "plexus: " << reason << "\n";

@@ -15,6 +15,18 @@ namespace plexus::cli {
 
 extern const OptionSpec kPluginOption;
 extern const OptionSpec kSetOption;
+// DDS Security (util/dds_security.h), taken by run, launch and the DDS tools.
+extern const OptionSpec kKeystoreOption;
+extern const OptionSpec kEnclaveOption;
+
+// --keystore, else $PLEXUS_KEYSTORE, else "".
+std::string KeystoreOf(const ParsedArguments& arguments);
+// The participant's security: --enclave, else `enclave` (a graph's enclave=, `where` its place),
+// else none; with KeystoreOf. Checked (CheckSecurity): kInvalidArgument naming where the enclave
+// was given and what is missing, before any participant exists.
+Result<internal::SecuritySpec> ReadSecurity(const ParsedArguments& arguments,
+                                            const std::string& enclave = "",
+                                            const graph::SourceLocation& where = {});
 
 // Flushes the log, prints "plexus: <reason>" on stderr and returns `code`.
 int Fail(int code, const std::string& reason);

@@ -10,6 +10,8 @@
 #include "cli/arguments.h"
 #include "cli/commands.h"
 #include "cli/graph_loading.h"
+#include "cli/system_loading.h"
+#include "launch/keystore.h"
 #include "launch/launcher.h"
 #include "launch/system_check.h"
 #include "launch/system_xml.h"
@@ -19,20 +21,10 @@
 
 namespace plexus::cli {
 
-namespace {
-
 using internal::PluginCatalog;
 using util::Join;
 using util::Quoted;
 
-struct Checked {
-  launch::LoadedSystem loaded;
-  launch::CheckedSystem checked;
-};
-
-// Loads and checks `path` with every graph; prints every problem; false if there was any. The
-// plugins are the search path's, `plugins` and those the processes' --plugin arguments name;
-// `domain` (--domain) replaces the system's.
 bool LoadAndCheckSystem(const std::string& path, const std::vector<std::string>& plugins,
                         std::optional<int> domain, PluginCatalog& catalog, Checked& result) {
   result.loaded = launch::LoadSystemFile(path);
@@ -65,6 +57,8 @@ bool LoadAndCheckSystem(const std::string& path, const std::vector<std::string>&
   ReportProblems(path, problems, catalog);
   return problems.empty();
 }
+
+namespace {
 
 std::string Hostname() {
   char name[256] = {};
@@ -144,6 +138,7 @@ int LaunchCommand(const std::vector<std::string>& argv) {
       {"machine", "NAME",
        "run the processes of this machine (default: the one named as this computer's hostname)"},
       {"domain", "N", "DDS domain id of every process, instead of the system's domain="},
+      kKeystoreOption,
       kPluginOption};
   auto arguments = ParseArguments(argv, options);
   if (!arguments.ok()) return Fail(arguments.status());
@@ -157,7 +152,9 @@ int LaunchCommand(const std::vector<std::string>& argv) {
         "in reverse order (SIGINT, then SIGKILL after stop_timeout_ms). A process that fails for\n"
         "good stops the others. Exit code: 0 when every process ended cleanly, 1 when the system\n"
         "does not check (nothing was started), 3 for bad arguments, 10 + N when the N-th process\n"
-        "of the file failed first (at most 125); the last line names it (docs/deployment.md).",
+        "of the file failed first (at most 125); the last line names it (docs/deployment.md).\n"
+        "With a keystore (--keystore, else $PLEXUS_KEYSTORE) every process runs secured in its\n"
+        "enclave (`plexus security create-enclaves` makes them).",
         options);
     return kExitOk;
   }
@@ -179,6 +176,7 @@ int LaunchCommand(const std::vector<std::string>& argv) {
   }
   auto machine = LocalMachine(result.loaded.system, arguments->Value("machine"));
   if (!machine.ok()) return Fail(machine.status());
+  const std::string keystore = KeystoreOf(*arguments);
 
   std::error_code failed;
   const std::string self = std::filesystem::read_symlink("/proc/self/exe", failed).string();
@@ -198,6 +196,15 @@ int LaunchCommand(const std::vector<std::string>& argv) {
                             .restart_delay_ns = spec.restart_delay_ns,
                             .stop_timeout_ns = spec.stop_timeout_ns};
     plan.argv.insert(plan.argv.end(), process->run_arguments.begin(), process->run_arguments.end());
+    const std::string enclave = launch::EnclaveOf(result.loaded.system, *process);
+    if (!keystore.empty()) {
+      plan.argv.insert(plan.argv.end(), {"--keystore", keystore, "--enclave", enclave});
+    } else if (!spec.enclave.empty()) {
+      return Fail(kExitBadArguments,
+                  spec.enclave_where.ToString() + ": process " + Quoted(spec.name) +
+                      " runs in enclave " + Quoted(enclave) +
+                      ", which needs a keystore: give --keystore DIR or set $PLEXUS_KEYSTORE");
+    }
     plans.push_back(std::move(plan));
   }
   if (plans.empty()) {

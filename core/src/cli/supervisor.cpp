@@ -50,11 +50,13 @@ const char* PhaseName(int phase) {
 Result<std::unique_ptr<Supervisor>> Supervisor::Prepare(const graph::GraphSpec& graph,
                                                         const graph::ResolvedGraph& resolved,
                                                         const internal::PluginCatalog& catalog,
-                                                        int domain_id) {
+                                                        int domain_id,
+                                                        const internal::SecuritySpec& security) {
   std::unique_ptr<Supervisor> supervisor(new Supervisor());
   supervisor->graph_name_ = graph.name;
   supervisor->domain_id_ = domain_id;
   supervisor->discovery_ = graph.discovery;
+  supervisor->security_ = security;
   // In the order the host schedules them (runtime/host.h): the graph's, then its own.
   for (const graph::ResolvedComponent& component : resolved.components) {
     supervisor->scheduled_.push_back("component \"" + component.spec->name + "\" (" +
@@ -138,7 +140,8 @@ int Supervisor::Supervise(pid_t host) {
   for (int signal : {SIGINT, SIGTERM, SIGHUP}) sigaction(signal, &action, nullptr);
 
   // After the fork: Fast DDS' threads must not exist in the host's copy of this process.
-  auto standby = internal::StandbyWriters::Create(domain_id_, graph_name_, discovery_, topics_);
+  auto standby =
+      internal::StandbyWriters::Create(domain_id_, graph_name_, discovery_, security_, topics_);
   if (!standby.ok()) {
     std::fprintf(stderr, "plexus: warning: %s; the host runs without a supervisor\n",
                  standby.message().c_str());

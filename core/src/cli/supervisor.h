@@ -51,7 +51,8 @@ class Supervisor {
   static Result<std::unique_ptr<Supervisor>> Prepare(const graph::GraphSpec& graph,
                                                      const graph::ResolvedGraph& resolved,
                                                      const internal::PluginCatalog& catalog,
-                                                     int domain_id);
+                                                     int domain_id,
+                                                     const internal::SecuritySpec& security);
   ~Supervisor();
   Supervisor(const Supervisor&) = delete;
   Supervisor& operator=(const Supervisor&) = delete;
@@ -77,6 +78,7 @@ class Supervisor {
   std::string graph_name_;
   int domain_id_ = 0;
   internal::DiscoverySpec discovery_;
+  internal::SecuritySpec security_;
   pid_t supervisor_pid_ = 0;
   SupervisedPage* page_ = nullptr;
   // The host's log queue (LogService::UseSharedQueue), read after a crash.

@@ -130,6 +130,7 @@ Result<ToolSettings> ReadToolSettings(const ParsedArguments& arguments, const st
                           monitor::ParseExpectations(arguments.All("expect"), metrics, verb));
   settings.idl_files = arguments.All("idl");
   PLEXUS_ASSIGN_OR_RETURN(settings.discovery, ReadDiscoveryOptions(arguments));
+  PLEXUS_ASSIGN_OR_RETURN(settings.security, ReadSecurity(arguments));
   return settings;
 }
 
@@ -138,7 +139,8 @@ Result<ToolSettings> ReadToolSettings(const ParsedArguments& arguments, const st
 Result<ToolInvocation> ParseToolArguments(const ToolVerb& verb,
                                           const std::vector<std::string>& argv) {
   std::vector<OptionSpec> options = verb.options;
-  options.insert(options.end(), {kDiscoveryServerOption, kStaticPeersOption});
+  options.insert(options.end(),
+                 {kDiscoveryServerOption, kStaticPeersOption, kEnclaveOption, kKeystoreOption});
   PLEXUS_ASSIGN_OR_RETURN(ParsedArguments arguments, ParseArguments(argv, options));
   if (arguments.help) {
     std::cout << FormatHelp(verb.usage, verb.description, options);
@@ -160,8 +162,9 @@ Result<ToolInvocation> ParseToolArguments(const ToolVerb& verb,
 }
 
 Result<std::unique_ptr<monitor::DomainView>> OpenDomain(const ToolSettings& settings) {
-  return monitor::DomainView::Create(
-      {.domain_id = settings.domain_id, .discovery = settings.discovery});
+  return monitor::DomainView::Create({.domain_id = settings.domain_id,
+                                      .discovery = settings.discovery,
+                                      .security = settings.security});
 }
 
 Result<monitor::TypeCatalog> LoadTypeCatalog(const ParsedArguments& arguments,

@@ -41,6 +41,7 @@ struct ToolSettings {
   std::vector<monitor::Expectation> expectations;
   std::vector<std::string> idl_files;
   internal::DiscoverySpec discovery;
+  internal::SecuritySpec security;  // --enclave, --keystore
 
   // started + timeout, or started + `fallback` when no --timeout was given: the same instant
   // however often it is asked.

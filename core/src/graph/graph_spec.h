@@ -12,6 +12,7 @@
 #include "plexus/status.h"
 #include "plexus/time.h"
 #include "util/dds_discovery.h"
+#include "util/dds_security.h"
 
 namespace plexus::graph {
 
@@ -107,6 +108,9 @@ struct GraphSpec {
   std::optional<std::uint64_t> seed;
   ExecutorSpec executor;
   internal::DiscoverySpec discovery;  // <discovery>; simple when absent
+  // enclave="..." (util/dds_security.h): the DDS Security enclave; empty: not secured.
+  std::string enclave;
+  SourceLocation enclave_where;
   std::vector<ComponentSpec> components;
   std::vector<TopicSpec> topics;  // declared with <topic>; others get default QoS
   // Declared with <host>; empty: the graph is not partitioned.

@@ -81,8 +81,19 @@ class GraphLoader : private XmlReader {
 
   // ---- The graph format ----
 
+  // enclave="/robot/drivers": the DDS Security enclave the graph's participants run in.
+  void ReadEnclave(const XMLElement& root, const std::string& file) {
+    const XMLAttribute* attribute = root.FindAttribute("enclave");
+    if (attribute == nullptr) return;
+    loaded_.graph.enclave = attribute->Value();
+    loaded_.graph.enclave_where = {file, attribute->GetLineNum()};
+    if (std::string problem = internal::CheckEnclaveName(loaded_.graph.enclave); !problem.empty()) {
+      Error(loaded_.graph.enclave_where, "attribute enclave of <graph>: " + problem);
+    }
+  }
+
   void ReadGraph(const XMLElement& root, const std::string& file, bool top_level) {
-    CheckAttributes(root, file, {"name", "domain", "seed"});
+    CheckAttributes(root, file, {"name", "domain", "seed", "enclave"});
     // An included file may name itself, for its readers; the graph's name is the top file's.
     if (top_level) {
       loaded_.graph.where = {file, root.GetLineNum()};
@@ -92,8 +103,9 @@ class GraphLoader : private XmlReader {
         loaded_.graph.domain_id = static_cast<int>(*domain);
       }
       ReadSeed(root, file);
+      ReadEnclave(root, file);
     } else {
-      for (const char* name : {"domain", "seed"}) {
+      for (const char* name : {"domain", "seed", "enclave"}) {
         if (const XMLAttribute* attribute = root.FindAttribute(name)) {
           Error({file, attribute->GetLineNum()}, "only the top-level graph file may set " +
                                                      std::string(name) + "; " + file +

@@ -34,6 +34,9 @@ struct ProcessSpec {
   std::string graph_file;  // resolved against the system file's directory
   SourceLocation graph_where;
   std::string host;  // a host part of a partitioned graph (`plexus run --host`); empty: all of it
+  // The DDS Security enclave (launch/keystore.h, EnclaveOf); empty: its graph's, else the default.
+  std::string enclave;
+  SourceLocation enclave_where;
   RestartPolicy restart = RestartPolicy::kNever;
   int max_restarts = 5;
   TimeNs restart_delay_ns = 1'000'000'000;

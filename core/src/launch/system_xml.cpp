@@ -9,6 +9,7 @@
 #include <map>
 
 #include "graph/xml_reader.h"
+#include "util/dds_security.h"
 #include "util/text_distance.h"
 #include "util/text_file.h"
 
@@ -113,7 +114,7 @@ class SystemLoader : private graph::XmlReader {
   void ReadProcess(const XMLElement& element, const std::string& file,
                    const std::vector<ArgumentSpec>& system_args) {
     CheckAttributes(element, file,
-                    {"name", "machine", "graph", "host", "restart", "max_restarts",
+                    {"name", "machine", "graph", "host", "enclave", "restart", "max_restarts",
                      "restart_delay_ms", "stop_timeout_ms"});
     ProcessSpec process{.where = {file, element.GetLineNum()}};
     const auto name = Required(element, file, "name");
@@ -134,6 +135,13 @@ class SystemLoader : private graph::XmlReader {
     }
     if (element.FindAttribute("host") != nullptr) {
       if (const auto host = Required(element, file, "host")) process.host = *host;
+    }
+    if (const tinyxml2::XMLAttribute* enclave = element.FindAttribute("enclave")) {
+      process.enclave = enclave->Value();
+      process.enclave_where = {file, enclave->GetLineNum()};
+      if (std::string problem = internal::CheckEnclaveName(process.enclave); !problem.empty()) {
+        Error(process.enclave_where, "process " + Quoted(name.value_or("")) + ": " + problem);
+      }
     }
     if (const auto restart = Read<std::string>(
             element, file, "restart",

@@ -260,6 +260,7 @@ Result<std::unique_ptr<DomainView>> DomainView::Create(const DomainViewOptions& 
       std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>());
   TypeDiscovery::Configure(qos);
   internal::ApplyDiscovery(options.discovery, /*sees_everything=*/true, qos);
+  internal::ApplySecurity(options.security, qos);
   // The listener is set before the participant is enabled, so no discovery event is missed.
   dds::DomainParticipantFactoryQos factory_qos;
   auto* factory = dds::DomainParticipantFactory::get_instance();

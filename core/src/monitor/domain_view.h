@@ -20,6 +20,7 @@
 #include "monitor/qos_match.h"
 #include "plexus/result.h"
 #include "util/dds_discovery.h"
+#include "util/dds_security.h"
 
 namespace eprosima::fastdds::dds {
 class DomainParticipant;
@@ -73,6 +74,7 @@ struct DomainViewOptions {
   int domain_id = 0;
   std::string participant_name = "plexus/tool";
   internal::DiscoverySpec discovery;
+  internal::SecuritySpec security;  // the tool's enclave; none: not secured
 };
 
 class DomainView {

@@ -508,7 +508,8 @@ Result<std::unique_ptr<DdsBridge>> DdsBridge::Create(const DdsBridgeOptions& opt
   impl->wait_when_full = options.wait_when_full;
   impl->wake_fd = eventfd(0, EFD_NONBLOCK | EFD_CLOEXEC);
 
-  dds::DomainParticipantQos qos = ParticipantQos(options.graph_name, kRoleHost, options.discovery);
+  dds::DomainParticipantQos qos =
+      ParticipantQos(options.graph_name, kRoleHost, options.discovery, options.security);
   if (options.statistics) {
     qos.properties().properties().emplace_back(
         "fastdds.statistics",
@@ -534,7 +535,7 @@ Result<std::unique_ptr<DdsBridge>> DdsBridge::Create(const DdsBridgeOptions& opt
   // The log topic: keyed by nothing, best effort, a little history for late joiners.
   dds::Topic* log_topic = nullptr;
   PLEXUS_RETURN_IF_ERROR(
-      impl->TopicFor("plexus/log", TypeSupportFor<plexus::msg::LogEntry>(), log_topic));
+      impl->TopicFor(kLogTopic, TypeSupportFor<plexus::msg::LogEntry>(), log_topic));
   dds::DataWriterQos log_qos = dds::DATAWRITER_QOS_DEFAULT;
   log_qos.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
   log_qos.history().kind = dds::KEEP_LAST_HISTORY_QOS;

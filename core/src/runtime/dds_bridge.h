@@ -33,6 +33,7 @@
 #include "plexus/status.h"
 #include "plexus/topic_buffer.h"
 #include "runtime/executor.h"
+#include "util/dds_security.h"
 
 namespace eprosima::fastdds::dds {
 class DomainParticipant;
@@ -40,10 +41,14 @@ class DomainParticipant;
 
 namespace plexus::internal {
 
+// The topic of the host's log lines (plexus::msg::LogEntry).
+inline constexpr const char* kLogTopic = "plexus/log";
+
 struct DdsBridgeOptions {
   int domain_id = 0;
   std::string graph_name;
   DiscoverySpec discovery;  // the graph's <discovery>
+  SecuritySpec security;    // the enclave it runs in (none: not secured)
   // Fast DDS statistics topics (for eProsima's Fast DDS Monitor).
   bool statistics = false;
   // A full queue to the publisher thread makes Export() wait (a lockstep run, which is not real
@@ -84,7 +89,7 @@ class DdsBridge final : public TopicTransport {
   // parameter service). Their entities must be deleted before the bridge.
   eprosima::fastdds::dds::DomainParticipant& participant();
 
-  // Publishes a log line on "plexus/log" (from the log thread).
+  // Publishes a log line on kLogTopic (from the log thread).
   void PublishLog(const LogLine& line);
 
   // Samples lost in the queues because the executor (received) or the publisher thread (sent)

@@ -136,7 +136,8 @@ std::unique_ptr<dds::TopicDataType> MakeTopicDataType(const TypeSupport& type) {
 }
 
 dds::DomainParticipantQos ParticipantQos(const std::string& graph_name, const char* role,
-                                         const DiscoverySpec& discovery) {
+                                         const DiscoverySpec& discovery,
+                                         const SecuritySpec& security) {
   dds::DomainParticipantQos qos = dds::PARTICIPANT_QOS_DEFAULT;
   const bool supervisor = std::string(role) == kRoleSupervisor;
   qos.name("plexus/" + graph_name + (supervisor ? "/supervisor" : ""));
@@ -148,6 +149,7 @@ dds::DomainParticipantQos ParticipantQos(const std::string& graph_name, const ch
   const std::string identity = FormatPlexusIdentity(graph_name, host, getpid(), role);
   qos.user_data().data_vec(std::vector<rtps::octet>(identity.begin(), identity.end()));
   ApplyDiscovery(discovery, /*sees_everything=*/false, qos);
+  ApplySecurity(security, qos);
   return qos;
 }
 

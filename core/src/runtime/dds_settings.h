@@ -15,6 +15,7 @@
 #include "graph/graph_spec.h"
 #include "plexus/type_support.h"
 #include "util/dds_discovery.h"
+#include "util/dds_security.h"
 
 namespace plexus::internal {
 
@@ -26,10 +27,12 @@ std::unique_ptr<eprosima::fastdds::dds::TopicDataType> MakeTopicDataType(const T
 // A participant named "plexus/<graph>" ("plexus/<graph>/supervisor") that says who it is in its
 // user data (dds_identity.h, `role` is kRoleHost or kRoleSupervisor), on UDPv4 only: SHM-only
 // readers stalled under overload, and on loopback the default transports were faster at the median
-// but worse at p99. It discovers the others as the graph's <discovery> says.
+// but worse at p99. It discovers the others as the graph's <discovery> says, secured with the
+// enclave's files when `security` names one (checked before, with CheckSecurity).
 eprosima::fastdds::dds::DomainParticipantQos ParticipantQos(const std::string& graph_name,
                                                             const char* role,
-                                                            const DiscoverySpec& discovery);
+                                                            const DiscoverySpec& discovery,
+                                                            const SecuritySpec& security);
 
 eprosima::fastrtps::Duration_t DurationOf(TimeNs ns);
 

@@ -119,6 +119,7 @@ Result<std::unique_ptr<Host>> Host::Create(const graph::GraphSpec& graph,
         .domain_id = options.domain_id,
         .graph_name = graph.name,
         .discovery = graph.discovery,
+        .security = options.security,
         .statistics = options.statistics,
         // Lockstep is not real time: it may wait for the publisher rather than drop samples.
         .wait_when_full = options.mode == ClockMode::kSimulated});

@@ -43,6 +43,8 @@ struct RunOptions {
   double real_time_factor = 0.0;
   // Where the executor says what it steps (a page the supervisor shares); nullptr: the host's.
   StepRecord* step_record = nullptr;
+  // The enclave the participant runs in (util/dds_security.h); none: not secured.
+  SecuritySpec security;
 };
 
 // Name of the topic on which the host publishes per-component diagnostics once per second of

@@ -39,10 +39,11 @@ StandbyWriters::~StandbyWriters() = default;
 Result<std::unique_ptr<StandbyWriters>> StandbyWriters::Create(int domain_id,
                                                                const std::string& graph_name,
                                                                const DiscoverySpec& discovery,
+                                                               const SecuritySpec& security,
                                                                std::vector<StandbyTopic> topics) {
   auto impl = std::make_unique<Impl>();
   impl->participant = dds::DomainParticipantFactory::get_instance()->create_participant(
-      domain_id, ParticipantQos(graph_name, kRoleSupervisor, discovery));
+      domain_id, ParticipantQos(graph_name, kRoleSupervisor, discovery, security));
   if (impl->participant == nullptr) {
     return Status::Unavailable("the supervisor could not create a DDS participant on domain " +
                                std::to_string(domain_id));

@@ -14,6 +14,7 @@
 #include "plexus/result.h"
 #include "plexus/status.h"
 #include "plexus/type_support.h"
+#include "util/dds_security.h"
 
 namespace plexus::internal {
 
@@ -40,6 +41,7 @@ class StandbyWriters {
   static Result<std::unique_ptr<StandbyWriters>> Create(int domain_id,
                                                         const std::string& graph_name,
                                                         const DiscoverySpec& discovery,
+                                                        const SecuritySpec& security,
                                                         std::vector<StandbyTopic> topics);
   ~StandbyWriters();
   StandbyWriters(const StandbyWriters&) = delete;
