@@ -33,6 +33,11 @@ plexus_test(discovery_test
           "${CMAKE_SOURCE_DIR}/tests/support/netns.cpp")
 add_dependencies(discovery_test plexus_cli plexus_std)
 
+plexus_test(security_test
+  SOURCES security_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp"
+          "${CMAKE_SOURCE_DIR}/tests/support/netns.cpp")
+add_dependencies(security_test plexus_cli plexus_std)
+
 plexus_test(sim_time_test SOURCES sim_time_test.cpp "${CMAKE_SOURCE_DIR}/tests/support/process.cpp")
 add_dependencies(sim_time_test plexus_cli plexus_std)
 

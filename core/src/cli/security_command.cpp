@@ -103,18 +103,18 @@ int CreateEnclaves(const std::vector<std::string>& argv) {
 
 int SecurityCommand(const std::vector<std::string>& arguments) {
   if (arguments.empty() || arguments[0] == "--help" || arguments[0] == "-h") {
-    std::cout << "Usage: plexus security VERB [arguments]\n\nVerbs: "
-              << util::Join(kSecurityVerbs) << "\n`plexus security VERB --help` describes each.\n";
+    std::cout << "Usage: plexus security VERB [arguments]\n\nVerbs: " << util::Join(kSecurityVerbs)
+              << "\n`plexus security VERB --help` describes each.\n";
     return arguments.empty() ? kExitBadArguments : kExitOk;
   }
   const std::string& verb = arguments[0];
   const std::vector<std::string> rest(arguments.begin() + 1, arguments.end());
   if (verb == "create-keystore") return CreateKeystore(rest);
   if (verb == "create-enclaves") return CreateEnclaves(rest);
-  return Fail(kExitBadArguments,
-              "unknown verb \"security " + verb + "\"" +
-                  util::DidYouMean(verb, kSecurityVerbs,
-                                   "security verbs: " + util::Join(kSecurityVerbs)));
+  return Fail(
+      kExitBadArguments,
+      "unknown verb \"security " + verb + "\"" +
+          util::DidYouMean(verb, kSecurityVerbs, "security verbs: " + util::Join(kSecurityVerbs)));
 }
 
 }  // namespace plexus::cli

@@ -65,8 +65,8 @@ Status WriteFile(const std::string& path, const std::string& text) {
 }
 
 Status MakeKey(const std::string& path) {
-  return RunOpenssl({"genpkey", "-algorithm", "EC", "-pkeyopt", "ec_paramgen_curve:prime256v1",
-                     "-out", path});
+  return RunOpenssl(
+      {"genpkey", "-algorithm", "EC", "-pkeyopt", "ec_paramgen_curve:prime256v1", "-out", path});
 }
 
 // S/MIME, as Fast DDS reads governance and permissions documents.
@@ -252,20 +252,23 @@ Status CreateKeystore(const std::string& directory) {
   std::error_code error;
   for (const char* sub : {"public", "private", "enclaves"}) {
     fs::create_directories(directory + "/" + sub, error);
-    if (error) return Status::Error("could not create " + directory + "/" + sub + ": " + error.message());
+    if (error)
+      return Status::Error("could not create " + directory + "/" + sub + ": " + error.message());
   }
   fs::permissions(directory + "/private", fs::perms::owner_all, error);
   const std::string key = directory + "/private/ca.key.pem";
   const std::string cert = directory + "/public/ca.cert.pem";
   PLEXUS_RETURN_IF_ERROR(MakeKey(key));
-  PLEXUS_RETURN_IF_ERROR(RunOpenssl({"req", "-x509", "-new", "-sha256", "-days",
-                                     std::to_string(kValidDays), "-key", key, "-subj",
-                                     "/CN=plexus keystore CA", "-out", cert}));
+  PLEXUS_RETURN_IF_ERROR(
+      RunOpenssl({"req", "-x509", "-new", "-sha256", "-days", std::to_string(kValidDays), "-key",
+                  key, "-subj", "/CN=plexus keystore CA", "-out", cert}));
   // One CA for identities and permissions, under both names, as `ros2 security` does.
   for (const char* role : {"identity_ca", "permissions_ca"}) {
     fs::create_symlink("ca.cert.pem", directory + "/public/" + role + ".cert.pem", error);
-    if (!error) fs::create_symlink("ca.key.pem", directory + "/private/" + role + ".key.pem", error);
-    if (error) return Status::Error("could not link the " + std::string(role) + ": " + error.message());
+    if (!error)
+      fs::create_symlink("ca.key.pem", directory + "/private/" + role + ".key.pem", error);
+    if (error)
+      return Status::Error("could not link the " + std::string(role) + ": " + error.message());
   }
   const std::string governance = directory + "/enclaves/governance.xml";
   PLEXUS_RETURN_IF_ERROR(WriteFile(governance, GovernanceXml(std::nullopt)));
@@ -287,10 +290,11 @@ Status CreateEnclave(const std::string& keystore, const EnclaveGrant& grant,
   PLEXUS_RETURN_IF_ERROR(MakeKey(directory + "/key.pem"));
   PLEXUS_RETURN_IF_ERROR(RunOpenssl({"req", "-new", "-key", directory + "/key.pem", "-subj",
                                      SubjectOption(grant.enclave), "-out", request}));
-  PLEXUS_RETURN_IF_ERROR(RunOpenssl(
-      {"x509", "-req", "-sha256", "-days", std::to_string(kValidDays), "-in", request, "-CA",
-       keystore + "/public/identity_ca.cert.pem", "-CAkey", keystore + "/private/identity_ca.key.pem",
-       "-CAcreateserial", "-CAserial", keystore + "/private/ca.srl", "-out", directory + "/cert.pem"}));
+  PLEXUS_RETURN_IF_ERROR(
+      RunOpenssl({"x509", "-req", "-sha256", "-days", std::to_string(kValidDays), "-in", request,
+                  "-CA", keystore + "/public/identity_ca.cert.pem", "-CAkey",
+                  keystore + "/private/identity_ca.key.pem", "-CAcreateserial", "-CAserial",
+                  keystore + "/private/ca.srl", "-out", directory + "/cert.pem"}));
   fs::remove(request, error);
   for (const char* ca : {"identity_ca.cert.pem", "permissions_ca.cert.pem"}) {
     fs::copy_file(keystore + "/public/" + ca, directory + "/" + ca,

@@ -24,7 +24,7 @@ std::string FileUri(const std::string& directory, const std::string& file) {
 
 const std::vector<std::string>& EnclaveFiles() {
   static const std::vector<std::string> files = {
-      "identity_ca.cert.pem", "cert.pem",       "key.pem",
+      "identity_ca.cert.pem",    "cert.pem",       "key.pem",
       "permissions_ca.cert.pem", "governance.p7s", "permissions.p7s"};
   return files;
 }
@@ -38,9 +38,8 @@ std::string CheckEnclaveName(const std::string& enclave) {
   for (std::size_t i = 1; i < enclave.size(); ++i) {
     const char c = enclave[i];
     if (c == '/' ? enclave[i - 1] == '/' : !IsSegmentCharacter(c)) {
-      return "enclave " + util::Quoted(enclave) + ": character " + std::to_string(i + 1) +
-             " ('" + std::string(1, c) +
-             "') is not allowed; a segment holds letters, digits, '_' and '-'";
+      return "enclave " + util::Quoted(enclave) + ": character " + std::to_string(i + 1) + " ('" +
+             std::string(1, c) + "') is not allowed; a segment holds letters, digits, '_' and '-'";
     }
   }
   return "";
@@ -96,8 +95,7 @@ void ApplySecurity(const SecuritySpec& security,
   set("dds.sec.access.plugin", "builtin.Access-Permissions");
   set("dds.sec.access.builtin.Access-Permissions.permissions_ca",
       FileUri(directory, "permissions_ca.cert.pem"));
-  set("dds.sec.access.builtin.Access-Permissions.governance",
-      FileUri(directory, "governance.p7s"));
+  set("dds.sec.access.builtin.Access-Permissions.governance", FileUri(directory, "governance.p7s"));
   set("dds.sec.access.builtin.Access-Permissions.permissions",
       FileUri(directory, "permissions.p7s"));
   set("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
