@@ -3,8 +3,9 @@
 // (tests/support/netns.h), one machine each. Two enclaves talk and the tools' enclave reads them;
 // a participant without certificates neither discovers, reads nor writes; one with another
 // enclave's certificates is refused what that enclave may not do. (Participants themselves are
-// seen: DDS Security sends their announcements in plain text, for authentication to begin.) What must not happen is waited
-// for generously and asserted absent. Each test has a domain of its own (196-198).
+// seen: DDS Security sends their announcements in plain text, for authentication to begin.) What
+// must not happen is waited for generously and asserted absent; so is any sample through a link
+// that changes one byte of every message. Each test has a domain of its own (196-199).
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -21,8 +22,8 @@ namespace {
 
 using testing::ChildProcess;
 using ::testing::HasSubstr;
-using ::testing::Not;
 using testing::NetnsLan;
+using ::testing::Not;
 using testing::ProcessResult;
 using testing::TemporaryDirectory;
 using namespace std::chrono_literals;
@@ -91,8 +92,8 @@ struct SecuredSystem {
   // own); debug output, for the lines that say what it matched.
   ChildProcess Run(const NetnsLan& lan, int machine, const std::string& graph,
                    const std::string& enclave) const {
-    std::vector<std::string> argv = {kPlexus,    "run",  directory / (graph + ".xml"),
-                                     "--domain", domain, "--no-supervisor",
+    std::vector<std::string> argv = {kPlexus,        "run",          directory / (graph + ".xml"),
+                                     "--domain",     domain,         "--no-supervisor",
                                      "--output-dir", directory.str()};
     if (enclave == kGraphs) {
       argv.insert(argv.end(), {"--keystore", keystore});
@@ -105,8 +106,8 @@ struct SecuredSystem {
   // `plexus topic echo TOPIC --once` on `machine` in `enclave` ("": unsecured).
   ProcessResult Echo(const NetnsLan& lan, int machine, const std::string& topic,
                      const std::string& enclave, const std::string& timeout) const {
-    std::vector<std::string> argv = {kPlexus,  "topic",  "echo",      topic, "--once",
-                                     "--domain", domain, "--timeout", timeout};
+    std::vector<std::string> argv = {kPlexus,    "topic", "echo",      topic,  "--once",
+                                     "--domain", domain,  "--timeout", timeout};
     if (!enclave.empty()) argv.insert(argv.end(), {"--enclave", enclave, "--keystore", keystore});
     return testing::RunProcess(lan.In(machine, argv), {}, 60s);
   }
@@ -122,8 +123,8 @@ TEST(Security, CreateEnclavesDerivesEachEnclavesTopicsFromTheGraphs) {
   EXPECT_THAT(system.enclaves.out, HasSubstr("enclave /robot/control (controller)"));
   EXPECT_THAT(system.enclaves.out, HasSubstr("enclave /robot/sensor (sensor)"));
   EXPECT_THAT(system.enclaves.out, HasSubstr("enclave /robot/tools: "));
-  const std::string permissions = testing::ReadFile(
-      system.keystore + "/enclaves/robot/sensor/permissions.xml");
+  const std::string permissions =
+      testing::ReadFile(system.keystore + "/enclaves/robot/sensor/permissions.xml");
   // The sensor writes measurement and reads nothing of the graph's.
   EXPECT_THAT(permissions, HasSubstr("<subject_name>CN=/robot/sensor</subject_name>"));
   EXPECT_THAT(permissions, HasSubstr("<domains><id>196</id></domains>"));
@@ -133,8 +134,8 @@ TEST(Security, CreateEnclavesDerivesEachEnclavesTopicsFromTheGraphs) {
                                      "<topic>plexus/parameter_requests</topic>\n          "
                                      "</topics>"));
   EXPECT_THAT(permissions, HasSubstr("<default>DENY</default>"));
-  for (const char* file : {"cert.pem", "key.pem", "identity_ca.cert.pem",
-                           "permissions_ca.cert.pem", "governance.p7s", "permissions.p7s"}) {
+  for (const char* file : {"cert.pem", "key.pem", "identity_ca.cert.pem", "permissions_ca.cert.pem",
+                           "governance.p7s", "permissions.p7s"}) {
     EXPECT_TRUE(std::filesystem::exists(system.keystore + "/enclaves/robot/control/" + file))
         << file;
   }
@@ -146,8 +147,8 @@ TEST(Security, TwoEnclavesTalkAcrossMachinesAndTheToolsEnclaveReadsThem) {
   NetnsLan lan({.hosts = 3});
   ChildProcess sensor = system.Run(lan, 0, "sensor", "/robot/sensor");
   ChildProcess controller = system.Run(lan, 1, "controller", kGraphs);
-  EXPECT_TRUE(controller.WaitForStderr("topic \"measurement\": matched a writer of plexus/sensor",
-                                       30s))
+  EXPECT_TRUE(
+      controller.WaitForStderr("topic \"measurement\": matched a writer of plexus/sensor", 30s))
       << controller.err();
   const ProcessResult echo = system.Echo(lan, 2, "measurement", "/robot/tools", "20");
   EXPECT_EQ(echo.exit_code, 0) << echo.err;
@@ -193,8 +194,8 @@ TEST(Security, AnotherEnclavesCertificatesAreRefusedTheTopicsItMayNotUse) {
   EXPECT_EQ(allowed.exit_code, 0) << allowed.err;
   EXPECT_THAT(allowed.out, HasSubstr("value: 0.5"));
   // ...but not command, which it only writes; nor do the sensor's read measurement.
-  for (const auto& [topic, enclave] : {std::pair("command", "/robot/control"),
-                                       std::pair("measurement", "/robot/sensor")}) {
+  for (const auto& [topic, enclave] :
+       {std::pair("command", "/robot/control"), std::pair("measurement", "/robot/sensor")}) {
     const ProcessResult refused = system.Echo(lan, 2, topic, enclave, "5");
     EXPECT_NE(refused.exit_code, 0) << topic << " " << enclave;
     EXPECT_THAT(refused.out, Not(HasSubstr("value:"))) << topic << " " << enclave;
@@ -203,10 +204,10 @@ TEST(Security, AnotherEnclavesCertificatesAreRefusedTheTopicsItMayNotUse) {
 
 TEST(Security, AMissingKeystoreOrEnclaveIsNamedBeforeAnyParticipant) {
   SecuredSystem system("196");
-  ProcessResult run = testing::RunProcess(
-      {kPlexus, "run", system.directory / "controller.xml", "--duration", "1", "--output-dir",
-       system.directory.str()},
-      {"PLEXUS_KEYSTORE="});
+  ProcessResult run =
+      testing::RunProcess({kPlexus, "run", system.directory / "controller.xml", "--duration", "1",
+                           "--output-dir", system.directory.str()},
+                          {"PLEXUS_KEYSTORE="});
   EXPECT_EQ(run.exit_code, 3);
   EXPECT_THAT(run.err, HasSubstr("controller.xml:1: enclave=: enclave \"/robot/control\" needs a "
                                  "keystore: give --keystore DIR or set $PLEXUS_KEYSTORE"));

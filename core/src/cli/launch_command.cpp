@@ -176,7 +176,9 @@ int LaunchCommand(const std::vector<std::string>& argv) {
   }
   auto machine = LocalMachine(result.loaded.system, arguments->Value("machine"));
   if (!machine.ok()) return Fail(machine.status());
-  const std::string keystore = KeystoreOf(*arguments);
+  // Absolute: a process may run in another directory.
+  std::string keystore = KeystoreOf(*arguments);
+  if (!keystore.empty()) keystore = std::filesystem::absolute(keystore).string();
 
   std::error_code failed;
   const std::string self = std::filesystem::read_symlink("/proc/self/exe", failed).string();
