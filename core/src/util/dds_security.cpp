@@ -32,8 +32,8 @@ const std::vector<std::string>& EnclaveFiles() {
 std::string CheckEnclaveName(const std::string& enclave) {
   if (enclave.size() < 2 || enclave.front() != '/' || enclave.back() == '/') {
     return "enclave " + util::Quoted(enclave) +
-           " is no enclave name: a path such as \"/robot/drivers\" (\"/\" then letters, digits "
-           "or '_', per segment)";
+           " is no enclave name: a path such as \"/robot/drivers\" (\"/\" then letters, digits, "
+           "'_' or '-', per segment)";
   }
   for (std::size_t i = 1; i < enclave.size(); ++i) {
     const char c = enclave[i];

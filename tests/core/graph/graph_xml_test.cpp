@@ -179,9 +179,9 @@ TEST(LoadGraphTextTest, ReportsUnknownAttributesWithTheValidOnes) {
   </component>
 </graph>)"),
       ElementsAre("graph.xml:1: error: unknown attribute \"nmae\" on <graph>; did you mean "
-                  "\"name\"? valid attributes: name, domain, seed",
+                  "\"name\"? valid attributes: name, domain, seed, enclave",
                   "graph.xml:1: error: unknown attribute \"colour\" on <graph>; valid attributes: "
-                  "name, domain, seed",
+                  "name, domain, seed, enclave",
                   "graph.xml:2: error: unknown attribute \"qos\" on <topic>; valid attributes: "
                   "name, reliability, depth, deadline_ms, liveliness_ms, export",
                   "graph.xml:3: error: unknown attribute \"affinity\" on <executor>; valid "
@@ -193,6 +193,18 @@ TEST(LoadGraphTextTest, ReportsUnknownAttributesWithTheValidOnes) {
                   "name, value",
                   "graph.xml:7: error: unknown attribute \"queue\" on <input>; valid attributes: "
                   "port, topic"));
+}
+
+TEST(LoadGraphTextTest, ReadsTheEnclaveAndNamesABadOne) {
+  const LoadedGraph loaded =
+      LoadGraphText(R"(<graph name="g" enclave="/robot/drivers"/>)", "g.xml");
+  EXPECT_THAT(Messages(loaded), IsEmpty());
+  EXPECT_EQ(loaded.graph.enclave, "/robot/drivers");
+  EXPECT_EQ(loaded.graph.enclave_where.ToString(), "g.xml:1");
+  EXPECT_THAT(Errors(R"(<graph name="g" enclave="robot/drivers"/>)"),
+              ElementsAre("graph.xml:1: error: attribute enclave of <graph>: enclave "
+                          "\"robot/drivers\" is no enclave name: a path such as \"/robot/drivers\" "
+                          "(\"/\" then letters, digits, '_' or '-', per segment)"));
 }
 
 TEST(LoadGraphTextTest, ReportsUnknownElementsWithTheValidOnes) {

@@ -106,6 +106,7 @@ TEST_F(SystemXmlTest, UnknownElementsAndAttributesListTheValidOnes) {
                   "<process>? valid elements: machine, process, arg",
                   "system.xml:3: error: unknown attribute \"restart_delay\" on <process>; did you "
                   "mean \"restart_delay_ms\"? valid attributes: name, machine, graph, host, "
+                  "enclave, "
                   "restart, max_restarts, restart_delay_ms, stop_timeout_ms",
                   "system.xml:3: error: unknown element <param> in <process>; valid elements: "
                   "arg"));
