@@ -127,7 +127,9 @@ TEST(JointAngles, AHubFrameReadOneSensorAfterAnotherPairsByFrame) {
   // next frame's palm: a frame late.
   for (const bool span : {true, false}) {
     ComponentHarness harness(std::make_unique<JointAngles>());
-    if (span) ASSERT_TRUE(harness.Set("frame_span_s", "0.008").ok());
+    if (span) {
+      ASSERT_TRUE(harness.Set("frame_span_s", "0.008").ok());
+    }
     ASSERT_TRUE(harness.Start().ok());
     auto& component = harness.component<JointAngles>();
     for (int k = 1; k <= 4; ++k) {
