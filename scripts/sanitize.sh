@@ -77,7 +77,7 @@ tsan_targets=(executor_test plugin_loader_test host_test step_record_test period
   plexus_cli_test topic_command_test node_command_test record_command_test play_command_test
   arguments_test component_docs_test interface_command_test json_writer_test
   fault_test dds_peers_test sim_time_test can_command_test canopen_udp_test
-  canopen_check_test neck_udp_test
+  canopen_check_test neck_udp_test partition_test discovery_test launch_command_test
   test_file_test assertions_test runner_test report_test test_command_test launch_test
   # the hand's drivers against their simulated devices (a link thread each, on a pty or UDP), and
   # the other tests of their folders, which ctest runs with them
@@ -89,6 +89,12 @@ tsan_targets=(executor_test plugin_loader_test host_test step_record_test period
   plexus_hand_pressure_sensor_test plexus_hand_terminal_model_test plexus_hand_host_session_test
   # plugin_readmes_match_plexus_plugins describes these plugins' types too
   plexus_pneunet plexus_orientation plexus_canopen_plugin plexus_ipos_sim plexus_neck plexus_hand)
+# Left out of tests/cli under TSan (not built, not run): tests whose wall-clock bounds assume native
+# speed of several plexus processes at once: the links test (a lost host noticed within three
+# leases), the security test (secured discovery of four processes across namespaces) and the hand's
+# hardware graph (a count of estimates in its last 5 s). Their threads are the host's and the DDS
+# bridge's, which partition_test and dds_peers_test run under TSan.
+tsan_excluded='^(Links|Security|HandHardwareTest)[.]|^(links|security|hand_hardware)_test_NOT_BUILT$'
 
 status=0
 for m in asan tsan; do
@@ -123,7 +129,9 @@ for m in asan tsan; do
   ctest_log="$build_dir/sanitizer-ctest.log"
   : >"$ctest_log"
   for dir in "${test_dirs[@]}"; do
-    "${preload[@]}" ctest --test-dir "$dir" --output-on-failure -j"$jobs" --timeout 600 "${extra_ctest_args[@]}" \
+    exclude=()
+    [ "$m" = tsan ] && exclude=(-E "$tsan_excluded")
+    "${preload[@]}" ctest --test-dir "$dir" --output-on-failure -j"$jobs" --timeout 600 "${exclude[@]}" "${extra_ctest_args[@]}" \
       2>&1 | tee -a "$ctest_log" || true
   done
   finished=$(date +%s)
