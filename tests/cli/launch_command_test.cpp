@@ -189,7 +189,9 @@ TEST_F(LaunchCommand, TheExitCodeNamesTheProcessThatFailed) {
   const ProcessResult result = RunProcess({kPlexus, "launch", system}, {}, 60s);
   EXPECT_EQ(result.exit_code, 12) << result.err;
   EXPECT_THAT(Matching(result.out, "broken  | plexus: component \"recorder\""), SizeIs(2));
-  EXPECT_THAT(Matching(result.out, "healthy | ran graph"), SizeIs(1));  // stopped, cleanly
+  // The healthy one is stopped (when the broken one fails for good it may still be starting, so
+  // whether it printed its summary depends on the machine's load; that it was stopped does not).
+  EXPECT_THAT(Matching(result.err, "stopping \"healthy\""), SizeIs(1)) << result.err;
   EXPECT_EQ(LinesOf(result.err).back(),
             "plexus launch: failed: process \"broken\" (the 2nd in the system file) exited with "
             "code 1 after 1 restart; exit code 12");
